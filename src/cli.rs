@@ -1,0 +1,227 @@
+//! The command line, as clap derive types. DESIGN.md's contract: other tools and scripts
+//! rely on these names.
+
+use clap::{Args, Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "rltutor",
+    version,
+    about = "A terminal tutor for reinforcement learning",
+    long_about = "A terminal tutor for reinforcement learning. Run with no command to open the \
+                  tutor's lesson menu; the commands below run the same environments and agents \
+                  headless."
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Option<Command>,
+
+    /// Load lessons from this folder too (they add to or override the built-in ones).
+    #[arg(long, global = true, value_name = "DIR")]
+    pub lessons_dir: Option<PathBuf>,
+
+    /// Draw with ASCII characters only.
+    #[arg(long, global = true)]
+    pub ascii: bool,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Open the tutor at one lesson.
+    Learn {
+        /// A lesson id, as `rltutor lessons` lists them.
+        lesson: String,
+    },
+    /// List the lessons, or check lesson files.
+    Lessons(LessonsArgs),
+    /// Inspect the environments: list, trace, render, table.
+    #[command(subcommand)]
+    Env(EnvCommand),
+    /// Solve a tabular environment by dynamic programming.
+    Solve(SolveArgs),
+    /// Train an agent headless and report per-episode metrics and a greedy evaluation.
+    Run(RunArgs),
+    /// Play an environment yourself with the keyboard.
+    Play {
+        /// An environment id, as `rltutor env list` shows them.
+        env: String,
+        /// An environment argument `K=V` (repeatable).
+        #[arg(long = "env-arg", value_name = "K=V")]
+        env_args: Vec<String>,
+    },
+    /// Run a scripted headless session of the tutor.
+    Script(ScriptArgs),
+    /// Show, reset, export or import your saved progress.
+    Progress(ProgressArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct LessonsArgs {
+    #[command(subcommand)]
+    pub command: Option<LessonsCommand>,
+    /// Print the list as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum LessonsCommand {
+    /// Validate lesson files (the built-in ones, or those in DIR) and report every mistake.
+    Check {
+        /// A folder of lesson files, or one lesson file.
+        dir: Option<PathBuf>,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+pub enum EnvCommand {
+    /// List the environments with their arguments.
+    List,
+    /// Step an environment through given actions and print what happened.
+    Trace {
+        env: String,
+        #[arg(long = "env-arg", value_name = "K=V")]
+        env_args: Vec<String>,
+        /// Seed for the reset.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Start from this state instead of a reset (a state index; CartPole: x,x_dot,theta,theta_dot).
+        #[arg(long, allow_hyphen_values = true)]
+        state: Option<String>,
+        /// Comma-separated actions.
+        #[arg(long, value_delimiter = ',', required = true)]
+        actions: Vec<String>,
+        /// One JSON object per line.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print an environment's text rendering (Gymnasium's ansi where it has one).
+    Render {
+        env: String,
+        #[arg(long = "env-arg", value_name = "K=V")]
+        env_args: Vec<String>,
+        /// The state to draw.
+        #[arg(long, allow_hyphen_values = true)]
+        state: String,
+        /// The last action taken, as Gymnasium shows it.
+        #[arg(long)]
+        last_action: Option<String>,
+        /// Strip the colour escape codes.
+        #[arg(long)]
+        plain: bool,
+    },
+    /// Print the transition table P[s][a] of a tabular environment.
+    Table {
+        env: String,
+        #[arg(long = "env-arg", value_name = "K=V")]
+        env_args: Vec<String>,
+        /// As JSON (the only format).
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Debug, Args)]
+pub struct SolveArgs {
+    pub env: String,
+    /// value-iteration, policy-iteration or policy-evaluation.
+    #[arg(long)]
+    pub method: String,
+    /// The policy to evaluate with policy-evaluation (`uniform`).
+    #[arg(long)]
+    pub policy: Option<String>,
+    /// The discount factor, in [0, 1].
+    #[arg(long)]
+    pub gamma: String,
+    /// Stop when the largest change of a sweep is below this.
+    #[arg(long)]
+    pub theta: Option<String>,
+    #[arg(long = "env-arg", value_name = "K=V")]
+    pub env_args: Vec<String>,
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Train a lesson's environment and agent with its settings.
+    #[arg(long, conflicts_with_all = ["env", "agent"])]
+    pub lesson: Option<String>,
+    #[arg(long)]
+    pub env: Option<String>,
+    /// random, q-learning, sarsa, dqn or reinforce.
+    #[arg(long)]
+    pub agent: Option<String>,
+    /// Train for this many episodes.
+    #[arg(long, conflicts_with = "steps", allow_hyphen_values = true)]
+    pub episodes: Option<String>,
+    /// Train for this many environment steps.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steps: Option<String>,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// A hyperparameter `K=V` (repeatable); `--set help` lists them.
+    #[arg(long = "set", value_name = "K=V")]
+    pub settings: Vec<String>,
+    #[arg(long = "env-arg", value_name = "K=V")]
+    pub env_args: Vec<String>,
+    /// Greedy evaluation episodes after training.
+    #[arg(long, default_value_t = 100)]
+    pub eval_episodes: usize,
+    /// One JSON object per episode, then a summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the per-episode metrics to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+    /// Save the trained agent to this file.
+    #[arg(long, value_name = "FILE")]
+    pub save: Option<PathBuf>,
+    /// Load an agent saved with --save and continue from it.
+    #[arg(long, value_name = "FILE")]
+    pub load: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct ScriptArgs {
+    pub file: PathBuf,
+    /// The screen size, e.g. 100x30.
+    #[arg(long)]
+    pub size: Option<String>,
+    /// Write snapshots to DIR/NAME.txt instead of printing them.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct ProgressArgs {
+    #[command(subcommand)]
+    pub command: Option<ProgressCommand>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum ProgressCommand {
+    /// Forget progress (of one lesson, or all).
+    Reset {
+        lesson: Option<String>,
+        /// Do not ask for confirmation.
+        #[arg(long)]
+        yes: bool,
+    },
+    /// Write your progress to a file.
+    Export { file: PathBuf },
+    /// Read progress from a file written by export.
+    Import { file: PathBuf },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn cli_is_well_formed() {
+        Cli::command().debug_assert();
+    }
+}

@@ -1,0 +1,67 @@
+//! The subcommands' implementations. Each returns `Err(Failure)` for a user's mistake
+//! (exit 2) or a failed check (exit 1); `main` prints the message and exits.
+
+use crate::cli::{Cli, Command};
+use std::process::ExitCode;
+
+/// Why a command did not succeed.
+#[derive(Debug, thiserror::Error)]
+pub enum Failure {
+    /// Bad input: unknown id, malformed value, invalid file. Exit code 2.
+    #[error("{0}")]
+    BadInput(String),
+    /// A check that did not hold (a script's `expect`, training that diverged). Exit code 1.
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl Failure {
+    pub fn bad(message: impl Into<String>) -> Self {
+        Failure::BadInput(message.into())
+    }
+
+    pub fn exit_code(&self) -> ExitCode {
+        match self {
+            Failure::BadInput(_) => ExitCode::from(2),
+            Failure::Failed(_) => ExitCode::from(1),
+        }
+    }
+}
+
+impl From<crate::rl::env::EnvError> for Failure {
+    fn from(e: crate::rl::env::EnvError) -> Self {
+        Failure::BadInput(e.to_string())
+    }
+}
+
+impl From<crate::train::SessionError> for Failure {
+    fn from(e: crate::train::SessionError) -> Self {
+        Failure::BadInput(e.to_string())
+    }
+}
+
+/// Splits `K=V` arguments, refusing anything without an `=`.
+pub fn parse_pairs(flag: &str, items: &[String]) -> Result<Vec<(String, String)>, Failure> {
+    items
+        .iter()
+        .map(|item| match item.split_once('=') {
+            Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.trim().to_string())),
+            _ => Err(Failure::bad(format!(
+                "bad {flag} `{item}`: expected KEY=VALUE, e.g. {flag} is_slippery=false"
+            ))),
+        })
+        .collect()
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        None => Err(Failure::bad(
+            "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
+        )),
+        Some(Command::Env(_)) | Some(Command::Solve(_)) | Some(Command::Run(_)) => {
+            Err(Failure::bad("this command is not built yet"))
+        }
+        Some(_) => Err(Failure::bad("this command is not built yet")),
+    }
+}

@@ -1,0 +1,9 @@
+//! rltutor: a terminal tutor for reinforcement learning.
+//!
+//! Data flows one way: `rl` (the engine) knows nothing of `train`; `train` knows nothing
+//! of `app`; `app` knows nothing of the terminal; `ui` only reads `App`.
+
+pub mod cli;
+pub mod commands;
+pub mod rl;
+pub mod train;

@@ -1,0 +1,204 @@
+//! Agents: what acts in an environment and learns from what happens.
+//!
+//! Every agent owns its hyperparameters (listed as [`ParamSpec`]s) and its own random
+//! streams, seeded when it is made, so a run is the same every time for the same seed.
+
+use crate::rl::env::Obs;
+use crate::rl::params::{ParamError, ParamSpec, ParamValue};
+use crate::rl::seeding::Rng;
+
+/// One step of experience: `(s, a, r, s', terminated, truncated)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Experience {
+    pub obs: Obs,
+    pub action: usize,
+    pub reward: f64,
+    pub next_obs: Obs,
+    pub terminated: bool,
+    pub truncated: bool,
+}
+
+impl Experience {
+    pub fn done(&self) -> bool {
+        self.terminated || self.truncated
+    }
+}
+
+/// What one `observe` learned, for metrics and charts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Learned {
+    /// The TD error of the update, where the agent has one.
+    pub td_error: Option<f64>,
+    /// The loss of a gradient step, where one was taken.
+    pub loss: Option<f64>,
+}
+
+/// Training stopped because the numbers blew up (NaN, infinity, or values far beyond what
+/// the rewards allow).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("diverged at step {step}: {what} — try a smaller {advice}")]
+pub struct Diverged {
+    pub step: u64,
+    /// e.g. "loss is NaN", "|Q| reached 3.1e9, beyond 100·max|r|/(1−γ) = 1e4".
+    pub what: String,
+    /// The hyperparameter to lower, e.g. "learning_rate".
+    pub advice: String,
+}
+
+/// One term of an update explanation: a symbol, what it stands for, and its value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Term {
+    pub symbol: String,
+    pub meaning: String,
+    pub value: f64,
+}
+
+/// The last learning step with its numbers, for the tutor's "update microscope".
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Explanation {
+    /// The update rule in Unicode, e.g. `Q(s,a) ← Q(s,a) + α·[r + γ·max_a' Q(s',a') − Q(s,a)]`.
+    pub formula: String,
+    /// The symbols' values in the order they appear.
+    pub terms: Vec<Term>,
+    /// The same rule with the numbers substituted, e.g. `0.12 ← 0.10 + 0.1·[0 + 0.99·0.2 − 0.10]`.
+    pub substituted: String,
+    /// `(state, action)` cells the update read (tabular agents).
+    pub cells_read: Vec<(usize, usize)>,
+    /// The `(state, action)` cell the update wrote (tabular agents).
+    pub cell_written: Option<(usize, usize)>,
+    /// Remarks worth showing, e.g. "terminal: no bootstrap", "only the taken action's output is trained".
+    pub notes: Vec<String>,
+}
+
+/// What the agent shows of itself for a given observation.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct AgentView {
+    /// Q-values (or action preferences) of the observed state, one per action.
+    pub q_values: Option<Vec<f64>>,
+    /// Action probabilities of the observed state (policy-gradient agents, ε-greedy).
+    pub probabilities: Option<Vec<f64>>,
+    /// The whole Q-table, row-major `n_states × n_actions` (tabular agents).
+    pub q_table: Option<Vec<f64>>,
+    /// Scalars worth showing: `("epsilon", 0.3)`, `("loss", 0.02)`, `("alpha", 0.1)`.
+    pub scalars: Vec<(&'static str, f64)>,
+}
+
+/// What changing a hyperparameter did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamEffect {
+    /// Took effect at once; learning continues.
+    Live,
+    /// Needs the agent rebuilt (e.g. the network's hidden sizes): learning restarts.
+    Restart,
+}
+
+/// An agent that acts and learns.
+pub trait Agent: Send {
+    /// The agent's id on the command line (`q-learning`, `dqn`).
+    fn kind(&self) -> &'static str;
+
+    /// The action to take while training (may explore), from the agent's own stream.
+    fn act(&mut self, obs: &Obs) -> usize;
+
+    /// The greedy action, ties broken with `rng` (the evaluator's stream). It must not
+    /// learn or advance the agent's own streams.
+    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize;
+
+    /// Learns from one step of experience.
+    fn observe(&mut self, experience: &Experience) -> Result<Learned, Diverged>;
+
+    /// Called when an episode ends (schedules advance here).
+    fn end_episode(&mut self) {}
+
+    /// The hyperparameters this agent takes.
+    fn param_specs(&self) -> Vec<ParamSpec>;
+
+    /// The current value of every hyperparameter, in `param_specs` order.
+    fn param_values(&self) -> Vec<(&'static str, ParamValue)>;
+
+    /// Changes a hyperparameter (validated against its spec).
+    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError>;
+
+    /// What the agent shows for an observation (Q-values, probabilities, the table).
+    fn inspect(&mut self, obs: &Obs) -> AgentView;
+
+    /// The last update with its numbers, if it has learned anything yet.
+    fn explain_last_update(&self) -> Option<Explanation> {
+        None
+    }
+
+    /// Per-episode numbers for `run --json` and the charts (`epsilon`, `loss`, ...).
+    fn episode_report(&self) -> Vec<(&'static str, f64)> {
+        Vec::new()
+    }
+
+    /// Everything needed to continue exactly where it is: hyperparameters, tables or
+    /// weights, counters, random-stream state (versioned JSON).
+    fn save(&self) -> serde_json::Value;
+}
+
+pub mod random;
+
+/// The agents `run --agent` and lessons accept.
+pub const AGENT_KINDS: &[&str] = &["random", "q-learning", "sarsa", "dqn", "reinforce"];
+
+/// Everything an agent needs to know about the environment to be built.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvInfo {
+    pub id: String,
+    pub observation_space: crate::rl::env::ObservationSpace,
+    pub n_actions: usize,
+    /// The largest |reward| the environment gives, for divergence checks (None: unknown).
+    pub max_abs_reward: Option<f64>,
+}
+
+impl EnvInfo {
+    pub fn of(env: &dyn crate::rl::env::Env) -> Self {
+        let max_abs_reward = env.tabular().map(|m| {
+            (0..m.n_states())
+                .flat_map(|s| (0..m.n_actions()).map(move |a| (s, a)))
+                .flat_map(|(s, a)| m.outcomes(s, a).iter().map(|t| t.reward.abs()))
+                .fold(0.0, f64::max)
+        });
+        Self {
+            id: env.id().to_string(),
+            observation_space: env.observation_space(),
+            n_actions: env.n_actions(),
+            max_abs_reward: max_abs_reward.or(Some(1.0)),
+        }
+    }
+}
+
+/// Why an agent could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MakeAgentError {
+    #[error("unknown agent `{kind}`{suggestion}; agents are: {}", AGENT_KINDS.join(", "))]
+    UnknownAgent { kind: String, suggestion: String },
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    #[error("agent `{kind}` cannot run on `{env}`: {why}")]
+    Unsupported { kind: String, env: String, why: String },
+}
+
+/// Makes an agent by id, applies `settings` (`name=value` pairs, validated), and seeds
+/// its streams from `seed`.
+pub fn make(
+    kind: &str,
+    env: &EnvInfo,
+    settings: &[(String, String)],
+    seed: u64,
+) -> Result<Box<dyn Agent>, MakeAgentError> {
+    let mut agent: Box<dyn Agent> = match kind.to_ascii_lowercase().as_str() {
+        "random" => Box::new(random::RandomAgent::new(env, seed)),
+        _ => {
+            return Err(MakeAgentError::UnknownAgent {
+                kind: kind.to_string(),
+                suggestion: crate::rl::params::did_you_mean(kind, AGENT_KINDS),
+            });
+        }
+    };
+    for (name, value) in settings {
+        agent.set_param(name, value)?;
+    }
+    Ok(agent)
+}

@@ -1,0 +1,465 @@
+//! The environment API, shaped like Gymnasium's: `reset(seed)`, `step(action)` returning
+//! observation, reward, `terminated` and `truncated`, plus what the tutor needs to draw an
+//! environment (`frame`) and to plan on it (`tabular`).
+
+use crate::rl::tabular::TabularModel;
+use std::fmt;
+
+/// The largest observation vector any environment returns (CartPole has 4).
+pub const MAX_OBS_DIM: usize = 8;
+
+/// A fixed-capacity vector of floats, so that stepping a continuous environment never
+/// allocates.
+#[derive(Clone, Copy, PartialEq)]
+pub struct ObsVec {
+    len: usize,
+    values: [f64; MAX_OBS_DIM],
+}
+
+impl ObsVec {
+    /// Panics if `values` is longer than [`MAX_OBS_DIM`]: that is a bug in an environment.
+    pub fn new(values: &[f64]) -> Self {
+        assert!(values.len() <= MAX_OBS_DIM, "observation too long");
+        let mut data = [0.0; MAX_OBS_DIM];
+        data[..values.len()].copy_from_slice(values);
+        Self {
+            len: values.len(),
+            values: data,
+        }
+    }
+
+    pub fn as_slice(&self) -> &[f64] {
+        &self.values[..self.len]
+    }
+}
+
+impl fmt::Debug for ObsVec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.as_slice().fmt(f)
+    }
+}
+
+/// What an environment shows the agent: a state index for tabular environments, a vector
+/// of floats for continuous ones (CartPole's f64 state; Gymnasium returns it cast to f32).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Obs {
+    Discrete(usize),
+    Vector(ObsVec),
+}
+
+impl Obs {
+    pub fn vector(values: &[f64]) -> Self {
+        Obs::Vector(ObsVec::new(values))
+    }
+
+    pub fn as_discrete(&self) -> Option<usize> {
+        match self {
+            Obs::Discrete(s) => Some(*s),
+            Obs::Vector(_) => None,
+        }
+    }
+
+    pub fn as_vector(&self) -> Option<&[f64]> {
+        match self {
+            Obs::Discrete(_) => None,
+            Obs::Vector(v) => Some(v.as_slice()),
+        }
+    }
+
+    /// The observation as JSON: an integer, or an array of floats.
+    pub fn to_json(&self) -> serde_json::Value {
+        match self {
+            Obs::Discrete(s) => serde_json::json!(s),
+            Obs::Vector(v) => serde_json::json!(v.as_slice()),
+        }
+    }
+}
+
+/// The result of one `step`, as in Gymnasium (`info` is left out).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Step {
+    pub obs: Obs,
+    pub reward: f64,
+    /// The episode reached a terminal state of the MDP (do not bootstrap past it).
+    pub terminated: bool,
+    /// The episode was cut off from outside, e.g. by a time limit (bootstrapping is fine).
+    pub truncated: bool,
+}
+
+impl Step {
+    pub fn done(&self) -> bool {
+        self.terminated || self.truncated
+    }
+}
+
+/// The space observations live in.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ObservationSpace {
+    /// States `0..n`.
+    Discrete(usize),
+    /// A box of floats with per-dimension bounds (infinite where unbounded).
+    Box { low: Vec<f64>, high: Vec<f64> },
+}
+
+impl ObservationSpace {
+    pub fn n_states(&self) -> Option<usize> {
+        match self {
+            ObservationSpace::Discrete(n) => Some(*n),
+            ObservationSpace::Box { .. } => None,
+        }
+    }
+
+    pub fn dim(&self) -> usize {
+        match self {
+            ObservationSpace::Discrete(_) => 1,
+            ObservationSpace::Box { low, .. } => low.len(),
+        }
+    }
+}
+
+/// Errors an environment reports. Every one of them is a caller's mistake, so each says
+/// what was wrong and what would have been accepted.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EnvError {
+    #[error("unknown environment `{id}`{suggestion}; known environments: {known}")]
+    UnknownEnv {
+        id: String,
+        /// Empty, or ` (did you mean `X`?)`.
+        suggestion: String,
+        known: String,
+    },
+    #[error("`{env}` has no argument `{key}`{suggestion}; its arguments are: {accepted}")]
+    UnknownArg {
+        env: String,
+        key: String,
+        suggestion: String,
+        accepted: String,
+    },
+    #[error("bad value `{value}` for `{key}`: {expected}")]
+    BadArg {
+        key: String,
+        value: String,
+        expected: String,
+    },
+    #[error("action {action} is out of range: `{env}` accepts actions 0..{n} ({names})")]
+    InvalidAction {
+        env: String,
+        action: usize,
+        n: usize,
+        names: String,
+    },
+    #[error("bad state `{state}` for `{env}`: {expected}")]
+    BadState {
+        env: String,
+        state: String,
+        expected: String,
+    },
+    #[error(
+        "the episode is over (the last step returned terminated or truncated): call reset() before stepping again"
+    )]
+    EpisodeOver,
+    #[error("`{env}` has no transition table: {why}")]
+    NotTabular { env: String, why: String },
+}
+
+/// What the UI needs to draw an environment: plain data, no terminal types.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Frame {
+    /// A grid world (FrozenLake, GridWorld-4x3, GridWorld-4x4).
+    Grid(GridFrame),
+    Taxi(TaxiFrame),
+    CartPole(CartPoleFrame),
+    Dice(DiceFrame),
+}
+
+/// One cell of a grid world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Cell {
+    /// FrozenLake's `S`.
+    Start,
+    /// FrozenLake's `F`; an ordinary cell in the other grids.
+    Free,
+    /// FrozenLake's `H`: entering it ends the episode with reward 0.
+    Hole,
+    /// FrozenLake's `G`.
+    Goal,
+    /// A blocked cell (GridWorld-4x3's wall).
+    Wall,
+    /// A terminal cell with the reward for entering it (GridWorld-4x3's ±1, the 4x4's corners).
+    Terminal(f64),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridFrame {
+    pub nrow: usize,
+    pub ncol: usize,
+    /// Row-major, `nrow * ncol` cells.
+    pub cells: Vec<Cell>,
+    /// The agent's state index (`row * ncol + col`).
+    pub agent: usize,
+    pub last_action: Option<usize>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaxiFrame {
+    pub taxi_row: usize,
+    pub taxi_col: usize,
+    /// 0..3 = waiting at that landmark (R, G, Y, B); 4 = in the taxi.
+    pub passenger: usize,
+    /// 0..3: the destination landmark.
+    pub destination: usize,
+    pub last_action: Option<usize>,
+    /// The 7 map rows, e.g. `+---------+`, `|R: | : :G|`, ...
+    pub map: Vec<String>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct CartPoleFrame {
+    pub x: f64,
+    pub x_dot: f64,
+    pub theta: f64,
+    pub theta_dot: f64,
+    pub x_threshold: f64,
+    pub theta_threshold: f64,
+    pub last_action: Option<usize>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct DiceFrame {
+    /// 0 = still in the game, 1 = the game has ended.
+    pub state: usize,
+    /// The die's last roll, 1..=6, if the last action was `stay`.
+    pub last_roll: Option<u8>,
+    pub last_action: Option<usize>,
+}
+
+/// A reinforcement-learning environment with Gymnasium's API.
+///
+/// Environments made by [`crate::rl::envs::make`] are wrapped in [`TimeLimit`], which also
+/// refuses to step an episode that is over.
+pub trait Env: Send {
+    /// The id it was made with, as Gymnasium names it (`Taxi-v3`).
+    fn id(&self) -> &str;
+
+    /// Starts an episode. With a seed, the environment's random stream is reseeded first
+    /// (as Gymnasium's `reset(seed=...)`); without, it continues.
+    fn reset(&mut self, seed: Option<u64>) -> Obs;
+
+    /// Applies an action. Errors on an action out of range, or (through [`TimeLimit`]) when
+    /// the episode is over.
+    fn step(&mut self, action: usize) -> Result<Step, EnvError>;
+
+    fn n_actions(&self) -> usize;
+
+    /// One name per action, in action order (`Left`, `Down`, `Right`, `Up`).
+    fn action_names(&self) -> &'static [&'static str];
+
+    fn observation_space(&self) -> ObservationSpace;
+
+    /// The current state, as an observation (CartPole: its f64 state).
+    fn state(&self) -> Obs;
+
+    /// Puts the environment in a given state, as `env.unwrapped.s = ...` does in Gymnasium.
+    /// The episode counts as started afresh from there.
+    fn set_state(&mut self, state: Obs) -> Result<(), EnvError>;
+
+    /// Parses a state as the command line writes it (`--state 42`, `--state 0,0,0.1,0`).
+    fn parse_state(&self, text: &str) -> Result<Obs, EnvError>;
+
+    /// Plain data for the UI to draw.
+    fn frame(&self) -> Frame;
+
+    /// Gymnasium's `render_mode="ansi"` text where Gymnasium has one (escape codes
+    /// included), otherwise a text rendering in the same spirit.
+    fn ansi(&self) -> String;
+
+    /// The transition table, for environments that have one.
+    fn tabular(&self) -> Option<&TabularModel> {
+        None
+    }
+
+    /// The step limit of the registered environment (`None`: unlimited).
+    fn max_episode_steps(&self) -> Option<usize> {
+        None
+    }
+
+    /// The mean return at which Gymnasium calls the environment solved.
+    fn reward_threshold(&self) -> Option<f64> {
+        None
+    }
+
+    /// Whether an episode that ended with this step counts as a success (FrozenLake and
+    /// Taxi: reaching the goal or delivering; CartPole overrides it: lasting to the limit).
+    fn is_success(&self, last: &Step) -> bool {
+        last.terminated && last.reward > 0.0
+    }
+
+    /// A fresh copy of this environment in its current state (used to evaluate on seeds of
+    /// its own without disturbing training).
+    fn clone_box(&self) -> Box<dyn Env>;
+}
+
+/// Cuts episodes off after `max_steps` steps (`truncated = true`), as Gymnasium's
+/// `TimeLimit`, and like Gymnasium's `OrderEnforcing` refuses to step an episode that has
+/// ended until it is reset.
+#[derive(Clone)]
+pub struct TimeLimit<E> {
+    inner: E,
+    max_steps: Option<usize>,
+    elapsed: usize,
+    over: bool,
+}
+
+impl<E: Env + Clone + 'static> TimeLimit<E> {
+    pub fn new(inner: E, max_steps: Option<usize>) -> Self {
+        Self {
+            inner,
+            max_steps,
+            elapsed: 0,
+            over: false,
+        }
+    }
+
+    pub fn inner(&self) -> &E {
+        &self.inner
+    }
+
+    pub fn elapsed(&self) -> usize {
+        self.elapsed
+    }
+}
+
+impl<E: Env + Clone + 'static> Env for TimeLimit<E> {
+    fn id(&self) -> &str {
+        self.inner.id()
+    }
+
+    fn reset(&mut self, seed: Option<u64>) -> Obs {
+        self.elapsed = 0;
+        self.over = false;
+        self.inner.reset(seed)
+    }
+
+    fn step(&mut self, action: usize) -> Result<Step, EnvError> {
+        if self.over {
+            return Err(EnvError::EpisodeOver);
+        }
+        let mut step = self.inner.step(action)?;
+        self.elapsed += 1;
+        if self.max_steps.is_some_and(|max| self.elapsed >= max) {
+            step.truncated = true;
+        }
+        self.over = step.done();
+        Ok(step)
+    }
+
+    fn n_actions(&self) -> usize {
+        self.inner.n_actions()
+    }
+
+    fn action_names(&self) -> &'static [&'static str] {
+        self.inner.action_names()
+    }
+
+    fn observation_space(&self) -> ObservationSpace {
+        self.inner.observation_space()
+    }
+
+    fn state(&self) -> Obs {
+        self.inner.state()
+    }
+
+    fn set_state(&mut self, state: Obs) -> Result<(), EnvError> {
+        self.inner.set_state(state)?;
+        self.elapsed = 0;
+        self.over = false;
+        Ok(())
+    }
+
+    fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {
+        self.inner.parse_state(text)
+    }
+
+    fn frame(&self) -> Frame {
+        self.inner.frame()
+    }
+
+    fn ansi(&self) -> String {
+        self.inner.ansi()
+    }
+
+    fn tabular(&self) -> Option<&TabularModel> {
+        self.inner.tabular()
+    }
+
+    fn max_episode_steps(&self) -> Option<usize> {
+        self.max_steps
+    }
+
+    fn reward_threshold(&self) -> Option<f64> {
+        self.inner.reward_threshold()
+    }
+
+    fn is_success(&self, last: &Step) -> bool {
+        self.inner.is_success(last)
+    }
+
+    fn clone_box(&self) -> Box<dyn Env> {
+        Box::new(self.clone())
+    }
+}
+
+/// Removes ANSI colour codes (`\x1b[...m`), as the reference data's `plain` form does.
+pub fn strip_ansi(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '\x1b' && chars.peek() == Some(&'[') {
+            let rest: String = chars
+                .clone()
+                .skip(1)
+                .take_while(|c| c.is_ascii_digit() || *c == ';')
+                .collect();
+            let after = chars.clone().nth(1 + rest.len());
+            if after == Some('m') {
+                for _ in 0..rest.len() + 2 {
+                    chars.next();
+                }
+                continue;
+            }
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// Checks an action against an environment's action count.
+pub fn check_action(env: &dyn Env, action: usize) -> Result<(), EnvError> {
+    if action < env.n_actions() {
+        Ok(())
+    } else {
+        Err(EnvError::InvalidAction {
+            env: env.id().to_string(),
+            action,
+            n: env.n_actions(),
+            names: env
+                .action_names()
+                .iter()
+                .enumerate()
+                .map(|(i, n)| format!("{i} {n}"))
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strip_ansi_removes_colour_codes_only() {
+        assert_eq!(strip_ansi("\x1b[35m\x1b[34;1mB\x1b[0m\x1b[0m|x"), "B|x");
+        assert_eq!(strip_ansi("a\x1b[xb"), "a\x1b[xb");
+    }
+}

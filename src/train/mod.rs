@@ -1,0 +1,281 @@
+//! A training session: an environment, an agent and the run's seed, stepped
+//! deterministically, with per-episode metrics and greedy evaluation on seeds of its own.
+//! The tutor's worker thread, the script mode and `rltutor run` all drive this one type.
+
+pub mod metrics;
+
+use crate::rl::agents::{self, Agent, Diverged, EnvInfo, Experience, MakeAgentError, ParamEffect};
+use crate::rl::env::{Env, EnvError, Obs, Step};
+use crate::rl::envs;
+use crate::rl::params::ParamError;
+use crate::rl::seeding;
+pub use metrics::{EpisodeRecord, EvalResult, Metrics};
+
+/// What a session is made from. Same config, same numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SessionConfig {
+    pub env_id: String,
+    pub env_args: Vec<(String, String)>,
+    pub agent: String,
+    /// Hyperparameters as `name=value` pairs, applied in order.
+    pub settings: Vec<(String, String)>,
+    pub seed: u64,
+}
+
+/// Why a session could not be made or changed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SessionError {
+    #[error(transparent)]
+    Env(#[from] EnvError),
+    #[error(transparent)]
+    Agent(#[from] MakeAgentError),
+    #[error(transparent)]
+    Param(#[from] ParamError),
+}
+
+/// What one call to [`Session::step`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepEvent {
+    pub experience: Experience,
+    pub td_error: Option<f64>,
+    pub loss: Option<f64>,
+    /// Set when this step ended an episode: its record.
+    pub episode_end: Option<(f64, usize)>,
+}
+
+pub struct Session {
+    config: SessionConfig,
+    env: Box<dyn Env>,
+    agent: Box<dyn Agent>,
+    obs: Obs,
+    episode_return: f64,
+    episode_length: usize,
+    episode_td_sum: f64,
+    episode_td_count: usize,
+    episode_loss_sum: f64,
+    episode_loss_count: usize,
+    metrics: Metrics,
+    diverged: Option<Diverged>,
+    last_step: Option<Step>,
+}
+
+impl Session {
+    pub fn new(config: SessionConfig) -> Result<Self, SessionError> {
+        let mut env = envs::make(&config.env_id, &config.env_args)?;
+        let agent = agents::make(
+            &config.agent,
+            &EnvInfo::of(env.as_ref()),
+            &config.settings,
+            config.seed,
+        )?;
+        // Gymnasium's habit: seed the first reset, then let the env's stream run on.
+        let obs = env.reset(Some(seeding::derive_seed(config.seed, "env")));
+        Ok(Self {
+            config,
+            env,
+            agent,
+            obs,
+            episode_return: 0.0,
+            episode_length: 0,
+            episode_td_sum: 0.0,
+            episode_td_count: 0,
+            episode_loss_sum: 0.0,
+            episode_loss_count: 0,
+            metrics: Metrics::default(),
+            diverged: None,
+            last_step: None,
+        })
+    }
+
+    pub fn config(&self) -> &SessionConfig {
+        &self.config
+    }
+
+    pub fn env(&self) -> &dyn Env {
+        self.env.as_ref()
+    }
+
+    pub fn agent(&self) -> &dyn Agent {
+        self.agent.as_ref()
+    }
+
+    pub fn agent_mut(&mut self) -> &mut dyn Agent {
+        self.agent.as_mut()
+    }
+
+    pub fn metrics(&self) -> &Metrics {
+        &self.metrics
+    }
+
+    /// The observation the agent will act on next.
+    pub fn obs(&self) -> Obs {
+        self.obs
+    }
+
+    pub fn last_step(&self) -> Option<&Step> {
+        self.last_step.as_ref()
+    }
+
+    /// Set once training has diverged; the session refuses to step after that.
+    pub fn diverged(&self) -> Option<&Diverged> {
+        self.diverged.as_ref()
+    }
+
+    /// Steps taken in the episode under way.
+    pub fn episode_length(&self) -> usize {
+        self.episode_length
+    }
+
+    pub fn episode_return(&self) -> f64 {
+        self.episode_return
+    }
+
+    /// One environment step: act, step, learn; at an episode's end record it and reset.
+    pub fn step(&mut self) -> Result<StepEvent, Diverged> {
+        if let Some(d) = &self.diverged {
+            return Err(d.clone());
+        }
+        let action = self.agent.act(&self.obs);
+        let step = self
+            .env
+            .step(action)
+            .expect("the session resets after every episode and agents act in range");
+        let experience = Experience {
+            obs: self.obs,
+            action,
+            reward: step.reward,
+            next_obs: step.obs,
+            terminated: step.terminated,
+            truncated: step.truncated,
+        };
+        let learned = match self.agent.observe(&experience) {
+            Ok(learned) => learned,
+            Err(d) => {
+                self.diverged = Some(d.clone());
+                return Err(d);
+            }
+        };
+        self.metrics.total_steps += 1;
+        self.episode_return += step.reward;
+        self.episode_length += 1;
+        if let Some(td) = learned.td_error {
+            self.episode_td_sum += td.abs();
+            self.episode_td_count += 1;
+        }
+        if let Some(loss) = learned.loss {
+            self.episode_loss_sum += loss;
+            self.episode_loss_count += 1;
+        }
+        self.last_step = Some(step);
+        self.obs = step.obs;
+        let mut episode_end = None;
+        if step.done() {
+            episode_end = Some((self.episode_return, self.episode_length));
+            self.finish_episode(&step);
+        }
+        Ok(StepEvent {
+            experience,
+            td_error: learned.td_error,
+            loss: learned.loss,
+            episode_end,
+        })
+    }
+
+    fn finish_episode(&mut self, last: &Step) {
+        self.agent.end_episode();
+        let mean = |sum: f64, n: usize| (n > 0).then(|| sum / n as f64);
+        let record = EpisodeRecord {
+            episode: self.metrics.episodes.len() + 1,
+            ret: self.episode_return,
+            length: self.episode_length,
+            success: self.env.is_success(last),
+            mean_abs_td_error: mean(self.episode_td_sum, self.episode_td_count),
+            mean_loss: mean(self.episode_loss_sum, self.episode_loss_count),
+            report: self.agent.episode_report(),
+        };
+        self.metrics.push(record);
+        self.episode_return = 0.0;
+        self.episode_length = 0;
+        self.episode_td_sum = 0.0;
+        self.episode_td_count = 0;
+        self.episode_loss_sum = 0.0;
+        self.episode_loss_count = 0;
+        self.obs = self.env.reset(None);
+    }
+
+    /// Runs `n` environment steps (fewer if training diverges).
+    pub fn run_steps(&mut self, n: u64) -> Result<(), Diverged> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Runs until `n` more episodes have finished.
+    pub fn run_episodes(&mut self, n: usize) -> Result<(), Diverged> {
+        let target = self.metrics.episodes.len() + n;
+        while self.metrics.episodes.len() < target {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Greedy evaluation over `n` episodes on the evaluation seeds (episode `i` resets with
+    /// seed `derive(seed, "eval") + i`), on a copy of the environment. Never counts as
+    /// training and does not disturb the training streams.
+    pub fn evaluate(&mut self, n: usize) -> EvalResult {
+        evaluate(self.env.as_ref(), self.agent.as_mut(), self.config.seed, n)
+    }
+
+    /// Changes a hyperparameter; when the agent must be rebuilt for it, restarts the agent
+    /// (and says so).
+    pub fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, SessionError> {
+        let effect = self.agent.set_param(name, value)?;
+        self.config.settings.retain(|(k, _)| k != name);
+        self.config.settings.push((name.to_string(), value.to_string()));
+        if effect == ParamEffect::Restart {
+            self.reset_agent()?;
+        }
+        Ok(effect)
+    }
+
+    /// A fresh agent with the current settings, a fresh episode, cleared metrics.
+    pub fn reset_agent(&mut self) -> Result<(), SessionError> {
+        let fresh = Session::new(self.config.clone())?;
+        *self = fresh;
+        Ok(())
+    }
+}
+
+/// The greedy evaluation used by sessions and challenges: `n` episodes, episode `i` reset
+/// with seed `derive(seed, "eval") + i`, ties broken from the `eval-ties` stream.
+pub fn evaluate(env: &dyn Env, agent: &mut dyn Agent, seed: u64, n: usize) -> EvalResult {
+    let mut env = env.clone_box();
+    let base = seeding::derive_seed(seed, "eval");
+    let mut ties = seeding::stream(seed, "eval-ties");
+    let mut returns = Vec::with_capacity(n);
+    let mut lengths = Vec::with_capacity(n);
+    let mut successes = 0;
+    for i in 0..n {
+        let mut obs = env.reset(Some(base.wrapping_add(i as u64)));
+        let (mut ret, mut len) = (0.0, 0);
+        loop {
+            let action = agent.greedy_action(&obs, &mut ties);
+            let step = env.step(action).expect("agents act in range");
+            ret += step.reward;
+            len += 1;
+            obs = step.obs;
+            if step.done() {
+                successes += usize::from(env.is_success(&step));
+                break;
+            }
+            // Without a time limit a greedy policy can loop for ever; stop it.
+            if env.max_episode_steps().is_none() && len >= 10_000 {
+                break;
+            }
+        }
+        returns.push(ret);
+        lengths.push(len);
+    }
+    EvalResult::from_episodes(returns, lengths, successes)
+}
