@@ -5,5 +5,6 @@
 
 pub mod cli;
 pub mod commands;
+pub mod lesson;
 pub mod rl;
 pub mod train;

@@ -1,0 +1,134 @@
+//! The lesson file model (`lessons/NN-id.toml`), parsed with serde. Unknown keys are
+//! refused so that a teacher's typo is reported, not ignored.
+//!
+//! A lesson is a list of pages. Each page shows text and, optionally, a *setup*: the
+//! environment, and either an agent that trains or a planner that sweeps. A page without
+//! a setup keeps the one before it; the lesson's `setup` is the first page's default.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lesson {
+    /// Fixed ids other tools rely on: `mdp`, `bellman`, `frozen-lake`, `taxi`, ...
+    pub id: String,
+    pub title: String,
+    /// One or two sentences for the menu's description pane.
+    pub summary: String,
+    /// Position in the menu (lessons are sorted by it, then by id).
+    pub order: u32,
+    /// What the lesson starts with.
+    pub setup: Setup,
+    #[serde(rename = "page")]
+    pub pages: Vec<Page>,
+    pub challenge: Option<Challenge>,
+}
+
+/// What is on screen and running: an environment plus an agent or a planner.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Setup {
+    /// An environment id (`rltutor env list`).
+    pub env: String,
+    /// Environment arguments, e.g. `{ is_slippery = true }`.
+    #[serde(default)]
+    pub env_args: BTreeMap<String, toml::Value>,
+    pub agent: Option<AgentSetup>,
+    pub planner: Option<PlannerSetup>,
+    /// What the student may change in the hyperparameter panel. Agent hyperparameters by
+    /// name (`alpha`), planner settings as `gamma`/`theta`, environment arguments as
+    /// `env.NAME` (changing one rebuilds the environment).
+    #[serde(default)]
+    pub editable: Vec<Editable>,
+    /// The run's seed (default 0).
+    #[serde(default)]
+    pub seed: u64,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AgentSetup {
+    /// `random`, `q-learning`, `sarsa`, `dqn`, `reinforce`.
+    pub kind: String,
+    /// Hyperparameters that differ from the agent's defaults.
+    #[serde(default)]
+    pub settings: BTreeMap<String, toml::Value>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerSetup {
+    /// `policy-evaluation`, `policy-iteration` or `value-iteration`.
+    pub method: String,
+    pub gamma: f64,
+    /// Stop when the largest change of a sweep is below this (default 1e-10).
+    pub theta: Option<f64>,
+    /// For policy evaluation: the policy (`uniform`).
+    pub policy: Option<String>,
+}
+
+/// A setting the student may edit, optionally narrowed to a range.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Editable {
+    pub name: String,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Page {
+    pub title: String,
+    /// Short paragraphs. `{name}` is replaced by the live value of a setting or metric
+    /// (`{alpha}`, `{gamma}`, `{epsilon}`, `{episodes}`, `{mean_return_100}`, `{delta}`, ...).
+    pub text: String,
+    /// Switches what is on screen from this page on.
+    pub setup: Option<Setup>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Challenge {
+    /// What the student must do, in a sentence or two.
+    pub description: String,
+    pub goal: Goal,
+    /// Tiered hints: a nudge, then a concrete hint, then the answer.
+    #[serde(default)]
+    pub hints: Vec<String>,
+    /// Shown once the challenge is passed.
+    pub solution: String,
+}
+
+/// How a challenge is graded. Grading uses fixed evaluation seeds and the greedy policy,
+/// so a lucky run cannot pass and a student's edit cannot change the grader.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Goal {
+    /// Train the agent, then a greedy evaluation must reach `threshold` on `metric`.
+    Evaluate {
+        /// `mean_return`, `success_rate` or `mean_minus_std`.
+        metric: String,
+        threshold: f64,
+        /// Greedy evaluation episodes (default 100).
+        eval_episodes: Option<usize>,
+        /// The training budget: the challenge must pass within this many episodes.
+        max_train_episodes: Option<usize>,
+    },
+    /// Type a number (e.g. the γ at which quitting the dice game becomes right).
+    Answer { answer: f64, tolerance: f64 },
+    /// Find settings under which the planner's greedy policy does each of `parts`
+    /// (each part must hold at some point, not necessarily at the same time).
+    Policy { parts: Vec<PolicyPart> },
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolicyPart {
+    pub description: String,
+    /// The state whose greedy action is checked.
+    pub state: usize,
+    /// The action the greedy policy must choose there.
+    pub action: usize,
+}
