@@ -3,6 +3,7 @@
 //! Data flows one way: `rl` (the engine) knows nothing of `train`; `train` knows nothing
 //! of `app`; `app` knows nothing of the terminal; `ui` only reads `App`.
 
+pub mod app;
 pub mod cli;
 pub mod commands;
 pub mod lesson;

@@ -3,6 +3,7 @@
 //! The tutor's worker thread, the script mode and `rltutor run` all drive this one type.
 
 pub mod metrics;
+pub mod worker;
 
 use crate::rl::agents::{self, Agent, Diverged, EnvInfo, Experience, MakeAgentError, ParamEffect};
 use crate::rl::env::{Env, EnvError, Obs, Step};

@@ -1,0 +1,197 @@
+//! Play mode: the student is the agent. Each key is an action; the reward and the state
+//! are shown; "compare" runs a random agent on the same episode start for a side-by-side.
+
+use crate::rl::agents::{self, EnvInfo};
+use crate::rl::env::{Env, Frame, Obs};
+use crate::rl::envs;
+use crate::rl::seeding;
+
+/// A reward at or below this counts as a penalty (Taxi's illegal pick-up or drop-off).
+pub const PENALTY: f64 = -10.0;
+
+/// How one episode went.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeSummary {
+    pub steps: usize,
+    pub penalties: usize,
+    pub ret: f64,
+    pub success: bool,
+    /// Cut off by the step limit (or by the cap for environments without one).
+    pub cut_off: bool,
+}
+
+pub struct PlayState {
+    pub env_id: String,
+    env_args: Vec<(String, String)>,
+    env: Box<dyn Env>,
+    pub obs: Obs,
+    /// The seed this episode started from (the random agent starts from the same one).
+    pub episode_seed: u64,
+    pub episode: u64,
+    base_seed: u64,
+    pub steps: usize,
+    pub penalties: usize,
+    pub total: f64,
+    pub last_reward: Option<f64>,
+    pub last_action: Option<usize>,
+    pub done: Option<EpisodeSummary>,
+    /// The random agent's episode from the same start, once asked for.
+    pub random: Option<EpisodeSummary>,
+    pub message: Option<String>,
+}
+
+impl PlayState {
+    pub fn new(env_id: &str, env_args: &[(String, String)], seed: u64) -> Result<Self, String> {
+        let env = envs::make(env_id, env_args).map_err(|e| e.to_string())?;
+        let obs = env.state();
+        let mut play = Self {
+            env_id: env.id().to_string(),
+            env_args: env_args.to_vec(),
+            env,
+            obs,
+            episode_seed: 0,
+            episode: 0,
+            base_seed: seeding::derive_seed(seed, "play"),
+            steps: 0,
+            penalties: 0,
+            total: 0.0,
+            last_reward: None,
+            last_action: None,
+            done: None,
+            random: None,
+            message: None,
+        };
+        play.restart();
+        Ok(play)
+    }
+
+    /// A new episode from the next seed.
+    pub fn restart(&mut self) {
+        self.episode_seed = self.base_seed.wrapping_add(self.episode);
+        self.episode += 1;
+        self.obs = self.env.reset(Some(self.episode_seed));
+        self.steps = 0;
+        self.penalties = 0;
+        self.total = 0.0;
+        self.last_reward = None;
+        self.last_action = None;
+        self.done = None;
+        self.random = None;
+        self.message = None;
+    }
+
+    pub fn frame(&self) -> Frame {
+        self.env.frame()
+    }
+
+    pub fn action_names(&self) -> &'static [&'static str] {
+        self.env.action_names()
+    }
+
+    pub fn n_actions(&self) -> usize {
+        self.env.n_actions()
+    }
+
+    /// Takes an action as the student.
+    pub fn act(&mut self, action: usize) {
+        if self.done.is_some() {
+            self.message = Some("the episode is over: press r for a new one".to_string());
+            return;
+        }
+        match self.env.step(action) {
+            Ok(step) => {
+                self.steps += 1;
+                self.total += step.reward;
+                self.penalties += usize::from(step.reward <= PENALTY);
+                self.last_reward = Some(step.reward);
+                self.last_action = Some(action);
+                self.obs = step.obs;
+                self.message = None;
+                if step.done() {
+                    self.done = Some(EpisodeSummary {
+                        steps: self.steps,
+                        penalties: self.penalties,
+                        ret: self.total,
+                        success: self.env.is_success(&step),
+                        cut_off: step.truncated && !step.terminated,
+                    });
+                }
+            }
+            Err(e) => self.message = Some(e.to_string()),
+        }
+    }
+
+    /// Runs a random agent for one episode from this episode's start.
+    pub fn compare_with_random(&mut self) {
+        match run_random_episode(&self.env_id, &self.env_args, self.episode_seed) {
+            Ok(summary) => self.random = Some(summary),
+            Err(e) => self.message = Some(e),
+        }
+    }
+}
+
+/// One episode of the random agent from a reset with `reset_seed`.
+pub fn run_random_episode(
+    env_id: &str,
+    env_args: &[(String, String)],
+    reset_seed: u64,
+) -> Result<EpisodeSummary, String> {
+    let mut env = envs::make(env_id, env_args).map_err(|e| e.to_string())?;
+    let mut agent =
+        agents::make("random", &EnvInfo::of(env.as_ref()), &[], reset_seed).map_err(|e| e.to_string())?;
+    let mut obs = env.reset(Some(reset_seed));
+    let mut summary = EpisodeSummary {
+        steps: 0,
+        penalties: 0,
+        ret: 0.0,
+        success: false,
+        cut_off: false,
+    };
+    // Environments without a time limit could run for ever under a random policy.
+    const CAP: usize = 10_000;
+    loop {
+        let action = agent.act(&obs);
+        let step = env.step(action).map_err(|e| e.to_string())?;
+        summary.steps += 1;
+        summary.ret += step.reward;
+        summary.penalties += usize::from(step.reward <= PENALTY);
+        obs = step.obs;
+        if step.done() {
+            summary.success = env.is_success(&step);
+            summary.cut_off = step.truncated && !step.terminated;
+            return Ok(summary);
+        }
+        if summary.steps >= CAP {
+            summary.cut_off = true;
+            return Ok(summary);
+        }
+    }
+}
+
+/// The keys of play mode for an environment: (key label, action) pairs shown on screen.
+pub fn play_keys(env_id: &str, action_names: &[&str]) -> Vec<(String, usize)> {
+    let id = env_id.to_ascii_lowercase();
+    if id.starts_with("taxi") {
+        vec![
+            ("↓/j".into(), 0),
+            ("↑/k".into(), 1),
+            ("→/l".into(), 2),
+            ("←/h".into(), 3),
+            ("p".into(), 4),
+            ("d".into(), 5),
+        ]
+    } else if id.starts_with("cartpole") {
+        vec![("←/h".into(), 0), ("→/l".into(), 1)]
+    } else if id.starts_with("dice") {
+        vec![("s".into(), 0), ("x".into(), 1)]
+    } else if action_names.len() == 4 {
+        vec![
+            ("←/h".into(), 0),
+            ("↓/j".into(), 1),
+            ("→/l".into(), 2),
+            ("↑/k".into(), 3),
+        ]
+    } else {
+        (0..action_names.len()).map(|a| (a.to_string(), a)).collect()
+    }
+}
