@@ -1,0 +1,1 @@
+//! The terminal: set up and restored here and nowhere else.

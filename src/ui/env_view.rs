@@ -1,0 +1,357 @@
+//! The environments drawn from their plain-data frames: grid worlds and Taxi as maps,
+//! CartPole as a track with the cart and the pole at its true angle, the dice game as a
+//! small state diagram with the last roll.
+
+use super::{Theme, block};
+use crate::rl::env::{CartPoleFrame, Cell, DiceFrame, Frame as EnvFrame, GridFrame, TaxiFrame};
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
+use ratatui::symbols::Marker;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Paragraph;
+use ratatui::widgets::canvas::{Canvas, Line as CanvasLine, Rectangle};
+
+/// The size an environment view would like (width, height), borders included.
+pub(super) fn preferred_size(env: &EnvFrame) -> (u16, u16) {
+    match env {
+        EnvFrame::Grid(g) => ((g.ncol as u16) * 3 + 2, g.nrow as u16 + 3),
+        EnvFrame::Taxi(_) => (24, 11),
+        EnvFrame::CartPole(_) => (40, 10),
+        EnvFrame::Dice(_) => (40, 8),
+    }
+}
+
+pub(super) fn render(frame: &mut Frame, area: Rect, env: &EnvFrame, title: &str, th: &Theme) {
+    let b = block(format!(" {title} "), th);
+    let inner = b.inner(area);
+    frame.render_widget(b, area);
+    match env {
+        EnvFrame::Grid(g) => frame.render_widget(Paragraph::new(grid_lines(g, th, inner.width)), inner),
+        EnvFrame::Taxi(t) => frame.render_widget(Paragraph::new(taxi_lines(t, th)), inner),
+        EnvFrame::CartPole(c) => render_cartpole(frame, inner, c, th),
+        EnvFrame::Dice(d) => frame.render_widget(Paragraph::new(dice_lines(d, th)), inner),
+    }
+}
+
+fn cell_glyph(cell: Cell, th: &Theme) -> (String, Style) {
+    match cell {
+        Cell::Start => ("S".into(), th.plain()),
+        Cell::Free => (th.dot().into(), th.dim()),
+        Cell::Hole => ("O".into(), th.hole()),
+        Cell::Goal => ("G".into(), th.good()),
+        Cell::Wall => ("#".into(), th.plain()),
+        Cell::Terminal(r) if r > 0.0 => (format!("+{}", crate::app::params::format_number(r)), th.good()),
+        Cell::Terminal(r) => (crate::app::params::format_number(r), th.bad()),
+    }
+}
+
+/// A grid world: one 3-character cell per state, the agent as `@`, a legend below.
+pub(super) fn grid_lines(g: &GridFrame, th: &Theme, width: u16) -> Vec<Line<'static>> {
+    let cell_w = if (g.ncol as u16) * 5 <= width { 5 } else { 3 };
+    let mut lines = Vec::new();
+    for r in 0..g.nrow {
+        let mut spans = Vec::new();
+        for c in 0..g.ncol {
+            let s = r * g.ncol + c;
+            let cell = g.cells[s];
+            let (glyph, style) = if s == g.agent {
+                ("@".to_string(), th.agent())
+            } else {
+                cell_glyph(cell, th)
+            };
+            let text = if cell_w == 3 && glyph.chars().count() > 1 {
+                format!("{glyph:^3.3}")
+            } else {
+                format!("{glyph:^cell_w$}")
+            };
+            // A wall is a solid block so it reads as one.
+            let text = if matches!(cell, Cell::Wall) && s != g.agent {
+                "#".repeat(cell_w)
+            } else {
+                text
+            };
+            spans.push(Span::styled(text, style));
+        }
+        lines.push(Line::from(spans));
+    }
+    let has = |f: fn(&Cell) -> bool| g.cells.iter().any(f);
+    let mut legend = vec![Span::styled("@", th.agent()), Span::raw(" agent")];
+    if has(|c| matches!(c, Cell::Hole)) {
+        legend.push(Span::raw("  O hole"));
+    }
+    if has(|c| matches!(c, Cell::Goal)) {
+        legend.push(Span::raw("  G goal"));
+    }
+    if has(|c| matches!(c, Cell::Wall)) {
+        legend.push(Span::raw("  # wall"));
+    }
+    if has(|c| matches!(c, Cell::Terminal(_))) {
+        legend.push(Span::raw("  ±n end"));
+    }
+    if let Some(a) = g.last_action {
+        legend.push(Span::raw(format!("  last {}", th.arrow(a))));
+    }
+    lines.push(Line::from(legend));
+    lines
+}
+
+const LANDMARKS: [(usize, usize, char); 4] = [(0, 0, 'R'), (0, 4, 'G'), (4, 0, 'Y'), (4, 3, 'B')];
+
+/// The Taxi map: `T` the empty taxi, `(T)` the taxi carrying the passenger, `(R)` the
+/// passenger waiting at R, `[B]` the destination; walls from Gymnasium's map.
+pub(super) fn taxi_lines(t: &TaxiFrame, th: &Theme) -> Vec<Line<'static>> {
+    let map: Vec<Vec<char>> = t.map.iter().map(|row| row.chars().collect()).collect();
+    let wall_right = |r: usize, c: usize| -> bool {
+        map.get(r + 1)
+            .and_then(|row| row.get(2 * c + 2))
+            .is_some_and(|ch| *ch == '|')
+    };
+    let (v, h, corner) = if th.ascii { ("|", "-", "+") } else { ("│", "─", "+") };
+    let mut lines = vec![Line::raw(format!("{corner}{}{corner}", h.repeat(19)))];
+    for r in 0..5 {
+        let mut spans = vec![Span::raw(v)];
+        for c in 0..5 {
+            let landmark = LANDMARKS.iter().position(|&(lr, lc, _)| lr == r && lc == c);
+            let letter = landmark.map(|i| LANDMARKS[i].2);
+            let taxi_here = t.taxi_row == r && t.taxi_col == c;
+            let (text, style) = if taxi_here {
+                if t.passenger == 4 {
+                    ("(T)".to_string(), th.taxi_full())
+                } else {
+                    (" T ".to_string(), th.agent())
+                }
+            } else if let Some(i) = landmark {
+                let letter = letter.expect("landmark");
+                if t.passenger == i {
+                    (format!("({letter})"), th.passenger())
+                } else if t.destination == i {
+                    (format!("[{letter}]"), th.destination())
+                } else {
+                    (format!(" {letter} "), th.plain())
+                }
+            } else {
+                (format!(" {} ", th.dot()), th.dim())
+            };
+            spans.push(Span::styled(text, style));
+            if c < 4 {
+                spans.push(Span::raw(if wall_right(r, c) { v } else { " " }));
+            }
+        }
+        spans.push(Span::raw(v));
+        lines.push(Line::from(spans));
+    }
+    lines.push(Line::raw(format!("{corner}{}{corner}", h.repeat(19))));
+    let names = ["R", "G", "Y", "B"];
+    let passenger = if t.passenger == 4 {
+        "in the taxi".to_string()
+    } else {
+        format!("at {}", names[t.passenger.min(3)])
+    };
+    lines.push(Line::raw(format!(
+        "passenger {passenger}, to {}",
+        names[t.destination.min(3)]
+    )));
+    lines.push(Line::styled("T taxi (T) carrying (R) waiting [B] goal", th.dim()));
+    lines
+}
+
+pub(super) fn dice_lines(d: &DiceFrame, th: &Theme) -> Vec<Line<'static>> {
+    let arrow = if th.ascii { "->" } else { "→" };
+    let here = |state: usize| if d.state == state { th.agent() } else { th.plain() };
+    let last = match (d.last_action, d.last_roll) {
+        (Some(0), Some(roll)) => format!("last: stay, rolled {roll}"),
+        (Some(1), _) => "last: quit".to_string(),
+        (Some(0), None) => "last: stay".to_string(),
+        _ => "no move yet".to_string(),
+    };
+    vec![
+        Line::from(vec![
+            Span::styled("( in )", here(0)),
+            Span::raw(format!(" stay +3, roll 3-6 {arrow} ")),
+            Span::styled("( in )", here(0)),
+        ]),
+        Line::from(vec![
+            Span::raw("       stay +3, roll 1-2 "),
+            Span::raw(arrow.to_string()),
+            Span::raw(" "),
+            Span::styled("( end )", here(1)),
+        ]),
+        Line::from(vec![
+            Span::raw(format!("       quit +5          {arrow} ")),
+            Span::styled("( end )", here(1)),
+        ]),
+        Line::raw(""),
+        Line::from(vec![
+            Span::raw("state: "),
+            Span::styled(if d.state == 0 { "in" } else { "end" }, th.accent()),
+            Span::raw(format!("   {last}")),
+        ]),
+    ]
+}
+
+fn render_cartpole(frame: &mut Frame, area: Rect, c: &CartPoleFrame, th: &Theme) {
+    if area.height < 3 || area.width < 10 {
+        return;
+    }
+    let info_h = 2u16.min(area.height - 1);
+    let canvas_area = Rect {
+        height: area.height - info_h,
+        ..area
+    };
+    let info_area = Rect {
+        y: area.y + canvas_area.height,
+        height: info_h,
+        ..area
+    };
+    let half = c.x_threshold * 1.25;
+    let (x_lo, x_hi) = (-half, half);
+    if th.ascii {
+        frame.render_widget(
+            Paragraph::new(cartpole_ascii(c, canvas_area.width, canvas_area.height, x_lo, x_hi)),
+            canvas_area,
+        );
+    } else {
+        // Braille dots are square (2x4 per cell, cells about 1:2), so equal world units per
+        // dot on both axes draw the pole at its true angle.
+        let dots_w = f64::from(canvas_area.width) * 2.0;
+        let dots_h = f64::from(canvas_area.height) * 4.0;
+        let y_span = (x_hi - x_lo) * dots_h / dots_w;
+        let y_lo = -0.25;
+        let cart_w = 0.5;
+        let cart_h = 0.25;
+        let pole = 1.0;
+        let (x, theta) = (c.x, c.theta);
+        let pole_color = if th.color { Color::Yellow } else { Color::Reset };
+        let canvas = Canvas::default()
+            .marker(Marker::Braille)
+            .x_bounds([x_lo, x_hi])
+            .y_bounds([y_lo, y_lo + y_span])
+            .paint(move |ctx| {
+                ctx.draw(&CanvasLine {
+                    x1: x_lo,
+                    y1: 0.0,
+                    x2: x_hi,
+                    y2: 0.0,
+                    color: Color::Reset,
+                });
+                for edge in [-c.x_threshold, c.x_threshold] {
+                    ctx.draw(&CanvasLine {
+                        x1: edge,
+                        y1: -0.2,
+                        x2: edge,
+                        y2: 0.2,
+                        color: Color::Reset,
+                    });
+                }
+                ctx.draw(&Rectangle {
+                    x: x - cart_w / 2.0,
+                    y: 0.0,
+                    width: cart_w,
+                    height: cart_h,
+                    color: Color::Reset,
+                });
+                ctx.draw(&CanvasLine {
+                    x1: x,
+                    y1: cart_h,
+                    x2: x + pole * theta.sin(),
+                    y2: cart_h + pole * theta.cos(),
+                    color: pole_color,
+                });
+            });
+        frame.render_widget(canvas, canvas_area);
+    }
+    let push = match c.last_action {
+        Some(0) => "pushed left",
+        Some(1) => "pushed right",
+        _ => "",
+    };
+    let deg = c.theta.to_degrees();
+    let limit = c.theta_threshold.to_degrees();
+    frame.render_widget(
+        Paragraph::new(vec![
+            Line::raw(th.text(&format!(
+                "x {:+.3}  ẋ {:+.3}  θ {:+.2}° (±{limit:.0}°)  θ̇ {:+.3}",
+                c.x, c.x_dot, deg, c.theta_dot
+            ))),
+            Line::styled(push, th.dim()),
+        ]),
+        info_area,
+    );
+}
+
+/// CartPole in ASCII: `=` track, `[__]` cart, the pole drawn with `/ | \` along its angle.
+fn cartpole_ascii(c: &CartPoleFrame, w: u16, h: u16, x_lo: f64, x_hi: f64) -> Vec<Line<'static>> {
+    let (w, h) = (w as usize, h as usize);
+    let mut grid = vec![vec![' '; w]; h];
+    if w < 6 || h < 3 {
+        return Vec::new();
+    }
+    let track_row = h - 1;
+    for cell in grid[track_row].iter_mut() {
+        *cell = '=';
+    }
+    let col_of = |x: f64| (((x - x_lo) / (x_hi - x_lo)) * (w as f64 - 1.0)).round() as i64;
+    let cart = col_of(c.x);
+    let cart_row = track_row - 1;
+    for (i, ch) in "[__]".chars().enumerate() {
+        let col = cart - 2 + i as i64;
+        if (0..w as i64).contains(&col) {
+            grid[cart_row][col as usize] = ch;
+        }
+    }
+    // Cells are about twice as tall as wide: one row is two columns' worth of length.
+    let units_per_col = (x_hi - x_lo) / w as f64;
+    let length = 1.0 / units_per_col; // in columns
+    let glyph = if c.theta.abs() < 0.2 {
+        '|'
+    } else if c.theta > 0.0 {
+        '/'
+    } else {
+        '\\'
+    };
+    let steps = (length * 2.0) as usize + 1;
+    for i in 1..=steps {
+        let t = i as f64 / steps as f64 * length;
+        let dx = t * c.theta.sin();
+        let dy = t * c.theta.cos() / 2.0;
+        let col = cart as f64 + dx;
+        let row = cart_row as f64 - 0.5 - dy;
+        if row < 0.0 {
+            break;
+        }
+        let (row, col) = (row.round() as i64, col.round() as i64);
+        if (0..h as i64).contains(&row) && (0..w as i64).contains(&col) && grid[row as usize][col as usize] == ' ' {
+            grid[row as usize][col as usize] = glyph;
+        }
+    }
+    grid.into_iter().map(|row| Line::raw(row.into_iter().collect::<String>())).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ascii_cartpole_leans_with_the_pole() {
+        let frame = |theta: f64| CartPoleFrame {
+            x: 0.0,
+            x_dot: 0.0,
+            theta,
+            theta_dot: 0.0,
+            x_threshold: 2.4,
+            theta_threshold: 0.2095,
+            last_action: None,
+        };
+        let text = |theta| {
+            cartpole_ascii(&frame(theta), 40, 8, -3.0, 3.0)
+                .iter()
+                .map(|l| l.to_string())
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        assert!(text(0.0).contains('|') && text(0.0).contains("[__]"));
+        assert!(text(0.5).contains('/'));
+        assert!(text(-0.5).contains('\\'));
+    }
+}

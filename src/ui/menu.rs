@@ -1,0 +1,133 @@
+//! The lesson menu: the lessons in order with progress marks, a description pane, keys.
+
+use super::{Theme, block, keys_line};
+use crate::app::App;
+use crate::lesson::Goal;
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Wrap};
+
+pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let notice_h = if app.notice.is_some() { 3 } else { 0 };
+    let [header, notice, body, keys] = Layout::vertical([
+        Constraint::Length(1),
+        Constraint::Length(notice_h),
+        Constraint::Min(5),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    frame.render_widget(
+        Paragraph::new(Line::from(vec![
+            Span::styled(" rltutor ", th.title()),
+            Span::raw(th.text("— reinforcement learning, one lesson at a time")),
+        ])),
+        header,
+    );
+    if let Some(text) = &app.notice {
+        frame.render_widget(
+            Paragraph::new(th.text(text))
+                .style(th.warn())
+                .wrap(Wrap { trim: true })
+                .block(block(" Notice ", th)),
+            notice,
+        );
+    }
+    let list_w = (body.width * 45 / 100).clamp(34, 60);
+    let [list, desc] = Layout::horizontal([Constraint::Length(list_w), Constraint::Min(20)]).areas(body);
+    render_list(frame, list, app, th);
+    render_description(frame, desc, app, th);
+    frame.render_widget(
+        Paragraph::new(keys_line(
+            &[
+                (if th.ascii { "up/down" } else { "↑↓" }, "choose"),
+                ("Enter", "open"),
+                ("?", "help"),
+                ("q", "quit"),
+            ],
+            th,
+        )),
+        keys,
+    );
+}
+
+fn render_list(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let inner_h = area.height.saturating_sub(2) as usize;
+    // Keep the selection in view.
+    let first = app.menu_selected.saturating_sub(inner_h.saturating_sub(1));
+    let mut lines = Vec::new();
+    for (i, lesson) in app.lessons.iter().enumerate().skip(first).take(inner_h) {
+        let marks = app.progress.marks(&lesson.id);
+        let done = if marks.done { th.done_mark() } else { " " };
+        let star = if marks.challenge_passed { th.star_mark() } else { " " };
+        let pointer = if i == app.menu_selected { th.pointer() } else { " " };
+        let text = format!("{pointer}{done}{star} {:>2}. {}", i + 1, th.text(&lesson.title));
+        let style = if i == app.menu_selected { th.selected() } else { th.plain() };
+        lines.push(Line::styled(text, style));
+    }
+    if app.lessons.is_empty() {
+        lines.push(Line::raw("no lessons found"));
+    }
+    let legend = format!(" {} done  {} challenge passed ", th.done_mark(), th.star_mark());
+    frame.render_widget(
+        Paragraph::new(lines).block(block(" Lessons ", th).title_bottom(Line::styled(legend, th.dim()))),
+        area,
+    );
+}
+
+fn render_description(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let Some(lesson) = app.lessons.get(app.menu_selected) else {
+        frame.render_widget(block(" About ", th), area);
+        return;
+    };
+    let setup = &lesson.setup;
+    let what = match (&setup.agent, &setup.planner) {
+        (_, Some(p)) => format!("{} on {}", p.method, setup.env),
+        (Some(a), None) => format!("{} on {}", a.kind, setup.env),
+        (None, None) => setup.env.clone(),
+    };
+    let mut lines = vec![
+        Line::styled(th.text(&lesson.title), th.title()),
+        Line::raw(""),
+        Line::raw(th.text(&lesson.summary)),
+        Line::raw(""),
+        Line::from(vec![Span::styled("Runs: ", th.dim()), Span::raw(what)]),
+        Line::from(vec![
+            Span::styled("Pages: ", th.dim()),
+            Span::raw(lesson.pages.len().to_string()),
+        ]),
+    ];
+    let marks = app.progress.marks(&lesson.id);
+    if let Some(challenge) = &lesson.challenge {
+        let kind = match &challenge.goal {
+            Goal::Evaluate { .. } => "train an agent that passes a greedy evaluation",
+            Goal::Answer { .. } => "find a number",
+            Goal::Policy { .. } => "find settings for a policy",
+        };
+        lines.push(Line::raw(""));
+        lines.push(Line::from(vec![
+            Span::styled("Challenge: ", th.accent()),
+            Span::raw(kind),
+            Span::raw(if marks.challenge_passed { " (passed)" } else { "" }),
+        ]));
+        lines.push(Line::raw(th.text(&challenge.description)));
+    }
+    if !marks.pages_seen.is_empty() {
+        lines.push(Line::raw(""));
+        lines.push(Line::styled(
+            format!(
+                "You have seen {} of {} pages{}.",
+                marks.pages_seen.len().min(lesson.pages.len()),
+                lesson.pages.len(),
+                if marks.done { "; lesson done" } else { "" }
+            ),
+            th.dim(),
+        ));
+    }
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .block(block(" About this lesson ", th)),
+        area,
+    );
+}

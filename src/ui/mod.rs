@@ -1,0 +1,117 @@
+//! The screen: a pure function of the [`App`]. `draw` picks the screen and the overlay;
+//! private `render_*` helpers draw each region. Panels fold down to 80x24; below that a
+//! message asks for a larger terminal.
+
+mod agent_view;
+mod charts;
+mod env_view;
+mod lesson;
+mod menu;
+mod overlays;
+mod play;
+pub mod theme;
+
+use crate::app::{App, Overlay, Screen};
+use ratatui::Frame;
+use ratatui::layout::{Alignment, Constraint, Layout, Rect};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
+pub use theme::Theme;
+
+/// The smallest screen the tutor draws on.
+pub const MIN_WIDTH: u16 = 80;
+pub const MIN_HEIGHT: u16 = 24;
+
+pub fn theme(app: &App) -> Theme {
+    Theme {
+        color: app.color,
+        ascii: app.ascii,
+    }
+}
+
+/// Draws the whole screen.
+pub fn draw(app: &App, frame: &mut Frame) {
+    let area = frame.area();
+    let th = theme(app);
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        render_too_small(frame, area, &th);
+        return;
+    }
+    if app.play.is_some() {
+        play::render(frame, area, app, &th);
+    } else {
+        match app.screen {
+            Screen::Menu => menu::render(frame, area, app, &th),
+            Screen::Lesson => lesson::render(frame, area, app, &th),
+            Screen::Play => {}
+        }
+    }
+    match app.overlay {
+        Some(Overlay::Help) => overlays::render_help(frame, area, &th),
+        Some(Overlay::Microscope) => overlays::render_microscope(frame, area, app, &th),
+        Some(Overlay::Challenge) => overlays::render_challenge(frame, area, app, &th),
+        Some(Overlay::Hints) => overlays::render_hints(frame, area, app, &th),
+        None => {}
+    }
+}
+
+fn render_too_small(frame: &mut Frame, area: Rect, th: &Theme) {
+    let text = vec![
+        Line::styled("Please enlarge the terminal", th.warn()),
+        Line::raw(format!("to at least {MIN_WIDTH}x{MIN_HEIGHT}")),
+        Line::raw(format!("(now {}x{})", area.width, area.height)),
+        Line::raw("Ctrl-C quits"),
+    ];
+    let top = area.height.saturating_sub(text.len() as u16) / 2;
+    let [_, middle] = Layout::vertical([Constraint::Length(top), Constraint::Min(0)]).areas(area);
+    frame.render_widget(
+        Paragraph::new(text).alignment(Alignment::Center).wrap(Wrap { trim: true }),
+        middle,
+    );
+}
+
+/// A bordered block with a title, in the theme's border set.
+fn block<'a>(title: impl Into<Line<'a>>, th: &Theme) -> Block<'a> {
+    Block::default()
+        .borders(Borders::ALL)
+        .border_set(th.border())
+        .title(title)
+}
+
+/// A line of `key description` pairs, keys highlighted.
+fn keys_line<'a>(pairs: &[(&'a str, &'a str)], th: &Theme) -> Line<'a> {
+    let mut spans = Vec::new();
+    for (i, (k, what)) in pairs.iter().enumerate() {
+        if i > 0 {
+            spans.push(Span::styled(" · ", th.dim()));
+        }
+        spans.push(Span::styled(*k, th.key()));
+        spans.push(Span::raw(" "));
+        spans.push(Span::raw(*what));
+    }
+    Line::from(spans)
+}
+
+/// A centred rectangle of at most `w`x`h` inside `area`.
+fn centered(area: Rect, w: u16, h: u16) -> Rect {
+    let w = w.min(area.width);
+    let h = h.min(area.height);
+    Rect {
+        x: area.x + (area.width - w) / 2,
+        y: area.y + (area.height - h) / 2,
+        width: w,
+        height: h,
+    }
+}
+
+/// Clears an area for a popup.
+fn popup(frame: &mut Frame, area: Rect) {
+    frame.render_widget(Clear, area);
+}
+
+/// A number in a fixed width, right-aligned, with no float noise.
+fn num(x: f64, width: usize) -> String {
+    let s = crate::app::params::format_number(x);
+    let s = if s.len() > width { format!("{x:.1e}") } else { s };
+    format!("{s:>width$}")
+}

@@ -1,0 +1,248 @@
+//! Popups over the screen: help, the update microscope, the challenge, the hints.
+
+use super::{Theme, block, centered, num, popup};
+use crate::app::App;
+use crate::app::keymap::HELP;
+use crate::app::params::format_number;
+use crate::lesson::Goal;
+use crate::rl::agents::Explanation;
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Wrap};
+
+pub(super) fn render_help(frame: &mut Frame, area: Rect, th: &Theme) {
+    let two_columns = area.width >= 120;
+    let mut columns: Vec<Vec<Line>> = vec![Vec::new(), Vec::new()];
+    let key_w = 14;
+    for (i, (title, keys)) in HELP.iter().enumerate() {
+        let col = if two_columns && i >= 2 { 1 } else { 0 };
+        let lines = &mut columns[col];
+        if !lines.is_empty() {
+            lines.push(Line::raw(""));
+        }
+        lines.push(Line::styled(*title, th.title()));
+        for (k, what) in keys.iter() {
+            lines.push(Line::from(vec![
+                Span::styled(format!("  {:<key_w$}", th.text(k)), th.key()),
+                Span::raw(th.text(what)),
+            ]));
+        }
+    }
+    let height = columns.iter().map(|c| c.len()).max().unwrap_or(0) as u16 + 3;
+    let width = if two_columns { 130 } else { 76 };
+    let rect = centered(area, width, height);
+    popup(frame, rect);
+    let b = block(" Keys (any key closes) ", th);
+    let inner = b.inner(rect);
+    frame.render_widget(b, rect);
+    if two_columns {
+        let half = inner.width / 2;
+        let left = Rect { width: half, ..inner };
+        let right = Rect {
+            x: inner.x + half,
+            width: inner.width - half,
+            ..inner
+        };
+        frame.render_widget(Paragraph::new(columns[0].clone()), left);
+        frame.render_widget(Paragraph::new(columns[1].clone()), right);
+    } else {
+        frame.render_widget(Paragraph::new(columns[0].clone()).scroll((0, 0)), inner);
+    }
+}
+
+fn explanation_lines(e: &Explanation, th: &Theme) -> Vec<Line<'static>> {
+    let mut lines = vec![
+        Line::styled(th.text(&e.formula), th.title()),
+        Line::raw(""),
+        Line::styled(th.text(&e.substituted), th.accent()),
+        Line::raw(""),
+    ];
+    let sym_w = e.terms.iter().map(|t| t.symbol.chars().count()).max().unwrap_or(1).min(16);
+    for t in &e.terms {
+        lines.push(Line::from(vec![
+            Span::styled(format!("  {:<sym_w$}", th.text(&t.symbol)), th.key()),
+            Span::raw(format!(" = {}   ", num(t.value, 9))),
+            Span::styled(th.text(&t.meaning), th.dim()),
+        ]));
+    }
+    if !e.notes.is_empty() {
+        lines.push(Line::raw(""));
+        for n in &e.notes {
+            lines.push(Line::raw(format!("{} {}", th.bullet(), th.text(n))));
+        }
+    }
+    if let Some((s, a)) = e.cell_written {
+        let read: Vec<String> = e.cells_read.iter().map(|(s, a)| format!("({s},{a})")).collect();
+        lines.push(Line::raw(""));
+        lines.push(Line::styled(
+            format!("wrote ({s},{a}); read {}", if read.is_empty() { "–".into() } else { read.join(" ") }),
+            th.dim(),
+        ));
+    }
+    lines
+}
+
+pub(super) fn render_microscope(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let Some(lesson) = app.lesson.as_ref() else {
+        return;
+    };
+    let snap = &lesson.snapshot;
+    let (title, body) = if let Some(p) = &snap.planner {
+        let title = format!(
+            " Update microscope · sweep {} · state {} (arrows choose) ",
+            p.sweeps, lesson.cursor
+        );
+        let mut body = vec![Line::styled(
+            format!(
+                "Δ of the last sweep: {} · {} states changed",
+                p.delta.map_or("–".to_string(), format_number),
+                p.changed.len()
+            ),
+            th.dim(),
+        )];
+        body.push(Line::raw(""));
+        match &p.backup {
+            Some(e) => body.extend(explanation_lines(e, th)),
+            None => body.push(Line::raw("press n to sweep")),
+        }
+        (title, body)
+    } else {
+        let title = format!(" Update microscope · step {} ", snap.total_steps);
+        let mut body = Vec::new();
+        if let (Some(a), Some(r)) = (snap.last_action, snap.last_reward) {
+            let name = snap.action_names.get(a).copied().unwrap_or("?");
+            body.push(Line::styled(
+                format!("action {a} ({name}), reward {}", format_number(r)),
+                th.dim(),
+            ));
+            body.push(Line::raw(""));
+        }
+        match &snap.explanation {
+            Some(e) => body.extend(explanation_lines(e, th)),
+            None => body.push(Line::raw(match snap.agent_kind.as_deref() {
+                Some("random") => "The random agent learns nothing: there is no update to show.",
+                _ => "No update yet: press n to take a step.",
+            })),
+        }
+        (title, body)
+    };
+    let mut body = body;
+    body.push(Line::raw(""));
+    body.push(Line::styled("n another step · Esc close", th.dim()));
+    let height = (body.len() as u16 + 2).min(area.height.saturating_sub(2));
+    let rect = centered(area, area.width.saturating_sub(8).min(100), height);
+    popup(frame, rect);
+    frame.render_widget(
+        Paragraph::new(body)
+            .wrap(Wrap { trim: false })
+            .block(block(th.text(&title), th).border_style(th.focused_border())),
+        rect,
+    );
+}
+
+pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let Some(lesson) = app.lesson.as_ref() else {
+        return;
+    };
+    let Some(challenge) = lesson.lesson.challenge.as_ref() else {
+        return;
+    };
+    let mut lines = vec![Line::raw(th.text(&challenge.description)), Line::raw("")];
+    match &challenge.goal {
+        Goal::Evaluate {
+            metric,
+            threshold,
+            eval_episodes,
+            max_train_episodes,
+        } => {
+            lines.push(Line::raw(th.text(&format!(
+                "Goal: greedy {metric} ≥ {threshold} over {} evaluation episodes (fixed seeds){}.",
+                eval_episodes.unwrap_or(100),
+                max_train_episodes.map_or(String::new(), |m| format!(", within {m} training episodes"))
+            ))));
+            lines.push(Line::raw(format!(
+                "Trained so far: {} episodes.",
+                lesson.snapshot.episodes
+            )));
+            lines.push(Line::raw(""));
+            lines.push(Line::styled("Enter: grade now", th.key()));
+        }
+        Goal::Answer { .. } => {
+            lines.push(Line::from(vec![
+                Span::raw("Your answer: "),
+                Span::styled(format!("{}_", lesson.challenge.answer), th.selected()),
+            ]));
+            lines.push(Line::styled("type a number, Enter checks", th.key()));
+        }
+        Goal::Policy { parts } => {
+            for (i, part) in parts.iter().enumerate() {
+                let held = lesson.challenge.parts_held.get(i).copied().unwrap_or(false);
+                let mark = if held { th.done_mark() } else { " " };
+                lines.push(Line::raw(format!("[{mark}] {}", th.text(&part.description))));
+            }
+            lines.push(Line::styled(
+                "Change the settings (Tab), then let the planner converge (Space).",
+                th.dim(),
+            ));
+        }
+    }
+    if let Some(m) = &lesson.challenge.message {
+        lines.push(Line::raw(""));
+        let style = if lesson.challenge.passed { th.good() } else { th.warn() };
+        lines.push(Line::styled(th.text(m), style));
+    }
+    lines.push(Line::raw(""));
+    lines.push(Line::styled(
+        format!(
+            "H hint ({} of {}) · Esc close",
+            lesson.challenge.hints_shown,
+            challenge.hints.len()
+        ),
+        th.dim(),
+    ));
+    let title = if lesson.challenge.passed {
+        format!(" Challenge {} passed ", th.star_mark())
+    } else {
+        " Challenge ".to_string()
+    };
+    let rect = centered(area, 76, (lines.len() as u16 + 4).min(area.height));
+    popup(frame, rect);
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .block(block(title, th).border_style(th.focused_border())),
+        rect,
+    );
+}
+
+pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let Some(lesson) = app.lesson.as_ref() else {
+        return;
+    };
+    let hints = lesson.lesson.challenge.as_ref().map_or(&[][..], |c| c.hints.as_slice());
+    let mut lines = Vec::new();
+    if hints.is_empty() {
+        lines.push(Line::raw("This lesson has no hints."));
+    }
+    for (i, h) in hints.iter().take(lesson.challenge.hints_shown).enumerate() {
+        lines.push(Line::styled(format!("Hint {}", i + 1), th.title()));
+        lines.push(Line::raw(th.text(h)));
+        lines.push(Line::raw(""));
+    }
+    let more = hints.len().saturating_sub(lesson.challenge.hints_shown);
+    lines.push(Line::styled(
+        if more > 0 {
+            format!("H another hint ({more} more) · any key closes")
+        } else {
+            "any key closes".to_string()
+        },
+        th.dim(),
+    ));
+    let rect = centered(area, 72, (lines.len() as u16 + 4).min(area.height));
+    popup(frame, rect);
+    frame.render_widget(
+        Paragraph::new(lines).wrap(Wrap { trim: false }).block(block(" Hints ", th)),
+        rect,
+    );
+}

@@ -1,0 +1,124 @@
+//! Play mode: the environment large, the keys for each action, the reward and the state,
+//! and the comparison with a random agent from the same start.
+
+use super::{Theme, block, env_view, keys_line};
+use crate::app::App;
+use crate::app::params::format_number;
+use crate::app::play::{EpisodeSummary, play_keys};
+use ratatui::Frame;
+use ratatui::layout::{Constraint, Layout, Rect};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Wrap};
+
+pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let Some(play) = app.play.as_ref() else {
+        return;
+    };
+    let [header, body, keys] =
+        Layout::vertical([Constraint::Length(1), Constraint::Min(10), Constraint::Length(1)]).areas(area);
+    frame.render_widget(
+        Paragraph::new(Line::from(vec![
+            Span::styled(" rltutor · play ", th.title()),
+            Span::raw(format!("{} · you are the agent", play.env_id)),
+        ])),
+        header,
+    );
+    let env = play.frame();
+    let (pw, ph) = env_view::preferred_size(&env);
+    let env_w = pw.max(body.width / 2).min(body.width.saturating_sub(30));
+    let [left, right] = Layout::horizontal([Constraint::Length(env_w), Constraint::Min(28)]).areas(body);
+    let [env_area, _] = Layout::vertical([Constraint::Length(ph.max(12).min(left.height)), Constraint::Min(0)]).areas(left);
+    env_view::render(frame, env_area, &env, &play.env_id, th);
+
+    let names = play.action_names();
+    let mut lines = vec![Line::styled("Your keys", th.title())];
+    for (key, action) in play_keys(&play.env_id, names) {
+        lines.push(Line::from(vec![
+            Span::styled(format!("  {:<6}", th.text(&key)), th.key()),
+            Span::raw(names.get(action).copied().unwrap_or("?").to_string()),
+        ]));
+    }
+    lines.push(Line::raw(""));
+    lines.push(Line::styled("This episode", th.title()));
+    lines.push(Line::raw(format!(
+        "  steps {} · return {} · penalties {}",
+        play.steps,
+        format_number(play.total),
+        play.penalties
+    )));
+    let last = match (play.last_action, play.last_reward) {
+        (Some(a), Some(r)) => format!(
+            "  last: {} → reward {}",
+            names.get(a).copied().unwrap_or("?"),
+            format_number(r)
+        ),
+        _ => "  no move yet".to_string(),
+    };
+    lines.push(Line::raw(th.text(&last)));
+    lines.push(Line::raw(format!("  state {}", obs_text(&play.obs))));
+    if let Some(done) = &play.done {
+        let verdict = if done.success {
+            Line::styled("  Episode over: success!", th.good())
+        } else if done.cut_off {
+            Line::styled("  Episode over: cut off by the step limit", th.warn())
+        } else {
+            Line::styled("  Episode over", th.warn())
+        };
+        lines.push(verdict);
+    }
+    if let Some(m) = &play.message {
+        lines.push(Line::styled(format!("  {}", th.text(m)), th.bad()));
+    }
+    lines.push(Line::raw(""));
+    lines.push(Line::styled("Compare (c)", th.title()));
+    let row = |who: &str, s: &EpisodeSummary| {
+        format!(
+            "  {who:<8} {:>6} {:>9} {:>9}  {}",
+            s.steps,
+            s.penalties,
+            format_number(s.ret),
+            if s.success { "success" } else if s.cut_off { "cut off" } else { "failed" }
+        )
+    };
+    lines.push(Line::styled(
+        format!("  {:<8} {:>6} {:>9} {:>9}", "", "steps", "penalties", "return"),
+        th.dim(),
+    ));
+    match &play.done {
+        Some(you) => lines.push(Line::raw(row("you", you))),
+        None => lines.push(Line::raw(format!(
+            "  {:<8} {:>6} {:>9} {:>9}  playing",
+            "you",
+            play.steps,
+            play.penalties,
+            format_number(play.total)
+        ))),
+    }
+    match &play.random {
+        Some(random) => lines.push(Line::raw(row("random", random))),
+        None => lines.push(Line::styled("  press c: a random agent from the same start", th.dim())),
+    }
+    frame.render_widget(
+        Paragraph::new(lines).wrap(Wrap { trim: false }).block(block(" Play ", th)),
+        right,
+    );
+    frame.render_widget(
+        Paragraph::new(keys_line(
+            &[("c", "compare with random"), ("r", "new episode"), ("?", "help"), ("Esc", "stop playing")],
+            th,
+        )),
+        keys,
+    );
+}
+
+fn obs_text(obs: &crate::rl::env::Obs) -> String {
+    match obs {
+        crate::rl::env::Obs::Discrete(s) => s.to_string(),
+        crate::rl::env::Obs::Vector(v) => v
+            .as_slice()
+            .iter()
+            .map(|x| format!("{x:+.3}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
+}
