@@ -1,6 +1,8 @@
 //! The subcommands' implementations. Each returns `Err(Failure)` for a user's mistake
 //! (exit 2) or a failed check (exit 1); `main` prints the message and exits.
 
+pub mod env;
+
 use crate::cli::{Cli, Command};
 use std::process::ExitCode;
 
@@ -59,7 +61,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         None => Err(Failure::bad(
             "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
         )),
-        Some(Command::Env(_)) | Some(Command::Solve(_)) | Some(Command::Run(_)) => {
+        Some(Command::Env(command)) => env::run(command),
+        Some(Command::Solve(_)) | Some(Command::Run(_)) => {
             Err(Failure::bad("this command is not built yet"))
         }
         Some(_) => Err(Failure::bad("this command is not built yet")),

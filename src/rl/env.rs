@@ -263,6 +263,10 @@ pub trait Env: Send {
     /// The episode counts as started afresh from there.
     fn set_state(&mut self, state: Obs) -> Result<(), EnvError>;
 
+    /// Sets the action shown as the last one (`env render --last-action`), without
+    /// stepping. [`Env::set_state`] clears it. Out-of-range actions are ignored.
+    fn set_last_action(&mut self, _action: Option<usize>) {}
+
     /// Parses a state as the command line writes it (`--state 42`, `--state 0,0,0.1,0`).
     fn parse_state(&self, text: &str) -> Result<Obs, EnvError>;
 
@@ -374,6 +378,10 @@ impl<E: Env + Clone + 'static> Env for TimeLimit<E> {
         self.elapsed = 0;
         self.over = false;
         Ok(())
+    }
+
+    fn set_last_action(&mut self, action: Option<usize>) {
+        self.inner.set_last_action(action);
     }
 
     fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {

@@ -1,0 +1,193 @@
+//! `rltutor env list|trace|render|table`: the environments, headless. The JSON forms are the
+//! contract DESIGN.md describes; tests compare them with Gymnasium's own output.
+
+use super::{Failure, parse_pairs};
+use crate::cli::EnvCommand;
+use crate::rl::env::{Env, Obs, check_action, strip_ansi};
+use crate::rl::envs;
+use std::io::Write;
+
+pub fn run(command: EnvCommand) -> Result<(), Failure> {
+    match command {
+        EnvCommand::List => list(),
+        EnvCommand::Trace {
+            env,
+            env_args,
+            seed,
+            state,
+            actions,
+            json,
+        } => trace(&env, &env_args, seed, state.as_deref(), &actions, json),
+        EnvCommand::Render {
+            env,
+            env_args,
+            state,
+            last_action,
+            plain,
+        } => render(&env, &env_args, &state, last_action.as_deref(), plain),
+        EnvCommand::Table { env, env_args, .. } => table(&env, &env_args),
+    }
+}
+
+fn make(id: &str, env_args: &[String]) -> Result<Box<dyn Env>, Failure> {
+    let pairs = parse_pairs("--env-arg", env_args)?;
+    Ok(envs::make(id, &pairs)?)
+}
+
+/// Writes to stdout, treating a closed pipe (`| head`) as the end rather than an error.
+fn emit(text: &str) -> Result<(), Failure> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(Failure::Failed(format!("could not write the output: {e}"))),
+    }
+}
+
+fn list() -> Result<(), Failure> {
+    let mut text = String::new();
+    for entry in envs::entries() {
+        text.push_str(entry.id);
+        if !entry.aliases.is_empty() {
+            text.push_str(&format!(" (also: {})", entry.aliases.join(", ")));
+        }
+        text.push('\n');
+        text.push_str(&format!("    {}\n", entry.summary));
+        for (name, accepted, default) in entry.args {
+            text.push_str(&format!("    --env-arg {name}=…   {accepted} (default {default})\n"));
+        }
+    }
+    emit(&text)
+}
+
+/// An action as written on the command line: its index or its name (`Left`, `pickup`).
+fn parse_action(env: &dyn Env, text: &str) -> Result<usize, Failure> {
+    let text = text.trim();
+    let action = match text.parse::<usize>() {
+        Ok(a) => a,
+        Err(_) => match env.action_names().iter().position(|n| n.eq_ignore_ascii_case(text)) {
+            Some(a) => a,
+            None => {
+                let names: Vec<String> =
+                    env.action_names().iter().enumerate().map(|(i, n)| format!("{i} {n}")).collect();
+                return Err(Failure::bad(format!(
+                    "bad action `{text}` for `{}`: expected an action number in 0..{} or its name ({})",
+                    env.id(),
+                    env.n_actions(),
+                    names.join(", ")
+                )));
+            }
+        },
+    };
+    check_action(env, action)?;
+    Ok(action)
+}
+
+fn trace(
+    id: &str,
+    env_args: &[String],
+    seed: Option<u64>,
+    state: Option<&str>,
+    actions: &[String],
+    json: bool,
+) -> Result<(), Failure> {
+    let mut env = make(id, env_args)?;
+    // Check everything before printing anything, so that bad input prints nothing.
+    let actions: Vec<usize> = actions
+        .iter()
+        .map(|a| parse_action(env.as_ref(), a))
+        .collect::<Result<_, _>>()?;
+    let start = state.map(|s| env.parse_state(s)).transpose()?;
+    let mut obs = env.reset(seed);
+    if let Some(start) = start {
+        env.set_state(start)?;
+        obs = env.state();
+    }
+    let names = env.action_names();
+    let mut text = String::new();
+    if json {
+        text.push_str(&format!("{{\"t\":0,\"obs\":{}}}", obs.to_json()));
+    } else {
+        text.push_str(&format!(
+            "{:>4}  {:<12} {:>10}  {:<10} {:<9}  obs\n",
+            "t", "action", "reward", "terminated", "truncated"
+        ));
+        text.push_str(&format!("{:>4}  {:<12} {:>10}  {:<10} {:<9}  {}", 0, "", "", "", "", show_obs(&obs)));
+    }
+    text.push('\n');
+    for (k, &action) in actions.iter().enumerate() {
+        let step = env.step(action)?;
+        if json {
+            // Written by hand to keep DESIGN.md's key order; serde_json writes each float
+            // so that it reads back as the same f64.
+            text.push_str(&format!(
+                "{{\"t\":{},\"action\":{action},\"obs\":{},\"reward\":{},\"terminated\":{},\"truncated\":{}}}",
+                k + 1,
+                step.obs.to_json(),
+                serde_json::json!(step.reward),
+                step.terminated,
+                step.truncated
+            ));
+        } else {
+            text.push_str(&format!(
+                "{:>4}  {:<12} {:>10}  {:<10} {:<9}  {}",
+                k + 1,
+                format!("{action} {}", names[action]),
+                step.reward,
+                step.terminated,
+                step.truncated,
+                show_obs(&step.obs)
+            ));
+        }
+        text.push('\n');
+        if step.done() {
+            break;
+        }
+    }
+    emit(&text)
+}
+
+fn show_obs(obs: &Obs) -> String {
+    match obs {
+        Obs::Discrete(s) => s.to_string(),
+        Obs::Vector(v) => v.as_slice().iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", "),
+    }
+}
+
+fn render(
+    id: &str,
+    env_args: &[String],
+    state: &str,
+    last_action: Option<&str>,
+    plain: bool,
+) -> Result<(), Failure> {
+    let mut env = make(id, env_args)?;
+    let last_action = last_action.map(|a| parse_action(env.as_ref(), a)).transpose()?;
+    let state = env.parse_state(state)?;
+    env.set_state(state)?;
+    env.set_last_action(last_action);
+    let text = env.ansi();
+    emit(&if plain { strip_ansi(&text) } else { text })
+}
+
+fn table(id: &str, env_args: &[String]) -> Result<(), Failure> {
+    let env = make(id, env_args)?;
+    let model = env.tabular().ok_or_else(|| {
+        Failure::bad(format!(
+            "`{}` has no transition table (its state is continuous); `env table` works for the tabular environments: {}",
+            env.id(),
+            tabular_ids().join(", ")
+        ))
+    })?;
+    let mut text = model.to_json().to_string();
+    text.push('\n');
+    emit(&text)
+}
+
+fn tabular_ids() -> Vec<&'static str> {
+    envs::entries()
+        .iter()
+        .filter(|e| envs::make(e.id, &[]).is_ok_and(|env| env.tabular().is_some()))
+        .map(|e| e.id)
+        .collect()
+}
