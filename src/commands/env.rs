@@ -54,7 +54,9 @@ fn list() -> Result<(), Failure> {
         text.push('\n');
         text.push_str(&format!("    {}\n", entry.summary));
         for (name, accepted, default) in entry.args {
-            text.push_str(&format!("    --env-arg {name}=…   {accepted} (default {default})\n"));
+            text.push_str(&format!(
+                "    --env-arg {name}=…   {accepted} (default {default})\n"
+            ));
         }
     }
     emit(&text)
@@ -65,11 +67,19 @@ fn parse_action(env: &dyn Env, text: &str) -> Result<usize, Failure> {
     let text = text.trim();
     let action = match text.parse::<usize>() {
         Ok(a) => a,
-        Err(_) => match env.action_names().iter().position(|n| n.eq_ignore_ascii_case(text)) {
+        Err(_) => match env
+            .action_names()
+            .iter()
+            .position(|n| n.eq_ignore_ascii_case(text))
+        {
             Some(a) => a,
             None => {
-                let names: Vec<String> =
-                    env.action_names().iter().enumerate().map(|(i, n)| format!("{i} {n}")).collect();
+                let names: Vec<String> = env
+                    .action_names()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, n)| format!("{i} {n}"))
+                    .collect();
                 return Err(Failure::bad(format!(
                     "bad action `{text}` for `{}`: expected an action number in 0..{} or its name ({})",
                     env.id(),
@@ -112,7 +122,15 @@ fn trace(
             "{:>4}  {:<12} {:>10}  {:<10} {:<9}  obs\n",
             "t", "action", "reward", "terminated", "truncated"
         ));
-        text.push_str(&format!("{:>4}  {:<12} {:>10}  {:<10} {:<9}  {}", 0, "", "", "", "", show_obs(&obs)));
+        text.push_str(&format!(
+            "{:>4}  {:<12} {:>10}  {:<10} {:<9}  {}",
+            0,
+            "",
+            "",
+            "",
+            "",
+            show_obs(&obs)
+        ));
     }
     text.push('\n');
     for (k, &action) in actions.iter().enumerate() {
@@ -150,7 +168,12 @@ fn trace(
 fn show_obs(obs: &Obs) -> String {
     match obs {
         Obs::Discrete(s) => s.to_string(),
-        Obs::Vector(v) => v.as_slice().iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", "),
+        Obs::Vector(v) => v
+            .as_slice()
+            .iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
     }
 }
 

@@ -62,9 +62,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
         )),
         Some(Command::Env(command)) => env::run(command),
-        Some(Command::Solve(_)) | Some(Command::Run(_)) => {
-            Err(Failure::bad("this command is not built yet"))
-        }
+        Some(Command::Solve(_)) | Some(Command::Run(_)) => Err(Failure::bad("this command is not built yet")),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }

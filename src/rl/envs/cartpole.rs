@@ -119,9 +119,13 @@ impl CartPole {
 
     /// Whether a state is outside the limits (strict inequalities, as Gymnasium).
     #[inline]
+    #[allow(clippy::manual_range_contains, reason = "spelled as Gymnasium spells it")]
     pub fn out_of_bounds(state: &[f64; 4]) -> bool {
         let [x, _, theta, _] = *state;
-        x < -X_THRESHOLD || x > X_THRESHOLD || theta < -THETA_THRESHOLD_RADIANS || theta > THETA_THRESHOLD_RADIANS
+        x < -X_THRESHOLD
+            || x > X_THRESHOLD
+            || theta < -THETA_THRESHOLD_RADIANS
+            || theta > THETA_THRESHOLD_RADIANS
     }
 }
 
@@ -179,8 +183,18 @@ impl Env for CartPole {
 
     fn observation_space(&self) -> ObservationSpace {
         ObservationSpace::Box {
-            low: vec![-X_THRESHOLD * 2.0, f64::NEG_INFINITY, -THETA_THRESHOLD_RADIANS * 2.0, f64::NEG_INFINITY],
-            high: vec![X_THRESHOLD * 2.0, f64::INFINITY, THETA_THRESHOLD_RADIANS * 2.0, f64::INFINITY],
+            low: vec![
+                -X_THRESHOLD * 2.0,
+                f64::NEG_INFINITY,
+                -THETA_THRESHOLD_RADIANS * 2.0,
+                f64::NEG_INFINITY,
+            ],
+            high: vec![
+                X_THRESHOLD * 2.0,
+                f64::INFINITY,
+                THETA_THRESHOLD_RADIANS * 2.0,
+                f64::INFINITY,
+            ],
         }
     }
 
@@ -212,14 +226,18 @@ impl Env for CartPole {
 
     fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {
         let parts: Vec<&str> = text.split(',').map(str::trim).collect();
-        let values: Option<Vec<f64>> = parts.iter().map(|p| p.parse::<f64>().ok().filter(|x| x.is_finite())).collect();
+        let values: Option<Vec<f64>> = parts
+            .iter()
+            .map(|p| p.parse::<f64>().ok().filter(|x| x.is_finite()))
+            .collect();
         match values {
             Some(v) if v.len() == 4 => Ok(Obs::vector(&v)),
             _ => Err(EnvError::BadState {
                 env: self.id.to_string(),
                 state: text.to_string(),
-                expected: "four finite numbers separated by commas: x,x_dot,theta,theta_dot (e.g. 0,0,0.05,0)"
-                    .into(),
+                expected:
+                    "four finite numbers separated by commas: x,x_dot,theta,theta_dot (e.g. 0,0,0.05,0)"
+                        .into(),
             }),
         }
     }
@@ -244,7 +262,11 @@ impl Env for CartPole {
         const POLE_ROWS: usize = 4;
         let [x, x_dot, theta, theta_dot] = self.state;
         let centre = (WIDTH - 1) as f64 / 2.0;
-        let column = |x: f64| (centre + x / X_THRESHOLD * centre).round().clamp(0.0, (WIDTH - 1) as f64) as usize;
+        let column = |x: f64| {
+            (centre + x / X_THRESHOLD * centre)
+                .round()
+                .clamp(0.0, (WIDTH - 1) as f64) as usize
+        };
         let cart = column(x);
         let mut out = String::new();
         match self.last_action {
@@ -263,12 +285,12 @@ impl Env for CartPole {
         for k in (1..=POLE_ROWS).rev() {
             let shift = (k as f64 * 2.0 * theta.tan()).round();
             let col = (cart as f64 + shift).clamp(0.0, (WIDTH - 1) as f64) as usize;
-            let mut line = vec![' '; WIDTH];
+            let mut line = [' '; WIDTH];
             line[col] = glyph;
             out.push_str(line.iter().collect::<String>().trim_end());
             out.push('\n');
         }
-        let mut cart_line = vec![' '; WIDTH];
+        let mut cart_line = [' '; WIDTH];
         for (i, c) in "[=o=]".chars().enumerate() {
             if let Some(cell) = (cart + i).checked_sub(2).and_then(|j| cart_line.get_mut(j)) {
                 *cell = c;
@@ -320,7 +342,12 @@ mod tests {
 
     #[test]
     fn boundary_is_strict() {
-        assert!(!CartPole::out_of_bounds(&[2.4, 0.0, THETA_THRESHOLD_RADIANS, 0.0]));
+        assert!(!CartPole::out_of_bounds(&[
+            2.4,
+            0.0,
+            THETA_THRESHOLD_RADIANS,
+            0.0
+        ]));
         assert!(CartPole::out_of_bounds(&[2.4f64.next_up(), 0.0, 0.0, 0.0]));
     }
 

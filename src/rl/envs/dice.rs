@@ -58,7 +58,10 @@ fn build_table() -> TabularModel {
         .collect();
     let absorbing = vec![t(1.0, END, 0.0, true)];
     TabularModel::new(
-        vec![vec![stay, vec![t(1.0, END, 5.0, true)]], vec![absorbing.clone(), absorbing]],
+        vec![
+            vec![stay, vec![t(1.0, END, 5.0, true)]],
+            vec![absorbing.clone(), absorbing],
+        ],
         vec![(IN, 1.0)],
     )
 }
@@ -142,7 +145,10 @@ impl Env for DiceGame {
 
     /// `0`/`1`, or the state names `in`/`end`.
     fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {
-        match STATE_NAMES.iter().position(|n| n.eq_ignore_ascii_case(text.trim())) {
+        match STATE_NAMES
+            .iter()
+            .position(|n| n.eq_ignore_ascii_case(text.trim()))
+        {
             Some(s) => Ok(Obs::Discrete(s)),
             None => self.core.parse_state("DiceGame", text),
         }

@@ -136,6 +136,7 @@ fn inc(nrow: usize, ncol: usize, row: usize, col: usize, action: usize) -> (usiz
 }
 
 /// Gymnasium's `P` for a map, entry for entry.
+#[allow(clippy::needless_range_loop, reason = "the loops of Gymnasium's construction")]
 fn build_table(desc: &[Vec<u8>], is_slippery: bool) -> TabularModel {
     let (nrow, ncol) = (desc.len(), desc[0].len());
     let success_rate = 1.0 / 3.0;
@@ -178,7 +179,9 @@ fn build_table(desc: &[Vec<u8>], is_slippery: bool) -> TabularModel {
         }
     }
     // Gymnasium spreads the start over every `S` cell; a valid map has exactly one.
-    let starts: Vec<usize> = (0..nrow * ncol).filter(|&s| desc[s / ncol][s % ncol] == b'S').collect();
+    let starts: Vec<usize> = (0..nrow * ncol)
+        .filter(|&s| desc[s / ncol][s % ncol] == b'S')
+        .collect();
     let initial = starts.iter().map(|&s| (s, 1.0 / starts.len() as f64)).collect();
     TabularModel::new(p, initial)
 }
@@ -302,14 +305,24 @@ mod tests {
     fn slip_probabilities_are_gymnasiums() {
         let lake = FrozenLake::new("FrozenLake-v1", &named_map("4x4").unwrap(), true);
         let probs: Vec<f64> = lake.core.model.outcomes(0, 0).iter().map(|t| t.prob).collect();
-        assert_eq!(probs, [0.33333333333333337, 0.3333333333333333, 0.33333333333333337]);
+        assert_eq!(
+            probs,
+            [0.33333333333333337, 0.3333333333333333, 0.33333333333333337]
+        );
         assert_eq!(probs.iter().sum::<f64>(), 1.0);
     }
 
     #[test]
     fn custom_maps_are_validated() {
         assert!(parse_desc("SFFF,FHFH,FFFH,HFFG").is_ok());
-        for bad in ["SFF,FHFH", "SFFX,FFFG", "FFFF,FFFG", "SSFF,FFFG", "SFFF,FFFF", "SF,,FG"] {
+        for bad in [
+            "SFF,FHFH",
+            "SFFX,FFFG",
+            "FFFF,FFFG",
+            "SSFF,FFFG",
+            "SFFF,FFFF",
+            "SF,,FG",
+        ] {
             assert!(parse_desc(bad).is_err(), "{bad}");
         }
     }

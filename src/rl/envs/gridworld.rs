@@ -75,7 +75,14 @@ impl GridWorld {
         } else {
             vec![(0, 1.0)]
         };
-        let model = build_table(nrow, ncol, &cells, &directions, living_reward, vec![(2 * ncol, 1.0)]);
+        let model = build_table(
+            nrow,
+            ncol,
+            &cells,
+            &directions,
+            living_reward,
+            vec![(2 * ncol, 1.0)],
+        );
         Self::new("GridWorld-4x3", nrow, ncol, cells, model)
     }
 
@@ -136,7 +143,11 @@ fn build_table(
             2 => (row, (col + 1).min(ncol - 1)),
             _ => (row.saturating_sub(1), col),
         };
-        if blocked(r, c) { row * ncol + col } else { r * ncol + c }
+        if blocked(r, c) {
+            row * ncol + col
+        } else {
+            r * ncol + c
+        }
     };
     let p = (0..nrow * ncol)
         .map(|s| {
@@ -238,7 +249,10 @@ impl Env for GridWorld {
             return Err(EnvError::BadState {
                 env: self.id.to_string(),
                 state: text.to_string(),
-                expected: format!("a state index in 0..{} other than the wall", self.nrow * self.ncol),
+                expected: format!(
+                    "a state index in 0..{} other than the wall",
+                    self.nrow * self.ncol
+                ),
             });
         }
         Ok(state)
@@ -283,7 +297,11 @@ impl Env for GridWorld {
             out.push('\n');
         }
         let s = self.core.state;
-        out.push_str(&format!("agent at row {}, col {} (state {s})\n", s / self.ncol, s % self.ncol));
+        out.push_str(&format!(
+            "agent at row {}, col {} (state {s})\n",
+            s / self.ncol,
+            s % self.ncol
+        ));
         out
     }
 
@@ -321,12 +339,15 @@ mod tests {
     fn sutton_barto_is_deterministic_minus_one() {
         let world = GridWorld::sutton_barto();
         let m = world.tabular().unwrap();
-        assert_eq!(m.outcomes(1, 0), &[Transition {
-            prob: 1.0,
-            next: 0,
-            reward: -1.0,
-            terminated: true
-        }]);
+        assert_eq!(
+            m.outcomes(1, 0),
+            &[Transition {
+                prob: 1.0,
+                next: 0,
+                reward: -1.0,
+                terminated: true
+            }]
+        );
         assert_eq!(m.initial_distribution().len(), 14);
     }
 }

@@ -9,8 +9,8 @@ pub mod cartpole;
 pub mod dice;
 pub mod frozen_lake;
 pub mod gridworld;
-pub mod taxi;
 mod tabular_core;
+pub mod taxi;
 
 pub use tabular_core::TabularCore;
 
@@ -52,7 +52,11 @@ static ENTRIES: &[EnvEntry] = &[
         summary: "cross a frozen lake from S to G without falling into a hole H; 100-step limit",
         args: &[
             ("map_name", "4x4 or 8x8", "4x4"),
-            ("is_slippery", "true or false: move as intended only 1/3 of the time", "true"),
+            (
+                "is_slippery",
+                "true or false: move as intended only 1/3 of the time",
+                "true",
+            ),
             (
                 "desc",
                 "a custom map, rows separated by commas (e.g. SFFF,FHFH,FFFH,HFFG): S, F, H, G only, one S, at least one G",
@@ -81,7 +85,11 @@ static ENTRIES: &[EnvEntry] = &[
         aliases: &["gridworld"],
         summary: "the Russell-Norvig 4x3 world: +1 and -1 exits, a wall, noisy moves; 100-step limit",
         args: &[
-            ("living_reward", "a number: the reward of every step from a non-terminal cell", "-0.04"),
+            (
+                "living_reward",
+                "a number: the reward of every step from a non-terminal cell",
+                "-0.04",
+            ),
             (
                 "noise",
                 "a number in [0, 1): the chance of slipping to one of the two perpendicular directions",
@@ -114,7 +122,9 @@ pub fn find(id: &str) -> Result<&'static EnvEntry, EnvError> {
     let wanted = id.trim();
     ENTRIES
         .iter()
-        .find(|e| e.id.eq_ignore_ascii_case(wanted) || e.aliases.iter().any(|a| a.eq_ignore_ascii_case(wanted)))
+        .find(|e| {
+            e.id.eq_ignore_ascii_case(wanted) || e.aliases.iter().any(|a| a.eq_ignore_ascii_case(wanted))
+        })
         .ok_or_else(|| {
             let ids: Vec<&str> = ENTRIES.iter().map(|e| e.id).collect();
             let aliases: Vec<&str> = ENTRIES.iter().flat_map(|e| e.aliases.iter().copied()).collect();
@@ -164,7 +174,13 @@ pub fn make(id: &str, args: &[(String, String)]) -> Result<Box<dyn Env>, EnvErro
         }
         "Taxi-v3" => Box::new(TimeLimit::new(taxi::Taxi::new(), max_steps(Some(200))?)),
         "GridWorld-4x3" => {
-            let living_reward = args.float("living_reward", -0.04, f64::NEG_INFINITY, f64::INFINITY, "a number")?;
+            let living_reward = args.float(
+                "living_reward",
+                -0.04,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                "a number",
+            )?;
             let noise = args.float("noise", 0.2, 0.0, 1.0, "a number in [0, 1)")?;
             if noise >= 1.0 {
                 return Err(EnvError::BadArg {
@@ -264,7 +280,10 @@ mod tests {
     use super::*;
 
     fn pairs(items: &[(&str, &str)]) -> Vec<(String, String)> {
-        items.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
+        items
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect()
     }
 
     #[test]
@@ -289,7 +308,9 @@ mod tests {
 
     #[test]
     fn bad_args_name_the_value() {
-        let err = make("FrozenLake-v1", &pairs(&[("is_slippery", "maybe")])).err().unwrap();
+        let err = make("FrozenLake-v1", &pairs(&[("is_slippery", "maybe")]))
+            .err()
+            .unwrap();
         assert!(err.to_string().contains("`maybe`") && err.to_string().contains("true or false"));
         let err = make("GridWorld-4x3", &pairs(&[("noise", "1")])).err().unwrap();
         assert!(err.to_string().contains("[0, 1)"), "{err}");

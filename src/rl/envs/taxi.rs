@@ -77,6 +77,7 @@ pub fn decode(state: usize) -> (usize, usize, usize, usize) {
 }
 
 /// Gymnasium's `P`, built with the same loops in the same order.
+#[allow(clippy::needless_range_loop, reason = "the loops of Gymnasium's construction")]
 fn build_table() -> TabularModel {
     let map: Vec<&[u8]> = MAP.iter().map(|r| r.as_bytes()).collect();
     let (max_row, max_col) = (4, 4);
