@@ -1,5 +1,389 @@
 //! Lessons as data: the file model, loading and validation, and saved progress.
+//!
+//! The built-in lessons are `lessons/NN-id.toml`, embedded in the binary; `--lessons-dir DIR`
+//! adds a teacher's own (the same id replaces a built-in one). A file with a mistake is
+//! refused with every problem reported as `FILE:LINE: field: what is wrong`.
 
+mod check;
+pub mod locate;
 pub mod model;
+pub mod text;
 
+pub use check::validate;
+pub use locate::FieldPath;
 pub use model::{AgentSetup, Challenge, Editable, Goal, Lesson, Page, PlannerSetup, PolicyPart, Setup};
+pub use text::{PLACEHOLDERS, placeholders, render};
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// The built-in lesson files, in course order.
+const BUILTIN: &[(&str, &str)] = &[
+    (
+        "lessons/03-frozen-lake.toml",
+        include_str!("../../lessons/03-frozen-lake.toml"),
+    ),
+    ("lessons/04-taxi.toml", include_str!("../../lessons/04-taxi.toml")),
+];
+
+/// One mistake in a lesson file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    /// The file, as given to [`parse`] (empty for a lesson checked without its text).
+    pub file: String,
+    /// 1-based line, when the field could be found in the text.
+    pub line: Option<usize>,
+    /// Where in the lesson, e.g. `page[3].setup.agent.settings.alpha`.
+    pub field: FieldPath,
+    pub message: String,
+}
+
+impl Problem {
+    pub fn new(field: FieldPath, message: impl Into<String>) -> Self {
+        Self {
+            file: String::new(),
+            line: None,
+            field,
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.file.is_empty(), self.line) {
+            (false, Some(line)) => write!(f, "{}:{line}: ", self.file)?,
+            (false, None) => write!(f, "{}: ", self.file)?,
+            (true, Some(line)) => write!(f, "line {line}: ")?,
+            (true, None) => {}
+        }
+        write!(f, "{}: {}", self.field, self.message)
+    }
+}
+
+/// Why lessons could not be loaded or found. The message is the one paragraph shown with
+/// exit code 2.
+#[derive(Debug, thiserror::Error)]
+pub enum LessonError {
+    #[error("unknown lesson `{id}`{suggestion}; the lessons are: {known}")]
+    Unknown {
+        id: String,
+        suggestion: String,
+        known: String,
+    },
+    #[error("{}", invalid_message(.0))]
+    Invalid(Vec<Problem>),
+    #[error("cannot read lessons from `{}`: {source}", .path.display())]
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+fn invalid_message(problems: &[Problem]) -> String {
+    let n = problems.len();
+    let mut out = format!(
+        "{n} problem{} in lesson files (fix {} and run `rltutor lessons check`):",
+        if n == 1 { "" } else { "s" },
+        if n == 1 { "it" } else { "them" }
+    );
+    for p in problems {
+        out.push_str("\n  ");
+        out.push_str(&p.to_string());
+    }
+    out
+}
+
+/// Reads a lesson file's text: deserializes it and checks it, reporting every problem with
+/// its line. `file_name` is only used in the messages.
+pub fn parse(file_name: &str, text: &str) -> Result<Lesson, Vec<Problem>> {
+    let lesson = deserialize(file_name, text)?;
+    let problems = validate(&lesson);
+    if problems.is_empty() {
+        Ok(lesson)
+    } else {
+        Err(with_lines(file_name, text, problems))
+    }
+}
+
+/// Deserializes a lesson file without the semantic checks (for the built-in lessons, which
+/// a test checks in full).
+fn deserialize(file_name: &str, text: &str) -> Result<Lesson, Vec<Problem>> {
+    let locator = locate::Locator::new(text);
+    let mut problems: Vec<Problem> = check::unknown_keys(text)
+        .into_iter()
+        .map(|p| p.at_file(file_name, &locator))
+        .collect();
+    match toml::from_str::<Lesson>(text) {
+        Ok(lesson) if problems.is_empty() => Ok(lesson),
+        Ok(_) => Err(problems),
+        Err(e) => {
+            let offset = e.span().map(|s| s.start);
+            let field = offset.map(|o| locator.path_at(o)).unwrap_or_default();
+            let message = check::explain_toml_error(e.message());
+            // An unknown key has been reported already, with a suggestion.
+            if !problems.iter().any(|p| p.field == field) {
+                problems.push(Problem {
+                    file: file_name.to_string(),
+                    line: offset.map(|o| locate::line_of(text, o)),
+                    field,
+                    message,
+                });
+            }
+            Err(problems)
+        }
+    }
+}
+
+fn with_lines(file_name: &str, text: &str, problems: Vec<Problem>) -> Vec<Problem> {
+    let locator = locate::Locator::new(text);
+    problems
+        .into_iter()
+        .map(|p| p.at_file(file_name, &locator))
+        .collect()
+}
+
+impl Problem {
+    /// Names the file and finds the line of the field (or, for a placeholder, of the
+    /// placeholder itself).
+    fn at_file(mut self, file_name: &str, locator: &locate::Locator<'_>) -> Self {
+        self.file = file_name.to_string();
+        if self.line.is_none() {
+            self.line = match self.message.split('`').nth(1) {
+                Some(quoted) if self.message.starts_with("unknown placeholder") => {
+                    locator.line_of_text_in(&self.field, quoted)
+                }
+                _ => locator.line(&self.field),
+            };
+        }
+        self
+    }
+}
+
+/// The lessons embedded in the binary, in course order.
+pub fn builtin() -> Vec<Lesson> {
+    let mut lessons: Vec<Lesson> = BUILTIN
+        .iter()
+        .map(|(name, text)| match deserialize(name, text) {
+            Ok(lesson) => lesson,
+            Err(problems) => panic!(
+                "built-in lesson {name} is invalid: {}",
+                invalid_message(&problems)
+            ),
+        })
+        .collect();
+    sort(&mut lessons);
+    lessons
+}
+
+/// The built-in lesson files' names and texts (for `rltutor lessons check` with no folder).
+pub fn builtin_files() -> &'static [(&'static str, &'static str)] {
+    BUILTIN
+}
+
+fn sort(lessons: &mut [Lesson]) {
+    lessons.sort_by(|a, b| a.order.cmp(&b.order).then_with(|| a.id.cmp(&b.id)));
+}
+
+/// The `.toml` files of a folder, sorted by name; a single file is returned as itself.
+pub fn lesson_files(path: &Path) -> Result<Vec<PathBuf>, LessonError> {
+    let io = |source| LessonError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    if path.is_file() {
+        return Ok(vec![path.to_path_buf()]);
+    }
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(path).map_err(io)? {
+        let p = entry.map_err(io)?.path();
+        if p.is_file() && p.extension().is_some_and(|e| e == "toml") {
+            files.push(p);
+        }
+    }
+    files.sort();
+    Ok(files)
+}
+
+/// Reads and checks every lesson file of `path` (a folder or one file). Returns the
+/// lessons that are valid and every problem found, duplicate ids included.
+pub fn check_path(path: &Path) -> Result<(Vec<Lesson>, Vec<Problem>), LessonError> {
+    let mut lessons: Vec<(String, Lesson)> = Vec::new();
+    let mut problems = Vec::new();
+    for file in lesson_files(path)? {
+        let name = file.display().to_string();
+        let text = std::fs::read_to_string(&file).map_err(|source| LessonError::Io {
+            path: file.clone(),
+            source,
+        })?;
+        match parse(&name, &text) {
+            Ok(lesson) => {
+                if let Some((other, _)) = lessons.iter().find(|(_, l)| l.id == lesson.id) {
+                    let mut p = Problem::new(
+                        FieldPath::root().key("id"),
+                        format!(
+                            "the id `{}` is already used by {other}; ids must be unique",
+                            lesson.id
+                        ),
+                    );
+                    p.file = name.clone();
+                    p.line = locate::Locator::new(&text).line(&p.field);
+                    problems.push(p);
+                } else {
+                    lessons.push((name, lesson));
+                }
+            }
+            Err(mut found) => problems.append(&mut found),
+        }
+    }
+    Ok((lessons.into_iter().map(|(_, l)| l).collect(), problems))
+}
+
+/// The built-in lessons plus those of `extra_dir` (the same id replaces a built-in one),
+/// sorted by `order`, then id. Any problem in an extra file refuses the whole folder, so a
+/// teacher sees every mistake at once.
+pub fn load_all(extra_dir: Option<&Path>) -> Result<Vec<Lesson>, LessonError> {
+    let mut lessons = builtin();
+    if let Some(dir) = extra_dir {
+        let (extra, problems) = check_path(dir)?;
+        if !problems.is_empty() {
+            return Err(LessonError::Invalid(problems));
+        }
+        for lesson in extra {
+            lessons.retain(|l| l.id != lesson.id);
+            lessons.push(lesson);
+        }
+    }
+    sort(&mut lessons);
+    Ok(lessons)
+}
+
+/// The lesson with this id, or an error listing the ids with the nearest one suggested.
+pub fn find<'a>(lessons: &'a [Lesson], id: &str) -> Result<&'a Lesson, LessonError> {
+    lessons.iter().find(|l| l.id == id).ok_or_else(|| {
+        let ids: Vec<&str> = lessons.iter().map(|l| l.id.as_str()).collect();
+        LessonError::Unknown {
+            id: id.to_string(),
+            suggestion: crate::rl::params::did_you_mean(id, &ids),
+            known: ids.join(", "),
+        }
+    })
+}
+
+/// A toml value as the command line would write it (`0.1`, `true`, `64,64`), for
+/// `envs::make` and `agents::make`. `None` for tables and dates.
+pub fn value_text(value: &toml::Value) -> Option<String> {
+    match value {
+        toml::Value::String(s) => Some(s.clone()),
+        toml::Value::Integer(i) => Some(i.to_string()),
+        toml::Value::Float(x) => Some(x.to_string()),
+        toml::Value::Boolean(b) => Some(b.to_string()),
+        toml::Value::Array(items) => items
+            .iter()
+            .map(|v| match v {
+                toml::Value::Array(_) | toml::Value::Table(_) => None,
+                other => value_text(other),
+            })
+            .collect::<Option<Vec<_>>>()
+            .map(|v| v.join(",")),
+        toml::Value::Table(_) | toml::Value::Datetime(_) => None,
+    }
+}
+
+fn pairs(map: &std::collections::BTreeMap<String, toml::Value>) -> Vec<(String, String)> {
+    map.iter()
+        .filter_map(|(k, v)| value_text(v).map(|t| (k.clone(), t)))
+        .collect()
+}
+
+impl Setup {
+    /// The environment arguments as `K=V` pairs for [`crate::rl::envs::make`].
+    pub fn env_arg_pairs(&self) -> Vec<(String, String)> {
+        pairs(&self.env_args)
+    }
+}
+
+impl AgentSetup {
+    /// The settings as `name=value` pairs for [`crate::rl::agents::make`].
+    pub fn setting_pairs(&self) -> Vec<(String, String)> {
+        pairs(&self.settings)
+    }
+}
+
+impl Lesson {
+    /// The setup in force on page `index` (0-based): the nearest page at or before it that
+    /// has one, else the lesson's own.
+    pub fn setup_at(&self, index: usize) -> &Setup {
+        self.pages
+            .iter()
+            .take(index + 1)
+            .rev()
+            .find_map(|p| p.setup.as_ref())
+            .unwrap_or(&self.setup)
+    }
+
+    /// The setup a challenge is graded in: that of the last page.
+    pub fn challenge_setup(&self) -> &Setup {
+        self.setup_at(self.pages.len().saturating_sub(1))
+    }
+
+    /// The name of the file a built-in lesson comes from (`lessons/04-taxi.toml`).
+    pub fn builtin_file(&self) -> Option<&'static str> {
+        BUILTIN
+            .iter()
+            .find(|(_, text)| toml::from_str::<Lesson>(text).is_ok_and(|l| l.id == self.id))
+            .map(|(name, _)| *name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn builtin_lessons_deserialize_in_order() {
+        let lessons = builtin();
+        assert_eq!(lessons.len(), BUILTIN.len());
+        let orders: Vec<u32> = lessons.iter().map(|l| l.order).collect();
+        let mut sorted = orders.clone();
+        sorted.sort();
+        assert_eq!(orders, sorted);
+    }
+
+    #[test]
+    fn unknown_lesson_suggests_the_nearest() {
+        let lessons = builtin();
+        let err = find(&lessons, "taxy").unwrap_err().to_string();
+        assert!(
+            err.contains("unknown lesson `taxy` (did you mean `taxi`?)"),
+            "{err}"
+        );
+        assert!(err.contains("frozen-lake"), "{err}");
+    }
+
+    #[test]
+    fn a_typo_is_reported_with_line_and_field() {
+        let text = "id = \"x\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n\n[setup]\nenv = \"Taxi-v3\"\nsed = 3\n\n[[page]]\ntitle = \"p\"\ntext = \"t\"\n";
+        let problems = parse("x.toml", text).unwrap_err();
+        let shown: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+        assert!(
+            shown
+                .iter()
+                .any(|s| s.starts_with("x.toml:8: setup.sed: unknown key")
+                    && s.contains("did you mean `seed`")),
+            "{shown:?}"
+        );
+    }
+
+    #[test]
+    fn a_wrong_type_is_reported_with_line_and_field() {
+        let text = "id = \"x\"\ntitle = \"t\"\nsummary = \"s\"\norder = \"first\"\n\n[setup]\nenv = \"Taxi-v3\"\n\n[[page]]\ntitle = \"p\"\ntext = \"t\"\n";
+        let problems = parse("x.toml", text).unwrap_err();
+        let shown: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+        assert!(
+            shown.iter().any(|s| s.starts_with("x.toml:4: order:")),
+            "{shown:?}"
+        );
+    }
+}
