@@ -1,6 +1,9 @@
 //! The subcommands' implementations. Each returns `Err(Failure)` for a user's mistake
 //! (exit 2) or a failed check (exit 1); `main` prints the message and exits.
 
+pub mod lessons;
+pub mod progress;
+
 use crate::cli::{Cli, Command};
 use std::process::ExitCode;
 
@@ -62,6 +65,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Some(Command::Env(_)) | Some(Command::Solve(_)) | Some(Command::Run(_)) => {
             Err(Failure::bad("this command is not built yet"))
         }
+        Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
+        Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }

@@ -583,7 +583,18 @@ fn walk(table: &DeTable<'_>, path: &FieldPath, problems: &mut Vec<Problem>) {
 /// toml's own error messages, with the nearest accepted word suggested for an unknown
 /// variant (`evalute` → `evaluate`).
 pub fn explain_toml_error(message: &str) -> String {
-    let message = message.trim().trim_end_matches('.').to_string();
+    let mut message = message.trim().trim_end_matches('.').to_string();
+    // serde names Rust types; a teacher reads words.
+    for (rust, words) in [
+        ("expected u32", "expected a whole number ≥ 0"),
+        ("expected u64", "expected a whole number ≥ 0"),
+        ("expected usize", "expected a whole number ≥ 0"),
+        ("expected f64", "expected a number"),
+        ("expected a sequence", "expected a list [...]"),
+        ("expected a map", "expected a table"),
+    ] {
+        message = message.replace(rust, words);
+    }
     let quoted: Vec<&str> = message.split('`').skip(1).step_by(2).collect();
     if message.starts_with("unknown variant") && quoted.len() > 1 {
         let suggestion = params::did_you_mean(quoted[0], &quoted[1..]);
@@ -592,4 +603,27 @@ pub fn explain_toml_error(message: &str) -> String {
         }
     }
     message
+}
+
+/// The file's text with the keys at `paths` removed (re-serialized), or `None` if it does
+/// not parse as TOML at all.
+pub fn without_keys<'a>(text: &str, paths: impl Iterator<Item = &'a FieldPath>) -> Option<String> {
+    let mut root = toml::Value::Table(toml::from_str(text).ok()?);
+    for path in paths {
+        let Some((Seg::Key(last), parents)) = path.0.split_last() else {
+            continue;
+        };
+        let mut cursor = Some(&mut root);
+        for seg in parents {
+            cursor = match (cursor, seg) {
+                (Some(toml::Value::Table(t)), Seg::Key(k)) => t.get_mut(k),
+                (Some(toml::Value::Array(items)), Seg::Index(i)) => items.get_mut(*i),
+                _ => None,
+            };
+        }
+        if let Some(toml::Value::Table(t)) = cursor {
+            t.remove(last);
+        }
+    }
+    toml::to_string(&root).ok()
 }

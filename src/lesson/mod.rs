@@ -7,6 +7,7 @@
 mod check;
 pub mod locate;
 pub mod model;
+pub mod progress;
 pub mod text;
 
 pub use check::validate;
@@ -98,40 +99,56 @@ fn invalid_message(problems: &[Problem]) -> String {
 /// Reads a lesson file's text: deserializes it and checks it, reporting every problem with
 /// its line. `file_name` is only used in the messages.
 pub fn parse(file_name: &str, text: &str) -> Result<Lesson, Vec<Problem>> {
-    let lesson = deserialize(file_name, text)?;
-    let problems = validate(&lesson);
-    if problems.is_empty() {
-        Ok(lesson)
-    } else {
-        Err(with_lines(file_name, text, problems))
+    let (lesson, mut problems) = deserialize(file_name, text);
+    if let Some(lesson) = &lesson {
+        problems.extend(with_lines(file_name, text, validate(lesson)));
+    }
+    match lesson {
+        Some(lesson) if problems.is_empty() => Ok(lesson),
+        _ => {
+            problems.sort_by_key(|p| p.line.unwrap_or(0));
+            Err(problems)
+        }
     }
 }
 
-/// Deserializes a lesson file without the semantic checks (for the built-in lessons, which
-/// a test checks in full).
-fn deserialize(file_name: &str, text: &str) -> Result<Lesson, Vec<Problem>> {
+/// Deserializes a lesson file without the semantic checks. Unknown keys are all reported
+/// (serde would stop at the first); the lesson with them left out is returned too when it
+/// is otherwise well-formed, so that the semantic checks can still run on it.
+fn deserialize(file_name: &str, text: &str) -> (Option<Lesson>, Vec<Problem>) {
     let locator = locate::Locator::new(text);
-    let mut problems: Vec<Problem> = check::unknown_keys(text)
-        .into_iter()
-        .map(|p| p.at_file(file_name, &locator))
+    let unknown = check::unknown_keys(text);
+    let mut problems: Vec<Problem> = unknown
+        .iter()
+        .map(|p| p.clone().at_file(file_name, &locator))
         .collect();
-    match toml::from_str::<Lesson>(text) {
-        Ok(lesson) if problems.is_empty() => Ok(lesson),
-        Ok(_) => Err(problems),
+    // Without the unknown keys, what else is wrong? Spans then refer to the stripped text,
+    // so a field found there is looked up again in the original.
+    let stripped = (!unknown.is_empty())
+        .then(|| check::without_keys(text, unknown.iter().map(|p| &p.field)))
+        .flatten();
+    let source = stripped.as_deref().unwrap_or(text);
+    match toml::from_str::<Lesson>(source) {
+        Ok(lesson) => (Some(lesson), problems),
         Err(e) => {
             let offset = e.span().map(|s| s.start);
-            let field = offset.map(|o| locator.path_at(o)).unwrap_or_default();
-            let message = check::explain_toml_error(e.message());
-            // An unknown key has been reported already, with a suggestion.
+            let field = offset
+                .map(|o| locate::Locator::new(source).path_at(o))
+                .unwrap_or_default();
+            let line = if stripped.is_some() {
+                locator.line(&field)
+            } else {
+                offset.map(|o| locate::line_of(text, o))
+            };
             if !problems.iter().any(|p| p.field == field) {
                 problems.push(Problem {
                     file: file_name.to_string(),
-                    line: offset.map(|o| locate::line_of(text, o)),
+                    line,
                     field,
-                    message,
+                    message: check::explain_toml_error(e.message()),
                 });
             }
-            Err(problems)
+            (None, problems)
         }
     }
 }
@@ -166,8 +183,8 @@ pub fn builtin() -> Vec<Lesson> {
     let mut lessons: Vec<Lesson> = BUILTIN
         .iter()
         .map(|(name, text)| match deserialize(name, text) {
-            Ok(lesson) => lesson,
-            Err(problems) => panic!(
+            (Some(lesson), problems) if problems.is_empty() => lesson,
+            (_, problems) => panic!(
                 "built-in lesson {name} is invalid: {}",
                 invalid_message(&problems)
             ),

@@ -1,0 +1,195 @@
+//! `rltutor lessons [--json]` lists the lessons with their progress;
+//! `rltutor lessons check [DIR|FILE]` validates lesson files.
+
+use super::Failure;
+use crate::cli::{LessonsArgs, LessonsCommand};
+use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
+use crate::lesson::{self, Lesson, LessonError, Problem};
+use std::path::Path;
+
+impl From<LessonError> for Failure {
+    fn from(e: LessonError) -> Self {
+        Failure::BadInput(e.to_string())
+    }
+}
+
+pub fn run(args: &LessonsArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
+    match &args.command {
+        Some(LessonsCommand::Check { dir }) => check(dir.as_deref().or(lessons_dir)),
+        None => list(lessons_dir, args.json),
+    }
+}
+
+/// Saved progress for display: fresh when there is nowhere to read it from. A damaged file's
+/// notice goes to stderr (the file has been moved aside by then).
+pub(crate) fn saved_progress() -> Progress {
+    match ProgressStore::open_default() {
+        Ok((_, progress, notice)) => {
+            if let Some(notice) = notice {
+                eprintln!("rltutor: {notice}");
+            }
+            progress
+        }
+        Err(e) => {
+            eprintln!("rltutor: saved progress not available: {e}");
+            Progress::default()
+        }
+    }
+}
+
+/// Every distinct value of `f` over the lesson's setups, in order of appearance.
+fn distinct(lesson: &Lesson, f: impl Fn(&lesson::Setup) -> Option<String>) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    let setups = std::iter::once(&lesson.setup).chain(lesson.pages.iter().filter_map(|p| p.setup.as_ref()));
+    for value in setups.filter_map(f) {
+        if !out.contains(&value) {
+            out.push(value);
+        }
+    }
+    out
+}
+
+fn envs_of(lesson: &Lesson) -> Vec<String> {
+    distinct(lesson, |s| Some(s.env.clone()))
+}
+
+/// Agents by kind and planners by method: what does the work in the lesson.
+fn agents_of(lesson: &Lesson) -> Vec<String> {
+    distinct(lesson, |s| {
+        s.agent
+            .as_ref()
+            .map(|a| a.kind.clone())
+            .or_else(|| s.planner.as_ref().map(|p| p.method.clone()))
+    })
+}
+
+/// A short progress mark: `new`, `page 3/9`, `done`, `done, passed`.
+pub(crate) fn progress_mark(lesson: &Lesson, p: &LessonProgress) -> String {
+    let mut parts = Vec::new();
+    if p.done {
+        parts.push("done".to_string());
+    } else if let Some(page) = p.furthest_page {
+        parts.push(format!(
+            "page {}/{}",
+            (page + 1).min(lesson.pages.len()),
+            lesson.pages.len()
+        ));
+    }
+    if p.challenge_passed {
+        parts.push("passed".to_string());
+    }
+    if parts.is_empty() {
+        "new".to_string()
+    } else {
+        parts.join(", ")
+    }
+}
+
+fn list(lessons_dir: Option<&Path>, json: bool) -> Result<(), Failure> {
+    let lessons = lesson::load_all(lessons_dir)?;
+    let progress = saved_progress();
+    if json {
+        let items: Vec<serde_json::Value> = lessons
+            .iter()
+            .map(|l| {
+                let p = progress.get(&l.id);
+                serde_json::json!({
+                    "id": l.id,
+                    "title": l.title,
+                    "summary": l.summary,
+                    "order": l.order,
+                    "env": l.setup.env,
+                    "envs": envs_of(l),
+                    "agent": l.challenge_setup().agent.as_ref().map(|a| a.kind.clone()),
+                    "agents": agents_of(l),
+                    "pages": l.pages.len(),
+                    "challenge": l.challenge.is_some(),
+                    "progress": {
+                        "furthest_page": p.furthest_page,
+                        "done": p.done,
+                        "challenge_passed": p.challenge_passed,
+                        "best_score": p.best_score,
+                        "hints_revealed": p.hints_revealed,
+                    },
+                })
+            })
+            .collect();
+        println!("{}", serde_json::Value::Array(items));
+        return Ok(());
+    }
+    for l in &lessons {
+        let mark = progress_mark(l, &progress.get(&l.id));
+        println!("{:<16} {:<48} {mark}", l.id, l.title);
+        println!(
+            "{:<16} {} · {}",
+            "",
+            envs_of(l).join(", "),
+            agents_of(l).join(", ")
+        );
+        for line in wrap(&l.summary, 60) {
+            println!("{:<16} {line}", "");
+        }
+        println!();
+    }
+    println!("Open one with `rltutor learn ID`.");
+    Ok(())
+}
+
+/// Greedy word wrap.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    if !line.is_empty() {
+        lines.push(line);
+    }
+    lines
+}
+
+fn check(path: Option<&Path>) -> Result<(), Failure> {
+    let (count, problems) = match path {
+        Some(path) => {
+            let (lessons, problems) = lesson::check_path(path)?;
+            (lessons.len(), problems)
+        }
+        None => check_builtin(),
+    };
+    if !problems.is_empty() {
+        return Err(LessonError::Invalid(problems).into());
+    }
+    if count == 0 {
+        return Err(Failure::bad(format!(
+            "no lesson files (*.toml) in `{}`",
+            path.map_or_else(String::new, |p| p.display().to_string())
+        )));
+    }
+    println!("{count} lesson{} OK", if count == 1 { "" } else { "s" });
+    Ok(())
+}
+
+/// The built-in lessons, each checked in full, and their ids unique.
+fn check_builtin() -> (usize, Vec<Problem>) {
+    let mut problems = Vec::new();
+    let mut ids: Vec<String> = Vec::new();
+    for (name, text) in lesson::builtin_files() {
+        match lesson::parse(name, text) {
+            Ok(l) if ids.contains(&l.id) => problems.push(Problem {
+                file: name.to_string(),
+                line: None,
+                field: lesson::FieldPath::root().key("id"),
+                message: format!("the id `{}` is used twice", l.id),
+            }),
+            Ok(l) => ids.push(l.id),
+            Err(mut found) => problems.append(&mut found),
+        }
+    }
+    (ids.len(), problems)
+}

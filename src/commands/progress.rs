@@ -1,0 +1,121 @@
+//! `rltutor progress` shows the saved progress; `progress reset [ID]`, `progress export FILE`
+//! and `progress import FILE` change or copy it.
+
+use super::Failure;
+use super::lessons::progress_mark;
+use crate::cli::{ProgressArgs, ProgressCommand};
+use crate::lesson::progress::{Progress, ProgressStore};
+use crate::lesson::{self, Lesson};
+use std::io::{BufRead, IsTerminal, Write};
+use std::path::Path;
+
+pub fn run(args: &ProgressArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
+    let (store, progress, notice) = ProgressStore::open_default()
+        .map_err(|e| Failure::bad(format!("cannot open the saved progress: {e}")))?;
+    if let Some(notice) = notice {
+        eprintln!("rltutor: {notice}");
+    }
+    match &args.command {
+        None => {
+            show(&store, &progress, &lesson::load_all(lessons_dir)?);
+            Ok(())
+        }
+        Some(ProgressCommand::Reset { lesson, yes }) => {
+            let lessons = lesson::load_all(lessons_dir)?;
+            reset(&store, progress, &lessons, lesson.as_deref(), *yes)
+        }
+        Some(ProgressCommand::Export { file }) => {
+            lesson::progress::write_atomically(file, progress.to_json().as_bytes())
+                .map_err(|e| Failure::bad(format!("cannot write `{}`: {e}", file.display())))?;
+            println!("Progress written to {}", file.display());
+            Ok(())
+        }
+        Some(ProgressCommand::Import { file }) => import(&store, file),
+    }
+}
+
+fn show(store: &ProgressStore, progress: &Progress, lessons: &[Lesson]) {
+    println!("Progress saved in {}", store.path().display());
+    for l in lessons {
+        let p = progress.get(&l.id);
+        let mut line = format!("{:<16} {:<18}", l.id, progress_mark(l, &p));
+        if let Some(challenge) = &l.challenge {
+            if let Some(best) = p.best_score {
+                line.push_str(&format!(" best {best}"));
+            }
+            if p.hints_revealed > 0 {
+                line.push_str(&format!(" hints {}/{}", p.hints_revealed, challenge.hints.len()));
+            }
+        }
+        println!("{}", line.trim_end());
+    }
+    for id in progress.lessons.keys() {
+        if !lessons.iter().any(|l| &l.id == id) {
+            println!("{id:<16} (no such lesson loaded; kept)");
+        }
+    }
+}
+
+fn reset(
+    store: &ProgressStore,
+    mut progress: Progress,
+    lessons: &[Lesson],
+    id: Option<&str>,
+    yes: bool,
+) -> Result<(), Failure> {
+    if let Some(id) = id
+        && !progress.lessons.contains_key(id)
+    {
+        // An id with nothing saved is fine if the lesson exists; a typo is not.
+        lesson::find(lessons, id)?;
+    }
+    let what = match id {
+        Some(id) => format!("the progress of lesson `{id}`"),
+        None => "all saved progress".to_string(),
+    };
+    if !yes {
+        if !std::io::stdin().is_terminal() {
+            return Err(Failure::bad(format!(
+                "refusing to forget {what} without confirmation: stdin is not a terminal; add --yes to reset anyway"
+            )));
+        }
+        eprint!("Forget {what}? [y/N] ");
+        let _ = std::io::stderr().flush();
+        let mut answer = String::new();
+        std::io::stdin()
+            .lock()
+            .read_line(&mut answer)
+            .map_err(|e| Failure::bad(format!("cannot read the answer: {e}")))?;
+        if !matches!(answer.trim().to_ascii_lowercase().as_str(), "y" | "yes") {
+            println!("Nothing reset.");
+            return Ok(());
+        }
+    }
+    progress.reset(id);
+    store
+        .save(&progress)
+        .map_err(|e| Failure::bad(format!("cannot save `{}`: {e}", store.path().display())))?;
+    println!("Forgot {what}.");
+    Ok(())
+}
+
+fn import(store: &ProgressStore, file: &Path) -> Result<(), Failure> {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| Failure::bad(format!("cannot read `{}`: {e}", file.display())))?;
+    let imported = Progress::from_json(&text).map_err(|why| {
+        Failure::bad(format!(
+            "refusing to import `{}`: {why}; your saved progress is unchanged (import files written by `rltutor progress export`)",
+            file.display()
+        ))
+    })?;
+    store
+        .save(&imported)
+        .map_err(|e| Failure::bad(format!("cannot save `{}`: {e}", store.path().display())))?;
+    println!(
+        "Imported the progress of {} lesson{} from {} (it replaces what was saved).",
+        imported.lessons.len(),
+        if imported.lessons.len() == 1 { "" } else { "s" },
+        file.display()
+    );
+    Ok(())
+}

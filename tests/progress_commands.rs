@@ -1,0 +1,199 @@
+//! Saved progress through the binary: a damaged file is moved aside and reported, export
+//! and import round-trip, a damaged import is refused without touching the saved file,
+//! reset asks (or refuses without a terminal). Each test has its own XDG_DATA_HOME.
+
+use rltutor::lesson::progress::{Progress, ProgressStore};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn data_home(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rltutor-progress-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn progress_file(data: &Path) -> PathBuf {
+    data.join("rltutor").join("progress.json")
+}
+
+fn rltutor(data: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rltutor"))
+        .args(args)
+        .env("XDG_DATA_HOME", data)
+        .env("HOME", data)
+        .stdin(Stdio::null())
+        .output()
+        .expect("the binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+fn some_progress() -> Progress {
+    let mut p = Progress::default();
+    p.mark_page_seen("taxi", 4);
+    p.mark_done("frozen-lake");
+    p.mark_challenge_passed("frozen-lake", 0.74);
+    p.reveal_hints("frozen-lake", 2);
+    p
+}
+
+#[test]
+fn a_damaged_file_is_moved_aside_reported_and_the_commands_start_fresh() {
+    let data = data_home("damaged");
+    let file = progress_file(&data);
+    std::fs::create_dir_all(file.parent().unwrap()).unwrap();
+    let damaged = "{\"version\": 1, \"lessons\": {\"taxi\": {\"done\": tru";
+    std::fs::write(&file, damaged).unwrap();
+
+    let out = rltutor(&data, &["progress"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("could not be read") && err.contains("progress.json.damaged-"),
+        "{err}"
+    );
+    assert!(
+        text(&out.stdout).contains("taxi             new"),
+        "{}",
+        text(&out.stdout)
+    );
+
+    // Kept, never deleted, under the name the notice gave.
+    let names = files_in(file.parent().unwrap());
+    assert_eq!(names.len(), 1, "{names:?}");
+    assert!(names[0].starts_with("progress.json.damaged-"));
+    assert!(err.contains(&names[0]), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(file.with_file_name(&names[0])).unwrap(),
+        damaged
+    );
+
+    // The next run finds nothing wrong.
+    let out = rltutor(&data, &["lessons"]);
+    assert!(out.status.success());
+    assert!(text(&out.stderr).is_empty(), "{}", text(&out.stderr));
+}
+
+#[test]
+fn progress_survives_save_and_reopen_and_is_shown() {
+    let data = data_home("reopen");
+    let store = ProgressStore::at(progress_file(&data));
+    store.save(&some_progress()).unwrap();
+    let (reopened, notice) = ProgressStore::at(progress_file(&data)).load().unwrap();
+    assert_eq!(reopened, some_progress());
+    assert_eq!(notice, None);
+
+    let out = rltutor(&data, &["progress"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let shown = text(&out.stdout);
+    assert!(shown.contains("frozen-lake      done, passed"), "{shown}");
+    assert!(
+        shown.contains("best 0.74") && shown.contains("hints 2/3"),
+        "{shown}"
+    );
+    assert!(shown.contains("taxi             page 5/"), "{shown}");
+
+    let out = rltutor(&data, &["lessons", "--json"]);
+    let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let lake = list
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|l| l["id"] == "frozen-lake")
+        .unwrap();
+    assert_eq!(lake["progress"]["challenge_passed"], true);
+    assert_eq!(lake["progress"]["best_score"], 0.74);
+}
+
+#[test]
+fn export_then_import_round_trips_and_leaves_no_temp_files() {
+    let data = data_home("roundtrip");
+    ProgressStore::at(progress_file(&data))
+        .save(&some_progress())
+        .unwrap();
+    let saved = std::fs::read_to_string(progress_file(&data)).unwrap();
+    let exported = data.join("exported.json");
+
+    let out = rltutor(&data, &["progress", "export", exported.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let out = rltutor(&data, &["progress", "reset", "--yes"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let (after_reset, _) = ProgressStore::at(progress_file(&data)).load().unwrap();
+    assert_eq!(after_reset, Progress::default());
+
+    let out = rltutor(&data, &["progress", "import", exported.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(std::fs::read_to_string(progress_file(&data)).unwrap(), saved);
+    assert_eq!(files_in(&data.join("rltutor")), vec!["progress.json".to_string()]);
+}
+
+#[test]
+fn a_damaged_import_is_refused_and_changes_nothing() {
+    let data = data_home("bad-import");
+    ProgressStore::at(progress_file(&data))
+        .save(&some_progress())
+        .unwrap();
+    let saved = std::fs::read_to_string(progress_file(&data)).unwrap();
+    for (name, content) in [
+        ("truncated.json", "{\"version\": 1, \"lessons\": {"),
+        (
+            "stranger.json",
+            "{\"version\": 1, \"lessons\": {\"taxi\": {\"finished\": true}}}",
+        ),
+        ("future.json", "{\"version\": 7, \"lessons\": {}}"),
+    ] {
+        let bad = data.join(name);
+        std::fs::write(&bad, content).unwrap();
+        let out = rltutor(&data, &["progress", "import", bad.to_str().unwrap()]);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        let err = text(&out.stderr);
+        assert!(err.contains("refusing to import") && err.contains(name), "{err}");
+        assert_eq!(
+            std::fs::read_to_string(progress_file(&data)).unwrap(),
+            saved,
+            "{name}"
+        );
+    }
+    let out = rltutor(&data, &["progress", "import", "/no/such/file.json"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn reset_without_a_terminal_needs_yes_and_checks_the_id() {
+    let data = data_home("reset");
+    ProgressStore::at(progress_file(&data))
+        .save(&some_progress())
+        .unwrap();
+    let saved = std::fs::read_to_string(progress_file(&data)).unwrap();
+
+    let out = rltutor(&data, &["progress", "reset"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text(&out.stderr).contains("--yes"), "{}", text(&out.stderr));
+    assert_eq!(std::fs::read_to_string(progress_file(&data)).unwrap(), saved);
+
+    let out = rltutor(&data, &["progress", "reset", "taxy", "--yes"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("did you mean `taxi`?"),
+        "{}",
+        text(&out.stderr)
+    );
+
+    let out = rltutor(&data, &["progress", "reset", "taxi", "--yes"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let (left, _) = ProgressStore::at(progress_file(&data)).load().unwrap();
+    assert_eq!(left.get("taxi").furthest_page, None);
+    assert!(left.get("frozen-lake").challenge_passed);
+}
