@@ -2,6 +2,8 @@
 //! (exit 2) or a failed check (exit 1); `main` prints the message and exits.
 
 pub mod env;
+pub mod lessons;
+pub mod progress;
 
 use crate::cli::{Cli, Command};
 use std::process::ExitCode;
@@ -62,7 +64,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
         )),
         Some(Command::Env(command)) => env::run(command),
-        Some(Command::Solve(_)) | Some(Command::Run(_)) => Err(Failure::bad("this command is not built yet")),
+        Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
+        Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }
