@@ -8,6 +8,6 @@ pub mod cli;
 pub mod commands;
 pub mod lesson;
 pub mod rl;
-pub mod tui;
 pub mod train;
+pub mod tui;
 pub mod ui;

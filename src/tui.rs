@@ -1,1 +1,163 @@
-//! The terminal: set up and restored here and nowhere else.
+//! The terminal, set up and restored here and nowhere else: raw mode and the alternate
+//! screen on start; on exit, on Ctrl-C and on a panic (ratatui's hook) raw mode off, the
+//! alternate screen left, the cursor shown. The loop draws from the latest snapshot at up
+//! to ~30 frames a second, only when something changed, and never waits on training.
+
+use crate::app::{App, Key};
+use crate::commands::Failure;
+use crate::train::worker::FRAME;
+use ratatui::crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use std::io::IsTerminal;
+use std::time::Instant;
+
+/// Converts a crossterm key to the app's own key type.
+pub fn convert_key(key: KeyEvent) -> Option<Key> {
+    if key.kind == KeyEventKind::Release {
+        return None;
+    }
+    let ctrl = key.modifiers.contains(KeyModifiers::CONTROL);
+    Some(match key.code {
+        KeyCode::Char(c) if ctrl => Key::Ctrl(c.to_ascii_lowercase()),
+        KeyCode::Char(c) => Key::Char(c),
+        KeyCode::Enter => Key::Enter,
+        KeyCode::Esc => Key::Esc,
+        KeyCode::Tab => Key::Tab,
+        KeyCode::BackTab => Key::BackTab,
+        KeyCode::Backspace => Key::Backspace,
+        KeyCode::Delete => Key::Delete,
+        KeyCode::Up => Key::Up,
+        KeyCode::Down => Key::Down,
+        KeyCode::Left => Key::Left,
+        KeyCode::Right => Key::Right,
+        KeyCode::PageUp => Key::PageUp,
+        KeyCode::PageDown => Key::PageDown,
+        KeyCode::Home => Key::Home,
+        KeyCode::End => Key::End,
+        _ => return None,
+    })
+}
+
+/// Refuses to start without a terminal on both ends, pointing to the headless modes.
+pub fn require_terminal() -> Result<(), Failure> {
+    if std::io::stdin().is_terminal() && std::io::stdout().is_terminal() {
+        Ok(())
+    } else {
+        Err(Failure::bad(
+            "the tutor needs a terminal on stdin and stdout, and this is not one; \
+             to train headless use `rltutor run --lesson ID` (or `--env ENV --agent AGENT`), \
+             to drive the tutor from a file use `rltutor script FILE`",
+        ))
+    }
+}
+
+/// Where the tutor opens.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Start {
+    Menu,
+    Lesson(String),
+    Play {
+        env: String,
+        env_args: Vec<(String, String)>,
+    },
+}
+
+/// Loads the lessons and the saved progress and builds the app, checking the start
+/// (an unknown lesson or environment is refused before the terminal is touched).
+pub fn build_app(lessons: Vec<crate::lesson::Lesson>, ascii: bool, start: &Start) -> Result<App, Failure> {
+    let (progress, notice) = match crate::lesson::progress::ProgressStore::open_default() {
+        Ok((store, progress, notice)) => (crate::app::ProgressLink::with_store(store, progress), notice),
+        Err(e) => (
+            crate::app::ProgressLink::in_memory(),
+            Some(format!(
+                "could not open your progress file ({e}); progress will not be saved this time"
+            )),
+        ),
+    };
+    let mut app = App::new(lessons, crate::app::Driver::Thread, progress);
+    app.ascii = ascii;
+    app.notice = notice;
+    match start {
+        Start::Menu => {}
+        Start::Lesson(id) => {
+            if let Err(why) = app.open_lesson_id(id) {
+                return Err(Failure::bad(why));
+            }
+        }
+        Start::Play { env, env_args } => app.open_play(env, env_args).map_err(Failure::bad)?,
+    }
+    Ok(app)
+}
+
+/// Runs the tutor in the terminal until the student quits.
+pub fn run(mut app: App) -> Result<(), Failure> {
+    require_terminal()?;
+    // try_init installs a panic hook that restores the terminal before the panic prints.
+    let mut terminal =
+        ratatui::try_init().map_err(|e| Failure::Failed(format!("could not set up the terminal: {e}")))?;
+    let result = event_loop(&mut terminal, &mut app);
+    ratatui::restore();
+    result.map_err(|e| Failure::Failed(format!("terminal error: {e}")))
+}
+
+fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io::Result<()> {
+    let mut dirty = true;
+    let mut last_draw = Instant::now();
+    loop {
+        if app.tick() {
+            dirty = true;
+        }
+        if let Some(why) = app.progress.save_error.take() {
+            app.notice = Some(why);
+            dirty = true;
+        }
+        if dirty {
+            terminal.draw(|frame| crate::ui::draw(app, frame))?;
+            last_draw = Instant::now();
+            dirty = false;
+        }
+        if app.quit {
+            return Ok(());
+        }
+        let timeout = FRAME.saturating_sub(last_draw.elapsed());
+        if event::poll(timeout)? {
+            // Take every event that is waiting, then draw once.
+            loop {
+                match event::read()? {
+                    Event::Key(key) => {
+                        if let Some(key) = convert_key(key) {
+                            app.handle_key(key);
+                        }
+                    }
+                    Event::Resize(_, _) => terminal.autoresize()?,
+                    _ => {}
+                }
+                dirty = true;
+                if app.quit || !event::poll(std::time::Duration::ZERO)? {
+                    break;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn converts_ctrl_c_and_plain_keys() {
+        let ev = |code, mods| KeyEvent::new(code, mods);
+        assert_eq!(
+            convert_key(ev(KeyCode::Char('c'), KeyModifiers::CONTROL)),
+            Some(Key::Ctrl('c'))
+        );
+        assert_eq!(
+            convert_key(ev(KeyCode::Char('H'), KeyModifiers::SHIFT)),
+            Some(Key::Char('H'))
+        );
+        assert_eq!(
+            convert_key(ev(KeyCode::PageDown, KeyModifiers::NONE)),
+            Some(Key::PageDown)
+        );
+    }
+}

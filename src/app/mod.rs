@@ -9,6 +9,7 @@ pub mod play;
 
 pub use key::Key;
 
+use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
 use crate::lesson::{Goal, Lesson, Setup};
 use crate::train::SessionConfig;
 use crate::train::worker::{
@@ -138,50 +139,72 @@ pub struct LessonState {
     pub message: Option<String>,
 }
 
-/// What the saved progress says of a lesson, as the menu shows it.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct LessonMarks {
-    pub done: bool,
-    pub challenge_passed: bool,
-    pub pages_seen: Vec<usize>,
+/// Saved progress as the app uses it: read for the menu's marks, written (atomically, by
+/// the store) after every change. Without a store (tests, scripts) it lives in memory.
+pub struct ProgressLink {
+    progress: Progress,
+    store: Option<ProgressStore>,
+    /// The last save's failure, shown to the student.
+    pub save_error: Option<String>,
 }
 
-/// The app's link to saved progress: read for the marks, told of what the student did.
-pub trait ProgressSink {
-    fn marks(&self, lesson: &str) -> LessonMarks;
-    fn page_seen(&mut self, lesson: &str, page: usize);
-    fn lesson_done(&mut self, lesson: &str);
-    fn challenge_passed(&mut self, lesson: &str, score: f64);
-    /// A problem worth telling the student (a failed save).
-    fn take_notice(&mut self) -> Option<String> {
-        None
-    }
-}
-
-/// Progress kept in memory only (tests, scripts, a tutor whose progress file cannot be opened).
-#[derive(Clone, Debug, Default)]
-pub struct MemoryProgress {
-    lessons: std::collections::BTreeMap<String, LessonMarks>,
-}
-
-impl ProgressSink for MemoryProgress {
-    fn marks(&self, lesson: &str) -> LessonMarks {
-        self.lessons.get(lesson).cloned().unwrap_or_default()
-    }
-    fn page_seen(&mut self, lesson: &str, page: usize) {
-        let marks = self.lessons.entry(lesson.to_string()).or_default();
-        if !marks.pages_seen.contains(&page) {
-            marks.pages_seen.push(page);
+impl ProgressLink {
+    pub fn in_memory() -> Self {
+        Self {
+            progress: Progress::default(),
+            store: None,
+            save_error: None,
         }
     }
-    fn lesson_done(&mut self, lesson: &str) {
-        self.lessons.entry(lesson.to_string()).or_default().done = true;
+
+    pub fn with_store(store: ProgressStore, progress: Progress) -> Self {
+        Self {
+            progress,
+            store: Some(store),
+            save_error: None,
+        }
     }
-    fn challenge_passed(&mut self, lesson: &str, _score: f64) {
-        self.lessons
-            .entry(lesson.to_string())
-            .or_default()
-            .challenge_passed = true;
+
+    pub fn get(&self, lesson: &str) -> LessonProgress {
+        self.progress.get(lesson)
+    }
+
+    pub fn progress(&self) -> &Progress {
+        &self.progress
+    }
+
+    fn change(&mut self, f: impl FnOnce(&mut Progress)) {
+        let before = self.progress.clone();
+        f(&mut self.progress);
+        if self.progress == before {
+            return;
+        }
+        if let Some(store) = &self.store {
+            self.save_error = store
+                .save(&self.progress)
+                .err()
+                .map(|e| format!("could not save your progress to {}: {e}", store.path().display()));
+        }
+    }
+
+    pub fn page_seen(&mut self, lesson: &str, page: usize) {
+        self.change(|p| p.mark_page_seen(lesson, page));
+    }
+
+    pub fn lesson_done(&mut self, lesson: &str) {
+        self.change(|p| p.mark_done(lesson));
+    }
+
+    pub fn challenge_passed(&mut self, lesson: &str, score: f64) {
+        self.change(|p| p.mark_challenge_passed(lesson, score));
+    }
+
+    pub fn score(&mut self, lesson: &str, score: f64) {
+        self.change(|p| p.record_score(lesson, score));
+    }
+
+    pub fn hints_revealed(&mut self, lesson: &str, count: usize) {
+        self.change(|p| p.reveal_hints(lesson, count));
     }
 }
 
@@ -197,26 +220,13 @@ pub struct App {
     pub quit: bool,
     /// Shown on the menu (e.g. "your progress file was damaged; it was moved to ...").
     pub notice: Option<String>,
-    pub progress: Box<dyn ProgressSink>,
+    pub progress: ProgressLink,
     driver: Driver,
-}
-
-/// The value of a lesson file's setting as the command line writes it.
-fn toml_text(value: &toml::Value) -> String {
-    match value {
-        toml::Value::String(s) => s.clone(),
-        toml::Value::Array(items) => items.iter().map(toml_text).collect::<Vec<_>>().join(","),
-        other => other.to_string(),
-    }
 }
 
 /// What a lesson setup runs.
 pub fn run_spec(setup: &Setup) -> RunSpec {
-    let env_args: Vec<(String, String)> = setup
-        .env_args
-        .iter()
-        .map(|(k, v)| (k.clone(), toml_text(v)))
-        .collect();
+    let env_args = setup.env_arg_pairs();
     match (&setup.planner, &setup.agent) {
         (Some(planner), _) => RunSpec::Planner(PlannerConfig {
             env_id: setup.env.clone(),
@@ -231,32 +241,15 @@ pub fn run_spec(setup: &Setup) -> RunSpec {
             env_id: setup.env.clone(),
             env_args,
             agent: agent.as_ref().map_or("random".to_string(), |a| a.kind.clone()),
-            settings: agent
-                .as_ref()
-                .map(|a| {
-                    a.settings
-                        .iter()
-                        .map(|(k, v)| (k.clone(), toml_text(v)))
-                        .collect()
-                })
-                .unwrap_or_default(),
+            settings: agent.as_ref().map(|a| a.setting_pairs()).unwrap_or_default(),
             seed: setup.seed,
         }),
     }
 }
 
 impl LessonState {
-    /// The setup in force on a page: the last page at or before it that sets one, else the lesson's.
-    pub fn setup_for_page(lesson: &Lesson, page: usize) -> &Setup {
-        lesson.pages[..=page.min(lesson.pages.len().saturating_sub(1))]
-            .iter()
-            .rev()
-            .find_map(|p| p.setup.as_ref())
-            .unwrap_or(&lesson.setup)
-    }
-
     pub fn setup(&self) -> &Setup {
-        Self::setup_for_page(&self.lesson, self.page)
+        self.lesson.setup_at(self.page)
     }
 
     pub fn is_planner(&self) -> bool {
@@ -286,7 +279,7 @@ impl LessonState {
 }
 
 impl App {
-    pub fn new(lessons: Vec<Lesson>, driver: Driver, progress: Box<dyn ProgressSink>) -> Self {
+    pub fn new(lessons: Vec<Lesson>, driver: Driver, progress: ProgressLink) -> Self {
         let color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
         Self {
             lessons,
@@ -327,14 +320,14 @@ impl App {
         let Some(lesson) = self.lessons.get(index).cloned() else {
             return;
         };
-        let spec = run_spec(LessonState::setup_for_page(&lesson, 0));
+        let spec = run_spec(lesson.setup_at(0));
         let mut trainer = make_trainer(self.driver, spec.clone());
         let snapshot = trainer.latest().unwrap_or_default();
         let parts = match lesson.challenge.as_ref().map(|c| &c.goal) {
             Some(Goal::Policy { parts }) => parts.len(),
             _ => 0,
         };
-        let passed = self.progress.marks(&lesson.id).challenge_passed;
+        let saved = self.progress.get(&lesson.id);
         self.progress.page_seen(&lesson.id, 0);
         self.lesson = Some(LessonState {
             lesson,
@@ -350,7 +343,8 @@ impl App {
             speed: Speed::PerSecond(30),
             challenge: ChallengeState {
                 parts_held: vec![false; parts],
-                passed,
+                passed: saved.challenge_passed,
+                hints_shown: saved.hints_revealed,
                 ..ChallengeState::default()
             },
             pending_eval: None,
@@ -445,6 +439,7 @@ impl App {
                     };
                     let over_budget = max_train_episodes.is_some_and(|max| report.trained_episodes > max);
                     let shown = params::format_number(score);
+                    self.progress.score(&lesson.lesson.id, score);
                     if over_budget {
                         lesson.challenge.message = Some(format!(
                             "{metric} = {shown}, but the agent trained {} episodes, more than the budget of {}: press r and train again",
@@ -784,6 +779,8 @@ impl App {
             let n = lesson.lesson.challenge.as_ref().map_or(0, |c| c.hints.len());
             if self.overlay == Some(Overlay::Hints) || lesson.challenge.hints_shown == 0 {
                 lesson.challenge.hints_shown = (lesson.challenge.hints_shown + 1).min(n);
+                let (id, shown) = (lesson.lesson.id.clone(), lesson.challenge.hints_shown);
+                self.progress.hints_revealed(&id, shown);
             }
             self.overlay = Some(Overlay::Hints);
         }
@@ -834,46 +831,21 @@ impl App {
             return String::new();
         };
         let text = &lesson.lesson.pages[lesson.page].text;
-        fill_placeholders(text, &lesson.snapshot)
+        fill_placeholders(text, &lesson.snapshot, lesson.spec.env_args())
     }
 }
 
-/// Replaces `{name}` by the live value of a metric or setting; unknown names stay as written.
-pub fn fill_placeholders(text: &str, snapshot: &Snapshot) -> String {
-    let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(open) = rest.find('{') {
-        out.push_str(&rest[..open]);
-        let after = &rest[open + 1..];
-        match after.find('}') {
-            Some(close)
-                if close > 0
-                    && after[..close]
-                        .chars()
-                        .all(|c| c.is_alphanumeric() || "_().".contains(c)) =>
-            {
-                let name = &after[..close];
-                match snapshot.metric(name) {
-                    Some(x) => out.push_str(&params::format_number(x)),
-                    None => match snapshot.param(name) {
-                        Some(v) => out.push_str(&v.to_string()),
-                        None => {
-                            out.push('{');
-                            out.push_str(name);
-                            out.push('}');
-                        }
-                    },
-                }
-                rest = &after[close + 1..];
-            }
-            _ => {
-                out.push('{');
-                rest = after;
-            }
+/// Fills `{placeholders}` with live numbers: metrics, settings, `env.NAME` arguments.
+pub fn fill_placeholders(text: &str, snapshot: &Snapshot, env_args: &[(String, String)]) -> String {
+    crate::lesson::text::render(text, |name| {
+        if let Some(arg) = name.strip_prefix("env.") {
+            return env_args.iter().find(|(k, _)| k == arg).map(|(_, v)| v.clone());
         }
-    }
-    out.push_str(rest);
-    out
+        snapshot
+            .metric(name)
+            .map(params::format_number)
+            .or_else(|| snapshot.param(name).map(|v| v.to_string()))
+    })
 }
 
 /// Applies an action to the app: the one place state changes.

@@ -57,12 +57,42 @@ pub fn parse_pairs(flag: &str, items: &[String]) -> Result<Vec<(String, String)>
         .collect()
 }
 
+/// The tutor in the terminal: the start is checked first (exit 2 for an unknown lesson or
+/// environment), then a terminal is required (exit 2 without one).
+fn tutor(cli: &Cli, start: crate::tui::Start) -> Result<(), Failure> {
+    let lessons = crate::lesson::load_all(cli.lessons_dir.as_deref())?;
+    match &start {
+        crate::tui::Start::Lesson(id) => {
+            crate::lesson::find(&lessons, id)?;
+        }
+        crate::tui::Start::Play { env, env_args } => {
+            crate::rl::envs::make(env, env_args)?;
+        }
+        crate::tui::Start::Menu => {}
+    }
+    crate::tui::require_terminal()?;
+    let app = crate::tui::build_app(lessons, cli.ascii, &start)?;
+    crate::tui::run(app)
+}
+
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), Failure> {
     match cli.command {
-        None => Err(Failure::bad(
-            "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
-        )),
+        None => tutor(&cli, crate::tui::Start::Menu),
+        Some(Command::Learn { ref lesson }) => tutor(&cli, crate::tui::Start::Lesson(lesson.clone())),
+        Some(Command::Play {
+            ref env,
+            ref env_args,
+        }) => {
+            let env_args = parse_pairs("--env-arg", env_args)?;
+            tutor(
+                &cli,
+                crate::tui::Start::Play {
+                    env: env.clone(),
+                    env_args,
+                },
+            )
+        }
         Some(Command::Env(command)) => env::run(command),
         Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),

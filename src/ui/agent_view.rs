@@ -66,7 +66,9 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             out.push(Line::styled(
                 format!(
                     "Δ {} · changed {} · γ {}",
-                    planner.delta.map_or("–".into(), |d| crate::app::params::format_number(d)),
+                    planner
+                        .delta
+                        .map_or("–".into(), |d| crate::app::params::format_number(d)),
                     planner.changed.len(),
                     crate::app::params::format_number(planner.gamma)
                 ),
@@ -77,13 +79,26 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
         let mut out = Vec::new();
         let focus = cursor.unwrap_or(planner.focus);
         let start = focus.saturating_sub(height.saturating_sub(2) as usize / 2);
-        for s in start..planner.values.len().min(start + height.saturating_sub(1) as usize) {
+        for s in start
+            ..planner
+                .values
+                .len()
+                .min(start + height.saturating_sub(1) as usize)
+        {
             let best: Vec<&str> = planner
                 .policy
                 .get(s)
-                .map(|p| p.iter().map(|&a| names.get(a).map_or("?", |n| n.as_str())).collect())
+                .map(|p| {
+                    p.iter()
+                        .map(|&a| names.get(a).map_or("?", |n| n.as_str()))
+                        .collect()
+                })
                 .unwrap_or_default();
-            let style = if Some(s) == cursor { th.selected() } else { th.plain() };
+            let style = if Some(s) == cursor {
+                th.selected()
+            } else {
+                th.plain()
+            };
             out.push(Line::styled(
                 format!("V({s}) = {}   π: {}", num(planner.values[s], 8), best.join("|")),
                 style,
@@ -103,7 +118,9 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             let policy: Vec<Vec<usize>> = (0..g.nrow * g.ncol).map(|s| argmax_all(q(s))).collect();
             let four = width as usize >= g.ncol * 17 && height as usize > g.nrow * 3 + 1;
             if four {
-                out.extend(four_value_grid(g.nrow, g.ncol, table, &g.cells, &read, written, th));
+                out.extend(four_value_grid(
+                    g.nrow, g.ncol, table, &g.cells, &read, written, th,
+                ));
             } else {
                 out.extend(value_grid(
                     g.nrow,
@@ -141,7 +158,11 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                 )));
                 out.push(Line::raw(format!(
                     "passenger {} · destination {}",
-                    if t.passenger == 4 { "in taxi" } else { names4[t.passenger.min(3)] },
+                    if t.passenger == 4 {
+                        "in taxi"
+                    } else {
+                        names4[t.passenger.min(3)]
+                    },
                     names4[t.destination.min(3)]
                 )));
             }
@@ -157,10 +178,12 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                 }
             } else {
                 let state = snap.obs.and_then(|o| o.as_discrete()).unwrap_or(0);
-                let q: Vec<f64> = view
-                    .q_values
-                    .clone()
-                    .unwrap_or_else(|| table.get(state * n_actions..(state + 1) * n_actions).unwrap_or(&[]).to_vec());
+                let q: Vec<f64> = view.q_values.clone().unwrap_or_else(|| {
+                    table
+                        .get(state * n_actions..(state + 1) * n_actions)
+                        .unwrap_or(&[])
+                        .to_vec()
+                });
                 out.extend(bars(&names, &q, view.probabilities.as_deref(), th, width));
             }
         }
@@ -176,7 +199,13 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
         let text: Vec<String> = view
             .scalars
             .iter()
-            .map(|(k, v)| format!("{} {}", th.text(&symbol(k)), crate::app::params::format_number(*v)))
+            .map(|(k, v)| {
+                format!(
+                    "{} {}",
+                    th.text(&symbol(k)),
+                    crate::app::params::format_number(*v)
+                )
+            })
             .collect();
         out.push(Line::styled(text.join(" · "), th.dim()));
     }
@@ -229,12 +258,24 @@ pub(super) fn value_grid(
 ) -> Vec<Line<'static>> {
     let cell_w = (width as usize / ncol.max(1)).clamp(2, 10);
     let usable = |s: usize| {
-        cells.is_none_or(|c| !matches!(c.get(s), Some(Cell::Wall) | Some(Cell::Hole) | Some(Cell::Terminal(_)) | Some(Cell::Goal)))
+        cells.is_none_or(|c| {
+            !matches!(
+                c.get(s),
+                Some(Cell::Wall) | Some(Cell::Hole) | Some(Cell::Terminal(_)) | Some(Cell::Goal)
+            )
+        })
     };
     let (lo, hi) = (0..values.len())
         .filter(|&s| usable(s) && values[s].is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(values[s]), hi.max(values[s])));
-    let n_actions = policy.iter().map(|p| p.iter().max().map_or(0, |m| m + 1)).max().unwrap_or(4).max(4);
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            (lo.min(values[s]), hi.max(values[s]))
+        });
+    let n_actions = policy
+        .iter()
+        .map(|p| p.iter().max().map_or(0, |m| m + 1))
+        .max()
+        .unwrap_or(4)
+        .max(4);
     let mut lines = Vec::new();
     for r in 0..nrow {
         let mut spans = Vec::new();
@@ -249,7 +290,12 @@ pub(super) fn value_grid(
                 Some(Cell::Terminal(x)) => format!("{:^cell_w$}", crate::app::params::format_number(x)),
                 _ => {
                     let arrow_room = if cell_w >= 8 { 2 } else { 1 };
-                    let a = arrows(policy.get(s).map_or(&[][..], |p| p.as_slice()), n_actions, th, arrow_room);
+                    let a = arrows(
+                        policy.get(s).map_or(&[][..], |p| p.as_slice()),
+                        n_actions,
+                        th,
+                        arrow_room,
+                    );
                     if cell_w >= 5 {
                         let num_w = cell_w - arrow_room - 1;
                         let number = short(v, num_w);
@@ -311,7 +357,10 @@ fn four_value_grid(
             if Some(s) == written {
                 style = style.add_modifier(Modifier::BOLD | Modifier::REVERSED);
             }
-            let blocked = matches!(cells.get(s), Some(Cell::Wall | Cell::Hole | Cell::Goal | Cell::Terminal(_)));
+            let blocked = matches!(
+                cells.get(s),
+                Some(Cell::Wall | Cell::Hole | Cell::Goal | Cell::Terminal(_))
+            );
             if blocked {
                 let label = match cells.get(s) {
                     Some(Cell::Wall) => "#".to_string(),
@@ -341,10 +390,18 @@ fn four_value_grid(
 }
 
 /// One bar per action: name, bar, value; the greedy action(s) marked with `*`.
-pub(super) fn bars(names: &[String], values: &[f64], probs: Option<&[f64]>, th: &Theme, width: u16) -> Vec<Line<'static>> {
+pub(super) fn bars(
+    names: &[String],
+    values: &[f64],
+    probs: Option<&[f64]>,
+    th: &Theme,
+    width: u16,
+) -> Vec<Line<'static>> {
     let name_w = names.iter().map(|n| n.chars().count()).max().unwrap_or(1).min(10);
     let prob_w = if probs.is_some() { 8 } else { 0 };
-    let bar_room = (width as usize).saturating_sub(name_w + 2 + 9 + prob_w + 2).max(1);
+    let bar_room = (width as usize)
+        .saturating_sub(name_w + 2 + 9 + prob_w + 2)
+        .max(1);
     let scale = values.iter().map(|v| v.abs()).fold(0.0, f64::max);
     let best = argmax_all(values);
     values
@@ -356,7 +413,11 @@ pub(super) fn bars(names: &[String], values: &[f64], probs: Option<&[f64]>, th: 
             } else {
                 0
             };
-            let mark = if best.contains(&a) && best.len() < values.len() { "*" } else { " " };
+            let mark = if best.contains(&a) && best.len() < values.len() {
+                "*"
+            } else {
+                " "
+            };
             let name = names.get(a).cloned().unwrap_or_else(|| a.to_string());
             let bar_style = if *v < 0.0 { th.bad() } else { th.good() };
             let bar_char = if *v < 0.0 && th.ascii { "-" } else { th.bar_full() };

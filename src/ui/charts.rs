@@ -53,7 +53,11 @@ fn summary_line(snap: &Snapshot, th: &Theme) -> Line<'static> {
 
 pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
     let title = if let Some(p) = &snap.planner {
-        format!(" Sweeps: {} · Δ {} ", p.sweeps, p.delta.map_or("–".into(), format_number))
+        format!(
+            " Sweeps: {} · Δ {} ",
+            p.sweeps,
+            p.delta.map_or("–".into(), format_number)
+        )
     } else {
         format!(" Episode returns · {} episodes ", snap.episodes)
     };
@@ -70,7 +74,10 @@ pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme)
             )),
             Line::styled("n: one sweep · Space: sweep until Δ < θ", th.dim()),
         ];
-        frame.render_widget(Paragraph::new(lines).wrap(ratatui::widgets::Wrap { trim: true }), inner);
+        frame.render_widget(
+            Paragraph::new(lines).wrap(ratatui::widgets::Wrap { trim: true }),
+            inner,
+        );
         return;
     }
     if snap.returns.is_empty() {
@@ -103,7 +110,10 @@ fn render_sparkline(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) 
     let lo = tail.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = tail.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let span = (hi - lo).max(1e-9);
-    let data: Vec<u64> = tail.iter().map(|r| 1 + ((r - lo) / span * 100.0).round() as u64).collect();
+    let data: Vec<u64> = tail
+        .iter()
+        .map(|r| 1 + ((r - lo) / span * 100.0).round() as u64)
+        .collect();
     let mut spark = Sparkline::default().data(&data).max(101);
     if th.ascii {
         spark = spark.bar_set(symbols::bar::Set {
@@ -158,7 +168,13 @@ fn render_chart(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
         .filter(|m| m.episode as f64 >= x_lo)
         .map(|m| vec![(m.episode as f64, y_lo), (m.episode as f64, y_hi)])
         .collect();
-    let style = |c: Color| if th.color { Style::new().fg(c) } else { Style::new() };
+    let style = |c: Color| {
+        if th.color {
+            Style::new().fg(c)
+        } else {
+            Style::new()
+        }
+    };
     let mut datasets = vec![
         Dataset::default()
             .name("return")
@@ -216,7 +232,10 @@ fn render_lengths(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
     let last = snap.lengths.last().copied().unwrap_or(0.0);
     let mut text = format!("episode lengths (last {})", format_number(last));
     if !snap.losses.is_empty() {
-        text.push_str(&format!(" · loss {}", format_number(*snap.losses.last().unwrap_or(&0.0))));
+        text.push_str(&format!(
+            " · loss {}",
+            format_number(*snap.losses.last().unwrap_or(&0.0))
+        ));
     }
     frame.render_widget(Paragraph::new(Line::styled(text, th.dim())), label);
     let n = spark.width as usize;

@@ -107,7 +107,11 @@ pub(super) fn taxi_lines(t: &TaxiFrame, th: &Theme) -> Vec<Line<'static>> {
             .and_then(|row| row.get(2 * c + 2))
             .is_some_and(|ch| *ch == '|')
     };
-    let (v, h, corner) = if th.ascii { ("|", "-", "+") } else { ("│", "─", "+") };
+    let (v, h, corner) = if th.ascii {
+        ("|", "-", "+")
+    } else {
+        ("│", "─", "+")
+    };
     let mut lines = vec![Line::raw(format!("{corner}{}{corner}", h.repeat(19)))];
     for r in 0..5 {
         let mut spans = vec![Span::raw(v)];
@@ -208,7 +212,13 @@ fn render_cartpole(frame: &mut Frame, area: Rect, c: &CartPoleFrame, th: &Theme)
     let (x_lo, x_hi) = (-half, half);
     if th.ascii {
         frame.render_widget(
-            Paragraph::new(cartpole_ascii(c, canvas_area.width, canvas_area.height, x_lo, x_hi)),
+            Paragraph::new(cartpole_ascii(
+                c,
+                canvas_area.width,
+                canvas_area.height,
+                x_lo,
+                x_hi,
+            )),
             canvas_area,
         );
     } else {
@@ -321,11 +331,16 @@ fn cartpole_ascii(c: &CartPoleFrame, w: u16, h: u16, x_lo: f64, x_hi: f64) -> Ve
             break;
         }
         let (row, col) = (row.round() as i64, col.round() as i64);
-        if (0..h as i64).contains(&row) && (0..w as i64).contains(&col) && grid[row as usize][col as usize] == ' ' {
+        if (0..h as i64).contains(&row)
+            && (0..w as i64).contains(&col)
+            && grid[row as usize][col as usize] == ' '
+        {
             grid[row as usize][col as usize] = glyph;
         }
     }
-    grid.into_iter().map(|row| Line::raw(row.into_iter().collect::<String>())).collect()
+    grid.into_iter()
+        .map(|row| Line::raw(row.into_iter().collect::<String>()))
+        .collect()
 }
 
 #[cfg(test)]

@@ -43,7 +43,10 @@ fn render_header(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme
         Span::styled(format!("· {runs}"), th.dim()),
     ];
     if lesson.challenge.passed {
-        spans.push(Span::styled(format!("  {} challenge passed", th.star_mark()), th.good()));
+        spans.push(Span::styled(
+            format!("  {} challenge passed", th.star_mark()),
+            th.good(),
+        ));
     }
     frame.render_widget(Paragraph::new(Line::from(spans)), area);
 }
@@ -83,7 +86,11 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
     let params_h = (rows.len() as u16 + 3).clamp(4, if small { 7 } else { 12 });
     let chart_h: u16 = if small { 5 } else { (area.height / 3).max(9) };
     let side_by_side = area.width >= 90;
-    let bottom_h = if side_by_side { params_h.max(chart_h) } else { params_h + chart_h };
+    let bottom_h = if side_by_side {
+        params_h.max(chart_h)
+    } else {
+        params_h + chart_h
+    };
     let [top, bottom] = Layout::vertical([Constraint::Min(6), Constraint::Length(bottom_h)]).areas(area);
 
     // The environment beside the agent's view.
@@ -97,7 +104,8 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
     } else {
         env_w
     };
-    let [env_area, agent_area] = Layout::horizontal([Constraint::Length(env_w), Constraint::Min(20)]).areas(top);
+    let [env_area, agent_area] =
+        Layout::horizontal([Constraint::Length(env_w), Constraint::Min(20)]).areas(top);
     match &snap.frame {
         Some(env) => env_view::render(frame, env_area, env, &snap.env_id, th),
         None => {
@@ -123,13 +131,21 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
         charts::render(frame, chart, snap, th);
         render_params(frame, params, app, lesson, &rows, th);
     } else {
-        let [chart, params] = Layout::vertical([Constraint::Length(chart_h), Constraint::Min(3)]).areas(bottom);
+        let [chart, params] =
+            Layout::vertical([Constraint::Length(chart_h), Constraint::Min(3)]).areas(bottom);
         charts::render(frame, chart, snap, th);
         render_params(frame, params, app, lesson, &rows, th);
     }
 }
 
-fn render_params(frame: &mut Frame, area: Rect, _app: &App, lesson: &LessonState, rows: &[PanelRow], th: &Theme) {
+fn render_params(
+    frame: &mut Frame,
+    area: Rect,
+    _app: &App,
+    lesson: &LessonState,
+    rows: &[PanelRow],
+    th: &Theme,
+) {
     let focused = lesson.focus == Focus::Params;
     let title = if focused {
         " Hyperparameters (↑↓ choose, ←→ nudge, Enter type) "
@@ -165,7 +181,10 @@ fn render_params(frame: &mut Frame, area: Rect, _app: &App, lesson: &LessonState
         let style = if selected { th.selected() } else { th.plain() };
         lines.push(Line::from(vec![
             Span::styled(format!("{pointer}{:<name_w$} {value:<12}", row.name), style),
-            Span::styled(format!(" {effect}"), if row.live() { th.dim() } else { th.warn() }),
+            Span::styled(
+                format!(" {effect}"),
+                if row.live() { th.dim() } else { th.warn() },
+            ),
         ]));
     }
     let info = if let Some(err) = &lesson.param_error {
@@ -203,7 +222,10 @@ fn render_status(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme
         s => s.label(),
     };
     let mut parts = if let Some(p) = &snap.planner {
-        vec![format!("sweep {}", p.sweeps), format!("γ {}", crate::app::params::format_number(p.gamma))]
+        vec![
+            format!("sweep {}", p.sweeps),
+            format!("γ {}", crate::app::params::format_number(p.gamma)),
+        ]
     } else {
         let mut v = vec![
             format!("ep {}", snap.episodes + 1),

@@ -57,12 +57,20 @@ fn render_list(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let first = app.menu_selected.saturating_sub(inner_h.saturating_sub(1));
     let mut lines = Vec::new();
     for (i, lesson) in app.lessons.iter().enumerate().skip(first).take(inner_h) {
-        let marks = app.progress.marks(&lesson.id);
+        let marks = app.progress.get(&lesson.id);
         let done = if marks.done { th.done_mark() } else { " " };
-        let star = if marks.challenge_passed { th.star_mark() } else { " " };
+        let star = if marks.challenge_passed {
+            th.star_mark()
+        } else {
+            " "
+        };
         let pointer = if i == app.menu_selected { th.pointer() } else { " " };
         let text = format!("{pointer}{done}{star} {:>2}. {}", i + 1, th.text(&lesson.title));
-        let style = if i == app.menu_selected { th.selected() } else { th.plain() };
+        let style = if i == app.menu_selected {
+            th.selected()
+        } else {
+            th.plain()
+        };
         lines.push(Line::styled(text, style));
     }
     if app.lessons.is_empty() {
@@ -97,7 +105,7 @@ fn render_description(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
             Span::raw(lesson.pages.len().to_string()),
         ]),
     ];
-    let marks = app.progress.marks(&lesson.id);
+    let marks = app.progress.get(&lesson.id);
     if let Some(challenge) = &lesson.challenge {
         let kind = match &challenge.goal {
             Goal::Evaluate { .. } => "train an agent that passes a greedy evaluation",
@@ -112,12 +120,12 @@ fn render_description(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         ]));
         lines.push(Line::raw(th.text(&challenge.description)));
     }
-    if !marks.pages_seen.is_empty() {
+    if let Some(furthest) = marks.furthest_page {
         lines.push(Line::raw(""));
         lines.push(Line::styled(
             format!(
-                "You have seen {} of {} pages{}.",
-                marks.pages_seen.len().min(lesson.pages.len()),
+                "You have read up to page {} of {}{}.",
+                (furthest + 1).min(lesson.pages.len()),
                 lesson.pages.len(),
                 if marks.done { "; lesson done" } else { "" }
             ),

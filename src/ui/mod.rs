@@ -65,7 +65,9 @@ fn render_too_small(frame: &mut Frame, area: Rect, th: &Theme) {
     let top = area.height.saturating_sub(text.len() as u16) / 2;
     let [_, middle] = Layout::vertical([Constraint::Length(top), Constraint::Min(0)]).areas(area);
     frame.render_widget(
-        Paragraph::new(text).alignment(Alignment::Center).wrap(Wrap { trim: true }),
+        Paragraph::new(text)
+            .alignment(Alignment::Center)
+            .wrap(Wrap { trim: true }),
         middle,
     );
 }

@@ -58,7 +58,13 @@ fn explanation_lines(e: &Explanation, th: &Theme) -> Vec<Line<'static>> {
         Line::styled(th.text(&e.substituted), th.accent()),
         Line::raw(""),
     ];
-    let sym_w = e.terms.iter().map(|t| t.symbol.chars().count()).max().unwrap_or(1).min(16);
+    let sym_w = e
+        .terms
+        .iter()
+        .map(|t| t.symbol.chars().count())
+        .max()
+        .unwrap_or(1)
+        .min(16);
     for t in &e.terms {
         lines.push(Line::from(vec![
             Span::styled(format!("  {:<sym_w$}", th.text(&t.symbol)), th.key()),
@@ -76,7 +82,14 @@ fn explanation_lines(e: &Explanation, th: &Theme) -> Vec<Line<'static>> {
         let read: Vec<String> = e.cells_read.iter().map(|(s, a)| format!("({s},{a})")).collect();
         lines.push(Line::raw(""));
         lines.push(Line::styled(
-            format!("wrote ({s},{a}); read {}", if read.is_empty() { "–".into() } else { read.join(" ") }),
+            format!(
+                "wrote ({s},{a}); read {}",
+                if read.is_empty() {
+                    "–".into()
+                } else {
+                    read.join(" ")
+                }
+            ),
             th.dim(),
         ));
     }
@@ -189,7 +202,11 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
     }
     if let Some(m) = &lesson.challenge.message {
         lines.push(Line::raw(""));
-        let style = if lesson.challenge.passed { th.good() } else { th.warn() };
+        let style = if lesson.challenge.passed {
+            th.good()
+        } else {
+            th.warn()
+        };
         lines.push(Line::styled(th.text(m), style));
     }
     lines.push(Line::raw(""));
@@ -220,7 +237,11 @@ pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme)
     let Some(lesson) = app.lesson.as_ref() else {
         return;
     };
-    let hints = lesson.lesson.challenge.as_ref().map_or(&[][..], |c| c.hints.as_slice());
+    let hints = lesson
+        .lesson
+        .challenge
+        .as_ref()
+        .map_or(&[][..], |c| c.hints.as_slice());
     let mut lines = Vec::new();
     if hints.is_empty() {
         lines.push(Line::raw("This lesson has no hints."));
@@ -242,7 +263,9 @@ pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme)
     let rect = centered(area, 72, (lines.len() as u16 + 4).min(area.height));
     popup(frame, rect);
     frame.render_widget(
-        Paragraph::new(lines).wrap(Wrap { trim: false }).block(block(" Hints ", th)),
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .block(block(" Hints ", th)),
         rect,
     );
 }

@@ -27,7 +27,11 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let (pw, ph) = env_view::preferred_size(&env);
     let env_w = pw.max(body.width / 2).min(body.width.saturating_sub(30));
     let [left, right] = Layout::horizontal([Constraint::Length(env_w), Constraint::Min(28)]).areas(body);
-    let [env_area, _] = Layout::vertical([Constraint::Length(ph.max(12).min(left.height)), Constraint::Min(0)]).areas(left);
+    let [env_area, _] = Layout::vertical([
+        Constraint::Length(ph.max(12).min(left.height)),
+        Constraint::Min(0),
+    ])
+    .areas(left);
     env_view::render(frame, env_area, &env, &play.env_id, th);
 
     let names = play.action_names();
@@ -77,7 +81,13 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
             s.steps,
             s.penalties,
             format_number(s.ret),
-            if s.success { "success" } else if s.cut_off { "cut off" } else { "failed" }
+            if s.success {
+                "success"
+            } else if s.cut_off {
+                "cut off"
+            } else {
+                "failed"
+            }
         )
     };
     lines.push(Line::styled(
@@ -96,15 +106,25 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     }
     match &play.random {
         Some(random) => lines.push(Line::raw(row("random", random))),
-        None => lines.push(Line::styled("  press c: a random agent from the same start", th.dim())),
+        None => lines.push(Line::styled(
+            "  press c: a random agent from the same start",
+            th.dim(),
+        )),
     }
     frame.render_widget(
-        Paragraph::new(lines).wrap(Wrap { trim: false }).block(block(" Play ", th)),
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .block(block(" Play ", th)),
         right,
     );
     frame.render_widget(
         Paragraph::new(keys_line(
-            &[("c", "compare with random"), ("r", "new episode"), ("?", "help"), ("Esc", "stop playing")],
+            &[
+                ("c", "compare with random"),
+                ("r", "new episode"),
+                ("?", "help"),
+                ("Esc", "stop playing"),
+            ],
             th,
         )),
         keys,

@@ -13,7 +13,11 @@ pub struct Theme {
 
 impl Theme {
     fn fg(&self, color: Color) -> Style {
-        if self.color { Style::new().fg(color) } else { Style::new() }
+        if self.color {
+            Style::new().fg(color)
+        } else {
+            Style::new()
+        }
     }
 
     pub fn plain(&self) -> Style {
@@ -75,7 +79,10 @@ impl Theme {
 
     pub fn agent(&self) -> Style {
         if self.color {
-            Style::new().bg(Color::Yellow).fg(Color::Black).add_modifier(Modifier::BOLD)
+            Style::new()
+                .bg(Color::Yellow)
+                .fg(Color::Black)
+                .add_modifier(Modifier::BOLD)
         } else {
             Style::new().add_modifier(Modifier::REVERSED | Modifier::BOLD)
         }
@@ -83,7 +90,10 @@ impl Theme {
 
     pub fn taxi_full(&self) -> Style {
         if self.color {
-            Style::new().bg(Color::Green).fg(Color::Black).add_modifier(Modifier::BOLD)
+            Style::new()
+                .bg(Color::Green)
+                .fg(Color::Black)
+                .add_modifier(Modifier::BOLD)
         } else {
             Style::new().add_modifier(Modifier::REVERSED | Modifier::BOLD)
         }
