@@ -92,6 +92,13 @@ pub enum ParamEffect {
     Restart,
 }
 
+/// A training length.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrainingBudget {
+    Episodes(usize),
+    Steps(u64),
+}
+
 /// An agent that acts and learns.
 pub trait Agent: Send {
     /// The agent's id on the command line (`q-learning`, `dqn`).
@@ -127,6 +134,12 @@ pub trait Agent: Send {
         None
     }
 
+    /// How long `rltutor run` trains this agent when given no `--episodes`/`--steps`
+    /// (chosen for the environment it was made for); `None`: the caller decides.
+    fn default_budget(&self) -> Option<TrainingBudget> {
+        None
+    }
+
     /// Per-episode numbers for `run --json` and the charts (`epsilon`, `loss`, ...).
     fn episode_report(&self) -> Vec<(&'static str, f64)> {
         Vec::new()
@@ -137,6 +150,7 @@ pub trait Agent: Send {
     fn save(&self) -> serde_json::Value;
 }
 
+pub mod q_learning;
 pub mod random;
 
 /// The agents `run --agent` and lessons accept.
@@ -190,6 +204,8 @@ pub fn make(
 ) -> Result<Box<dyn Agent>, MakeAgentError> {
     let mut agent: Box<dyn Agent> = match kind.to_ascii_lowercase().as_str() {
         "random" => Box::new(random::RandomAgent::new(env, seed)),
+        "q-learning" => Box::new(q_learning::TabularQ::new(q_learning::Rule::QLearning, env, seed)?),
+        "sarsa" => Box::new(q_learning::TabularQ::new(q_learning::Rule::Sarsa, env, seed)?),
         _ => {
             return Err(MakeAgentError::UnknownAgent {
                 kind: kind.to_string(),
@@ -201,4 +217,30 @@ pub fn make(
         agent.set_param(name, value)?;
     }
     Ok(agent)
+}
+
+/// Restores an agent saved with [`Agent::save`] for the environment `env`, dispatching on
+/// its `kind`. The loaded agent acts and continues exactly as the saved one would have
+/// (tables, counters, hyperparameters and random-stream positions are all restored).
+/// The error says what is wrong with the file.
+pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, String> {
+    if json["format"] != "rltutor-agent" {
+        return Err("it is not an rltutor agent file (no `\"format\": \"rltutor-agent\"`)".to_string());
+    }
+    let version = json["version"].as_u64();
+    if version != Some(1) {
+        return Err(format!(
+            "it has format version {}, and this rltutor reads version 1",
+            json["version"]
+        ));
+    }
+    let kind = json["kind"].as_str().ok_or("it names no agent `kind`")?;
+    match kind {
+        "random" => Ok(Box::new(random::RandomAgent::new(env, 0))),
+        "q-learning" => Ok(Box::new(q_learning::TabularQ::load(q_learning::Rule::QLearning, json, env)?)),
+        "sarsa" => Ok(Box::new(q_learning::TabularQ::load(q_learning::Rule::Sarsa, json, env)?)),
+        other => Err(format!(
+            "it holds a `{other}` agent, which this rltutor cannot load; loadable agents: random, q-learning, sarsa"
+        )),
+    }
 }

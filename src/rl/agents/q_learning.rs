@@ -1,0 +1,1025 @@
+//! Tabular Q-learning and SARSA with ε-greedy exploration.
+//!
+//! Both keep a table `Q[s][a]` and move one cell per step toward a target:
+//!
+//! ```text
+//! Q-learning:  Q(s,a) ← Q(s,a) + α·[r + γ·max_a' Q(s',a') − Q(s,a)]
+//! SARSA:       Q(s,a) ← Q(s,a) + α·[r + γ·Q(s',a') − Q(s,a)]     (a' = the next action taken)
+//! ```
+//!
+//! A terminated step has no future (`r` alone is the target); a truncated one (time limit)
+//! still bootstraps. Continuous observations (CartPole) are bucketed by a
+//! [`Discretizer`] first. ε and α follow a [`Schedule`] over finished episodes.
+//!
+//! The defaults depend on the environment (see [`Defaults::for_env`]) so that
+//! `--agent q-learning` with no `--set` learns each of the course's environments.
+
+use super::{
+    Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, MakeAgentError, ParamEffect, Term,
+    TrainingBudget,
+};
+use crate::rl::discretize::{self, Discretizer};
+use crate::rl::env::{Obs, ObservationSpace};
+use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
+use crate::rl::schedule::{Schedule, ScheduleKind};
+use crate::rl::seeding::{self, Rng};
+use rand::{RngExt, SeedableRng};
+
+/// Which target the update uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// Off-policy: the best next action's value.
+    QLearning,
+    /// On-policy: the value of the next action actually taken.
+    Sarsa,
+}
+
+impl Rule {
+    pub fn kind(self) -> &'static str {
+        match self {
+            Rule::QLearning => "q-learning",
+            Rule::Sarsa => "sarsa",
+        }
+    }
+}
+
+/// Every hyperparameter, with the values it starts from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Defaults {
+    pub alpha: f64,
+    pub alpha_schedule: ScheduleKind,
+    pub alpha_min: f64,
+    pub alpha_decay: f64,
+    pub gamma: f64,
+    pub epsilon: f64,
+    pub epsilon_schedule: ScheduleKind,
+    pub epsilon_min: f64,
+    pub epsilon_decay: f64,
+    pub decay_episodes: i64,
+    pub thesis_k: f64,
+    pub initial_q: f64,
+    pub buckets: Vec<i64>,
+    pub bounds: Vec<f64>,
+    /// Episodes `run` trains for when given no `--episodes`/`--steps`.
+    pub episodes: usize,
+}
+
+impl Defaults {
+    /// The defaults for an environment. Tuned so that the defaults pass the learning
+    /// targets in `tests/tabular_learning.rs`:
+    /// - Taxi-v3: α 0.5 constant, γ 0.99, ε linear 1 → 0.01 over 2,000 episodes; 3,000
+    ///   episodes.
+    /// - FrozenLake-v1 (and FrozenLake8x8-v1): γ 0.99, α linear 0.1 → 0.005 and ε linear
+    ///   1 → 0.01 over most of the budget; 30,000 episodes (4x4) / 60,000 (8x8). The
+    ///   slippery lake's returns are noisy: α must end small for the greedy policy to settle.
+    /// - CartPole (bucketed): the thesis's settings: buckets 1,1,6,12, γ 1, α and ε on the
+    ///   thesis schedule (k 25) down to 0.1; 300 episodes.
+    /// - Anything else (grid worlds, the dice game): α 0.1, γ 0.99, ε linear 1 → 0.05 over
+    ///   800 episodes; 1,000 episodes.
+    pub fn for_env(env: &EnvInfo) -> Self {
+        let id = env.id.to_ascii_lowercase();
+        let generic = Self {
+            alpha: 0.1,
+            alpha_schedule: ScheduleKind::Constant,
+            alpha_min: 0.01,
+            alpha_decay: 0.999,
+            gamma: 0.99,
+            epsilon: 1.0,
+            epsilon_schedule: ScheduleKind::Linear,
+            epsilon_min: 0.05,
+            epsilon_decay: 0.995,
+            decay_episodes: 800,
+            thesis_k: 25.0,
+            initial_q: 0.0,
+            buckets: Vec::new(),
+            bounds: Vec::new(),
+            episodes: 1_000,
+        };
+        if id.starts_with("taxi") {
+            Self {
+                alpha: 0.5,
+                epsilon_min: 0.01,
+                decay_episodes: 2_000,
+                episodes: 3_000,
+                ..generic
+            }
+        } else if id.starts_with("frozenlake") {
+            let big = id.contains("8x8") || env.observation_space.n_states().is_some_and(|n| n > 16);
+            let episodes = if big { 60_000 } else { 30_000 };
+            Self {
+                alpha: 0.1,
+                alpha_schedule: ScheduleKind::Linear,
+                alpha_min: 0.005,
+                epsilon_min: 0.01,
+                decay_episodes: (episodes * 4 / 5) as i64,
+                episodes,
+                ..generic
+            }
+        } else if let ObservationSpace::Box { low, .. } = &env.observation_space {
+            let dims = low.len();
+            let (buckets, bounds) = if id.starts_with("cartpole") && dims == 4 {
+                (
+                    discretize::CARTPOLE_BUCKETS.iter().map(|&b| b as i64).collect(),
+                    discretize::cartpole_bounds().iter().map(|&(_, hi)| hi).collect(),
+                )
+            } else {
+                (vec![6; dims], vec![1.0; dims])
+            };
+            Self {
+                alpha: 1.0,
+                alpha_schedule: ScheduleKind::Thesis,
+                alpha_min: 0.1,
+                gamma: 1.0,
+                epsilon_schedule: ScheduleKind::Thesis,
+                epsilon_min: 0.1,
+                buckets,
+                bounds,
+                episodes: 300,
+                ..generic
+            }
+        } else {
+            generic
+        }
+    }
+}
+
+/// The numbers of the last update, kept raw (building text every step would be slow).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LastUpdate {
+    state: usize,
+    action: usize,
+    reward: f64,
+    next_state: usize,
+    /// SARSA: the next action; Q-learning: the best next action.
+    next_action: Option<usize>,
+    next_value: f64,
+    old_q: f64,
+    new_q: f64,
+    alpha: f64,
+    gamma: f64,
+    terminated: bool,
+    truncated: bool,
+}
+
+/// Q-learning or SARSA on a table.
+pub struct TabularQ {
+    rule: Rule,
+    env_id: String,
+    n_actions: usize,
+    /// The observation dimension for continuous environments (0: discrete).
+    obs_dims: usize,
+    discretizer: Option<Discretizer>,
+    /// The values `--set help` shows as defaults (chosen by the environment).
+    defaults: Defaults,
+    hp: Defaults,
+    q: Vec<f64>,
+    episode: u64,
+    steps: u64,
+    epsilon_now: f64,
+    alpha_now: f64,
+    rng: Rng,
+    /// SARSA: the action already chosen for the next state.
+    pending: Option<(usize, usize)>,
+    max_abs_reward: f64,
+    last: Option<LastUpdate>,
+    ties: Vec<usize>,
+}
+
+impl TabularQ {
+    pub fn new(rule: Rule, env: &EnvInfo, seed: u64) -> Result<Self, MakeAgentError> {
+        let obs_dims = match &env.observation_space {
+            ObservationSpace::Discrete(_) => 0,
+            ObservationSpace::Box { low, .. } => low.len(),
+        };
+        if env.n_actions == 0 {
+            return Err(MakeAgentError::Unsupported {
+                kind: rule.kind().to_string(),
+                env: env.id.clone(),
+                why: "it has no actions".to_string(),
+            });
+        }
+        let hp = Defaults::for_env(env);
+        let mut agent = Self {
+            rule,
+            env_id: env.id.clone(),
+            n_actions: env.n_actions,
+            obs_dims,
+            discretizer: None,
+            defaults: hp.clone(),
+            hp,
+            q: Vec::new(),
+            episode: 0,
+            steps: 0,
+            epsilon_now: 0.0,
+            alpha_now: 0.0,
+            rng: seeding::stream(seed, "explore"),
+            pending: None,
+            max_abs_reward: env.max_abs_reward.unwrap_or(1.0).max(1e-12),
+            last: None,
+            ties: Vec::with_capacity(env.n_actions),
+        };
+        let n_states = match &env.observation_space {
+            ObservationSpace::Discrete(n) => *n,
+            ObservationSpace::Box { .. } => {
+                agent.rebuild_discretizer().map_err(|why| MakeAgentError::Unsupported {
+                    kind: rule.kind().to_string(),
+                    env: env.id.clone(),
+                    why,
+                })?;
+                agent.discretizer.as_ref().map_or(1, Discretizer::n_states)
+            }
+        };
+        agent.q = vec![agent.hp.initial_q; n_states * agent.n_actions];
+        agent.refresh_schedules();
+        Ok(agent)
+    }
+
+    fn rebuild_discretizer(&mut self) -> Result<(), String> {
+        let bounds = Discretizer::parse_bounds(&self.hp.bounds, self.obs_dims)?;
+        let buckets = self.hp.buckets.iter().map(|&b| b as usize).collect();
+        self.discretizer = Some(Discretizer::new(buckets, bounds)?);
+        Ok(())
+    }
+
+    pub fn rule(&self) -> Rule {
+        self.rule
+    }
+
+    pub fn n_states(&self) -> usize {
+        self.q.len() / self.n_actions
+    }
+
+    pub fn q_table(&self) -> &[f64] {
+        &self.q
+    }
+
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon_now
+    }
+
+    pub fn alpha(&self) -> f64 {
+        self.alpha_now
+    }
+
+    fn epsilon_schedule(&self) -> Schedule {
+        let h = &self.hp;
+        schedule(
+            h.epsilon_schedule,
+            h.epsilon,
+            h.epsilon_min,
+            h.epsilon_decay,
+            h.decay_episodes,
+            h.thesis_k,
+        )
+    }
+
+    fn alpha_schedule(&self) -> Schedule {
+        let h = &self.hp;
+        schedule(h.alpha_schedule, h.alpha, h.alpha_min, h.alpha_decay, h.decay_episodes, h.thesis_k)
+    }
+
+    fn refresh_schedules(&mut self) {
+        self.epsilon_now = self.epsilon_schedule().value(self.episode);
+        self.alpha_now = self.alpha_schedule().value(self.episode);
+    }
+
+    /// The table row of an observation.
+    pub fn state_of(&self, obs: &Obs) -> usize {
+        match (obs, &self.discretizer) {
+            (Obs::Discrete(s), _) => *s,
+            (Obs::Vector(v), Some(d)) => d.index(v.as_slice()),
+            (Obs::Vector(_), None) => 0,
+        }
+    }
+
+    fn row(&self, state: usize) -> &[f64] {
+        &self.q[state * self.n_actions..(state + 1) * self.n_actions]
+    }
+
+    fn max_q(&self, state: usize) -> (usize, f64) {
+        let row = self.row(state);
+        let mut best = 0;
+        for (a, &v) in row.iter().enumerate() {
+            if v > row[best] {
+                best = a;
+            }
+        }
+        (best, row[best])
+    }
+
+    /// A greedy action, exact ties broken uniformly from `rng`.
+    fn greedy_from(q: &[f64], ties: &mut Vec<usize>, rng: &mut Rng) -> usize {
+        let best = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        ties.clear();
+        ties.extend((0..q.len()).filter(|&a| q[a] == best));
+        match ties.len() {
+            0 => 0,
+            1 => ties[0],
+            n => ties[rng.random_range(0..n)],
+        }
+    }
+
+    fn epsilon_greedy(&mut self, state: usize) -> usize {
+        if self.rng.random::<f64>() < self.epsilon_now {
+            self.rng.random_range(0..self.n_actions)
+        } else {
+            let row = &self.q[state * self.n_actions..(state + 1) * self.n_actions];
+            Self::greedy_from(row, &mut self.ties, &mut self.rng)
+        }
+    }
+
+    /// `π(a|s)` of the ε-greedy policy (ties share the greedy mass).
+    pub fn action_probabilities(&self, state: usize) -> Vec<f64> {
+        let row = self.row(state);
+        let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let n_best = row.iter().filter(|&&v| v == best).count().max(1) as f64;
+        let explore = self.epsilon_now / self.n_actions as f64;
+        row.iter()
+            .map(|&v| explore + if v == best { (1.0 - self.epsilon_now) / n_best } else { 0.0 })
+            .collect()
+    }
+
+    fn divergence_bound(&self) -> f64 {
+        if self.hp.gamma < 1.0 {
+            100.0 * self.max_abs_reward / (1.0 - self.hp.gamma)
+        } else {
+            1e12 * self.max_abs_reward
+        }
+    }
+
+    fn specs(&self) -> Vec<ParamSpec> {
+        let unit = |name, doc, default: f64| ParamSpec {
+            name,
+            doc,
+            kind: ParamKind::Float {
+                min: 0.0,
+                max: 1.0,
+                log_scale: false,
+            },
+            default: ParamValue::Float(default),
+            live: true,
+        };
+        let choice = |name, doc, default: ScheduleKind| ParamSpec {
+            name,
+            doc,
+            kind: ParamKind::Choice(ScheduleKind::NAMES),
+            default: ParamValue::Choice(default.name().to_string()),
+            live: true,
+        };
+        let defaults = &self.defaults;
+        let mut specs = vec![
+            unit(
+                "alpha",
+                "learning rate α: how far an update moves Q(s,a) toward its target (the start value when alpha_schedule decays; default by env: Taxi 0.5, FrozenLake 0.1, CartPole 1 on the thesis schedule, others 0.1)",
+                defaults.alpha,
+            ),
+            choice(
+                "alpha_schedule",
+                "how α changes per episode: constant, linear (to alpha_min over decay_episodes), exponential (×alpha_decay), thesis (max(alpha_min, min(1, 1 − log10((episode+1)/thesis_k))))",
+                defaults.alpha_schedule,
+            ),
+            unit("alpha_min", "the floor α decays to", defaults.alpha_min),
+            unit("alpha_decay", "exponential α schedule: the factor per episode", defaults.alpha_decay),
+            unit(
+                "gamma",
+                "discount factor γ: how much a reward one step later counts (default 0.99; CartPole 1)",
+                defaults.gamma,
+            ),
+            unit(
+                "epsilon",
+                "exploration rate ε: the chance of a uniformly random action (the start value when epsilon_schedule decays)",
+                defaults.epsilon,
+            ),
+            choice(
+                "epsilon_schedule",
+                "how ε changes per episode: constant, linear (to epsilon_min over decay_episodes), exponential (×epsilon_decay), thesis (max(epsilon_min, min(1, 1 − log10((episode+1)/thesis_k))))",
+                defaults.epsilon_schedule,
+            ),
+            unit(
+                "epsilon_min",
+                "the floor ε decays to (default by env: Taxi and FrozenLake 0.01, CartPole 0.1, others 0.05)",
+                defaults.epsilon_min,
+            ),
+            unit("epsilon_decay", "exponential ε schedule: the factor per episode", defaults.epsilon_decay),
+            ParamSpec {
+                name: "decay_episodes",
+                doc: "linear schedules: episodes from the start value to the floor (default by env: Taxi 2000, FrozenLake 4/5 of its budget, others 800)",
+                kind: ParamKind::Int {
+                    min: 1,
+                    max: 1_000_000_000,
+                },
+                default: ParamValue::Int(defaults.decay_episodes),
+                live: true,
+            },
+            ParamSpec {
+                name: "thesis_k",
+                doc: "thesis schedules: the divisor k (the value stays 1 until episode k/10 − 1 and reaches 0 at episode 10k)",
+                kind: ParamKind::Float {
+                    min: 1e-3,
+                    max: 1e9,
+                    log_scale: true,
+                },
+                default: ParamValue::Float(defaults.thesis_k),
+                live: true,
+            },
+            ParamSpec {
+                name: "initial_q",
+                doc: "the value every Q(s,a) starts at (optimism above the true values drives exploration); changing it restarts the agent",
+                kind: ParamKind::Float {
+                    min: -1e6,
+                    max: 1e6,
+                    log_scale: false,
+                },
+                default: ParamValue::Float(defaults.initial_q),
+                live: false,
+            },
+        ];
+        if self.obs_dims > 0 {
+            let dims = self.obs_dims;
+            specs.push(ParamSpec {
+                name: "buckets",
+                doc: "buckets per observation dimension, comma-separated (CartPole default 1,1,6,12: x and x_dot ignored); restarts the agent",
+                kind: ParamKind::IntList {
+                    min: 1,
+                    max: 1000,
+                    min_len: dims,
+                    max_len: dims,
+                },
+                default: ParamValue::IntList(defaults.buckets.clone()),
+                live: false,
+            });
+            specs.push(ParamSpec {
+                name: "bounds",
+                doc: "the bucketed range per dimension: ±b each, or low,high pairs (CartPole default 2.4,0.5,12°,50°/s in radians); restarts the agent",
+                kind: ParamKind::FloatList {
+                    min_len: dims,
+                    max_len: 2 * dims,
+                },
+                default: ParamValue::FloatList(defaults.bounds.clone()),
+                live: false,
+            });
+        }
+        specs
+    }
+
+    fn values(&self) -> Vec<(&'static str, ParamValue)> {
+        let h = &self.hp;
+        let mut values = vec![
+            ("alpha", ParamValue::Float(h.alpha)),
+            ("alpha_schedule", ParamValue::Choice(h.alpha_schedule.name().to_string())),
+            ("alpha_min", ParamValue::Float(h.alpha_min)),
+            ("alpha_decay", ParamValue::Float(h.alpha_decay)),
+            ("gamma", ParamValue::Float(h.gamma)),
+            ("epsilon", ParamValue::Float(h.epsilon)),
+            ("epsilon_schedule", ParamValue::Choice(h.epsilon_schedule.name().to_string())),
+            ("epsilon_min", ParamValue::Float(h.epsilon_min)),
+            ("epsilon_decay", ParamValue::Float(h.epsilon_decay)),
+            ("decay_episodes", ParamValue::Int(h.decay_episodes)),
+            ("thesis_k", ParamValue::Float(h.thesis_k)),
+            ("initial_q", ParamValue::Float(h.initial_q)),
+        ];
+        if self.obs_dims > 0 {
+            values.push(("buckets", ParamValue::IntList(h.buckets.clone())));
+            values.push(("bounds", ParamValue::FloatList(h.bounds.clone())));
+        }
+        values
+    }
+
+    fn apply(&mut self, name: &str, value: ParamValue) -> Result<ParamEffect, ParamError> {
+        let float = value.as_f64().unwrap_or(0.0);
+        let kind = |v: &ParamValue| match v {
+            ParamValue::Choice(s) => ScheduleKind::parse(s).unwrap_or(ScheduleKind::Constant),
+            _ => ScheduleKind::Constant,
+        };
+        let h = &mut self.hp;
+        match name {
+            "alpha" => h.alpha = float,
+            "alpha_schedule" => h.alpha_schedule = kind(&value),
+            "alpha_min" => h.alpha_min = float,
+            "alpha_decay" => h.alpha_decay = float,
+            "gamma" => h.gamma = float,
+            "epsilon" => h.epsilon = float,
+            "epsilon_schedule" => h.epsilon_schedule = kind(&value),
+            "epsilon_min" => h.epsilon_min = float,
+            "epsilon_decay" => h.epsilon_decay = float,
+            "decay_episodes" => h.decay_episodes = float as i64,
+            "thesis_k" => h.thesis_k = float,
+            "initial_q" => {
+                h.initial_q = float;
+                self.reset_table();
+                return Ok(ParamEffect::Restart);
+            }
+            "buckets" | "bounds" => {
+                let old = (h.buckets.clone(), h.bounds.clone());
+                match (name, value) {
+                    ("buckets", ParamValue::IntList(b)) => h.buckets = b,
+                    (_, ParamValue::FloatList(b)) => h.bounds = b,
+                    _ => {}
+                }
+                let text = if name == "buckets" {
+                    ParamValue::IntList(self.hp.buckets.clone()).to_string()
+                } else {
+                    ParamValue::FloatList(self.hp.bounds.clone()).to_string()
+                };
+                if let Err(why) = self.rebuild_discretizer() {
+                    (self.hp.buckets, self.hp.bounds) = old;
+                    self.rebuild_discretizer().ok();
+                    return Err(ParamError::Invalid {
+                        name: name.to_string(),
+                        value: text,
+                        expected: why,
+                    });
+                }
+                self.reset_table();
+                return Ok(ParamEffect::Restart);
+            }
+            _ => unreachable!("names are checked against the specs first"),
+        }
+        self.refresh_schedules();
+        Ok(ParamEffect::Live)
+    }
+
+    fn reset_table(&mut self) {
+        let n_states = self.discretizer.as_ref().map_or(self.n_states(), Discretizer::n_states);
+        self.q = vec![self.hp.initial_q; n_states * self.n_actions];
+        self.pending = None;
+        self.last = None;
+    }
+
+    /// Restores an agent saved by [`Agent::save`].
+    pub fn load(rule: Rule, json: &serde_json::Value, env: &EnvInfo) -> Result<Self, String> {
+        let mut agent = Self::new(rule, env, 0).map_err(|e| e.to_string())?;
+        let saved_env = json["env"]["id"].as_str().unwrap_or_default();
+        if !saved_env.eq_ignore_ascii_case(&env.id) {
+            return Err(format!(
+                "the file holds a {} agent trained on `{saved_env}`, not `{}`",
+                rule.kind(),
+                env.id
+            ));
+        }
+        let params = json["params"].as_object().ok_or("it has no `params` object")?;
+        let specs = agent.specs();
+        // Shape parameters first, so the table is sized before it is filled.
+        for name in ["buckets", "bounds"].into_iter().chain(specs.iter().map(|s| s.name)) {
+            if let Some(value) = params.get(name) {
+                agent.set_param(name, &param_text(value)).map_err(|e| e.to_string())?;
+            }
+        }
+        let q = json["q"].as_array().ok_or("it has no `q` table")?;
+        if q.len() != agent.q.len() {
+            return Err(format!(
+                "its Q table has {} entries; this environment and its settings need {}",
+                q.len(),
+                agent.q.len()
+            ));
+        }
+        for (cell, value) in agent.q.iter_mut().zip(q) {
+            *cell = value
+                .as_f64()
+                .filter(|v| v.is_finite())
+                .ok_or("its Q table holds something that is not a finite number")?;
+        }
+        agent.episode = json["episode"].as_u64().ok_or("it has no `episode` count")?;
+        agent.steps = json["steps"].as_u64().ok_or("it has no `steps` count")?;
+        agent.rng = rng_from_json(&json["rng"])?;
+        agent.pending = match &json["pending"] {
+            serde_json::Value::Null => None,
+            p => {
+                let s = p[0].as_u64().ok_or("bad `pending`")? as usize;
+                let a = p[1].as_u64().ok_or("bad `pending`")? as usize;
+                if s >= agent.n_states() || a >= agent.n_actions {
+                    return Err("`pending` is out of range".to_string());
+                }
+                Some((s, a))
+            }
+        };
+        agent.refresh_schedules();
+        Ok(agent)
+    }
+}
+
+/// Builds a schedule from the agent's hyperparameters.
+fn schedule(kind: ScheduleKind, start: f64, min: f64, decay: f64, episodes: i64, k: f64) -> Schedule {
+    match kind {
+        ScheduleKind::Constant => Schedule::constant(start),
+        ScheduleKind::Linear => Schedule::linear(start, min, episodes as f64),
+        ScheduleKind::Exponential => Schedule::exponential(start, min, decay),
+        ScheduleKind::Thesis => Schedule::thesis(min, k),
+    }
+}
+
+/// A saved parameter value as the text `set_param` parses.
+fn param_text(value: &serde_json::Value) -> String {
+    match value {
+        serde_json::Value::String(s) => s.clone(),
+        serde_json::Value::Array(items) => items.iter().map(param_text).collect::<Vec<_>>().join(","),
+        other => other.to_string(),
+    }
+}
+
+/// The full state of a ChaCha8 stream: seed, stream id and position.
+pub fn rng_to_json(rng: &Rng) -> serde_json::Value {
+    let seed: String = rng.get_seed().iter().map(|b| format!("{b:02x}")).collect();
+    serde_json::json!({
+        "seed": seed,
+        "stream": rng.get_stream().to_string(),
+        "word_pos": rng.get_word_pos().to_string(),
+    })
+}
+
+/// The inverse of [`rng_to_json`].
+pub fn rng_from_json(json: &serde_json::Value) -> Result<Rng, String> {
+    let bad = || "its random-stream state (`rng`) is damaged".to_string();
+    let hex = json["seed"].as_str().ok_or_else(bad)?;
+    if hex.len() != 64 {
+        return Err(bad());
+    }
+    let mut seed = [0u8; 32];
+    for (i, byte) in seed.iter_mut().enumerate() {
+        *byte = u8::from_str_radix(hex.get(2 * i..2 * i + 2).ok_or_else(bad)?, 16).map_err(|_| bad())?;
+    }
+    let stream: u64 = json["stream"].as_str().and_then(|s| s.parse().ok()).ok_or_else(bad)?;
+    let word_pos: u128 = json["word_pos"].as_str().and_then(|s| s.parse().ok()).ok_or_else(bad)?;
+    let mut rng = Rng::from_seed(seed);
+    rng.set_stream(stream);
+    rng.set_word_pos(word_pos);
+    Ok(rng)
+}
+
+impl Agent for TabularQ {
+    fn kind(&self) -> &'static str {
+        self.rule.kind()
+    }
+
+    fn act(&mut self, obs: &Obs) -> usize {
+        let state = self.state_of(obs);
+        if let Some((s, a)) = self.pending.take()
+            && s == state
+        {
+            return a;
+        }
+        self.epsilon_greedy(state)
+    }
+
+    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
+        let state = self.state_of(obs);
+        let row = &self.q[state * self.n_actions..(state + 1) * self.n_actions];
+        Self::greedy_from(row, &mut self.ties, rng)
+    }
+
+    fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
+        let s = self.state_of(&e.obs);
+        let s_next = self.state_of(&e.next_obs);
+        let (next_action, next_value) = if e.terminated {
+            (None, 0.0)
+        } else {
+            match self.rule {
+                Rule::QLearning => {
+                    let (a, v) = self.max_q(s_next);
+                    (Some(a), v)
+                }
+                Rule::Sarsa => {
+                    let a = self.epsilon_greedy(s_next);
+                    (Some(a), self.q[s_next * self.n_actions + a])
+                }
+            }
+        };
+        // SARSA acts with the a' it learned from, unless the episode ends here.
+        self.pending = match (self.rule, next_action) {
+            (Rule::Sarsa, Some(a)) if !e.done() => Some((s_next, a)),
+            _ => None,
+        };
+        let cell = s * self.n_actions + e.action;
+        let old_q = self.q[cell];
+        let target = e.reward + self.hp.gamma * next_value;
+        let td_error = target - old_q;
+        let new_q = old_q + self.alpha_now * td_error;
+        self.q[cell] = new_q;
+        self.steps += 1;
+        self.last = Some(LastUpdate {
+            state: s,
+            action: e.action,
+            reward: e.reward,
+            next_state: s_next,
+            next_action,
+            next_value,
+            old_q,
+            new_q,
+            alpha: self.alpha_now,
+            gamma: self.hp.gamma,
+            terminated: e.terminated,
+            truncated: e.truncated,
+        });
+        if !new_q.is_finite() || new_q.abs() > self.divergence_bound() {
+            return Err(Diverged {
+                step: self.steps,
+                what: format!(
+                    "|Q| reached {:.3e}, beyond {:.3e} (100·max|r|/(1−γ))",
+                    new_q.abs(),
+                    self.divergence_bound()
+                ),
+                advice: "alpha".to_string(),
+            });
+        }
+        Ok(Learned {
+            td_error: Some(td_error),
+            loss: None,
+        })
+    }
+
+    fn end_episode(&mut self) {
+        self.episode += 1;
+        self.pending = None;
+        self.refresh_schedules();
+    }
+
+    fn param_specs(&self) -> Vec<ParamSpec> {
+        self.specs()
+    }
+
+    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
+        self.values()
+    }
+
+    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
+        let specs = self.specs();
+        let spec = params::find(self.rule.kind(), &specs, name)?;
+        let parsed = spec.parse(value)?;
+        if name == "bounds"
+            && let ParamValue::FloatList(b) = &parsed
+            && let Err(expected) = Discretizer::parse_bounds(b, self.obs_dims)
+        {
+            return Err(ParamError::Invalid {
+                name: name.to_string(),
+                value: value.to_string(),
+                expected,
+            });
+        }
+        self.apply(name, parsed)
+    }
+
+    fn inspect(&mut self, obs: &Obs) -> AgentView {
+        let state = self.state_of(obs);
+        AgentView {
+            q_values: Some(self.row(state).to_vec()),
+            probabilities: Some(self.action_probabilities(state)),
+            q_table: Some(self.q.clone()),
+            scalars: vec![
+                ("epsilon", self.epsilon_now),
+                ("alpha", self.alpha_now),
+                ("gamma", self.hp.gamma),
+            ],
+        }
+    }
+
+    fn explain_last_update(&self) -> Option<Explanation> {
+        let u = self.last?;
+        let target = u.reward + u.gamma * u.next_value;
+        let (formula, next_symbol, next_meaning) = match self.rule {
+            Rule::QLearning => (
+                "Q(s,a) ← Q(s,a) + α·[r + γ·max_a' Q(s',a') − Q(s,a)]",
+                "max_a' Q(s',a')",
+                "the best value in the next state",
+            ),
+            Rule::Sarsa => (
+                "Q(s,a) ← Q(s,a) + α·[r + γ·Q(s',a') − Q(s,a)]",
+                "Q(s',a')",
+                "the value of the next action the agent will take",
+            ),
+        };
+        let term = |symbol: &str, meaning: &str, value: f64| Term {
+            symbol: symbol.to_string(),
+            meaning: meaning.to_string(),
+            value,
+        };
+        let mut terms = vec![
+            term("s", "the state", u.state as f64),
+            term("a", "the action taken", u.action as f64),
+            term("Q(s,a)", "the old estimate", u.old_q),
+            term("α", "the learning rate", u.alpha),
+            term("r", "the reward", u.reward),
+            term("γ", "the discount", u.gamma),
+            term("s'", "the next state", u.next_state as f64),
+        ];
+        if let (Rule::Sarsa, Some(a)) = (self.rule, u.next_action) {
+            terms.push(term("a'", "the next action (ε-greedy)", a as f64));
+        }
+        terms.push(term(next_symbol, next_meaning, u.next_value));
+        terms.push(term("r + γ·…", "the target", target));
+        terms.push(term("δ", "the TD error: target − Q(s,a)", target - u.old_q));
+        terms.push(term("Q(s,a)'", "the new estimate", u.new_q));
+        let mut cells_read = vec![(u.state, u.action)];
+        if !u.terminated {
+            match self.rule {
+                Rule::QLearning => cells_read.extend((0..self.n_actions).map(|a| (u.next_state, a))),
+                Rule::Sarsa => cells_read.extend(u.next_action.map(|a| (u.next_state, a))),
+            }
+        }
+        let mut notes = Vec::new();
+        if u.terminated {
+            notes.push("terminal: no bootstrap, the target is r alone".to_string());
+        } else if u.truncated {
+            notes.push("truncated by the time limit: s' is not terminal, so the target still bootstraps".to_string());
+        }
+        let fmt = |x: f64| {
+            let text = format!("{x:.4}");
+            let text = text.trim_end_matches('0').trim_end_matches('.');
+            if text == "-0" { "0".to_string() } else { text.to_string() }
+        };
+        let substituted = format!(
+            "{} ← {} + {}·[{} + {}·{} − {}]",
+            fmt(u.new_q),
+            fmt(u.old_q),
+            fmt(u.alpha),
+            fmt(u.reward),
+            fmt(u.gamma),
+            fmt(u.next_value),
+            fmt(u.old_q)
+        );
+        Some(Explanation {
+            formula: formula.to_string(),
+            terms,
+            substituted,
+            cells_read,
+            cell_written: Some((u.state, u.action)),
+            notes,
+        })
+    }
+
+    fn episode_report(&self) -> Vec<(&'static str, f64)> {
+        vec![("epsilon", self.epsilon_now), ("alpha", self.alpha_now)]
+    }
+
+    fn default_budget(&self) -> Option<TrainingBudget> {
+        Some(TrainingBudget::Episodes(self.hp.episodes))
+    }
+
+    fn save(&self) -> serde_json::Value {
+        let params: serde_json::Map<String, serde_json::Value> = self
+            .values()
+            .into_iter()
+            .map(|(name, value)| (name.to_string(), value.to_json()))
+            .collect();
+        serde_json::json!({
+            "format": "rltutor-agent",
+            "version": 1,
+            "kind": self.rule.kind(),
+            "env": {"id": self.env_id, "n_states": self.n_states(), "n_actions": self.n_actions},
+            "params": params,
+            "q": self.q,
+            "episode": self.episode,
+            "steps": self.steps,
+            "rng": rng_to_json(&self.rng),
+            "pending": self.pending.map(|(s, a)| serde_json::json!([s, a])),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn info(n_states: usize, n_actions: usize) -> EnvInfo {
+        EnvInfo {
+            id: "Test-v0".to_string(),
+            observation_space: ObservationSpace::Discrete(n_states),
+            n_actions,
+            max_abs_reward: Some(1.0),
+        }
+    }
+
+    fn step(s: usize, a: usize, r: f64, s2: usize, terminated: bool) -> Experience {
+        Experience {
+            obs: Obs::Discrete(s),
+            action: a,
+            reward: r,
+            next_obs: Obs::Discrete(s2),
+            terminated,
+            truncated: false,
+        }
+    }
+
+    #[test]
+    fn q_learning_update_has_its_numbers() {
+        let mut agent = TabularQ::new(Rule::QLearning, &info(3, 2), 1).unwrap();
+        agent.set_param("alpha", "0.5").unwrap();
+        agent.set_param("gamma", "0.9").unwrap();
+        agent.q[2 * 2 + 1] = 2.0; // Q(2,1) = 2
+        let learned = agent.observe(&step(0, 1, 1.0, 2, false)).unwrap();
+        // target 1 + 0.9·2 = 2.8; δ = 2.8; Q(0,1) = 1.4
+        assert!((learned.td_error.unwrap() - 2.8).abs() < 1e-12);
+        assert!((agent.q[1] - 1.4).abs() < 1e-12);
+        let e = agent.explain_last_update().unwrap();
+        assert_eq!(e.cell_written, Some((0, 1)));
+        assert_eq!(e.cells_read, vec![(0, 1), (2, 0), (2, 1)]);
+        assert_eq!(e.substituted, "1.4 ← 0 + 0.5·[1 + 0.9·2 − 0]");
+        assert!(e.formula.contains("max_a'"));
+    }
+
+    #[test]
+    fn terminated_steps_do_not_bootstrap() {
+        let mut agent = TabularQ::new(Rule::QLearning, &info(2, 2), 1).unwrap();
+        agent.set_param("alpha", "1").unwrap();
+        agent.q[2] = 100.0;
+        agent.observe(&step(0, 0, 1.0, 1, true)).unwrap();
+        assert_eq!(agent.q[0], 1.0);
+        let e = agent.explain_last_update().unwrap();
+        assert_eq!(e.cells_read, vec![(0, 0)]);
+        assert!(e.notes[0].contains("terminal"));
+    }
+
+    #[test]
+    fn sarsa_learns_from_the_action_it_then_takes() {
+        let mut agent = TabularQ::new(Rule::Sarsa, &info(3, 2), 4).unwrap();
+        agent.set_param("alpha", "1").unwrap();
+        agent.set_param("gamma", "1").unwrap();
+        agent.set_param("epsilon", "1").unwrap();
+        agent.set_param("epsilon_schedule", "constant").unwrap();
+        agent.q[2 * 2] = 5.0;
+        agent.q[2 * 2 + 1] = -5.0;
+        agent.observe(&step(0, 0, 0.0, 2, false)).unwrap();
+        let u = agent.last.unwrap();
+        let a_next = u.next_action.unwrap();
+        assert_eq!(agent.q[0], agent.q[2 * 2 + a_next]);
+        assert_eq!(agent.act(&Obs::Discrete(2)), a_next);
+    }
+
+    #[test]
+    fn all_zero_greedy_ties_are_broken_at_random() {
+        let mut agent = TabularQ::new(Rule::QLearning, &info(1, 4), 9).unwrap();
+        agent.set_param("epsilon", "0").unwrap();
+        agent.set_param("epsilon_schedule", "constant").unwrap();
+        let mut seen = [false; 4];
+        for _ in 0..200 {
+            seen[agent.act(&Obs::Discrete(0))] = true;
+        }
+        assert_eq!(seen, [true; 4]);
+        agent.q[2] = 1.0;
+        assert!((0..50).all(|_| agent.act(&Obs::Discrete(0)) == 2));
+        assert_eq!(agent.action_probabilities(0), vec![0.0, 0.0, 1.0, 0.0]);
+    }
+
+    #[test]
+    fn epsilon_greedy_probabilities_share_the_greedy_mass() {
+        let mut agent = TabularQ::new(Rule::QLearning, &info(1, 4), 9).unwrap();
+        agent.set_param("epsilon", "0.4").unwrap();
+        agent.set_param("epsilon_schedule", "constant").unwrap();
+        agent.q[1] = 1.0;
+        agent.q[3] = 1.0;
+        let p = agent.action_probabilities(0);
+        assert_eq!(p, vec![0.1, 0.4, 0.1, 0.4]);
+    }
+
+    #[test]
+    fn bad_values_name_the_value_and_the_range() {
+        let mut agent = TabularQ::new(Rule::QLearning, &info(2, 2), 1).unwrap();
+        let e = agent.set_param("gamma", "1.5").unwrap_err();
+        assert_eq!(e.to_string(), "gamma must be a number in [0, 1], got `1.5`");
+        let e = agent.set_param("gama", "0.5").unwrap_err().to_string();
+        assert!(e.contains("did you mean `gamma`"), "{e}");
+    }
+
+    #[test]
+    fn saved_agents_continue_exactly() {
+        let mut agent = TabularQ::new(Rule::Sarsa, &info(4, 3), 7).unwrap();
+        for i in 0..50 {
+            let s = i % 4;
+            let a = agent.act(&Obs::Discrete(s));
+            agent.observe(&step(s, a, (i % 3) as f64 - 1.0, (s + 1) % 4, i % 7 == 0)).unwrap();
+            if i % 7 == 0 {
+                agent.end_episode();
+            }
+        }
+        let saved = agent.save();
+        let text = serde_json::to_string(&saved).unwrap();
+        let mut loaded = TabularQ::load(Rule::Sarsa, &serde_json::from_str(&text).unwrap(), &info(4, 3)).unwrap();
+        assert_eq!(loaded.q, agent.q);
+        for i in 0..100 {
+            let s = i % 4;
+            let (a, b) = (agent.act(&Obs::Discrete(s)), loaded.act(&Obs::Discrete(s)));
+            assert_eq!(a, b);
+            let e = step(s, a, 1.0, (s + 3) % 4, i % 5 == 0);
+            assert_eq!(agent.observe(&e), loaded.observe(&e));
+        }
+        assert_eq!(agent.save(), loaded.save());
+    }
+
+    #[test]
+    fn continuous_observations_are_bucketed() {
+        let env = EnvInfo {
+            id: "CartPole-v0".to_string(),
+            observation_space: ObservationSpace::Box {
+                low: vec![-4.8, f64::NEG_INFINITY, -0.42, f64::NEG_INFINITY],
+                high: vec![4.8, f64::INFINITY, 0.42, f64::INFINITY],
+            },
+            n_actions: 2,
+            max_abs_reward: Some(1.0),
+        };
+        let mut agent = TabularQ::new(Rule::QLearning, &env, 0).unwrap();
+        assert_eq!(agent.n_states(), 72);
+        agent.set_param("buckets", "1,1,3,3").unwrap();
+        assert_eq!(agent.n_states(), 9);
+        assert!(agent.set_param("bounds", "1,2,3").is_err());
+        assert_eq!(agent.state_of(&Obs::vector(&[0.0, 0.0, 0.0, 0.0])), 4);
+    }
+}
