@@ -153,7 +153,10 @@ pub struct RunArgs {
     /// random, q-learning, sarsa, dqn or reinforce.
     #[arg(long)]
     pub agent: Option<String>,
-    /// Train for this many episodes.
+    /// Train for this many episodes. Without --episodes or --steps the agent's default
+    /// budget for the environment is used: q-learning/sarsa train Taxi-v3 3000 episodes,
+    /// FrozenLake-v1 30000 (8x8: 60000), CartPole 300, others 1000; agents without a
+    /// default train 500 episodes. `--load FILE --episodes 0` only evaluates.
     #[arg(long, conflicts_with = "steps", allow_hyphen_values = true)]
     pub episodes: Option<String>,
     /// Train for this many environment steps.

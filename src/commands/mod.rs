@@ -1,6 +1,9 @@
 //! The subcommands' implementations. Each returns `Err(Failure)` for a user's mistake
 //! (exit 2) or a failed check (exit 1); `main` prints the message and exits.
 
+pub mod run;
+pub mod solve;
+
 use crate::cli::{Cli, Command};
 use std::process::ExitCode;
 
@@ -55,13 +58,14 @@ pub fn parse_pairs(flag: &str, items: &[String]) -> Result<Vec<(String, String)>
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), Failure> {
+    let ascii = cli.ascii;
     match cli.command {
         None => Err(Failure::bad(
             "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
         )),
-        Some(Command::Env(_)) | Some(Command::Solve(_)) | Some(Command::Run(_)) => {
-            Err(Failure::bad("this command is not built yet"))
-        }
+        Some(Command::Solve(args)) => solve::run(args, ascii),
+        Some(Command::Run(args)) => run::run(args),
+        Some(Command::Env(_)) => Err(Failure::bad("this command is not built yet")),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }

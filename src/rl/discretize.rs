@@ -37,7 +37,10 @@ impl Discretizer {
         if let Some(i) = buckets.iter().position(|&b| b == 0) {
             return Err(format!("dimension {i} has 0 buckets: each needs at least 1"));
         }
-        if let Some(i) = bounds.iter().position(|(lo, hi)| !(lo < hi && lo.is_finite() && hi.is_finite())) {
+        if let Some(i) = bounds
+            .iter()
+            .position(|(lo, hi)| !(lo < hi && lo.is_finite() && hi.is_finite()))
+        {
             return Err(format!(
                 "dimension {i} has bounds {} .. {}: the low bound must be below the high one, both finite",
                 bounds[i].0, bounds[i].1
@@ -47,7 +50,11 @@ impl Discretizer {
         if states.is_none_or(|n| n > 10_000_000) {
             return Err(format!(
                 "{} buckets make too many states for a table (at most 10,000,000)",
-                buckets.iter().map(|b| b.to_string()).collect::<Vec<_>>().join("×")
+                buckets
+                    .iter()
+                    .map(|b| b.to_string())
+                    .collect::<Vec<_>>()
+                    .join("×")
             ));
         }
         Ok(Self { buckets, bounds })
@@ -98,10 +105,9 @@ impl Discretizer {
 
     /// The state index of an observation (dimensions beyond the configured ones are ignored).
     pub fn index(&self, obs: &[f64]) -> usize {
-        self.buckets
-            .iter()
-            .enumerate()
-            .fold(0, |index, (dim, &n)| index * n + self.bucket_of(dim, obs.get(dim).copied().unwrap_or(0.0)))
+        self.buckets.iter().enumerate().fold(0, |index, (dim, &n)| {
+            index * n + self.bucket_of(dim, obs.get(dim).copied().unwrap_or(0.0))
+        })
     }
 }
 
@@ -133,7 +139,10 @@ mod tests {
         assert!(Discretizer::new(vec![1, 2], vec![(0.0, 1.0)]).is_err());
         assert!(Discretizer::new(vec![0], vec![(0.0, 1.0)]).is_err());
         assert!(Discretizer::new(vec![3], vec![(1.0, 0.0)]).is_err());
-        assert_eq!(Discretizer::parse_bounds(&[1.0, 2.0], 2).unwrap(), vec![(-1.0, 1.0), (-2.0, 2.0)]);
+        assert_eq!(
+            Discretizer::parse_bounds(&[1.0, 2.0], 2).unwrap(),
+            vec![(-1.0, 1.0), (-2.0, 2.0)]
+        );
         assert!(Discretizer::parse_bounds(&[1.0, 2.0, 3.0], 2).is_err());
     }
 

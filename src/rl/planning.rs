@@ -111,7 +111,10 @@ impl Policy {
             Policy::Uniform => Ok(()),
             Policy::Deterministic(actions) => {
                 if actions.len() != n_states {
-                    return Err(format!("the policy has {} states, the model {n_states}", actions.len()));
+                    return Err(format!(
+                        "the policy has {} states, the model {n_states}",
+                        actions.len()
+                    ));
                 }
                 match actions.iter().position(|&a| a >= n_actions) {
                     Some(s) => Err(format!(
@@ -123,11 +126,16 @@ impl Policy {
             }
             Policy::Stochastic(probs) => {
                 if probs.len() != n_states {
-                    return Err(format!("the policy has {} states, the model {n_states}", probs.len()));
+                    return Err(format!(
+                        "the policy has {} states, the model {n_states}",
+                        probs.len()
+                    ));
                 }
                 for (s, row) in probs.iter().enumerate() {
                     let sum: f64 = row.iter().sum();
-                    if row.len() != n_actions || row.iter().any(|p| !(0.0..=1.0).contains(p)) || (sum - 1.0).abs() > 1e-9
+                    if row.len() != n_actions
+                        || row.iter().any(|p| !(0.0..=1.0).contains(p))
+                        || (sum - 1.0).abs() > 1e-9
                     {
                         return Err(format!(
                             "the policy's probabilities in state {s} must be {n_actions} numbers in [0, 1] summing to 1"
@@ -575,10 +583,10 @@ mod tests {
     fn evaluation_of_a_policy_that_never_ends_diverges_at_gamma_one() {
         // Always left, −1 per step: never reaches the end.
         let model = TabularModel::new(
-            vec![vec![vec![t(1.0, 0, -1.0, false)], vec![t(1.0, 1, 0.0, true)]], vec![
-                vec![t(1.0, 1, 0.0, true)],
-                vec![t(1.0, 1, 0.0, true)],
-            ]],
+            vec![
+                vec![vec![t(1.0, 0, -1.0, false)], vec![t(1.0, 1, 0.0, true)]],
+                vec![vec![t(1.0, 1, 0.0, true)], vec![t(1.0, 1, 0.0, true)]],
+            ],
             vec![(0, 1.0)],
         );
         let mut planner = Planner::new(

@@ -38,6 +38,17 @@ impl Metrics {
         })
     }
 
+    /// The mean return of the `window` episodes up to and including the `n`-th (1-based;
+    /// fewer at the start), `None` for `n = 0` or beyond the episodes recorded.
+    pub fn moving_average_at(&self, n: usize, window: usize) -> Option<f64> {
+        if n == 0 || n > self.episodes.len() || window == 0 {
+            return None;
+        }
+        let from = n.saturating_sub(window);
+        let slice = &self.episodes[from..n];
+        Some(slice.iter().map(|e| e.ret).sum::<f64>() / slice.len() as f64)
+    }
+
     /// The mean return over the last 100 episodes, Gymnasium's "solved" measure.
     pub fn mean_return_100(&self) -> Option<f64> {
         self.moving_average(100)
@@ -69,5 +80,36 @@ impl EvalResult {
             mean_length: lengths.iter().sum::<usize>() as f64 / n,
             returns,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn record(episode: usize, ret: f64) -> EpisodeRecord {
+        EpisodeRecord {
+            episode,
+            ret,
+            length: 1,
+            success: false,
+            mean_abs_td_error: None,
+            mean_loss: None,
+            report: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn moving_averages_cover_the_window_ending_at_an_episode() {
+        let mut m = Metrics::default();
+        for i in 1..=5 {
+            m.push(record(i, i as f64));
+        }
+        assert_eq!(m.moving_average_at(0, 3), None);
+        assert_eq!(m.moving_average_at(1, 3), Some(1.0));
+        assert_eq!(m.moving_average_at(4, 3), Some(3.0));
+        assert_eq!(m.moving_average_at(5, 100), Some(3.0));
+        assert_eq!(m.moving_average_at(6, 3), None);
+        assert_eq!(m.moving_average(2), Some(4.5));
     }
 }

@@ -4,12 +4,17 @@
 
 pub mod metrics;
 
-use crate::rl::agents::{self, Agent, Diverged, EnvInfo, Experience, MakeAgentError, ParamEffect};
+use crate::rl::agents::{
+    self, Agent, Diverged, EnvInfo, Experience, MakeAgentError, ParamEffect, TrainingBudget,
+};
 use crate::rl::env::{Env, EnvError, Obs, Step};
 use crate::rl::envs;
 use crate::rl::params::ParamError;
 use crate::rl::seeding;
 pub use metrics::{EpisodeRecord, EvalResult, Metrics};
+
+/// Episodes to train an agent that names no default budget of its own.
+pub const DEFAULT_EPISODES: usize = 500;
 
 /// What a session is made from. Same config, same numbers.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,16 +66,29 @@ pub struct Session {
 
 impl Session {
     pub fn new(config: SessionConfig) -> Result<Self, SessionError> {
-        let mut env = envs::make(&config.env_id, &config.env_args)?;
+        let env = envs::make(&config.env_id, &config.env_args)?;
         let agent = agents::make(
             &config.agent,
             &EnvInfo::of(env.as_ref()),
             &config.settings,
             config.seed,
         )?;
+        Ok(Self::from_parts(config, env, agent))
+    }
+
+    /// A session around an agent made elsewhere (e.g. loaded with [`agents::load`]);
+    /// the environment is made from the config and seeded as in [`Session::new`].
+    /// `config.settings` should be what was applied to the agent, so that
+    /// [`Session::reset_agent`] rebuilds a comparable one.
+    pub fn with_agent(config: SessionConfig, agent: Box<dyn Agent>) -> Result<Self, SessionError> {
+        let env = envs::make(&config.env_id, &config.env_args)?;
+        Ok(Self::from_parts(config, env, agent))
+    }
+
+    fn from_parts(config: SessionConfig, mut env: Box<dyn Env>, agent: Box<dyn Agent>) -> Self {
         // Gymnasium's habit: seed the first reset, then let the env's stream run on.
         let obs = env.reset(Some(seeding::derive_seed(config.seed, "env")));
-        Ok(Self {
+        Self {
             config,
             env,
             agent,
@@ -84,7 +102,15 @@ impl Session {
             metrics: Metrics::default(),
             diverged: None,
             last_step: None,
-        })
+        }
+    }
+
+    /// How long `rltutor run` trains when not told: the agent's own default for this
+    /// environment, else 500 episodes.
+    pub fn default_budget(&self) -> TrainingBudget {
+        self.agent
+            .default_budget()
+            .unwrap_or(TrainingBudget::Episodes(DEFAULT_EPISODES))
     }
 
     pub fn config(&self) -> &SessionConfig {

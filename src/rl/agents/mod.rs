@@ -237,8 +237,16 @@ pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, S
     let kind = json["kind"].as_str().ok_or("it names no agent `kind`")?;
     match kind {
         "random" => Ok(Box::new(random::RandomAgent::new(env, 0))),
-        "q-learning" => Ok(Box::new(q_learning::TabularQ::load(q_learning::Rule::QLearning, json, env)?)),
-        "sarsa" => Ok(Box::new(q_learning::TabularQ::load(q_learning::Rule::Sarsa, json, env)?)),
+        "q-learning" => Ok(Box::new(q_learning::TabularQ::load(
+            q_learning::Rule::QLearning,
+            json,
+            env,
+        )?)),
+        "sarsa" => Ok(Box::new(q_learning::TabularQ::load(
+            q_learning::Rule::Sarsa,
+            json,
+            env,
+        )?)),
         other => Err(format!(
             "it holds a `{other}` agent, which this rltutor cannot load; loadable agents: random, q-learning, sarsa"
         )),

@@ -221,11 +221,13 @@ impl TabularQ {
         let n_states = match &env.observation_space {
             ObservationSpace::Discrete(n) => *n,
             ObservationSpace::Box { .. } => {
-                agent.rebuild_discretizer().map_err(|why| MakeAgentError::Unsupported {
-                    kind: rule.kind().to_string(),
-                    env: env.id.clone(),
-                    why,
-                })?;
+                agent
+                    .rebuild_discretizer()
+                    .map_err(|why| MakeAgentError::Unsupported {
+                        kind: rule.kind().to_string(),
+                        env: env.id.clone(),
+                        why,
+                    })?;
                 agent.discretizer.as_ref().map_or(1, Discretizer::n_states)
             }
         };
@@ -275,7 +277,14 @@ impl TabularQ {
 
     fn alpha_schedule(&self) -> Schedule {
         let h = &self.hp;
-        schedule(h.alpha_schedule, h.alpha, h.alpha_min, h.alpha_decay, h.decay_episodes, h.thesis_k)
+        schedule(
+            h.alpha_schedule,
+            h.alpha,
+            h.alpha_min,
+            h.alpha_decay,
+            h.decay_episodes,
+            h.thesis_k,
+        )
     }
 
     fn refresh_schedules(&mut self) {
@@ -335,7 +344,14 @@ impl TabularQ {
         let n_best = row.iter().filter(|&&v| v == best).count().max(1) as f64;
         let explore = self.epsilon_now / self.n_actions as f64;
         row.iter()
-            .map(|&v| explore + if v == best { (1.0 - self.epsilon_now) / n_best } else { 0.0 })
+            .map(|&v| {
+                explore
+                    + if v == best {
+                        (1.0 - self.epsilon_now) / n_best
+                    } else {
+                        0.0
+                    }
+            })
             .collect()
     }
 
@@ -379,7 +395,11 @@ impl TabularQ {
                 defaults.alpha_schedule,
             ),
             unit("alpha_min", "the floor α decays to", defaults.alpha_min),
-            unit("alpha_decay", "exponential α schedule: the factor per episode", defaults.alpha_decay),
+            unit(
+                "alpha_decay",
+                "exponential α schedule: the factor per episode",
+                defaults.alpha_decay,
+            ),
             unit(
                 "gamma",
                 "discount factor γ: how much a reward one step later counts (default 0.99; CartPole 1)",
@@ -400,7 +420,11 @@ impl TabularQ {
                 "the floor ε decays to (default by env: Taxi and FrozenLake 0.01, CartPole 0.1, others 0.05)",
                 defaults.epsilon_min,
             ),
-            unit("epsilon_decay", "exponential ε schedule: the factor per episode", defaults.epsilon_decay),
+            unit(
+                "epsilon_decay",
+                "exponential ε schedule: the factor per episode",
+                defaults.epsilon_decay,
+            ),
             ParamSpec {
                 name: "decay_episodes",
                 doc: "linear schedules: episodes from the start value to the floor (default by env: Taxi 2000, FrozenLake 4/5 of its budget, others 800)",
@@ -466,12 +490,18 @@ impl TabularQ {
         let h = &self.hp;
         let mut values = vec![
             ("alpha", ParamValue::Float(h.alpha)),
-            ("alpha_schedule", ParamValue::Choice(h.alpha_schedule.name().to_string())),
+            (
+                "alpha_schedule",
+                ParamValue::Choice(h.alpha_schedule.name().to_string()),
+            ),
             ("alpha_min", ParamValue::Float(h.alpha_min)),
             ("alpha_decay", ParamValue::Float(h.alpha_decay)),
             ("gamma", ParamValue::Float(h.gamma)),
             ("epsilon", ParamValue::Float(h.epsilon)),
-            ("epsilon_schedule", ParamValue::Choice(h.epsilon_schedule.name().to_string())),
+            (
+                "epsilon_schedule",
+                ParamValue::Choice(h.epsilon_schedule.name().to_string()),
+            ),
             ("epsilon_min", ParamValue::Float(h.epsilon_min)),
             ("epsilon_decay", ParamValue::Float(h.epsilon_decay)),
             ("decay_episodes", ParamValue::Int(h.decay_episodes)),
@@ -540,7 +570,10 @@ impl TabularQ {
     }
 
     fn reset_table(&mut self) {
-        let n_states = self.discretizer.as_ref().map_or(self.n_states(), Discretizer::n_states);
+        let n_states = self
+            .discretizer
+            .as_ref()
+            .map_or(self.n_states(), Discretizer::n_states);
         self.q = vec![self.hp.initial_q; n_states * self.n_actions];
         self.pending = None;
         self.last = None;
@@ -560,9 +593,14 @@ impl TabularQ {
         let params = json["params"].as_object().ok_or("it has no `params` object")?;
         let specs = agent.specs();
         // Shape parameters first, so the table is sized before it is filled.
-        for name in ["buckets", "bounds"].into_iter().chain(specs.iter().map(|s| s.name)) {
+        for name in ["buckets", "bounds"]
+            .into_iter()
+            .chain(specs.iter().map(|s| s.name))
+        {
             if let Some(value) = params.get(name) {
-                agent.set_param(name, &param_text(value)).map_err(|e| e.to_string())?;
+                agent
+                    .set_param(name, &param_text(value))
+                    .map_err(|e| e.to_string())?;
             }
         }
         let q = json["q"].as_array().ok_or("it has no `q` table")?;
@@ -638,8 +676,14 @@ pub fn rng_from_json(json: &serde_json::Value) -> Result<Rng, String> {
     for (i, byte) in seed.iter_mut().enumerate() {
         *byte = u8::from_str_radix(hex.get(2 * i..2 * i + 2).ok_or_else(bad)?, 16).map_err(|_| bad())?;
     }
-    let stream: u64 = json["stream"].as_str().and_then(|s| s.parse().ok()).ok_or_else(bad)?;
-    let word_pos: u128 = json["word_pos"].as_str().and_then(|s| s.parse().ok()).ok_or_else(bad)?;
+    let stream: u64 = json["stream"]
+        .as_str()
+        .and_then(|s| s.parse().ok())
+        .ok_or_else(bad)?;
+    let word_pos: u128 = json["word_pos"]
+        .as_str()
+        .and_then(|s| s.parse().ok())
+        .ok_or_else(bad)?;
     let mut rng = Rng::from_seed(seed);
     rng.set_stream(stream);
     rng.set_word_pos(word_pos);
@@ -819,12 +863,18 @@ impl Agent for TabularQ {
         if u.terminated {
             notes.push("terminal: no bootstrap, the target is r alone".to_string());
         } else if u.truncated {
-            notes.push("truncated by the time limit: s' is not terminal, so the target still bootstraps".to_string());
+            notes.push(
+                "truncated by the time limit: s' is not terminal, so the target still bootstraps".to_string(),
+            );
         }
         let fmt = |x: f64| {
             let text = format!("{x:.4}");
             let text = text.trim_end_matches('0').trim_end_matches('.');
-            if text == "-0" { "0".to_string() } else { text.to_string() }
+            if text == "-0" {
+                "0".to_string()
+            } else {
+                text.to_string()
+            }
         };
         let substituted = format!(
             "{} ← {} + {}·[{} + {}·{} − {}]",
@@ -985,14 +1035,17 @@ mod tests {
         for i in 0..50 {
             let s = i % 4;
             let a = agent.act(&Obs::Discrete(s));
-            agent.observe(&step(s, a, (i % 3) as f64 - 1.0, (s + 1) % 4, i % 7 == 0)).unwrap();
+            agent
+                .observe(&step(s, a, (i % 3) as f64 - 1.0, (s + 1) % 4, i % 7 == 0))
+                .unwrap();
             if i % 7 == 0 {
                 agent.end_episode();
             }
         }
         let saved = agent.save();
         let text = serde_json::to_string(&saved).unwrap();
-        let mut loaded = TabularQ::load(Rule::Sarsa, &serde_json::from_str(&text).unwrap(), &info(4, 3)).unwrap();
+        let mut loaded =
+            TabularQ::load(Rule::Sarsa, &serde_json::from_str(&text).unwrap(), &info(4, 3)).unwrap();
         assert_eq!(loaded.q, agent.q);
         for i in 0..100 {
             let s = i % 4;

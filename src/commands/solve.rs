@@ -1,0 +1,174 @@
+//! `rltutor solve ENV --method M --gamma G [--theta T] [--policy uniform] [--json]`:
+//! dynamic programming on a tabular environment's transition table.
+//!
+//! `--json` prints `{"values":[…],"policy":[…],"sweeps":k}`; without it, a value grid
+//! with policy arrows for grid worlds and a table of states otherwise.
+
+use super::{Failure, parse_pairs};
+use crate::cli::SolveArgs;
+use crate::rl::env::{Cell, Env, Frame};
+use crate::rl::envs;
+use crate::rl::planning::{Method, Planner, Policy, SweepReport};
+use std::io::Write;
+
+/// The default stopping threshold (as planning_optimal.json uses).
+pub const DEFAULT_THETA: f64 = 1e-10;
+
+/// More sweeps than any of the course's problems needs at γ < 1 (FrozenLake 8x8 at
+/// γ = 0.99 takes 662).
+pub const MAX_SWEEPS: usize = 1_000_000;
+
+fn parse_gamma(text: &str) -> Result<f64, Failure> {
+    match text.trim().parse::<f64>() {
+        Ok(g) if (0.0..=1.0).contains(&g) => Ok(g),
+        _ => Err(Failure::bad(format!(
+            "gamma must be a number in [0, 1], got `{text}`"
+        ))),
+    }
+}
+
+fn parse_theta(text: &str) -> Result<f64, Failure> {
+    match text.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t > 0.0 => Ok(t),
+        _ => Err(Failure::bad(format!(
+            "theta must be a number above 0 (e.g. 1e-10), got `{text}`"
+        ))),
+    }
+}
+
+/// The registered environments that have a transition table.
+fn tabular_ids() -> Vec<&'static str> {
+    envs::entries()
+        .iter()
+        .filter(|e| envs::make(e.id, &[]).is_ok_and(|env| env.tabular().is_some()))
+        .map(|e| e.id)
+        .collect()
+}
+
+/// Runs the planner to convergence: the final report.
+pub fn solve(
+    env: &dyn Env,
+    method: Method,
+    gamma: f64,
+    theta: f64,
+    policy: Policy,
+) -> Result<SweepReport, Failure> {
+    let model = env.tabular().ok_or_else(|| {
+        Failure::bad(format!(
+            "`{}` has no transition table, so it cannot be solved by dynamic programming; solve works on: {}",
+            env.id(),
+            tabular_ids().join(", ")
+        ))
+    })?;
+    policy.check(model).map_err(Failure::bad)?;
+    let mut planner = Planner::new(method, gamma, theta, policy);
+    planner
+        .run(model, MAX_SWEEPS)
+        .map_err(|e| Failure::Failed(format!("{method} on `{}` with γ = {gamma}: {e}", env.id())))
+}
+
+pub fn run(args: SolveArgs, ascii: bool) -> Result<(), Failure> {
+    let method = Method::parse(&args.method).ok_or_else(|| {
+        Failure::bad(format!(
+            "unknown method `{}`{}; methods are: {}",
+            args.method,
+            crate::rl::params::did_you_mean(&args.method, Method::NAMES),
+            Method::NAMES.join(", ")
+        ))
+    })?;
+    let gamma = parse_gamma(&args.gamma)?;
+    let theta = args.theta.as_deref().map_or(Ok(DEFAULT_THETA), parse_theta)?;
+    let policy = match (&args.policy, method) {
+        (None, _) => Policy::Uniform,
+        (Some(_), Method::ValueIteration) => {
+            return Err(Failure::bad(
+                "--policy applies to policy-evaluation (the policy evaluated) and policy-iteration (the first policy), not to value-iteration",
+            ));
+        }
+        (Some(name), _) => Policy::parse(name).ok_or_else(|| {
+            Failure::bad(format!(
+                "unknown policy `{name}`; policies are: {}",
+                Policy::NAMES.join(", ")
+            ))
+        })?,
+    };
+    let env_args = parse_pairs("--env-arg", &args.env_args)?;
+    let env = envs::make(&args.env, &env_args)?;
+    let report = solve(env.as_ref(), method, gamma, theta, policy)?;
+    let text = if args.json {
+        serde_json::json!({
+            "values": report.values,
+            "policy": report.policy,
+            "sweeps": report.sweep,
+        })
+        .to_string()
+            + "\n"
+    } else {
+        human(env.as_ref(), method, gamma, &report, ascii)
+    };
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(Failure::Failed(format!("cannot write: {e}")))
+        }
+        _ => Ok(()),
+    }
+}
+
+fn arrow(action: usize, names: &[&str], ascii: bool) -> String {
+    let glyphs: &[&str] = if ascii {
+        &["<", "v", ">", "^"]
+    } else {
+        &["←", "↓", "→", "↑"]
+    };
+    glyphs
+        .get(action)
+        .map(|g| g.to_string())
+        .or_else(|| names.get(action).map(|n| n.to_string()))
+        .unwrap_or_else(|| action.to_string())
+}
+
+/// A readable result: the value grid with arrows for grid worlds, a table otherwise.
+pub fn human(env: &dyn Env, method: Method, gamma: f64, report: &SweepReport, ascii: bool) -> String {
+    let mut out = format!(
+        "{method} on {} with γ = {gamma}: converged after {} sweeps (last change {:.1e})\n\n",
+        env.id(),
+        report.sweep,
+        report.delta
+    );
+    let names = env.action_names();
+    if let Frame::Grid(grid) = env.frame()
+        && grid.cells.len() == report.values.len()
+    {
+        for row in 0..grid.nrow {
+            let mut values = String::new();
+            let mut arrows = String::new();
+            for col in 0..grid.ncol {
+                let s = row * grid.ncol + col;
+                let (v, a) = match grid.cells[s] {
+                    Cell::Wall => ("wall".to_string(), " ".to_string()),
+                    Cell::Hole => ("hole".to_string(), " ".to_string()),
+                    Cell::Goal => ("goal".to_string(), " ".to_string()),
+                    Cell::Terminal(r) => (format!("{r:+}"), " ".to_string()),
+                    _ => (
+                        format!("{:.3}", report.values[s]),
+                        arrow(report.policy[s], names, ascii),
+                    ),
+                };
+                values.push_str(&format!("{v:>9}"));
+                arrows.push_str(&format!("{a:>9}"));
+            }
+            out.push_str(values.trim_end());
+            out.push('\n');
+            out.push_str(arrows.trim_end());
+            out.push_str("\n\n");
+        }
+    } else {
+        out.push_str("state      value  action\n");
+        for (s, (v, &a)) in report.values.iter().zip(&report.policy).enumerate() {
+            let name = names.get(a).copied().unwrap_or("?");
+            out.push_str(&format!("{s:>5} {v:>10.4}  {a} {name}\n"));
+        }
+    }
+    out
+}
