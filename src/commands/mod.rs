@@ -4,6 +4,8 @@
 pub mod env;
 pub mod lessons;
 pub mod progress;
+pub mod run;
+pub mod solve;
 
 use crate::cli::{Cli, Command};
 use std::process::ExitCode;
@@ -59,6 +61,7 @@ pub fn parse_pairs(flag: &str, items: &[String]) -> Result<Vec<(String, String)>
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), Failure> {
+    let ascii = cli.ascii;
     match cli.command {
         None => Err(Failure::bad(
             "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
@@ -66,6 +69,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Some(Command::Env(command)) => env::run(command),
         Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
+        Some(Command::Solve(args)) => solve::run(args, ascii),
+        Some(Command::Run(args)) => run::run(args),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }
