@@ -4,6 +4,8 @@
 pub mod env;
 pub mod lessons;
 pub mod progress;
+pub mod run;
+pub mod solve;
 
 use crate::cli::{Cli, Command};
 use std::process::ExitCode;
@@ -77,6 +79,7 @@ fn tutor(cli: &Cli, start: crate::tui::Start) -> Result<(), Failure> {
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), Failure> {
+    let ascii = cli.ascii;
     match cli.command {
         None => tutor(&cli, crate::tui::Start::Menu),
         Some(Command::Learn { ref lesson }) => tutor(&cli, crate::tui::Start::Lesson(lesson.clone())),
@@ -96,6 +99,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Some(Command::Env(command)) => env::run(command),
         Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
+        Some(Command::Solve(args)) => solve::run(args, ascii),
+        Some(Command::Run(args)) => run::run(args),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }
