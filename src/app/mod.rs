@@ -13,7 +13,7 @@ use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
 use crate::lesson::{Goal, Lesson, Setup};
 use crate::train::SessionConfig;
 use crate::train::worker::{
-    Command, InlineTrainer, PlannerConfig, RunSpec, Snapshot, Speed, Status, ThreadTrainer, Trainer,
+    Command, InlineTrainer, PlannerConfig, RunSpec, Snapshot, Speed, ThreadTrainer, Trainer,
 };
 use params::PanelRow;
 use play::PlayState;
@@ -464,10 +464,10 @@ impl App {
             }
             Goal::Policy { parts } => {
                 if let Some(planner) = lesson.snapshot.planner.as_ref()
-                    && lesson.snapshot.status == Status::Converged
+                    && planner.done
                 {
                     for (i, part) in parts.iter().enumerate() {
-                        if planner.policy.get(part.state).and_then(|a| a.first()) == Some(&part.action)
+                        if planner.greedy.get(part.state) == Some(&part.action)
                             && let Some(held) = lesson.challenge.parts_held.get_mut(i)
                         {
                             *held = true;

@@ -9,6 +9,7 @@
 use crate::rl::agents::{AgentView, Explanation, ParamEffect};
 use crate::rl::env::{Frame, Obs};
 use crate::rl::params::{ParamSpec, ParamValue};
+use crate::rl::planning::{self, BackupExplanation, Method, Planner, Policy};
 use crate::train::{EvalResult, Session, SessionConfig, SessionError};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, Sender, TryRecvError};
 use std::sync::{Arc, Mutex};
@@ -202,9 +203,14 @@ pub struct PlannerView {
     pub policy: Vec<Vec<usize>>,
     /// States whose value changed in the last sweep.
     pub changed: Vec<usize>,
+    /// The greedy (or, in policy iteration, the current) action per state, ties to the
+    /// smallest action: what policy goals check.
+    pub greedy: Vec<usize>,
+    /// The planner has converged.
+    pub done: bool,
     /// The focused state and its backup, with the numbers.
     pub focus: usize,
-    pub backup: Option<Explanation>,
+    pub backup: Option<BackupExplanation>,
 }
 
 /// A greedy evaluation's outcome, numbered so the UI can tell a new one from an old one.
@@ -407,6 +413,13 @@ impl Runner {
             }
             Command::SetSpeed(speed) => self.speed = speed,
             Command::SetParam { name, value } => self.set_param(&name, &value),
+            Command::Reset if matches!(self.work, Work::Planner(_)) => {
+                if let Work::Planner(p) = &mut self.work {
+                    p.reset();
+                }
+                self.status = Status::Paused;
+                self.message = Some("reset: V = 0 again".to_string());
+            }
             Command::Reset => {
                 let spec = self.spec.clone();
                 let speed = self.speed;
@@ -645,39 +658,42 @@ impl Runner {
     }
 }
 
-/// A planner on a tabular environment, one sweep per call.
+/// A planner on a tabular environment, driven one sweep per call.
 pub struct PlannerRun {
     config: PlannerConfig,
     env: Box<dyn crate::rl::env::Env>,
+    planner: Planner,
     view: PlannerView,
 }
 
 impl PlannerRun {
     pub fn new(config: PlannerConfig) -> Result<Self, String> {
         let env = crate::rl::envs::make(&config.env_id, &config.env_args).map_err(|e| e.to_string())?;
-        if env.tabular().is_none() {
+        let Some(model) = env.tabular() else {
             return Err(format!("`{}` has no transition table to plan on", config.env_id));
-        }
-        let view = PlannerView {
-            method: config.method.clone(),
-            gamma: config.gamma,
-            theta: config.theta,
-            ..PlannerView::default()
         };
-        let mut run = Self { config, env, view };
-        run.reset_values();
+        let planner = make_planner(&config, model)?;
+        let mut run = Self {
+            view: PlannerView {
+                method: config.method.clone(),
+                gamma: config.gamma,
+                theta: config.theta,
+                values: vec![0.0; model.n_states()],
+                ..PlannerView::default()
+            },
+            config,
+            env,
+            planner,
+        };
+        run.refresh();
         Ok(run)
     }
 
-    fn reset_values(&mut self) {
-        let model = self.env.tabular().expect("checked in new");
-        self.view.values = vec![0.0; model.n_states()];
-        self.view.sweeps = 0;
-        self.view.delta = None;
-        self.view.changed.clear();
-        self.refresh();
+    fn model(&self) -> &crate::rl::tabular::TabularModel {
+        self.env.tabular().expect("checked in new")
     }
 
+    /// A new γ or θ starts the planner again from `V = 0` with it.
     fn set_param(&mut self, name: &str, value: &str) -> Result<(), String> {
         let spec = planner_specs()
             .into_iter()
@@ -688,14 +704,23 @@ impl PlannerRun {
             .map_err(|e| e.to_string())?
             .as_f64()
             .expect("a number");
+        let mut config = self.config.clone();
         match name {
-            "gamma" => self.config.gamma = x,
-            _ => self.config.theta = x,
+            "gamma" => config.gamma = x,
+            _ => config.theta = x,
         }
-        self.view.gamma = self.config.gamma;
-        self.view.theta = self.config.theta;
-        self.refresh();
+        let focus = self.view.focus;
+        *self = PlannerRun::new(config)?;
+        self.focus(focus);
         Ok(())
+    }
+
+    fn reset(&mut self) {
+        let focus = self.view.focus;
+        if let Ok(fresh) = PlannerRun::new(self.config.clone()) {
+            *self = fresh;
+            self.focus(focus);
+        }
     }
 
     fn focus(&mut self, state: usize) {
@@ -703,97 +728,47 @@ impl PlannerRun {
         self.refresh();
     }
 
-    /// One sweep; returns whether the values have converged (delta < θ).
+    /// One sweep; returns whether the planner is done.
     fn sweep(&mut self) -> bool {
         let model = self.env.tabular().expect("checked in new");
-        let gamma = self.config.gamma;
-        let old = self.view.values.clone();
-        let evaluate_policy = self.config.method == "policy-evaluation";
-        let n_actions = model.n_actions();
-        let new: Vec<f64> = (0..model.n_states())
-            .map(|s| {
-                if evaluate_policy {
-                    // The uniform random policy: the mean of the backups.
-                    (0..n_actions)
-                        .map(|a| model.backup(s, a, gamma, &old))
-                        .sum::<f64>()
-                        / n_actions as f64
-                } else {
-                    (0..n_actions)
-                        .map(|a| model.backup(s, a, gamma, &old))
-                        .fold(f64::NEG_INFINITY, f64::max)
-                }
-            })
-            .collect();
-        let delta = old
-            .iter()
-            .zip(&new)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max);
-        self.view.changed = (0..new.len())
-            .filter(|&s| (old[s] - new[s]).abs() > 1e-12)
-            .collect();
-        self.view.values = new;
-        self.view.sweeps += 1;
-        self.view.delta = Some(delta);
+        let report = self.planner.sweep(model);
+        self.view.sweeps = report.sweep;
+        self.view.delta = Some(report.delta);
+        self.view.values = report.values;
+        self.view.changed = report.changed;
+        self.view.greedy = report.policy;
         self.refresh();
-        delta < self.config.theta
+        report.done
     }
 
     fn refresh(&mut self) {
-        let model = self.env.tabular().expect("checked in new");
+        let model = self.model();
         let gamma = self.config.gamma;
         let values = &self.view.values;
-        self.view.policy = (0..model.n_states())
+        let ties: Vec<Vec<usize>> = (0..model.n_states())
             .map(|s| {
-                let q: Vec<f64> = (0..model.n_actions())
-                    .map(|a| model.backup(s, a, gamma, values))
-                    .collect();
+                let q = planning::q_values(model, s, gamma, values);
                 let best = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-                (0..q.len()).filter(|&a| (q[a] - best).abs() < 1e-9).collect()
+                (0..q.len())
+                    .filter(|&a| q[a] >= best - planning::TIE_TOLERANCE)
+                    .collect()
             })
             .collect();
-        let s = self.view.focus;
-        let q: Vec<f64> = (0..model.n_actions())
-            .map(|a| model.backup(s, a, gamma, values))
-            .collect();
-        let best = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let names = self.env.action_names();
-        let terms = q
-            .iter()
-            .enumerate()
-            .map(|(a, v)| crate::rl::agents::Term {
-                symbol: format!("Q({s},{})", names.get(a).unwrap_or(&"?")),
-                meaning: format!("Σ p·(r + γ·V(s')) over {} outcome(s)", model.outcomes(s, a).len()),
-                value: *v,
-            })
-            .collect();
-        let outcome_lines: Vec<String> = (0..model.n_actions())
-            .map(|a| {
-                let parts: Vec<String> = model
-                    .outcomes(s, a)
-                    .iter()
-                    .map(|t| {
-                        let future = if t.terminated { 0.0 } else { values[t.next] };
-                        format!("{:.3}·({} + {}·{:.3})", t.prob, t.reward, gamma, future)
-                    })
-                    .collect();
-                format!(
-                    "{}: {} = {:.4}",
-                    names.get(a).unwrap_or(&"?"),
-                    parts.join(" + "),
-                    q[a]
-                )
-            })
-            .collect();
-        self.view.backup = Some(Explanation {
-            formula: "V(s) ← max_a Σ_s' p(s'|s,a)·[r + γ·V(s')]".to_string(),
-            terms,
-            substituted: format!("V({s}) ← {best:.4}"),
-            cells_read: (0..model.n_actions()).map(|a| (s, a)).collect(),
-            cell_written: Some((s, 0)),
-            notes: outcome_lines,
-        });
+        let greedy = if self.view.greedy.len() == model.n_states() {
+            self.view.greedy.clone()
+        } else {
+            planning::greedy_policy(model, gamma, values)
+        };
+        let backup = self.planner.explain(model, self.view.focus);
+        // Policy iteration shows its own (deterministic) policy; the others the greedy one.
+        self.view.policy = if self.planner.method() == Method::PolicyIteration && self.view.sweeps > 0 {
+            greedy.iter().map(|&a| vec![a]).collect()
+        } else {
+            ties
+        };
+        self.view.greedy = greedy;
+        self.view.backup = Some(backup);
+        self.view.done = self.planner.done();
     }
 
     fn fill(&self, snap: &mut Snapshot) {
@@ -814,6 +789,27 @@ impl PlannerRun {
             })
             .collect();
     }
+}
+
+fn make_planner(config: &PlannerConfig, model: &crate::rl::tabular::TabularModel) -> Result<Planner, String> {
+    let method = Method::parse(&config.method).ok_or_else(|| {
+        format!(
+            "unknown planning method `{}`; methods are: {}",
+            config.method,
+            Method::NAMES.join(", ")
+        )
+    })?;
+    let policy = match config.policy.as_deref() {
+        None => Policy::Uniform,
+        Some(name) => Policy::parse(name).ok_or_else(|| {
+            format!(
+                "unknown policy `{name}`; policies are: {}",
+                Policy::NAMES.join(", ")
+            )
+        })?,
+    };
+    policy.check(model)?;
+    Ok(Planner::new(method, config.gamma, config.theta, policy))
 }
 
 /// The planner's settings as hyperparameter specs, so the panel edits them like any other.

@@ -34,6 +34,18 @@ fn title(snap: &Snapshot) -> String {
     }
 }
 
+/// The height (borders included) the view would like at `width`.
+pub(super) fn preferred_height(snap: &Snapshot, width: u16) -> u16 {
+    let n_actions = snap.action_names.len().max(1);
+    let body = match (&snap.frame, &snap.view.q_table, &snap.planner) {
+        (Some(EnvFrame::Grid(g)), Some(_), _) if width as usize >= g.ncol * 17 + 2 => g.nrow * 3 + 2,
+        (Some(EnvFrame::Grid(g)), _, Some(_)) | (Some(EnvFrame::Grid(g)), Some(_), _) => g.nrow + 2,
+        (Some(EnvFrame::Taxi(_)), _, _) => n_actions + 3,
+        _ => n_actions + 2,
+    };
+    body as u16 + 2
+}
+
 pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, cursor: Option<usize>, th: &Theme) {
     let b = block(title(snap), th);
     let inner = b.inner(area);
@@ -116,7 +128,7 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                 .map(|s| q(s).iter().copied().fold(f64::NEG_INFINITY, f64::max))
                 .collect();
             let policy: Vec<Vec<usize>> = (0..g.nrow * g.ncol).map(|s| argmax_all(q(s))).collect();
-            let four = width as usize >= g.ncol * 17 && height as usize > g.nrow * 3 + 1;
+            let four = width as usize >= g.ncol * 17 && height as usize >= g.nrow * 3 + 1;
             if four {
                 out.extend(four_value_grid(
                     g.nrow, g.ncol, table, &g.cells, &read, written, th,
@@ -152,19 +164,24 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             if let Some(EnvFrame::Taxi(t)) = frame {
                 let names4 = ["R", "G", "Y", "B"];
                 let state = snap.obs.and_then(|o| o.as_discrete()).unwrap_or(0);
-                out.push(Line::raw(format!(
-                    "state {state}: taxi row {} col {}",
-                    t.taxi_row, t.taxi_col
-                )));
-                out.push(Line::raw(format!(
-                    "passenger {} · destination {}",
-                    if t.passenger == 4 {
-                        "in taxi"
-                    } else {
-                        names4[t.passenger.min(3)]
-                    },
-                    names4[t.destination.min(3)]
-                )));
+                let passenger = if t.passenger == 4 {
+                    "in taxi"
+                } else {
+                    names4[t.passenger.min(3)]
+                };
+                let to = names4[t.destination.min(3)];
+                if width >= 44 {
+                    out.push(Line::raw(format!(
+                        "state {state}: taxi row {} col {}, passenger {passenger}, to {to}",
+                        t.taxi_row, t.taxi_col
+                    )));
+                } else {
+                    out.push(Line::raw(format!(
+                        "s {state}: row {} col {}",
+                        t.taxi_row, t.taxi_col
+                    )));
+                    out.push(Line::raw(format!("passenger {passenger}, to {to}")));
+                }
             }
             if let Some(EnvFrame::Dice(_)) = frame {
                 for s in 0..table.len() / n_actions {
@@ -398,18 +415,27 @@ pub(super) fn bars(
     width: u16,
 ) -> Vec<Line<'static>> {
     let name_w = names.iter().map(|n| n.chars().count()).max().unwrap_or(1).min(10);
+    // Probabilities beside the values only where there is room for them and a bar.
+    let probs = probs.filter(|_| width as usize >= name_w + 2 + 9 + 8 + 6);
     let prob_w = if probs.is_some() { 8 } else { 0 };
-    let bar_room = (width as usize)
-        .saturating_sub(name_w + 2 + 9 + prob_w + 2)
-        .max(1);
-    let scale = values.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let bar_room = (width as usize).saturating_sub(name_w + 2 + 9 + prob_w).max(1);
+    // Non-negative numbers (probabilities) scale from 0; others over their range, so the
+    // best action has the longest bar even when every value is negative.
+    let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let from = if lo >= 0.0 {
+        0.0
+    } else {
+        lo - (hi - lo).max(1e-9) * 0.1
+    };
+    let scale = hi - from;
     let best = argmax_all(values);
     values
         .iter()
         .enumerate()
         .map(|(a, v)| {
             let len = if scale > 0.0 {
-                ((v.abs() / scale) * bar_room as f64).round() as usize
+                (((v - from) / scale) * bar_room as f64).round() as usize
             } else {
                 0
             };

@@ -51,6 +51,18 @@ fn summary_line(snap: &Snapshot, th: &Theme) -> Line<'static> {
     Line::styled(th.text(&parts.join(" · ")), th.dim())
 }
 
+/// What the chart's marks mean, in words (colour is only a second cue).
+fn legend_line(snap: &Snapshot) -> Line<'static> {
+    let mut parts = vec!["dots: returns", "curve: avg100"];
+    if snap.reward_threshold.is_some() {
+        parts.push("flat line: solved");
+    }
+    if !snap.marks.is_empty() {
+        parts.push("upright: an edit");
+    }
+    Line::raw(parts.join(" · "))
+}
+
 pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
     let title = if let Some(p) = &snap.planner {
         format!(
@@ -94,8 +106,17 @@ pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme)
     frame.render_widget(Paragraph::new(summary_line(snap, th)), info);
     if plot.height >= 6 && plot.width >= 30 && !th.ascii {
         let extra = if plot.height >= 12 { 3 } else { 0 };
-        let [main, lengths] = Layout::vertical([Constraint::Min(4), Constraint::Length(extra)]).areas(plot);
+        let legend = u16::from(plot.height >= 9);
+        let [main, legend_area, lengths] = Layout::vertical([
+            Constraint::Min(4),
+            Constraint::Length(legend),
+            Constraint::Length(extra),
+        ])
+        .areas(plot);
         render_chart(frame, main, snap, th);
+        if legend > 0 {
+            frame.render_widget(Paragraph::new(legend_line(snap)).style(th.dim()), legend_area);
+        }
         if extra > 0 {
             render_lengths(frame, lengths, snap, th);
         }
@@ -222,8 +243,7 @@ fn render_chart(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
                 .bounds([y_lo, y_hi])
                 .labels(vec![label(y_lo), label(y_hi)]),
         )
-        .legend_position(Some(ratatui::widgets::LegendPosition::TopLeft))
-        .hidden_legend_constraints((Constraint::Percentage(60), Constraint::Percentage(60)));
+        .legend_position(None);
     frame.render_widget(chart, area);
 }
 

@@ -16,8 +16,8 @@ use ratatui::widgets::canvas::{Canvas, Line as CanvasLine, Rectangle};
 pub(super) fn preferred_size(env: &EnvFrame) -> (u16, u16) {
     match env {
         EnvFrame::Grid(g) => ((g.ncol as u16) * 3 + 2, g.nrow as u16 + 3),
-        EnvFrame::Taxi(_) => (24, 11),
-        EnvFrame::CartPole(_) => (40, 10),
+        EnvFrame::Taxi(_) => (24, 12),
+        EnvFrame::CartPole(_) => (40, 12),
         EnvFrame::Dice(_) => (40, 8),
     }
 }
@@ -27,7 +27,10 @@ pub(super) fn render(frame: &mut Frame, area: Rect, env: &EnvFrame, title: &str,
     let inner = b.inner(area);
     frame.render_widget(b, area);
     match env {
-        EnvFrame::Grid(g) => frame.render_widget(Paragraph::new(grid_lines(g, th, inner.width)), inner),
+        EnvFrame::Grid(g) => frame.render_widget(
+            Paragraph::new(grid_lines(g, th, inner.width)).wrap(ratatui::widgets::Wrap { trim: false }),
+            inner,
+        ),
         EnvFrame::Taxi(t) => frame.render_widget(Paragraph::new(taxi_lines(t, th)), inner),
         EnvFrame::CartPole(c) => render_cartpole(frame, inner, c, th),
         EnvFrame::Dice(d) => frame.render_widget(Paragraph::new(dice_lines(d, th)), inner),
@@ -156,7 +159,8 @@ pub(super) fn taxi_lines(t: &TaxiFrame, th: &Theme) -> Vec<Line<'static>> {
         "passenger {passenger}, to {}",
         names[t.destination.min(3)]
     )));
-    lines.push(Line::styled("T taxi (T) carrying (R) waiting [B] goal", th.dim()));
+    lines.push(Line::styled("T taxi  (T) carrying", th.dim()));
+    lines.push(Line::styled("(R) waiting  [B] goal", th.dim()));
     lines
 }
 

@@ -65,7 +65,7 @@ fn render_text(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, t
         b = b.border_style(th.focused_border());
     }
     let text = th.text(&app.page_text());
-    let mut lines: Vec<Line> = text.lines().map(|l| Line::raw(l.to_string())).collect();
+    let mut lines: Vec<Line> = reflow(&text).into_iter().map(Line::raw).collect();
     if lesson.page + 1 == n && lesson.lesson.challenge.is_some() {
         lines.push(Line::raw(""));
         lines.push(Line::styled("Press c for the challenge.", th.accent()));
@@ -91,7 +91,18 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
     } else {
         params_h + chart_h
     };
-    let [top, bottom] = Layout::vertical([Constraint::Min(6), Constraint::Length(bottom_h)]).areas(area);
+    // Large screens: the views take the height they need and the charts get the rest.
+    let wanted_top = snap
+        .frame
+        .as_ref()
+        .map_or(8, |f| env_view::preferred_size(f).1)
+        .max(agent_view::preferred_height(snap, area.width.saturating_sub(24)));
+    let top_h = if small {
+        area.height.saturating_sub(bottom_h).max(6)
+    } else {
+        wanted_top.clamp(8, area.height / 2 + 4)
+    };
+    let [top, bottom] = Layout::vertical([Constraint::Length(top_h), Constraint::Min(3)]).areas(area);
 
     // The environment beside the agent's view.
     let env_w = snap
@@ -281,4 +292,41 @@ fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) 
     let pairs: Vec<(String, &str)> = pairs.into_iter().map(|(k, w)| (th.text(k), w)).collect();
     let refs: Vec<(&str, &str)> = pairs.iter().map(|(k, w)| (k.as_str(), *w)).collect();
     frame.render_widget(Paragraph::new(keys_line(&refs, th)), area);
+}
+
+/// Joins a page's hard-wrapped lines into paragraphs (blank lines separate them) so the
+/// pane wraps them to its own width; indented lines (formulas, tables) stay as written.
+pub(super) fn reflow(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut paragraph: Vec<&str> = Vec::new();
+    let flush = |paragraph: &mut Vec<&str>, out: &mut Vec<String>| {
+        if !paragraph.is_empty() {
+            out.push(paragraph.join(" "));
+            paragraph.clear();
+        }
+    };
+    for line in text.lines() {
+        if line.trim().is_empty() {
+            flush(&mut paragraph, &mut out);
+            out.push(String::new());
+        } else if line.starts_with(' ') || line.starts_with('\t') {
+            flush(&mut paragraph, &mut out);
+            out.push(line.to_string());
+        } else {
+            paragraph.push(line.trim_end());
+        }
+    }
+    flush(&mut paragraph, &mut out);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::reflow;
+
+    #[test]
+    fn reflows_paragraphs_and_keeps_indented_lines() {
+        let text = "one\ntwo\n\n  Q(s,a) ← r\nthree";
+        assert_eq!(reflow(text), vec!["one two", "", "  Q(s,a) ← r", "three"]);
+    }
 }

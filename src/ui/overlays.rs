@@ -6,6 +6,7 @@ use crate::app::keymap::HELP;
 use crate::app::params::format_number;
 use crate::lesson::Goal;
 use crate::rl::agents::Explanation;
+use crate::rl::planning::BackupExplanation;
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
@@ -96,6 +97,35 @@ fn explanation_lines(e: &Explanation, th: &Theme) -> Vec<Line<'static>> {
     lines
 }
 
+fn backup_lines(b: &BackupExplanation, names: &[&str], th: &Theme) -> Vec<Line<'static>> {
+    let mut lines = vec![
+        Line::styled(th.text(&b.formula), th.title()),
+        Line::raw(format!(
+            "V({}) now {} · next sweep writes {} · γ {}",
+            b.state,
+            format_number(b.current_value),
+            format_number(b.new_value),
+            format_number(b.gamma)
+        )),
+        Line::raw(""),
+    ];
+    for (ab, text) in b.actions.iter().zip(&b.substituted) {
+        let name = names.get(ab.action).copied().unwrap_or("?");
+        let weight = if ab.weight > 0.0 {
+            format!(" (weight {})", format_number(ab.weight))
+        } else {
+            String::new()
+        };
+        let style = if ab.weight > 0.0 { th.accent() } else { th.plain() };
+        lines.push(Line::styled(th.text(&format!("{name:<6} {text}{weight}")), style));
+    }
+    if let Some(last) = b.substituted.get(b.actions.len()) {
+        lines.push(Line::raw(""));
+        lines.push(Line::styled(th.text(last), th.good()));
+    }
+    lines
+}
+
 pub(super) fn render_microscope(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let Some(lesson) = app.lesson.as_ref() else {
         return;
@@ -116,7 +146,7 @@ pub(super) fn render_microscope(frame: &mut Frame, area: Rect, app: &App, th: &T
         )];
         body.push(Line::raw(""));
         match &p.backup {
-            Some(e) => body.extend(explanation_lines(e, th)),
+            Some(b) => body.extend(backup_lines(b, &snap.action_names, th)),
             None => body.push(Line::raw("press n to sweep")),
         }
         (title, body)
