@@ -1,1 +1,148 @@
-fn main() {}
+//! Raw environment stepping, one core: random actions, resets included in the timed loop
+//! (as `/work/shared/peers/bench_env.py` measures Gymnasium). Targets: CartPole ≥ 30 M
+//! steps/s, Taxi and FrozenLake ≥ 50 M steps/s.
+//!
+//! `cargo bench --bench envs` (add `-- --quick` for a shorter run). Two paths per env:
+//! `made` is what `rl::envs::make` returns (a boxed, time-limited `dyn Env`, as the trainer
+//! uses it); `typed` is the same `TimeLimit<E>` without the box, statically dispatched.
+//!
+//! On a shared machine wall time counts the moments other processes hold the core.
+//! `RLTUTOR_BENCH_CPU_TIME=1 cargo bench --bench envs` measures this thread's on-CPU time
+//! instead (from `/proc/thread-self/schedstat`), which stays meaningful under load.
+
+use criterion::measurement::{Measurement, ValueFormatter, WallTime};
+use criterion::{Criterion, Throughput};
+use rand::{RngExt, SeedableRng};
+use rltutor::rl::env::{Env, TimeLimit};
+use rltutor::rl::envs::{self, cartpole::CartPole, frozen_lake, taxi::Taxi};
+use rltutor::rl::seeding::Rng;
+use std::hint::black_box;
+
+const STEPS: u64 = 100_000;
+
+/// Steps `env` `STEPS` times with uniform random actions, resetting when an episode ends.
+/// Returns the sum of rewards so that nothing is optimised away.
+#[inline(always)]
+fn run<E: Env + ?Sized>(env: &mut E, actions: &mut Rng) -> f64 {
+    let n = env.n_actions() as u32;
+    let mut total = 0.0;
+    for _ in 0..STEPS {
+        let action = actions.random_range(0..n) as usize;
+        let step = env.step(action).expect("a valid action in a running episode");
+        total += step.reward;
+        if step.terminated || step.truncated {
+            env.reset(None);
+        }
+    }
+    total
+}
+
+/// This thread's time on a CPU, in nanoseconds (Linux).
+struct ThreadCpuTime;
+
+fn thread_cpu_ns() -> u64 {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").expect("Linux schedstat");
+    text.split_whitespace()
+        .next()
+        .and_then(|t| t.parse().ok())
+        .expect("on-CPU nanoseconds")
+}
+
+impl Measurement for ThreadCpuTime {
+    type Intermediate = u64;
+    type Value = u64;
+
+    fn start(&self) -> u64 {
+        thread_cpu_ns()
+    }
+
+    fn end(&self, start: u64) -> u64 {
+        thread_cpu_ns() - start
+    }
+
+    fn add(&self, a: &u64, b: &u64) -> u64 {
+        a + b
+    }
+
+    fn zero(&self) -> u64 {
+        0
+    }
+
+    fn to_f64(&self, value: &u64) -> f64 {
+        *value as f64
+    }
+
+    /// Nanoseconds, like wall time, so criterion's duration formatting applies.
+    fn formatter(&self) -> &dyn ValueFormatter {
+        WallTime.formatter()
+    }
+}
+
+fn bench_env<E: Env + Clone + 'static, M: Measurement>(
+    c: &mut Criterion<M>,
+    name: &str,
+    typed: TimeLimit<E>,
+    made: Box<dyn Env>,
+) {
+    let mut group = c.benchmark_group(name);
+    group.throughput(Throughput::Elements(STEPS));
+    let mut env = typed;
+    env.reset(Some(0));
+    let mut actions = Rng::seed_from_u64(1);
+    group.bench_function("typed", |b| b.iter(|| black_box(run(&mut env, &mut actions))));
+    let mut env = made;
+    env.reset(Some(0));
+    let mut actions = Rng::seed_from_u64(1);
+    group.bench_function("made", |b| b.iter(|| black_box(run(env.as_mut(), &mut actions))));
+    group.finish();
+}
+
+fn envs_bench<M: Measurement>(c: &mut Criterion<M>) {
+    bench_env(
+        c,
+        "CartPole-v1",
+        TimeLimit::new(CartPole::v1(), Some(500)),
+        envs::make("CartPole-v1", &[]).unwrap(),
+    );
+    bench_env(
+        c,
+        "Taxi-v3",
+        TimeLimit::new(Taxi::new(), Some(200)),
+        envs::make("Taxi-v3", &[]).unwrap(),
+    );
+    let map_8x8 = frozen_lake::named_map("8x8").unwrap();
+    bench_env(
+        c,
+        "FrozenLake-v1-8x8",
+        TimeLimit::new(
+            frozen_lake::FrozenLake::new("FrozenLake-v1", &map_8x8, true),
+            Some(100),
+        ),
+        envs::make("FrozenLake-v1", &[("map_name".into(), "8x8".into())]).unwrap(),
+    );
+    let map_4x4 = frozen_lake::named_map("4x4").unwrap();
+    bench_env(
+        c,
+        "FrozenLake-v1",
+        TimeLimit::new(
+            frozen_lake::FrozenLake::new("FrozenLake-v1", &map_4x4, true),
+            Some(100),
+        ),
+        envs::make("FrozenLake-v1", &[]).unwrap(),
+    );
+}
+
+fn main() {
+    let cpu_time = std::env::var_os("RLTUTOR_BENCH_CPU_TIME").is_some_and(|v| v != "0");
+    if cpu_time {
+        let mut c = Criterion::default()
+            .with_measurement(ThreadCpuTime)
+            .configure_from_args();
+        envs_bench(&mut c);
+        c.final_summary();
+    } else {
+        let mut c = Criterion::default().configure_from_args();
+        envs_bench(&mut c);
+        c.final_summary();
+    }
+}

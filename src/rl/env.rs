@@ -28,6 +28,16 @@ impl ObsVec {
         }
     }
 
+    /// From a fixed-size array: the copy is a few moves, no `memmove` call (CartPole's
+    /// step path).
+    #[inline]
+    pub fn from_array<const N: usize>(values: [f64; N]) -> Self {
+        const { assert!(N <= MAX_OBS_DIM, "observation too long") };
+        let mut data = [0.0; MAX_OBS_DIM];
+        data[..N].copy_from_slice(&values);
+        Self { len: N, values: data }
+    }
+
     pub fn as_slice(&self) -> &[f64] {
         &self.values[..self.len]
     }

@@ -58,6 +58,7 @@ impl TabularModel {
     }
 
     /// The outcomes of taking `action` in `state`, in table order.
+    #[inline]
     pub fn outcomes(&self, state: usize, action: usize) -> &[Transition] {
         let i = state * self.n_actions + action;
         &self.transitions[self.offsets[i]..self.offsets[i + 1]]

@@ -34,7 +34,7 @@
 //! Explicit Euler with time step 0.02, in Gymnasium's order of operations, with libm's
 //! `sin`/`cos` (Rust's `f64::sin`/`cos`): every recorded Gymnasium step is reproduced exactly.
 
-use crate::rl::env::{CartPoleFrame, Env, EnvError, Frame, Obs, ObservationSpace, Step, check_action};
+use crate::rl::env::{CartPoleFrame, Env, EnvError, Frame, Obs, ObsVec, ObservationSpace, Step};
 use crate::rl::seeding::Rng;
 use rand::{RngExt, SeedableRng};
 use std::f64::consts::PI;
@@ -150,7 +150,7 @@ impl Env for CartPole {
     #[inline]
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         if action >= 2 {
-            check_action(self, action)?;
+            return Err(super::refuse_action(self, action));
         }
         self.state = Self::dynamics(self.state, action);
         self.last_action = Some(action);
@@ -166,7 +166,7 @@ impl Env for CartPole {
             0.0
         };
         Ok(Step {
-            obs: Obs::vector(&self.state),
+            obs: Obs::Vector(ObsVec::from_array(self.state)),
             reward,
             terminated,
             truncated: false,

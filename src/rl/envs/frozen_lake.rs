@@ -34,7 +34,7 @@
 
 use super::TabularCore;
 use super::tabular_core::colorize;
-use crate::rl::env::{Cell, Env, EnvError, Frame, GridFrame, Obs, ObservationSpace, Step, check_action};
+use crate::rl::env::{Cell, Env, EnvError, Frame, GridFrame, Obs, ObservationSpace, Step};
 use crate::rl::tabular::{TabularModel, Transition};
 
 pub const ACTION_NAMES: &[&str] = &["Left", "Down", "Right", "Up"];
@@ -198,7 +198,7 @@ impl Env for FrozenLake {
     #[inline]
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         if action >= 4 {
-            check_action(self, action)?;
+            return Err(super::refuse_action(self, action));
         }
         let t = self.core.step(action);
         Ok(Step {

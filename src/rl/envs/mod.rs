@@ -202,6 +202,17 @@ pub fn make(id: &str, args: &[(String, String)]) -> Result<Box<dyn Env>, EnvErro
     Ok(env)
 }
 
+/// The error for an action out of range, kept out of line so that the step functions
+/// stay small enough to inline into the caller's loop.
+#[cold]
+#[inline(never)]
+fn refuse_action(env: &dyn Env, action: usize) -> EnvError {
+    match crate::rl::env::check_action(env, action) {
+        Err(e) => e,
+        Ok(()) => unreachable!("refuse_action is only called for an action out of range"),
+    }
+}
+
 /// The `K=V` arguments of one `make` call, checked against the entry's accepted names.
 struct Args<'a> {
     pairs: &'a [(String, String)],

@@ -46,8 +46,13 @@ impl TabularCore {
     /// has checked the action.
     #[inline]
     pub fn step(&mut self, action: usize) -> Transition {
-        let u = self.rng.random::<f64>();
-        let outcome = *self.model.sample(self.state, action, u);
+        let outcomes = self.model.outcomes(self.state, action);
+        // A certain outcome needs no draw (all of Taxi, FrozenLake's holes and goal).
+        let outcome = if outcomes.len() == 1 {
+            outcomes[0]
+        } else {
+            outcomes[sample_index(outcomes, self.rng.random::<f64>())]
+        };
         self.state = outcome.next;
         self.last_action = Some(action);
         outcome
@@ -58,9 +63,8 @@ impl TabularCore {
     pub fn step_indexed(&mut self, action: usize) -> (usize, Transition) {
         let u = self.rng.random::<f64>();
         let outcomes = self.model.outcomes(self.state, action);
-        let chosen = self.model.sample(self.state, action, u);
-        let index = outcomes.iter().position(|t| std::ptr::eq(t, chosen)).unwrap_or(0);
-        let outcome = *chosen;
+        let index = sample_index(outcomes, u);
+        let outcome = outcomes[index];
         self.state = outcome.next;
         self.last_action = Some(action);
         (index, outcome)
@@ -95,7 +99,66 @@ impl TabularCore {
     }
 }
 
+/// The entry [`TabularModel::sample`] picks (the first whose cumulative probability
+/// exceeds `u`), found without a data-dependent branch: the cumulative sums only grow, so
+/// the entries whose sum is still `<= u` are a prefix, and their count is the index. A
+/// random outcome otherwise costs a mispredicted branch on almost every step.
+#[inline]
+pub fn sample_index(outcomes: &[Transition], u: f64) -> usize {
+    let mut cumulative = 0.0;
+    let mut below = 0;
+    for t in outcomes {
+        cumulative += t.prob;
+        below += usize::from(cumulative <= u);
+    }
+    below.min(outcomes.len() - 1)
+}
+
 /// Gymnasium's `utils.colorize`: `\x1b[CODEm` + text + `\x1b[0m`.
 pub fn colorize(text: &str, code: &str) -> String {
     format!("\x1b[{code}m{text}\x1b[0m")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rl::envs;
+    use rand::RngExt;
+
+    /// The branch-free pick is exactly `TabularModel::sample`, on every table, at random
+    /// draws and at the cumulative boundaries themselves.
+    #[test]
+    fn sample_index_agrees_with_the_table() {
+        let mut rng = Rng::seed_from_u64(5);
+        for id in [
+            "FrozenLake-v1",
+            "FrozenLake8x8-v1",
+            "Taxi-v3",
+            "GridWorld-4x3",
+            "GridWorld-4x4",
+            "DiceGame",
+        ] {
+            let env = envs::make(id, &[]).unwrap();
+            let model = env.tabular().unwrap();
+            for s in 0..model.n_states() {
+                for a in 0..model.n_actions() {
+                    let outcomes = model.outcomes(s, a);
+                    let mut draws: Vec<f64> = (0..20).map(|_| rng.random::<f64>()).collect();
+                    let mut cumulative = 0.0;
+                    for t in outcomes {
+                        cumulative += t.prob;
+                        draws.extend([cumulative, cumulative.next_down(), cumulative.next_up()]);
+                    }
+                    draws.extend([0.0, 1.0f64.next_down()]);
+                    for u in draws.into_iter().filter(|u| (0.0..1.0).contains(u)) {
+                        let want = model.sample(s, a, u);
+                        assert!(
+                            std::ptr::eq(&outcomes[sample_index(outcomes, u)], want),
+                            "{id} P[{s}][{a}] u={u}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 }

@@ -41,7 +41,7 @@
 
 use super::TabularCore;
 use super::tabular_core::colorize;
-use crate::rl::env::{Env, EnvError, Frame, Obs, ObservationSpace, Step, TaxiFrame, check_action};
+use crate::rl::env::{Env, EnvError, Frame, Obs, ObservationSpace, Step, TaxiFrame};
 use crate::rl::tabular::{TabularModel, Transition};
 
 pub const ACTION_NAMES: &[&str] = &["South", "North", "East", "West", "Pickup", "Dropoff"];
@@ -174,7 +174,7 @@ impl Env for Taxi {
     #[inline]
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         if action >= 6 {
-            check_action(self, action)?;
+            return Err(super::refuse_action(self, action));
         }
         let t = self.core.step(action);
         Ok(Step {
