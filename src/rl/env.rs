@@ -270,7 +270,7 @@ pub trait Env: Send {
     fn state(&self) -> Obs;
 
     /// Puts the environment in a given state, as `env.unwrapped.s = ...` does in Gymnasium.
-    /// The episode counts as started afresh from there.
+    /// The episode counts as started afresh from there (no last action).
     fn set_state(&mut self, state: Obs) -> Result<(), EnvError>;
 
     /// Sets the action shown as the last one (`env render --last-action`), without
