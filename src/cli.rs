@@ -90,7 +90,7 @@ pub enum EnvCommand {
         #[arg(long, allow_hyphen_values = true)]
         state: Option<String>,
         /// Comma-separated actions.
-        #[arg(long, value_delimiter = ',', required = true)]
+        #[arg(long, value_delimiter = ',', required = true, allow_hyphen_values = true)]
         actions: Vec<String>,
         /// One JSON object per line.
         #[arg(long)]
