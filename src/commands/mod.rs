@@ -101,6 +101,6 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Solve(args)) => solve::run(args, ascii),
         Some(Command::Run(args)) => run::run(args),
-        Some(_) => Err(Failure::bad("this command is not built yet")),
+        Some(Command::Script(ref args)) => crate::script::run(args, ascii, cli.lessons_dir.as_deref()),
     }
 }
