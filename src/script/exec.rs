@@ -23,6 +23,16 @@ pub const METRICS: &[&str] = &[
     "delta",
 ];
 
+/// A number as JSON: whole numbers without a fraction (`500`, not `500.0`), `null` when
+/// not finite.
+fn json_number(x: f64) -> String {
+    if x.is_finite() && x.fract() == 0.0 && x.abs() < 9.0e15 {
+        format!("{}", x as i64)
+    } else {
+        serde_json::Value::from(x).to_string()
+    }
+}
+
 /// Why a line stopped the script.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Stop {
@@ -203,7 +213,12 @@ impl<'a> Executor<'a> {
             self.app.handle_key(Key::Tab);
         }
         for _ in 0..rows.len() {
-            if self.app.lesson.as_ref().is_some_and(|l| l.selected_param == index) {
+            if self
+                .app
+                .lesson
+                .as_ref()
+                .is_some_and(|l| l.selected_param == index)
+            {
                 break;
             }
             self.app.handle_key(Key::Down);
@@ -361,9 +376,7 @@ impl<'a> Executor<'a> {
             string(lesson.map(|l| l.snapshot.status.label())),
         );
         for name in METRICS {
-            let value = self
-                .metric(name)
-                .map_or_else(|| "null".to_string(), |v| serde_json::Value::from(v).to_string());
+            let value = self.metric(name).map_or_else(|| "null".to_string(), json_number);
             out.push_str(&format!(",\"{name}\":{value}"));
         }
         out.push('}');

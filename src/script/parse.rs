@@ -88,20 +88,33 @@ impl Op {
 /// One command of a script.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
-    Size { width: u16, height: u16 },
+    Size {
+        width: u16,
+        height: u16,
+    },
     Menu,
     Lesson(String),
     Key(Key),
     Type(String),
     Seed(u64),
-    Set { name: String, value: String },
+    Set {
+        name: String,
+        value: String,
+    },
     Train(Amount),
     Sweep(usize),
     /// Virtual frames of the live tutor (what runs while training is on after `key space`).
     Wait(u32),
     Eval(usize),
-    ExpectScreen { text: String, present: bool },
-    ExpectMetric { name: String, op: Op, value: f64 },
+    ExpectScreen {
+        text: String,
+        present: bool,
+    },
+    ExpectMetric {
+        name: String,
+        op: Op,
+        value: f64,
+    },
     Snapshot(String),
     PrintMetrics,
 }
@@ -130,7 +143,10 @@ pub fn parse(text: &str) -> Result<Vec<Line>, ParseError> {
         if trimmed.is_empty() || trimmed.starts_with('#') {
             continue;
         }
-        let command = parse_line(trimmed).map_err(|message| ParseError { line: number, message })?;
+        let command = parse_line(trimmed).map_err(|message| ParseError {
+            line: number,
+            message,
+        })?;
         lines.push(Line {
             number,
             text: trimmed.to_string(),
@@ -145,10 +161,7 @@ pub fn parse_size(text: &str) -> Result<(u16, u16), String> {
     let bad = || {
         format!("bad size `{text}`: expected WIDTHxHEIGHT with each side from 1 to {MAX_SIDE}, e.g. 100x30")
     };
-    let (w, h) = text
-        .trim()
-        .split_once(['x', 'X', '×'])
-        .ok_or_else(bad)?;
+    let (w, h) = text.trim().split_once(['x', 'X', '×']).ok_or_else(bad)?;
     let side = |s: &str| {
         s.trim()
             .parse::<u16>()
@@ -220,10 +233,7 @@ fn text_argument(usage: &str, rest: &str) -> Result<String, String> {
     }
     let after: String = chars.collect();
     if !after.trim().is_empty() {
-        return Err(format!(
-            "unexpected `{}` after the closing `\"`",
-            after.trim()
-        ));
+        return Err(format!("unexpected `{}` after the closing `\"`", after.trim()));
     }
     if out.is_empty() {
         return Err(format!("the text is empty: the command is `{usage}`"));
@@ -248,15 +258,21 @@ fn parse_line(line: &str) -> Result<Command, String> {
         "type" => {
             let text = text_argument("type TEXT", rest)?;
             if text.chars().any(char::is_control) {
-                return Err("`type` takes printable characters; use `key enter`, `key tab`… for the others".to_string());
+                return Err(
+                    "`type` takes printable characters; use `key enter`, `key tab`… for the others"
+                        .to_string(),
+                );
             }
             Ok(Command::Type(text))
         }
         "seed" => {
             let arg = one_argument("seed S", rest)?;
-            arg.parse::<u64>()
-                .map(Command::Seed)
-                .map_err(|_| format!("the seed must be a whole number from 0 to {}, got `{arg}`", u64::MAX))
+            arg.parse::<u64>().map(Command::Seed).map_err(|_| {
+                format!(
+                    "the seed must be a whole number from 0 to {}, got `{arg}`",
+                    u64::MAX
+                )
+            })
         }
         "set" => {
             let (name, value) = first_word(rest);
@@ -276,13 +292,15 @@ fn parse_line(line: &str) -> Result<Command, String> {
         "train" => {
             let usage = "train N steps|episodes";
             let (n, unit) = first_word(rest);
-            let unit = one_argument(usage, unit).map_err(|_| {
-                format!("the command is `{usage}`, e.g. `train 500 episodes`")
-            })?;
+            let unit = one_argument(usage, unit)
+                .map_err(|_| format!("the command is `{usage}`, e.g. `train 500 episodes`"))?;
             match unit {
-                "steps" | "step" => count::<u64>("the number of steps", n).map(|n| Command::Train(Amount::Steps(n))),
-                "episodes" | "episode" => count::<usize>("the number of episodes", n)
-                    .map(|n| Command::Train(Amount::Episodes(n))),
+                "steps" | "step" => {
+                    count::<u64>("the number of steps", n).map(|n| Command::Train(Amount::Steps(n)))
+                }
+                "episodes" | "episode" => {
+                    count::<usize>("the number of episodes", n).map(|n| Command::Train(Amount::Episodes(n)))
+                }
                 other => Err(format!("unknown unit `{other}`: the command is `{usage}`")),
             }
         }
@@ -295,16 +313,16 @@ fn parse_line(line: &str) -> Result<Command, String> {
             let (n, unit) = first_word(rest);
             match one_argument(usage, unit) {
                 Ok("frames" | "frame") => count::<u32>("the number of frames", n).map(Command::Wait),
-                _ => Err(format!("the command is `{usage}`, e.g. `wait 30 frames` (one frame is 1/30 s of the live tutor)")),
+                _ => Err(format!(
+                    "the command is `{usage}`, e.g. `wait 30 frames` (one frame is 1/30 s of the live tutor)"
+                )),
             }
         }
         "eval" => {
             let n = one_argument("eval N", rest)?;
             let n = count::<usize>("the number of evaluation episodes", n)?;
             if n > MAX_EVAL_EPISODES {
-                return Err(format!(
-                    "eval runs at most {MAX_EVAL_EPISODES} episodes, got {n}"
-                ));
+                return Err(format!("eval runs at most {MAX_EVAL_EPISODES} episodes, got {n}"));
             }
             Ok(Command::Eval(n))
         }
@@ -380,7 +398,10 @@ fn parse_expect(rest: &str) -> Result<Command, String> {
                 value,
             })
         }
-        _ => Err("`expect` is followed by `screen \"TEXT\"`, `no screen \"TEXT\"` or `metric NAME OP VALUE`".to_string()),
+        _ => Err(
+            "`expect` is followed by `screen \"TEXT\"`, `no screen \"TEXT\"` or `metric NAME OP VALUE`"
+                .to_string(),
+        ),
     }
 }
 
@@ -389,7 +410,9 @@ mod tests {
     use super::*;
 
     fn one(line: &str) -> Result<Command, String> {
-        parse(line).map(|mut l| l.remove(0).command).map_err(|e| e.message)
+        parse(line)
+            .map(|mut l| l.remove(0).command)
+            .map_err(|e| e.message)
     }
 
     #[test]
@@ -415,7 +438,10 @@ mod tests {
                 value: "0.5".into()
             })
         );
-        assert_eq!(one("train 500 episodes"), Ok(Command::Train(Amount::Episodes(500))));
+        assert_eq!(
+            one("train 500 episodes"),
+            Ok(Command::Train(Amount::Episodes(500)))
+        );
         assert_eq!(one("train 10 steps"), Ok(Command::Train(Amount::Steps(10))));
         assert_eq!(one("sweep 3"), Ok(Command::Sweep(3)));
         assert_eq!(one("wait 30 frames"), Ok(Command::Wait(30)));
@@ -442,7 +468,10 @@ mod tests {
                 value: 7.5
             })
         );
-        assert_eq!(one("snapshot after-training"), Ok(Command::Snapshot("after-training".into())));
+        assert_eq!(
+            one("snapshot after-training"),
+            Ok(Command::Snapshot("after-training".into()))
+        );
         assert_eq!(one("print metrics"), Ok(Command::PrintMetrics));
     }
 
@@ -458,7 +487,11 @@ mod tests {
     fn bad_lines_say_what_is_wrong_with_the_line_number() {
         let err = parse("menu\ntrian 5 episodes\n").unwrap_err();
         assert_eq!(err.line, 2);
-        assert!(err.message.contains("`trian`") && err.message.contains("`train`"), "{}", err.message);
+        assert!(
+            err.message.contains("`trian`") && err.message.contains("`train`"),
+            "{}",
+            err.message
+        );
         for (line, needle) in [
             ("train 5 epochs", "`epochs`"),
             ("train x episodes", "`x`"),

@@ -1,0 +1,364 @@
+//! The lesson scripts in `tests/scripts/` run through the real binary (`rltutor script`),
+//! each with a data directory of its own so that nothing touches the user's progress; and
+//! the script mode's contract: byte-identical output run to run, the same numbers as
+//! `rltutor run`, exit 2 naming FILE:LINE for a bad line, exit 1 for a failed `expect`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+fn scripts_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scripts")
+}
+
+/// A fresh folder under the target directory's test scratch space.
+fn scratch(name: &str) -> PathBuf {
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, Ordering::Relaxed);
+    let dir =
+        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("scripts-{}-{name}-{n}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create a scratch folder");
+    dir
+}
+
+/// `rltutor ARGS` with a data directory (and home) of its own.
+fn rltutor(args: &[&str]) -> Output {
+    let home = scratch("home");
+    Command::new(env!("CARGO_BIN_EXE_rltutor"))
+        .args(args)
+        .env("XDG_DATA_HOME", home.join("data"))
+        .env("HOME", &home)
+        .env_remove("NO_COLOR")
+        .output()
+        .expect("run rltutor")
+}
+
+fn script_file(name: &str, text: &str) -> PathBuf {
+    let path = scratch("script").join(format!("{name}.script"));
+    std::fs::write(&path, text).expect("write a script");
+    path
+}
+
+fn run_script_text(name: &str, text: &str, extra: &[&str]) -> (PathBuf, Output) {
+    let path = script_file(name, text);
+    let mut args = vec!["script", path.to_str().expect("utf-8 path")];
+    args.extend_from_slice(extra);
+    let out = rltutor(&args);
+    (path, out)
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+fn lesson_scripts() -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(scripts_dir())
+        .expect("tests/scripts exists")
+        .map(|e| e.expect("a folder entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "script"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn every_lesson_script_passes() {
+    let files = lesson_scripts();
+    assert!(!files.is_empty(), "no scripts in tests/scripts");
+    // Two at a time: the scripts are independent processes.
+    let failures: Vec<String> = std::thread::scope(|scope| {
+        let handles: Vec<_> = files
+            .chunks(files.len().div_ceil(2))
+            .map(|chunk| {
+                scope.spawn(move || {
+                    chunk
+                        .iter()
+                        .filter_map(|file| {
+                            let out = rltutor(&["script", file.to_str().expect("utf-8 path")]);
+                            (!out.status.success()).then(|| {
+                                format!(
+                                    "{} exited {:?}:\n{}",
+                                    file.display(),
+                                    out.status.code(),
+                                    stderr(&out)
+                                )
+                            })
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("a script runner thread"))
+            .collect()
+    });
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn every_lesson_has_a_script() {
+    let have: Vec<String> = lesson_scripts()
+        .iter()
+        .filter_map(|p| p.file_stem().map(|s| s.to_string_lossy().into_owned()))
+        .collect();
+    let missing: Vec<String> = rltutor::lesson::builtin()
+        .into_iter()
+        .map(|l| l.id)
+        .filter(|id| !have.contains(id))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "lessons without a script in tests/scripts/: {missing:?}"
+    );
+}
+
+#[test]
+fn a_script_prints_the_same_bytes_every_run() {
+    let file = scripts_dir().join("taxi.script");
+    let file = file.to_str().expect("utf-8 path");
+    let first = rltutor(&["script", file]);
+    let second = rltutor(&["script", file]);
+    assert!(first.status.success(), "{}", stderr(&first));
+    assert!(stdout(&first).contains("----- snapshot challenge-passed (100x30) -----"));
+    assert_eq!(first.stdout, second.stdout);
+}
+
+/// Reads `print metrics` lines.
+fn metrics_lines(out: &Output) -> Vec<serde_json::Value> {
+    stdout(out)
+        .lines()
+        .filter(|l| l.starts_with("{\"lesson\""))
+        .map(|l| serde_json::from_str(l).expect("a JSON metrics line"))
+        .collect()
+}
+
+fn run_summary(args: &[&str]) -> serde_json::Value {
+    let out = rltutor(args);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    let last = text.lines().last().expect("a summary line");
+    serde_json::from_str(last).expect("JSON")
+}
+
+#[test]
+fn a_script_reaches_the_numbers_of_rltutor_run() {
+    // Taxi, Q-learning, by episodes, with a seed and a live edit made in the panel.
+    let (_, out) = run_script_text(
+        "taxi-vs-run",
+        "lesson taxi\nkey pagedown\nkey pagedown\nkey pagedown\nkey pagedown\n\
+         seed 3\nset alpha 0.2\ntrain 1500 episodes\neval 100\nprint metrics\n",
+        &[],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let script = &metrics_lines(&out)[0];
+    let run = run_summary(&[
+        "run",
+        "--env",
+        "Taxi-v3",
+        "--agent",
+        "q-learning",
+        "--seed",
+        "3",
+        "--set",
+        "alpha=0.2",
+        "--set",
+        "gamma=0.99",
+        "--set",
+        "epsilon=0.1",
+        "--episodes",
+        "1500",
+        "--eval-episodes",
+        "100",
+        "--json",
+    ]);
+    assert_eq!(script["episodes"], run["episodes"]);
+    assert_eq!(script["steps"], run["env_steps"]);
+    assert_eq!(script["mean_return_100"], run["mean_return_100"]);
+    assert_eq!(script["eval_mean_return"], run["eval"]["mean_return"]);
+    assert_eq!(script["eval_success_rate"], run["eval"]["success_rate"]);
+
+    // FrozenLake (slippery, from page 7), by steps.
+    let mut text = String::from("lesson frozen-lake\n");
+    text.push_str(&"key right\n".repeat(6));
+    text.push_str("expect screen \"Page 7/9\"\ntrain 20000 steps\neval 500\nprint metrics\n");
+    let (_, out) = run_script_text("frozen-lake-steps", &text, &[]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let script = &metrics_lines(&out)[0];
+    let run = run_summary(&[
+        "run",
+        "--env",
+        "FrozenLake-v1",
+        "--env-arg",
+        "is_slippery=true",
+        "--agent",
+        "q-learning",
+        "--set",
+        "alpha=0.1",
+        "--set",
+        "gamma=0.99",
+        "--set",
+        "epsilon=0.1",
+        "--steps",
+        "20000",
+        "--eval-episodes",
+        "500",
+        "--json",
+    ]);
+    assert_eq!(script["steps"], 20000);
+    assert_eq!(script["steps"], run["env_steps"]);
+    assert_eq!(script["episodes"], run["episodes"]);
+    assert_eq!(script["mean_return_100"], run["mean_return_100"]);
+    assert_eq!(script["eval_mean_return"], run["eval"]["mean_return"]);
+}
+
+#[test]
+fn a_malformed_line_exits_2_naming_the_line_and_the_commands() {
+    let (path, out) = run_script_text("bad", "# fine\nlesson taxi\n\ntrian 5 episodes\n", &[]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = stderr(&out);
+    assert!(err.contains(&format!("{}:4:", path.display())), "{err}");
+    assert!(
+        err.contains("`trian`") && err.contains("did you mean `train`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("The commands are:") && err.contains("expect metric NAME OP VALUE"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    // Nothing ran: the bad line is found before the first line runs.
+    assert!(out.stdout.is_empty());
+
+    for (text, needle) in [
+        ("key nope\n", "unknown key `nope`"),
+        ("expect metric episodes ~ 3\n", "unknown comparison `~`"),
+        ("lesson taxo\n", "unknown lesson `taxo` (did you mean `taxi`?)"),
+        ("set alpha\n", "set PARAM VALUE"),
+        ("size 10by10\n", "bad size `10by10`"),
+    ] {
+        let (path, out) = run_script_text("bad", text, &[]);
+        assert_eq!(out.status.code(), Some(2), "{text}");
+        let err = stderr(&out);
+        assert!(
+            err.contains(&format!("{}:1:", path.display())) && err.contains(needle),
+            "{text}: {err}"
+        );
+    }
+}
+
+#[test]
+fn a_line_that_cannot_run_exits_2_naming_the_line() {
+    for (text, line, needle) in [
+        (
+            "lesson taxi\nkey right\nkey right\nkey right\nkey right\nset lambda 3\n",
+            6,
+            "`lambda` is not in this page's hyperparameter panel; it has: alpha, gamma, epsilon",
+        ),
+        (
+            "lesson taxi\nkey right\nkey right\nkey right\nkey right\nset alpha 7\n",
+            6,
+            "the panel refused `alpha 7`",
+        ),
+        ("lesson taxi\nsweep 3\n", 2, "use `train N steps|episodes`"),
+        ("train 3 steps\n", 1, "needs an open lesson"),
+        ("key q\nmenu\n", 2, "the tutor quit at line 1"),
+    ] {
+        let (path, out) = run_script_text("cannot", text, &[]);
+        assert_eq!(out.status.code(), Some(2), "{text}");
+        let err = stderr(&out);
+        assert!(
+            err.contains(&format!("{}:{line}:", path.display())) && err.contains(needle),
+            "{text}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+#[test]
+fn a_failed_expect_exits_1_with_expected_actual_and_the_screen() {
+    let (path, out) = run_script_text(
+        "fails",
+        "lesson taxi\ntrain 10 episodes\nexpect metric episodes >= 11\n",
+        &[],
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let err = stderr(&out);
+    assert!(err.contains(&format!("{}:3:", path.display())), "{err}");
+    assert!(
+        err.contains("expected metric episodes >= 11, actual episodes = 10"),
+        "{err}"
+    );
+    assert!(
+        err.contains("the screen (100x30):") && err.contains("Page 1/8"),
+        "{err}"
+    );
+
+    let (path, out) = run_script_text("fails", "menu\nexpect screen \"no such words\"\n", &[]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!("{}:2:", path.display())) && err.contains("\"no such words\""),
+        "{err}"
+    );
+    assert!(err.contains("Lessons"), "{err}");
+
+    let (_, out) = run_script_text("fails", "menu\nexpect no screen \"Lessons\"\n", &[]);
+    assert_eq!(out.status.code(), Some(1));
+
+    let (_, out) = run_script_text("fails", "lesson taxi\nexpect metric eval_mean_return > 0\n", &[]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr(&out).contains("has no value on this page now"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn bad_arguments_exit_2() {
+    let (_, out) = run_script_text("ok", "menu\n", &["--size", "wide"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("--size: bad size `wide`"),
+        "{}",
+        stderr(&out)
+    );
+    let (_, out) = run_script_text("ok", "menu\n", &["--size", "0x0"]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = rltutor(&["script", "/no/such/file.script"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("/no/such/file.script"), "{}", stderr(&out));
+}
+
+#[test]
+fn size_and_out_shape_the_snapshots() {
+    let dir = scratch("out");
+    let (_, out) = run_script_text(
+        "sizes",
+        "snapshot big\nsize 60x20\nsnapshot small\n",
+        &["--size", "120x40", "--out", dir.to_str().expect("utf-8 path")],
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(out.stdout.is_empty(), "snapshots go to --out, not stdout");
+    let big = std::fs::read_to_string(dir.join("big.txt")).expect("big.txt");
+    let small = std::fs::read_to_string(dir.join("small.txt")).expect("small.txt");
+    assert_eq!(big.lines().count(), 40);
+    assert!(big.lines().all(|l| l.chars().count() <= 120));
+    assert!(big.contains("Lessons"));
+    assert_eq!(small.lines().count(), 20);
+    assert!(small.contains("Please enlarge the terminal"), "{small}");
+
+    // Without --out they print between marked lines.
+    let (_, out) = run_script_text("sizes", "snapshot menu\nprint metrics\n", &[]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.starts_with("----- snapshot menu (100x30) -----\n"), "{text}");
+    assert!(text.contains("----- end snapshot menu -----\n"), "{text}");
+    assert!(text.ends_with("\"sweeps\":null,\"delta\":null}\n"), "{text}");
+}
