@@ -8,7 +8,7 @@ pub const HELP: &[(&str, &[(&str, &str)])] = &[
     (
         "Everywhere",
         &[
-            ("?", "this help (any key closes it)"),
+            ("?", "this help (↑↓ scroll, other keys close)"),
             ("Esc / q", "back (the menu: quit)"),
             ("Ctrl-C", "quit from anywhere"),
         ],
@@ -26,7 +26,7 @@ pub const HELP: &[(&str, &[(&str, &str)])] = &[
             ("Tab", "focus the hyperparameters"),
             ("r", "reset the agent"),
             ("p", "play the environment yourself"),
-            ("g", "greedy evaluation (100 episodes)"),
+            ("g", "greedy evaluation (last page: grades the challenge)"),
             ("c", "the challenge"),
             ("H", "a hint (again: the next one)"),
         ],
@@ -88,7 +88,15 @@ pub fn action_for(app: &App, key: Key) -> Option<Action> {
         }
     }
     match app.overlay {
-        Some(Overlay::Help) => return Some(Action::CloseOverlay),
+        Some(Overlay::Help) => {
+            return Some(match key {
+                Key::Up | Key::Char('k') => Action::HelpScroll(-1),
+                Key::Down | Key::Char('j') => Action::HelpScroll(1),
+                Key::PageUp => Action::HelpScroll(-10),
+                Key::PageDown => Action::HelpScroll(10),
+                _ => Action::CloseOverlay,
+            });
+        }
         Some(Overlay::Microscope) => {
             let planner = app.lesson.as_ref().is_some_and(|l| l.is_planner());
             return match key {
@@ -188,6 +196,8 @@ fn play_action(app: &App, key: Key) -> Option<Action> {
             Key::Left | Key::Char('h') => Some(3),
             Key::Char('p') => Some(4),
             Key::Char('d') => Some(5),
+            // Enter picks up while the passenger waits, drops off once aboard.
+            Key::Enter => Some(if taxi_carrying(play) { 5 } else { 4 }),
             _ => None,
         }
     } else if id.starts_with("cartpole") {
@@ -226,4 +236,8 @@ fn play_action(app: &App, key: Key) -> Option<Action> {
         Key::Esc | Key::Char('q') => Some(Action::Back),
         _ => None,
     }
+}
+
+fn taxi_carrying(play: &super::play::PlayState) -> bool {
+    matches!(play.frame(), crate::rl::env::Frame::Taxi(t) if t.passenger == 4)
 }

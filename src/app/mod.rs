@@ -101,6 +101,8 @@ pub enum Action {
     Hint,
     /// Move the microscope's cell cursor (planner pages): dx, dy.
     MoveCursor(i32, i32),
+    /// Scroll the help overlay by this many lines.
+    HelpScroll(i32),
 }
 
 /// The challenge's state on the lesson screen.
@@ -221,6 +223,8 @@ pub struct App {
     /// Shown on the menu (e.g. "your progress file was damaged; it was moved to ...").
     pub notice: Option<String>,
     pub progress: ProgressLink,
+    /// How far the help overlay is scrolled.
+    pub help_scroll: u16,
     driver: Driver,
 }
 
@@ -293,6 +297,7 @@ impl App {
             quit: false,
             notice: None,
             progress,
+            help_scroll: 0,
             driver,
         }
     }
@@ -762,6 +767,17 @@ impl App {
     }
 
     fn evaluate(&mut self) {
+        // On the last page (the challenge's setup) with an evaluation goal, `g` grades it.
+        let grades = self.lesson.as_ref().is_some_and(|l| {
+            matches!(
+                l.lesson.challenge.as_ref().map(|c| &c.goal),
+                Some(Goal::Evaluate { .. })
+            ) && l.page + 1 == l.lesson.pages.len()
+        });
+        if grades {
+            self.grade();
+            return;
+        }
         if let Some(lesson) = self.lesson.as_mut() {
             if lesson.is_planner() {
                 lesson.message = Some("a planner has no agent to evaluate: press n to sweep".to_string());
@@ -854,6 +870,7 @@ pub fn update(app: &mut App, action: Action) {
         Action::Quit => app.quit = true,
         Action::Back => app.back(),
         Action::ToggleHelp => {
+            app.help_scroll = 0;
             app.overlay = if app.overlay == Some(Overlay::Help) {
                 None
             } else {
@@ -954,5 +971,9 @@ pub fn update(app: &mut App, action: Action) {
         Action::Grade => app.grade(),
         Action::Hint => app.hint(),
         Action::MoveCursor(dx, dy) => app.move_cursor(dx, dy),
+        Action::HelpScroll(by) => {
+            let lines: usize = keymap::HELP.iter().map(|(_, keys)| keys.len() + 2).sum();
+            app.help_scroll = (i32::from(app.help_scroll) + by).clamp(0, lines as i32) as u16;
+        }
     }
 }

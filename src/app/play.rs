@@ -177,8 +177,8 @@ pub fn play_keys(env_id: &str, action_names: &[&str]) -> Vec<(String, usize)> {
             ("↑/k".into(), 1),
             ("→/l".into(), 2),
             ("←/h".into(), 3),
-            ("p".into(), 4),
-            ("d".into(), 5),
+            ("p/Enter".into(), 4),
+            ("d/Enter".into(), 5),
         ]
     } else if id.starts_with("cartpole") {
         vec![("←/h".into(), 0), ("→/l".into(), 1)]

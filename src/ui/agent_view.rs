@@ -111,8 +111,14 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             } else {
                 th.plain()
             };
+            let name = state_name(snap, s);
+            let best = if best.len() == n_actions && n_actions > 1 {
+                "any".to_string()
+            } else {
+                best.join("|")
+            };
             out.push(Line::styled(
-                format!("V({s}) = {}   π: {}", num(planner.values[s], 8), best.join("|")),
+                format!("V({name}) {} π {best}", num(planner.values[s], 7)),
                 style,
             ));
         }
@@ -191,7 +197,11 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                         .enumerate()
                         .map(|(a, v)| format!("{} {}", names.get(a).map_or("?", |n| n.as_str()), num(*v, 7)))
                         .collect();
-                    out.push(Line::raw(format!("Q({s}): {}", cells.join("  "))));
+                    out.push(Line::raw(format!(
+                        "Q({}): {}",
+                        state_name(snap, s),
+                        cells.join("  ")
+                    )));
                 }
             } else {
                 let state = snap.obs.and_then(|o| o.as_discrete()).unwrap_or(0);
@@ -476,5 +486,14 @@ mod tests {
         assert_eq!(short(0.12345, 5), "0.123");
         assert_eq!(short(-12.5, 4), "-12");
         assert_eq!(short(123456.0, 4), "1e5");
+    }
+}
+
+/// A state's name where the environment has words for it (the dice game), else its index.
+fn state_name(snap: &Snapshot, s: usize) -> String {
+    match (&snap.frame, s) {
+        (Some(EnvFrame::Dice(_)), 0) => "in".to_string(),
+        (Some(EnvFrame::Dice(_)), 1) => "end".to_string(),
+        _ => s.to_string(),
     }
 }

@@ -18,7 +18,7 @@ pub(super) fn preferred_size(env: &EnvFrame) -> (u16, u16) {
         EnvFrame::Grid(g) => ((g.ncol as u16) * 3 + 2, g.nrow as u16 + 3),
         EnvFrame::Taxi(_) => (24, 12),
         EnvFrame::CartPole(_) => (40, 12),
-        EnvFrame::Dice(_) => (40, 8),
+        EnvFrame::Dice(_) => (26, 8),
     }
 }
 
@@ -79,23 +79,47 @@ pub(super) fn grid_lines(g: &GridFrame, th: &Theme, width: u16) -> Vec<Line<'sta
         lines.push(Line::from(spans));
     }
     let has = |f: fn(&Cell) -> bool| g.cells.iter().any(f);
-    let mut legend = vec![Span::styled("@", th.agent()), Span::raw(" agent")];
+    let mut legend: Vec<(Span<'static>, &str)> = vec![(Span::styled("@", th.agent()), " agent")];
     if has(|c| matches!(c, Cell::Hole)) {
-        legend.push(Span::raw("  O hole"));
+        legend.push((Span::raw("O"), " hole"));
     }
     if has(|c| matches!(c, Cell::Goal)) {
-        legend.push(Span::raw("  G goal"));
+        legend.push((Span::raw("G"), " goal"));
     }
     if has(|c| matches!(c, Cell::Wall)) {
-        legend.push(Span::raw("  # wall"));
+        legend.push((Span::raw("#"), " wall"));
     }
     if has(|c| matches!(c, Cell::Terminal(_))) {
-        legend.push(Span::raw("  ±n end"));
+        legend.push((Span::raw("±1"), " end"));
+    }
+    // Pack the legend's items into lines that fit.
+    let mut line: Vec<Span<'static>> = Vec::new();
+    let mut used = 0;
+    for (glyph, text) in legend {
+        let len = glyph.width() + text.len() + 2;
+        if used > 0 && used + len > width as usize {
+            lines.push(Line::from(std::mem::take(&mut line)));
+            used = 0;
+        }
+        if used > 0 {
+            line.push(Span::raw("  "));
+        }
+        line.push(glyph);
+        line.push(Span::raw(text.to_string()));
+        used += len;
     }
     if let Some(a) = g.last_action {
-        legend.push(Span::raw(format!("  last {}", th.arrow(a))));
+        let text = format!("last {}", th.arrow(a));
+        if used > 0 && used + text.len() + 2 > width as usize {
+            lines.push(Line::from(std::mem::take(&mut line)));
+        } else if used > 0 {
+            line.push(Span::raw("  "));
+        }
+        line.push(Span::raw(text));
     }
-    lines.push(Line::from(legend));
+    if !line.is_empty() {
+        lines.push(Line::from(line));
+    }
     lines
 }
 
@@ -176,25 +200,26 @@ pub(super) fn dice_lines(d: &DiceFrame, th: &Theme) -> Vec<Line<'static>> {
     vec![
         Line::from(vec![
             Span::styled("( in )", here(0)),
-            Span::raw(format!(" stay +3, roll 3-6 {arrow} ")),
+            Span::raw(" stay: +3, roll"),
+        ]),
+        Line::from(vec![
+            Span::raw(format!("  3-6 {arrow} ")),
             Span::styled("( in )", here(0)),
         ]),
         Line::from(vec![
-            Span::raw("       stay +3, roll 1-2 "),
-            Span::raw(arrow.to_string()),
-            Span::raw(" "),
+            Span::raw(format!("  1-2 {arrow} ")),
             Span::styled("( end )", here(1)),
         ]),
         Line::from(vec![
-            Span::raw(format!("       quit +5          {arrow} ")),
+            Span::styled("( in )", here(0)),
+            Span::raw(format!(" quit: +5 {arrow} ")),
             Span::styled("( end )", here(1)),
         ]),
-        Line::raw(""),
         Line::from(vec![
-            Span::raw("state: "),
+            Span::raw("now: "),
             Span::styled(if d.state == 0 { "in" } else { "end" }, th.accent()),
-            Span::raw(format!("   {last}")),
         ]),
+        Line::styled(last, th.dim()),
     ]
 }
 
@@ -276,19 +301,20 @@ fn render_cartpole(frame: &mut Frame, area: Rect, c: &CartPoleFrame, th: &Theme)
         frame.render_widget(canvas, canvas_area);
     }
     let push = match c.last_action {
-        Some(0) => "pushed left",
-        Some(1) => "pushed right",
+        Some(0) => "← pushed",
+        Some(1) => "pushed →",
         _ => "",
     };
     let deg = c.theta.to_degrees();
     let limit = c.theta_threshold.to_degrees();
     frame.render_widget(
         Paragraph::new(vec![
-            Line::raw(th.text(&format!(
-                "x {:+.3}  ẋ {:+.3}  θ {:+.2}° (±{limit:.0}°)  θ̇ {:+.3}",
-                c.x, c.x_dot, deg, c.theta_dot
-            ))),
-            Line::styled(push, th.dim()),
+            Line::raw(th.text(&format!("x {:+.3}  ẋ {:+.3}  {push}", c.x, c.x_dot))),
+            Line::raw(th.text(&if area.width >= 36 {
+                format!("θ {deg:+.2}° (±{limit:.0}°)  θ̇ {:+.3}", c.theta_dot)
+            } else {
+                format!("θ {deg:+.2}°  θ̇ {:+.3}", c.theta_dot)
+            })),
         ]),
         info_area,
     );

@@ -110,8 +110,9 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
         .as_ref()
         .map_or(20, |f| env_view::preferred_size(f).0)
         .clamp(16, top.width / 2);
+    // CartPole's drawing gains from width; its agent view (two bars) needs little.
     let env_w = if matches!(snap.frame, Some(crate::rl::env::Frame::CartPole(_))) {
-        (top.width / 2).max(env_w)
+        (top.width * 3 / 5).max(env_w)
     } else {
         env_w
     };
@@ -216,7 +217,7 @@ fn render_params(
         Line::styled("Tab to edit", th.dim())
     };
     lines.push(info);
-    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: true }), inner);
+    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }
 
 fn render_status(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) {
@@ -269,8 +270,8 @@ fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) 
     let pairs: Vec<(&str, &str)> = match lesson.focus {
         Focus::Params if lesson.editing.is_some() => vec![("Enter", "apply"), ("Esc", "cancel")],
         Focus::Params => vec![
-            ("↑↓", "choose"),
-            ("←→", "nudge"),
+            ("↑ ↓", "choose"),
+            ("← →", "nudge"),
             ("Enter", "type"),
             ("Tab", "back"),
             ("Space", "run/pause"),
@@ -281,7 +282,7 @@ fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) 
             ("n", "step"),
             ("+/-", "speed"),
             ("Tab", "params"),
-            ("←→", "page"),
+            ("← →", "page"),
             ("p", "play"),
             ("g", "eval"),
             ("c", "challenge"),

@@ -47,7 +47,7 @@ pub fn draw(app: &App, frame: &mut Frame) {
         }
     }
     match app.overlay {
-        Some(Overlay::Help) => overlays::render_help(frame, area, &th),
+        Some(Overlay::Help) => overlays::render_help(frame, area, app.help_scroll, &th),
         Some(Overlay::Microscope) => overlays::render_microscope(frame, area, app, &th),
         Some(Overlay::Challenge) => overlays::render_challenge(frame, area, app, &th),
         Some(Overlay::Hints) => overlays::render_hints(frame, area, app, &th),
@@ -85,7 +85,7 @@ fn keys_line<'a>(pairs: &[(&'a str, &'a str)], th: &Theme) -> Line<'a> {
     let mut spans = Vec::new();
     for (i, (k, what)) in pairs.iter().enumerate() {
         if i > 0 {
-            spans.push(Span::styled(" · ", th.dim()));
+            spans.push(Span::styled(if th.ascii { " | " } else { " · " }, th.dim()));
         }
         spans.push(Span::styled(*k, th.key()));
         spans.push(Span::raw(" "));

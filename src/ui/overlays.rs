@@ -12,7 +12,7 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
-pub(super) fn render_help(frame: &mut Frame, area: Rect, th: &Theme) {
+pub(super) fn render_help(frame: &mut Frame, area: Rect, scroll: u16, th: &Theme) {
     let two_columns = area.width >= 120;
     let mut columns: Vec<Vec<Line>> = vec![Vec::new(), Vec::new()];
     let key_w = 14;
@@ -34,7 +34,7 @@ pub(super) fn render_help(frame: &mut Frame, area: Rect, th: &Theme) {
     let width = if two_columns { 130 } else { 76 };
     let rect = centered(area, width, height);
     popup(frame, rect);
-    let b = block(" Keys (any key closes) ", th);
+    let b = block(th.text(" Keys (↑↓ scroll, any other key closes) "), th);
     let inner = b.inner(rect);
     frame.render_widget(b, rect);
     if two_columns {
@@ -45,10 +45,10 @@ pub(super) fn render_help(frame: &mut Frame, area: Rect, th: &Theme) {
             width: inner.width - half,
             ..inner
         };
-        frame.render_widget(Paragraph::new(columns[0].clone()), left);
-        frame.render_widget(Paragraph::new(columns[1].clone()), right);
+        frame.render_widget(Paragraph::new(columns[0].clone()).scroll((scroll, 0)), left);
+        frame.render_widget(Paragraph::new(columns[1].clone()).scroll((scroll, 0)), right);
     } else {
-        frame.render_widget(Paragraph::new(columns[0].clone()).scroll((0, 0)), inner);
+        frame.render_widget(Paragraph::new(columns[0].clone()).scroll((scroll, 0)), inner);
     }
 }
 

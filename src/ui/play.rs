@@ -38,7 +38,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let mut lines = vec![Line::styled("Your keys", th.title())];
     for (key, action) in play_keys(&play.env_id, names) {
         lines.push(Line::from(vec![
-            Span::styled(format!("  {:<6}", th.text(&key)), th.key()),
+            Span::styled(format!("  {:<9}", th.text(&key)), th.key()),
             Span::raw(names.get(action).copied().unwrap_or("?").to_string()),
         ]));
     }
@@ -77,7 +77,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     lines.push(Line::styled("Compare (c)", th.title()));
     let row = |who: &str, s: &EpisodeSummary| {
         format!(
-            "  {who:<8} {:>6} {:>9} {:>9}  {}",
+            "  {who:<7}{:>6}{:>5}{:>8}  {}",
             s.steps,
             s.penalties,
             format_number(s.ret),
@@ -91,13 +91,13 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         )
     };
     lines.push(Line::styled(
-        format!("  {:<8} {:>6} {:>9} {:>9}", "", "steps", "penalties", "return"),
+        format!("  {:<7}{:>6}{:>5}{:>8}", "", "steps", "pen.", "return"),
         th.dim(),
     ));
     match &play.done {
         Some(you) => lines.push(Line::raw(row("you", you))),
         None => lines.push(Line::raw(format!(
-            "  {:<8} {:>6} {:>9} {:>9}  playing",
+            "  {:<7}{:>6}{:>5}{:>8}  playing",
             "you",
             play.steps,
             play.penalties,
@@ -106,11 +106,15 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     }
     match &play.random {
         Some(random) => lines.push(Line::raw(row("random", random))),
-        None => lines.push(Line::styled(
-            "  press c: a random agent from the same start",
-            th.dim(),
-        )),
+        None => lines.push(Line::styled("  c: a random agent from the same start", th.dim())),
     }
+    lines.push(Line::styled(
+        th.text(&format!(
+            "  pen. = penalties (reward ≤ {})",
+            crate::app::play::PENALTY
+        )),
+        th.dim(),
+    ));
     frame.render_widget(
         Paragraph::new(lines)
             .wrap(Wrap { trim: false })

@@ -212,7 +212,9 @@ impl Theme {
                 '✓' => out.push('v'),
                 '★' => out.push('*'),
                 '•' => out.push('*'),
-                '′' => out.push('\''),
+                '′' | '\u{307}' => out.push('\''),
+                'ẋ' => out.push_str("x'"),
+                '°' => out.push_str("deg"),
                 c if c.is_ascii() => out.push(c),
                 _ => out.push('?'),
             }

@@ -1,0 +1,191 @@
+//! Snapshot tests of the tutor's screens. The App is built from the built-in lessons (and a
+//! few test lessons for the other environments), driven with keys and the inline
+//! (virtual-time) trainer, and drawn into a TestBackend at 80x24 and 120x40. No clock or
+//! frame rate is on screen, so the same inputs give the same text.
+
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use rltutor::app::{App, Driver, Key, ProgressLink};
+use rltutor::train::worker::{Budget, Command};
+
+const SIZES: [(u16, u16); 2] = [(80, 24), (120, 40)];
+
+/// The built-in lessons plus test lessons (tests/fixtures/lessons) for the environments the
+/// built-in ones do not cover yet.
+fn lessons() -> Vec<rltutor::lesson::Lesson> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons");
+    rltutor::lesson::load_all(Some(&dir)).expect("test lessons load")
+}
+
+fn app() -> App {
+    let mut app = App::new(lessons(), Driver::Inline, ProgressLink::in_memory());
+    app.color = false;
+    app
+}
+
+/// The screen as text, one line per row.
+fn screen(app: &App, w: u16, h: u16) -> String {
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    terminal.draw(|f| rltutor::ui::draw(app, f)).unwrap();
+    let buffer = terminal.backend().buffer().clone();
+    let mut out = String::new();
+    for y in 0..h {
+        let mut line = String::new();
+        for x in 0..w {
+            line.push_str(buffer[(x, y)].symbol());
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+fn press(app: &mut App, keys: &[&str]) {
+    for k in keys {
+        app.handle_key(Key::parse(k).unwrap());
+    }
+}
+
+fn snap_both(name: &str, app: &App) {
+    for (w, h) in SIZES {
+        insta::assert_snapshot!(format!("{name}_{w}x{h}"), screen(app, w, h));
+    }
+}
+
+#[test]
+fn menu() {
+    let mut app = app();
+    app.progress.lesson_done("frozen-lake");
+    app.progress.challenge_passed("frozen-lake", 0.72);
+    press(&mut app, &["down"]);
+    snap_both("menu", &app);
+}
+
+#[test]
+fn menu_ascii_with_a_notice() {
+    let mut app = app();
+    app.ascii = true;
+    app.notice = Some("your progress file was damaged; it was moved to progress.json.damaged-1".into());
+    insta::assert_snapshot!("menu_ascii_80x24", screen(&app, 80, 24));
+}
+
+#[test]
+fn help_overlay() {
+    let mut app = app();
+    app.open_lesson_id("taxi").unwrap();
+    press(&mut app, &["?"]);
+    snap_both("help", &app);
+    press(&mut app, &["pagedown"]);
+    insta::assert_snapshot!("help_scrolled_80x24", screen(&app, 80, 24));
+}
+
+#[test]
+fn taxi_random_driver() {
+    let mut app = app();
+    app.open_lesson_id("taxi").unwrap();
+    app.command(Command::Train(Budget::Steps(137)));
+    snap_both("taxi_random", &app);
+}
+
+#[test]
+fn taxi_q_learning_with_microscope() {
+    let mut app = app();
+    app.open_lesson_id("taxi").unwrap();
+    press(&mut app, &["right", "right", "right", "right"]);
+    app.command(Command::Train(Budget::Episodes(200)));
+    snap_both("taxi_q_learning", &app);
+    press(&mut app, &["n"]);
+    snap_both("taxi_microscope", &app);
+}
+
+#[test]
+fn frozen_lake_q_table_and_params() {
+    let mut app = app();
+    app.open_lesson_id("frozen-lake").unwrap();
+    app.command(Command::Train(Budget::Episodes(300)));
+    press(&mut app, &["tab", "right"]);
+    snap_both("frozen_lake_q_table", &app);
+    // A value outside the lesson's range is refused in place, with the reason.
+    press(
+        &mut app,
+        &[
+            "enter",
+            "backspace",
+            "backspace",
+            "backspace",
+            "backspace",
+            "5",
+            "enter",
+        ],
+    );
+    let text = screen(&app, 120, 40);
+    assert!(text.contains("`5`"), "{text}");
+}
+
+#[test]
+fn frozen_lake_planner_page() {
+    let mut app = app();
+    app.open_lesson_id("frozen-lake").unwrap();
+    let page = app
+        .lesson
+        .as_ref()
+        .unwrap()
+        .lesson
+        .pages
+        .iter()
+        .position(|p| p.title == "Against the planner")
+        .unwrap();
+    for _ in 0..page {
+        press(&mut app, &["right"]);
+    }
+    app.command(Command::Train(Budget::Sweeps(5)));
+    snap_both("frozen_lake_planner", &app);
+    press(&mut app, &["n", "right", "right"]);
+    snap_both("frozen_lake_planner_microscope", &app);
+}
+
+#[test]
+fn cartpole_random() {
+    let mut app = app();
+    app.open_lesson_id("test-cartpole").unwrap();
+    app.command(Command::Train(Budget::Steps(205)));
+    snap_both("cartpole_random", &app);
+    app.ascii = true;
+    insta::assert_snapshot!("cartpole_random_ascii_80x24", screen(&app, 80, 24));
+}
+
+#[test]
+fn dice_planner_and_answer_challenge() {
+    let mut app = app();
+    app.open_lesson_id("test-dice").unwrap();
+    app.command(Command::Train(Budget::Sweeps(3)));
+    snap_both("dice_planner", &app);
+    press(&mut app, &["c", "0", ".", "6", "enter"]);
+    snap_both("dice_challenge_passed", &app);
+    assert!(app.progress.get("test-dice").challenge_passed);
+}
+
+#[test]
+fn grid_world_planner() {
+    let mut app = app();
+    app.open_lesson_id("test-grid").unwrap();
+    app.command(Command::Train(Budget::Sweeps(30)));
+    snap_both("gridworld_planner", &app);
+}
+
+#[test]
+fn taxi_play_mode_and_compare() {
+    let mut app = app();
+    app.open_lesson_id("taxi").unwrap();
+    press(&mut app, &["p", "down", "down", "left", "p", "c"]);
+    snap_both("taxi_play", &app);
+}
+
+#[test]
+fn too_small_asks_to_enlarge() {
+    let app = app();
+    let text = screen(&app, 60, 20);
+    assert!(text.contains("enlarge"), "{text}");
+    let _ = screen(&app, 1, 1);
+    let _ = screen(&app, 0, 0);
+}
