@@ -129,6 +129,10 @@ pub struct LessonState {
     pub editing: Option<String>,
     /// A refused value's reason, shown in place.
     pub param_error: Option<String>,
+    /// What the last accepted edit did ("applied live", "the agent restarted").
+    pub param_note: Option<String>,
+    /// The trainer's last message, to tell a new one from a repeated one.
+    worker_message: Option<String>,
     pub spec: RunSpec,
     trainer: Box<dyn Trainer>,
     pub snapshot: Snapshot,
@@ -342,6 +346,8 @@ impl App {
             selected_param: 0,
             editing: None,
             param_error: None,
+            param_note: None,
+            worker_message: snapshot.message.clone(),
             spec,
             trainer,
             snapshot,
@@ -403,10 +409,15 @@ impl App {
         let Some(lesson) = self.lesson.as_mut() else {
             return;
         };
-        if let Some(text) = lesson.snapshot.message.clone()
-            && lesson.message.as_deref() != Some(text.as_str())
-        {
-            lesson.message = Some(text);
+        // A new message from the trainer (not the same one arriving with every snapshot).
+        if lesson.snapshot.message != lesson.worker_message {
+            lesson.worker_message = lesson.snapshot.message.clone();
+            if let Some(text) = lesson.worker_message.clone() {
+                if lesson.focus == Focus::Params {
+                    lesson.param_note = Some(text.clone());
+                }
+                lesson.message = Some(text);
+            }
         }
         if let (Some(wanted), Some(report)) = (lesson.pending_eval, lesson.snapshot.eval.as_ref())
             && report.number == wanted
@@ -580,6 +591,7 @@ impl App {
                 lesson.selected_param = (lesson.selected_param as i32 + delta).rem_euclid(n as i32) as usize;
             }
             lesson.param_error = None;
+            lesson.param_note = None;
             lesson.editing = None;
         }
     }

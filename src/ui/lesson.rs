@@ -201,6 +201,8 @@ fn render_params(
     }
     let info = if let Some(err) = &lesson.param_error {
         Line::styled(format!("! {}", th.text(err)), th.bad())
+    } else if let Some(note) = lesson.param_note.as_ref().filter(|_| focused) {
+        Line::styled(format!("{} {}", th.done_mark(), th.text(note)), th.good())
     } else if let Some(row) = rows.get(lesson.selected_param).filter(|_| focused) {
         let effect = if row.live() {
             "applies live"
@@ -240,8 +242,8 @@ fn render_status(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme
         ]
     } else {
         let mut v = vec![
-            format!("ep {}", snap.episodes + 1),
-            format!("step {} ({} total)", snap.episode_step, snap.total_steps),
+            format!("ep {}", compact(snap.episodes as u64 + 1)),
+            format!("step {} · {} steps", snap.episode_step, compact(snap.total_steps)),
         ];
         if let Some(eps) = snap.epsilon {
             v.push(format!("ε {}", crate::app::params::format_number(eps)));
@@ -329,5 +331,14 @@ mod tests {
     fn reflows_paragraphs_and_keeps_indented_lines() {
         let text = "one\ntwo\n\n  Q(s,a) ← r\nthree";
         assert_eq!(reflow(text), vec!["one two", "", "  Q(s,a) ← r", "three"]);
+    }
+}
+
+/// A count in at most 6 characters: 9999, 12.3k, 4.56M.
+fn compact(n: u64) -> String {
+    match n {
+        0..=9_999 => n.to_string(),
+        10_000..=999_999 => format!("{:.1}k", n as f64 / 1e3),
+        _ => format!("{:.2}M", n as f64 / 1e6),
     }
 }
