@@ -1073,6 +1073,68 @@ mod tests {
         assert_eq!(tx.send(3), Err(3));
     }
 
+    fn taxi(agent: &str) -> RunSpec {
+        RunSpec::Agent(SessionConfig {
+            env_id: "Taxi-v3".into(),
+            env_args: vec![],
+            agent: agent.into(),
+            settings: vec![],
+            seed: 1,
+        })
+    }
+
+    #[test]
+    fn the_worker_trains_in_the_background_and_pauses() {
+        let mut trainer = ThreadTrainer::spawn(taxi("random"));
+        trainer.send(Command::SetSpeed(Speed::Full));
+        trainer.send(Command::Run);
+        let start = Instant::now();
+        let mut latest = Snapshot::default();
+        while latest.total_steps < 1000 {
+            assert!(start.elapsed() < Duration::from_secs(10), "no training progress");
+            if let Some(s) = trainer.latest() {
+                latest = s;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        trainer.send(Command::Pause);
+        // Once paused, the steps stop changing.
+        let mut paused = None;
+        while paused.is_none() {
+            assert!(start.elapsed() < Duration::from_secs(10), "never paused");
+            if let Some(s) = trainer.latest().filter(|s| s.status == Status::Paused) {
+                paused = Some(s.total_steps);
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        std::thread::sleep(Duration::from_millis(100));
+        let after = trainer.latest().map_or(paused, |s| Some(s.total_steps));
+        assert_eq!(after, paused);
+        drop(trainer); // joins the worker
+    }
+
+    #[test]
+    fn the_inline_trainer_repeats_exactly() {
+        let run = || {
+            let mut t = InlineTrainer::new(taxi("q-learning"));
+            t.send(Command::SetParam {
+                name: "alpha".into(),
+                value: "0.5".into(),
+            });
+            t.send(Command::Train(Budget::Episodes(20)));
+            t.send(Command::SetSpeed(Speed::PerSecond(300)));
+            t.send(Command::Run);
+            for _ in 0..10 {
+                t.tick();
+            }
+            t.latest().expect("a snapshot")
+        };
+        let (a, b) = (run(), run());
+        assert_eq!(a, b);
+        assert!(a.episodes >= 20 && a.total_steps > 0);
+        assert_eq!(a.marks.len(), 1, "the edit is marked on the chart");
+    }
+
     #[test]
     fn a_setup_that_cannot_be_built_says_why() {
         let runner = Runner::new(RunSpec::Agent(SessionConfig {

@@ -80,7 +80,7 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                     "Δ {} · changed {} · γ {}",
                     planner
                         .delta
-                        .map_or("–".into(), |d| crate::app::params::format_number(d)),
+                        .map_or("–".into(), crate::app::params::format_number),
                     planner.changed.len(),
                     crate::app::params::format_number(planner.gamma)
                 ),
@@ -134,7 +134,7 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                 .map(|s| q(s).iter().copied().fold(f64::NEG_INFINITY, f64::max))
                 .collect();
             let policy: Vec<Vec<usize>> = (0..g.nrow * g.ncol).map(|s| argmax_all(q(s))).collect();
-            let four = width as usize >= g.ncol * 17 && height as usize >= g.nrow * 3 + 1;
+            let four = width as usize >= g.ncol * 17 && height as usize > g.nrow * 3;
             if four {
                 out.extend(four_value_grid(
                     g.nrow, g.ncol, table, &g.cells, &read, written, th,
@@ -471,6 +471,15 @@ pub(super) fn bars(
         .collect()
 }
 
+/// A state's name where the environment has words for it (the dice game), else its index.
+fn state_name(snap: &Snapshot, s: usize) -> String {
+    match (&snap.frame, s) {
+        (Some(EnvFrame::Dice(_)), 0) => "in".to_string(),
+        (Some(EnvFrame::Dice(_)), 1) => "end".to_string(),
+        _ => s.to_string(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -486,14 +495,5 @@ mod tests {
         assert_eq!(short(0.12345, 5), "0.123");
         assert_eq!(short(-12.5, 4), "-12");
         assert_eq!(short(123456.0, 4), "1e5");
-    }
-}
-
-/// A state's name where the environment has words for it (the dice game), else its index.
-fn state_name(snap: &Snapshot, s: usize) -> String {
-    match (&snap.frame, s) {
-        (Some(EnvFrame::Dice(_)), 0) => "in".to_string(),
-        (Some(EnvFrame::Dice(_)), 1) => "end".to_string(),
-        _ => s.to_string(),
     }
 }

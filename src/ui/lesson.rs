@@ -323,6 +323,15 @@ pub(super) fn reflow(text: &str) -> Vec<String> {
     out
 }
 
+/// A count in at most 6 characters: 9999, 12.3k, 4.56M.
+fn compact(n: u64) -> String {
+    match n {
+        0..=9_999 => n.to_string(),
+        10_000..=999_999 => format!("{:.1}k", n as f64 / 1e3),
+        _ => format!("{:.2}M", n as f64 / 1e6),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::reflow;
@@ -331,14 +340,5 @@ mod tests {
     fn reflows_paragraphs_and_keeps_indented_lines() {
         let text = "one\ntwo\n\n  Q(s,a) ← r\nthree";
         assert_eq!(reflow(text), vec!["one two", "", "  Q(s,a) ← r", "three"]);
-    }
-}
-
-/// A count in at most 6 characters: 9999, 12.3k, 4.56M.
-fn compact(n: u64) -> String {
-    match n {
-        0..=9_999 => n.to_string(),
-        10_000..=999_999 => format!("{:.1}k", n as f64 / 1e3),
-        _ => format!("{:.2}M", n as f64 / 1e6),
     }
 }
