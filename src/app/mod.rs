@@ -101,6 +101,8 @@ pub enum Action {
     Hint,
     /// Move the microscope's cell cursor (planner pages): dx, dy.
     MoveCursor(i32, i32),
+    /// Scroll the help overlay by this many lines.
+    HelpScroll(i32),
 }
 
 /// The challenge's state on the lesson screen.
@@ -127,6 +129,10 @@ pub struct LessonState {
     pub editing: Option<String>,
     /// A refused value's reason, shown in place.
     pub param_error: Option<String>,
+    /// What the last accepted edit did ("applied live", "the agent restarted").
+    pub param_note: Option<String>,
+    /// The trainer's last message, to tell a new one from a repeated one.
+    worker_message: Option<String>,
     pub spec: RunSpec,
     trainer: Box<dyn Trainer>,
     pub snapshot: Snapshot,
@@ -221,6 +227,8 @@ pub struct App {
     /// Shown on the menu (e.g. "your progress file was damaged; it was moved to ...").
     pub notice: Option<String>,
     pub progress: ProgressLink,
+    /// How far the help overlay is scrolled.
+    pub help_scroll: u16,
     driver: Driver,
 }
 
@@ -293,6 +301,7 @@ impl App {
             quit: false,
             notice: None,
             progress,
+            help_scroll: 0,
             driver,
         }
     }
@@ -337,6 +346,8 @@ impl App {
             selected_param: 0,
             editing: None,
             param_error: None,
+            param_note: None,
+            worker_message: snapshot.message.clone(),
             spec,
             trainer,
             snapshot,
@@ -398,10 +409,15 @@ impl App {
         let Some(lesson) = self.lesson.as_mut() else {
             return;
         };
-        if let Some(text) = lesson.snapshot.message.clone()
-            && lesson.message.as_deref() != Some(text.as_str())
-        {
-            lesson.message = Some(text);
+        // A new message from the trainer (not the same one arriving with every snapshot).
+        if lesson.snapshot.message != lesson.worker_message {
+            lesson.worker_message = lesson.snapshot.message.clone();
+            if let Some(text) = lesson.worker_message.clone() {
+                if lesson.focus == Focus::Params {
+                    lesson.param_note = Some(text.clone());
+                }
+                lesson.message = Some(text);
+            }
         }
         if let (Some(wanted), Some(report)) = (lesson.pending_eval, lesson.snapshot.eval.as_ref())
             && report.number == wanted
@@ -575,6 +591,7 @@ impl App {
                 lesson.selected_param = (lesson.selected_param as i32 + delta).rem_euclid(n as i32) as usize;
             }
             lesson.param_error = None;
+            lesson.param_note = None;
             lesson.editing = None;
         }
     }
@@ -762,6 +779,17 @@ impl App {
     }
 
     fn evaluate(&mut self) {
+        // On the last page (the challenge's setup) with an evaluation goal, `g` grades it.
+        let grades = self.lesson.as_ref().is_some_and(|l| {
+            matches!(
+                l.lesson.challenge.as_ref().map(|c| &c.goal),
+                Some(Goal::Evaluate { .. })
+            ) && l.page + 1 == l.lesson.pages.len()
+        });
+        if grades {
+            self.grade();
+            return;
+        }
         if let Some(lesson) = self.lesson.as_mut() {
             if lesson.is_planner() {
                 lesson.message = Some("a planner has no agent to evaluate: press n to sweep".to_string());
@@ -854,6 +882,7 @@ pub fn update(app: &mut App, action: Action) {
         Action::Quit => app.quit = true,
         Action::Back => app.back(),
         Action::ToggleHelp => {
+            app.help_scroll = 0;
             app.overlay = if app.overlay == Some(Overlay::Help) {
                 None
             } else {
@@ -954,5 +983,9 @@ pub fn update(app: &mut App, action: Action) {
         Action::Grade => app.grade(),
         Action::Hint => app.hint(),
         Action::MoveCursor(dx, dy) => app.move_cursor(dx, dy),
+        Action::HelpScroll(by) => {
+            let lines: usize = keymap::HELP.iter().map(|(_, keys)| keys.len() + 2).sum();
+            app.help_scroll = (i32::from(app.help_scroll) + by).clamp(0, lines as i32) as u16;
+        }
     }
 }

@@ -80,7 +80,7 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                     "Δ {} · changed {} · γ {}",
                     planner
                         .delta
-                        .map_or("–".into(), |d| crate::app::params::format_number(d)),
+                        .map_or("–".into(), crate::app::params::format_number),
                     planner.changed.len(),
                     crate::app::params::format_number(planner.gamma)
                 ),
@@ -111,8 +111,14 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             } else {
                 th.plain()
             };
+            let name = state_name(snap, s);
+            let best = if best.len() == n_actions && n_actions > 1 {
+                "any".to_string()
+            } else {
+                best.join("|")
+            };
             out.push(Line::styled(
-                format!("V({s}) = {}   π: {}", num(planner.values[s], 8), best.join("|")),
+                format!("V({name}) {} π {best}", num(planner.values[s], 7)),
                 style,
             ));
         }
@@ -128,7 +134,7 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                 .map(|s| q(s).iter().copied().fold(f64::NEG_INFINITY, f64::max))
                 .collect();
             let policy: Vec<Vec<usize>> = (0..g.nrow * g.ncol).map(|s| argmax_all(q(s))).collect();
-            let four = width as usize >= g.ncol * 17 && height as usize >= g.nrow * 3 + 1;
+            let four = width as usize >= g.ncol * 17 && height as usize > g.nrow * 3;
             if four {
                 out.extend(four_value_grid(
                     g.nrow, g.ncol, table, &g.cells, &read, written, th,
@@ -191,7 +197,11 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                         .enumerate()
                         .map(|(a, v)| format!("{} {}", names.get(a).map_or("?", |n| n.as_str()), num(*v, 7)))
                         .collect();
-                    out.push(Line::raw(format!("Q({s}): {}", cells.join("  "))));
+                    out.push(Line::raw(format!(
+                        "Q({}): {}",
+                        state_name(snap, s),
+                        cells.join("  ")
+                    )));
                 }
             } else {
                 let state = snap.obs.and_then(|o| o.as_discrete()).unwrap_or(0);
@@ -459,6 +469,15 @@ pub(super) fn bars(
             Line::from(spans)
         })
         .collect()
+}
+
+/// A state's name where the environment has words for it (the dice game), else its index.
+fn state_name(snap: &Snapshot, s: usize) -> String {
+    match (&snap.frame, s) {
+        (Some(EnvFrame::Dice(_)), 0) => "in".to_string(),
+        (Some(EnvFrame::Dice(_)), 1) => "end".to_string(),
+        _ => s.to_string(),
+    }
 }
 
 #[cfg(test)]

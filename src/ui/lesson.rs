@@ -110,8 +110,9 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
         .as_ref()
         .map_or(20, |f| env_view::preferred_size(f).0)
         .clamp(16, top.width / 2);
+    // CartPole's drawing gains from width; its agent view (two bars) needs little.
     let env_w = if matches!(snap.frame, Some(crate::rl::env::Frame::CartPole(_))) {
-        (top.width / 2).max(env_w)
+        (top.width * 3 / 5).max(env_w)
     } else {
         env_w
     };
@@ -200,6 +201,8 @@ fn render_params(
     }
     let info = if let Some(err) = &lesson.param_error {
         Line::styled(format!("! {}", th.text(err)), th.bad())
+    } else if let Some(note) = lesson.param_note.as_ref().filter(|_| focused) {
+        Line::styled(format!("{} {}", th.done_mark(), th.text(note)), th.good())
     } else if let Some(row) = rows.get(lesson.selected_param).filter(|_| focused) {
         let effect = if row.live() {
             "applies live"
@@ -216,7 +219,7 @@ fn render_params(
         Line::styled("Tab to edit", th.dim())
     };
     lines.push(info);
-    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: true }), inner);
+    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }
 
 fn render_status(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) {
@@ -239,8 +242,8 @@ fn render_status(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme
         ]
     } else {
         let mut v = vec![
-            format!("ep {}", snap.episodes + 1),
-            format!("step {} ({} total)", snap.episode_step, snap.total_steps),
+            format!("ep {}", compact(snap.episodes as u64 + 1)),
+            format!("step {} · {} steps", snap.episode_step, compact(snap.total_steps)),
         ];
         if let Some(eps) = snap.epsilon {
             v.push(format!("ε {}", crate::app::params::format_number(eps)));
@@ -269,8 +272,8 @@ fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) 
     let pairs: Vec<(&str, &str)> = match lesson.focus {
         Focus::Params if lesson.editing.is_some() => vec![("Enter", "apply"), ("Esc", "cancel")],
         Focus::Params => vec![
-            ("↑↓", "choose"),
-            ("←→", "nudge"),
+            ("↑ ↓", "choose"),
+            ("← →", "nudge"),
             ("Enter", "type"),
             ("Tab", "back"),
             ("Space", "run/pause"),
@@ -281,7 +284,7 @@ fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) 
             ("n", "step"),
             ("+/-", "speed"),
             ("Tab", "params"),
-            ("←→", "page"),
+            ("← →", "page"),
             ("p", "play"),
             ("g", "eval"),
             ("c", "challenge"),
@@ -318,6 +321,15 @@ pub(super) fn reflow(text: &str) -> Vec<String> {
     }
     flush(&mut paragraph, &mut out);
     out
+}
+
+/// A count in at most 6 characters: 9999, 12.3k, 4.56M.
+fn compact(n: u64) -> String {
+    match n {
+        0..=9_999 => n.to_string(),
+        10_000..=999_999 => format!("{:.1}k", n as f64 / 1e3),
+        _ => format!("{:.2}M", n as f64 / 1e6),
+    }
 }
 
 #[cfg(test)]
