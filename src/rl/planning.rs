@@ -163,8 +163,13 @@ pub fn greedy_action(q: &[f64]) -> usize {
 
 /// The greedy policy of `values`, ties to the smallest action.
 pub fn greedy_policy(model: &TabularModel, gamma: f64, values: &[f64]) -> Vec<usize> {
+    let mut q = Vec::with_capacity(model.n_actions());
     (0..model.n_states())
-        .map(|s| greedy_action(&q_values(model, s, gamma, values)))
+        .map(|s| {
+            q.clear();
+            q.extend((0..model.n_actions()).map(|a| model.backup(s, a, gamma, values)));
+            greedy_action(&q)
+        })
         .collect()
 }
 
@@ -254,6 +259,10 @@ pub struct Planner {
     shown_policy: Option<Vec<usize>>,
     sweeps: usize,
     last_delta: f64,
+    /// `max_s |V_k(s)|` of the last sweep (infinite when a value is NaN).
+    magnitude: f64,
+    /// A buffer for the next values, so that sweeps do not allocate.
+    scratch: Vec<f64>,
     done: bool,
 }
 
@@ -270,6 +279,8 @@ impl Planner {
             shown_policy: None,
             sweeps: 0,
             last_delta: f64::INFINITY,
+            magnitude: 0.0,
+            scratch: Vec::new(),
             done: false,
         }
     }
@@ -360,6 +371,42 @@ impl Planner {
         changed
     }
 
+    /// The values of one sweep (and, for policy iteration, the improvement), without the
+    /// report. Returns whether the policy was improved.
+    fn advance(&mut self, model: &TabularModel) -> bool {
+        let mut next = std::mem::take(&mut self.scratch);
+        next.clear();
+        next.extend((0..model.n_states()).map(|s| self.backup_state(model, s, &self.values)));
+        let (mut delta, mut magnitude) = (0.0f64, 0.0f64);
+        for (old, new) in self.values.iter().zip(&next) {
+            delta = delta.max((new - old).abs());
+            magnitude = magnitude.max(new.abs());
+        }
+        // Keep V_{k-1} in the scratch buffer: `run` shows its greedy policy.
+        self.scratch = std::mem::replace(&mut self.values, next);
+        self.sweeps += 1;
+        self.last_delta = delta;
+        self.magnitude = if magnitude.is_nan() {
+            f64::INFINITY
+        } else {
+            magnitude
+        };
+        let converged = delta < self.theta;
+        match self.method {
+            Method::ValueIteration | Method::PolicyEvaluation => {
+                self.done = converged;
+                false
+            }
+            Method::PolicyIteration if converged => {
+                let was_deterministic = matches!(self.policy, Policy::Deterministic(_));
+                let improved = !self.improve(model).is_empty();
+                self.done = was_deterministic && !improved;
+                improved
+            }
+            Method::PolicyIteration => false,
+        }
+    }
+
     /// One sweep (see the module's documentation for what a sweep is per method).
     /// Sweeping a planner that is done repeats its last report without changing anything.
     pub fn sweep(&mut self, model: &TabularModel) -> SweepReport {
@@ -368,30 +415,11 @@ impl Planner {
             let policy = self.policy_to_show(model, &self.values);
             return self.report(policy, Vec::new(), false);
         }
-        let new_values: Vec<f64> = (0..model.n_states())
-            .map(|s| self.backup_state(model, s, &self.values))
-            .collect();
-        let delta = self
-            .values
-            .iter()
-            .zip(&new_values)
-            .map(|(old, new)| (new - old).abs())
-            .fold(0.0, f64::max);
-        self.values = new_values;
-        self.sweeps += 1;
-        self.last_delta = delta;
-        let converged = delta < self.theta;
-        let mut improved = false;
-        match self.method {
-            Method::ValueIteration | Method::PolicyEvaluation => self.done = converged,
-            Method::PolicyIteration if converged => {
-                let was_deterministic = matches!(self.policy, Policy::Deterministic(_));
-                let changed = self.improve(model);
-                improved = !changed.is_empty();
-                self.done = was_deterministic && !improved;
-            }
-            Method::PolicyIteration => {}
-        }
+        let improved = self.advance(model);
+        self.report_now(model, improved)
+    }
+
+    fn report_now(&mut self, model: &TabularModel, improved: bool) -> SweepReport {
         let policy = self.policy_to_show(model, &self.values);
         let previous = self.shown_policy.replace(policy.clone()).unwrap_or_default();
         let changed = (0..policy.len())
@@ -412,27 +440,34 @@ impl Planner {
         }
     }
 
-    /// Sweeps until done, at most `max_sweeps` sweeps in all.
+    /// Sweeps until done, at most `max_sweeps` sweeps in all. Faster than calling
+    /// [`Planner::sweep`] in a loop: only the final report is built (its `changed` compares
+    /// with the policy shown before the final sweep).
     pub fn run(&mut self, model: &TabularModel, max_sweeps: usize) -> Result<SweepReport, PlanError> {
-        loop {
-            let report = self.sweep(model);
-            if report.done {
-                return Ok(report);
-            }
-            let magnitude = report.values.iter().map(|v| v.abs()).fold(0.0, f64::max);
-            if !magnitude.is_finite() || magnitude > DIVERGENCE_LIMIT {
-                return Err(PlanError::Diverged {
-                    sweeps: report.sweep,
-                    magnitude,
-                });
-            }
-            if report.sweep >= max_sweeps {
-                return Err(PlanError::NotConverged {
-                    sweeps: report.sweep,
-                    delta: report.delta,
-                });
-            }
+        self.start(model);
+        if self.done {
+            return Ok(self.sweep(model));
         }
+        let mut improved = false;
+        while !self.done {
+            if self.magnitude > DIVERGENCE_LIMIT {
+                return Err(PlanError::Diverged {
+                    sweeps: self.sweeps,
+                    magnitude: self.magnitude,
+                });
+            }
+            if self.sweeps >= max_sweeps {
+                return Err(PlanError::NotConverged {
+                    sweeps: self.sweeps,
+                    delta: self.last_delta,
+                });
+            }
+            improved = self.advance(model);
+        }
+        if self.method != Method::PolicyIteration {
+            self.shown_policy = Some(greedy_policy(model, self.gamma, &self.scratch));
+        }
+        Ok(self.report_now(model, improved))
     }
 
     /// The backup the next sweep will do for `state`, with every term.
