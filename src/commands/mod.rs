@@ -1,6 +1,9 @@
 //! The subcommands' implementations. Each returns `Err(Failure)` for a user's mistake
 //! (exit 2) or a failed check (exit 1); `main` prints the message and exits.
 
+pub mod env;
+pub mod lessons;
+pub mod progress;
 pub mod run;
 pub mod solve;
 
@@ -63,9 +66,11 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         None => Err(Failure::bad(
             "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
         )),
+        Some(Command::Env(command)) => env::run(command),
+        Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
+        Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Solve(args)) => solve::run(args, ascii),
         Some(Command::Run(args)) => run::run(args),
-        Some(Command::Env(_)) => Err(Failure::bad("this command is not built yet")),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }
