@@ -74,7 +74,11 @@ fn value_iteration(model: &TabularModel, gamma: f64) -> (usize, rltutor::rl::pla
 }
 
 fn expected_return(model: &TabularModel, values: &[f64]) -> f64 {
-    model.initial_distribution().iter().map(|&(s, p)| p * values[s]).sum()
+    model
+        .initial_distribution()
+        .iter()
+        .map(|&(s, p)| p * values[s])
+        .sum()
 }
 
 fn check_full(problem: &str, model: &TabularModel) {
@@ -82,11 +86,25 @@ fn check_full(problem: &str, model: &TabularModel) {
     let r = &reference["problems"][problem];
     let gamma = r["gamma"].as_f64().unwrap();
     let (sweeps_1e8, report) = value_iteration(model, gamma);
-    assert_eq!(report.sweep as u64, r["sweeps_to_max_delta_lt_theta"].as_u64().unwrap());
-    assert_eq!(sweeps_1e8 as u64, r["sweeps_to_max_delta_lt_1e-8"].as_u64().unwrap());
-    let values: Vec<f64> = r["V"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert_eq!(
+        report.sweep as u64,
+        r["sweeps_to_max_delta_lt_theta"].as_u64().unwrap()
+    );
+    assert_eq!(
+        sweeps_1e8 as u64,
+        r["sweeps_to_max_delta_lt_1e-8"].as_u64().unwrap()
+    );
+    let values: Vec<f64> = r["V"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
     for (s, (got, want)) in report.values.iter().zip(&values).enumerate() {
-        assert!((got - want).abs() < 1e-9, "{problem}: V({s}) = {got}, reference {want}");
+        assert!(
+            (got - want).abs() < 1e-9,
+            "{problem}: V({s}) = {got}, reference {want}"
+        );
     }
     let policy: Vec<usize> = r["greedy_policy"]
         .as_array()

@@ -70,7 +70,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Solve(args)) => solve::run(args, ascii),
-        Some(Command::Run(args)) => run::run(args),
+        Some(Command::Run(args)) => run::run(args, cli.lessons_dir.as_deref()),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }

@@ -182,11 +182,77 @@ impl Out {
     }
 }
 
-pub fn run(args: RunArgs) -> Result<(), Failure> {
-    if let Some(lesson) = &args.lesson {
-        return Err(Failure::bad(format!(
-            "`run --lesson {lesson}` is not available yet: the lesson loader is not built into this version; use --env ENV --agent AGENT instead"
-        )));
+/// What a lesson contributes to a run: its environment, agent and settings, seed and
+/// challenge budget.
+struct LessonRun {
+    env: String,
+    env_args: Vec<(String, String)>,
+    agent: String,
+    settings: Vec<(String, String)>,
+    seed: u64,
+    episodes: Option<usize>,
+}
+
+fn lesson_run(id: &str, lessons_dir: Option<&Path>) -> Result<LessonRun, Failure> {
+    use crate::lesson::{self, model::Goal};
+    let lessons = lesson::load_all(lessons_dir).map_err(|e| Failure::bad(e.to_string()))?;
+    let found = lesson::find(&lessons, id).map_err(|e| Failure::bad(e.to_string()))?;
+    // The setup its challenge is graded in, else the last page's that trains an agent.
+    let setup = std::iter::once(found.challenge_setup())
+        .chain((0..found.pages.len()).rev().map(|i| found.setup_at(i)))
+        .chain(std::iter::once(&found.setup))
+        .find(|s| s.agent.is_some())
+        .ok_or_else(|| {
+            Failure::bad(format!(
+                "lesson `{id}` trains no agent (its pages plan with a planner): try `rltutor solve {}`",
+                found.setup.env
+            ))
+        })?;
+    let agent = setup.agent.as_ref().expect("found by having one");
+    let episodes = match found.challenge.as_ref().map(|c| &c.goal) {
+        Some(Goal::Evaluate {
+            max_train_episodes: Some(n),
+            ..
+        }) => Some(*n),
+        _ => None,
+    };
+    Ok(LessonRun {
+        env: setup.env.clone(),
+        env_args: setup.env_arg_pairs(),
+        agent: agent.kind.clone(),
+        settings: agent.setting_pairs(),
+        seed: setup.seed,
+        episodes,
+    })
+}
+
+/// `rltutor run`. With `--lesson`, the lesson's challenge setup is trained (its env, env
+/// args, agent and settings; `--env-arg`/`--set` add to them), for the challenge's
+/// training budget unless `--episodes`/`--steps` say otherwise, with the lesson's seed
+/// unless `--seed` gives a nonzero one.
+pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
+    let mut lesson_budget = None;
+    let mut lesson_settings = Vec::new();
+    if let Some(id) = args.lesson.clone() {
+        let lesson = lesson_run(&id, lessons_dir)?;
+        if args.load.is_some() {
+            return Err(Failure::bad(
+                "--lesson and --load cannot be combined: a lesson starts a fresh agent",
+            ));
+        }
+        args.env = Some(lesson.env);
+        args.agent = Some(lesson.agent);
+        args.env_args = lesson
+            .env_args
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .chain(args.env_args)
+            .collect();
+        lesson_settings = lesson.settings;
+        if args.seed == 0 {
+            args.seed = lesson.seed;
+        }
+        lesson_budget = lesson.episodes.map(TrainingBudget::Episodes);
     }
     let wants_help = args
         .settings
@@ -198,12 +264,13 @@ pub fn run(args: RunArgs) -> Result<(), Failure> {
         .filter(|s| !s.trim().eq_ignore_ascii_case("help"))
         .cloned()
         .collect();
-    let settings = parse_pairs("--set", &settings_text)?;
+    let mut settings = lesson_settings;
+    settings.extend(parse_pairs("--set", &settings_text)?);
     let env_args = parse_pairs("--env-arg", &args.env_args)?;
     let budget = match (&args.episodes, &args.steps) {
         (Some(n), _) => Some(TrainingBudget::Episodes(parse_count("--episodes", n)? as usize)),
         (None, Some(n)) => Some(TrainingBudget::Steps(parse_count("--steps", n)?)),
-        (None, None) => None,
+        (None, None) => lesson_budget,
     };
     let saved = args.load.as_deref().map(read_saved).transpose()?;
     let load_path = args

@@ -67,15 +67,17 @@ pub struct Defaults {
 impl Defaults {
     /// The defaults for an environment. Tuned so that the defaults pass the learning
     /// targets in `tests/tabular_learning.rs`:
-    /// - Taxi-v3: α 0.5 constant, γ 0.99, ε linear 1 → 0.01 over 2,000 episodes; 3,000
-    ///   episodes.
-    /// - FrozenLake-v1 (and FrozenLake8x8-v1): γ 0.99, α linear 0.1 → 0.005 and ε linear
-    ///   1 → 0.01 over most of the budget; 30,000 episodes (4x4) / 60,000 (8x8). The
+    /// ε decays exponentially per episode (`ε ← max(ε_min, ε·epsilon_decay)`) except on
+    /// CartPole:
+    /// - Taxi-v3: α 0.5 constant, γ 0.99, ε 1 → 0.01 by ×0.998 (0.01 after ~2,300
+    ///   episodes); 3,000 episodes.
+    /// - FrozenLake-v1: γ 0.99, α linear 0.1 → 0.005 over 24,000 episodes, ε 1 → 0.01 by
+    ///   ×0.9998; 30,000 episodes (8x8 maps: ×0.9999, α over 48,000, 60,000 episodes). The
     ///   slippery lake's returns are noisy: α must end small for the greedy policy to settle.
     /// - CartPole (bucketed): the thesis's settings: buckets 1,1,6,12, γ 1, α and ε on the
     ///   thesis schedule (k 25) down to 0.1; 300 episodes.
-    /// - Anything else (grid worlds, the dice game): α 0.1, γ 0.99, ε linear 1 → 0.05 over
-    ///   800 episodes; 1,000 episodes.
+    /// - Anything else (grid worlds, the dice game): α 0.1 constant, γ 0.99, ε 1 → 0.05
+    ///   by ×0.995; 1,000 episodes.
     pub fn for_env(env: &EnvInfo) -> Self {
         let id = env.id.to_ascii_lowercase();
         let generic = Self {
@@ -85,7 +87,7 @@ impl Defaults {
             alpha_decay: 0.999,
             gamma: 0.99,
             epsilon: 1.0,
-            epsilon_schedule: ScheduleKind::Linear,
+            epsilon_schedule: ScheduleKind::Exponential,
             epsilon_min: 0.05,
             epsilon_decay: 0.995,
             decay_episodes: 800,
@@ -99,7 +101,7 @@ impl Defaults {
             Self {
                 alpha: 0.5,
                 epsilon_min: 0.01,
-                decay_episodes: 2_000,
+                epsilon_decay: 0.998,
                 episodes: 3_000,
                 ..generic
             }
@@ -111,6 +113,7 @@ impl Defaults {
                 alpha_schedule: ScheduleKind::Linear,
                 alpha_min: 0.005,
                 epsilon_min: 0.01,
+                epsilon_decay: if big { 0.9999 } else { 0.9998 },
                 decay_episodes: (episodes * 4 / 5) as i64,
                 episodes,
                 ..generic
@@ -407,7 +410,7 @@ impl TabularQ {
             ),
             unit(
                 "epsilon",
-                "exploration rate ε: the chance of a uniformly random action (the start value when epsilon_schedule decays)",
+                "exploration rate ε: the chance of a uniformly random action (the start value when epsilon_schedule decays; CartPole's thesis schedule starts at 1)",
                 defaults.epsilon,
             ),
             choice(
@@ -427,7 +430,7 @@ impl TabularQ {
             ),
             ParamSpec {
                 name: "decay_episodes",
-                doc: "linear schedules: episodes from the start value to the floor (default by env: Taxi 2000, FrozenLake 4/5 of its budget, others 800)",
+                doc: "linear schedules: episodes from the start value to the floor (default 800; FrozenLake 4/5 of its budget, for its linear α)",
                 kind: ParamKind::Int {
                     min: 1,
                     max: 1_000_000_000,

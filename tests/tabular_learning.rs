@@ -1,0 +1,69 @@
+//! The learning targets of the tabular agents with their default hyperparameters and
+//! default budgets (through the library, for speed).
+
+use rltutor::rl::agents::TrainingBudget;
+use rltutor::train::{EvalResult, Session, SessionConfig};
+
+fn train(env: &str, agent: &str, seed: u64, eval_episodes: usize) -> (TrainingBudget, EvalResult) {
+    let mut session = Session::new(SessionConfig {
+        env_id: env.to_string(),
+        env_args: Vec::new(),
+        agent: agent.to_string(),
+        settings: Vec::new(),
+        seed,
+    })
+    .unwrap();
+    let budget = session.default_budget();
+    match budget {
+        TrainingBudget::Episodes(n) => session.run_episodes(n).unwrap(),
+        TrainingBudget::Steps(n) => session.run_steps(n).unwrap(),
+    }
+    (budget, session.evaluate(eval_episodes))
+}
+
+#[test]
+fn q_learning_solves_taxi_for_every_seed() {
+    for seed in 0..5 {
+        let (_, eval) = train("Taxi-v3", "q-learning", seed, 1000);
+        assert!(
+            eval.mean_return >= 7.7,
+            "seed {seed}: greedy mean {}",
+            eval.mean_return
+        );
+    }
+}
+
+#[test]
+fn q_learning_reaches_near_optimal_success_on_slippery_frozenlake() {
+    let successes: Vec<f64> = (0..5)
+        .map(|seed| train("FrozenLake-v1", "q-learning", seed, 1000).1.success_rate)
+        .collect();
+    let good = successes.iter().filter(|&&s| s >= 0.70).count();
+    assert!(good >= 4, "greedy success rates {successes:?}");
+}
+
+#[test]
+fn bucketed_q_learning_balances_cartpole_v0_within_300_episodes() {
+    let mut means = Vec::new();
+    for seed in 0..5 {
+        let (budget, eval) = train("CartPole-v0", "q-learning", seed, 100);
+        assert!(matches!(budget, TrainingBudget::Episodes(n) if n <= 300));
+        means.push(eval.mean_return);
+    }
+    assert!(
+        means.iter().filter(|&&m| m >= 195.0).count() >= 4,
+        "greedy means {means:?}"
+    );
+}
+
+#[test]
+fn sarsa_learns_taxi_too() {
+    for seed in 0..3 {
+        let (_, eval) = train("Taxi-v3", "sarsa", seed, 300);
+        assert!(
+            eval.mean_return >= 7.0,
+            "seed {seed}: greedy mean {}",
+            eval.mean_return
+        );
+    }
+}
