@@ -256,6 +256,50 @@ fn lessons_train_their_challenge_setup() {
     assert_eq!(lines[0]["alpha"], 0.1);
 }
 
+#[test]
+fn csv_has_a_row_per_episode() {
+    let file = temp("metrics.csv");
+    let out = rltutor(&[
+        "run",
+        "--env",
+        "GridWorld-4x4",
+        "--agent",
+        "q-learning",
+        "--episodes",
+        "25",
+        "--csv",
+        file.to_str().unwrap(),
+    ]);
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&file).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert_eq!(rows.len(), 26);
+    assert_eq!(
+        rows[0],
+        "episode,return,length,success,mean_abs_td_error,mean_loss,moving_average_100,epsilon,alpha"
+    );
+    assert!(rows[25].starts_with("25,"));
+}
+
+#[test]
+fn divergence_prints_the_report_and_exits_1() {
+    let out = rltutor(&[
+        "run",
+        "--env",
+        "FrozenLake-v1",
+        "--agent",
+        "q-learning",
+        "--set",
+        "initial_q=1000000",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let summary: Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert!(summary["diverged"].as_str().unwrap().contains("initial_q"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("diverged"));
+}
+
 fn assert_bad_input(args: &[&str], needles: &[&str]) {
     let out = rltutor(args);
     let err = String::from_utf8_lossy(&out.stderr);

@@ -423,7 +423,7 @@ fn train(session: &mut Session, budget: TrainingBudget, json: bool, eval_episode
             TrainingBudget::Steps(_) => "steps",
         };
         let style = indicatif::ProgressStyle::with_template(&format!(
-            "{{bar:40}} {{pos}}/{{len}} {unit}  {{msg}}  [{{elapsed_precise}}]"
+            "{{wide_bar}} {{pos}}/{{len}} {unit}  {{msg}}  {{elapsed}}"
         ))
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
         bar.set_style(style);
@@ -454,7 +454,7 @@ fn train(session: &mut Session, budget: TrainingBudget, json: bool, eval_episode
                     bar.set_position(episodes_done);
                 }
                 if episodes_done.is_multiple_of(10) {
-                    bar.set_message(format!("mean return (last {WINDOW}) {average:.2}"));
+                    bar.set_message(format!("mean({WINDOW}) {average:.2}"));
                 }
             }
         }
@@ -515,9 +515,6 @@ fn train(session: &mut Session, budget: TrainingBudget, json: bool, eval_episode
             "Mean return of the last {} training episodes: {avg:.3}\n",
             metrics.episodes.len().min(WINDOW)
         ));
-    }
-    if let Some(d) = &diverged {
-        text.push_str(&format!("Training {d}\n"));
     }
     if let Some(e) = &eval {
         text.push_str(&format!(

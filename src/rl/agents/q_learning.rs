@@ -451,7 +451,7 @@ impl TabularQ {
             },
             ParamSpec {
                 name: "initial_q",
-                doc: "the value every Q(s,a) starts at (optimism above the true values drives exploration); changing it restarts the agent",
+                doc: "the value every Q(s,a) starts at (optimism above the true values drives exploration)",
                 kind: ParamKind::Float {
                     min: -1e6,
                     max: 1e6,
@@ -465,7 +465,7 @@ impl TabularQ {
             let dims = self.obs_dims;
             specs.push(ParamSpec {
                 name: "buckets",
-                doc: "buckets per observation dimension, comma-separated (CartPole default 1,1,6,12: x and x_dot ignored); restarts the agent",
+                doc: "buckets per observation dimension, comma-separated (CartPole default 1,1,6,12: x and x_dot ignored)",
                 kind: ParamKind::IntList {
                     min: 1,
                     max: 1000,
@@ -477,7 +477,7 @@ impl TabularQ {
             });
             specs.push(ParamSpec {
                 name: "bounds",
-                doc: "the bucketed range per dimension: ±b each, or low,high pairs (CartPole default 2.4,0.5,12°,50°/s in radians); restarts the agent",
+                doc: "the bucketed range per dimension: ±b each, or low,high pairs (CartPole default 2.4,0.5,12°,50°/s in radians)",
                 kind: ParamKind::FloatList {
                     min_len: dims,
                     max_len: 2 * dims,
@@ -758,6 +758,14 @@ impl Agent for TabularQ {
             truncated: e.truncated,
         });
         if !new_q.is_finite() || new_q.abs() > self.divergence_bound() {
+            // Starting the table beyond what the rewards allow is the cause, not α.
+            let advice = if old_q.abs() > self.divergence_bound()
+                && self.hp.initial_q.abs() > self.divergence_bound()
+            {
+                "initial_q"
+            } else {
+                "alpha"
+            };
             return Err(Diverged {
                 step: self.steps,
                 what: format!(
@@ -765,7 +773,7 @@ impl Agent for TabularQ {
                     new_q.abs(),
                     self.divergence_bound()
                 ),
-                advice: "alpha".to_string(),
+                advice: advice.to_string(),
             });
         }
         Ok(Learned {
