@@ -18,18 +18,13 @@ fn lines(out: &std::process::Output) -> Vec<Value> {
         .collect()
 }
 
-/// The output with the wall-clock field blanked.
+/// The raw output bytes with the wall-clock value blanked (the only field that may differ).
 fn without_wall(out: &std::process::Output) -> String {
-    lines(out)
-        .into_iter()
-        .map(|mut v| {
-            if v["type"] == "summary" {
-                v["wall_s"] = Value::Null;
-            }
-            v.to_string()
-        })
-        .collect::<Vec<_>>()
-        .join("\n")
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout.clone()).unwrap();
+    let start = text.find("\"wall_s\":").expect("a summary with wall_s") + "\"wall_s\":".len();
+    let end = start + text[start..].find(',').unwrap();
+    format!("{}{}", &text[..start], &text[end..])
 }
 
 fn temp(name: &str) -> std::path::PathBuf {

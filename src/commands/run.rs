@@ -56,7 +56,18 @@ pub fn episode_line(record: &EpisodeRecord, moving_average: f64) -> String {
     if let Some(loss) = record.mean_loss {
         line.push_str(&format!(",\"loss\":{}", num(loss)));
     }
-    for (key, value) in &record.report {
+    // The agent's own numbers, unless they would repeat a key already written.
+    const WRITTEN: &[&str] = &[
+        "type",
+        "episode",
+        "return",
+        "length",
+        "success",
+        "mean_abs_td_error",
+        "moving_average_100",
+        "loss",
+    ];
+    for (key, value) in record.report.iter().filter(|(k, _)| !WRITTEN.contains(k)) {
         line.push_str(&format!(",{}:{}", serde_json::Value::from(*key), num(*value)));
     }
     line.push('}');
