@@ -615,6 +615,24 @@ mod tests {
     }
 
     #[test]
+    fn policy_iteration_improves_when_evaluation_converges() {
+        let model = corridor();
+        let mut pi = Planner::new(Method::PolicyIteration, 0.5, 1e-6, Policy::Uniform);
+        let reports: Vec<SweepReport> =
+            std::iter::from_fn(|| (!pi.done()).then(|| pi.sweep(&model))).collect();
+        let improvements: Vec<usize> = reports.iter().filter(|r| r.improved).map(|r| r.sweep).collect();
+        // The uniform policy is improved once to the optimum; evaluating that one converges
+        // and the next improvement changes nothing.
+        assert_eq!(improvements.len(), 1);
+        let last = reports.last().unwrap();
+        assert!(last.done && !last.improved && last.delta < 1e-6);
+        assert_eq!(last.sweep, reports.len());
+        assert_eq!(pi.policy(), &Policy::Deterministic(vec![1, 1, 1, 0]));
+        // Every sweep before an improvement is an ordinary evaluation sweep.
+        assert!(reports[..improvements[0] - 1].iter().all(|r| r.delta >= 1e-6));
+    }
+
+    #[test]
     fn evaluation_of_a_policy_that_never_ends_diverges_at_gamma_one() {
         // Always left, −1 per step: never reaches the end.
         let model = TabularModel::new(
