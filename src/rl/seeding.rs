@@ -26,6 +26,41 @@ pub fn stream(seed: u64, name: &str) -> Rng {
     Rng::seed_from_u64(derive_seed(seed, name))
 }
 
+/// The full state of a ChaCha8 stream: seed, stream id and position.
+pub fn rng_to_json(rng: &Rng) -> serde_json::Value {
+    let seed: String = rng.get_seed().iter().map(|b| format!("{b:02x}")).collect();
+    serde_json::json!({
+        "seed": seed,
+        "stream": rng.get_stream().to_string(),
+        "word_pos": rng.get_word_pos().to_string(),
+    })
+}
+
+/// The inverse of [`rng_to_json`].
+pub fn rng_from_json(json: &serde_json::Value) -> Result<Rng, String> {
+    let bad = || "its random-stream state (`rng`) is damaged".to_string();
+    let hex = json["seed"].as_str().ok_or_else(bad)?;
+    if hex.len() != 64 {
+        return Err(bad());
+    }
+    let mut seed = [0u8; 32];
+    for (i, byte) in seed.iter_mut().enumerate() {
+        *byte = u8::from_str_radix(hex.get(2 * i..2 * i + 2).ok_or_else(bad)?, 16).map_err(|_| bad())?;
+    }
+    let stream: u64 = json["stream"]
+        .as_str()
+        .and_then(|s| s.parse().ok())
+        .ok_or_else(bad)?;
+    let word_pos: u128 = json["word_pos"]
+        .as_str()
+        .and_then(|s| s.parse().ok())
+        .ok_or_else(bad)?;
+    let mut rng = Rng::from_seed(seed);
+    rng.set_stream(stream);
+    rng.set_word_pos(word_pos);
+    Ok(rng)
+}
+
 fn splitmix64(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);

@@ -236,7 +236,7 @@ pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, S
     }
     let kind = json["kind"].as_str().ok_or("it names no agent `kind`")?;
     match kind {
-        "random" => Ok(Box::new(random::RandomAgent::new(env, 0))),
+        "random" => Ok(Box::new(random::RandomAgent::load(json, env)?)),
         "q-learning" => Ok(Box::new(q_learning::TabularQ::load(
             q_learning::Rule::QLearning,
             json,

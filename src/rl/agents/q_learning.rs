@@ -23,7 +23,8 @@ use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
 use crate::rl::schedule::{Schedule, ScheduleKind};
 use crate::rl::seeding::{self, Rng};
-use rand::{RngExt, SeedableRng};
+pub use crate::rl::seeding::{rng_from_json, rng_to_json};
+use rand::RngExt;
 
 /// Which target the update uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -656,41 +657,6 @@ fn param_text(value: &serde_json::Value) -> String {
         serde_json::Value::Array(items) => items.iter().map(param_text).collect::<Vec<_>>().join(","),
         other => other.to_string(),
     }
-}
-
-/// The full state of a ChaCha8 stream: seed, stream id and position.
-pub fn rng_to_json(rng: &Rng) -> serde_json::Value {
-    let seed: String = rng.get_seed().iter().map(|b| format!("{b:02x}")).collect();
-    serde_json::json!({
-        "seed": seed,
-        "stream": rng.get_stream().to_string(),
-        "word_pos": rng.get_word_pos().to_string(),
-    })
-}
-
-/// The inverse of [`rng_to_json`].
-pub fn rng_from_json(json: &serde_json::Value) -> Result<Rng, String> {
-    let bad = || "its random-stream state (`rng`) is damaged".to_string();
-    let hex = json["seed"].as_str().ok_or_else(bad)?;
-    if hex.len() != 64 {
-        return Err(bad());
-    }
-    let mut seed = [0u8; 32];
-    for (i, byte) in seed.iter_mut().enumerate() {
-        *byte = u8::from_str_radix(hex.get(2 * i..2 * i + 2).ok_or_else(bad)?, 16).map_err(|_| bad())?;
-    }
-    let stream: u64 = json["stream"]
-        .as_str()
-        .and_then(|s| s.parse().ok())
-        .ok_or_else(bad)?;
-    let word_pos: u128 = json["word_pos"]
-        .as_str()
-        .and_then(|s| s.parse().ok())
-        .ok_or_else(bad)?;
-    let mut rng = Rng::from_seed(seed);
-    rng.set_stream(stream);
-    rng.set_word_pos(word_pos);
-    Ok(rng)
 }
 
 impl Agent for TabularQ {

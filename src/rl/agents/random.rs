@@ -20,6 +20,16 @@ impl RandomAgent {
     }
 }
 
+impl RandomAgent {
+    /// Restores an agent written by [`Agent::save`], random stream included.
+    pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Self, String> {
+        Ok(Self {
+            n_actions: env.n_actions,
+            rng: seeding::rng_from_json(&json["rng"])?,
+        })
+    }
+}
+
 impl Agent for RandomAgent {
     fn kind(&self) -> &'static str {
         "random"
@@ -57,6 +67,11 @@ impl Agent for RandomAgent {
     }
 
     fn save(&self) -> serde_json::Value {
-        serde_json::json!({"format": "rltutor-agent", "version": 1, "kind": "random"})
+        serde_json::json!({
+            "format": "rltutor-agent",
+            "version": 1,
+            "kind": "random",
+            "rng": seeding::rng_to_json(&self.rng),
+        })
     }
 }

@@ -262,8 +262,12 @@ impl Env for Taxi {
         Some(&self.core.model)
     }
 
+    /// Gymnasium registers Taxi-v3 with `reward_threshold=8` (next to a comment "optimum =
+    /// 8.46"), but the exact optimal mean return from the start distribution is 7.93, so 8 is
+    /// reached only by evaluation noise and an optimal agent would be told it failed. We call
+    /// Taxi solved at 7.5, the lessons' challenge, a little below the optimum.
     fn reward_threshold(&self) -> Option<f64> {
-        Some(8.0)
+        Some(7.5)
     }
 
     fn clone_box(&self) -> Box<dyn Env> {
