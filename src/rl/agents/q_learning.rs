@@ -23,7 +23,8 @@ use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
 use crate::rl::schedule::{Schedule, ScheduleKind};
 use crate::rl::seeding::{self, Rng};
-use rand::{RngExt, SeedableRng};
+pub use crate::rl::seeding::{rng_from_json, rng_to_json};
+use rand::RngExt;
 
 /// Which target the update uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -67,15 +68,17 @@ pub struct Defaults {
 impl Defaults {
     /// The defaults for an environment. Tuned so that the defaults pass the learning
     /// targets in `tests/tabular_learning.rs`:
-    /// - Taxi-v3: α 0.5 constant, γ 0.99, ε linear 1 → 0.01 over 2,000 episodes; 3,000
-    ///   episodes.
-    /// - FrozenLake-v1 (and FrozenLake8x8-v1): γ 0.99, α linear 0.1 → 0.005 and ε linear
-    ///   1 → 0.01 over most of the budget; 30,000 episodes (4x4) / 60,000 (8x8). The
+    /// ε decays exponentially per episode (`ε ← max(ε_min, ε·epsilon_decay)`) except on
+    /// CartPole:
+    /// - Taxi-v3: α 0.5 constant, γ 0.99, ε 1 → 0.01 by ×0.998 (0.01 after ~2,300
+    ///   episodes); 3,000 episodes.
+    /// - FrozenLake-v1: γ 0.99, α linear 0.1 → 0.005 over 24,000 episodes, ε 1 → 0.01 by
+    ///   ×0.9998; 30,000 episodes (8x8 maps: ×0.9999, α over 48,000, 60,000 episodes). The
     ///   slippery lake's returns are noisy: α must end small for the greedy policy to settle.
     /// - CartPole (bucketed): the thesis's settings: buckets 1,1,6,12, γ 1, α and ε on the
     ///   thesis schedule (k 25) down to 0.1; 300 episodes.
-    /// - Anything else (grid worlds, the dice game): α 0.1, γ 0.99, ε linear 1 → 0.05 over
-    ///   800 episodes; 1,000 episodes.
+    /// - Anything else (grid worlds, the dice game): α 0.1 constant, γ 0.99, ε 1 → 0.05
+    ///   by ×0.995; 1,000 episodes.
     pub fn for_env(env: &EnvInfo) -> Self {
         let id = env.id.to_ascii_lowercase();
         let generic = Self {
@@ -85,7 +88,7 @@ impl Defaults {
             alpha_decay: 0.999,
             gamma: 0.99,
             epsilon: 1.0,
-            epsilon_schedule: ScheduleKind::Linear,
+            epsilon_schedule: ScheduleKind::Exponential,
             epsilon_min: 0.05,
             epsilon_decay: 0.995,
             decay_episodes: 800,
@@ -99,7 +102,7 @@ impl Defaults {
             Self {
                 alpha: 0.5,
                 epsilon_min: 0.01,
-                decay_episodes: 2_000,
+                epsilon_decay: 0.998,
                 episodes: 3_000,
                 ..generic
             }
@@ -111,6 +114,7 @@ impl Defaults {
                 alpha_schedule: ScheduleKind::Linear,
                 alpha_min: 0.005,
                 epsilon_min: 0.01,
+                epsilon_decay: if big { 0.9999 } else { 0.9998 },
                 decay_episodes: (episodes * 4 / 5) as i64,
                 episodes,
                 ..generic
@@ -407,7 +411,7 @@ impl TabularQ {
             ),
             unit(
                 "epsilon",
-                "exploration rate ε: the chance of a uniformly random action (the start value when epsilon_schedule decays)",
+                "exploration rate ε: the chance of a uniformly random action (the start value when epsilon_schedule decays; CartPole's thesis schedule starts at 1)",
                 defaults.epsilon,
             ),
             choice(
@@ -427,7 +431,7 @@ impl TabularQ {
             ),
             ParamSpec {
                 name: "decay_episodes",
-                doc: "linear schedules: episodes from the start value to the floor (default by env: Taxi 2000, FrozenLake 4/5 of its budget, others 800)",
+                doc: "linear schedules: episodes from the start value to the floor (default 800; FrozenLake 4/5 of its budget, for its linear α)",
                 kind: ParamKind::Int {
                     min: 1,
                     max: 1_000_000_000,
@@ -448,7 +452,7 @@ impl TabularQ {
             },
             ParamSpec {
                 name: "initial_q",
-                doc: "the value every Q(s,a) starts at (optimism above the true values drives exploration); changing it restarts the agent",
+                doc: "the value every Q(s,a) starts at (optimism above the true values drives exploration)",
                 kind: ParamKind::Float {
                     min: -1e6,
                     max: 1e6,
@@ -462,7 +466,7 @@ impl TabularQ {
             let dims = self.obs_dims;
             specs.push(ParamSpec {
                 name: "buckets",
-                doc: "buckets per observation dimension, comma-separated (CartPole default 1,1,6,12: x and x_dot ignored); restarts the agent",
+                doc: "buckets per observation dimension, comma-separated (CartPole default 1,1,6,12: x and x_dot ignored)",
                 kind: ParamKind::IntList {
                     min: 1,
                     max: 1000,
@@ -474,7 +478,7 @@ impl TabularQ {
             });
             specs.push(ParamSpec {
                 name: "bounds",
-                doc: "the bucketed range per dimension: ±b each, or low,high pairs (CartPole default 2.4,0.5,12°,50°/s in radians); restarts the agent",
+                doc: "the bucketed range per dimension: ±b each, or low,high pairs (CartPole default 2.4,0.5,12°,50°/s in radians)",
                 kind: ParamKind::FloatList {
                     min_len: dims,
                     max_len: 2 * dims,
@@ -655,41 +659,6 @@ fn param_text(value: &serde_json::Value) -> String {
     }
 }
 
-/// The full state of a ChaCha8 stream: seed, stream id and position.
-pub fn rng_to_json(rng: &Rng) -> serde_json::Value {
-    let seed: String = rng.get_seed().iter().map(|b| format!("{b:02x}")).collect();
-    serde_json::json!({
-        "seed": seed,
-        "stream": rng.get_stream().to_string(),
-        "word_pos": rng.get_word_pos().to_string(),
-    })
-}
-
-/// The inverse of [`rng_to_json`].
-pub fn rng_from_json(json: &serde_json::Value) -> Result<Rng, String> {
-    let bad = || "its random-stream state (`rng`) is damaged".to_string();
-    let hex = json["seed"].as_str().ok_or_else(bad)?;
-    if hex.len() != 64 {
-        return Err(bad());
-    }
-    let mut seed = [0u8; 32];
-    for (i, byte) in seed.iter_mut().enumerate() {
-        *byte = u8::from_str_radix(hex.get(2 * i..2 * i + 2).ok_or_else(bad)?, 16).map_err(|_| bad())?;
-    }
-    let stream: u64 = json["stream"]
-        .as_str()
-        .and_then(|s| s.parse().ok())
-        .ok_or_else(bad)?;
-    let word_pos: u128 = json["word_pos"]
-        .as_str()
-        .and_then(|s| s.parse().ok())
-        .ok_or_else(bad)?;
-    let mut rng = Rng::from_seed(seed);
-    rng.set_stream(stream);
-    rng.set_word_pos(word_pos);
-    Ok(rng)
-}
-
 impl Agent for TabularQ {
     fn kind(&self) -> &'static str {
         self.rule.kind()
@@ -755,6 +724,14 @@ impl Agent for TabularQ {
             truncated: e.truncated,
         });
         if !new_q.is_finite() || new_q.abs() > self.divergence_bound() {
+            // Starting the table beyond what the rewards allow is the cause, not α.
+            let advice = if old_q.abs() > self.divergence_bound()
+                && self.hp.initial_q.abs() > self.divergence_bound()
+            {
+                "initial_q"
+            } else {
+                "alpha"
+            };
             return Err(Diverged {
                 step: self.steps,
                 what: format!(
@@ -762,7 +739,7 @@ impl Agent for TabularQ {
                     new_q.abs(),
                     self.divergence_bound()
                 ),
-                advice: "alpha".to_string(),
+                advice: advice.to_string(),
             });
         }
         Ok(Learned {
