@@ -138,6 +138,13 @@ fn metrics_lines(out: &Output) -> Vec<serde_json::Value> {
         .collect()
 }
 
+/// Two JSON numbers (`1` and `1.0` alike) as exactly the same f64.
+#[track_caller]
+fn assert_same(ours: &serde_json::Value, theirs: &serde_json::Value, what: &str) {
+    let (a, b) = (ours.as_f64(), theirs.as_f64());
+    assert!(a.is_some() && a == b, "{what}: script {ours}, run {theirs}");
+}
+
 fn run_summary(args: &[&str]) -> serde_json::Value {
     let out = rltutor(args);
     assert!(out.status.success(), "{}", stderr(&out));
@@ -177,11 +184,23 @@ fn a_script_reaches_the_numbers_of_rltutor_run() {
         "100",
         "--json",
     ]);
-    assert_eq!(script["episodes"], run["episodes"]);
-    assert_eq!(script["steps"], run["env_steps"]);
-    assert_eq!(script["mean_return_100"], run["mean_return_100"]);
-    assert_eq!(script["eval_mean_return"], run["eval"]["mean_return"]);
-    assert_eq!(script["eval_success_rate"], run["eval"]["success_rate"]);
+    assert_same(&script["episodes"], &run["episodes"], "episodes");
+    assert_same(&script["steps"], &run["env_steps"], "steps");
+    assert_same(
+        &script["mean_return_100"],
+        &run["mean_return_100"],
+        "mean_return_100",
+    );
+    assert_same(
+        &script["eval_mean_return"],
+        &run["eval"]["mean_return"],
+        "eval_mean_return",
+    );
+    assert_same(
+        &script["eval_success_rate"],
+        &run["eval"]["success_rate"],
+        "eval_success_rate",
+    );
 
     // FrozenLake (slippery, from page 7), by steps.
     let mut text = String::from("lesson frozen-lake\n");
@@ -211,10 +230,59 @@ fn a_script_reaches_the_numbers_of_rltutor_run() {
         "--json",
     ]);
     assert_eq!(script["steps"], 20000);
-    assert_eq!(script["steps"], run["env_steps"]);
-    assert_eq!(script["episodes"], run["episodes"]);
-    assert_eq!(script["mean_return_100"], run["mean_return_100"]);
-    assert_eq!(script["eval_mean_return"], run["eval"]["mean_return"]);
+    assert_same(&script["steps"], &run["env_steps"], "steps");
+    assert_same(&script["episodes"], &run["episodes"], "episodes");
+    assert_same(
+        &script["mean_return_100"],
+        &run["mean_return_100"],
+        "mean_return_100",
+    );
+    assert_same(
+        &script["eval_mean_return"],
+        &run["eval"]["mean_return"],
+        "eval_mean_return",
+    );
+}
+
+/// A lesson's challenge setup trained as `rltutor run --lesson ID` trains it, and in a
+/// script on the lesson's last page: the same numbers, and the challenge passes.
+#[test]
+fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
+    for (id, episodes, eval) in [("taxi", 5000, 100), ("frozen-lake", 10000, 1000)] {
+        let pages = rltutor::lesson::builtin()
+            .into_iter()
+            .find(|l| l.id == id)
+            .map(|l| l.pages.len())
+            .expect("a built-in lesson");
+        let mut text = format!("lesson {id}\n");
+        text.push_str(&"key pagedown\n".repeat(pages - 1));
+        text.push_str(&format!(
+            "expect screen \"Page {pages}/{pages}\"\ntrain {episodes} episodes\neval {eval}\nprint metrics\n\
+             key c\nkey enter\nexpect screen \"passed!\"\n"
+        ));
+        let (_, out) = run_script_text(id, &text, &[]);
+        assert!(out.status.success(), "{id}: {}", stderr(&out));
+        let script = &metrics_lines(&out)[0];
+        let run = run_summary(&[
+            "run",
+            "--lesson",
+            id,
+            "--episodes",
+            &episodes.to_string(),
+            "--eval-episodes",
+            &eval.to_string(),
+            "--json",
+        ]);
+        for (ours, theirs) in [
+            ("episodes", &run["episodes"]),
+            ("steps", &run["env_steps"]),
+            ("mean_return_100", &run["mean_return_100"]),
+            ("eval_mean_return", &run["eval"]["mean_return"]),
+            ("eval_success_rate", &run["eval"]["success_rate"]),
+        ] {
+            assert_same(&script[ours], theirs, &format!("{id}: {ours}"));
+        }
+    }
 }
 
 #[test]
