@@ -430,3 +430,16 @@ fn size_and_out_shape_the_snapshots() {
     assert!(text.contains("----- end snapshot menu -----\n"), "{text}");
     assert!(text.ends_with("\"sweeps\":null,\"delta\":null}\n"), "{text}");
 }
+
+#[test]
+fn the_example_in_the_docs_runs() {
+    let docs = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/scripts.md"))
+        .expect("docs/scripts.md");
+    let example = docs
+        .split("```\n")
+        .nth(1)
+        .expect("a fenced example in docs/scripts.md");
+    let (_, out) = run_script_text("docs-example", example, &[]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stdout(&out).contains("----- snapshot passed (100x30) -----"));
+}
