@@ -389,21 +389,36 @@ mod tests {
     use super::*;
     use crate::script::parse::parse;
 
-    fn run(text: &str) -> (Result<(), (usize, Stop)>, String, Option<f64>, Option<Focus>) {
+    /// What a test script left behind.
+    struct Outcome {
+        result: Result<(), (usize, Stop)>,
+        out: String,
+        steps: Option<f64>,
+        focus: Option<Focus>,
+    }
+
+    fn run(text: &str) -> Outcome {
         let mut out = Vec::new();
         let mut ex = Executor::new(crate::lesson::builtin(), (100, 30), &mut out);
         let result = ex.run(&parse(text).expect("a script"));
         let steps = ex.metric("steps");
         let focus = ex.focus();
         drop(ex);
-        (result, String::from_utf8(out).expect("utf-8"), steps, focus)
+        Outcome {
+            result,
+            out: String::from_utf8(out).expect("utf-8"),
+            steps,
+            focus,
+        }
     }
 
     const TAXI_Q: &str = "lesson taxi\nkey pagedown\nkey pagedown\nkey pagedown\nkey pagedown\n";
 
     #[test]
     fn set_goes_through_the_panel_and_puts_the_focus_back() {
-        let (result, out, _, focus) = run(&format!("{TAXI_Q}set gamma 0.9\nprint metrics\n"));
+        let Outcome {
+            result, out, focus, ..
+        } = run(&format!("{TAXI_Q}set gamma 0.9\nprint metrics\n"));
         assert_eq!(result, Ok(()));
         assert_eq!(focus, Some(Focus::Text));
         let mut out2 = Vec::new();
@@ -416,8 +431,7 @@ mod tests {
 
     #[test]
     fn a_refused_value_stops_with_the_panels_reason() {
-        let (result, _, _, _) = run(&format!("{TAXI_Q}set gamma 0.2\n"));
-        match result {
+        match run(&format!("{TAXI_Q}set gamma 0.2\n")).result {
             Err((6, Stop::Bad(why))) => assert!(why.contains("`0.2`") && why.contains("[0.5, 1]"), "{why}"),
             other => panic!("expected a refusal on line 6, got {other:?}"),
         }
@@ -425,17 +439,17 @@ mod tests {
 
     #[test]
     fn the_seed_decides_the_numbers() {
-        let steps = |seed: u64| run(&format!("{TAXI_Q}seed {seed}\ntrain 50 episodes\n")).2;
+        let steps = |seed: u64| run(&format!("{TAXI_Q}seed {seed}\ntrain 50 episodes\n")).steps;
         assert_eq!(steps(1), steps(1));
         assert_ne!(steps(1), steps(2));
     }
 
     #[test]
     fn virtual_time_trains_only_while_running() {
-        let (_, _, paused, _) = run("lesson taxi\nwait 30 frames\n");
+        let paused = run("lesson taxi\nwait 30 frames\n").steps;
         assert_eq!(paused, Some(0.0));
-        let (_, _, running, _) = run("lesson taxi\nkey space\nwait 30 frames\n");
-        let (_, _, full, _) = run("lesson taxi\nkey space\nkey f\nwait 2 frames\n");
+        let running = run("lesson taxi\nkey space\nwait 30 frames\n").steps;
+        let full = run("lesson taxi\nkey space\nkey f\nwait 2 frames\n").steps;
         assert!(running.is_some_and(|s| (25.0..=30.0).contains(&s)), "{running:?}");
         assert_eq!(full, Some(4000.0));
     }
