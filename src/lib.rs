@@ -8,6 +8,7 @@ pub mod cli;
 pub mod commands;
 pub mod lesson;
 pub mod rl;
+pub mod script;
 pub mod train;
 pub mod tui;
 pub mod ui;

@@ -848,6 +848,55 @@ impl App {
         lesson.send(Command::FocusState(state));
     }
 
+    /// A new seed for the run (scripts' `seed S`): the agent and environment restart with it.
+    pub fn set_seed(&mut self, seed: u64) {
+        if let Some(lesson) = self.lesson.as_mut() {
+            match &mut lesson.spec {
+                RunSpec::Agent(c) => c.seed = seed,
+                RunSpec::Planner(p) => p.seed = seed,
+            }
+            let spec = lesson.spec.clone();
+            lesson.send(Command::Rebuild(spec));
+            lesson.send(Command::SetSpeed(lesson.speed));
+        }
+        self.after_snapshot();
+    }
+
+    /// Sets a hyperparameter by name through the panel's validation (scripts' `set`);
+    /// refuses a name the lesson does not let the student edit, or a bad value.
+    pub fn set_param_by_name(&mut self, name: &str, value: &str) -> Result<(), String> {
+        let Some(lesson) = self.lesson.as_ref() else {
+            return Err("no lesson is open".to_string());
+        };
+        let rows = lesson.panel_rows();
+        let Some(row) = rows.iter().find(|r| r.name == name).cloned() else {
+            let names: Vec<&str> = rows.iter().map(|r| r.name.as_str()).collect();
+            return Err(format!(
+                "`{name}` cannot be edited here{}; editable: {}",
+                crate::rl::params::did_you_mean(name, &names),
+                if names.is_empty() {
+                    "nothing".to_string()
+                } else {
+                    names.join(", ")
+                }
+            ));
+        };
+        self.apply_param(&row, value);
+        match self.lesson.as_mut().and_then(|l| l.param_error.take()) {
+            Some(why) => Err(why),
+            None => Ok(()),
+        }
+    }
+
+    /// A greedy evaluation of `episodes` episodes, reported in the status line.
+    pub fn evaluate_episodes(&mut self, episodes: usize) {
+        if let Some(lesson) = self.lesson.as_mut() {
+            lesson.pending_eval = Some(lesson.snapshot.evaluations + 1);
+            lesson.send(Command::Evaluate { episodes });
+        }
+        self.after_snapshot();
+    }
+
     /// The seed the run uses, for the status line.
     pub fn seed(&self) -> Option<u64> {
         self.lesson.as_ref().map(|l| l.spec.seed())

@@ -96,11 +96,11 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
                 },
             )
         }
+        Some(Command::Script(ref args)) => crate::script::run(args, cli.lessons_dir.as_deref()),
         Some(Command::Env(command)) => env::run(command),
         Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Solve(args)) => solve::run(args, ascii),
         Some(Command::Run(args)) => run::run(args),
-        Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }

@@ -1,0 +1,58 @@
+//! The scripted headless mode through the real binary: a walk through the taxi lesson
+//! passes (exit 0) and prints its snapshot, a failed expectation exits 1 naming the line
+//! and the numbers, a malformed line exits 2 naming the line and the commands.
+
+use std::process::Command;
+
+fn script(name: &str, extra: &[&str]) -> std::process::Output {
+    let path = format!("{}/tests/fixtures/scripts/{name}", env!("CARGO_MANIFEST_DIR"));
+    Command::new(env!("CARGO_BIN_EXE_rltutor"))
+        .arg("script")
+        .arg(&path)
+        .args(extra)
+        .output()
+        .expect("run rltutor")
+}
+
+#[test]
+fn the_taxi_walk_passes_and_prints_its_snapshot() {
+    let out = script("taxi.script", &[]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "stdout:\n{stdout}\nstderr:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("--- snapshot microscope ---") && stdout.contains("Update microscope"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("eval_mean_return "), "{stdout}");
+    // Virtual time: the same script prints the same thing.
+    let again = script("taxi.script", &[]);
+    assert_eq!(out.stdout, again.stdout);
+}
+
+#[test]
+fn a_failed_expectation_exits_1_with_the_line_and_numbers() {
+    let out = script("failing.script", &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("failing.script:3") && stderr.contains("episodes >= 1000") && stderr.contains("is 5"),
+        "{stderr}"
+    );
+}
+
+#[test]
+fn a_malformed_line_exits_2_listing_the_commands() {
+    let out = script("malformed.script", &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("malformed.script:2") && stderr.contains("laps") && stderr.contains("expect metric"),
+        "{stderr}"
+    );
+    let out = script("taxi.script", &["--size", "80by24"]);
+    assert_eq!(out.status.code(), Some(2));
+}
