@@ -29,15 +29,21 @@ fn draw(c: &mut Criterion) {
     let mut terminal = Terminal::new(TestBackend::new(120, 40)).unwrap();
     let taxi = lesson_app("taxi", 4, 300);
     c.bench_function("draw taxi q-learning lesson 120x40", |b| {
-        b.iter(|| terminal.draw(|f| rltutor::ui::draw(black_box(&taxi), f)).unwrap())
+        b.iter(|| {
+            terminal.draw(|f| rltutor::ui::draw(black_box(&taxi), f)).unwrap();
+        })
     });
     let lake = lesson_app("frozen-lake", 0, 300);
     c.bench_function("draw frozen-lake q-table lesson 120x40", |b| {
-        b.iter(|| terminal.draw(|f| rltutor::ui::draw(black_box(&lake), f)).unwrap())
+        b.iter(|| {
+            terminal.draw(|f| rltutor::ui::draw(black_box(&lake), f)).unwrap();
+        })
     });
     let mut big = Terminal::new(TestBackend::new(160, 48)).unwrap();
     c.bench_function("draw frozen-lake q-table lesson 160x48", |b| {
-        b.iter(|| big.draw(|f| rltutor::ui::draw(black_box(&lake), f)).unwrap())
+        b.iter(|| {
+            big.draw(|f| rltutor::ui::draw(black_box(&lake), f)).unwrap();
+        })
     });
 }
 
