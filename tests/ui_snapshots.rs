@@ -177,6 +177,8 @@ fn grid_world_planner() {
 fn taxi_play_mode_and_compare() {
     let mut app = app();
     app.open_lesson_id("taxi").unwrap();
+    press(&mut app, &["right", "right", "right", "right"]);
+    app.command(Command::Train(Budget::Episodes(2000)));
     press(&mut app, &["p", "down", "down", "left", "p", "c"]);
     snap_both("taxi_play", &app);
 }

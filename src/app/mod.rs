@@ -1019,6 +1019,13 @@ pub fn update(app: &mut App, action: Action) {
         Action::PlayCompare => {
             if let Some(p) = app.play.as_mut() {
                 p.compare_with_random();
+                // The trained agent drives the same start, greedily.
+                let reset_seed = p.episode_seed;
+                if let Some(lesson) = app.lesson.as_mut()
+                    && !lesson.is_planner()
+                {
+                    lesson.send(Command::Demo { reset_seed });
+                }
             }
         }
         Action::Evaluate => app.evaluate(),

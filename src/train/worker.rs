@@ -145,6 +145,11 @@ pub enum Command {
     Train(Budget),
     /// In a planner: the cell whose backup the microscope explains.
     FocusState(usize),
+    /// One greedy episode of the trained agent on a copy of the environment reset with
+    /// this seed (play mode's comparison); the result arrives in `Snapshot::demo`.
+    Demo {
+        reset_seed: u64,
+    },
     Quit,
 }
 
@@ -222,6 +227,18 @@ pub struct EvalReport {
     pub trained_episodes: usize,
 }
 
+/// One greedy episode of the trained agent (play mode's comparison).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DemoEpisode {
+    pub reset_seed: u64,
+    pub steps: usize,
+    /// Steps with a reward at or below −10 (Taxi's illegal pick-ups and drop-offs).
+    pub penalties: usize,
+    pub ret: f64,
+    pub success: bool,
+    pub cut_off: bool,
+}
+
 /// Everything the UI draws of the training, as plain data.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Snapshot {
@@ -261,6 +278,7 @@ pub struct Snapshot {
     pub message: Option<String>,
     pub eval: Option<EvalReport>,
     pub evaluations: u64,
+    pub demo: Option<DemoEpisode>,
     /// Counts every change, so a driver can tell a new snapshot from the last one.
     pub version: u64,
 }
@@ -335,6 +353,7 @@ pub struct Runner {
     message: Option<String>,
     eval: Option<EvalReport>,
     evaluations: u64,
+    demo: Option<DemoEpisode>,
     version: u64,
 }
 
@@ -350,6 +369,7 @@ impl Runner {
             message: None,
             eval: None,
             evaluations: 0,
+            demo: None,
             version: 0,
         };
         runner.rebuild(spec);
@@ -437,6 +457,11 @@ impl Runner {
             }
             Command::Evaluate { episodes } => self.evaluate(episodes),
             Command::Train(budget) => self.train_budget(budget),
+            Command::Demo { reset_seed } => {
+                if let Work::Agent(session) = &mut self.work {
+                    self.demo = Some(demo_episode(session, reset_seed));
+                }
+            }
             Command::FocusState(state) => {
                 if let Work::Planner(p) = &mut self.work {
                     p.focus(state);
@@ -552,6 +577,7 @@ impl Runner {
             message: self.message.clone(),
             eval: self.eval.clone(),
             evaluations: self.evaluations,
+            demo: self.demo.clone(),
             version: self.version,
             ..Snapshot::default()
         };
@@ -561,6 +587,41 @@ impl Runner {
             Work::Nothing => {}
         }
         snap
+    }
+}
+
+/// One greedy episode on a copy of the session's environment (training is not disturbed).
+fn demo_episode(session: &mut Session, reset_seed: u64) -> DemoEpisode {
+    let mut env = session.env().clone_box();
+    let mut ties = crate::rl::seeding::stream(reset_seed, "demo-ties");
+    let mut obs = env.reset(Some(reset_seed));
+    let mut demo = DemoEpisode {
+        reset_seed,
+        steps: 0,
+        penalties: 0,
+        ret: 0.0,
+        success: false,
+        cut_off: false,
+    };
+    loop {
+        let action = session.agent_mut().greedy_action(&obs, &mut ties);
+        let Ok(step) = env.step(action) else {
+            return demo;
+        };
+        demo.steps += 1;
+        demo.ret += step.reward;
+        demo.penalties += usize::from(step.reward <= -10.0);
+        obs = step.obs;
+        if step.done() {
+            demo.success = env.is_success(&step);
+            demo.cut_off = step.truncated && !step.terminated;
+            return demo;
+        }
+        // Without a time limit a greedy policy can loop for ever.
+        if demo.steps >= 10_000 {
+            demo.cut_off = true;
+            return demo;
+        }
     }
 }
 

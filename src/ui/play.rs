@@ -77,7 +77,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     lines.push(Line::styled("Compare (c)", th.title()));
     let row = |who: &str, s: &EpisodeSummary| {
         format!(
-            "  {who:<7}{:>6}{:>5}{:>8}  {}",
+            "  {who:<9}{:>5}{:>5}{:>8}  {}",
             s.steps,
             s.penalties,
             format_number(s.ret),
@@ -91,13 +91,13 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         )
     };
     lines.push(Line::styled(
-        format!("  {:<7}{:>6}{:>5}{:>8}", "", "steps", "pen.", "return"),
+        format!("  {:<9}{:>5}{:>5}{:>8}", "", "steps", "pen.", "return"),
         th.dim(),
     ));
     match &play.done {
         Some(you) => lines.push(Line::raw(row("you", you))),
         None => lines.push(Line::raw(format!(
-            "  {:<7}{:>6}{:>5}{:>8}  playing",
+            "  {:<9}{:>5}{:>5}{:>8}  playing",
             "you",
             play.steps,
             play.penalties,
@@ -107,6 +107,25 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     match &play.random {
         Some(random) => lines.push(Line::raw(row("random", random))),
         None => lines.push(Line::styled("  c: a random agent from the same start", th.dim())),
+    }
+    let demo = app
+        .lesson
+        .as_ref()
+        .and_then(|l| l.snapshot.demo.as_ref().map(|d| (l, d)))
+        .filter(|(_, d)| play.random.is_some() && d.reset_seed == play.episode_seed);
+    if let Some((lesson, d)) = demo {
+        let who = lesson.snapshot.agent_kind.as_deref().unwrap_or("agent");
+        let summary = EpisodeSummary {
+            steps: d.steps,
+            penalties: d.penalties,
+            ret: d.ret,
+            success: d.success,
+            cut_off: d.cut_off,
+        };
+        lines.push(Line::raw(row(
+            &format!("{} {}ep", short_kind(who), lesson.snapshot.episodes),
+            &summary,
+        )));
     }
     lines.push(Line::styled(
         th.text(&format!(
@@ -144,5 +163,15 @@ fn obs_text(obs: &crate::rl::env::Obs) -> String {
             .map(|x| format!("{x:+.3}"))
             .collect::<Vec<_>>()
             .join(", "),
+    }
+}
+
+/// An agent's name short enough for the comparison's first column.
+fn short_kind(kind: &str) -> &str {
+    match kind {
+        "q-learning" => "Q",
+        "reinforce" => "PG",
+        "random" => "rand",
+        other => other,
     }
 }
