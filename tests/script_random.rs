@@ -19,7 +19,7 @@ proptest! {
     #[test]
     fn the_parser_takes_any_arguments_to_every_command(
         word in prop::sample::select(vec![
-            "size", "menu", "lesson", "key", "type", "seed", "set", "train", "sweep", "wait", "eval",
+            "size", "menu", "lesson", "key", "type", "seed", "set", "train", "sweep", "wait", "tick", "eval",
             "expect", "expect screen", "expect no screen", "expect metric", "snapshot", "print",
         ]),
         args in prop::collection::vec(

@@ -125,7 +125,7 @@ fn a_script_prints_the_same_bytes_every_run() {
     let first = rltutor(&["script", file]);
     let second = rltutor(&["script", file]);
     assert!(first.status.success(), "{}", stderr(&first));
-    assert!(stdout(&first).contains("----- snapshot challenge-passed (100x30) -----"));
+    assert!(stdout(&first).contains("--- snapshot challenge-passed ---"));
     assert_eq!(first.stdout, second.stdout);
 }
 
@@ -359,7 +359,7 @@ fn a_failed_expect_exits_1_with_expected_actual_and_the_screen() {
     let err = stderr(&out);
     assert!(err.contains(&format!("{}:3:", path.display())), "{err}");
     assert!(
-        err.contains("expected metric episodes >= 11, actual episodes = 10"),
+        err.contains("expected metric episodes >= 11, but episodes is 10"),
         "{err}"
     );
     assert!(
@@ -426,8 +426,8 @@ fn size_and_out_shape_the_snapshots() {
     let (_, out) = run_script_text("sizes", "snapshot menu\nprint metrics\n", &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = stdout(&out);
-    assert!(text.starts_with("----- snapshot menu (100x30) -----\n"), "{text}");
-    assert!(text.contains("----- end snapshot menu -----\n"), "{text}");
+    assert!(text.starts_with("--- snapshot menu ---\n"), "{text}");
+    assert!(text.contains("--- end snapshot menu ---\n"), "{text}");
     assert!(text.ends_with("\"sweeps\":null,\"delta\":null}\n"), "{text}");
 }
 
@@ -441,5 +441,5 @@ fn the_example_in_the_docs_runs() {
         .expect("a fenced example in docs/scripts.md");
     let (_, out) = run_script_text("docs-example", example, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(stdout(&out).contains("----- snapshot passed (100x30) -----"));
+    assert!(stdout(&out).contains("--- snapshot passed ---"));
 }

@@ -103,7 +103,11 @@ impl<'a> Executor<'a> {
             }
             Command::Menu => self.open_menu(),
             Command::Lesson(id) => self.app.open_lesson_id(id).map_err(Stop::Bad)?,
-            Command::Key(key) => self.app.handle_key(*key),
+            Command::Keys(keys) => {
+                for key in keys {
+                    self.app.handle_key(*key);
+                }
+            }
             Command::Type(text) => {
                 for c in text.chars() {
                     self.app.handle_key(Key::Char(c));
@@ -168,17 +172,7 @@ impl<'a> Executor<'a> {
     /// The run starts again with this seed (as a fresh agent would with `r`).
     fn set_seed(&mut self, seed: u64) -> Result<(), Stop> {
         self.need_lesson("seed")?;
-        let Some(lesson) = self.app.lesson.as_mut() else {
-            return Ok(());
-        };
-        match &mut lesson.spec {
-            RunSpec::Agent(c) => c.seed = seed,
-            RunSpec::Planner(p) => p.seed = seed,
-        }
-        let spec = lesson.spec.clone();
-        let speed = lesson.speed;
-        self.app.command(TrainerCommand::Rebuild(spec));
-        self.app.command(TrainerCommand::SetSpeed(speed));
+        self.app.set_seed(seed);
         Ok(())
     }
 
@@ -288,10 +282,7 @@ impl<'a> Executor<'a> {
                 "this page runs a planner: there is no agent to evaluate (use `sweep N`)".to_string(),
             ));
         }
-        if let Some(lesson) = self.app.lesson.as_mut() {
-            lesson.pending_eval = Some(lesson.snapshot.evaluations + 1);
-        }
-        self.app.command(TrainerCommand::Evaluate { episodes });
+        self.app.evaluate_episodes(episodes);
         Ok(())
     }
 
@@ -341,7 +332,7 @@ impl<'a> Executor<'a> {
             return Ok(());
         }
         Err(self.failed(format!(
-            "expected metric {name} {} {wanted}, actual {name} = {actual}",
+            "expected metric {name} {} {wanted}, but {name} is {actual}",
             op.symbol()
         )))
     }
@@ -356,10 +347,7 @@ impl<'a> Executor<'a> {
                     .map_err(|e| Stop::Bad(format!("cannot write the snapshot `{}`: {e}", path.display())))
             }
             None => {
-                let text = format!(
-                    "----- snapshot {name} ({}x{}) -----\n{screen}----- end snapshot {name} -----\n",
-                    self.width, self.height
-                );
+                let text = format!("--- snapshot {name} ---\n{screen}--- end snapshot {name} ---\n");
                 self.write(&text)
             }
         }

@@ -10,13 +10,13 @@ pub const COMMANDS: &[&str] = &[
     "size WxH",
     "menu",
     "lesson ID",
-    "key K",
+    "key K [K...]",
     "type TEXT",
     "seed S",
     "set PARAM VALUE",
     "train N steps|episodes",
     "sweep N",
-    "wait N frames",
+    "wait N frames (or tick N)",
     "eval N",
     "expect screen \"TEXT\"",
     "expect no screen \"TEXT\"",
@@ -27,8 +27,8 @@ pub const COMMANDS: &[&str] = &[
 
 /// The first words of the commands, for "did you mean".
 const COMMAND_WORDS: &[&str] = &[
-    "size", "menu", "lesson", "key", "type", "seed", "set", "train", "sweep", "wait", "eval", "expect",
-    "snapshot", "print",
+    "size", "menu", "lesson", "key", "type", "seed", "set", "train", "sweep", "wait", "tick", "eval",
+    "expect", "snapshot", "print",
 ];
 
 /// The largest screen a script may ask for.
@@ -55,6 +55,7 @@ pub enum Op {
     Gt,
     Lt,
     Eq,
+    Ne,
 }
 
 impl Op {
@@ -64,6 +65,7 @@ impl Op {
         (">", Op::Gt),
         ("<", Op::Lt),
         ("==", Op::Eq),
+        ("!=", Op::Ne),
     ];
 
     pub fn symbol(self) -> &'static str {
@@ -81,6 +83,7 @@ impl Op {
             Op::Gt => actual > wanted,
             Op::Lt => actual < wanted,
             Op::Eq => actual == wanted,
+            Op::Ne => actual != wanted,
         }
     }
 }
@@ -94,7 +97,8 @@ pub enum Command {
     },
     Menu,
     Lesson(String),
-    Key(Key),
+    /// One or more keys, pressed in order.
+    Keys(Vec<Key>),
     Type(String),
     Seed(u64),
     Set {
@@ -252,8 +256,16 @@ fn parse_line(line: &str) -> Result<Command, String> {
         "menu" => no_arguments("menu", rest).map(|()| Command::Menu),
         "lesson" => one_argument("lesson ID", rest).map(|id| Command::Lesson(id.to_string())),
         "key" => {
-            let name = one_argument("key K", rest)?;
-            Key::parse(name).map(Command::Key)
+            if rest.is_empty() {
+                return Err(
+                    "missing key: the command is `key K [K...]`, e.g. `key space` or `key right right`"
+                        .to_string(),
+                );
+            }
+            rest.split_whitespace()
+                .map(Key::parse)
+                .collect::<Result<Vec<_>, _>>()
+                .map(Command::Keys)
         }
         "type" => {
             let text = text_argument("type TEXT", rest)?;
@@ -317,6 +329,10 @@ fn parse_line(line: &str) -> Result<Command, String> {
                     "the command is `{usage}`, e.g. `wait 30 frames` (one frame is 1/30 s of the live tutor)"
                 )),
             }
+        }
+        "tick" => {
+            let n = one_argument("tick N", rest)?;
+            count::<u32>("the number of frames", n).map(Command::Wait)
         }
         "eval" => {
             let n = one_argument("eval N", rest)?;
@@ -426,8 +442,13 @@ mod tests {
         );
         assert_eq!(one("menu"), Ok(Command::Menu));
         assert_eq!(one("lesson taxi"), Ok(Command::Lesson("taxi".into())));
-        assert_eq!(one("key ctrl-c"), Ok(Command::Key(Key::Ctrl('c'))));
-        assert_eq!(one("key space"), Ok(Command::Key(Key::Char(' '))));
+        assert_eq!(one("key ctrl-c"), Ok(Command::Keys(vec![Key::Ctrl('c')])));
+        assert_eq!(one("key space"), Ok(Command::Keys(vec![Key::Char(' ')])));
+        assert_eq!(
+            one("key right l enter"),
+            Ok(Command::Keys(vec![Key::Right, Key::Char('l'), Key::Enter]))
+        );
+        assert_eq!(one("tick 3"), Ok(Command::Wait(3)));
         assert_eq!(one("type 0.5"), Ok(Command::Type("0.5".into())));
         assert_eq!(one("type \"a \\\"b\\\"\""), Ok(Command::Type("a \"b\"".into())));
         assert_eq!(one("seed 7"), Ok(Command::Seed(7)));
@@ -526,6 +547,7 @@ mod tests {
         assert!(Op::Ge.holds(1.0, 1.0) && !Op::Gt.holds(1.0, 1.0));
         assert!(Op::Le.holds(1.0, 1.0) && !Op::Lt.holds(1.0, 1.0));
         assert!(Op::Eq.holds(3.0, 3.0) && !Op::Eq.holds(3.0, 3.1));
+        assert!(Op::Ne.holds(3.0, 3.1) && !Op::Ne.holds(3.0, 3.0));
         assert_eq!(Op::Ge.symbol(), ">=");
     }
 }
