@@ -66,6 +66,7 @@ fn lesson_scripts() -> Vec<PathBuf> {
     files
 }
 
+/// Every script passes, and prints the same bytes when run again.
 #[test]
 fn every_lesson_script_passes() {
     let files = lesson_scripts();
@@ -79,14 +80,20 @@ fn every_lesson_script_passes() {
                     chunk
                         .iter()
                         .filter_map(|file| {
-                            let out = rltutor(&["script", file.to_str().expect("utf-8 path")]);
-                            (!out.status.success()).then(|| {
-                                format!(
+                            let path = file.to_str().expect("utf-8 path");
+                            let out = rltutor(&["script", path]);
+                            if !out.status.success() {
+                                return Some(format!(
                                     "{} exited {:?}:\n{}",
                                     file.display(),
                                     out.status.code(),
                                     stderr(&out)
-                                )
+                                ));
+                            }
+                            // Virtual time: a second run prints the very same bytes.
+                            let again = rltutor(&["script", path]);
+                            (again.stdout != out.stdout).then(|| {
+                                format!("{} printed different output on a second run", file.display())
                             })
                         })
                         .collect::<Vec<_>>()
