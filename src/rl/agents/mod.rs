@@ -137,6 +137,7 @@ pub trait Agent: Send {
     fn save(&self) -> serde_json::Value;
 }
 
+pub mod dqn;
 pub mod random;
 
 /// The agents `run --agent` and lessons accept.
@@ -190,6 +191,7 @@ pub fn make(
 ) -> Result<Box<dyn Agent>, MakeAgentError> {
     let mut agent: Box<dyn Agent> = match kind.to_ascii_lowercase().as_str() {
         "random" => Box::new(random::RandomAgent::new(env, seed)),
+        "dqn" => Box::new(dqn::DqnAgent::new(env, seed)),
         _ => {
             return Err(MakeAgentError::UnknownAgent {
                 kind: kind.to_string(),
@@ -201,4 +203,19 @@ pub fn make(
         agent.set_param(name, value)?;
     }
     Ok(agent)
+}
+
+/// Restores an agent saved with [`Agent::save`], dispatching on its `kind`.
+pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, String> {
+    if json["format"] != "rltutor-agent" {
+        return Err("not a saved rltutor agent (`format` is not \"rltutor-agent\")".to_string());
+    }
+    let kind = json["kind"].as_str().unwrap_or_default();
+    match kind {
+        "dqn" => Ok(Box::new(dqn::DqnAgent::load(json, env)?)),
+        _ => Err(format!(
+            "cannot load a saved agent of kind `{kind}`{}; loadable kinds: dqn, reinforce",
+            crate::rl::params::did_you_mean(kind, AGENT_KINDS)
+        )),
+    }
 }

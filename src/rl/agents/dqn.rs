@@ -1,0 +1,1056 @@
+//! Deep Q-learning (Mnih et al. 2015), shaped like Stable-Baselines3's `DQN`: an online
+//! Q-network trained on minibatches from a replay buffer towards targets computed with a
+//! separate, slowly updated target network; ε-greedy exploration with a schedule.
+//!
+//! The defaults start from the RL Zoo's CartPole-v1 settings (learning rate 2.3e-3, batch 64,
+//! buffer 100k, 1000 warm-up steps, γ 0.99, target copied every 10 steps, 128 gradient steps
+//! every 256 env steps, ε from 1 to 0.04 over the first 8000 steps) with a smaller 64,64
+//! network, which learns as well and trains several times faster.
+
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
+use crate::rl::env::{Obs, ObservationSpace};
+use crate::rl::nn::persist::{
+    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json, rng_from_json, rng_to_json,
+};
+use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
+use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
+use crate::rl::replay::ReplayBuffer;
+use crate::rl::seeding::{self, Rng};
+use rand::RngExt;
+use serde_json::{Value, json};
+use std::collections::VecDeque;
+
+/// How ε falls from `epsilon` to `epsilon_min`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EpsilonSchedule {
+    /// Linearly over the first `exploration_steps` env steps (SB3's `exploration_fraction`
+    /// times the run's length), then flat.
+    Linear,
+    /// `ε ← max(epsilon_min, ε·epsilon_decay)` after every env step.
+    Exponential,
+}
+
+/// DQN's hyperparameters; each field's doc line is the one `param_specs` shows.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DqnConfig {
+    pub learning_rate: f64,
+    pub gamma: f64,
+    pub batch_size: usize,
+    pub buffer_size: usize,
+    pub learning_starts: u64,
+    pub train_freq: u64,
+    pub gradient_steps: usize,
+    pub target_update: u64,
+    pub tau: f64,
+    pub loss: Loss,
+    pub epsilon: f64,
+    pub epsilon_min: f64,
+    pub epsilon_schedule: EpsilonSchedule,
+    pub exploration_steps: u64,
+    pub epsilon_decay: f64,
+    pub hidden: Vec<usize>,
+    pub activation: Activation,
+    pub double_dqn: bool,
+    /// 0 turns clipping off.
+    pub max_grad_norm: f64,
+    pub scale_obs: bool,
+    pub early_stop: bool,
+}
+
+impl Default for DqnConfig {
+    fn default() -> Self {
+        Self {
+            learning_rate: 2.3e-3,
+            gamma: 0.99,
+            batch_size: 64,
+            buffer_size: 100_000,
+            learning_starts: 1000,
+            train_freq: 256,
+            gradient_steps: 128,
+            target_update: 10,
+            tau: 1.0,
+            loss: Loss::Huber,
+            epsilon: 1.0,
+            epsilon_min: 0.04,
+            epsilon_schedule: EpsilonSchedule::Linear,
+            exploration_steps: 8000,
+            epsilon_decay: 0.9995,
+            hidden: vec![64, 64],
+            activation: Activation::Relu,
+            double_dqn: false,
+            max_grad_norm: 10.0,
+            scale_obs: false,
+            early_stop: true,
+        }
+    }
+}
+
+fn float(min: f64, max: f64, log_scale: bool) -> ParamKind {
+    ParamKind::Float { min, max, log_scale }
+}
+
+fn int(min: i64, max: i64) -> ParamKind {
+    ParamKind::Int { min, max }
+}
+
+/// DQN's hyperparameters with docs, defaults, ranges and whether a live edit is safe.
+pub fn dqn_param_specs() -> Vec<ParamSpec> {
+    let d = DqnConfig::default();
+    let spec = |name, doc, kind, default, live| ParamSpec {
+        name,
+        doc,
+        kind,
+        default,
+        live,
+    };
+    vec![
+        spec(
+            "learning_rate",
+            "Adam's step size; large values (≥ 0.1) make the Q-values diverge",
+            float(1e-6, 10.0, true),
+            ParamValue::Float(d.learning_rate),
+            true,
+        ),
+        spec(
+            "gamma",
+            "discount factor γ of future rewards",
+            float(0.0, 0.9999, false),
+            ParamValue::Float(d.gamma),
+            true,
+        ),
+        spec(
+            "batch_size",
+            "transitions per gradient step, sampled from the replay buffer",
+            int(1, 4096),
+            ParamValue::Int(d.batch_size as i64),
+            true,
+        ),
+        spec(
+            "buffer_size",
+            "how many recent transitions the replay buffer keeps",
+            int(1, 10_000_000),
+            ParamValue::Int(d.buffer_size as i64),
+            false,
+        ),
+        spec(
+            "learning_starts",
+            "env steps of pure collection before the first gradient step",
+            int(0, 10_000_000),
+            ParamValue::Int(d.learning_starts as i64),
+            true,
+        ),
+        spec(
+            "train_freq",
+            "train every this many env steps",
+            int(1, 100_000),
+            ParamValue::Int(d.train_freq as i64),
+            true,
+        ),
+        spec(
+            "gradient_steps",
+            "gradient steps each time it trains",
+            int(1, 100_000),
+            ParamValue::Int(d.gradient_steps as i64),
+            true,
+        ),
+        spec(
+            "target_update",
+            "env steps between target-network updates",
+            int(1, 1_000_000),
+            ParamValue::Int(d.target_update as i64),
+            true,
+        ),
+        spec(
+            "tau",
+            "target update weight: 1 copies the online network, < 1 blends it in (soft update)",
+            float(0.0, 1.0, false),
+            ParamValue::Float(d.tau),
+            true,
+        ),
+        spec(
+            "loss",
+            "huber (gentle on large TD errors) or mse",
+            ParamKind::Choice(Loss::NAMES),
+            ParamValue::Choice(d.loss.name().into()),
+            true,
+        ),
+        spec(
+            "epsilon",
+            "exploration rate ε at the start",
+            float(0.0, 1.0, false),
+            ParamValue::Float(d.epsilon),
+            true,
+        ),
+        spec(
+            "epsilon_min",
+            "exploration rate ε once the schedule has run",
+            float(0.0, 1.0, false),
+            ParamValue::Float(d.epsilon_min),
+            true,
+        ),
+        spec(
+            "epsilon_schedule",
+            "linear over exploration_steps, or exponential by epsilon_decay per step",
+            ParamKind::Choice(&["linear", "exponential"]),
+            ParamValue::Choice("linear".into()),
+            true,
+        ),
+        spec(
+            "exploration_steps",
+            "env steps over which ε falls linearly (SB3's exploration_fraction × total steps)",
+            int(1, 100_000_000),
+            ParamValue::Int(d.exploration_steps as i64),
+            true,
+        ),
+        spec(
+            "epsilon_decay",
+            "ε's factor per env step with the exponential schedule",
+            float(0.0, 1.0, false),
+            ParamValue::Float(d.epsilon_decay),
+            true,
+        ),
+        spec(
+            "hidden",
+            "hidden layer sizes of the Q-network, e.g. 64,64 (changing it restarts)",
+            ParamKind::IntList {
+                min: 1,
+                max: 4096,
+                min_len: 1,
+                max_len: 8,
+            },
+            ParamValue::IntList(d.hidden.iter().map(|&h| h as i64).collect()),
+            false,
+        ),
+        spec(
+            "activation",
+            "non-linearity of the hidden layers (changing it restarts)",
+            ParamKind::Choice(Activation::NAMES),
+            ParamValue::Choice(d.activation.name().into()),
+            false,
+        ),
+        spec(
+            "double_dqn",
+            "Double DQN: the online network picks a′, the target network values it",
+            ParamKind::Bool,
+            ParamValue::Bool(d.double_dqn),
+            true,
+        ),
+        spec(
+            "max_grad_norm",
+            "clip the gradient's global norm to this (0: no clipping)",
+            float(0.0, 1e6, false),
+            ParamValue::Float(d.max_grad_norm),
+            true,
+        ),
+        spec(
+            "scale_obs",
+            "divide each observation component by its finite bound (changing it restarts)",
+            ParamKind::Bool,
+            ParamValue::Bool(d.scale_obs),
+            false,
+        ),
+        spec(
+            "early_stop",
+            "stop learning once the last-100-episode mean return reaches the env's solved threshold",
+            ParamKind::Bool,
+            ParamValue::Bool(d.early_stop),
+            true,
+        ),
+    ]
+}
+
+/// Turns observations into network inputs: vectors as they are (optionally scaled), state
+/// indices one-hot.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ObsEncoder {
+    dim: usize,
+    /// `Some(scale)` for vector observations, `None` for one-hot states.
+    scale: Option<Vec<f32>>,
+}
+
+impl ObsEncoder {
+    pub(crate) fn new(space: &ObservationSpace, scale_obs: bool) -> Self {
+        match space {
+            ObservationSpace::Discrete(n) => Self { dim: *n, scale: None },
+            ObservationSpace::Box { high, .. } => Self {
+                dim: high.len(),
+                scale: Some(
+                    high.iter()
+                        .map(|&h| {
+                            if scale_obs && h.is_finite() && h > 0.0 {
+                                (1.0 / h) as f32
+                            } else {
+                                1.0
+                            }
+                        })
+                        .collect(),
+                ),
+            },
+        }
+    }
+
+    pub(crate) fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Writes the encoding of `obs` into `out` (`dim` long).
+    pub(crate) fn encode(&self, obs: &Obs, out: &mut [f32]) {
+        match (obs, &self.scale) {
+            (Obs::Vector(v), Some(scale)) => {
+                for ((o, &x), &s) in out.iter_mut().zip(v.as_slice()).zip(scale) {
+                    // Gymnasium hands CartPole's state to agents cast to f32.
+                    *o = (x as f32) * s;
+                }
+            }
+            (Obs::Discrete(s), None) => {
+                out.fill(0.0);
+                if *s < out.len() {
+                    out[*s] = 1.0;
+                }
+            }
+            // An env handing the wrong kind of observation is a bug in the caller.
+            _ => panic!("observation {obs:?} does not match the agent's observation space"),
+        }
+    }
+}
+
+/// The index of the largest value, ties broken uniformly with `rng` (if given) or towards
+/// the lowest index.
+pub(crate) fn argmax(values: &[f32], rng: Option<&mut Rng>) -> usize {
+    let max = values.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    let ties = values.iter().filter(|&&v| v == max).count();
+    let pick = match rng {
+        Some(rng) if ties > 1 => rng.random_range(0..ties),
+        _ => 0,
+    };
+    values
+        .iter()
+        .enumerate()
+        .filter(|&(_, &v)| v == max)
+        .nth(pick)
+        .map_or(0, |(i, _)| i)
+}
+
+/// The numbers of one sampled transition in the last gradient step, for the explanation.
+#[derive(Clone, Debug, PartialEq)]
+struct SampleTrace {
+    action: usize,
+    reward: f64,
+    terminated: bool,
+    q_taken: f64,
+    next_value: f64,
+    target: f64,
+    loss: f64,
+}
+
+/// A DQN agent.
+pub struct DqnAgent {
+    cfg: DqnConfig,
+    seed: u64,
+    n_actions: usize,
+    observation_space: ObservationSpace,
+    encoder: ObsEncoder,
+    /// The largest |reward| the env can give (from its description, raised by what is seen).
+    max_abs_reward: f64,
+    /// The env's "solved" mean return, for `early_stop`.
+    reward_threshold: Option<f64>,
+
+    q: Mlp<f32>,
+    q_target: Mlp<f32>,
+    optimizer: Adam<f32>,
+    replay: ReplayBuffer,
+    explore_rng: Rng,
+    replay_rng: Rng,
+
+    // Preallocated buffers: nothing is allocated per step.
+    ws_act: Workspace<f32>,
+    ws_online: Workspace<f32>,
+    ws_target: Workspace<f32>,
+    ws_next_online: Workspace<f32>,
+    indices: Vec<usize>,
+    predictions: Vec<f32>,
+    targets: Vec<f32>,
+    loss_grad: Vec<f32>,
+    obs_buf: Vec<f32>,
+    next_obs_buf: Vec<f32>,
+
+    // Counters.
+    env_steps: u64,
+    gradient_steps_done: u64,
+    epsilon_now: f64,
+    learning_stopped: bool,
+    last_loss: Option<f64>,
+    last_trace: Option<SampleTrace>,
+    recent_returns: VecDeque<f64>,
+    episode_return: f64,
+    episode_loss: (f64, usize),
+    episode_max_q: (f64, usize),
+    last_episode_loss: Option<f64>,
+    last_episode_max_q: Option<f64>,
+}
+
+impl DqnAgent {
+    pub fn new(env: &EnvInfo, seed: u64) -> Self {
+        Self::with_config(env, DqnConfig::default(), seed)
+    }
+
+    pub fn with_config(env: &EnvInfo, cfg: DqnConfig, seed: u64) -> Self {
+        let encoder = ObsEncoder::new(&env.observation_space, cfg.scale_obs);
+        let reward_threshold = crate::rl::envs::make(&env.id, &[])
+            .ok()
+            .and_then(|e| e.reward_threshold());
+        let mut sizes = vec![encoder.dim()];
+        sizes.extend(&cfg.hidden);
+        sizes.push(env.n_actions);
+        let q = Mlp::new(&sizes, cfg.activation, &mut seeding::stream(seed, "init"));
+        let q_target = q.clone();
+        let optimizer = Adam::new(&q, cfg.learning_rate as f32, clip_norm(cfg.max_grad_norm));
+        let batch = cfg.batch_size;
+        Self {
+            ws_act: q.workspace(1),
+            ws_online: q.workspace(batch),
+            ws_target: q.workspace(batch),
+            ws_next_online: q.workspace(batch),
+            indices: vec![0; batch],
+            predictions: vec![0.0; batch],
+            targets: vec![0.0; batch],
+            loss_grad: vec![0.0; batch],
+            obs_buf: vec![0.0; encoder.dim()],
+            next_obs_buf: vec![0.0; encoder.dim()],
+            replay: ReplayBuffer::new(cfg.buffer_size, encoder.dim()),
+            explore_rng: seeding::stream(seed, "explore"),
+            replay_rng: seeding::stream(seed, "replay"),
+            q,
+            q_target,
+            optimizer,
+            n_actions: env.n_actions,
+            observation_space: env.observation_space.clone(),
+            encoder,
+            max_abs_reward: env.max_abs_reward.unwrap_or(1.0).max(1e-9),
+            reward_threshold,
+            seed,
+            env_steps: 0,
+            gradient_steps_done: 0,
+            epsilon_now: cfg.epsilon,
+            learning_stopped: false,
+            last_loss: None,
+            last_trace: None,
+            recent_returns: VecDeque::with_capacity(100),
+            episode_return: 0.0,
+            episode_loss: (0.0, 0),
+            episode_max_q: (0.0, 0),
+            last_episode_loss: None,
+            last_episode_max_q: None,
+            cfg,
+        }
+    }
+
+    pub fn config(&self) -> &DqnConfig {
+        &self.cfg
+    }
+
+    /// The online Q-network.
+    pub fn network(&self) -> &Mlp<f32> {
+        &self.q
+    }
+
+    /// The current exploration rate.
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon_now
+    }
+
+    /// Whether `early_stop` has frozen the network.
+    pub fn learning_stopped(&self) -> bool {
+        self.learning_stopped
+    }
+
+    pub fn gradient_steps_done(&self) -> u64 {
+        self.gradient_steps_done
+    }
+
+    /// ε after `steps` env steps under the current schedule.
+    fn epsilon_at(&self, steps: u64) -> f64 {
+        let c = &self.cfg;
+        match c.epsilon_schedule {
+            EpsilonSchedule::Linear => {
+                let progress = (steps as f64 / c.exploration_steps as f64).min(1.0);
+                c.epsilon + progress * (c.epsilon_min - c.epsilon)
+            }
+            EpsilonSchedule::Exponential => {
+                (c.epsilon * c.epsilon_decay.powf(steps as f64)).max(c.epsilon_min)
+            }
+        }
+    }
+
+    /// The Q-values of one observation, into `ws_act`.
+    fn q_values_into_ws(&mut self, obs: &Obs) {
+        let input = self.ws_act.input_mut();
+        self.encoder.encode(obs, input.as_mut_slice());
+        self.q.forward(&mut self.ws_act);
+    }
+
+    fn q_values(&mut self, obs: &Obs) -> Vec<f64> {
+        self.q_values_into_ws(obs);
+        self.ws_act.output().iter().map(|&q| f64::from(q)).collect()
+    }
+
+    fn resize_batch(&mut self) {
+        let batch = self.cfg.batch_size;
+        if self.ws_online.batch() != batch {
+            self.ws_online = self.q.workspace(batch);
+            self.ws_target = self.q.workspace(batch);
+            self.ws_next_online = self.q.workspace(batch);
+            self.indices = vec![0; batch];
+            self.predictions = vec![0.0; batch];
+            self.targets = vec![0.0; batch];
+            self.loss_grad = vec![0.0; batch];
+        }
+    }
+
+    fn diverged(&self, what: String) -> Diverged {
+        Diverged {
+            step: self.env_steps,
+            what,
+            advice: "learning_rate".to_string(),
+        }
+    }
+
+    /// One gradient step on a minibatch, as SB3's `DQN.train()`. Returns the loss.
+    fn train_step(&mut self) -> Result<f64, Diverged> {
+        self.resize_batch();
+        let batch = self.cfg.batch_size;
+        let gamma = self.cfg.gamma as f32;
+        self.replay
+            .sample_indices(&mut self.replay_rng, &mut self.indices);
+        for (j, &i) in self.indices.iter().enumerate() {
+            let t = self.replay.get(i);
+            self.ws_online.input_mut().column_mut(j).copy_from_slice(t.obs);
+            self.ws_target
+                .input_mut()
+                .column_mut(j)
+                .copy_from_slice(t.next_obs);
+        }
+
+        // 1. Compute the target: y = r if s′ is terminal, else r + γ·max_a′ Q_target(s′, a′).
+        //    (A time-limit truncation is not terminal: its target still bootstraps.)
+        self.q_target.forward(&mut self.ws_target);
+        if self.cfg.double_dqn {
+            // Double DQN: the online network chooses a′, the target network values it.
+            self.ws_next_online.input_mut().copy_from(self.ws_target.input());
+            self.q.forward(&mut self.ws_next_online);
+        }
+        let mut first_next_value = 0.0;
+        for (j, &i) in self.indices.iter().enumerate() {
+            let t = self.replay.get(i);
+            let next_q = self.ws_target.output().column(j);
+            let next_value = if self.cfg.double_dqn {
+                let online = self.ws_next_online.output().column(j);
+                next_q[argmax(online.as_slice(), None)]
+            } else {
+                next_q.max()
+            };
+            self.targets[j] = if t.terminated {
+                t.reward
+            } else {
+                t.reward + gamma * next_value
+            };
+            if j == 0 {
+                first_next_value = f64::from(next_value);
+            }
+        }
+
+        // 2. Current estimate: Q(s, a) of the action that was taken.
+        self.q.forward(&mut self.ws_online);
+        for (j, &i) in self.indices.iter().enumerate() {
+            self.predictions[j] = self.ws_online.output()[(self.replay.get(i).action, j)];
+        }
+
+        // 3. The loss between Q(s, a) and y; only the taken action's output gets a gradient.
+        let loss = self
+            .cfg
+            .loss
+            .mean_with_grad(&self.predictions, &self.targets, &mut self.loss_grad);
+        self.ws_online.grad_output.fill(0.0);
+        for (j, &i) in self.indices.iter().enumerate() {
+            self.ws_online.grad_output[(self.replay.get(i).action, j)] = self.loss_grad[j];
+        }
+        self.check_divergence(loss)?;
+
+        // Keep the first sample's numbers for the update microscope.
+        let t = self.replay.get(self.indices[0]);
+        let q_taken = f64::from(self.predictions[0]);
+        let target = f64::from(self.targets[0]);
+        self.last_trace = Some(SampleTrace {
+            action: t.action,
+            reward: f64::from(t.reward),
+            terminated: t.terminated,
+            q_taken,
+            next_value: first_next_value,
+            target,
+            loss: f64::from(self.cfg.loss.value(self.predictions[0] - self.targets[0])),
+        });
+
+        // 4. Optimise: backpropagate and take one Adam step (gradient norm clipped).
+        self.q.backward(&mut self.ws_online);
+        self.optimizer.step(&mut self.q);
+        self.gradient_steps_done += 1;
+        if self.gradient_steps_done.is_multiple_of(64) && !self.q.is_finite() {
+            return Err(self.diverged("a network weight is no longer a finite number".to_string()));
+        }
+        debug_assert_eq!(self.predictions.len(), batch);
+        Ok(f64::from(loss))
+    }
+
+    fn check_divergence(&self, loss: f32) -> Result<(), Diverged> {
+        if loss.is_nan() {
+            return Err(self.diverged("loss is NaN".to_string()));
+        }
+        if loss.is_infinite() {
+            return Err(self.diverged("loss is infinite".to_string()));
+        }
+        let bound = 100.0 * self.max_abs_reward / (1.0 - self.cfg.gamma).max(1e-4);
+        let max_q = self
+            .ws_online
+            .output()
+            .iter()
+            .chain(self.ws_target.output().iter())
+            .fold(0.0f32, |m, &q| {
+                if q.is_finite() {
+                    m.max(q.abs())
+                } else {
+                    f32::INFINITY
+                }
+            });
+        if f64::from(max_q) > bound {
+            return Err(self.diverged(format!(
+                "|Q| reached {max_q:.3e}, beyond 100·max|r|/(1−γ) = {bound:.3e}"
+            )));
+        }
+        Ok(())
+    }
+
+    fn update_target(&mut self) {
+        if self.cfg.tau >= 1.0 {
+            self.q_target.copy_params_from(&self.q);
+        } else {
+            self.q_target.blend_params_from(&self.q, self.cfg.tau as f32);
+        }
+    }
+
+    /// Rebuilds networks, optimizer, buffer and counters (for `hidden`, `activation`, ...).
+    fn rebuild(&mut self) {
+        let env = EnvInfo {
+            id: String::new(),
+            observation_space: self.observation_space.clone(),
+            n_actions: self.n_actions,
+            max_abs_reward: Some(self.max_abs_reward),
+        };
+        let threshold = self.reward_threshold;
+        *self = Self::with_config(&env, self.cfg.clone(), self.seed);
+        self.reward_threshold = threshold;
+    }
+
+    fn apply(&mut self, name: &str, value: ParamValue) -> ParamEffect {
+        let c = &mut self.cfg;
+        let f = value.as_f64().unwrap_or_default();
+        let choice = match &value {
+            ParamValue::Choice(s) => s.clone(),
+            _ => String::new(),
+        };
+        match name {
+            "learning_rate" => {
+                c.learning_rate = f;
+                self.optimizer.set_learning_rate(f as f32);
+            }
+            "gamma" => c.gamma = f,
+            "batch_size" => c.batch_size = f as usize,
+            "buffer_size" => {
+                c.buffer_size = f as usize;
+                self.rebuild();
+                return ParamEffect::Restart;
+            }
+            "learning_starts" => c.learning_starts = f as u64,
+            "train_freq" => c.train_freq = f as u64,
+            "gradient_steps" => c.gradient_steps = f as usize,
+            "target_update" => c.target_update = f as u64,
+            "tau" => c.tau = f,
+            "loss" => c.loss = Loss::from_name(&choice).unwrap_or(Loss::Huber),
+            "epsilon" => c.epsilon = f,
+            "epsilon_min" => c.epsilon_min = f,
+            "epsilon_schedule" => {
+                c.epsilon_schedule = if choice == "exponential" {
+                    EpsilonSchedule::Exponential
+                } else {
+                    EpsilonSchedule::Linear
+                }
+            }
+            "exploration_steps" => c.exploration_steps = f as u64,
+            "epsilon_decay" => c.epsilon_decay = f,
+            "hidden" | "activation" | "scale_obs" => {
+                match (name, &value) {
+                    ("hidden", ParamValue::IntList(v)) => c.hidden = v.iter().map(|&h| h as usize).collect(),
+                    ("activation", _) => {
+                        c.activation = Activation::from_name(&choice).unwrap_or(Activation::Relu)
+                    }
+                    ("scale_obs", ParamValue::Bool(b)) => c.scale_obs = *b,
+                    _ => {}
+                }
+                self.rebuild();
+                return ParamEffect::Restart;
+            }
+            "double_dqn" => c.double_dqn = value == ParamValue::Bool(true),
+            "max_grad_norm" => {
+                c.max_grad_norm = f;
+                self.optimizer.max_grad_norm = clip_norm(f);
+            }
+            "early_stop" => c.early_stop = value == ParamValue::Bool(true),
+            _ => {}
+        }
+        self.epsilon_now = self.epsilon_at(self.env_steps);
+        ParamEffect::Live
+    }
+
+    /// Restores an agent saved by [`Agent::save`], so that it acts and evaluates exactly as
+    /// the saved one did. The replay buffer is not saved: a loaded agent that goes on
+    /// training refills it first (for `learning_starts` steps) before its next update.
+    pub fn load(json: &Value, env: &EnvInfo) -> Result<Self, String> {
+        check_header(json, "dqn")?;
+        let seed = json["seed"].as_u64().ok_or("`seed` must be a whole number")?;
+        let mut agent = Self::new(env, seed);
+        apply_saved_params(&mut agent, &json["params"])?;
+        let q = mlp_from_json(&json["q"])?;
+        let q_target = mlp_from_json(&json["q_target"])?;
+        if q.sizes() != agent.q.sizes() || q_target.sizes() != agent.q.sizes() {
+            return Err(format!(
+                "the saved network has sizes {:?}, but this environment and `hidden` need {:?}",
+                q.sizes(),
+                agent.q.sizes()
+            ));
+        }
+        agent.q = q;
+        agent.q_target = q_target;
+        adam_from_json(&mut agent.optimizer, &json["optimizer"])?;
+        agent.explore_rng = rng_from_json(&json["rng"]["explore"])?;
+        agent.replay_rng = rng_from_json(&json["rng"]["replay"])?;
+        let counters = &json["counters"];
+        let count = |name: &str| {
+            counters[name]
+                .as_u64()
+                .ok_or(format!("counter `{name}` must be a whole number"))
+        };
+        agent.env_steps = count("env_steps")?;
+        agent.gradient_steps_done = count("gradient_steps")?;
+        agent.learning_stopped = counters["learning_stopped"].as_bool().unwrap_or(false);
+        agent.recent_returns = serde_json::from_value(counters["recent_returns"].clone())
+            .map_err(|e| format!("counter `recent_returns`: {e}"))?;
+        agent.max_abs_reward = counters["max_abs_reward"]
+            .as_f64()
+            .unwrap_or(agent.max_abs_reward);
+        agent.epsilon_now = agent.epsilon_at(agent.env_steps);
+        Ok(agent)
+    }
+}
+
+fn clip_norm(max_grad_norm: f64) -> Option<f32> {
+    (max_grad_norm > 0.0).then_some(max_grad_norm as f32)
+}
+
+/// Checks `format`, `version` and `kind` of a saved agent.
+pub(crate) fn check_header(json: &Value, kind: &str) -> Result<(), String> {
+    if json["format"] != "rltutor-agent" {
+        return Err("not a saved rltutor agent (`format` is not \"rltutor-agent\")".to_string());
+    }
+    if json["version"] != 1 {
+        return Err(format!(
+            "saved agent version {} is not supported (expected 1)",
+            json["version"]
+        ));
+    }
+    if json["kind"] != kind {
+        return Err(format!("saved agent is `{}`, not `{kind}`", json["kind"]));
+    }
+    Ok(())
+}
+
+/// Applies saved hyperparameters (`{"name": value}`) through `set_param`.
+pub(crate) fn apply_saved_params(agent: &mut dyn Agent, params: &Value) -> Result<(), String> {
+    let map = params.as_object().ok_or("`params` must be an object")?;
+    for spec in agent.param_specs() {
+        let Some(v) = map.get(spec.name) else { continue };
+        let text = match v {
+            Value::Array(items) => items.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","),
+            Value::String(s) => s.clone(),
+            other => other.to_string(),
+        };
+        agent.set_param(spec.name, &text).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+impl Agent for DqnAgent {
+    fn kind(&self) -> &'static str {
+        "dqn"
+    }
+
+    fn act(&mut self, obs: &Obs) -> usize {
+        // Q-values are computed on every step (also when exploring) for the mean max-Q chart.
+        self.q_values_into_ws(obs);
+        let q = self.ws_act.output().as_slice();
+        let max_q = q.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+        self.episode_max_q.0 += f64::from(max_q);
+        self.episode_max_q.1 += 1;
+        if self.explore_rng.random::<f64>() < self.epsilon_now {
+            self.explore_rng.random_range(0..self.n_actions)
+        } else {
+            argmax(q, None)
+        }
+    }
+
+    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
+        self.q_values_into_ws(obs);
+        argmax(self.ws_act.output().as_slice(), Some(rng))
+    }
+
+    fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
+        self.encoder.encode(&e.obs, &mut self.obs_buf);
+        self.encoder.encode(&e.next_obs, &mut self.next_obs_buf);
+        self.replay.push(
+            &self.obs_buf,
+            e.action,
+            e.reward as f32,
+            &self.next_obs_buf,
+            e.terminated,
+        );
+        self.max_abs_reward = self.max_abs_reward.max(e.reward.abs());
+        self.env_steps += 1;
+        self.epsilon_now = self.epsilon_at(self.env_steps);
+
+        self.episode_return += e.reward;
+        if e.done() {
+            if self.recent_returns.len() == 100 {
+                self.recent_returns.pop_front();
+            }
+            self.recent_returns.push_back(self.episode_return);
+            self.episode_return = 0.0;
+            if self.cfg.early_stop
+                && let Some(threshold) = self.reward_threshold
+                && self.recent_returns.len() == 100
+                && self.recent_returns.iter().sum::<f64>() / 100.0 >= threshold
+            {
+                self.learning_stopped = true;
+            }
+        }
+        if self.learning_stopped {
+            return Ok(Learned::default());
+        }
+
+        if self.env_steps.is_multiple_of(self.cfg.target_update) {
+            self.update_target();
+        }
+        // Counted like SB3: training needs more than `learning_starts` transitions collected.
+        // (A loaded agent, whose buffer starts empty, collects afresh first.)
+        let collected = self.replay.len() as u64;
+        let starts = self.cfg.learning_starts;
+        let warm =
+            self.env_steps > starts && (collected > starts || self.replay.len() == self.replay.capacity());
+        if !warm || !self.env_steps.is_multiple_of(self.cfg.train_freq) {
+            return Ok(Learned::default());
+        }
+        let mut loss_sum = 0.0;
+        for _ in 0..self.cfg.gradient_steps {
+            loss_sum += self.train_step()?;
+        }
+        let loss = loss_sum / self.cfg.gradient_steps as f64;
+        self.last_loss = Some(loss);
+        self.episode_loss.0 += loss;
+        self.episode_loss.1 += 1;
+        let td_error = self.last_trace.as_ref().map(|t| t.target - t.q_taken);
+        Ok(Learned {
+            td_error,
+            loss: Some(loss),
+        })
+    }
+
+    fn end_episode(&mut self) {
+        let mean = |(sum, n): (f64, usize)| (n > 0).then(|| sum / n as f64);
+        self.last_episode_loss = mean(self.episode_loss).or(self.last_loss);
+        self.last_episode_max_q = mean(self.episode_max_q);
+        self.episode_loss = (0.0, 0);
+        self.episode_max_q = (0.0, 0);
+    }
+
+    fn param_specs(&self) -> Vec<ParamSpec> {
+        dqn_param_specs()
+    }
+
+    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
+        let c = &self.cfg;
+        let int = |x: u64| ParamValue::Int(x as i64);
+        let schedule = match c.epsilon_schedule {
+            EpsilonSchedule::Linear => "linear",
+            EpsilonSchedule::Exponential => "exponential",
+        };
+        vec![
+            ("learning_rate", ParamValue::Float(c.learning_rate)),
+            ("gamma", ParamValue::Float(c.gamma)),
+            ("batch_size", int(c.batch_size as u64)),
+            ("buffer_size", int(c.buffer_size as u64)),
+            ("learning_starts", int(c.learning_starts)),
+            ("train_freq", int(c.train_freq)),
+            ("gradient_steps", int(c.gradient_steps as u64)),
+            ("target_update", int(c.target_update)),
+            ("tau", ParamValue::Float(c.tau)),
+            ("loss", ParamValue::Choice(c.loss.name().to_string())),
+            ("epsilon", ParamValue::Float(c.epsilon)),
+            ("epsilon_min", ParamValue::Float(c.epsilon_min)),
+            ("epsilon_schedule", ParamValue::Choice(schedule.to_string())),
+            ("exploration_steps", int(c.exploration_steps)),
+            ("epsilon_decay", ParamValue::Float(c.epsilon_decay)),
+            (
+                "hidden",
+                ParamValue::IntList(c.hidden.iter().map(|&h| h as i64).collect()),
+            ),
+            ("activation", ParamValue::Choice(c.activation.name().to_string())),
+            ("double_dqn", ParamValue::Bool(c.double_dqn)),
+            ("max_grad_norm", ParamValue::Float(c.max_grad_norm)),
+            ("scale_obs", ParamValue::Bool(c.scale_obs)),
+            ("early_stop", ParamValue::Bool(c.early_stop)),
+        ]
+    }
+
+    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
+        let specs = dqn_param_specs();
+        let spec = params::find("dqn", &specs, name)?;
+        let parsed = spec.parse(value)?;
+        Ok(self.apply(spec.name, parsed))
+    }
+
+    fn inspect(&mut self, obs: &Obs) -> AgentView {
+        let q = self.q_values(obs);
+        let q32: Vec<f32> = q.iter().map(|&x| x as f32).collect();
+        let best = argmax(&q32, None);
+        let n = self.n_actions as f64;
+        let eps = self.epsilon_now;
+        let probabilities = (0..self.n_actions)
+            .map(|a| eps / n + if a == best { 1.0 - eps } else { 0.0 })
+            .collect();
+        let mut scalars = vec![("epsilon", eps)];
+        if let Some(loss) = self.last_loss {
+            scalars.push(("loss", loss));
+        }
+        scalars.push(("gradient_steps", self.gradient_steps_done as f64));
+        scalars.push(("replay_size", self.replay.len() as f64));
+        AgentView {
+            q_values: Some(q),
+            probabilities: Some(probabilities),
+            q_table: None,
+            scalars,
+        }
+    }
+
+    fn explain_last_update(&self) -> Option<Explanation> {
+        let t = self.last_trace.as_ref()?;
+        let gamma = self.cfg.gamma;
+        let loss_name = match self.cfg.loss {
+            Loss::Huber => "Huber",
+            Loss::Mse => "MSE",
+        };
+        let td = t.target - t.q_taken;
+        let term = |symbol: &str, meaning: &str, value: f64| Term {
+            symbol: symbol.to_string(),
+            meaning: meaning.to_string(),
+            value,
+        };
+        let mut notes = vec![format!(
+            "only the taken action's output Q(s,{}) is trained; the other outputs get no gradient",
+            t.action
+        )];
+        let (formula, substituted) = if t.terminated {
+            notes.push("terminal: no bootstrap, the target is the reward alone".to_string());
+            (
+                format!("y = r;  loss = {loss_name}(Q(s,a) − y)"),
+                format!(
+                    "y = {:.4};  loss = {loss_name}({:.4} − {:.4}) = {:.4}",
+                    t.reward, t.q_taken, t.target, t.loss
+                ),
+            )
+        } else {
+            let next = if self.cfg.double_dqn {
+                "Q_target(s′, argmax_a′ Q(s′,a′))"
+            } else {
+                "max_a′ Q_target(s′,a′)"
+            };
+            (
+                format!("y = r + γ·{next};  loss = {loss_name}(Q(s,a) − y)"),
+                format!(
+                    "y = {:.4} + {gamma}·{:.4} = {:.4};  loss = {loss_name}({:.4} − {:.4}) = {:.4}",
+                    t.reward, t.next_value, t.target, t.q_taken, t.target, t.loss
+                ),
+            )
+        };
+        notes.push(format!(
+            "one of {} sampled transitions; the step used their mean loss",
+            self.cfg.batch_size
+        ));
+        Some(Explanation {
+            formula,
+            terms: vec![
+                term("r", "reward", t.reward),
+                term("γ", "discount factor", gamma),
+                term(
+                    "max_a′ Q_target(s′,a′)",
+                    "target network's value of the next state",
+                    t.next_value,
+                ),
+                term("y", "target", t.target),
+                term("Q(s,a)", "online network's value of the taken action", t.q_taken),
+                term("δ", "TD error y − Q(s,a)", td),
+                term("loss", "this transition's loss", t.loss),
+            ],
+            substituted,
+            cells_read: Vec::new(),
+            cell_written: None,
+            notes,
+        })
+    }
+
+    fn episode_report(&self) -> Vec<(&'static str, f64)> {
+        let mut report = vec![("epsilon", self.epsilon_now)];
+        if let Some(loss) = self.last_episode_loss {
+            report.push(("loss", loss));
+        }
+        if let Some(q) = self.last_episode_max_q {
+            report.push(("mean_max_q", q));
+        }
+        report
+    }
+
+    fn save(&self) -> Value {
+        let params: serde_json::Map<String, Value> = self
+            .param_values()
+            .into_iter()
+            .map(|(name, value)| (name.to_string(), value.to_json()))
+            .collect();
+        json!({
+            "format": "rltutor-agent",
+            "version": 1,
+            "kind": "dqn",
+            "seed": self.seed,
+            "params": params,
+            "q": mlp_to_json(&self.q),
+            "q_target": mlp_to_json(&self.q_target),
+            "optimizer": adam_to_json(&self.optimizer),
+            "rng": {
+                "explore": rng_to_json(&self.explore_rng),
+                "replay": rng_to_json(&self.replay_rng),
+            },
+            "counters": {
+                "env_steps": self.env_steps,
+                "gradient_steps": self.gradient_steps_done,
+                "learning_stopped": self.learning_stopped,
+                "recent_returns": self.recent_returns,
+                "max_abs_reward": self.max_abs_reward,
+            },
+        })
+    }
+}

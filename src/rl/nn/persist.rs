@@ -1,0 +1,115 @@
+//! Networks, optimizer state and random streams as JSON, for saving agents.
+//! Floats are written as JSON numbers (f32 → f64 is exact, and serde_json's
+//! `float_roundtrip` reads them back bit for bit).
+
+use super::{Activation, Adam, Mlp};
+use crate::rl::seeding::Rng;
+use rand::SeedableRng;
+use serde_json::{Value, json};
+
+pub fn mlp_to_json(net: &Mlp<f32>) -> Value {
+    json!({
+        "sizes": net.sizes(),
+        "activation": net.activation.name(),
+        "params": net.flat_params(),
+    })
+}
+
+pub fn mlp_from_json(value: &Value) -> Result<Mlp<f32>, String> {
+    let sizes: Vec<usize> =
+        serde_json::from_value(value["sizes"].clone()).map_err(|e| format!("network `sizes`: {e}"))?;
+    if sizes.len() < 2 || sizes.contains(&0) {
+        return Err(format!(
+            "network `sizes` must be at least two positive sizes, got {sizes:?}"
+        ));
+    }
+    let activation = value["activation"]
+        .as_str()
+        .and_then(Activation::from_name)
+        .ok_or_else(|| format!("network `activation` must be one of {:?}", Activation::NAMES))?;
+    let params: Vec<f32> =
+        serde_json::from_value(value["params"].clone()).map_err(|e| format!("network `params`: {e}"))?;
+    let mut net = Mlp::new(&sizes, activation, &mut Rng::seed_from_u64(0));
+    net.set_flat_params(&params)?;
+    Ok(net)
+}
+
+pub fn adam_to_json(adam: &Adam<f32>) -> Value {
+    json!({"t": adam.t, "m": adam.m, "v": adam.v})
+}
+
+/// Restores the moments and step count into an optimizer built for the same network.
+pub fn adam_from_json(adam: &mut Adam<f32>, value: &Value) -> Result<(), String> {
+    let t = value["t"]
+        .as_u64()
+        .ok_or("optimizer `t` must be a whole number")?;
+    let m: Vec<Vec<f32>> =
+        serde_json::from_value(value["m"].clone()).map_err(|e| format!("optimizer `m`: {e}"))?;
+    let v: Vec<Vec<f32>> =
+        serde_json::from_value(value["v"].clone()).map_err(|e| format!("optimizer `v`: {e}"))?;
+    let shape = |x: &Vec<Vec<f32>>| x.iter().map(Vec::len).collect::<Vec<_>>();
+    if shape(&m) != shape(&adam.m) || shape(&v) != shape(&adam.v) {
+        return Err("optimizer moments do not match the network's shape".to_string());
+    }
+    adam.t = t;
+    adam.m = m;
+    adam.v = v;
+    Ok(())
+}
+
+/// A ChaCha8 stream's full state: seed, stream id and position.
+pub fn rng_to_json(rng: &Rng) -> Value {
+    let seed: String = rng.get_seed().iter().map(|b| format!("{b:02x}")).collect();
+    json!({
+        "seed": seed,
+        "stream": rng.get_stream(),
+        "word_pos": rng.get_word_pos().to_string(),
+    })
+}
+
+pub fn rng_from_json(value: &Value) -> Result<Rng, String> {
+    let bad = |what: &str| format!("random stream: bad `{what}`");
+    let hex = value["seed"].as_str().ok_or_else(|| bad("seed"))?;
+    if hex.len() != 64 {
+        return Err(bad("seed"));
+    }
+    let mut seed = [0u8; 32];
+    for (i, byte) in seed.iter_mut().enumerate() {
+        *byte = u8::from_str_radix(&hex[2 * i..2 * i + 2], 16).map_err(|_| bad("seed"))?;
+    }
+    let stream = value["stream"].as_u64().ok_or_else(|| bad("stream"))?;
+    let word_pos: u128 = value["word_pos"]
+        .as_str()
+        .and_then(|s| s.parse().ok())
+        .ok_or_else(|| bad("word_pos"))?;
+    let mut rng = Rng::from_seed(seed);
+    rng.set_stream(stream);
+    rng.set_word_pos(word_pos);
+    Ok(rng)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rl::seeding;
+    use rand::RngExt;
+
+    #[test]
+    fn rng_state_round_trips() {
+        let mut rng = seeding::stream(3, "x");
+        for _ in 0..17 {
+            rng.random::<u32>();
+        }
+        let mut back = rng_from_json(&rng_to_json(&rng)).unwrap();
+        assert_eq!(rng.random::<u64>(), back.random::<u64>());
+    }
+
+    #[test]
+    fn mlp_round_trips() {
+        let net = Mlp::<f32>::new(&[3, 5, 2], Activation::Tanh, &mut seeding::stream(1, "init"));
+        let text = serde_json::to_string(&mlp_to_json(&net)).unwrap();
+        let back = mlp_from_json(&serde_json::from_str(&text).unwrap()).unwrap();
+        assert_eq!(back.flat_params(), net.flat_params());
+        assert_eq!(back.activation, Activation::Tanh);
+    }
+}
