@@ -27,7 +27,11 @@ pub struct CartPole {
 
 /// `CartPole-v1` (500 steps, solved at 475) or `CartPole-v0` (200, 195).
 pub fn make(v0: bool) -> TimeLimit<CartPole> {
-    let (id, limit, threshold) = if v0 { ("CartPole-v0", 200, 195.0) } else { ("CartPole-v1", 500, 475.0) };
+    let (id, limit, threshold) = if v0 {
+        ("CartPole-v0", 200, 195.0)
+    } else {
+        ("CartPole-v1", 500, 475.0)
+    };
     TimeLimit::new(
         CartPole {
             state: [0.0; 4],
@@ -59,7 +63,8 @@ impl Env for CartPole {
         let force = if action == 1 { FORCE_MAG } else { -FORCE_MAG };
         let (sin, cos) = (theta.sin(), theta.cos());
         let temp = (force + POLEMASS_LENGTH * theta_dot * theta_dot * sin) / TOTAL_MASS;
-        let theta_acc = (GRAVITY * sin - cos * temp) / (LENGTH * (4.0 / 3.0 - MASSPOLE * cos * cos / TOTAL_MASS));
+        let theta_acc =
+            (GRAVITY * sin - cos * temp) / (LENGTH * (4.0 / 3.0 - MASSPOLE * cos * cos / TOTAL_MASS));
         let x_acc = temp - POLEMASS_LENGTH * theta_acc * cos / TOTAL_MASS;
         self.state = [
             x + TAU * x_dot,
@@ -68,7 +73,8 @@ impl Env for CartPole {
             theta_dot + TAU * theta_acc,
         ];
         let [x, _, theta, _] = self.state;
-        let terminated = !(-X_THRESHOLD..=X_THRESHOLD).contains(&x) || !(-THETA_THRESHOLD..=THETA_THRESHOLD).contains(&theta);
+        let terminated = !(-X_THRESHOLD..=X_THRESHOLD).contains(&x)
+            || !(-THETA_THRESHOLD..=THETA_THRESHOLD).contains(&theta);
         Ok(Step {
             obs: Obs::vector(&self.state),
             reward: 1.0,

@@ -468,6 +468,16 @@ impl DqnAgent {
         self.gradient_steps_done
     }
 
+    /// One gradient step on a minibatch sampled from the replay buffer (what `observe` runs
+    /// `gradient_steps` times every `train_freq` steps); returns its loss. Errors when the
+    /// buffer is empty or training diverges.
+    pub fn gradient_step(&mut self) -> Result<f64, Diverged> {
+        if self.replay.is_empty() {
+            return Err(self.diverged("nothing to learn from yet: the replay buffer is empty".to_string()));
+        }
+        self.train_step()
+    }
+
     /// ε after `steps` env steps under the current schedule.
     fn epsilon_at(&self, steps: u64) -> f64 {
         let c = &self.cfg;

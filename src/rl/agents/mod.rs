@@ -139,6 +139,7 @@ pub trait Agent: Send {
 
 pub mod dqn;
 pub mod random;
+pub mod reinforce;
 
 /// The agents `run --agent` and lessons accept.
 pub const AGENT_KINDS: &[&str] = &["random", "q-learning", "sarsa", "dqn", "reinforce"];
@@ -192,6 +193,7 @@ pub fn make(
     let mut agent: Box<dyn Agent> = match kind.to_ascii_lowercase().as_str() {
         "random" => Box::new(random::RandomAgent::new(env, seed)),
         "dqn" => Box::new(dqn::DqnAgent::new(env, seed)),
+        "reinforce" => Box::new(reinforce::ReinforceAgent::new(env, seed)),
         _ => {
             return Err(MakeAgentError::UnknownAgent {
                 kind: kind.to_string(),
@@ -213,6 +215,7 @@ pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, S
     let kind = json["kind"].as_str().unwrap_or_default();
     match kind {
         "dqn" => Ok(Box::new(dqn::DqnAgent::load(json, env)?)),
+        "reinforce" => Ok(Box::new(reinforce::ReinforceAgent::load(json, env)?)),
         _ => Err(format!(
             "cannot load a saved agent of kind `{kind}`{}; loadable kinds: dqn, reinforce",
             crate::rl::params::did_you_mean(kind, AGENT_KINDS)

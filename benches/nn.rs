@@ -1,0 +1,83 @@
+//! Speed of the neural-network agents' inner loops.
+//!
+//! `cargo bench --bench nn` — targets: one DQN gradient step (batch 64, 4-64-64-2, forward
+//! of online and target networks, Huber loss, backward, Adam) ≤ 80 µs; choosing an action
+//! (batch-1 forward) ≤ 1 µs.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rand::RngExt;
+use rltutor::rl::agents::dqn::DqnAgent;
+use rltutor::rl::agents::{Agent, EnvInfo, Experience};
+use rltutor::rl::env::{Obs, ObservationSpace};
+use rltutor::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer};
+use rltutor::rl::seeding;
+use std::hint::black_box;
+
+fn cartpole_info() -> EnvInfo {
+    let high = vec![4.8, f64::INFINITY, 0.418, f64::INFINITY];
+    EnvInfo {
+        id: "CartPole-v1".to_string(),
+        observation_space: ObservationSpace::Box {
+            low: high.iter().map(|h| -h).collect(),
+            high,
+        },
+        n_actions: 2,
+        max_abs_reward: Some(1.0),
+    }
+}
+
+/// A DQN agent (defaults: 64,64 ReLU, batch 64) with 5000 random transitions stored.
+fn filled_dqn() -> DqnAgent {
+    let mut agent = DqnAgent::new(&cartpole_info(), 0);
+    agent.set_param("learning_starts", "1000000").unwrap();
+    let mut rng = seeding::stream(0, "bench");
+    let mut random_obs = || Obs::vector(&(0..4).map(|_| rng.random_range(-0.2..0.2)).collect::<Vec<f64>>());
+    for k in 0..5000 {
+        let experience = Experience {
+            obs: random_obs(),
+            action: k % 2,
+            reward: 1.0,
+            next_obs: random_obs(),
+            terminated: k % 50 == 49,
+            truncated: false,
+        };
+        agent.observe(&experience).unwrap();
+    }
+    agent
+}
+
+fn bench(c: &mut Criterion) {
+    let mut agent = filled_dqn();
+    c.bench_function("dqn gradient step (batch 64, 4-64-64-2)", |b| {
+        b.iter(|| black_box(agent.gradient_step().unwrap()))
+    });
+    let obs = Obs::vector(&[0.01, -0.02, 0.03, 0.04]);
+    let mut ties = seeding::stream(0, "ties");
+    c.bench_function("dqn choose action (batch 1)", |b| {
+        b.iter(|| black_box(agent.greedy_action(black_box(&obs), &mut ties)))
+    });
+
+    // The bare network step without the agent around it: forward, Huber, backward, Adam.
+    let mut net = Mlp::<f32>::new(&[4, 64, 64, 2], Activation::Relu, &mut seeding::stream(0, "init"));
+    let mut adam = Adam::new(&net, 1e-3, Some(10.0));
+    let mut ws = net.workspace(64);
+    let mut rng = seeding::stream(1, "data");
+    for x in ws.input_mut().iter_mut() {
+        *x = rng.random_range(-1.0..1.0);
+    }
+    let targets = vec![1.0f32; 128];
+    let mut grad = vec![0.0f32; 128];
+    c.bench_function("mlp train step (batch 64, 4-64-64-2)", |b| {
+        b.iter(|| {
+            net.forward(&mut ws);
+            let loss = Loss::Huber.mean_with_grad(ws.output().as_slice(), &targets, &mut grad);
+            ws.grad_output.as_mut_slice().copy_from_slice(&grad);
+            net.backward(&mut ws);
+            adam.step(&mut net);
+            black_box(loss)
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,615 @@
+//! REINFORCE (Williams 1992): a softmax policy network, updated once per episode with the
+//! Monte-Carlo policy gradient `∇J ≈ Σ_t Ĝ_t·∇ log π(a_t|s_t)`, written like PyTorch's
+//! `examples/reinforcement_learning/reinforce.py`: discounted returns, normalised to mean 0
+//! and standard deviation 1, the episode's losses summed, one Adam step. An optional
+//! learned baseline (a value network) subtracts `V(s_t)` from the return.
+
+use super::dqn::{ObsEncoder, apply_saved_params, argmax, check_header};
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
+use crate::rl::env::{Obs, ObservationSpace};
+use crate::rl::nn::persist::{
+    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json, rng_from_json, rng_to_json,
+};
+use crate::rl::nn::softmax::{policy_gradient_loss, softmax};
+use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
+use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
+use crate::rl::seeding::{self, Rng};
+use rand::RngExt;
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+
+/// REINFORCE's hyperparameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReinforceConfig {
+    pub learning_rate: f64,
+    pub gamma: f64,
+    pub hidden: Vec<usize>,
+    pub activation: Activation,
+    pub normalize_returns: bool,
+    pub baseline: bool,
+    pub value_learning_rate: f64,
+    /// 0 turns clipping off.
+    pub max_grad_norm: f64,
+}
+
+impl Default for ReinforceConfig {
+    fn default() -> Self {
+        Self {
+            learning_rate: 1e-2,
+            gamma: 0.99,
+            hidden: vec![128],
+            activation: Activation::Relu,
+            normalize_returns: true,
+            baseline: false,
+            value_learning_rate: 1e-2,
+            max_grad_norm: 0.0,
+        }
+    }
+}
+
+pub fn reinforce_param_specs() -> Vec<ParamSpec> {
+    let d = ReinforceConfig::default();
+    let float = |min, max, log_scale| ParamKind::Float { min, max, log_scale };
+    let spec = |name, doc, kind, default, live| ParamSpec {
+        name,
+        doc,
+        kind,
+        default,
+        live,
+    };
+    vec![
+        spec(
+            "learning_rate",
+            "Adam's step size for the policy network",
+            float(1e-6, 10.0, true),
+            ParamValue::Float(d.learning_rate),
+            true,
+        ),
+        spec(
+            "gamma",
+            "discount factor γ in the returns G_t = r_t + γ·G_{t+1}",
+            float(0.0, 1.0, false),
+            ParamValue::Float(d.gamma),
+            true,
+        ),
+        spec(
+            "hidden",
+            "hidden layer sizes of the policy (and value) network, e.g. 128 (changing it restarts)",
+            ParamKind::IntList {
+                min: 1,
+                max: 4096,
+                min_len: 1,
+                max_len: 8,
+            },
+            ParamValue::IntList(d.hidden.iter().map(|&h| h as i64).collect()),
+            false,
+        ),
+        spec(
+            "activation",
+            "non-linearity of the hidden layers (changing it restarts)",
+            ParamKind::Choice(Activation::NAMES),
+            ParamValue::Choice(d.activation.name().into()),
+            false,
+        ),
+        spec(
+            "normalize_returns",
+            "scale each episode's returns to mean 0, standard deviation 1",
+            ParamKind::Bool,
+            ParamValue::Bool(d.normalize_returns),
+            true,
+        ),
+        spec(
+            "baseline",
+            "subtract a learned value V(s_t) from the return (less variance)",
+            ParamKind::Bool,
+            ParamValue::Bool(d.baseline),
+            true,
+        ),
+        spec(
+            "value_learning_rate",
+            "Adam's step size for the baseline's value network",
+            float(1e-6, 10.0, true),
+            ParamValue::Float(d.value_learning_rate),
+            true,
+        ),
+        spec(
+            "max_grad_norm",
+            "clip the gradient's global norm to this (0: no clipping)",
+            float(0.0, 1e6, false),
+            ParamValue::Float(d.max_grad_norm),
+            true,
+        ),
+    ]
+}
+
+/// The numbers of one step of the last update, for the explanation.
+#[derive(Clone, Debug, PartialEq)]
+struct StepTrace {
+    t: usize,
+    episode_length: usize,
+    action: usize,
+    ret: f64,
+    weight: f64,
+    baseline: Option<f64>,
+    log_prob: f64,
+    loss: f64,
+}
+
+pub struct ReinforceAgent {
+    cfg: ReinforceConfig,
+    seed: u64,
+    n_actions: usize,
+    observation_space: ObservationSpace,
+    encoder: ObsEncoder,
+    policy: Mlp<f32>,
+    optimizer: Adam<f32>,
+    value: Mlp<f32>,
+    value_optimizer: Adam<f32>,
+    explore_rng: Rng,
+
+    ws_act: Workspace<f32>,
+    /// Workspaces for whole episodes, by batch size (powers of two): allocated once each.
+    ws_episode: BTreeMap<usize, (Workspace<f32>, Workspace<f32>)>,
+    probs: Vec<f32>,
+    grad_logits: Vec<f32>,
+
+    // The episode under way.
+    episode_obs: Vec<f32>,
+    episode_actions: Vec<usize>,
+    episode_rewards: Vec<f64>,
+    episode_entropy: f64,
+    returns: Vec<f64>,
+    weights: Vec<f64>,
+
+    episodes_learned: u64,
+    env_steps: u64,
+    last_loss: Option<f64>,
+    last_entropy: Option<f64>,
+    last_trace: Option<StepTrace>,
+}
+
+impl ReinforceAgent {
+    pub fn new(env: &EnvInfo, seed: u64) -> Self {
+        Self::with_config(env, ReinforceConfig::default(), seed)
+    }
+
+    pub fn with_config(env: &EnvInfo, cfg: ReinforceConfig, seed: u64) -> Self {
+        let encoder = ObsEncoder::new(&env.observation_space, false);
+        let mut init = seeding::stream(seed, "init");
+        let sizes = |outputs: usize| {
+            let mut s = vec![encoder.dim()];
+            s.extend(&cfg.hidden);
+            s.push(outputs);
+            s
+        };
+        let policy = Mlp::new(&sizes(env.n_actions), cfg.activation, &mut init);
+        let value = Mlp::new(&sizes(1), cfg.activation, &mut init);
+        let clip = (cfg.max_grad_norm > 0.0).then_some(cfg.max_grad_norm as f32);
+        Self {
+            optimizer: Adam::new(&policy, cfg.learning_rate as f32, clip),
+            value_optimizer: Adam::new(&value, cfg.value_learning_rate as f32, clip),
+            ws_act: policy.workspace(1),
+            ws_episode: BTreeMap::new(),
+            probs: vec![0.0; env.n_actions],
+            grad_logits: vec![0.0; env.n_actions],
+            policy,
+            value,
+            explore_rng: seeding::stream(seed, "explore"),
+            n_actions: env.n_actions,
+            observation_space: env.observation_space.clone(),
+            encoder,
+            seed,
+            episode_obs: Vec::new(),
+            episode_actions: Vec::new(),
+            episode_rewards: Vec::new(),
+            episode_entropy: 0.0,
+            returns: Vec::new(),
+            weights: Vec::new(),
+            episodes_learned: 0,
+            env_steps: 0,
+            last_loss: None,
+            last_entropy: None,
+            last_trace: None,
+            cfg,
+        }
+    }
+
+    pub fn config(&self) -> &ReinforceConfig {
+        &self.cfg
+    }
+
+    pub fn policy(&self) -> &Mlp<f32> {
+        &self.policy
+    }
+
+    /// π(·|s) into `self.probs`.
+    fn action_probabilities(&mut self, obs: &Obs) {
+        self.encoder.encode(obs, self.ws_act.input_mut().as_mut_slice());
+        self.policy.forward(&mut self.ws_act);
+        softmax(self.ws_act.output().as_slice(), &mut self.probs);
+    }
+
+    fn entropy(probs: &[f32]) -> f64 {
+        -probs
+            .iter()
+            .filter(|&&p| p > 0.0)
+            .map(|&p| f64::from(p) * f64::from(p).ln())
+            .sum::<f64>()
+    }
+
+    /// The update at an episode's end: returns, weights, one policy step (and one value step).
+    fn learn_from_episode(&mut self) -> Result<f64, Diverged> {
+        let n = self.episode_actions.len();
+        let dim = self.encoder.dim();
+        // G_t = r_t + γ·G_{t+1}, from the end backwards.
+        self.returns.clear();
+        self.returns.resize(n, 0.0);
+        let mut g = 0.0;
+        for t in (0..n).rev() {
+            g = self.episode_rewards[t] + self.cfg.gamma * g;
+            self.returns[t] = g;
+        }
+        if self.cfg.normalize_returns {
+            // As the PyTorch example: (G − mean) / (std + ε), std with Bessel's correction.
+            let mean = self.returns.iter().sum::<f64>() / n as f64;
+            let var = if n > 1 {
+                self.returns.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+            } else {
+                0.0
+            };
+            let std = var.sqrt() + f64::from(f32::EPSILON);
+            for r in &mut self.returns {
+                *r = (*r - mean) / std;
+            }
+        }
+
+        let batch = n.next_power_of_two().max(16);
+        let (policy, value) = (&self.policy, &self.value);
+        let (ws_p, ws_v) = self
+            .ws_episode
+            .entry(batch)
+            .or_insert_with(|| (policy.workspace(batch), value.workspace(batch)));
+        ws_p.input_mut().fill(0.0);
+        ws_p.input_mut().as_mut_slice()[..n * dim].copy_from_slice(&self.episode_obs);
+
+        // The baseline: V(s_t), trained towards the same returns by mean squared error.
+        self.weights.clear();
+        self.weights.extend_from_slice(&self.returns);
+        let mut baseline_of_first = None;
+        if self.cfg.baseline {
+            ws_v.input_mut().copy_from(ws_p.input());
+            self.value.forward(ws_v);
+            ws_v.grad_output.fill(0.0);
+            for t in 0..n {
+                let v = f64::from(ws_v.output()[(0, t)]);
+                if t == 0 {
+                    baseline_of_first = Some(v);
+                }
+                self.weights[t] -= v;
+                ws_v.grad_output[(0, t)] = Loss::Mse.derivative((v - self.returns[t]) as f32) / n as f32;
+            }
+            self.value.backward(ws_v);
+            self.value_optimizer.step(&mut self.value);
+        }
+
+        // The policy loss L = −Σ_t w_t·log π(a_t|s_t); ∂L/∂logits_t = −w_t·(onehot(a_t) − π_t).
+        self.policy.forward(ws_p);
+        ws_p.grad_output.fill(0.0);
+        let mut loss = 0.0;
+        for t in 0..n {
+            let logits = ws_p.output().column(t);
+            let w = self.weights[t] as f32;
+            let step_loss = policy_gradient_loss(
+                logits.as_slice(),
+                self.episode_actions[t],
+                w,
+                &mut self.probs,
+                &mut self.grad_logits,
+            );
+            if t == 0 {
+                self.last_trace = Some(StepTrace {
+                    t,
+                    episode_length: n,
+                    action: self.episode_actions[t],
+                    ret: self.returns[t],
+                    weight: self.weights[t],
+                    baseline: baseline_of_first,
+                    log_prob: if w != 0.0 {
+                        f64::from(-step_loss / w)
+                    } else {
+                        f64::NAN
+                    },
+                    loss: f64::from(step_loss),
+                });
+            }
+            loss += f64::from(step_loss);
+            ws_p.grad_output.column_mut(t).copy_from_slice(&self.grad_logits);
+        }
+        if !loss.is_finite() {
+            return Err(Diverged {
+                step: self.env_steps,
+                what: format!("loss is {}", if loss.is_nan() { "NaN" } else { "infinite" }),
+                advice: "learning_rate".to_string(),
+            });
+        }
+        self.policy.backward(ws_p);
+        self.optimizer.step(&mut self.policy);
+        if !self.policy.is_finite() {
+            return Err(Diverged {
+                step: self.env_steps,
+                what: "a policy weight is no longer a finite number".to_string(),
+                advice: "learning_rate".to_string(),
+            });
+        }
+        self.episodes_learned += 1;
+        Ok(loss)
+    }
+
+    fn rebuild(&mut self) {
+        let env = EnvInfo {
+            id: String::new(),
+            observation_space: self.observation_space.clone(),
+            n_actions: self.n_actions,
+            max_abs_reward: None,
+        };
+        *self = Self::with_config(&env, self.cfg.clone(), self.seed);
+    }
+
+    fn apply(&mut self, name: &str, value: ParamValue) -> ParamEffect {
+        let c = &mut self.cfg;
+        let f = value.as_f64().unwrap_or_default();
+        match (name, value) {
+            ("learning_rate", _) => {
+                c.learning_rate = f;
+                self.optimizer.set_learning_rate(f as f32);
+            }
+            ("gamma", _) => c.gamma = f,
+            ("normalize_returns", ParamValue::Bool(b)) => c.normalize_returns = b,
+            ("baseline", ParamValue::Bool(b)) => c.baseline = b,
+            ("value_learning_rate", _) => {
+                c.value_learning_rate = f;
+                self.value_optimizer.set_learning_rate(f as f32);
+            }
+            ("max_grad_norm", _) => {
+                c.max_grad_norm = f;
+                let clip = (f > 0.0).then_some(f as f32);
+                self.optimizer.max_grad_norm = clip;
+                self.value_optimizer.max_grad_norm = clip;
+            }
+            ("hidden", ParamValue::IntList(v)) => {
+                c.hidden = v.iter().map(|&h| h as usize).collect();
+                self.rebuild();
+                return ParamEffect::Restart;
+            }
+            ("activation", ParamValue::Choice(s)) => {
+                c.activation = Activation::from_name(&s).unwrap_or(Activation::Relu);
+                self.rebuild();
+                return ParamEffect::Restart;
+            }
+            _ => {}
+        }
+        ParamEffect::Live
+    }
+
+    /// Restores an agent saved by [`Agent::save`] (between episodes: a half-finished
+    /// episode's steps are not saved).
+    pub fn load(json: &Value, env: &EnvInfo) -> Result<Self, String> {
+        check_header(json, "reinforce")?;
+        let seed = json["seed"].as_u64().ok_or("`seed` must be a whole number")?;
+        let mut agent = Self::new(env, seed);
+        apply_saved_params(&mut agent, &json["params"])?;
+        let policy = mlp_from_json(&json["policy"])?;
+        let value = mlp_from_json(&json["value"])?;
+        if policy.sizes() != agent.policy.sizes() || value.sizes() != agent.value.sizes() {
+            return Err(format!(
+                "the saved policy has sizes {:?}, but this environment and `hidden` need {:?}",
+                policy.sizes(),
+                agent.policy.sizes()
+            ));
+        }
+        agent.policy = policy;
+        agent.value = value;
+        adam_from_json(&mut agent.optimizer, &json["optimizer"])?;
+        adam_from_json(&mut agent.value_optimizer, &json["value_optimizer"])?;
+        agent.explore_rng = rng_from_json(&json["rng"]["explore"])?;
+        let counters = &json["counters"];
+        agent.env_steps = counters["env_steps"]
+            .as_u64()
+            .ok_or("counter `env_steps` must be a whole number")?;
+        agent.episodes_learned = counters["episodes_learned"]
+            .as_u64()
+            .ok_or("counter `episodes_learned` must be a whole number")?;
+        Ok(agent)
+    }
+}
+
+impl Agent for ReinforceAgent {
+    fn kind(&self) -> &'static str {
+        "reinforce"
+    }
+
+    fn act(&mut self, obs: &Obs) -> usize {
+        self.action_probabilities(obs);
+        self.episode_entropy += Self::entropy(&self.probs);
+        // Sample a ~ π(·|s) by inverting the cumulative distribution.
+        let u: f32 = self.explore_rng.random();
+        let mut cumulative = 0.0;
+        for (a, &p) in self.probs.iter().enumerate() {
+            cumulative += p;
+            if u < cumulative {
+                return a;
+            }
+        }
+        self.n_actions - 1
+    }
+
+    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
+        self.action_probabilities(obs);
+        argmax(&self.probs, Some(rng))
+    }
+
+    fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
+        let dim = self.encoder.dim();
+        let start = self.episode_obs.len();
+        self.episode_obs.resize(start + dim, 0.0);
+        self.encoder.encode(&e.obs, &mut self.episode_obs[start..]);
+        self.episode_actions.push(e.action);
+        self.episode_rewards.push(e.reward);
+        self.env_steps += 1;
+        if !e.done() {
+            return Ok(Learned::default());
+        }
+        // Monte Carlo: learning waits for the episode's end, when every return is known.
+        let steps = self.episode_actions.len();
+        let result = self.learn_from_episode();
+        self.last_entropy = Some(self.episode_entropy / steps as f64);
+        self.episode_entropy = 0.0;
+        self.episode_obs.clear();
+        self.episode_actions.clear();
+        self.episode_rewards.clear();
+        let loss = result?;
+        self.last_loss = Some(loss);
+        Ok(Learned {
+            td_error: None,
+            loss: Some(loss),
+        })
+    }
+
+    fn param_specs(&self) -> Vec<ParamSpec> {
+        reinforce_param_specs()
+    }
+
+    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
+        let c = &self.cfg;
+        vec![
+            ("learning_rate", ParamValue::Float(c.learning_rate)),
+            ("gamma", ParamValue::Float(c.gamma)),
+            (
+                "hidden",
+                ParamValue::IntList(c.hidden.iter().map(|&h| h as i64).collect()),
+            ),
+            ("activation", ParamValue::Choice(c.activation.name().to_string())),
+            ("normalize_returns", ParamValue::Bool(c.normalize_returns)),
+            ("baseline", ParamValue::Bool(c.baseline)),
+            ("value_learning_rate", ParamValue::Float(c.value_learning_rate)),
+            ("max_grad_norm", ParamValue::Float(c.max_grad_norm)),
+        ]
+    }
+
+    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
+        let specs = reinforce_param_specs();
+        let spec = params::find("reinforce", &specs, name)?;
+        let parsed = spec.parse(value)?;
+        Ok(self.apply(spec.name, parsed))
+    }
+
+    fn inspect(&mut self, obs: &Obs) -> AgentView {
+        self.action_probabilities(obs);
+        let probabilities: Vec<f64> = self.probs.iter().map(|&p| f64::from(p)).collect();
+        let mut scalars = vec![("entropy", Self::entropy(&self.probs))];
+        if let Some(loss) = self.last_loss {
+            scalars.push(("loss", loss));
+        }
+        scalars.push(("episodes_learned", self.episodes_learned as f64));
+        AgentView {
+            q_values: None,
+            probabilities: Some(probabilities),
+            q_table: None,
+            scalars,
+        }
+    }
+
+    fn explain_last_update(&self) -> Option<Explanation> {
+        let t = self.last_trace.as_ref()?;
+        let term = |symbol: &str, meaning: &str, value: f64| Term {
+            symbol: symbol.to_string(),
+            meaning: meaning.to_string(),
+            value,
+        };
+        let weight_symbol = if t.baseline.is_some() {
+            "Ĝ_t − V(s_t)"
+        } else {
+            "Ĝ_t"
+        };
+        let mut terms = vec![
+            term("t", "the step of the episode shown", t.t as f64),
+            term(
+                "Ĝ_t",
+                if self.cfg.normalize_returns {
+                    "return from step t, normalised"
+                } else {
+                    "return from step t"
+                },
+                t.ret,
+            ),
+        ];
+        if let Some(b) = t.baseline {
+            terms.push(term("V(s_t)", "the baseline's value of s_t", b));
+        }
+        terms.extend([
+            term("log π(a|s)", "log-probability of the action taken", t.log_prob),
+            term(
+                "scale",
+                "the gradient's scale: ∇_θ log π(a|s) is multiplied by this",
+                t.weight,
+            ),
+            term("loss_t", "−scale·log π(a|s)", t.loss),
+        ]);
+        let mut notes = vec![
+            format!(
+                "the update waited for the episode's end ({} steps): Monte Carlo needs the whole return",
+                t.episode_length
+            ),
+            format!(
+                "a positive scale makes action {} more likely in s_t, a negative one less likely",
+                t.action
+            ),
+        ];
+        if self.cfg.normalize_returns {
+            notes.push("returns are normalised per episode to mean 0, standard deviation 1".to_string());
+        }
+        Some(Explanation {
+            formula: format!("θ ← θ + α·Σ_t ({weight_symbol})·∇_θ log π(a_t|s_t)"),
+            substituted: format!(
+                "step {}: ({:.4})·∇_θ log π({}|s) with log π = {:.4}; loss_t = {:.4}",
+                t.t, t.weight, t.action, t.log_prob, t.loss
+            ),
+            terms,
+            cells_read: Vec::new(),
+            cell_written: None,
+            notes,
+        })
+    }
+
+    fn episode_report(&self) -> Vec<(&'static str, f64)> {
+        let mut report = Vec::new();
+        if let Some(h) = self.last_entropy {
+            report.push(("entropy", h));
+        }
+        if let Some(loss) = self.last_loss {
+            report.push(("loss", loss));
+        }
+        report
+    }
+
+    fn save(&self) -> Value {
+        let params: serde_json::Map<String, Value> = self
+            .param_values()
+            .into_iter()
+            .map(|(name, value)| (name.to_string(), value.to_json()))
+            .collect();
+        json!({
+            "format": "rltutor-agent",
+            "version": 1,
+            "kind": "reinforce",
+            "seed": self.seed,
+            "params": params,
+            "policy": mlp_to_json(&self.policy),
+            "value": mlp_to_json(&self.value),
+            "optimizer": adam_to_json(&self.optimizer),
+            "value_optimizer": adam_to_json(&self.value_optimizer),
+            "rng": {"explore": rng_to_json(&self.explore_rng)},
+            "counters": {"env_steps": self.env_steps, "episodes_learned": self.episodes_learned},
+        })
+    }
+}
