@@ -1,6 +1,10 @@
 //! The subcommands' implementations. Each returns `Err(Failure)` for a user's mistake
 //! (exit 2) or a failed check (exit 1); `main` prints the message and exits.
 
+pub mod env;
+pub mod lessons;
+pub mod progress;
+
 use crate::cli::{Cli, Command};
 use std::process::ExitCode;
 
@@ -59,9 +63,9 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         None => Err(Failure::bad(
             "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
         )),
-        Some(Command::Env(_)) | Some(Command::Solve(_)) | Some(Command::Run(_)) => {
-            Err(Failure::bad("this command is not built yet"))
-        }
+        Some(Command::Env(command)) => env::run(command),
+        Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
+        Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }
