@@ -4,28 +4,31 @@
 //! cargo run --release --example solve_time -- dqn            # CartPole-v1, seeds 0..5
 //! cargo run --release --example solve_time -- reinforce
 //! cargo run --release --example solve_time -- dqn --v0 --seeds 3 --set hidden=32,32
+//! cargo run --release --example solve_time -- reinforce --running-reward   # PyTorch example's criterion
 //! ```
 //!
 //! Solved = the greedy mean return over 100 evaluation episodes (own seeds) reaches the
 //! env's threshold (475 for v1, 195 for v0), checked every `--check-every` env steps.
 //! Budgets: DQN 50,000 env steps, REINFORCE 1,000 episodes. Prints one JSON line per seed
-//! and a summary with the median wall time.
+//! and a summary with the median wall time. With `--running-reward` solved means instead the
+//! training running reward (0.05·return + 0.95·R from 10, as PyTorch's REINFORCE example)
+//! passing the threshold.
 
-#[path = "support/cartpole.rs"]
-mod cartpole;
 #[path = "support/driver.rs"]
 mod driver;
 
-use rltutor::rl::agents::{self, EnvInfo};
+use rltutor::train::SessionConfig;
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let kind = args.next().unwrap_or_else(|| "dqn".to_string());
     let (mut seeds, mut v0, mut settings, mut check_every) = (5u64, false, Vec::new(), None);
     let mut first_seed = 0u64;
+    let mut criterion = driver::Criterion::Greedy;
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--v0" => v0 = true,
+            "--running-reward" => criterion = driver::Criterion::RunningReward,
             "--seeds" => seeds = args.next().and_then(|s| s.parse().ok()).expect("--seeds N"),
             "--first-seed" => first_seed = args.next().and_then(|s| s.parse().ok()).expect("--first-seed N"),
             "--check-every" => check_every = args.next().and_then(|s| s.parse().ok()),
@@ -53,10 +56,14 @@ fn main() {
     let mut walls = Vec::new();
     let mut solved = 0;
     for seed in first_seed..first_seed + seeds {
-        let mut env = cartpole::make(v0);
-        let info = EnvInfo::of(&env);
-        let mut agent = agents::make(&kind, &info, &settings, seed).unwrap_or_else(|e| panic!("{e}"));
-        let outcome = driver::train_until_solved(&mut env, agent.as_mut(), seed, &limits);
+        let config = SessionConfig {
+            env_id: if v0 { "CartPole-v0" } else { "CartPole-v1" }.to_string(),
+            env_args: Vec::new(),
+            agent: kind.clone(),
+            settings: settings.clone(),
+            seed,
+        };
+        let outcome = driver::train_until_solved(config, &limits, criterion);
         match outcome {
             Ok(o) => {
                 println!(

@@ -4,7 +4,9 @@
 
 use nalgebra::DMatrix;
 use rand::RngExt;
-use rltutor::rl::nn::softmax::{log_softmax, log_softmax_backward, policy_gradient_loss, softmax, softmax_backward};
+use rltutor::rl::nn::softmax::{
+    log_softmax, log_softmax_backward, policy_gradient_loss, softmax, softmax_backward,
+};
 use rltutor::rl::nn::{Activation, Adam, Linear, Loss, Mlp, Optimizer, Sgd, Workspace, init};
 use rltutor::rl::seeding;
 
@@ -24,19 +26,23 @@ fn linear_forward_and_backward_known_values() {
     assert_eq!(y.as_slice(), &[3.5, 6.0]);
 
     let dy = DMatrix::from_column_slice(2, 1, &[1.0, 2.0]);
-    let x_t = x.transpose();
-    let mut w_t = DMatrix::zeros(2, 2);
     let mut dx = DMatrix::zeros(2, 1);
-    layer.backward(&x_t, &dy, &mut w_t, Some(&mut dx));
+    layer.backward(&x, &dy, Some(&mut dx));
     // ∂W = dy·xᵀ, ∂b = dy, dx = Wᵀ·dy.
-    assert_eq!(layer.grad_weight, DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 2.0, 2.0]));
+    assert_eq!(
+        layer.grad_weight,
+        DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 2.0, 2.0])
+    );
     assert_eq!(layer.grad_bias.as_slice(), &[1.0, 2.0]);
     assert_eq!(dx.as_slice(), &[7.0, 10.0]);
 }
 
 #[test]
 fn mlp_forward_known_values_with_relu_and_tanh() {
-    for (activation, hidden) in [(Activation::Relu, [2.0, 0.0]), (Activation::Tanh, [2f64.tanh(), (-1f64).tanh()])] {
+    for (activation, hidden) in [
+        (Activation::Relu, [2.0, 0.0]),
+        (Activation::Tanh, [2f64.tanh(), (-1f64).tanh()]),
+    ] {
         let mut net = Mlp::<f64>::new(&[1, 2, 1], activation, &mut seeding::stream(0, "init"));
         net.layers[0].weight = DMatrix::from_column_slice(2, 1, &[2.0, -1.0]);
         net.layers[0].bias.fill(0.0);
@@ -60,7 +66,12 @@ fn loss_of(net: &Mlp<f64>, x: &DMatrix<f64>, y: &[f64], loss: Loss) -> f64 {
 }
 
 /// Analytic gradients (forward, loss, backward) of every parameter, flattened.
-fn analytic_grads<T: rltutor::rl::nn::Real>(net: &mut Mlp<T>, ws: &mut Workspace<T>, y: &[T], loss: Loss) -> Vec<f64> {
+fn analytic_grads<T: rltutor::rl::nn::Real>(
+    net: &mut Mlp<T>,
+    ws: &mut Workspace<T>,
+    y: &[T],
+    loss: Loss,
+) -> Vec<f64> {
     net.forward(ws);
     let mut grad = vec![T::zero(); y.len()];
     loss.mean_with_grad(ws.output().as_slice(), y, &mut grad);
@@ -105,7 +116,9 @@ fn finite_difference_check_of_every_layer_and_loss() {
                 let batch = 8;
                 let x = random_batch(&mut rng, sizes[0], batch, 2.0);
                 // Targets spread so that Huber sees errors both below and above 1.
-                let y: Vec<f64> = (0..sizes[sizes.len() - 1] * batch).map(|_| rng.random_range(-3.0..3.0)).collect();
+                let y: Vec<f64> = (0..sizes[sizes.len() - 1] * batch)
+                    .map(|_| rng.random_range(-3.0..3.0))
+                    .collect();
                 let mut ws = net.workspace(batch);
                 ws.input_mut().copy_from(&x);
                 let analytic = analytic_grads(&mut net, &mut ws, &y, loss);
@@ -188,7 +201,11 @@ fn softmax_known_values_and_gradients() {
             up[i] += h;
             down[i] -= h;
             let numeric = (eval(&up, log) - eval(&down, log)) / (2.0 * h);
-            assert!(close(grad[i], numeric, 1e-7), "log={log} i={i}: {} vs {numeric}", grad[i]);
+            assert!(
+                close(grad[i], numeric, 1e-7),
+                "log={log} i={i}: {} vs {numeric}",
+                grad[i]
+            );
         }
     }
 }
@@ -244,7 +261,11 @@ fn policy_gradient_matches_finite_differences_through_a_network() {
         probe.set_flat_params(&p).unwrap();
         let down = total_loss(&probe);
         let numeric = (up - down) / (2.0 * h);
-        assert!(close(analytic[i], numeric, 1e-6), "parameter {i}: {} vs {numeric}", analytic[i]);
+        assert!(
+            close(analytic[i], numeric, 1e-6),
+            "parameter {i}: {} vs {numeric}",
+            analytic[i]
+        );
     }
 }
 
@@ -259,7 +280,11 @@ fn adam_steps_match_hand_computed_numbers() {
     net.layers[0].grad_weight[(0, 0)] = 0.5;
     net.layers[0].grad_bias[0] = -2.0;
     adam.step(&mut net);
-    assert!(close(net.layers[0].weight[(0, 0)], 1.0 - 0.1 * 0.5 / (0.5 + 1e-8), 1e-14));
+    assert!(close(
+        net.layers[0].weight[(0, 0)],
+        1.0 - 0.1 * 0.5 / (0.5 + 1e-8),
+        1e-14
+    ));
     assert!(close(net.layers[0].bias[0], 0.1 * 2.0 / (2.0 + 1e-8), 1e-14));
     assert!(close(adam.m[0][0], 0.05, 1e-14) && close(adam.v[0][0], 0.00025, 1e-14));
     // Step 2, same gradient: m = 0.095, v = 0.00049975; m̂ = 0.095/0.19 = 0.5,
@@ -292,7 +317,10 @@ fn gradient_norm_clipping_scales_like_clip_grad_norm() {
     net.layers[0].grad_weight[(0, 0)] = 3.0;
     net.layers[0].grad_weight[(0, 1)] = 4.0;
     net.layers[0].grad_bias[0] = 0.0;
-    let mut sgd = Sgd { lr: 1.0, max_grad_norm: Some(1.0) };
+    let mut sgd = Sgd {
+        lr: 1.0,
+        max_grad_norm: Some(1.0),
+    };
     sgd.step(&mut net);
     let after = net.flat_params();
     let factor = 1.0 / (5.0 + 1e-6);
@@ -303,7 +331,11 @@ fn gradient_norm_clipping_scales_like_clip_grad_norm() {
 
 #[test]
 fn initialisation_is_pytorch_uniform_and_seeded() {
-    assert!(close(init::kaiming_uniform_bound(64, 5f64.sqrt()), 1.0 / 8.0, 1e-15));
+    assert!(close(
+        init::kaiming_uniform_bound(64, 5f64.sqrt()),
+        1.0 / 8.0,
+        1e-15
+    ));
     let net = Mlp::<f32>::new(&[64, 256, 2], Activation::Relu, &mut seeding::stream(9, "init"));
     let same = Mlp::<f32>::new(&[64, 256, 2], Activation::Relu, &mut seeding::stream(9, "init"));
     let other = Mlp::<f32>::new(&[64, 256, 2], Activation::Relu, &mut seeding::stream(10, "init"));

@@ -1,12 +1,9 @@
-//! Trains an agent until a greedy evaluation says it has solved the environment: the loop
-//! of `train::Session` (act, step, observe, reset at an episode's end), with a greedy
-//! check every `check_every` env steps: 10 evaluation episodes first, and when their mean
-//! reaches the threshold the full 100 that decide.
+//! Trains an agent in a `train::Session` until a greedy evaluation says it has solved the
+//! environment: every `check_every` env steps (at an episode's end) 10 evaluation episodes
+//! first, and when their mean reaches the threshold the full 100 that decide.
 
-use rltutor::rl::agents::{Agent, Diverged, Experience};
-use rltutor::rl::env::Env;
-use rltutor::rl::seeding;
-use rltutor::train::evaluate;
+use rltutor::rl::agents::Diverged;
+use rltutor::train::{Session, SessionConfig};
 use std::time::{Duration, Instant};
 
 #[derive(Clone, Debug)]
@@ -28,66 +25,67 @@ pub struct Limits {
     pub check_every: u64,
 }
 
+/// What counts as solved: the greedy evaluation (Gymnasium's threshold over 100 episodes),
+/// or, as in PyTorch's REINFORCE example, the training running reward
+/// (`R ← 0.05·return + 0.95·R`, starting at 10) passing the threshold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Criterion {
+    Greedy,
+    RunningReward,
+}
+
 pub fn train_until_solved(
-    env: &mut dyn Env,
-    agent: &mut dyn Agent,
-    seed: u64,
+    config: SessionConfig,
     limits: &Limits,
+    criterion: Criterion,
 ) -> Result<Outcome, Diverged> {
-    let threshold = env.reward_threshold().expect("the env has a solved threshold");
     let start = Instant::now();
+    let mut session = Session::new(config).unwrap_or_else(|e| panic!("{e}"));
+    let threshold = session
+        .env()
+        .reward_threshold()
+        .expect("the env has a solved threshold");
     let mut eval_wall = Duration::ZERO;
-    let mut obs = env.reset(Some(seeding::derive_seed(seed, "env")));
-    let (mut steps, mut episodes, mut last_check) = (0u64, 0usize, 0u64);
+    let mut last_check = 0u64;
     let mut best_eval = None;
-    while steps < limits.max_steps && episodes < limits.max_episodes {
-        let action = agent.act(&obs);
-        let step = env.step(action).expect("actions are in range");
-        agent.observe(&Experience {
-            obs,
-            action,
-            reward: step.reward,
-            next_obs: step.obs,
-            terminated: step.terminated,
-            truncated: step.truncated,
-        })?;
-        steps += 1;
-        obs = step.obs;
-        if !step.done() {
+    let mut running_reward = 10.0;
+    let done = |session: &Session, solved: bool, best_eval, eval_wall| Outcome {
+        solved_at: solved.then(|| (session.metrics().total_steps, session.metrics().episodes.len())),
+        env_steps: session.metrics().total_steps,
+        episodes: session.metrics().episodes.len(),
+        best_eval,
+        wall: start.elapsed(),
+        eval_wall,
+    };
+    while session.metrics().total_steps < limits.max_steps
+        && session.metrics().episodes.len() < limits.max_episodes
+    {
+        let event = session.step()?;
+        let Some((ret, _)) = event.episode_end else {
+            continue;
+        };
+        if criterion == Criterion::RunningReward {
+            running_reward = 0.05 * ret + 0.95 * running_reward;
+            if running_reward > threshold {
+                return Ok(done(&session, true, best_eval, eval_wall));
+            }
             continue;
         }
-        agent.end_episode();
-        episodes += 1;
-        obs = env.reset(None);
+        let steps = session.metrics().total_steps;
         if steps - last_check < limits.check_every {
             continue;
         }
         last_check = steps;
         let t = Instant::now();
-        let quick = evaluate(env, agent, seed, 10);
-        let solved = quick.mean_return >= threshold && {
-            let full = evaluate(env, agent, seed, 100);
-            best_eval = Some(full.mean_return);
-            full.mean_return >= threshold
+        let solved = session.evaluate(10).mean_return >= threshold && {
+            let full = session.evaluate(100).mean_return;
+            best_eval = Some(full);
+            full >= threshold
         };
         eval_wall += t.elapsed();
         if solved {
-            return Ok(Outcome {
-                solved_at: Some((steps, episodes)),
-                env_steps: steps,
-                episodes,
-                best_eval,
-                wall: start.elapsed(),
-                eval_wall,
-            });
+            return Ok(done(&session, true, best_eval, eval_wall));
         }
     }
-    Ok(Outcome {
-        solved_at: None,
-        env_steps: steps,
-        episodes,
-        best_eval,
-        wall: start.elapsed(),
-        eval_wall,
-    })
+    Ok(done(&session, false, best_eval, eval_wall))
 }

@@ -1,6 +1,7 @@
 //! A fully connected layer `y = W·x + b`, batched: `x` is `fan_in × batch`, `y` is
 //! `fan_out × batch`.
 
+use super::gemm::matmul;
 use super::{Real, init};
 use crate::rl::seeding::Rng;
 use nalgebra::{DMatrix, DVector};
@@ -55,33 +56,28 @@ impl<T: Real> Linear<T> {
 
     /// `y = W·x + b` for every column of `x`, into `y` (`fan_out × batch`).
     pub fn forward(&self, x: &DMatrix<T>, y: &mut DMatrix<T>) {
-        y.gemm(T::one(), &self.weight, x, T::zero());
-        for mut column in y.column_iter_mut() {
-            column += &self.bias;
+        matmul(y, &self.weight, false, x, false, T::zero());
+        let bias = self.bias.as_slice();
+        for column in y.as_mut_slice().chunks_exact_mut(bias.len()) {
+            for (v, &b) in column.iter_mut().zip(bias) {
+                *v += b;
+            }
         }
     }
 
-    /// From `dy = ∂loss/∂y` (`fan_out × batch`): `∂W = dy·xᵀ`, `∂b = Σ_columns dy`, and, when
-    /// asked, `dx = Wᵀ·dy`.
-    ///
-    /// `x_t` (`batch × fan_in`) and `weight_t` (`fan_in × fan_out`) are explicit transposed
-    /// copies: nalgebra's `gemm` with a strided transposed view as the left operand can write
-    /// out of bounds when a dimension is ≤ 5 (nalgebra issue #1616), and `gemm_tr` is slow.
-    pub fn backward(
-        &mut self,
-        x_t: &DMatrix<T>,
-        dy: &DMatrix<T>,
-        weight_t: &mut DMatrix<T>,
-        dx: Option<&mut DMatrix<T>>,
-    ) {
-        self.grad_weight.gemm(T::one(), dy, x_t, T::zero());
-        self.grad_bias.fill(T::zero());
-        for column in dy.column_iter() {
-            self.grad_bias += column;
+    /// From `x` (the forward pass's input) and `dy = ∂loss/∂y` (`fan_out × batch`):
+    /// `∂W = dy·xᵀ`, `∂b = Σ_columns dy`, and, when asked, `dx = Wᵀ·dy`.
+    pub fn backward(&mut self, x: &DMatrix<T>, dy: &DMatrix<T>, dx: Option<&mut DMatrix<T>>) {
+        matmul(&mut self.grad_weight, dy, false, x, true, T::zero());
+        let grad_bias = self.grad_bias.as_mut_slice();
+        grad_bias.fill(T::zero());
+        for column in dy.as_slice().chunks_exact(grad_bias.len()) {
+            for (g, &d) in grad_bias.iter_mut().zip(column) {
+                *g += d;
+            }
         }
         if let Some(dx) = dx {
-            weight_t.tr_copy_from(&self.weight);
-            dx.gemm(T::one(), weight_t, dy, T::zero());
+            matmul(dx, &self.weight, true, dy, false, T::zero());
         }
     }
 

@@ -100,7 +100,7 @@ impl<T: Real> Mlp<T> {
             let input = &before[l];
             layer.forward(input, &mut ws.pre[l]);
             if l < last {
-                for (a, &z) in after[0].iter_mut().zip(ws.pre[l].iter()) {
+                for (a, &z) in after[0].as_mut_slice().iter_mut().zip(ws.pre[l].as_slice()) {
                     *a = self.activation.apply(z);
                 }
             }
@@ -113,24 +113,19 @@ impl<T: Real> Mlp<T> {
         let last = self.layers.len() - 1;
         ws.grad_pre[last].copy_from(&ws.grad_output);
         for l in (0..=last).rev() {
-            ws.input_t[l].tr_copy_from(&ws.post[l]);
             let layer = &mut self.layers[l];
             if l == 0 {
-                layer.backward(&ws.input_t[0], &ws.grad_pre[0], &mut ws.weight_t[0], None);
+                layer.backward(&ws.post[0], &ws.grad_pre[0], None);
             } else {
                 let (below, above) = ws.grad_pre.split_at_mut(l);
                 // ∂loss/∂(input of layer l) lands in grad_post, then through the activation.
-                layer.backward(
-                    &ws.input_t[l],
-                    &above[0],
-                    &mut ws.weight_t[l],
-                    Some(&mut ws.grad_post[l]),
-                );
+                layer.backward(&ws.post[l], &above[0], Some(&mut ws.grad_post[l]));
                 let act = self.activation;
                 for ((g, &da), (&z, &a)) in below[l - 1]
+                    .as_mut_slice()
                     .iter_mut()
-                    .zip(ws.grad_post[l].iter())
-                    .zip(ws.pre[l - 1].iter().zip(ws.post[l].iter()))
+                    .zip(ws.grad_post[l].as_slice())
+                    .zip(ws.pre[l - 1].as_slice().iter().zip(ws.post[l].as_slice()))
                 {
                     *g = da * act.derivative(z, a);
                 }
@@ -234,10 +229,6 @@ pub struct Workspace<T: Real> {
     post: Vec<DMatrix<T>>,
     /// `pre[l]` = layer `l`'s output before the activation; the last one is the network's output.
     pre: Vec<DMatrix<T>>,
-    /// Transposed copies of each layer's input (`batch × fan_in`).
-    input_t: Vec<DMatrix<T>>,
-    /// Transposed copies of each layer's weight (`fan_in × fan_out`).
-    weight_t: Vec<DMatrix<T>>,
     /// ∂loss/∂pre[l].
     grad_pre: Vec<DMatrix<T>>,
     /// ∂loss/∂post[l] (index 0, the input's gradient, is not computed).
@@ -254,8 +245,6 @@ impl<T: Real> Workspace<T> {
             batch,
             post: (0..n).map(|l| m(sizes[l], batch)).collect(),
             pre: (0..n).map(|l| m(sizes[l + 1], batch)).collect(),
-            input_t: (0..n).map(|l| m(batch, sizes[l])).collect(),
-            weight_t: (0..n).map(|l| m(sizes[l], sizes[l + 1])).collect(),
             grad_pre: (0..n).map(|l| m(sizes[l + 1], batch)).collect(),
             grad_post: (0..n).map(|l| m(sizes[l], batch)).collect(),
             grad_output: m(sizes[n], batch),

@@ -5,7 +5,14 @@
 //! reference the gradient checks compare against). Batches are matrices with one column per
 //! sample (`features × batch`, column-major), so a layer is one `gemm`. Forward and backward
 //! passes write into preallocated buffers ([`Workspace`]): a training step allocates nothing.
+//!
+//! The products go straight to matrixmultiply (the kernel nalgebra itself uses) through
+//! [`gemm::matmul`]: nalgebra only calls it when every dimension is > 5 and otherwise
+//! falls back to column-by-column `gemv`, which was 3× slower on the 2-output layer of a
+//! CartPole Q-network; and transposes become strides, so no transposed copies (and none of
+//! nalgebra issue #1616's out-of-bounds writes with strided transposed views) are involved.
 
+pub mod gemm;
 pub mod init;
 pub mod linear;
 pub mod loss;
@@ -28,9 +35,40 @@ pub trait Real: nalgebra::RealField + Copy + 'static {
     const TINY_GRAD: Self;
     /// Adam moments smaller than this are flushed to zero.
     const TINY_MOMENT: Self;
+
+    /// `C ← α·A·B + β·C` on raw strided storage: matrixmultiply's `sgemm`/`dgemm`.
+    ///
+    /// # Safety
+    /// The pointers and strides must describe valid `m×k`, `k×n` and `m×n` matrices, `c`
+    /// must not alias `a` or `b`.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn gemm_raw(
+        m: usize,
+        k: usize,
+        n: usize,
+        alpha: Self,
+        a: (*const Self, isize, isize),
+        b: (*const Self, isize, isize),
+        beta: Self,
+        c: (*mut Self, isize, isize),
+    );
 }
 
 impl Real for f32 {
+    unsafe fn gemm_raw(
+        m: usize,
+        k: usize,
+        n: usize,
+        alpha: Self,
+        a: (*const Self, isize, isize),
+        b: (*const Self, isize, isize),
+        beta: Self,
+        c: (*mut Self, isize, isize),
+    ) {
+        // SAFETY: forwarded from the caller's contract.
+        unsafe { matrixmultiply::sgemm(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
+    }
+
     fn of_f64(x: f64) -> Self {
         x as f32
     }
@@ -42,6 +80,20 @@ impl Real for f32 {
 }
 
 impl Real for f64 {
+    unsafe fn gemm_raw(
+        m: usize,
+        k: usize,
+        n: usize,
+        alpha: Self,
+        a: (*const Self, isize, isize),
+        b: (*const Self, isize, isize),
+        beta: Self,
+        c: (*mut Self, isize, isize),
+    ) {
+        // SAFETY: forwarded from the caller's contract.
+        unsafe { matrixmultiply::dgemm(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
+    }
+
     fn of_f64(x: f64) -> Self {
         x
     }

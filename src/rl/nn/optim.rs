@@ -106,34 +106,17 @@ impl<T: Real> Optimizer<T> for Adam<T> {
         self.t += 1;
         let t = self.t as i32;
         let bias1 = T::one() - self.beta1.powi(t);
-        let bias2_sqrt = (T::one() - self.beta2.powi(t)).sqrt();
-        let step_size = self.lr / bias1;
-        let (b1, b2, eps) = (self.beta1, self.beta2, self.eps);
-        let (one_b1, one_b2) = (T::one() - b1, T::one() - b2);
+        let inv_bias2_sqrt = T::one() / (T::one() - self.beta2.powi(t)).sqrt();
+        let c = AdamConstants {
+            clip,
+            step_size: self.lr / bias1,
+            inv_bias2_sqrt,
+            b1: self.beta1,
+            b2: self.beta2,
+            eps: self.eps,
+        };
         let (ms, vs) = (&mut self.m, &mut self.v);
-        net.for_each_param(|k, params, grads| {
-            for ((p, &g), (m, v)) in params
-                .iter_mut()
-                .zip(grads)
-                .zip(ms[k].iter_mut().zip(vs[k].iter_mut()))
-            {
-                let mut g = g * clip;
-                // Flush tiny values: a dead ReLU's exact-zero gradients would otherwise let
-                // the moments decay into subnormal floats, which are many times slower.
-                if g.abs() < T::TINY_GRAD {
-                    g = T::zero();
-                }
-                *m = b1 * *m + one_b1 * g;
-                *v = b2 * *v + one_b2 * g * g;
-                if m.abs() < T::TINY_MOMENT {
-                    *m = T::zero();
-                }
-                if *v < T::TINY_MOMENT {
-                    *v = T::zero();
-                }
-                *p -= step_size * *m / (v.sqrt() / bias2_sqrt + eps);
-            }
-        });
+        net.for_each_param(|k, params, grads| adam_update(&c, params, grads, &mut ms[k], &mut vs[k]));
     }
 
     fn learning_rate(&self) -> T {
@@ -142,5 +125,35 @@ impl<T: Real> Optimizer<T> for Adam<T> {
 
     fn set_learning_rate(&mut self, lr: T) {
         self.lr = lr;
+    }
+}
+
+struct AdamConstants<T> {
+    clip: T,
+    step_size: T,
+    inv_bias2_sqrt: T,
+    b1: T,
+    b2: T,
+    eps: T,
+}
+
+/// One Adam update of a parameter tensor, written branch-free over equal-length slices so
+/// that it vectorises.
+fn adam_update<T: Real>(c: &AdamConstants<T>, params: &mut [T], grads: &[T], m: &mut [T], v: &mut [T]) {
+    let n = params.len();
+    let (grads, m, v) = (&grads[..n], &mut m[..n], &mut v[..n]);
+    let (one_b1, one_b2) = (T::one() - c.b1, T::one() - c.b2);
+    for i in 0..n {
+        let g = grads[i] * c.clip;
+        // Flush tiny values: a dead ReLU's exact-zero gradients would otherwise let the
+        // moments decay into subnormal floats, which are many times slower.
+        let g = if g.abs() < T::TINY_GRAD { T::zero() } else { g };
+        let mi = c.b1 * m[i] + one_b1 * g;
+        let mi = if mi.abs() < T::TINY_MOMENT { T::zero() } else { mi };
+        let vi = c.b2 * v[i] + one_b2 * g * g;
+        let vi = if vi < T::TINY_MOMENT { T::zero() } else { vi };
+        m[i] = mi;
+        v[i] = vi;
+        params[i] -= c.step_size * mi / (vi.sqrt() * c.inv_bias2_sqrt + c.eps);
     }
 }
