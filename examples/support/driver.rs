@@ -1,6 +1,8 @@
 //! Trains an agent in a `train::Session` until a greedy evaluation says it has solved the
 //! environment: every `check_every` env steps (at an episode's end) 10 evaluation episodes
 //! first, and when their mean reaches the threshold the full 100 that decide.
+//! (Shared by the timing example and the learning tests, which read different fields.)
+#![allow(dead_code)]
 
 use rltutor::rl::agents::Diverged;
 use rltutor::train::{Session, SessionConfig};

@@ -756,6 +756,7 @@ impl DqnAgent {
         agent.max_abs_reward = counters["max_abs_reward"]
             .as_f64()
             .unwrap_or(agent.max_abs_reward);
+        agent.last_loss = counters["last_loss"].as_f64();
         agent.epsilon_now = agent.epsilon_at(agent.env_steps);
         Ok(agent)
     }
@@ -1060,6 +1061,7 @@ impl Agent for DqnAgent {
                 "learning_stopped": self.learning_stopped,
                 "recent_returns": self.recent_returns,
                 "max_abs_reward": self.max_abs_reward,
+                "last_loss": self.last_loss,
             },
         })
     }
