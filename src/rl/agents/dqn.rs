@@ -4,8 +4,10 @@
 //!
 //! The defaults start from the RL Zoo's CartPole-v1 settings (learning rate 2.3e-3, batch 64,
 //! buffer 100k, 1000 warm-up steps, γ 0.99, target copied every 10 steps, 128 gradient steps
-//! every 256 env steps, ε from 1 to 0.04 over the first 8000 steps) with a smaller 64,64
-//! network, which learns as well and trains several times faster.
+//! every 256 env steps, ε from 1 to 0.04) with a smaller 64,64 network, which learns as well
+//! and trains several times faster, and ε falling over the first 5000 steps instead of the
+//! zoo's 8000 (16% of 50k): over 21 seeds this solved CartPole-v1 on all of them, the zoo's
+//! schedule on 20.
 
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
@@ -73,7 +75,7 @@ impl Default for DqnConfig {
             epsilon: 1.0,
             epsilon_min: 0.04,
             epsilon_schedule: EpsilonSchedule::Linear,
-            exploration_steps: 8000,
+            exploration_steps: 5000,
             epsilon_decay: 0.9995,
             hidden: vec![64, 64],
             activation: Activation::Relu,
