@@ -41,7 +41,14 @@ fn one_step_learner() -> DqnAgent {
     agent
 }
 
-fn experience(obs: f64, action: usize, reward: f64, next: f64, terminated: bool, truncated: bool) -> Experience {
+fn experience(
+    obs: f64,
+    action: usize,
+    reward: f64,
+    next: f64,
+    terminated: bool,
+    truncated: bool,
+) -> Experience {
     Experience {
         obs: Obs::vector(&[obs]),
         action,
@@ -53,7 +60,12 @@ fn experience(obs: f64, action: usize, reward: f64, next: f64, terminated: bool,
 }
 
 fn term(explanation: &rltutor::rl::agents::Explanation, symbol: &str) -> f64 {
-    explanation.terms.iter().find(|t| t.symbol == symbol).unwrap().value
+    explanation
+        .terms
+        .iter()
+        .find(|t| t.symbol == symbol)
+        .unwrap()
+        .value
 }
 
 #[test]
@@ -63,15 +75,25 @@ fn terminal_targets_are_the_reward_and_truncated_ones_bootstrap() {
     let e = agent.explain_last_update().expect("it trained");
     assert_eq!(term(&e, "y"), 1.0);
     assert!(e.notes.iter().any(|n| n.contains("terminal")), "{:?}", e.notes);
-    assert!(e.notes.iter().any(|n| n.contains("only the taken action")), "{:?}", e.notes);
+    assert!(
+        e.notes.iter().any(|n| n.contains("only the taken action")),
+        "{:?}",
+        e.notes
+    );
 
     // Truncated by a time limit: y = r + γ·max_a′ Q_target(s′, a′).
     let next = Obs::vector(&[-0.3]);
     let q_next = agent.inspect(&next).q_values.unwrap();
-    agent.observe(&experience(0.2, 0, 1.0, -0.3, false, true)).unwrap();
+    agent
+        .observe(&experience(0.2, 0, 1.0, -0.3, false, true))
+        .unwrap();
     let e = agent.explain_last_update().unwrap();
     let expected = 1.0 + 0.99 * q_next.iter().copied().fold(f64::MIN, f64::max);
-    assert!((term(&e, "y") - expected).abs() < 1e-5, "{} vs {expected}", term(&e, "y"));
+    assert!(
+        (term(&e, "y") - expected).abs() < 1e-5,
+        "{} vs {expected}",
+        term(&e, "y")
+    );
     assert!((term(&e, "δ") - (term(&e, "y") - term(&e, "Q(s,a)"))).abs() < 1e-9);
     assert!(e.formula.contains("max_a′ Q_target"), "{}", e.formula);
     assert!(!e.substituted.is_empty());
@@ -99,15 +121,38 @@ fn hyperparameters_are_validated_with_clear_messages() {
     assert_eq!(names, values);
     for spec in &specs {
         assert!(!spec.doc.is_empty());
-        assert_eq!(spec.parse(&spec.default.to_string()).as_ref(), Ok(&spec.default), "{}", spec.name);
+        assert_eq!(
+            spec.parse(&spec.default.to_string()).as_ref(),
+            Ok(&spec.default),
+            "{}",
+            spec.name
+        );
     }
     assert_eq!(agent.set_param("learning_rate", "10"), Ok(ParamEffect::Live));
     let err = agent.set_param("learning_rate", "11").unwrap_err();
-    assert_eq!(err.to_string(), "learning_rate must be a number in [0.000001, 10], got `11`");
-    assert!(matches!(agent.set_param("learning_rte", "1"), Err(ParamError::Unknown { .. })));
-    assert!(agent.set_param("learning_rte", "1").unwrap_err().to_string().contains("did you mean `learning_rate`"));
+    assert_eq!(
+        err.to_string(),
+        "learning_rate must be a number in [0.000001, 10], got `11`"
+    );
+    assert!(matches!(
+        agent.set_param("learning_rte", "1"),
+        Err(ParamError::Unknown { .. })
+    ));
+    assert!(
+        agent
+            .set_param("learning_rte", "1")
+            .unwrap_err()
+            .to_string()
+            .contains("did you mean `learning_rate`")
+    );
     assert!(agent.set_param("hidden", "64,0").is_err());
-    assert!(agent.set_param("loss", "l1").unwrap_err().to_string().contains("one of: huber, mse"));
+    assert!(
+        agent
+            .set_param("loss", "l1")
+            .unwrap_err()
+            .to_string()
+            .contains("one of: huber, mse")
+    );
     assert_eq!(agent.set_param("hidden", "32,16"), Ok(ParamEffect::Restart));
     assert_eq!(agent.network().sizes(), vec![1, 32, 16, 2]);
     assert_eq!(agent.set_param("double_dqn", "true"), Ok(ParamEffect::Live));
@@ -118,7 +163,10 @@ fn cartpole_session(agent: &str, settings: &[(&str, &str)], seed: u64) -> Sessio
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: agent.to_string(),
-        settings: settings.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+        settings: settings
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
         seed,
     })
     .unwrap()
@@ -126,7 +174,11 @@ fn cartpole_session(agent: &str, settings: &[(&str, &str)], seed: u64) -> Sessio
 
 #[test]
 fn a_huge_learning_rate_diverges_with_advice() {
-    let mut session = cartpole_session("dqn", &[("learning_rate", "10"), ("loss", "mse"), ("max_grad_norm", "0")], 0);
+    let mut session = cartpole_session(
+        "dqn",
+        &[("learning_rate", "10"), ("loss", "mse"), ("max_grad_norm", "0")],
+        0,
+    );
     let err = session.run_steps(30_000).expect_err("lr 10 should blow up");
     let message = err.to_string();
     assert!(message.starts_with("diverged at step "), "{message}");
@@ -159,7 +211,10 @@ fn a_saved_agent_loads_and_evaluates_exactly_like_the_original() {
     assert_eq!(before.q_values, after.q_values);
     assert_eq!(before.probabilities, after.probabilities);
     // The replay buffer is not saved: a loaded agent refills it before it trains again.
-    assert_eq!(after.scalars.iter().find(|(n, _)| *n == "replay_size").unwrap().1, 0.0);
+    assert_eq!(
+        after.scalars.iter().find(|(n, _)| *n == "replay_size").unwrap().1,
+        0.0
+    );
 }
 
 #[test]
@@ -170,7 +225,12 @@ fn loading_refuses_other_kinds_and_versions() {
     assert!(agents::load(&saved, &info).err().unwrap().contains("version 2"));
     saved["version"] = 1.into();
     saved["kind"] = "dqm".into();
-    assert!(agents::load(&saved, &info).err().unwrap().contains("did you mean `dqn`"));
+    assert!(
+        agents::load(&saved, &info)
+            .err()
+            .unwrap()
+            .contains("did you mean `dqn`")
+    );
 }
 
 #[test]
@@ -205,4 +265,42 @@ fn episode_reports_and_inspection_show_epsilon_loss_and_q() {
     assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     assert!(view.scalars.iter().any(|(n, _)| *n == "epsilon"));
     assert!(view.scalars.iter().any(|(n, _)| *n == "loss"));
+}
+
+#[test]
+fn early_stop_freezes_the_network_once_the_last_episodes_are_solved() {
+    let mut session = Session::new(SessionConfig {
+        env_id: "CartPole-v0".to_string(),
+        env_args: Vec::new(),
+        agent: "dqn".to_string(),
+        settings: vec![("early_stop_window".to_string(), "10".to_string())],
+        seed: 3,
+    })
+    .unwrap();
+    let stopped = |s: &mut Session| {
+        let obs = s.obs();
+        let view = s.agent_mut().inspect(&obs);
+        view.scalars
+            .iter()
+            .find(|(n, _)| *n == "learning_stopped")
+            .unwrap()
+            .1
+            == 1.0
+    };
+    let mut steps = 0;
+    while !stopped(&mut session) {
+        session.step().unwrap();
+        steps += 1;
+        assert!(
+            steps < 50_000,
+            "never stopped; last-10 mean {:?}",
+            session.metrics().moving_average(10)
+        );
+    }
+    assert!(session.metrics().moving_average(10).unwrap() >= 195.0);
+    // Frozen: no more losses, and the greedy policy keeps its score.
+    for _ in 0..2000 {
+        assert_eq!(session.step().unwrap().loss, None);
+    }
+    assert!(session.evaluate(100).mean_return >= 195.0);
 }

@@ -47,7 +47,11 @@ fn learning_waits_for_the_episode_end_and_explains_its_numbers() {
     assert_eq!(agent.observe(&step(0.3, 1, 1.0, false)).unwrap().loss, None);
     assert_eq!(agent.observe(&step(0.1, 0, 0.0, false)).unwrap().loss, None);
     assert!(agent.explain_last_update().is_none());
-    assert_eq!(agent.inspect(&obs).probabilities.unwrap(), before, "no learning mid-episode");
+    assert_eq!(
+        agent.inspect(&obs).probabilities.unwrap(),
+        before,
+        "no learning mid-episode"
+    );
     assert!(agent.observe(&step(-0.2, 1, 2.0, true)).unwrap().loss.is_some());
 
     // G_0 = 1 + 0.5·0 + 0.25·2 = 1.5; the step's scale is G_0 itself (no baseline).
@@ -55,7 +59,12 @@ fn learning_waits_for_the_episode_end_and_explains_its_numbers() {
     assert!((term(&e, "Ĝ_t") - 1.5).abs() < 1e-12);
     assert!((term(&e, "scale") - 1.5).abs() < 1e-12);
     let p1 = before[1];
-    assert!((term(&e, "log π(a|s)") - p1.ln()).abs() < 1e-5, "log π {} vs {}", term(&e, "log π(a|s)"), p1.ln());
+    assert!(
+        (term(&e, "log π(a|s)") - p1.ln()).abs() < 1e-5,
+        "log π {} vs {}",
+        term(&e, "log π(a|s)"),
+        p1.ln()
+    );
     assert!((term(&e, "loss_t") + 1.5 * p1.ln()).abs() < 1e-5);
     assert!(e.formula.contains("∇_θ log π"), "{}", e.formula);
     // A positive return makes the taken action (1 in s_0) more likely.
@@ -90,10 +99,27 @@ fn hyperparameters_are_validated() {
     let values: Vec<&str> = agent.param_values().iter().map(|(n, _)| *n).collect();
     assert_eq!(names, values);
     for spec in &specs {
-        assert_eq!(spec.parse(&spec.default.to_string()).as_ref(), Ok(&spec.default), "{}", spec.name);
+        assert_eq!(
+            spec.parse(&spec.default.to_string()).as_ref(),
+            Ok(&spec.default),
+            "{}",
+            spec.name
+        );
     }
-    assert!(agent.set_param("gamma", "1.5").unwrap_err().to_string().contains("[0, 1]"));
-    assert!(agent.set_param("hiden", "4").unwrap_err().to_string().contains("did you mean `hidden`"));
+    assert!(
+        agent
+            .set_param("gamma", "1.5")
+            .unwrap_err()
+            .to_string()
+            .contains("[0, 1]")
+    );
+    assert!(
+        agent
+            .set_param("hiden", "4")
+            .unwrap_err()
+            .to_string()
+            .contains("did you mean `hidden`")
+    );
     assert_eq!(agent.set_param("hidden", "16,16"), Ok(ParamEffect::Restart));
     assert_eq!(agent.policy().sizes(), vec![1, 16, 16, 2]);
 }
@@ -103,7 +129,10 @@ fn session(settings: &[(&str, &str)], seed: u64) -> Session {
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: "reinforce".to_string(),
-        settings: settings.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+        settings: settings
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
         seed,
     })
     .unwrap()
@@ -119,7 +148,10 @@ fn a_saved_agent_loads_and_evaluates_exactly_like_the_original() {
     let env = envs::make("CartPole-v1", &[]).unwrap();
     let mut loaded = agents::load(&serde_json::from_str(&text).unwrap(), &EnvInfo::of(env.as_ref())).unwrap();
     assert_eq!(loaded.param_values(), s.agent().param_values());
-    assert_eq!(s.evaluate(10).returns, evaluate(env.as_ref(), loaded.as_mut(), 5, 10).returns);
+    assert_eq!(
+        s.evaluate(10).returns,
+        evaluate(env.as_ref(), loaded.as_mut(), 5, 10).returns
+    );
     let obs = s.obs();
     let a: Vec<usize> = (0..50).map(|_| s.agent_mut().act(&obs)).collect();
     let b: Vec<usize> = (0..50).map(|_| loaded.act(&obs)).collect();
@@ -131,7 +163,10 @@ fn solves(settings: &[(&str, &str)], seed: u64) -> driver::Outcome {
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: "reinforce".to_string(),
-        settings: settings.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+        settings: settings
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
         seed,
     };
     let limits = driver::Limits {

@@ -57,6 +57,7 @@ pub struct DqnConfig {
     pub max_grad_norm: f64,
     pub scale_obs: bool,
     pub early_stop: bool,
+    pub early_stop_window: usize,
 }
 
 impl Default for DqnConfig {
@@ -83,6 +84,7 @@ impl Default for DqnConfig {
             max_grad_norm: 10.0,
             scale_obs: false,
             early_stop: true,
+            early_stop_window: 100,
         }
     }
 }
@@ -253,9 +255,16 @@ pub fn dqn_param_specs() -> Vec<ParamSpec> {
         ),
         spec(
             "early_stop",
-            "stop learning once the last-100-episode mean return reaches the env's solved threshold",
+            "stop learning once the mean return of the last early_stop_window episodes reaches the env's solved threshold (against catastrophic forgetting)",
             ParamKind::Bool,
             ParamValue::Bool(d.early_stop),
+            true,
+        ),
+        spec(
+            "early_stop_window",
+            "training episodes early_stop averages over (Gymnasium's solved measure: 100)",
+            int(1, 1000),
+            ParamValue::Int(d.early_stop_window as i64),
             true,
         ),
     ]
@@ -437,7 +446,7 @@ impl DqnAgent {
             learning_stopped: false,
             last_loss: None,
             last_trace: None,
-            recent_returns: VecDeque::with_capacity(100),
+            recent_returns: VecDeque::with_capacity(1000),
             episode_return: 0.0,
             episode_loss: (0.0, 0),
             episode_max_q: (0.0, 0),
@@ -716,6 +725,7 @@ impl DqnAgent {
                 self.optimizer.max_grad_norm = clip_norm(f);
             }
             "early_stop" => c.early_stop = value == ParamValue::Bool(true),
+            "early_stop_window" => c.early_stop_window = f as usize,
             _ => {}
         }
         self.epsilon_now = self.epsilon_at(self.env_steps);
@@ -840,15 +850,16 @@ impl Agent for DqnAgent {
 
         self.episode_return += e.reward;
         if e.done() {
-            if self.recent_returns.len() == 100 {
+            if self.recent_returns.len() == 1000 {
                 self.recent_returns.pop_front();
             }
             self.recent_returns.push_back(self.episode_return);
             self.episode_return = 0.0;
+            let window = self.cfg.early_stop_window;
             if self.cfg.early_stop
                 && let Some(threshold) = self.reward_threshold
-                && self.recent_returns.len() == 100
-                && self.recent_returns.iter().sum::<f64>() / 100.0 >= threshold
+                && self.recent_returns.len() >= window
+                && self.recent_returns.iter().rev().take(window).sum::<f64>() / window as f64 >= threshold
             {
                 self.learning_stopped = true;
             }
@@ -928,6 +939,7 @@ impl Agent for DqnAgent {
             ("max_grad_norm", ParamValue::Float(c.max_grad_norm)),
             ("scale_obs", ParamValue::Bool(c.scale_obs)),
             ("early_stop", ParamValue::Bool(c.early_stop)),
+            ("early_stop_window", int(c.early_stop_window as u64)),
         ]
     }
 
@@ -952,6 +964,7 @@ impl Agent for DqnAgent {
             scalars.push(("loss", loss));
         }
         scalars.push(("gradient_steps", self.gradient_steps_done as f64));
+        scalars.push(("learning_stopped", f64::from(u8::from(self.learning_stopped))));
         scalars.push(("replay_size", self.replay.len() as f64));
         AgentView {
             q_values: Some(q),
