@@ -229,7 +229,7 @@ fn loading_refuses_other_kinds_and_versions() {
         agents::load(&saved, &info)
             .err()
             .unwrap()
-            .contains("did you mean `dqn`")
+            .contains("`dqm`")
     );
 }
 

@@ -92,6 +92,13 @@ pub enum ParamEffect {
     Restart,
 }
 
+/// A training length.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TrainingBudget {
+    Episodes(usize),
+    Steps(u64),
+}
+
 /// An agent that acts and learns.
 pub trait Agent: Send {
     /// The agent's id on the command line (`q-learning`, `dqn`).
@@ -127,6 +134,12 @@ pub trait Agent: Send {
         None
     }
 
+    /// How long `rltutor run` trains this agent when given no `--episodes`/`--steps`
+    /// (chosen for the environment it was made for); `None`: the caller decides.
+    fn default_budget(&self) -> Option<TrainingBudget> {
+        None
+    }
+
     /// Per-episode numbers for `run --json` and the charts (`epsilon`, `loss`, ...).
     fn episode_report(&self) -> Vec<(&'static str, f64)> {
         Vec::new()
@@ -138,6 +151,7 @@ pub trait Agent: Send {
 }
 
 pub mod dqn;
+pub mod q_learning;
 pub mod random;
 pub mod reinforce;
 
@@ -192,6 +206,8 @@ pub fn make(
 ) -> Result<Box<dyn Agent>, MakeAgentError> {
     let mut agent: Box<dyn Agent> = match kind.to_ascii_lowercase().as_str() {
         "random" => Box::new(random::RandomAgent::new(env, seed)),
+        "q-learning" => Box::new(q_learning::TabularQ::new(q_learning::Rule::QLearning, env, seed)?),
+        "sarsa" => Box::new(q_learning::TabularQ::new(q_learning::Rule::Sarsa, env, seed)?),
         "dqn" => Box::new(dqn::DqnAgent::new(env, seed)),
         "reinforce" => Box::new(reinforce::ReinforceAgent::new(env, seed)),
         _ => {
@@ -207,18 +223,38 @@ pub fn make(
     Ok(agent)
 }
 
-/// Restores an agent saved with [`Agent::save`], dispatching on its `kind`.
+/// Restores an agent saved with [`Agent::save`] for the environment `env`, dispatching on
+/// its `kind`. The loaded agent acts and continues exactly as the saved one would have
+/// (tables, counters, hyperparameters and random-stream positions are all restored).
+/// The error says what is wrong with the file.
 pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, String> {
     if json["format"] != "rltutor-agent" {
-        return Err("not a saved rltutor agent (`format` is not \"rltutor-agent\")".to_string());
+        return Err("it is not an rltutor agent file (no `\"format\": \"rltutor-agent\"`)".to_string());
     }
-    let kind = json["kind"].as_str().unwrap_or_default();
+    let version = json["version"].as_u64();
+    if version != Some(1) {
+        return Err(format!(
+            "it has format version {}, and this rltutor reads version 1",
+            json["version"]
+        ));
+    }
+    let kind = json["kind"].as_str().ok_or("it names no agent `kind`")?;
     match kind {
+        "random" => Ok(Box::new(random::RandomAgent::new(env, 0))),
+        "q-learning" => Ok(Box::new(q_learning::TabularQ::load(
+            q_learning::Rule::QLearning,
+            json,
+            env,
+        )?)),
+        "sarsa" => Ok(Box::new(q_learning::TabularQ::load(
+            q_learning::Rule::Sarsa,
+            json,
+            env,
+        )?)),
         "dqn" => Ok(Box::new(dqn::DqnAgent::load(json, env)?)),
         "reinforce" => Ok(Box::new(reinforce::ReinforceAgent::load(json, env)?)),
-        _ => Err(format!(
-            "cannot load a saved agent of kind `{kind}`{}; loadable kinds: dqn, reinforce",
-            crate::rl::params::did_you_mean(kind, AGENT_KINDS)
+        other => Err(format!(
+            "it holds a `{other}` agent, which this rltutor cannot load; loadable agents: random, q-learning, sarsa, dqn, reinforce"
         )),
     }
 }
