@@ -52,6 +52,8 @@ pub struct Executor<'a> {
     out_dir: Option<PathBuf>,
     /// The line at which the tutor quit (Esc on the menu, Ctrl-C).
     quit_at: Option<usize>,
+    /// The output was closed (`| head`): the script runs on, its checks still count.
+    out_closed: bool,
 }
 
 impl<'a> Executor<'a> {
@@ -65,6 +67,7 @@ impl<'a> Executor<'a> {
             out,
             out_dir: None,
             quit_at: None,
+            out_closed: false,
         }
     }
 
@@ -128,7 +131,7 @@ impl<'a> Executor<'a> {
             Command::Snapshot(name) => self.snapshot(name)?,
             Command::PrintMetrics => {
                 let json = self.metrics_json();
-                self.write(&format!("{json}\n"))?;
+                self.write(&format!("{json}\n"));
             }
         }
         if self.app.quit {
@@ -137,10 +140,10 @@ impl<'a> Executor<'a> {
         Ok(())
     }
 
-    fn write(&mut self, text: &str) -> Result<(), Stop> {
-        self.out
-            .write_all(text.as_bytes())
-            .map_err(|e| Stop::Bad(format!("cannot write the output: {e}")))
+    fn write(&mut self, text: &str) {
+        if !self.out_closed && self.out.write_all(text.as_bytes()).is_err() {
+            self.out_closed = true;
+        }
     }
 
     fn open_menu(&mut self) {
@@ -348,7 +351,8 @@ impl<'a> Executor<'a> {
             }
             None => {
                 let text = format!("--- snapshot {name} ---\n{screen}--- end snapshot {name} ---\n");
-                self.write(&text)
+                self.write(&text);
+                Ok(())
             }
         }
     }
