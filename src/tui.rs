@@ -101,24 +101,29 @@ pub fn run(mut app: App) -> Result<(), Failure> {
 
 fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io::Result<()> {
     let mut dirty = true;
-    let mut last_draw = Instant::now();
+    // Frames tick at a fixed rate whether or not anything is drawn, so that waiting for
+    // the next one sleeps in `poll` (a paused tutor uses next to no CPU).
+    let mut next_frame = Instant::now();
     loop {
-        if app.tick() {
-            dirty = true;
-        }
-        if let Some(why) = app.progress.save_error.take() {
-            app.notice = Some(why);
-            dirty = true;
+        let now = Instant::now();
+        if now >= next_frame {
+            next_frame = now + FRAME;
+            if app.tick() {
+                dirty = true;
+            }
+            if let Some(why) = app.progress.save_error.take() {
+                app.notice = Some(why);
+                dirty = true;
+            }
         }
         if dirty {
             terminal.draw(|frame| crate::ui::draw(app, frame))?;
-            last_draw = Instant::now();
             dirty = false;
         }
         if app.quit {
             return Ok(());
         }
-        let timeout = FRAME.saturating_sub(last_draw.elapsed());
+        let timeout = next_frame.saturating_duration_since(Instant::now());
         if event::poll(timeout)? {
             // Take every event that is waiting, then draw once.
             loop {
