@@ -443,7 +443,7 @@ mod tests {
             Step::Keys(vec![Key::Char(' '), Key::Char('n'), Key::Ctrl('c')])
         );
         assert_eq!(
-            steps[14].1,
+            steps[13].1,
             Step::ExpectScreen {
                 text: "diverged".into(),
                 present: false
