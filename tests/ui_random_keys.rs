@@ -75,7 +75,20 @@ fn random_keys_at_random_sizes_never_panic() {
                 visited_lessons.insert(l.lesson.id.clone());
             }
             app.tick();
-            terminal.draw(|f| rltutor::ui::draw(&app, f)).unwrap();
+            let frame = terminal.draw(|f| rltutor::ui::draw(&app, f)).unwrap();
+            if app.ascii {
+                let area = frame.area;
+                for y in 0..area.height {
+                    for x in 0..area.width {
+                        let symbol = frame.buffer[(x, y)].symbol();
+                        assert!(
+                            symbol.is_ascii(),
+                            "--ascii drew {symbol:?} at {x},{y} on {:?}",
+                            app.screen
+                        );
+                    }
+                }
+            }
         }
     }
     assert_eq!(visited_lessons.len(), lessons.len(), "every lesson was visited");

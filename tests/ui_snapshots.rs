@@ -105,6 +105,9 @@ fn frozen_lake_q_table_and_params() {
     app.command(Command::Train(Budget::Episodes(300)));
     press(&mut app, &["tab", "right"]);
     snap_both("frozen_lake_q_table", &app);
+    app.ascii = true;
+    insta::assert_snapshot!("frozen_lake_q_table_ascii_80x24", screen(&app, 80, 24));
+    app.ascii = false;
     // A value outside the lesson's range is refused in place, with the reason.
     press(
         &mut app,

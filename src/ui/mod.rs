@@ -53,6 +53,58 @@ pub fn draw(app: &App, frame: &mut Frame) {
         Some(Overlay::Hints) => overlays::render_hints(frame, area, app, &th),
         None => {}
     }
+    if th.ascii {
+        asciify(frame.buffer_mut());
+    }
+}
+
+/// The last word of `--ascii`: any glyph that is still not ASCII (a symbol in lesson text,
+/// a widget's own border) becomes its nearest ASCII character. Most text is spelled out in
+/// ASCII before it is drawn ([`Theme::text`]); this catches the rest, one cell at a time.
+fn asciify(buffer: &mut ratatui::buffer::Buffer) {
+    let area = buffer.area;
+    for y in area.top()..area.bottom() {
+        for x in area.left()..area.right() {
+            let cell = &mut buffer[(x, y)];
+            if cell.symbol().is_ascii() {
+                continue;
+            }
+            let c = cell.symbol().chars().next().unwrap_or(' ');
+            let replacement = match c {
+                '─' | '━' | '═' | '−' | '–' | '—' | '╌' => '-',
+                '│' | '┃' | '║' | '╎' => '|',
+                '┌' | '┐' | '└' | '┘' | '╭' | '╮' | '╰' | '╯' | '├' | '┤' | '┬' | '┴' | '┼' => {
+                    '+'
+                }
+                '·' | '•' | '…' | '×' => '.',
+                '←' | '≤' | '‹' => '<',
+                '→' | '≥' | '›' => '>',
+                '↑' => '^',
+                '↓' => 'v',
+                '✓' => 'v',
+                '★' => '*',
+                '█' | '▇' | '▆' | '▅' => '#',
+                '▄' | '▃' => '=',
+                '▂' | '▁' => '.',
+                '°' => 'o',
+                '±' => '~',
+                'α' => 'a',
+                'β' => 'b',
+                'γ' => 'g',
+                'δ' | 'Δ' => 'd',
+                'ε' => 'e',
+                'θ' => 't',
+                'π' => 'p',
+                'Σ' | '∑' => 'S',
+                '’' | '‘' | '′' => '\'',
+                '“' | '”' => '"',
+                '\u{2800}' => ' ',
+                c if ('\u{2801}'..='\u{28ff}').contains(&c) => '.',
+                _ => '?',
+            };
+            cell.set_char(replacement);
+        }
+    }
 }
 
 /// The screen as plain text, one line per row (trailing spaces trimmed): what the script
