@@ -241,6 +241,21 @@ fn walk_through(w: u16, h: u16) {
     check_terminal_is_clean(&tmux);
 }
 
+fn play_on_its_own() {
+    let tmux = Tmux::start("play", 80, 24);
+    tmux.type_text(&format!("{} play Taxi-v3", bin()));
+    tmux.keys(&["Enter"]);
+    tmux.wait_for("play mode", |s| {
+        s.contains("you are the agent") && s.contains("Pickup")
+    });
+    tmux.keys(&["Up", "Up", "Right", "d"]);
+    tmux.wait_for("four moves and a penalty", |s| {
+        s.contains("steps 4") && s.contains("penalties 1")
+    });
+    tmux.keys(&["Escape"]);
+    check_terminal_is_clean(&tmux);
+}
+
 #[test]
 fn the_tutor_in_a_real_terminal() {
     if !tmux_available() {
@@ -249,4 +264,5 @@ fn the_tutor_in_a_real_terminal() {
     }
     walk_through(80, 24);
     walk_through(160, 48);
+    play_on_its_own();
 }
