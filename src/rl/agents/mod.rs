@@ -150,8 +150,10 @@ pub trait Agent: Send {
     fn save(&self) -> serde_json::Value;
 }
 
+pub mod dqn;
 pub mod q_learning;
 pub mod random;
+pub mod reinforce;
 
 /// The agents `run --agent` and lessons accept.
 pub const AGENT_KINDS: &[&str] = &["random", "q-learning", "sarsa", "dqn", "reinforce"];
@@ -206,6 +208,8 @@ pub fn make(
         "random" => Box::new(random::RandomAgent::new(env, seed)),
         "q-learning" => Box::new(q_learning::TabularQ::new(q_learning::Rule::QLearning, env, seed)?),
         "sarsa" => Box::new(q_learning::TabularQ::new(q_learning::Rule::Sarsa, env, seed)?),
+        "dqn" => Box::new(dqn::DqnAgent::new(env, seed)),
+        "reinforce" => Box::new(reinforce::ReinforceAgent::new(env, seed)),
         _ => {
             return Err(MakeAgentError::UnknownAgent {
                 kind: kind.to_string(),
@@ -247,8 +251,10 @@ pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, S
             json,
             env,
         )?)),
+        "dqn" => Ok(Box::new(dqn::DqnAgent::load(json, env)?)),
+        "reinforce" => Ok(Box::new(reinforce::ReinforceAgent::load(json, env)?)),
         other => Err(format!(
-            "it holds a `{other}` agent, which this rltutor cannot load; loadable agents: random, q-learning, sarsa"
+            "it holds a `{other}` agent, which this rltutor cannot load; loadable agents: random, q-learning, sarsa, dqn, reinforce"
         )),
     }
 }
