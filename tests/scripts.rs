@@ -251,21 +251,30 @@ fn a_script_reaches_the_numbers_of_rltutor_run() {
     );
 }
 
-/// A lesson's challenge setup trained as `rltutor run --lesson ID` trains it, and in a
-/// script on the lesson's last page: the same numbers, and the challenge passes.
+/// Every lesson whose challenge is graded by a greedy evaluation: its challenge setup
+/// trained by `rltutor run --lesson ID` and by a script on the lesson's last page gives
+/// the same numbers. (Short budgets for the slow agents: the lesson scripts pass the
+/// challenges themselves.)
 #[test]
 fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
-    for (id, episodes, eval) in [("taxi", 5000, 100), ("frozen-lake", 10000, 1000)] {
-        let pages = rltutor::lesson::builtin()
-            .into_iter()
-            .find(|l| l.id == id)
-            .map(|l| l.pages.len())
-            .expect("a built-in lesson");
+    use rltutor::lesson::Goal;
+    let mut compared = Vec::new();
+    for lesson in rltutor::lesson::builtin() {
+        let Some(Goal::Evaluate { eval_episodes, .. }) = lesson.challenge.as_ref().map(|c| &c.goal) else {
+            continue;
+        };
+        let id = lesson.id.as_str();
+        let (episodes, eval) = match id {
+            "taxi" => (5000, 100),
+            "frozen-lake" => (10000, eval_episodes.unwrap_or(100)),
+            // Enough for DQN to pass its `learning_starts` and take gradient steps.
+            _ => (80, 10),
+        };
+        let pages = lesson.pages.len();
         let mut text = format!("lesson {id}\n");
         text.push_str(&"key pagedown\n".repeat(pages - 1));
         text.push_str(&format!(
-            "expect screen \"Page {pages}/{pages}\"\ntrain {episodes} episodes\neval {eval}\nprint metrics\n\
-             key c\nkey enter\nexpect screen \"passed!\"\n"
+            "expect screen \"Page {pages}/{pages}\"\ntrain {episodes} episodes\neval {eval}\nprint metrics\n"
         ));
         let (_, out) = run_script_text(id, &text, &[]);
         assert!(out.status.success(), "{id}: {}", stderr(&out));
@@ -289,7 +298,12 @@ fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
         ] {
             assert_same(&script[ours], theirs, &format!("{id}: {ours}"));
         }
+        compared.push(lesson.id.clone());
     }
+    assert!(
+        compared.iter().any(|id| id == "taxi") && compared.iter().any(|id| id == "frozen-lake"),
+        "{compared:?}"
+    );
 }
 
 #[test]
