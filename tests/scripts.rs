@@ -464,3 +464,20 @@ fn the_example_in_the_docs_runs() {
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(stdout(&out).contains("--- snapshot passed ---"));
 }
+
+#[test]
+fn ascii_applies_to_the_scripted_screen() {
+    let path = script_file(
+        "ascii",
+        "lesson taxi\nkey pagedown pagedown pagedown pagedown\ntrain 30 episodes\nkey n\nsnapshot s\n",
+    );
+    let out = rltutor(&["--ascii", "script", path.to_str().expect("utf-8 path")]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = stdout(&out);
+    assert!(text.contains("Update microscope"), "{text}");
+    let odd: Vec<char> = text.chars().filter(|c| !c.is_ascii()).collect();
+    assert!(
+        odd.is_empty(),
+        "non-ASCII characters with --ascii: {odd:?}\n{text}"
+    );
+}

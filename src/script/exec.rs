@@ -304,7 +304,9 @@ impl<'a> Executor<'a> {
             return Ok(());
         }
         let what = if present {
-            format!("expected the screen to show {text:?}, and it does not")
+            format!(
+                "expected the screen to show {text:?}, and it does not (text wraps and is cut at a panel's width: match a shorter piece)"
+            )
         } else {
             format!("expected the screen not to show {text:?}, and it does")
         };
