@@ -299,3 +299,69 @@ fn early_stop_freezes_the_network_once_the_last_episodes_are_solved() {
     }
     assert!(session.evaluate(100).mean_return >= 195.0);
 }
+
+fn epsilon_of(agent: &mut DqnAgent) -> f64 {
+    let view = agent.inspect(&Obs::vector(&[0.0]));
+    view.scalars.iter().find(|(n, _)| *n == "epsilon").unwrap().1
+}
+
+#[test]
+fn epsilon_follows_its_linear_or_exponential_schedule() {
+    let mut agent = DqnAgent::new(&line_info(), 0);
+    for (k, v) in [
+        ("learning_starts", "100000"),
+        ("exploration_steps", "100"),
+        ("epsilon_min", "0.1"),
+    ] {
+        agent.set_param(k, v).unwrap();
+    }
+    assert_eq!(epsilon_of(&mut agent), 1.0);
+    for _ in 0..50 {
+        agent
+            .observe(&experience(0.0, 0, 0.0, 0.0, false, false))
+            .unwrap();
+    }
+    assert!((epsilon_of(&mut agent) - 0.55).abs() < 1e-12);
+    for _ in 0..150 {
+        agent
+            .observe(&experience(0.0, 0, 0.0, 0.0, false, false))
+            .unwrap();
+    }
+    assert!((epsilon_of(&mut agent) - 0.1).abs() < 1e-12);
+
+    let mut agent = DqnAgent::new(&line_info(), 0);
+    for (k, v) in [
+        ("learning_starts", "100000"),
+        ("epsilon_schedule", "exponential"),
+        ("epsilon_decay", "0.9"),
+    ] {
+        agent.set_param(k, v).unwrap();
+    }
+    for _ in 0..10 {
+        agent
+            .observe(&experience(0.0, 0, 0.0, 0.0, false, false))
+            .unwrap();
+    }
+    assert!((epsilon_of(&mut agent) - 0.9f64.powi(10)).abs() < 1e-12);
+    for _ in 0..100 {
+        agent
+            .observe(&experience(0.0, 0, 0.0, 0.0, false, false))
+            .unwrap();
+    }
+    assert_eq!(epsilon_of(&mut agent), 0.04);
+}
+
+#[test]
+fn double_dqn_and_soft_updates_train_and_explain() {
+    let mut agent = one_step_learner();
+    agent.set_param("double_dqn", "true").unwrap();
+    agent.set_param("tau", "0.5").unwrap();
+    for k in 0..20 {
+        agent
+            .observe(&experience(0.1 * k as f64, k % 2, 1.0, 0.2, false, false))
+            .unwrap();
+    }
+    let e = agent.explain_last_update().unwrap();
+    assert!(e.formula.contains("argmax"), "{}", e.formula);
+    assert!(agent.network().is_finite());
+}
