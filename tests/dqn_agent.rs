@@ -225,12 +225,7 @@ fn loading_refuses_other_kinds_and_versions() {
     assert!(agents::load(&saved, &info).err().unwrap().contains("version 2"));
     saved["version"] = 1.into();
     saved["kind"] = "dqm".into();
-    assert!(
-        agents::load(&saved, &info)
-            .err()
-            .unwrap()
-            .contains("`dqm`")
-    );
+    assert!(agents::load(&saved, &info).err().unwrap().contains("`dqm`"));
 }
 
 #[test]

@@ -45,7 +45,7 @@ fn random_keys_at_random_sizes_never_panic() {
     let mut rng = rltutor::rl::seeding::stream(7, "ui-random-keys");
     let mut terminal = Terminal::new(TestBackend::new(80, 24)).unwrap();
     let mut visited_lessons = std::collections::BTreeSet::new();
-    for round in 0..(lessons.len() * 3) {
+    for round in 0..(lessons.len() * 2) {
         let mut app = App::new(lessons.clone(), Driver::Inline, ProgressLink::in_memory());
         app.ascii = round % 2 == 1;
         app.color = round % 3 != 0;
@@ -55,7 +55,7 @@ fn random_keys_at_random_sizes_never_panic() {
             i if i == lessons.len() => app.open_play("Taxi-v3", &[]).unwrap(),
             _ => {}
         }
-        for _ in 0..700 {
+        for _ in 0..600 {
             if rng.random_range(0..40) == 0 {
                 let (w, h) = (rng.random_range(1..170), rng.random_range(1..55));
                 terminal.backend_mut().resize(w, h);

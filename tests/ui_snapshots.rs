@@ -194,3 +194,25 @@ fn too_small_asks_to_enlarge() {
     let _ = screen(&app, 1, 1);
     let _ = screen(&app, 0, 0);
 }
+
+#[test]
+fn cartpole_dqn_with_microscope() {
+    let mut app = app();
+    app.open_lesson_id("test-dqn").unwrap();
+    app.command(Command::Train(Budget::Steps(1500)));
+    snap_both("cartpole_dqn", &app);
+    press(&mut app, &["n"]);
+    snap_both("cartpole_dqn_microscope", &app);
+    // `hidden` restarts the agent, and the panel says so.
+    press(&mut app, &["esc", "tab", "down", "down"]);
+    let text = screen(&app, 120, 40);
+    assert!(text.contains("hidden") && text.contains("restarts"), "{text}");
+}
+
+#[test]
+fn cartpole_reinforce() {
+    let mut app = app();
+    app.open_lesson_id("test-reinforce").unwrap();
+    app.command(Command::Train(Budget::Episodes(20)));
+    snap_both("cartpole_reinforce", &app);
+}

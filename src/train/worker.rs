@@ -1089,7 +1089,7 @@ impl Trainer for InlineTrainer {
         }
         let steps = match self.runner.speed() {
             // Virtual full speed: a fixed number of steps per frame, so it repeats.
-            Speed::Full => 2000,
+            Speed::Full => 1000,
             Speed::PerSecond(rate) => {
                 self.owed += f64::from(rate) * FRAME.as_secs_f64();
                 let due = self.owed.floor();

@@ -223,9 +223,12 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
         }
     }
     if !view.scalars.is_empty() {
+        // The numbers a student reads first; counters and flags only where there is room.
+        const MAIN: &[&str] = &["epsilon", "loss", "entropy", "alpha", "gamma"];
         let text: Vec<String> = view
             .scalars
             .iter()
+            .filter(|(k, _)| width >= 40 || MAIN.contains(k))
             .map(|(k, v)| {
                 format!(
                     "{} {}",

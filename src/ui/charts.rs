@@ -40,10 +40,10 @@ fn summary_line(snap: &Snapshot, th: &Theme) -> Line<'static> {
         ),
     ];
     if let Some(rate) = snap.success_rate_100 {
-        parts.push(format!("success {:.0}%", rate * 100.0));
+        parts.push(format!("{:.0}% success", rate * 100.0));
     }
     if let Some(t) = snap.reward_threshold {
-        parts.push(format!("solved at {}", format_number(t)));
+        parts.push(format!("goal {}", format_number(t)));
     }
     if let Some(l) = snap.losses.last() {
         parts.push(format!("loss {}", format_number(*l)));
@@ -55,7 +55,7 @@ fn summary_line(snap: &Snapshot, th: &Theme) -> Line<'static> {
 fn legend_line(snap: &Snapshot) -> Line<'static> {
     let mut parts = vec!["dots: returns", "curve: avg100"];
     if snap.reward_threshold.is_some() {
-        parts.push("flat line: solved");
+        parts.push("flat line: goal (solved)");
     }
     if !snap.marks.is_empty() {
         parts.push("upright: an edit");
