@@ -106,16 +106,8 @@ impl<'a> Executor<'a> {
             }
             Command::Menu => self.open_menu(),
             Command::Lesson(id) => self.app.open_lesson_id(id).map_err(Stop::Bad)?,
-            Command::Keys(keys) => {
-                for key in keys {
-                    self.app.handle_key(*key);
-                }
-            }
-            Command::Type(text) => {
-                for c in text.chars() {
-                    self.app.handle_key(Key::Char(c));
-                }
-            }
+            Command::Keys(keys) => self.press(keys.iter().copied()),
+            Command::Type(text) => self.press(text.chars().map(Key::Char)),
             Command::Seed(seed) => self.set_seed(*seed)?,
             Command::Set { name, value } => self.set_param(name, value)?,
             Command::Train(amount) => self.train(*amount)?,
@@ -138,6 +130,16 @@ impl<'a> Executor<'a> {
             self.quit_at = Some(line.number);
         }
         Ok(())
+    }
+
+    /// Presses keys in order, up to the one that quits the tutor.
+    fn press(&mut self, keys: impl Iterator<Item = Key>) {
+        for key in keys {
+            if self.app.quit {
+                break;
+            }
+            self.app.handle_key(key);
+        }
     }
 
     fn write(&mut self, text: &str) {
