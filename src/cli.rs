@@ -181,6 +181,11 @@ pub struct RunArgs {
     /// Save the trained agent to this file.
     #[arg(long, value_name = "FILE")]
     pub save: Option<PathBuf>,
+    /// Train the whole budget even when the agent stops once solved by default (DQN,
+    /// REINFORCE, A2C, PPO check every few thousand steps with a greedy evaluation on seeds
+    /// of their own and stop training when it reaches the environment's threshold).
+    #[arg(long)]
+    pub no_early_stop: bool,
     /// Load an agent saved with --save and continue from it.
     #[arg(long, value_name = "FILE")]
     pub load: Option<PathBuf>,

@@ -372,7 +372,10 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
     };
     let mut session = Session::with_agent(config, agent)?;
     let budget = budget.unwrap_or_else(|| session.default_budget());
-    let report = train(&mut session, budget, args.json, args.eval_episodes);
+    let check_every = (!args.no_early_stop)
+        .then(|| session.agent().solved_check_every())
+        .flatten();
+    let report = train(&mut session, budget, check_every, args.json, args.eval_episodes);
 
     if let Some(path) = &args.csv {
         write_file(path, "--csv", &csv(session.metrics()))?;
@@ -420,7 +423,13 @@ fn print_help_without_env(kind: &str) -> Result<(), Failure> {
 
 /// Trains for the budget, printing episode lines (`--json`) or a progress bar (terminal),
 /// then evaluates and prints the summary line. Returns the human summary (without `--json`).
-fn train(session: &mut Session, budget: TrainingBudget, json: bool, eval_episodes: usize) -> Option<String> {
+fn train(
+    session: &mut Session,
+    budget: TrainingBudget,
+    check_every: Option<u64>,
+    json: bool,
+    eval_episodes: usize,
+) -> Option<String> {
     let start = Instant::now();
     let mut out = Out::new();
     let total = match budget {
@@ -442,6 +451,8 @@ fn train(session: &mut Session, budget: TrainingBudget, json: bool, eval_episode
     });
     let mut steps_done = 0u64;
     let mut episodes_done = 0u64;
+    let mut last_check = 0u64;
+    let mut stopped_solved = false;
     let finished = |steps: u64, episodes: u64| match budget {
         TrainingBudget::Episodes(n) => episodes >= n as u64,
         TrainingBudget::Steps(n) => steps >= n,
@@ -454,6 +465,12 @@ fn train(session: &mut Session, budget: TrainingBudget, json: bool, eval_episode
         steps_done += 1;
         if event.episode_end.is_some() {
             episodes_done += 1;
+            if let Some(every) = check_every
+                && steps_done - last_check >= every
+            {
+                last_check = steps_done;
+                stopped_solved = session.check_solved() == Some(true);
+            }
             let metrics = session.metrics();
             let record = metrics.episodes.last().expect("an episode just ended");
             let average = metrics.moving_average(WINDOW).unwrap_or(record.ret);
@@ -473,6 +490,9 @@ fn train(session: &mut Session, budget: TrainingBudget, json: bool, eval_episode
             && steps_done.is_multiple_of(1000)
         {
             bar.set_position(steps_done);
+        }
+        if stopped_solved {
+            break;
         }
     }
     if let Some(bar) = bar {
@@ -501,6 +521,9 @@ fn train(session: &mut Session, budget: TrainingBudget, json: bool, eval_episode
             session.config().seed,
             opt_num(metrics.mean_return_100()),
         );
+        if check_every.is_some() {
+            line.push_str(&format!(",\"stopped_when_solved\":{stopped_solved}"));
+        }
         if let Some(d) = &diverged {
             line.push_str(&format!(
                 ",\"diverged\":{}",
@@ -521,6 +544,11 @@ fn train(session: &mut Session, budget: TrainingBudget, json: bool, eval_episode
         metrics.total_steps,
         train_wall
     );
+    if stopped_solved {
+        text.push_str(
+            "Stopped early: a greedy check on seeds of its own reached the threshold (--no-early-stop trains the whole budget).\n",
+        );
+    }
     if let Some(avg) = metrics.mean_return_100() {
         text.push_str(&format!(
             "Mean return of the last {} training episodes: {avg:.3}\n",

@@ -253,6 +253,32 @@ impl Session {
         evaluate(self.env.as_ref(), self.agent.as_mut(), self.config.seed, n)
     }
 
+    /// Whether the agent has solved the environment by the stopping check: 10 greedy
+    /// episodes on the `check` seeds, and when their mean reaches the threshold, the
+    /// deciding 100. `None` when the environment has no threshold.
+    pub fn check_solved(&mut self) -> Option<bool> {
+        let threshold = self.env.reward_threshold()?;
+        let quick = evaluate_on(
+            self.env.as_ref(),
+            self.agent.as_mut(),
+            self.config.seed,
+            "check",
+            10,
+        );
+        Some(
+            quick.mean_return >= threshold
+                && evaluate_on(
+                    self.env.as_ref(),
+                    self.agent.as_mut(),
+                    self.config.seed,
+                    "check",
+                    100,
+                )
+                .mean_return
+                    >= threshold,
+        )
+    }
+
     /// Changes a hyperparameter; when the agent must be rebuilt for it, restarts the agent
     /// (and says so).
     pub fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, SessionError> {
@@ -276,9 +302,16 @@ impl Session {
 /// The greedy evaluation used by sessions and challenges: `n` episodes, episode `i` reset
 /// with seed `derive(seed, "eval") + i`, ties broken from the `eval-ties` stream.
 pub fn evaluate(env: &dyn Env, agent: &mut dyn Agent, seed: u64, n: usize) -> EvalResult {
+    evaluate_on(env, agent, seed, "eval", n)
+}
+
+/// A greedy evaluation on the named stream of seeds (`eval` for reported evaluations,
+/// `check` for the checks that decide when to stop, so a run is not stopped and graded on
+/// the same episodes).
+pub fn evaluate_on(env: &dyn Env, agent: &mut dyn Agent, seed: u64, stream: &str, n: usize) -> EvalResult {
     let mut env = env.clone_box();
-    let base = seeding::derive_seed(seed, "eval");
-    let mut ties = seeding::stream(seed, "eval-ties");
+    let base = seeding::derive_seed(seed, stream);
+    let mut ties = seeding::stream(seed, &format!("{stream}-ties"));
     let mut returns = Vec::with_capacity(n);
     let mut lengths = Vec::with_capacity(n);
     let mut successes = 0;

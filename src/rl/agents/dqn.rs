@@ -811,6 +811,14 @@ pub(crate) fn apply_saved_params(agent: &mut dyn Agent, params: &Value) -> Resul
 }
 
 impl Agent for DqnAgent {
+    fn default_budget(&self) -> Option<super::TrainingBudget> {
+        Some(super::TrainingBudget::Steps(50_000))
+    }
+
+    fn solved_check_every(&self) -> Option<u64> {
+        Some(1000)
+    }
+
     fn kind(&self) -> &'static str {
         "dqn"
     }

@@ -424,6 +424,14 @@ impl ReinforceAgent {
 }
 
 impl Agent for ReinforceAgent {
+    fn default_budget(&self) -> Option<super::TrainingBudget> {
+        Some(super::TrainingBudget::Episodes(1_000))
+    }
+
+    fn solved_check_every(&self) -> Option<u64> {
+        Some(2000)
+    }
+
     fn kind(&self) -> &'static str {
         "reinforce"
     }
