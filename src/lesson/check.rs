@@ -73,7 +73,7 @@ pub fn validate(lesson: &Lesson) -> Vec<Problem> {
     }
     for (i, page) in lesson.pages.iter().enumerate() {
         for name in text::placeholders(&page.text) {
-            if !known.iter().any(|k| k == name) {
+            if !known.iter().any(|k| k == name) && !text::is_state_value(name) {
                 let refs: Vec<&str> = known.iter().map(String::as_str).collect();
                 problems.push(Problem::new(
                     root.key("page").index(i).key("text"),

@@ -20,11 +20,24 @@ use std::path::{Path, PathBuf};
 
 /// The built-in lesson files, in course order.
 const BUILTIN: &[(&str, &str)] = &[
+    ("lessons/01-mdp.toml", include_str!("../../lessons/01-mdp.toml")),
+    (
+        "lessons/02-bellman.toml",
+        include_str!("../../lessons/02-bellman.toml"),
+    ),
     (
         "lessons/03-frozen-lake.toml",
         include_str!("../../lessons/03-frozen-lake.toml"),
     ),
     ("lessons/04-taxi.toml", include_str!("../../lessons/04-taxi.toml")),
+    (
+        "lessons/05-cartpole-dqn.toml",
+        include_str!("../../lessons/05-cartpole-dqn.toml"),
+    ),
+    (
+        "lessons/06-policy-gradient.toml",
+        include_str!("../../lessons/06-policy-gradient.toml"),
+    ),
 ];
 
 /// One mistake in a lesson file.

@@ -3,8 +3,8 @@
 //! name (`{0, 1}`) is left as written.
 
 /// The metrics and planner numbers a page may quote live. A page may also quote any
-/// hyperparameter of its lesson's agents (`{epsilon_decay}`) and any environment argument
-/// as `{env.NAME}`.
+/// hyperparameter of its lesson's agents (`{epsilon_decay}`), any environment argument as
+/// `{env.NAME}`, and a planner's value of a state as `{V(3)}`.
 pub const PLACEHOLDERS: &[&str] = &[
     "alpha",
     "gamma",
@@ -17,7 +17,21 @@ pub const PLACEHOLDERS: &[&str] = &[
     "delta",
     "sweeps",
     "theta",
+    "seed",
+    "loss",
+    "episode_return",
+    "episode_step",
+    "last_return",
+    "last_length",
+    "success_rate_100",
 ];
+
+/// Whether `name` is a planner's state value, `V(n)`.
+pub fn is_state_value(name: &str) -> bool {
+    name.strip_prefix("V(")
+        .and_then(|r| r.strip_suffix(')'))
+        .is_some_and(|n| !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()))
+}
 
 /// A piece of page text: literal text, or a placeholder's name.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -27,10 +41,11 @@ pub enum Piece<'a> {
 }
 
 fn is_name(s: &str) -> bool {
-    !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' || c == '.')
-        && s.starts_with(|c: char| c.is_ascii_lowercase())
+    is_state_value(s)
+        || !s.is_empty()
+            && s.chars()
+                .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' || c == '.')
+            && s.starts_with(|c: char| c.is_ascii_lowercase())
 }
 
 /// Splits page text into literal text and placeholders.
@@ -96,9 +111,9 @@ mod tests {
 
     #[test]
     fn finds_placeholders_and_keeps_other_braces() {
-        let text = "α = {alpha}, γ = {gamma}; S = {0, 1}; {{literal}} {env.noise}";
-        assert_eq!(placeholders(text), vec!["alpha", "gamma", "env.noise"]);
+        let text = "α = {alpha}, γ = {gamma}; S = {0, 1}; {{literal}} {env.noise} {V(12)}";
+        assert_eq!(placeholders(text), vec!["alpha", "gamma", "env.noise", "V(12)"]);
         let shown = render(text, |n| (n == "alpha").then(|| "0.1".to_string()));
-        assert_eq!(shown, "α = 0.1, γ = –; S = {0, 1}; {literal} –");
+        assert_eq!(shown, "α = 0.1, γ = –; S = {0, 1}; {literal} – –");
     }
 }
