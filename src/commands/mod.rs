@@ -1,8 +1,11 @@
 //! The subcommands' implementations. Each returns `Err(Failure)` for a user's mistake
 //! (exit 2) or a failed check (exit 1); `main` prints the message and exits.
 
+pub mod env;
 pub mod lessons;
 pub mod progress;
+pub mod run;
+pub mod solve;
 
 use crate::cli::{Cli, Command};
 use std::process::ExitCode;
@@ -58,15 +61,16 @@ pub fn parse_pairs(flag: &str, items: &[String]) -> Result<Vec<(String, String)>
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<(), Failure> {
+    let ascii = cli.ascii;
     match cli.command {
         None => Err(Failure::bad(
             "the tutor screen is not built yet; run `rltutor --help` for the headless commands",
         )),
-        Some(Command::Env(_)) | Some(Command::Solve(_)) | Some(Command::Run(_)) => {
-            Err(Failure::bad("this command is not built yet"))
-        }
+        Some(Command::Env(command)) => env::run(command),
         Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
         Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
+        Some(Command::Solve(args)) => solve::run(args, ascii),
+        Some(Command::Run(args)) => run::run(args),
         Some(_) => Err(Failure::bad("this command is not built yet")),
     }
 }
