@@ -64,23 +64,32 @@ pub fn validate(lesson: &Lesson) -> Vec<Problem> {
         }
     }
 
-    // Placeholders: the live numbers, any hyperparameter of the lesson's agents, and any
-    // argument of its environments as `env.NAME`.
-    let mut known: Vec<String> = text::PLACEHOLDERS.iter().map(|s| s.to_string()).collect();
-    for f in facts.iter().flatten() {
-        known.extend(f.params.iter().map(|s| s.name.to_string()));
-        known.extend(f.env_args.iter().map(|a| format!("env.{a}")));
-    }
+    // Placeholders: the live numbers, plus the hyperparameters and environment arguments
+    // (`env.NAME`) of the setup in force on that page — what the screen can show there.
+    let mut in_force = 0;
     for (i, page) in lesson.pages.iter().enumerate() {
+        if page.setup.is_some() {
+            in_force += 1;
+        }
+        let mut settings: Vec<String> = Vec::new();
+        if let Some(Some(f)) = facts.get(in_force) {
+            settings.extend(f.params.iter().map(|s| s.name.to_string()));
+            settings.extend(f.env_args.iter().map(|a| format!("env.{a}")));
+        }
+        settings.retain(|s| !text::PLACEHOLDERS.contains(&s.as_str()));
         for name in text::placeholders(&page.text) {
-            if !known.iter().any(|k| k == name) && !text::is_state_value(name) {
-                let refs: Vec<&str> = known.iter().map(String::as_str).collect();
+            let known = text::PLACEHOLDERS.contains(&name) || settings.iter().any(|k| k == name);
+            if !known && !text::is_state_value(name) {
+                let mut refs: Vec<&str> = text::PLACEHOLDERS.to_vec();
+                refs.extend(settings.iter().map(String::as_str));
                 problems.push(Problem::new(
                     root.key("page").index(i).key("text"),
                     format!(
-                        "unknown placeholder `{{{name}}}`{}; known: {} (write `{{{{` for a literal brace)",
+                        "unknown placeholder `{{{name}}}`{}; a page can show {}, V(STATE){}{} (write `{{{{` for a literal brace)",
                         params::did_you_mean(name, &refs),
-                        refs.join(", ")
+                        text::PLACEHOLDERS.join(", "),
+                        if settings.is_empty() { "" } else { ", and this page's settings: " },
+                        settings.join(", ")
                     ),
                 ));
             }
