@@ -111,6 +111,8 @@ struct Facts {
     n_actions: usize,
     has_agent: bool,
     has_planner: bool,
+    /// The most an episode can return: step limit × the largest |reward| (when both are known).
+    max_return: Option<f64>,
 }
 
 fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> Option<Facts> {
@@ -151,6 +153,10 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
         n_actions: info.n_actions,
         has_agent: setup.agent.is_some(),
         has_planner: setup.planner.is_some(),
+        max_return: env
+            .max_episode_steps()
+            .zip(info.max_abs_reward)
+            .map(|(steps, r)| steps as f64 * r),
     };
 
     if setup.agent.is_some() && setup.planner.is_some() {
@@ -432,6 +438,18 @@ fn check_challenge(
                     format!("threshold must be {accepted}, got `{threshold}`"),
                 ));
             }
+            if metric != "success_rate"
+                && let Some(most) = facts.and_then(|f| f.max_return)
+                && *threshold > most
+            {
+                problems.push(Problem::new(
+                    gpath.key("threshold"),
+                    format!(
+                        "threshold {threshold} cannot be reached: an episode of `{}` returns at most {most}",
+                        lesson.challenge_setup().env
+                    ),
+                ));
+            }
             if let Some(n) = eval_episodes
                 && !(1..=100_000).contains(n)
             {
@@ -635,4 +653,166 @@ pub fn without_keys<'a>(text: &str, paths: impl Iterator<Item = &'a FieldPath>) 
         }
     }
     toml::to_string(&root).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    /// The problems of a lesson made of a header, `body` and one page.
+    fn problems(body: &str) -> Vec<String> {
+        let text = format!(
+            "id = \"t\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n{body}\n[[page]]\ntitle = \"p\"\ntext = \"t\"\n"
+        );
+        match super::super::parse("t.toml", &text) {
+            Ok(_) => Vec::new(),
+            Err(found) => found.iter().map(|p| p.to_string()).collect(),
+        }
+    }
+
+    fn assert_one(body: &str, expected: &str) {
+        let found = problems(body);
+        assert!(
+            found.iter().any(|p| p.contains(expected)),
+            "expected {expected:?} in {found:#?}"
+        );
+    }
+
+    #[test]
+    fn a_valid_setup_has_no_problems() {
+        let body = "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.noise\", min = 0.0, max = 0.5 }, { name = \"gamma\" }]\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n";
+        assert_eq!(problems(body), Vec::<String>::new());
+    }
+
+    #[test]
+    fn environments_and_their_arguments_are_checked() {
+        assert_one(
+            "[setup]\nenv = \"FrozenLak-v1\"\n",
+            "t.toml:6: setup.env: unknown environment `FrozenLak-v1`",
+        );
+        assert_one(
+            "[setup]\nenv = \"FrozenLake-v1\"\nenv_args = { slippery = true }\n",
+            "t.toml:7: setup.env_args.slippery:",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.noise\", min = 0.0, max = 1.5 }]\n",
+            "t.toml:7: setup.editable[1].max:",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.nois\" }]\n",
+            "setup.editable[1].name: `GridWorld-4x3` has no argument `nois` (did you mean `noise`?)",
+        );
+    }
+
+    #[test]
+    fn planners_are_checked() {
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.planner]\nmethod = \"value-iteraton\"\ngamma = 1.0\n",
+            "setup.planner.method: unknown planner method `value-iteraton` (did you mean `value-iteration`?)",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.5\n",
+            "t.toml:9: setup.planner.gamma: gamma must be a number in [0, 1], got `1.5`",
+        );
+        assert_one(
+            "[setup]\nenv = \"CartPole-v1\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\n",
+            "setup.env: a planner needs a transition table",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\npolicy = \"uniform\"\n",
+            "setup.planner.policy: `policy` is only for method = \"policy-evaluation\"",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.agent]\nkind = \"random\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\n",
+            "not both",
+        );
+    }
+
+    #[test]
+    fn agents_and_editable_settings_are_checked() {
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-lerning\"\n",
+            "t.toml:8: setup.agent.kind: unknown agent `q-lerning` (did you mean `q-learning`?)",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-learning\"\nsettings = { epsilon_schedule = \"sometimes\" }\n",
+            "setup.agent.settings.epsilon_schedule: epsilon_schedule must be one of: constant",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\neditable = [{ name = \"alpha\", min = 0.5, max = 0.1 }]\n[setup.agent]\nkind = \"q-learning\"\n",
+            "setup.editable[1].min: min (0.5) is above max (0.1)",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\neditable = [{ name = \"epsilon_schedule\", min = 0.0 }]\n[setup.agent]\nkind = \"q-learning\"\n",
+            "so it takes no min/max",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\neditable = [{ name = \"theta\" }]\n[setup.agent]\nkind = \"q-learning\"\n",
+            "setup.editable[1].name: `theta` is not a setting of this setup",
+        );
+    }
+
+    #[test]
+    fn challenges_are_checked() {
+        let setup = "[setup]\nenv = \"CartPole-v1\"\n[setup.agent]\nkind = \"random\"\n";
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"mean_return\"\nthreshold = 600\n"
+            ),
+            "challenge.goal.threshold: threshold 600 cannot be reached: an episode of `CartPole-v1` returns at most 500",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"succes_rate\"\nthreshold = 0.5\n"
+            ),
+            "unknown metric `succes_rate` (did you mean `success_rate`?)",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"success_rate\"\nthreshold = 70\n"
+            ),
+            "threshold must be a fraction in [0, 1], got `70`",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"answer\"\nanswer = 0.6\ntolerance = -1\n"
+            ),
+            "challenge.goal.tolerance: must be a number ≥ 0",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evalute\"\n"
+            ),
+            "(did you mean `evaluate`?)",
+        );
+        let grid =
+            "[setup]\nenv = \"GridWorld-4x3\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n";
+        assert_one(
+            &format!(
+                "{grid}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"policy\"\nparts = [{{ description = \"x\", state = 12, action = 4 }}]\n"
+            ),
+            "challenge.goal.parts[1].state: state 12 is out of range: the environment has states 0..12",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"policy\"\nparts = [{{ description = \"x\", state = 0, action = 0 }}]\n"
+            ),
+            "a `policy` challenge checks a planner's policy",
+        );
+    }
+
+    #[test]
+    fn placeholders_must_be_known_on_their_page() {
+        let found = problems("[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"random\"\n");
+        assert!(found.is_empty(), "{found:?}");
+        let text = "id = \"t\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-learning\"\n[[page]]\ntitle = \"p\"\ntext = \"\"\"\nα = {alpha}, decay {epsilon_decay}\n{env.max_episode_steps} {V(3)}\nbatch {batch_size}\"\"\"\n";
+        let found: Vec<String> = super::super::parse("t.toml", text)
+            .unwrap_err()
+            .iter()
+            .map(|p| p.to_string())
+            .collect();
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!(
+            found[0].starts_with("t.toml:14: page[1].text: unknown placeholder `{batch_size}`"),
+            "{found:?}"
+        );
+    }
 }
