@@ -223,6 +223,98 @@ impl ProgressStore {
     }
 }
 
+/// Progress that saves itself: every change is written at once, and a failed write is kept
+/// as a notice for the tutor to show (the change stays in memory). What the tutor holds.
+#[derive(Debug)]
+pub struct SavedProgress {
+    store: Option<ProgressStore>,
+    progress: Progress,
+    notice: Option<String>,
+}
+
+impl SavedProgress {
+    /// The user's saved progress. A damaged file has been moved aside (the notice says
+    /// where); without a data folder, progress is kept in memory only (the notice says so).
+    pub fn open_default() -> Self {
+        match ProgressStore::open_default() {
+            Ok((store, progress, notice)) => Self {
+                store: Some(store),
+                progress,
+                notice,
+            },
+            Err(e) => Self::in_memory(Some(format!("progress will not be saved: {e}"))),
+        }
+    }
+
+    /// Progress in one file (tests, a chosen location).
+    pub fn open(store: ProgressStore) -> io::Result<Self> {
+        let (progress, notice) = store.load()?;
+        Ok(Self {
+            store: Some(store),
+            progress,
+            notice,
+        })
+    }
+
+    /// Progress that is never written (scripts, tests).
+    pub fn in_memory(notice: Option<String>) -> Self {
+        Self {
+            store: None,
+            progress: Progress::default(),
+            notice,
+        }
+    }
+
+    pub fn progress(&self) -> &Progress {
+        &self.progress
+    }
+
+    pub fn get(&self, id: &str) -> LessonProgress {
+        self.progress.get(id)
+    }
+
+    /// The last thing worth telling the student (a damaged file moved aside, a failed save).
+    pub fn take_notice(&mut self) -> Option<String> {
+        self.notice.take()
+    }
+
+    fn change(&mut self, apply: impl FnOnce(&mut Progress)) {
+        let before = self.progress.clone();
+        apply(&mut self.progress);
+        if self.progress == before {
+            return;
+        }
+        if let Some(store) = &self.store
+            && let Err(e) = store.save(&self.progress)
+        {
+            self.notice = Some(format!(
+                "could not save progress to {}: {e}",
+                store.path().display()
+            ));
+        }
+    }
+
+    pub fn mark_page_seen(&mut self, id: &str, page: usize) {
+        self.change(|p| p.mark_page_seen(id, page));
+    }
+
+    pub fn mark_done(&mut self, id: &str) {
+        self.change(|p| p.mark_done(id));
+    }
+
+    pub fn mark_challenge_passed(&mut self, id: &str, score: f64) {
+        self.change(|p| p.mark_challenge_passed(id, score));
+    }
+
+    pub fn record_score(&mut self, id: &str, score: f64) {
+        self.change(|p| p.record_score(id, score));
+    }
+
+    pub fn reveal_hints(&mut self, id: &str, count: usize) {
+        self.change(|p| p.reveal_hints(id, count));
+    }
+}
+
 /// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so
 /// readers see the old content or the new, never half of either.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
@@ -323,6 +415,34 @@ mod tests {
             std::fs::read_to_string(&aside[0]).unwrap(),
             "{\"version\": 1, \"lessons\": {\"taxi\": "
         );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn saved_progress_writes_every_change_and_reports_a_failed_save() {
+        let dir = temp_dir("saved");
+        let path = dir.join("progress.json");
+        let mut saved = SavedProgress::open(ProgressStore::at(&path)).unwrap();
+        saved.mark_page_seen("taxi", 2);
+        saved.reveal_hints("taxi", 1);
+        let (on_disk, _) = ProgressStore::at(&path).load().unwrap();
+        assert_eq!(&on_disk, saved.progress());
+        assert_eq!(saved.take_notice(), None);
+
+        // A folder where the file should be: the save fails, the change is kept, the
+        // student is told.
+        let blocked = dir.join("blocked");
+        std::fs::create_dir_all(blocked.join("progress.json")).unwrap();
+        // (Reading it fails too: a folder is not a file.)
+        assert!(SavedProgress::open(ProgressStore::at(blocked.join("progress.json"))).is_err());
+        let mut saved = SavedProgress {
+            store: Some(ProgressStore::at(blocked.join("progress.json"))),
+            progress: Progress::default(),
+            notice: None,
+        };
+        saved.mark_done("mdp");
+        assert!(saved.get("mdp").done);
+        assert!(saved.take_notice().is_some_and(|n| n.contains("could not save")));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 
