@@ -120,12 +120,10 @@ fn list(lessons_dir: Option<&Path>, json: bool) -> Result<(), Failure> {
     for l in &lessons {
         let mark = progress_mark(l, &progress.get(&l.id));
         println!("{:<16} {:<48} {mark}", l.id, l.title);
-        println!(
-            "{:<16} {} · {}",
-            "",
-            envs_of(l).join(", "),
-            agents_of(l).join(", ")
-        );
+        let what = format!("{} · {}", envs_of(l).join(", "), agents_of(l).join(", "));
+        for line in wrap(&what, 62) {
+            println!("{:<16} {line}", "");
+        }
         for line in wrap(&l.summary, 60) {
             println!("{:<16} {line}", "");
         }
