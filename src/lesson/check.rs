@@ -72,7 +72,12 @@ pub fn validate(lesson: &Lesson) -> Vec<Problem> {
             in_force += 1;
         }
         let mut settings: Vec<String> = Vec::new();
-        if let Some(Some(f)) = facts.get(in_force) {
+        let page_facts = facts.get(in_force).and_then(Option::as_ref);
+        if page_facts.is_none_or(|f| f.agent_failed) {
+            // The setup's environment or agent is already reported as wrong.
+            continue;
+        }
+        if let Some(f) = page_facts {
             settings.extend(f.params.iter().map(|s| s.name.to_string()));
             settings.extend(f.env_args.iter().map(|a| format!("env.{a}")));
         }
@@ -111,6 +116,9 @@ struct Facts {
     n_actions: usize,
     has_agent: bool,
     has_planner: bool,
+    /// The agent could not be made (already reported): its settings are unknown, so names
+    /// that might be its hyperparameters are not reported again.
+    agent_failed: bool,
     /// The most an episode can return: step limit × the largest |reward| (when both are known).
     max_return: Option<f64>,
 }
@@ -153,6 +161,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
         n_actions: info.n_actions,
         has_agent: setup.agent.is_some(),
         has_planner: setup.planner.is_some(),
+        agent_failed: false,
         max_return: env
             .max_episode_steps()
             .zip(info.max_abs_reward)
@@ -205,6 +214,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
                         _ => apath.key("kind"),
                     };
                     problems.push(Problem::new(field, err.to_string()));
+                    facts.agent_failed = true;
                 }
             },
         }
@@ -345,6 +355,8 @@ fn check_editable(setup: &Setup, path: &FieldPath, facts: &Facts, problems: &mut
             Some((0.0, 1.0))
         } else if facts.has_planner && name == "theta" {
             Some((f64::MIN_POSITIVE, 1.0))
+        } else if facts.agent_failed {
+            continue;
         } else {
             let mut names: Vec<&str> = facts.params.iter().map(|s| s.name).collect();
             if facts.has_planner {
