@@ -9,12 +9,13 @@ use super::{Problem, text};
 use crate::rl::agents::{self, EnvInfo, MakeAgentError};
 use crate::rl::envs;
 use crate::rl::params::{self, ParamKind, ParamSpec};
+use crate::rl::planning;
 use toml::de::{DeTable, DeValue};
 
-/// The planner methods a setup may name.
-pub const PLANNER_METHODS: &[&str] = &["policy-evaluation", "policy-iteration", "value-iteration"];
+/// The planner methods a setup may name (the planner's own list).
+pub const PLANNER_METHODS: &[&str] = planning::Method::NAMES;
 /// The policies policy evaluation can evaluate.
-pub const EVALUATED_POLICIES: &[&str] = &["uniform"];
+pub const EVALUATED_POLICIES: &[&str] = planning::Policy::NAMES;
 /// The metrics an `evaluate` challenge can grade.
 pub const METRICS: &[&str] = &["mean_return", "success_rate", "mean_minus_std"];
 
@@ -222,7 +223,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
 
     if let Some(planner) = &setup.planner {
         let ppath = path.key("planner");
-        if !PLANNER_METHODS.contains(&planner.method.as_str()) {
+        if planning::Method::parse(&planner.method).is_none() {
             problems.push(Problem::new(
                 ppath.key("method"),
                 format!(
@@ -248,7 +249,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
             ));
         }
         if let Some(policy) = &planner.policy {
-            if planner.method != "policy-evaluation" {
+            if planning::Method::parse(&planner.method) != Some(planning::Method::PolicyEvaluation) {
                 problems.push(Problem::new(
                     ppath.key("policy"),
                     format!(
@@ -256,7 +257,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
                         planner.method
                     ),
                 ));
-            } else if !EVALUATED_POLICIES.contains(&policy.as_str()) {
+            } else if planning::Policy::parse(policy).is_none() {
                 problems.push(Problem::new(
                     ppath.key("policy"),
                     format!(
