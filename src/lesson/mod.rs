@@ -243,10 +243,21 @@ pub fn check_path(path: &Path) -> Result<(Vec<Lesson>, Vec<Problem>), LessonErro
     let mut problems = Vec::new();
     for file in lesson_files(path)? {
         let name = file.display().to_string();
-        let text = std::fs::read_to_string(&file).map_err(|source| LessonError::Io {
-            path: file.clone(),
-            source,
-        })?;
+        let text = match std::fs::read_to_string(&file) {
+            Ok(text) => text,
+            Err(e) if e.kind() == std::io::ErrorKind::InvalidData => {
+                let mut p = Problem::new(FieldPath::root(), "not UTF-8 text: save the file as UTF-8");
+                p.file = name;
+                problems.push(p);
+                continue;
+            }
+            Err(source) => {
+                return Err(LessonError::Io {
+                    path: file.clone(),
+                    source,
+                });
+            }
+        };
         match parse(&name, &text) {
             Ok(lesson) => {
                 if let Some((other, _)) = lessons.iter().find(|(_, l)| l.id == lesson.id) {
