@@ -689,6 +689,75 @@ mod tests {
         );
     }
 
+    /// The key table that finds every typo must know every field of the model: a lesson
+    /// with every optional field set, written out, has no unknown keys.
+    #[test]
+    fn the_key_table_matches_the_model() {
+        use super::super::model::*;
+        let setup = Setup {
+            env: "GridWorld-4x3".into(),
+            env_args: [("noise".to_string(), toml::Value::Float(0.1))].into(),
+            agent: Some(AgentSetup {
+                kind: "q-learning".into(),
+                settings: [("alpha".to_string(), toml::Value::Float(0.5))].into(),
+            }),
+            planner: Some(PlannerSetup {
+                method: "policy-evaluation".into(),
+                gamma: 0.9,
+                theta: Some(1e-6),
+                policy: Some("uniform".into()),
+            }),
+            editable: vec![Editable {
+                name: "alpha".into(),
+                min: Some(0.1),
+                max: Some(0.9),
+            }],
+            seed: 3,
+        };
+        let goals = [
+            Goal::Evaluate {
+                metric: "mean_return".into(),
+                threshold: 1.0,
+                eval_episodes: Some(10),
+                max_train_episodes: Some(10),
+            },
+            Goal::Answer {
+                answer: 0.6,
+                tolerance: 0.01,
+            },
+            Goal::Policy {
+                parts: vec![PolicyPart {
+                    description: "d".into(),
+                    state: 1,
+                    action: 2,
+                }],
+            },
+        ];
+        for goal in goals {
+            let lesson = Lesson {
+                id: "full".into(),
+                title: "t".into(),
+                summary: "s".into(),
+                order: 1,
+                setup: setup.clone(),
+                pages: vec![Page {
+                    title: "p".into(),
+                    text: "t".into(),
+                    setup: Some(setup.clone()),
+                }],
+                challenge: Some(Challenge {
+                    description: "d".into(),
+                    goal,
+                    hints: vec!["h".into()],
+                    solution: "s".into(),
+                }),
+            };
+            let text = toml::to_string(&lesson).unwrap();
+            assert_eq!(super::unknown_keys(&text), Vec::new(), "{text}");
+            assert_eq!(toml::from_str::<Lesson>(&text).unwrap(), lesson);
+        }
+    }
+
     #[test]
     fn a_valid_setup_has_no_problems() {
         let body = "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.noise\", min = 0.0, max = 0.5 }, { name = \"gamma\" }]\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n";
