@@ -20,11 +20,24 @@ use std::path::{Path, PathBuf};
 
 /// The built-in lesson files, in course order.
 const BUILTIN: &[(&str, &str)] = &[
+    ("lessons/01-mdp.toml", include_str!("../../lessons/01-mdp.toml")),
+    (
+        "lessons/02-bellman.toml",
+        include_str!("../../lessons/02-bellman.toml"),
+    ),
     (
         "lessons/03-frozen-lake.toml",
         include_str!("../../lessons/03-frozen-lake.toml"),
     ),
     ("lessons/04-taxi.toml", include_str!("../../lessons/04-taxi.toml")),
+    (
+        "lessons/05-cartpole-dqn.toml",
+        include_str!("../../lessons/05-cartpole-dqn.toml"),
+    ),
+    (
+        "lessons/06-policy-gradient.toml",
+        include_str!("../../lessons/06-policy-gradient.toml"),
+    ),
 ];
 
 /// One mistake in a lesson file.
@@ -230,10 +243,21 @@ pub fn check_path(path: &Path) -> Result<(Vec<Lesson>, Vec<Problem>), LessonErro
     let mut problems = Vec::new();
     for file in lesson_files(path)? {
         let name = file.display().to_string();
-        let text = std::fs::read_to_string(&file).map_err(|source| LessonError::Io {
-            path: file.clone(),
-            source,
-        })?;
+        let text = match std::fs::read_to_string(&file) {
+            Ok(text) => text,
+            Err(e) if e.kind() == std::io::ErrorKind::InvalidData => {
+                let mut p = Problem::new(FieldPath::root(), "not UTF-8 text: save the file as UTF-8");
+                p.file = name;
+                problems.push(p);
+                continue;
+            }
+            Err(source) => {
+                return Err(LessonError::Io {
+                    path: file.clone(),
+                    source,
+                });
+            }
+        };
         match parse(&name, &text) {
             Ok(lesson) => {
                 if let Some((other, _)) = lessons.iter().find(|(_, l)| l.id == lesson.id) {
