@@ -6,6 +6,7 @@
 //! sample (`features × batch`, column-major), so a layer is one `gemm`. Forward and backward
 //! passes write into preallocated buffers ([`Workspace`]): a training step allocates nothing.
 
+pub mod actor_critic;
 pub mod init;
 pub mod linear;
 pub mod loss;
