@@ -150,13 +150,25 @@ pub trait Agent: Send {
     fn save(&self) -> serde_json::Value;
 }
 
+pub mod a2c;
 pub mod dqn;
+pub mod imitation;
+pub mod ppo;
 pub mod q_learning;
 pub mod random;
 pub mod reinforce;
 
 /// The agents `run --agent` and lessons accept.
-pub const AGENT_KINDS: &[&str] = &["random", "q-learning", "sarsa", "dqn", "reinforce"];
+pub const AGENT_KINDS: &[&str] = &[
+    "random",
+    "q-learning",
+    "sarsa",
+    "dqn",
+    "reinforce",
+    "a2c",
+    "ppo",
+    "imitation",
+];
 
 /// Everything an agent needs to know about the environment to be built.
 #[derive(Clone, Debug, PartialEq)]
@@ -210,6 +222,9 @@ pub fn make(
         "sarsa" => Box::new(q_learning::TabularQ::new(q_learning::Rule::Sarsa, env, seed)?),
         "dqn" => Box::new(dqn::DqnAgent::new(env, seed)),
         "reinforce" => Box::new(reinforce::ReinforceAgent::new(env, seed)),
+        "a2c" => Box::new(a2c::A2cAgent::new(env, seed)),
+        "ppo" => Box::new(ppo::PpoAgent::new(env, seed)),
+        "imitation" => Box::new(imitation::ImitationAgent::new(env, seed)),
         _ => {
             return Err(MakeAgentError::UnknownAgent {
                 kind: kind.to_string(),
@@ -253,8 +268,11 @@ pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, S
         )?)),
         "dqn" => Ok(Box::new(dqn::DqnAgent::load(json, env)?)),
         "reinforce" => Ok(Box::new(reinforce::ReinforceAgent::load(json, env)?)),
+        "a2c" => Ok(Box::new(a2c::A2cAgent::load(json, env)?)),
+        "ppo" => Ok(Box::new(ppo::PpoAgent::load(json, env)?)),
+        "imitation" => Ok(Box::new(imitation::ImitationAgent::load(json, env)?)),
         other => Err(format!(
-            "it holds a `{other}` agent, which this rltutor cannot load; loadable agents: random, q-learning, sarsa, dqn, reinforce"
+            "it holds a `{other}` agent, which this rltutor cannot load; loadable agents: random, q-learning, sarsa, dqn, reinforce, a2c, ppo, imitation"
         )),
     }
 }

@@ -1,0 +1,94 @@
+//! Times A2C or PPO to "solved" on CartPole-v1 over several seeds, exactly as
+//! `rltutor run --env CartPole-v1 --agent KIND --seed S` trains them (same session, same
+//! default budget and early stop), side by side with `/work/shared/peers/sb3_ppo.py`.
+//!
+//! ```text
+//! cargo run --release --example ac_solve_time -- ppo                 # seeds 0..5
+//! cargo run --release --example ac_solve_time -- a2c --seeds 10 --first-seed 100
+//! cargo run --release --example ac_solve_time -- ppo --set n_epochs=5
+//! ```
+//!
+//! A run trains until the agent stops learning (its recent training mean reached
+//! `stop_return`) or its default budget is spent; its policy is then fixed, so the greedy
+//! evaluation over 100 episodes (the session's evaluation seeds, as `rltutor run`) decides
+//! whether it solved CartPole (mean ≥ 475). `train_s` is the wall time of training up to
+//! that point — time to solved when solved. Prints one JSON line per seed, then a summary
+//! with the median.
+
+use rltutor::rl::agents::TrainingBudget;
+use rltutor::train::{Session, SessionConfig};
+use std::time::Instant;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let kind = args.next().unwrap_or_else(|| "ppo".to_string());
+    let (mut seeds, mut first_seed, mut settings) = (5u64, 0u64, Vec::new());
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--seeds" => seeds = args.next().and_then(|s| s.parse().ok()).expect("--seeds N"),
+            "--first-seed" => first_seed = args.next().and_then(|s| s.parse().ok()).expect("--first-seed N"),
+            "--set" => {
+                let kv = args.next().expect("--set K=V");
+                let (k, v) = kv.split_once('=').expect("--set K=V");
+                settings.push((k.to_string(), v.to_string()));
+            }
+            other => panic!("unknown argument {other}"),
+        }
+    }
+    let mut times = Vec::new();
+    let mut solved_count = 0;
+    for seed in first_seed..first_seed + seeds {
+        let config = SessionConfig {
+            env_id: "CartPole-v1".to_string(),
+            env_args: Vec::new(),
+            agent: kind.clone(),
+            settings: settings.clone(),
+            seed,
+        };
+        let mut session = Session::new(config).unwrap_or_else(|e| panic!("{e}"));
+        let TrainingBudget::Steps(budget) = session.default_budget() else {
+            panic!("{kind} has no step budget");
+        };
+        let start = Instant::now();
+        let mut stopped = false;
+        let mut diverged = None;
+        while session.metrics().total_steps < budget {
+            match session.step() {
+                Ok(event) if event.episode_end.is_some() => {
+                    let record = session.metrics().episodes.last().expect("an episode ended");
+                    if record.report.iter().any(|&(k, v)| k == "learning" && v == 0.0) {
+                        stopped = true;
+                        break;
+                    }
+                }
+                Ok(_) => {}
+                Err(d) => {
+                    diverged = Some(d.to_string());
+                    break;
+                }
+            }
+        }
+        let train_s = start.elapsed().as_secs_f64();
+        let eval = session.evaluate(100);
+        let solved = diverged.is_none() && eval.mean_return >= 475.0;
+        println!(
+            "{{\"agent\":\"{kind}\",\"seed\":{seed},\"early_stopped\":{stopped},\"env_steps\":{},\"episodes\":{},\"train_s\":{train_s:.3},\"eval_mean\":{:.2},\"solved\":{solved}{}}}",
+            session.metrics().total_steps,
+            session.metrics().episodes.len(),
+            eval.mean_return,
+            diverged.map_or(String::new(), |d| format!(",\"diverged\":{d:?}"))
+        );
+        if solved {
+            solved_count += 1;
+            times.push(train_s);
+        } else {
+            times.push(f64::INFINITY);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    let median = times[times.len() / 2];
+    println!(
+        "{{\"summary\":true,\"agent\":\"{kind}\",\"solved\":{solved_count},\"seeds\":{seeds},\"median_time_to_solved_s\":{}}}",
+        if median.is_finite() { format!("{median:.3}") } else { "null".to_string() }
+    );
+}
