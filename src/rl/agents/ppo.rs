@@ -863,3 +863,51 @@ impl Agent for PpoAgent {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cartpole() -> EnvInfo {
+        EnvInfo::of(crate::rl::envs::make("CartPole-v1", &[]).unwrap().as_ref())
+    }
+
+    /// GAE(λ) on a hand-made rollout — a truncated step at t = 1, a terminated one at t = 3,
+    /// the rollout cut mid-episode after t = 4 — against the textbook recursion written out.
+    #[test]
+    fn gae_bootstraps_truncated_steps_and_cuts_at_episode_ends() {
+        let mut agent = PpoAgent::new(&cartpole(), 3);
+        let states: Vec<[f32; 4]> = (0..5).map(|t| [0.01 * t as f32, -0.02, 0.03 * t as f32, 0.1]).collect();
+        let truncated_next = [0.2f32, 0.1, -0.05, 0.0];
+        let last_next = [0.04f32, 0.0, 0.02, -0.1];
+        for (t, s) in states.iter().enumerate() {
+            agent.obs.extend_from_slice(s);
+            agent.actions.push(t % 2);
+            agent.rewards.push(1.0);
+            agent.terminated.push(t == 3);
+            agent.done.push(t == 1 || t == 3);
+        }
+        agent.truncated_next.push((1, truncated_next.to_vec()));
+        agent.last_next_obs.copy_from_slice(&last_next);
+        agent.compute_advantages();
+
+        let v: Vec<f64> = states.iter().map(|s| agent.value_of(s)).collect();
+        let v_trunc = agent.value_of(&truncated_next);
+        let v_last = agent.value_of(&last_next);
+        let (g, l) = (agent.cfg.gamma, agent.cfg.gae_lambda);
+        let d4 = 1.0 + g * v_last - v[4];
+        let d3 = 1.0 - v[3];
+        let d2 = 1.0 + g * v[3] - v[2];
+        let d1 = 1.0 + g * v_trunc - v[1];
+        let d0 = 1.0 + g * v[1] - v[0];
+        let a4 = d4;
+        let a3 = d3;
+        let a2 = d2 + g * l * a3;
+        let a1 = d1;
+        let a0 = d0 + g * l * a1;
+        for (t, want) in [a0, a1, a2, a3, a4].into_iter().enumerate() {
+            assert!((agent.advantages[t] - want).abs() < 1e-5, "t={t}: {} vs {want}", agent.advantages[t]);
+            assert!((agent.targets[t] - (want + v[t])).abs() < 1e-5);
+        }
+    }
+}

@@ -1,0 +1,89 @@
+//! PPO learns CartPole-v1 with its defaults, explains its clipped update, and a saved
+//! agent evaluates and continues exactly like the one it was saved from.
+
+use rltutor::rl::agents::{self, EnvInfo, TrainingBudget};
+use rltutor::rl::envs;
+use rltutor::train::{Session, SessionConfig};
+
+fn session(seed: u64, settings: &[(&str, &str)]) -> Session {
+    Session::new(SessionConfig {
+        env_id: "CartPole-v1".to_string(),
+        env_args: Vec::new(),
+        agent: "ppo".to_string(),
+        settings: settings.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+        seed,
+    })
+    .unwrap()
+}
+
+fn learning_stopped(s: &Session) -> bool {
+    s.metrics()
+        .episodes
+        .last()
+        .is_some_and(|r| r.report.iter().any(|&(k, v)| k == "learning" && v == 0.0))
+}
+
+#[test]
+fn ppo_solves_cartpole_with_its_defaults() {
+    let mut s = session(0, &[]);
+    assert!(matches!(s.default_budget(), TrainingBudget::Steps(_)));
+    while !learning_stopped(&s) && s.metrics().total_steps < 60_000 {
+        s.step().unwrap();
+    }
+    assert!(learning_stopped(&s), "no early stop within 60k steps");
+    let eval = s.evaluate(100);
+    assert!(eval.mean_return >= 475.0, "greedy mean {}", eval.mean_return);
+
+    // The microscope: the ratio, the clip range and whether clipping engaged.
+    let e = s.agent().explain_last_update().expect("PPO has updated");
+    let term = |sym: &str| e.terms.iter().find(|t| t.symbol == sym).map(|t| t.value).unwrap();
+    let ratio = term("ρ");
+    let lp = term("log π(a|s)");
+    let lp_old = term("log π_old(a|s)");
+    assert!((ratio - (lp - lp_old).exp()).abs() < 1e-4);
+    assert!(e.notes.iter().any(|n| n.contains("clipping")));
+    let report: Vec<&str> = s.metrics().episodes.last().unwrap().report.iter().map(|r| r.0).collect();
+    for key in ["entropy", "value_loss", "policy_loss", "approx_kl", "clip_fraction"] {
+        assert!(report.contains(&key), "{key} missing from {report:?}");
+    }
+}
+
+#[test]
+fn a_saved_ppo_agent_evaluates_and_continues_like_the_original() {
+    let mut s = session(5, &[("n_steps", "128"), ("shared", "true")]);
+    s.run_steps(1_000).unwrap();
+    let saved = s.agent().save();
+    let text = serde_json::to_string(&saved).unwrap();
+    let env = envs::make("CartPole-v1", &[]).unwrap();
+    let info = EnvInfo::of(env.as_ref());
+    let mut loaded = agents::load(&serde_json::from_str(&text).unwrap(), &info).unwrap();
+    assert_eq!(loaded.kind(), "ppo");
+    assert_eq!(loaded.param_values(), s.agent().param_values());
+    let a = rltutor::train::evaluate(env.as_ref(), s.agent_mut(), 9, 5);
+    let b = rltutor::train::evaluate(env.as_ref(), loaded.as_mut(), 9, 5);
+    assert_eq!(a.returns, b.returns);
+    // Continue through a rollout boundary: the loaded agent, fed the same experience,
+    // acts the same and ends with the same weights.
+    for _ in 0..300 {
+        let e = s.step().unwrap().experience;
+        assert_eq!(loaded.act(&e.obs), e.action);
+        loaded.observe(&e).unwrap();
+    }
+    assert_eq!(s.agent().save()["networks"], loaded.save()["networks"]);
+}
+
+#[test]
+fn bad_ppo_settings_are_refused_with_the_accepted_range() {
+    let env = envs::make("CartPole-v1", &[]).unwrap();
+    let info = EnvInfo::of(env.as_ref());
+    let err = agents::make("ppo", &info, &[("clip_range".into(), "-0.1".into())], 0)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("clip_range") && err.contains("-0.1") && err.contains("[0"), "{err}");
+    let err = agents::make("ppo", &info, &[("gae_lamda".into(), "0.9".into())], 0)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("gae_lambda"), "{err}");
+}
