@@ -1,0 +1,123 @@
+//! A2C learns CartPole-v1 with its defaults; with n_steps = 1 its advantage is the
+//! critic's TD error, shown term by term; a saved agent continues exactly.
+
+use rltutor::rl::agents::{self, EnvInfo, Experience};
+use rltutor::rl::envs;
+use rltutor::train::{Session, SessionConfig};
+
+fn session(seed: u64, settings: &[(&str, &str)]) -> Session {
+    Session::new(SessionConfig {
+        env_id: "CartPole-v1".to_string(),
+        env_args: Vec::new(),
+        agent: "a2c".to_string(),
+        settings: settings.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+        seed,
+    })
+    .unwrap()
+}
+
+fn learning_stopped(s: &Session) -> bool {
+    s.metrics()
+        .episodes
+        .last()
+        .is_some_and(|r| r.report.iter().any(|&(k, v)| k == "learning" && v == 0.0))
+}
+
+#[test]
+fn a2c_solves_cartpole_with_its_defaults() {
+    let mut s = session(0, &[]);
+    while !learning_stopped(&s) && s.metrics().total_steps < 100_000 {
+        s.step().unwrap();
+    }
+    assert!(learning_stopped(&s), "no early stop within 100k steps");
+    let eval = s.evaluate(100);
+    assert!(eval.mean_return >= 475.0, "greedy mean {}", eval.mean_return);
+    let report: Vec<&str> = s.metrics().episodes.last().unwrap().report.iter().map(|r| r.0).collect();
+    for key in ["entropy", "value_loss", "policy_loss"] {
+        assert!(report.contains(&key), "{key} missing from {report:?}");
+    }
+    // Once stopped it learns no more: the weights stay put.
+    let before = s.agent().save()["networks"].clone();
+    s.run_steps(600).unwrap();
+    assert_eq!(before, s.agent().save()["networks"]);
+}
+
+#[test]
+fn td0_advantage_is_the_critics_td_error() {
+    let mut s = session(1, &[("n_steps", "1")]);
+    s.run_steps(50).unwrap();
+    let obs = s.obs();
+    let view = s.agent_mut().inspect(&obs);
+    let probs = view.probabilities.unwrap();
+    assert!((probs.iter().sum::<f64>() - 1.0).abs() < 1e-5);
+    assert!(view.scalars.iter().any(|(k, _)| *k == "V(s)"));
+
+    // One more step, then read the explanation of exactly that update.
+    let step = s.step().unwrap();
+    let e = s.agent().explain_last_update().unwrap();
+    let term = |sym: &str| e.terms.iter().find(|t| t.symbol == sym).map(|t| t.value).unwrap();
+    let (r, g, v_next, v, delta) = (term("r"), term("γ"), term("V(s′)"), term("V(s)"), term("δ"));
+    assert_eq!(r, step.experience.reward);
+    assert!((delta - (r + g * v_next - v)).abs() < 1e-9);
+    assert!((term("A") - delta).abs() < 1e-5, "TD(0): A = δ");
+    assert!((term("log π(a|s)") - term("π(a|s)").ln()).abs() < 1e-4);
+    assert_eq!(step.td_error, Some(delta));
+}
+
+#[test]
+fn a_terminal_step_does_not_bootstrap() {
+    let env = envs::make("CartPole-v1", &[]).unwrap();
+    let info = EnvInfo::of(env.as_ref());
+    let mut agent = agents::make("a2c", &info, &[("n_steps".into(), "1".into())], 2).unwrap();
+    let obs = rltutor::rl::env::Obs::vector(&[0.0, 0.0, 0.21, 0.0]);
+    let next = rltutor::rl::env::Obs::vector(&[0.0, 0.0, 0.22, 0.0]);
+    let e = Experience {
+        obs,
+        action: 1,
+        reward: 1.0,
+        next_obs: next,
+        terminated: true,
+        truncated: false,
+    };
+    agent.observe(&e).unwrap();
+    let x = agent.explain_last_update().unwrap();
+    let term = |sym: &str| x.terms.iter().find(|t| t.symbol == sym).map(|t| t.value).unwrap();
+    assert_eq!(term("V(s′)"), 0.0);
+    assert!((term("δ") - (1.0 - term("V(s)"))).abs() < 1e-9);
+    assert!(x.notes.iter().any(|n| n.contains("terminated")));
+}
+
+#[test]
+fn a_saved_a2c_agent_continues_exactly() {
+    let mut s = session(3, &[("shared", "true"), ("ent_coef", "0.01")]);
+    s.run_steps(503).unwrap(); // mid-segment
+    let text = serde_json::to_string(&s.agent().save()).unwrap();
+    let env = envs::make("CartPole-v1", &[]).unwrap();
+    let mut loaded = agents::load(&serde_json::from_str(&text).unwrap(), &EnvInfo::of(env.as_ref())).unwrap();
+    let a = rltutor::train::evaluate(env.as_ref(), s.agent_mut(), 4, 3);
+    let b = rltutor::train::evaluate(env.as_ref(), loaded.as_mut(), 4, 3);
+    assert_eq!(a.returns, b.returns);
+    for _ in 0..100 {
+        let e = s.step().unwrap().experience;
+        assert_eq!(loaded.act(&e.obs), e.action);
+        loaded.observe(&e).unwrap();
+    }
+    assert_eq!(s.agent().save(), loaded.save());
+}
+
+#[test]
+fn changing_hidden_restarts_and_bad_values_are_refused() {
+    let mut s = session(0, &[]);
+    s.run_steps(10).unwrap();
+    assert_eq!(
+        s.set_param("hidden", "32").unwrap(),
+        rltutor::rl::agents::ParamEffect::Restart
+    );
+    assert_eq!(s.metrics().total_steps, 0);
+    assert_eq!(
+        s.set_param("ent_coef", "0.02").unwrap(),
+        rltutor::rl::agents::ParamEffect::Live
+    );
+    let err = s.set_param("n_steps", "0").unwrap_err().to_string();
+    assert!(err.contains("n_steps") && err.contains('0'), "{err}");
+}
