@@ -25,6 +25,10 @@ const BUILTIN: &[(&str, &str)] = &[
         include_str!("../../lessons/03-frozen-lake.toml"),
     ),
     ("lessons/04-taxi.toml", include_str!("../../lessons/04-taxi.toml")),
+    (
+        "lessons/07-actor-critic.toml",
+        include_str!("../../lessons/07-actor-critic.toml"),
+    ),
 ];
 
 /// One mistake in a lesson file.

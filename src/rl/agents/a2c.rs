@@ -387,6 +387,14 @@ impl A2cAgent {
         self.updates
     }
 
+    /// π(·|s) and log π(·|s) into the scratch buffers (the actor alone).
+    fn probabilities_at(&mut self, obs: &Obs) {
+        self.inputs.resize(self.encoder.dim(), 0.0);
+        self.encoder.encode(obs, &mut self.inputs);
+        self.net.forward_policy(&self.inputs, 1);
+        policy_of(self.net.logits(0), &mut self.probs, &mut self.log_probs);
+    }
+
     /// π(·|s) and log π(·|s) into the scratch buffers; returns V(s).
     fn policy_at(&mut self, obs: &Obs) -> f32 {
         self.inputs.resize(self.encoder.dim(), 0.0);
@@ -596,12 +604,12 @@ impl Agent for A2cAgent {
     }
 
     fn act(&mut self, obs: &Obs) -> usize {
-        self.policy_at(obs);
+        self.probabilities_at(obs);
         sample(&self.probs, &mut self.explore_rng)
     }
 
     fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
-        self.policy_at(obs);
+        self.probabilities_at(obs);
         argmax(&self.probs, Some(rng))
     }
 

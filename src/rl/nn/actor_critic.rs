@@ -94,6 +94,16 @@ impl ActorCritic {
     /// The forward pass of `batch` encoded observations (`inputs` values each, one after
     /// the other). Read the results with [`logits`](Self::logits) and [`value`](Self::value).
     pub fn forward(&mut self, inputs: &[f32], batch: usize) {
+        self.forward_parts(inputs, batch, true);
+    }
+
+    /// The forward pass of the policy only (acting needs no value): [`value`](Self::value)
+    /// must not be read after it.
+    pub fn forward_policy(&mut self, inputs: &[f32], batch: usize) {
+        self.forward_parts(inputs, batch, false);
+    }
+
+    fn forward_parts(&mut self, inputs: &[f32], batch: usize, with_critic: bool) {
         assert_eq!(inputs.len(), batch * self.n_inputs(), "inputs do not fill the batch");
         let (actor, critic) = (&self.actor, &self.critic);
         let (ws_a, ws_c) = self.workspaces.entry(batch).or_insert_with(|| {
@@ -104,7 +114,7 @@ impl ActorCritic {
         });
         ws_a.input_mut().as_mut_slice().copy_from_slice(inputs);
         self.actor.forward(ws_a);
-        if let (Some((critic, _)), Some(ws_c)) = (&self.critic, ws_c) {
+        if let (true, Some((critic, _)), Some(ws_c)) = (with_critic, &self.critic, ws_c) {
             ws_c.input_mut().as_mut_slice().copy_from_slice(inputs);
             critic.forward(ws_c);
         }
