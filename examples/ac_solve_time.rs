@@ -89,6 +89,10 @@ fn main() {
     let median = times[times.len() / 2];
     println!(
         "{{\"summary\":true,\"agent\":\"{kind}\",\"solved\":{solved_count},\"seeds\":{seeds},\"median_time_to_solved_s\":{}}}",
-        if median.is_finite() { format!("{median:.3}") } else { "null".to_string() }
+        if median.is_finite() {
+            format!("{median:.3}")
+        } else {
+            "null".to_string()
+        }
     );
 }

@@ -10,7 +10,10 @@ fn session(seed: u64, settings: &[(&str, &str)]) -> Session {
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: "a2c".to_string(),
-        settings: settings.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+        settings: settings
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
         seed,
     })
     .unwrap()
@@ -32,7 +35,15 @@ fn a2c_solves_cartpole_with_its_defaults() {
     assert!(learning_stopped(&s), "no early stop within 100k steps");
     let eval = s.evaluate(100);
     assert!(eval.mean_return >= 475.0, "greedy mean {}", eval.mean_return);
-    let report: Vec<&str> = s.metrics().episodes.last().unwrap().report.iter().map(|r| r.0).collect();
+    let report: Vec<&str> = s
+        .metrics()
+        .episodes
+        .last()
+        .unwrap()
+        .report
+        .iter()
+        .map(|r| r.0)
+        .collect();
     for key in ["entropy", "value_loss", "policy_loss"] {
         assert!(report.contains(&key), "{key} missing from {report:?}");
     }

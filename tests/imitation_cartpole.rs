@@ -10,7 +10,10 @@ fn session(kind: &str, settings: &[(&str, &str)]) -> Session {
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: kind.to_string(),
-        settings: settings.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+        settings: settings
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
         seed: 0,
     })
     .unwrap()
@@ -20,9 +23,15 @@ fn session(kind: &str, settings: &[(&str, &str)]) -> Session {
 fn imitation_learns_from_lucky_random_games_and_beats_random_play() {
     let mut s = session("imitation", &[("games", "2000")]);
     s.run_episodes(1999).unwrap();
-    assert!(s.agent().explain_last_update().is_none(), "nothing learned before the last game");
+    assert!(
+        s.agent().explain_last_update().is_none(),
+        "nothing learned before the last game"
+    );
     s.run_episodes(1).unwrap();
-    let e = s.agent().explain_last_update().expect("trained after the last random game");
+    let e = s
+        .agent()
+        .explain_last_update()
+        .expect("trained after the last random game");
     let term = |sym: &str| e.terms.iter().find(|t| t.symbol == sym).map(|t| t.value).unwrap();
     assert_eq!(term("games"), 2000.0);
     assert!(term("kept") > 0.0 && term("kept") < 2000.0);
@@ -32,8 +41,14 @@ fn imitation_learns_from_lucky_random_games_and_beats_random_play() {
     let imitation = s.evaluate(100).mean_return;
     let mut random = session("random", &[]);
     let random_score = random.evaluate(100).mean_return;
-    assert!(imitation > 2.0 * random_score, "imitation {imitation}, random {random_score}");
-    assert!(imitation < 475.0, "the baseline is not expected to solve CartPole: {imitation}");
+    assert!(
+        imitation > 2.0 * random_score,
+        "imitation {imitation}, random {random_score}"
+    );
+    assert!(
+        imitation < 475.0,
+        "the baseline is not expected to solve CartPole: {imitation}"
+    );
 
     // A saved classifier plays exactly like the original.
     let env = envs::make("CartPole-v1", &[]).unwrap();

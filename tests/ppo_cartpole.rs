@@ -10,7 +10,10 @@ fn session(seed: u64, settings: &[(&str, &str)]) -> Session {
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: "ppo".to_string(),
-        settings: settings.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect(),
+        settings: settings
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect(),
         seed,
     })
     .unwrap()
@@ -42,8 +45,22 @@ fn ppo_solves_cartpole_with_its_defaults() {
     let lp_old = term("log π_old(a|s)");
     assert!((ratio - (lp - lp_old).exp()).abs() < 1e-4);
     assert!(e.notes.iter().any(|n| n.contains("clipping")));
-    let report: Vec<&str> = s.metrics().episodes.last().unwrap().report.iter().map(|r| r.0).collect();
-    for key in ["entropy", "value_loss", "policy_loss", "approx_kl", "clip_fraction"] {
+    let report: Vec<&str> = s
+        .metrics()
+        .episodes
+        .last()
+        .unwrap()
+        .report
+        .iter()
+        .map(|r| r.0)
+        .collect();
+    for key in [
+        "entropy",
+        "value_loss",
+        "policy_loss",
+        "approx_kl",
+        "clip_fraction",
+    ] {
         assert!(report.contains(&key), "{key} missing from {report:?}");
     }
 }
@@ -80,7 +97,10 @@ fn bad_ppo_settings_are_refused_with_the_accepted_range() {
         .err()
         .unwrap()
         .to_string();
-    assert!(err.contains("clip_range") && err.contains("-0.1") && err.contains("[0"), "{err}");
+    assert!(
+        err.contains("clip_range") && err.contains("-0.1") && err.contains("[0"),
+        "{err}"
+    );
     let err = agents::make("ppo", &info, &[("gae_lamda".into(), "0.9".into())], 0)
         .err()
         .unwrap()

@@ -155,21 +155,21 @@ pub fn a2c_param_specs(d: &A2cConfig) -> Vec<ParamSpec> {
         ),
         spec(
             "hidden",
-            "hidden layer sizes of the actor and the critic, e.g. 64,64 (changing it restarts)",
+            "hidden layer sizes of the actor and the critic, e.g. 64,64",
             hidden_kind(),
             int_list(&d.hidden),
             false,
         ),
         spec(
             "activation",
-            "non-linearity of the hidden layers (changing it restarts)",
+            "non-linearity of the hidden layers",
             ParamKind::Choice(Activation::NAMES),
             ParamValue::Choice(d.activation.name().into()),
             false,
         ),
         spec(
             "shared",
-            "one network with two heads (policy and value) instead of two (changing it restarts)",
+            "one network with two heads (policy and value) instead of two",
             ParamKind::Bool,
             ParamValue::Bool(d.shared),
             false,
@@ -254,7 +254,9 @@ impl EarlyStop {
             episode_return: v["episode_return"]
                 .as_f64()
                 .ok_or("early stop `episode_return` must be a number")?,
-            stopped: v["stopped"].as_bool().ok_or("early stop `stopped` must be true or false")?,
+            stopped: v["stopped"]
+                .as_bool()
+                .ok_or("early stop `stopped` must be true or false")?,
         })
     }
 }
@@ -457,7 +459,12 @@ impl A2cAgent {
             // L_π = −A·log π(a|s): ∂/∂z = −A·(onehot(a) − π).
             add_log_prob_grad(&self.probs, a, -adv * inv_k, g);
             // L_H = −ent_coef·H.
-            add_entropy_grad(&self.probs, &self.log_probs, -(self.cfg.ent_coef as f32) * inv_k, g);
+            add_entropy_grad(
+                &self.probs,
+                &self.log_probs,
+                -(self.cfg.ent_coef as f32) * inv_k,
+                g,
+            );
             // L_V = vf_coef·(R − V)²: ∂/∂V = −2·vf_coef·(R − V).
             self.grad_values[t] = -2.0 * self.cfg.vf_coef as f32 * err * inv_k;
             if t == 0 {
@@ -492,7 +499,11 @@ impl A2cAgent {
         if !loss.is_finite() {
             return Err(diverged(
                 self.env_steps,
-                if loss.is_nan() { "loss is NaN" } else { "loss is infinite" },
+                if loss.is_nan() {
+                    "loss is NaN"
+                } else {
+                    "loss is infinite"
+                },
             ));
         }
         if let Some(trace) = &mut self.last_trace {
@@ -582,8 +593,12 @@ impl A2cAgent {
             return Err("the saved segment's observations, actions and rewards do not fit together".into());
         }
         let counters = &json["counters"];
-        agent.env_steps = counters["env_steps"].as_u64().ok_or("counter `env_steps` must be a whole number")?;
-        agent.updates = counters["updates"].as_u64().ok_or("counter `updates` must be a whole number")?;
+        agent.env_steps = counters["env_steps"]
+            .as_u64()
+            .ok_or("counter `env_steps` must be a whole number")?;
+        agent.updates = counters["updates"]
+            .as_u64()
+            .ok_or("counter `updates` must be a whole number")?;
         Ok(agent)
     }
 }
@@ -720,9 +735,17 @@ impl Agent for A2cAgent {
         let mut terms = vec![
             term("r", "reward of the step", t.reward),
             term("γ", "discount factor", g),
-            term("V(s′)", "the critic's value of the next state (0 if it terminated)", t.next_value),
+            term(
+                "V(s′)",
+                "the critic's value of the next state (0 if it terminated)",
+                t.next_value,
+            ),
             term("V(s)", "the critic's value of the state", t.value),
-            term("δ", "TD error r + γ·V(s′) − V(s): the advantage estimate", t.td_error),
+            term(
+                "δ",
+                "TD error r + γ·V(s′) − V(s): the advantage estimate",
+                t.td_error,
+            ),
         ];
         if t.transitions > 1 {
             terms.push(term(

@@ -12,10 +12,14 @@
 
 use super::a2c::{float, hidden_kind, int_list, spec};
 use super::dqn::{ObsEncoder, apply_saved_params, argmax, check_header};
-use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget};
+use super::{
+    Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
+};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::actor_critic::{add_log_prob_grad, policy_of};
-use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_from_json, mlp_to_json, rng_from_json, rng_to_json};
+use crate::rl::nn::persist::{
+    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json, rng_from_json, rng_to_json,
+};
 use crate::rl::nn::{Activation, Adam, Mlp, Optimizer, Workspace};
 use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
 use crate::rl::seeding::{self, Rng};
@@ -59,8 +63,11 @@ pub fn imitation_param_specs() -> Vec<ParamSpec> {
     vec![
         spec(
             "games",
-            "random games played to collect data (the first training episodes; changing it restarts)",
-            ParamKind::Int { min: 1, max: 10_000_000 },
+            "random games played to collect data (the first training episodes)",
+            ParamKind::Int {
+                min: 1,
+                max: 10_000_000,
+            },
             ParamValue::Int(d.games as i64),
             false,
         ),
@@ -80,14 +87,14 @@ pub fn imitation_param_specs() -> Vec<ParamSpec> {
         ),
         spec(
             "hidden",
-            "hidden layer sizes of the classifier, e.g. 128,128 (changing it restarts)",
+            "hidden layer sizes of the classifier, e.g. 128,128",
             hidden_kind(),
             int_list(&d.hidden),
             false,
         ),
         spec(
             "activation",
-            "non-linearity of the hidden layers (changing it restarts)",
+            "non-linearity of the hidden layers",
             ParamKind::Choice(Activation::NAMES),
             ParamValue::Choice(d.activation.name().into()),
             false,
@@ -109,7 +116,10 @@ pub fn imitation_param_specs() -> Vec<ParamSpec> {
         spec(
             "play_episodes",
             "greedy episodes `rltutor run` plays after training when given no --episodes/--steps",
-            ParamKind::Int { min: 0, max: 10_000_000 },
+            ParamKind::Int {
+                min: 0,
+                max: 10_000_000,
+            },
             ParamValue::Int(d.play_episodes as i64),
             true,
         ),
@@ -210,7 +220,11 @@ impl ImitationAgent {
     fn classify(&mut self, obs: &Obs) {
         self.encoder.encode(obs, self.ws_act.input_mut().as_mut_slice());
         self.net.forward(&mut self.ws_act);
-        policy_of(self.ws_act.output().as_slice(), &mut self.probs, &mut self.log_probs);
+        policy_of(
+            self.ws_act.output().as_slice(),
+            &mut self.probs,
+            &mut self.log_probs,
+        );
     }
 
     /// Cross-entropy training on the kept pairs; returns the last epoch's mean loss.
@@ -368,7 +382,11 @@ impl ImitationAgent {
         let dim = agent.encoder.dim();
         if agent.kept_obs.len() != agent.kept_actions.len() * dim
             || agent.episode_obs.len() != agent.episode_actions.len() * dim
-            || agent.kept_actions.iter().chain(&agent.episode_actions).any(|&a| a >= agent.n_actions)
+            || agent
+                .kept_actions
+                .iter()
+                .chain(&agent.episode_actions)
+                .any(|&a| a >= agent.n_actions)
         {
             return Err("the saved data's observations and actions do not fit together".to_string());
         }
@@ -490,10 +508,13 @@ impl Agent for ImitationAgent {
                 "{} of {} random games reached a return of {} and were kept",
                 t.kept_games, t.games, self.cfg.score_threshold
             ),
-            "the label is the action the random player took: the classifier copies luck, not skill".to_string(),
+            "the label is the action the random player took: the classifier copies luck, not skill"
+                .to_string(),
         ];
         if t.samples == 0 {
-            notes.push("no game reached the threshold: nothing was learned; lower score_threshold".to_string());
+            notes.push(
+                "no game reached the threshold: nothing was learned; lower score_threshold".to_string(),
+            );
         }
         Some(Explanation {
             formula: "L = −mean over kept (s, a) of log p_θ(a|s)   (cross-entropy)".to_string(),
@@ -507,12 +528,32 @@ impl Agent for ImitationAgent {
             ),
             terms: vec![
                 term("games", "random games played", t.games as f64),
-                term("kept", "games whose return reached score_threshold", t.kept_games as f64),
-                term("mean kept return", "the average return of the kept games", t.kept_mean_return),
+                term(
+                    "kept",
+                    "games whose return reached score_threshold",
+                    t.kept_games as f64,
+                ),
+                term(
+                    "mean kept return",
+                    "the average return of the kept games",
+                    t.kept_mean_return,
+                ),
                 term("pairs", "(state, action) training pairs", t.samples as f64),
-                term("L_first", "mean cross-entropy in the first epoch", t.first_epoch_loss),
-                term("L_last", "mean cross-entropy in the last epoch", t.last_epoch_loss),
-                term("accuracy", "share of training pairs the classifier gets right", t.train_accuracy),
+                term(
+                    "L_first",
+                    "mean cross-entropy in the first epoch",
+                    t.first_epoch_loss,
+                ),
+                term(
+                    "L_last",
+                    "mean cross-entropy in the last epoch",
+                    t.last_epoch_loss,
+                ),
+                term(
+                    "accuracy",
+                    "share of training pairs the classifier gets right",
+                    t.train_accuracy,
+                ),
             ],
             cells_read: Vec::new(),
             cell_written: None,

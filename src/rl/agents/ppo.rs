@@ -158,21 +158,21 @@ pub fn ppo_param_specs(d: &PpoConfig) -> Vec<ParamSpec> {
         ),
         spec(
             "hidden",
-            "hidden layer sizes of the actor and the critic, e.g. 64,64 (changing it restarts)",
+            "hidden layer sizes of the actor and the critic, e.g. 64,64",
             hidden_kind(),
             int_list(&d.hidden),
             false,
         ),
         spec(
             "activation",
-            "non-linearity of the hidden layers (changing it restarts)",
+            "non-linearity of the hidden layers",
             ParamKind::Choice(Activation::NAMES),
             ParamValue::Choice(d.activation.name().into()),
             false,
         ),
         spec(
             "shared",
-            "one network with two heads (policy and value) instead of two (changing it restarts)",
+            "one network with two heads (policy and value) instead of two",
             ParamKind::Bool,
             ParamValue::Bool(d.shared),
             false,
@@ -388,7 +388,11 @@ impl PpoAgent {
         }
         // V(s′) after the rollout's last step, and after each truncated step.
         let last_next = self.last_next_obs.clone();
-        let after_last = if self.done[n - 1] { 0.0 } else { self.value_of(&last_next) };
+        let after_last = if self.done[n - 1] {
+            0.0
+        } else {
+            self.value_of(&last_next)
+        };
         let truncated: Vec<(usize, f64)> = std::mem::take(&mut self.truncated_next)
             .into_iter()
             .map(|(t, s)| (t, self.value_of(&s)))
@@ -448,7 +452,8 @@ impl PpoAgent {
                     self.inputs.extend_from_slice(&self.obs[i * dim..(i + 1) * dim]);
                 }
                 self.mb_adv.clear();
-                self.mb_adv.extend(self.order[start..end].iter().map(|&i| self.advantages[i]));
+                self.mb_adv
+                    .extend(self.order[start..end].iter().map(|&i| self.advantages[i]));
                 if self.cfg.normalize_advantage && b > 1 {
                     normalize(&mut self.mb_adv);
                 }
@@ -484,7 +489,12 @@ impl PpoAgent {
                         // ∂(−ρ·A)/∂z = −A·ρ·∂log π(a|s)/∂z.
                         add_log_prob_grad(&self.probs, a, -(adv * ratio) as f32 * inv_b, g);
                     }
-                    add_entropy_grad(&self.probs, &self.log_probs, -(self.cfg.ent_coef as f32) * inv_b, g);
+                    add_entropy_grad(
+                        &self.probs,
+                        &self.log_probs,
+                        -(self.cfg.ent_coef as f32) * inv_b,
+                        g,
+                    );
                     self.grad_values[j] = -2.0 * self.cfg.vf_coef as f32 * err * inv_b;
                     if j == 0 {
                         self.last_trace = Some(PpoTrace {
@@ -520,7 +530,11 @@ impl PpoAgent {
                 if !loss.is_finite() {
                     return Err(diverged(
                         self.env_steps,
-                        if loss.is_nan() { "loss is NaN" } else { "loss is infinite" },
+                        if loss.is_nan() {
+                            "loss is NaN"
+                        } else {
+                            "loss is infinite"
+                        },
                     ));
                 }
                 self.net.backward_and_step(&self.grad_logits, &self.grad_values);
@@ -640,13 +654,20 @@ impl PpoAgent {
             || agent.terminated.len() != n
             || agent.done.len() != n
             || agent.actions.iter().any(|&a| a >= agent.n_actions)
-            || agent.truncated_next.iter().any(|(t, s)| *t >= n || s.len() != dim)
+            || agent
+                .truncated_next
+                .iter()
+                .any(|(t, s)| *t >= n || s.len() != dim)
         {
             return Err("the saved rollout's fields do not fit together".to_string());
         }
         let counters = &json["counters"];
-        agent.env_steps = counters["env_steps"].as_u64().ok_or("counter `env_steps` must be a whole number")?;
-        agent.updates = counters["updates"].as_u64().ok_or("counter `updates` must be a whole number")?;
+        agent.env_steps = counters["env_steps"]
+            .as_u64()
+            .ok_or("counter `env_steps` must be a whole number")?;
+        agent.updates = counters["updates"]
+            .as_u64()
+            .ok_or("counter `updates` must be a whole number")?;
         Ok(agent)
     }
 }
@@ -769,16 +790,36 @@ impl Agent for PpoAgent {
             value,
         };
         let terms = vec![
-            term("A", "the GAE advantage of the sampled transition (normalised in its minibatch)", t.advantage),
-            term("log π_old(a|s)", "log-probability when the rollout was collected", t.old_log_prob),
+            term(
+                "A",
+                "the GAE advantage of the sampled transition (normalised in its minibatch)",
+                t.advantage,
+            ),
+            term(
+                "log π_old(a|s)",
+                "log-probability when the rollout was collected",
+                t.old_log_prob,
+            ),
             term("log π(a|s)", "log-probability now", t.new_log_prob),
             term("ρ", "the ratio π(a|s)/π_old(a|s)", t.ratio),
             term("ε", "clip_range", eps),
-            term("min(ρA, clip(ρ)A)", "the clipped surrogate of this transition", t.surrogate),
+            term(
+                "min(ρA, clip(ρ)A)",
+                "the clipped surrogate of this transition",
+                t.surrogate,
+            ),
             term("V(s)", "the critic's value", t.value),
             term("R", "the value target A + V_old(s)", t.target),
-            term("KL", "approximate KL of the last minibatch, mean((ρ−1) − log ρ)", t.approx_kl),
-            term("clip fraction", "share of transitions with |ρ − 1| > ε in the update", t.clip_fraction),
+            term(
+                "KL",
+                "approximate KL of the last minibatch, mean((ρ−1) − log ρ)",
+                t.approx_kl,
+            ),
+            term(
+                "clip fraction",
+                "share of transitions with |ρ − 1| > ε in the update",
+                t.clip_fraction,
+            ),
         ];
         let mut notes = vec![format!(
             "epoch {} of {}; one transition (action {}) of the last minibatch shown",
@@ -886,7 +927,9 @@ mod tests {
     #[test]
     fn gae_bootstraps_truncated_steps_and_cuts_at_episode_ends() {
         let mut agent = PpoAgent::new(&cartpole(), 3);
-        let states: Vec<[f32; 4]> = (0..5).map(|t| [0.01 * t as f32, -0.02, 0.03 * t as f32, 0.1]).collect();
+        let states: Vec<[f32; 4]> = (0..5)
+            .map(|t| [0.01 * t as f32, -0.02, 0.03 * t as f32, 0.1])
+            .collect();
         let truncated_next = [0.2f32, 0.1, -0.05, 0.0];
         let last_next = [0.04f32, 0.0, 0.02, -0.1];
         for (t, s) in states.iter().enumerate() {
@@ -915,7 +958,11 @@ mod tests {
         let a1 = d1;
         let a0 = d0 + g * l * a1;
         for (t, want) in [a0, a1, a2, a3, a4].into_iter().enumerate() {
-            assert!((agent.advantages[t] - want).abs() < 1e-5, "t={t}: {} vs {want}", agent.advantages[t]);
+            assert!(
+                (agent.advantages[t] - want).abs() < 1e-5,
+                "t={t}: {} vs {want}",
+                agent.advantages[t]
+            );
             assert!((agent.targets[t] - (want + v[t])).abs() < 1e-5);
         }
     }

@@ -104,7 +104,11 @@ impl ActorCritic {
     }
 
     fn forward_parts(&mut self, inputs: &[f32], batch: usize, with_critic: bool) {
-        assert_eq!(inputs.len(), batch * self.n_inputs(), "inputs do not fill the batch");
+        assert_eq!(
+            inputs.len(),
+            batch * self.n_inputs(),
+            "inputs do not fill the batch"
+        );
         let (actor, critic) = (&self.actor, &self.critic);
         let (ws_a, ws_c) = self.workspaces.entry(batch).or_insert_with(|| {
             (
@@ -281,7 +285,11 @@ mod tests {
             up[i] += 1e-6;
             down[i] -= 1e-6;
             let numeric = (entropy_of(&up) - entropy_of(&down)) / 2e-6;
-            assert!((numeric - f64::from(g[i])).abs() < 1e-4, "{i}: {numeric} vs {}", g[i]);
+            assert!(
+                (numeric - f64::from(g[i])).abs() < 1e-4,
+                "{i}: {numeric} vs {}",
+                g[i]
+            );
         }
         assert!((f64::from(entropy(&p, &lp)) - entropy_of(&[0.3, -1.2, 0.8])).abs() < 1e-5);
     }
@@ -311,8 +319,16 @@ mod tests {
                 net.backward_and_step(&[0.0; 4], &gv);
             }
             net.forward(&inputs, 2);
-            assert!((net.value(0) - 2.0).abs() < 0.05, "shared {shared}: {}", net.value(0));
-            assert!((net.value(1) + 1.0).abs() < 0.05, "shared {shared}: {}", net.value(1));
+            assert!(
+                (net.value(0) - 2.0).abs() < 0.05,
+                "shared {shared}: {}",
+                net.value(0)
+            );
+            assert!(
+                (net.value(1) + 1.0).abs() < 0.05,
+                "shared {shared}: {}",
+                net.value(1)
+            );
             assert!(net.is_finite());
             let saved = net.to_json();
             let mut other = ActorCritic::new(2, &[16], Activation::Tanh, 2, shared, optim, &mut rng);
