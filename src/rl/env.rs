@@ -28,6 +28,16 @@ impl ObsVec {
         }
     }
 
+    /// From a fixed-size array: the copy is a few moves, no `memmove` call (CartPole's
+    /// step path).
+    #[inline]
+    pub fn from_array<const N: usize>(values: [f64; N]) -> Self {
+        const { assert!(N <= MAX_OBS_DIM, "observation too long") };
+        let mut data = [0.0; MAX_OBS_DIM];
+        data[..N].copy_from_slice(&values);
+        Self { len: N, values: data }
+    }
+
     pub fn as_slice(&self) -> &[f64] {
         &self.values[..self.len]
     }
@@ -260,7 +270,7 @@ pub trait Env: Send {
     fn state(&self) -> Obs;
 
     /// Puts the environment in a given state, as `env.unwrapped.s = ...` does in Gymnasium.
-    /// The episode counts as started afresh from there.
+    /// The episode counts as started afresh from there (no last action).
     fn set_state(&mut self, state: Obs) -> Result<(), EnvError>;
 
     /// Sets the action shown as the last one (`env render --last-action`), without

@@ -4,8 +4,10 @@
 //!
 //! The defaults start from the RL Zoo's CartPole-v1 settings (learning rate 2.3e-3, batch 64,
 //! buffer 100k, 1000 warm-up steps, γ 0.99, target copied every 10 steps, 128 gradient steps
-//! every 256 env steps, ε from 1 to 0.04 over the first 8000 steps) with a smaller 64,64
-//! network, which learns as well and trains several times faster.
+//! every 256 env steps, ε from 1 to 0.04) with a smaller 64,64 network, which learns as well
+//! and trains several times faster, and ε falling over the first 5000 steps instead of the
+//! zoo's 8000 (16% of 50k): over 21 seeds this solved CartPole-v1 on all of them, the zoo's
+//! schedule on 20.
 
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
@@ -55,6 +57,7 @@ pub struct DqnConfig {
     pub max_grad_norm: f64,
     pub scale_obs: bool,
     pub early_stop: bool,
+    pub early_stop_window: usize,
 }
 
 impl Default for DqnConfig {
@@ -73,7 +76,7 @@ impl Default for DqnConfig {
             epsilon: 1.0,
             epsilon_min: 0.04,
             epsilon_schedule: EpsilonSchedule::Linear,
-            exploration_steps: 8000,
+            exploration_steps: 5000,
             epsilon_decay: 0.9995,
             hidden: vec![64, 64],
             activation: Activation::Relu,
@@ -81,6 +84,7 @@ impl Default for DqnConfig {
             max_grad_norm: 10.0,
             scale_obs: false,
             early_stop: true,
+            early_stop_window: 100,
         }
     }
 }
@@ -251,9 +255,16 @@ pub fn dqn_param_specs() -> Vec<ParamSpec> {
         ),
         spec(
             "early_stop",
-            "stop learning once the last-100-episode mean return reaches the env's solved threshold",
+            "stop learning once the mean return of the last early_stop_window episodes reaches the env's solved threshold (against catastrophic forgetting)",
             ParamKind::Bool,
             ParamValue::Bool(d.early_stop),
+            true,
+        ),
+        spec(
+            "early_stop_window",
+            "training episodes early_stop averages over (Gymnasium's solved measure: 100)",
+            int(1, 1000),
+            ParamValue::Int(d.early_stop_window as i64),
             true,
         ),
     ]
@@ -435,7 +446,7 @@ impl DqnAgent {
             learning_stopped: false,
             last_loss: None,
             last_trace: None,
-            recent_returns: VecDeque::with_capacity(100),
+            recent_returns: VecDeque::with_capacity(1000),
             episode_return: 0.0,
             episode_loss: (0.0, 0),
             episode_max_q: (0.0, 0),
@@ -714,6 +725,7 @@ impl DqnAgent {
                 self.optimizer.max_grad_norm = clip_norm(f);
             }
             "early_stop" => c.early_stop = value == ParamValue::Bool(true),
+            "early_stop_window" => c.early_stop_window = f as usize,
             _ => {}
         }
         self.epsilon_now = self.epsilon_at(self.env_steps);
@@ -756,6 +768,7 @@ impl DqnAgent {
         agent.max_abs_reward = counters["max_abs_reward"]
             .as_f64()
             .unwrap_or(agent.max_abs_reward);
+        agent.last_loss = counters["last_loss"].as_f64();
         agent.epsilon_now = agent.epsilon_at(agent.env_steps);
         Ok(agent)
     }
@@ -837,15 +850,16 @@ impl Agent for DqnAgent {
 
         self.episode_return += e.reward;
         if e.done() {
-            if self.recent_returns.len() == 100 {
+            if self.recent_returns.len() == 1000 {
                 self.recent_returns.pop_front();
             }
             self.recent_returns.push_back(self.episode_return);
             self.episode_return = 0.0;
+            let window = self.cfg.early_stop_window;
             if self.cfg.early_stop
                 && let Some(threshold) = self.reward_threshold
-                && self.recent_returns.len() == 100
-                && self.recent_returns.iter().sum::<f64>() / 100.0 >= threshold
+                && self.recent_returns.len() >= window
+                && self.recent_returns.iter().rev().take(window).sum::<f64>() / window as f64 >= threshold
             {
                 self.learning_stopped = true;
             }
@@ -925,6 +939,7 @@ impl Agent for DqnAgent {
             ("max_grad_norm", ParamValue::Float(c.max_grad_norm)),
             ("scale_obs", ParamValue::Bool(c.scale_obs)),
             ("early_stop", ParamValue::Bool(c.early_stop)),
+            ("early_stop_window", int(c.early_stop_window as u64)),
         ]
     }
 
@@ -949,6 +964,7 @@ impl Agent for DqnAgent {
             scalars.push(("loss", loss));
         }
         scalars.push(("gradient_steps", self.gradient_steps_done as f64));
+        scalars.push(("learning_stopped", f64::from(u8::from(self.learning_stopped))));
         scalars.push(("replay_size", self.replay.len() as f64));
         AgentView {
             q_values: Some(q),
@@ -1060,6 +1076,7 @@ impl Agent for DqnAgent {
                 "learning_stopped": self.learning_stopped,
                 "recent_returns": self.recent_returns,
                 "max_abs_reward": self.max_abs_reward,
+                "last_loss": self.last_loss,
             },
         })
     }
