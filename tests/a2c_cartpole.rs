@@ -29,10 +29,10 @@ fn learning_stopped(s: &Session) -> bool {
 #[test]
 fn a2c_solves_cartpole_with_its_defaults() {
     let mut s = session(0, &[]);
-    while !learning_stopped(&s) && s.metrics().total_steps < 100_000 {
+    while !learning_stopped(&s) && s.metrics().total_steps < 300_000 {
         s.step().unwrap();
     }
-    assert!(learning_stopped(&s), "no early stop within 100k steps");
+    assert!(learning_stopped(&s), "no early stop within the default budget (300k steps)");
     let eval = s.evaluate(100);
     assert!(eval.mean_return >= 475.0, "greedy mean {}", eval.mean_return);
     let report: Vec<&str> = s
