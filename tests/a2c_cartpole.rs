@@ -132,3 +132,24 @@ fn changing_hidden_restarts_and_bad_values_are_refused() {
     let err = s.set_param("n_steps", "0").unwrap_err().to_string();
     assert!(err.contains("n_steps") && err.contains('0'), "{err}");
 }
+
+#[test]
+fn a_non_finite_loss_is_reported_as_divergence() {
+    let env = envs::make("CartPole-v1", &[]).unwrap();
+    let info = EnvInfo::of(env.as_ref());
+    let obs = rltutor::rl::env::Obs::vector(&[0.0, 0.0, 0.01, 0.0]);
+    let e = Experience {
+        obs,
+        action: 0,
+        reward: f64::NAN,
+        next_obs: obs,
+        terminated: false,
+        truncated: false,
+    };
+    for kind in ["a2c", "ppo"] {
+        let mut agent = agents::make(kind, &info, &[("n_steps".into(), "1".into())], 0).unwrap();
+        let err = agent.observe(&e).unwrap_err();
+        assert!(err.what.contains("NaN"), "{kind}: {err}");
+        assert_eq!(err.advice, "learning_rate");
+    }
+}
