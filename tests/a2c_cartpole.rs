@@ -32,7 +32,10 @@ fn a2c_solves_cartpole_with_its_defaults() {
     while !learning_stopped(&s) && s.metrics().total_steps < 300_000 {
         s.step().unwrap();
     }
-    assert!(learning_stopped(&s), "no early stop within the default budget (300k steps)");
+    assert!(
+        learning_stopped(&s),
+        "no early stop within the default budget (300k steps)"
+    );
     let eval = s.evaluate(100);
     assert!(eval.mean_return >= 475.0, "greedy mean {}", eval.mean_return);
     let report: Vec<&str> = s
