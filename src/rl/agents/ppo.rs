@@ -672,6 +672,15 @@ impl PpoAgent {
     }
 }
 
+/// A number for a substituted formula: negative ones in parentheses.
+fn signed(x: f64) -> String {
+    if x < 0.0 {
+        format!("({x:.4})")
+    } else {
+        format!("{x:.4}")
+    }
+}
+
 impl Agent for PpoAgent {
     fn kind(&self) -> &'static str {
         "ppo"
@@ -847,14 +856,14 @@ impl Agent for PpoAgent {
         Some(Explanation {
             formula: "ρ = π(a|s)/π_old(a|s);  L_clip = −min(ρ·A, clip(ρ, 1−ε, 1+ε)·A)".to_string(),
             substituted: format!(
-                "ρ = exp({:.4} − {:.4}) = {:.4};  −min({:.4}·{:.4}, {:.4}·{:.4}) = {:.4}",
-                t.new_log_prob,
-                t.old_log_prob,
+                "ρ = exp({} − {}) = {:.4};  −min({:.4}·{}, {:.4}·{}) = {:.4}",
+                signed(t.new_log_prob),
+                signed(t.old_log_prob),
                 t.ratio,
                 t.ratio,
-                t.advantage,
+                signed(t.advantage),
                 clipped_ratio,
-                t.advantage,
+                signed(t.advantage),
                 -t.surrogate
             ),
             terms,
