@@ -107,3 +107,17 @@ fn bad_ppo_settings_are_refused_with_the_accepted_range() {
         .to_string();
     assert!(err.contains("gae_lambda"), "{err}");
 }
+
+#[test]
+fn a_tiny_target_kl_stops_the_epochs_early() {
+    let mut s = session(0, &[("target_kl", "0.000001")]);
+    s.run_steps(256).unwrap();
+    let e = s.agent().explain_last_update().expect("one rollout, one update");
+    assert!(
+        e.notes.iter().any(|n| n.contains("stopped early")),
+        "{:?}",
+        e.notes
+    );
+    let epoch_note = &e.notes[0];
+    assert!(epoch_note.starts_with("epoch 1 of 10"), "{epoch_note}");
+}
