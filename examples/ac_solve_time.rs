@@ -8,12 +8,14 @@
 //! cargo run --release --example ac_solve_time -- ppo --set n_epochs=5
 //! ```
 //!
-//! A run trains until the agent stops learning (its recent training mean reached
-//! `stop_return`) or its default budget is spent; its policy is then fixed, so the greedy
-//! evaluation over 100 episodes (the session's evaluation seeds, as `rltutor run`) decides
-//! whether it solved CartPole (mean ≥ 475). `train_s` is the wall time of training up to
-//! that point — time to solved when solved. Prints one JSON line per seed, then a summary
-//! with the median.
+//! A run trains, as `rltutor run` does, until its greedy check (every 2000 env steps, at an
+//! episode's end: 10 then 100 episodes on the `check` seeds) says solved, or until its
+//! default budget is spent. Between checks the agent may freeze its own policy
+//! (`stop_return`: the recent training mean reached 475), after which nothing changes, so
+//! the example stops there too. The greedy evaluation over 100 episodes on the session's
+//! evaluation seeds (as `rltutor run` grades) then decides whether it solved CartPole
+//! (mean ≥ 475). `train_s` is the wall time up to the stop, checks included — the time to
+//! solved when solved. Prints one JSON line per seed, then a summary with the median.
 
 use rltutor::rl::agents::TrainingBudget;
 use rltutor::train::{Session, SessionConfig};
@@ -49,15 +51,24 @@ fn main() {
         let TrainingBudget::Steps(budget) = session.default_budget() else {
             panic!("{kind} has no step budget");
         };
+        let check_every = session.agent().solved_check_every().expect("a2c and ppo check");
         let start = Instant::now();
-        let mut stopped = false;
+        let (mut stopped, mut last_check) = ("budget", 0);
         let mut diverged = None;
         while session.metrics().total_steps < budget {
             match session.step() {
                 Ok(event) if event.episode_end.is_some() => {
+                    let steps = session.metrics().total_steps;
+                    if steps - last_check >= check_every {
+                        last_check = steps;
+                        if session.check_solved() == Some(true) {
+                            stopped = "greedy check";
+                            break;
+                        }
+                    }
                     let record = session.metrics().episodes.last().expect("an episode ended");
                     if record.report.iter().any(|&(k, v)| k == "learning" && v == 0.0) {
-                        stopped = true;
+                        stopped = "stop_return";
                         break;
                     }
                 }
@@ -72,7 +83,7 @@ fn main() {
         let eval = session.evaluate(100);
         let solved = diverged.is_none() && eval.mean_return >= 475.0;
         println!(
-            "{{\"agent\":\"{kind}\",\"seed\":{seed},\"early_stopped\":{stopped},\"env_steps\":{},\"episodes\":{},\"train_s\":{train_s:.3},\"eval_mean\":{:.2},\"solved\":{solved}{}}}",
+            "{{\"agent\":\"{kind}\",\"seed\":{seed},\"stopped_by\":\"{stopped}\",\"env_steps\":{},\"episodes\":{},\"train_s\":{train_s:.3},\"eval_mean\":{:.2},\"solved\":{solved}{}}}",
             session.metrics().total_steps,
             session.metrics().episodes.len(),
             eval.mean_return,

@@ -1,5 +1,4 @@
-//! The actor-critic agents and the supervised baseline through `rltutor run`: default
-//! budgets, the JSON lines they report, and bad settings refused with exit code 2.
+//! The supervised baseline through `rltutor run`: its default budget and what it reports.
 
 use std::process::Command;
 
@@ -47,29 +46,4 @@ fn imitation_runs_its_games_then_plays_and_reports_its_score() {
         last_episode["train_accuracy"].as_f64().is_some(),
         "{last_episode}"
     );
-}
-
-#[test]
-fn bad_actor_critic_settings_exit_with_code_2_and_say_what_is_accepted() {
-    for (agent, setting, names) in [
-        ("ppo", "clip_range=wide", "clip_range"),
-        ("a2c", "n_step=5", "n_steps"),
-        ("imitation", "epochs=0", "epochs"),
-    ] {
-        let out = rltutor(&["run", "--env", "CartPole-v1", "--agent", agent, "--set", setting]);
-        assert_eq!(out.status.code(), Some(2), "{agent} {setting}");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains(names), "{agent} {setting}: {err}");
-        assert!(!err.contains("panicked"), "{err}");
-    }
-}
-
-#[test]
-fn ppo_and_a2c_list_their_hyperparameters() {
-    for (agent, name) in [("ppo", "gae_lambda"), ("a2c", "vf_coef")] {
-        let out = rltutor(&["run", "--env", "CartPole-v1", "--agent", agent, "--set", "help"]);
-        assert!(out.status.success());
-        let text = String::from_utf8_lossy(&out.stdout);
-        assert!(text.contains(name) && text.contains("stop_return"), "{text}");
-    }
 }

@@ -31,6 +31,9 @@ use crate::rl::seeding::{self, Rng};
 use serde_json::{Value, json};
 use std::collections::VecDeque;
 
+/// Env steps between `rltutor run`'s greedy "solved?" checks, for A2C and PPO.
+pub(crate) const SOLVED_CHECK_EVERY: u64 = 2000;
+
 /// A2C's hyperparameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct A2cConfig {
@@ -810,6 +813,12 @@ impl Agent for A2cAgent {
 
     fn default_budget(&self) -> Option<TrainingBudget> {
         Some(TrainingBudget::Steps(self.cfg.train_steps))
+    }
+
+    /// `rltutor run` also ends the run once a greedy check says solved (every 2000 steps,
+    /// at an episode's end); `stop_return` freezes the policy between checks.
+    fn solved_check_every(&self) -> Option<u64> {
+        Some(SOLVED_CHECK_EVERY)
     }
 
     fn episode_report(&self) -> Vec<(&'static str, f64)> {

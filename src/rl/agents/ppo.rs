@@ -17,7 +17,9 @@
 //! Early stopping of learning (`stop_return`), as in A2C: once the mean return of the last
 //! `stop_window` training episodes reaches it, the policy is kept as it is.
 
-use super::a2c::{EarlyStop, diverged, float, hidden_kind, int_list, normalize, solved_return, spec};
+use super::a2c::{
+    EarlyStop, SOLVED_CHECK_EVERY, diverged, float, hidden_kind, int_list, normalize, solved_return, spec,
+};
 use super::dqn::{ObsEncoder, apply_saved_params, argmax, check_header};
 use super::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
@@ -875,6 +877,12 @@ impl Agent for PpoAgent {
 
     fn default_budget(&self) -> Option<TrainingBudget> {
         Some(TrainingBudget::Steps(self.cfg.train_steps))
+    }
+
+    /// `rltutor run` also ends the run once a greedy check says solved (every 2000 steps,
+    /// at an episode's end); `stop_return` freezes the policy between checks.
+    fn solved_check_every(&self) -> Option<u64> {
+        Some(SOLVED_CHECK_EVERY)
     }
 
     fn episode_report(&self) -> Vec<(&'static str, f64)> {
