@@ -1,0 +1,55 @@
+//! Lesson 7's challenge passes the way its hints say: PPO with the lesson's (default)
+//! settings and seed, about 100 training episodes, graded greedily on the evaluation seeds.
+
+use rltutor::lesson::{self, Goal};
+use rltutor::train::{Session, SessionConfig};
+
+#[test]
+fn the_actor_critic_challenge_passes_with_the_defaults_in_about_100_episodes() {
+    let lessons = lesson::builtin();
+    let l = lesson::find(&lessons, "actor-critic").unwrap();
+    assert_eq!(l.order, 7);
+    let setup = l.challenge_setup();
+    let agent = setup.agent.as_ref().unwrap();
+    assert_eq!(agent.kind, "ppo");
+    let Some(Goal::Evaluate {
+        metric,
+        threshold,
+        eval_episodes,
+        max_train_episodes,
+    }) = l.challenge.as_ref().map(|c| c.goal.clone())
+    else {
+        panic!("an evaluate challenge");
+    };
+    assert_eq!(metric, "mean_return");
+    let mut session = Session::new(SessionConfig {
+        env_id: setup.env.clone(),
+        env_args: setup.env_arg_pairs(),
+        agent: agent.kind.clone(),
+        settings: agent.setting_pairs(),
+        seed: setup.seed,
+    })
+    .unwrap();
+    let episodes = 150;
+    assert!(episodes <= max_train_episodes.unwrap());
+    session.run_episodes(episodes).unwrap();
+    let stopped = session
+        .metrics()
+        .episodes
+        .iter()
+        .position(|r| r.report.iter().any(|&(k, v)| k == "learning" && v == 0.0));
+    let stopped_at = stopped.expect("learning stopped") + 1;
+    assert!(
+        (50..=150).contains(&stopped_at),
+        "learning stopped after {stopped_at} episodes"
+    );
+    let obs = session.obs();
+    let inspect = session.agent_mut().inspect(&obs);
+    assert!(inspect.scalars.contains(&("learning_stopped", 1.0)));
+    let result = session.evaluate(eval_episodes.unwrap_or(100));
+    assert!(
+        result.mean_return >= threshold,
+        "{} < {threshold}",
+        result.mean_return
+    );
+}
