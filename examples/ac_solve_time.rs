@@ -6,7 +6,11 @@
 //! cargo run --release --example ac_solve_time -- ppo                 # seeds 0..5
 //! cargo run --release --example ac_solve_time -- a2c --seeds 10 --first-seed 100
 //! cargo run --release --example ac_solve_time -- ppo --set n_epochs=5
+//! cargo run --release --example ac_solve_time -- ppo --full --set train_steps=100000 --set stop_return=0
 //! ```
+//!
+//! `--full` trains the whole budget with no greedy check (the same work as a fixed-budget
+//! peer such as `sb3_ppo.py`, which learns for 100k steps).
 //!
 //! A run trains, as `rltutor run` does, until its greedy check (every 2000 env steps, at an
 //! episode's end: 10 then 100 episodes on the `check` seeds) says solved, or until its
@@ -24,9 +28,10 @@ use std::time::Instant;
 fn main() {
     let mut args = std::env::args().skip(1);
     let kind = args.next().unwrap_or_else(|| "ppo".to_string());
-    let (mut seeds, mut first_seed, mut settings) = (5u64, 0u64, Vec::new());
+    let (mut seeds, mut first_seed, mut settings, mut full) = (5u64, 0u64, Vec::new(), false);
     while let Some(arg) = args.next() {
         match arg.as_str() {
+            "--full" => full = true,
             "--seeds" => seeds = args.next().and_then(|s| s.parse().ok()).expect("--seeds N"),
             "--first-seed" => first_seed = args.next().and_then(|s| s.parse().ok()).expect("--first-seed N"),
             "--set" => {
@@ -59,7 +64,7 @@ fn main() {
             match session.step() {
                 Ok(event) if event.episode_end.is_some() => {
                     let steps = session.metrics().total_steps;
-                    if steps - last_check >= check_every {
+                    if !full && steps - last_check >= check_every {
                         last_check = steps;
                         if session.check_solved() == Some(true) {
                             stopped = "greedy check";
@@ -67,7 +72,7 @@ fn main() {
                         }
                     }
                     let record = session.metrics().episodes.last().expect("an episode ended");
-                    if record.report.iter().any(|&(k, v)| k == "learning" && v == 0.0) {
+                    if !full && record.report.iter().any(|&(k, v)| k == "learning" && v == 0.0) {
                         stopped = "stop_return";
                         break;
                     }
