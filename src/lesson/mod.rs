@@ -38,6 +38,10 @@ const BUILTIN: &[(&str, &str)] = &[
         "lessons/06-policy-gradient.toml",
         include_str!("../../lessons/06-policy-gradient.toml"),
     ),
+    (
+        "lessons/07-actor-critic.toml",
+        include_str!("../../lessons/07-actor-critic.toml"),
+    ),
 ];
 
 /// One mistake in a lesson file.
