@@ -9,12 +9,13 @@ use super::{Problem, text};
 use crate::rl::agents::{self, EnvInfo, MakeAgentError};
 use crate::rl::envs;
 use crate::rl::params::{self, ParamKind, ParamSpec};
+use crate::rl::planning;
 use toml::de::{DeTable, DeValue};
 
-/// The planner methods a setup may name.
-pub const PLANNER_METHODS: &[&str] = &["policy-evaluation", "policy-iteration", "value-iteration"];
+/// The planner methods a setup may name (the planner's own list).
+pub const PLANNER_METHODS: &[&str] = planning::Method::NAMES;
 /// The policies policy evaluation can evaluate.
-pub const EVALUATED_POLICIES: &[&str] = &["uniform"];
+pub const EVALUATED_POLICIES: &[&str] = planning::Policy::NAMES;
 /// The metrics an `evaluate` challenge can grade.
 pub const METRICS: &[&str] = &["mean_return", "success_rate", "mean_minus_std"];
 
@@ -64,23 +65,37 @@ pub fn validate(lesson: &Lesson) -> Vec<Problem> {
         }
     }
 
-    // Placeholders: the live numbers, any hyperparameter of the lesson's agents, and any
-    // argument of its environments as `env.NAME`.
-    let mut known: Vec<String> = text::PLACEHOLDERS.iter().map(|s| s.to_string()).collect();
-    for f in facts.iter().flatten() {
-        known.extend(f.params.iter().map(|s| s.name.to_string()));
-        known.extend(f.env_args.iter().map(|a| format!("env.{a}")));
-    }
+    // Placeholders: the live numbers, plus the hyperparameters and environment arguments
+    // (`env.NAME`) of the setup in force on that page — what the screen can show there.
+    let mut in_force = 0;
     for (i, page) in lesson.pages.iter().enumerate() {
+        if page.setup.is_some() {
+            in_force += 1;
+        }
+        let mut settings: Vec<String> = Vec::new();
+        let page_facts = facts.get(in_force).and_then(Option::as_ref);
+        if page_facts.is_none_or(|f| f.agent_failed) {
+            // The setup's environment or agent is already reported as wrong.
+            continue;
+        }
+        if let Some(f) = page_facts {
+            settings.extend(f.params.iter().map(|s| s.name.to_string()));
+            settings.extend(f.env_args.iter().map(|a| format!("env.{a}")));
+        }
+        settings.retain(|s| !text::PLACEHOLDERS.contains(&s.as_str()));
         for name in text::placeholders(&page.text) {
-            if !known.iter().any(|k| k == name) {
-                let refs: Vec<&str> = known.iter().map(String::as_str).collect();
+            let known = text::PLACEHOLDERS.contains(&name) || settings.iter().any(|k| k == name);
+            if !known && !text::is_state_value(name) {
+                let mut refs: Vec<&str> = text::PLACEHOLDERS.to_vec();
+                refs.extend(settings.iter().map(String::as_str));
                 problems.push(Problem::new(
                     root.key("page").index(i).key("text"),
                     format!(
-                        "unknown placeholder `{{{name}}}`{}; known: {} (write `{{{{` for a literal brace)",
+                        "unknown placeholder `{{{name}}}`{}; a page can show {}, V(STATE){}{} (write `{{{{` for a literal brace)",
                         params::did_you_mean(name, &refs),
-                        refs.join(", ")
+                        text::PLACEHOLDERS.join(", "),
+                        if settings.is_empty() { "" } else { ", and this page's settings: " },
+                        settings.join(", ")
                     ),
                 ));
             }
@@ -102,6 +117,11 @@ struct Facts {
     n_actions: usize,
     has_agent: bool,
     has_planner: bool,
+    /// The agent could not be made (already reported): its settings are unknown, so names
+    /// that might be its hyperparameters are not reported again.
+    agent_failed: bool,
+    /// The most an episode can return: step limit × the largest |reward| (when both are known).
+    max_return: Option<f64>,
 }
 
 fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> Option<Facts> {
@@ -142,6 +162,11 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
         n_actions: info.n_actions,
         has_agent: setup.agent.is_some(),
         has_planner: setup.planner.is_some(),
+        agent_failed: false,
+        max_return: env
+            .max_episode_steps()
+            .zip(info.max_abs_reward)
+            .map(|(steps, r)| steps as f64 * r),
     };
 
     if setup.agent.is_some() && setup.planner.is_some() {
@@ -190,6 +215,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
                         _ => apath.key("kind"),
                     };
                     problems.push(Problem::new(field, err.to_string()));
+                    facts.agent_failed = true;
                 }
             },
         }
@@ -197,7 +223,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
 
     if let Some(planner) = &setup.planner {
         let ppath = path.key("planner");
-        if !PLANNER_METHODS.contains(&planner.method.as_str()) {
+        if planning::Method::parse(&planner.method).is_none() {
             problems.push(Problem::new(
                 ppath.key("method"),
                 format!(
@@ -223,7 +249,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
             ));
         }
         if let Some(policy) = &planner.policy {
-            if planner.method != "policy-evaluation" {
+            if planning::Method::parse(&planner.method) != Some(planning::Method::PolicyEvaluation) {
                 problems.push(Problem::new(
                     ppath.key("policy"),
                     format!(
@@ -231,7 +257,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
                         planner.method
                     ),
                 ));
-            } else if !EVALUATED_POLICIES.contains(&policy.as_str()) {
+            } else if planning::Policy::parse(policy).is_none() {
                 problems.push(Problem::new(
                     ppath.key("policy"),
                     format!(
@@ -330,6 +356,8 @@ fn check_editable(setup: &Setup, path: &FieldPath, facts: &Facts, problems: &mut
             Some((0.0, 1.0))
         } else if facts.has_planner && name == "theta" {
             Some((f64::MIN_POSITIVE, 1.0))
+        } else if facts.agent_failed {
+            continue;
         } else {
             let mut names: Vec<&str> = facts.params.iter().map(|s| s.name).collect();
             if facts.has_planner {
@@ -421,6 +449,18 @@ fn check_challenge(
                 problems.push(Problem::new(
                     gpath.key("threshold"),
                     format!("threshold must be {accepted}, got `{threshold}`"),
+                ));
+            }
+            if metric != "success_rate"
+                && let Some(most) = facts.and_then(|f| f.max_return)
+                && *threshold > most
+            {
+                problems.push(Problem::new(
+                    gpath.key("threshold"),
+                    format!(
+                        "threshold {threshold} cannot be reached: an episode of `{}` returns at most {most}",
+                        lesson.challenge_setup().env
+                    ),
                 ));
             }
             if let Some(n) = eval_episodes
@@ -626,4 +666,235 @@ pub fn without_keys<'a>(text: &str, paths: impl Iterator<Item = &'a FieldPath>) 
         }
     }
     toml::to_string(&root).ok()
+}
+
+#[cfg(test)]
+mod tests {
+    /// The problems of a lesson made of a header, `body` and one page.
+    fn problems(body: &str) -> Vec<String> {
+        let text = format!(
+            "id = \"t\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n{body}\n[[page]]\ntitle = \"p\"\ntext = \"t\"\n"
+        );
+        match super::super::parse("t.toml", &text) {
+            Ok(_) => Vec::new(),
+            Err(found) => found.iter().map(|p| p.to_string()).collect(),
+        }
+    }
+
+    fn assert_one(body: &str, expected: &str) {
+        let found = problems(body);
+        assert!(
+            found.iter().any(|p| p.contains(expected)),
+            "expected {expected:?} in {found:#?}"
+        );
+    }
+
+    /// The key table that finds every typo must know every field of the model: a lesson
+    /// with every optional field set, written out, has no unknown keys.
+    #[test]
+    fn the_key_table_matches_the_model() {
+        use super::super::model::*;
+        let setup = Setup {
+            env: "GridWorld-4x3".into(),
+            env_args: [("noise".to_string(), toml::Value::Float(0.1))].into(),
+            agent: Some(AgentSetup {
+                kind: "q-learning".into(),
+                settings: [("alpha".to_string(), toml::Value::Float(0.5))].into(),
+            }),
+            planner: Some(PlannerSetup {
+                method: "policy-evaluation".into(),
+                gamma: 0.9,
+                theta: Some(1e-6),
+                policy: Some("uniform".into()),
+            }),
+            editable: vec![Editable {
+                name: "alpha".into(),
+                min: Some(0.1),
+                max: Some(0.9),
+            }],
+            seed: 3,
+        };
+        let goals = [
+            Goal::Evaluate {
+                metric: "mean_return".into(),
+                threshold: 1.0,
+                eval_episodes: Some(10),
+                max_train_episodes: Some(10),
+            },
+            Goal::Answer {
+                answer: 0.6,
+                tolerance: 0.01,
+            },
+            Goal::Policy {
+                parts: vec![PolicyPart {
+                    description: "d".into(),
+                    state: 1,
+                    action: 2,
+                }],
+            },
+        ];
+        for goal in goals {
+            let lesson = Lesson {
+                id: "full".into(),
+                title: "t".into(),
+                summary: "s".into(),
+                order: 1,
+                setup: setup.clone(),
+                pages: vec![Page {
+                    title: "p".into(),
+                    text: "t".into(),
+                    setup: Some(setup.clone()),
+                }],
+                challenge: Some(Challenge {
+                    description: "d".into(),
+                    goal,
+                    hints: vec!["h".into()],
+                    solution: "s".into(),
+                }),
+            };
+            let text = toml::to_string(&lesson).unwrap();
+            assert_eq!(super::unknown_keys(&text), Vec::new(), "{text}");
+            assert_eq!(toml::from_str::<Lesson>(&text).unwrap(), lesson);
+        }
+    }
+
+    #[test]
+    fn a_valid_setup_has_no_problems() {
+        let body = "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.noise\", min = 0.0, max = 0.5 }, { name = \"gamma\" }]\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n";
+        assert_eq!(problems(body), Vec::<String>::new());
+    }
+
+    #[test]
+    fn environments_and_their_arguments_are_checked() {
+        assert_one(
+            "[setup]\nenv = \"FrozenLak-v1\"\n",
+            "t.toml:6: setup.env: unknown environment `FrozenLak-v1`",
+        );
+        assert_one(
+            "[setup]\nenv = \"FrozenLake-v1\"\nenv_args = { slippery = true }\n",
+            "t.toml:7: setup.env_args.slippery:",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.noise\", min = 0.0, max = 1.5 }]\n",
+            "t.toml:7: setup.editable[1].max:",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.nois\" }]\n",
+            "setup.editable[1].name: `GridWorld-4x3` has no argument `nois` (did you mean `noise`?)",
+        );
+    }
+
+    #[test]
+    fn planners_are_checked() {
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.planner]\nmethod = \"value-iteraton\"\ngamma = 1.0\n",
+            "setup.planner.method: unknown planner method `value-iteraton` (did you mean `value-iteration`?)",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.5\n",
+            "t.toml:9: setup.planner.gamma: gamma must be a number in [0, 1], got `1.5`",
+        );
+        assert_one(
+            "[setup]\nenv = \"CartPole-v1\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\n",
+            "setup.env: a planner needs a transition table",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\npolicy = \"uniform\"\n",
+            "setup.planner.policy: `policy` is only for method = \"policy-evaluation\"",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.agent]\nkind = \"random\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\n",
+            "not both",
+        );
+    }
+
+    #[test]
+    fn agents_and_editable_settings_are_checked() {
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-lerning\"\n",
+            "t.toml:8: setup.agent.kind: unknown agent `q-lerning` (did you mean `q-learning`?)",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-learning\"\nsettings = { epsilon_schedule = \"sometimes\" }\n",
+            "setup.agent.settings.epsilon_schedule: epsilon_schedule must be one of: constant",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\neditable = [{ name = \"alpha\", min = 0.5, max = 0.1 }]\n[setup.agent]\nkind = \"q-learning\"\n",
+            "setup.editable[1].min: min (0.5) is above max (0.1)",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\neditable = [{ name = \"epsilon_schedule\", min = 0.0 }]\n[setup.agent]\nkind = \"q-learning\"\n",
+            "so it takes no min/max",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\neditable = [{ name = \"theta\" }]\n[setup.agent]\nkind = \"q-learning\"\n",
+            "setup.editable[1].name: `theta` is not a setting of this setup",
+        );
+    }
+
+    #[test]
+    fn challenges_are_checked() {
+        let setup = "[setup]\nenv = \"CartPole-v1\"\n[setup.agent]\nkind = \"random\"\n";
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"mean_return\"\nthreshold = 600\n"
+            ),
+            "challenge.goal.threshold: threshold 600 cannot be reached: an episode of `CartPole-v1` returns at most 500",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"succes_rate\"\nthreshold = 0.5\n"
+            ),
+            "unknown metric `succes_rate` (did you mean `success_rate`?)",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"success_rate\"\nthreshold = 70\n"
+            ),
+            "threshold must be a fraction in [0, 1], got `70`",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"answer\"\nanswer = 0.6\ntolerance = -1\n"
+            ),
+            "challenge.goal.tolerance: must be a number ≥ 0",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evalute\"\n"
+            ),
+            "(did you mean `evaluate`?)",
+        );
+        let grid =
+            "[setup]\nenv = \"GridWorld-4x3\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n";
+        assert_one(
+            &format!(
+                "{grid}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"policy\"\nparts = [{{ description = \"x\", state = 12, action = 4 }}]\n"
+            ),
+            "challenge.goal.parts[1].state: state 12 is out of range: the environment has states 0..12",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"policy\"\nparts = [{{ description = \"x\", state = 0, action = 0 }}]\n"
+            ),
+            "a `policy` challenge checks a planner's policy",
+        );
+    }
+
+    #[test]
+    fn placeholders_must_be_known_on_their_page() {
+        let found = problems("[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"random\"\n");
+        assert!(found.is_empty(), "{found:?}");
+        let text = "id = \"t\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-learning\"\n[[page]]\ntitle = \"p\"\ntext = \"\"\"\nα = {alpha}, decay {epsilon_decay}\n{env.max_episode_steps} {V(3)}\nbatch {batch_size}\"\"\"\n";
+        let found: Vec<String> = super::super::parse("t.toml", text)
+            .unwrap_err()
+            .iter()
+            .map(|p| p.to_string())
+            .collect();
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!(
+            found[0].starts_with("t.toml:14: page[1].text: unknown placeholder `{batch_size}`"),
+            "{found:?}"
+        );
+    }
 }

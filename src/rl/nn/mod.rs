@@ -12,6 +12,7 @@
 //! CartPole Q-network; and transposes become strides, so no transposed copies (and none of
 //! nalgebra issue #1616's out-of-bounds writes with strided transposed views) are involved.
 
+pub mod actor_critic;
 pub mod gemm;
 pub mod init;
 pub mod linear;
