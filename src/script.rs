@@ -243,6 +243,7 @@ const METRICS: &[&str] = &[
     "eval_success_rate",
     "sweeps",
     "delta",
+    "challenge_passed",
 ];
 
 /// Runs a script; the output (snapshots, metrics) goes to `out`.
@@ -295,7 +296,12 @@ impl Script {
     }
 
     fn metric(&self, name: &str) -> Option<f64> {
-        self.app.lesson.as_ref().and_then(|l| l.snapshot.metric(name))
+        let lesson = self.app.lesson.as_ref()?;
+        match name {
+            "challenge_passed" => Some(f64::from(u8::from(lesson.challenge.passed))),
+            "page" => Some(lesson.page as f64 + 1.0),
+            _ => lesson.snapshot.metric(name),
+        }
     }
 
     /// Runs one step.

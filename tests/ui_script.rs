@@ -56,3 +56,16 @@ fn a_malformed_line_exits_2_listing_the_commands() {
     let out = script("taxi.script", &["--size", "80by24"]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn the_lessons_challenges_pass_as_their_hints_say() {
+    for name in ["taxi-challenge.script", "frozen-lake-challenge.script"] {
+        let out = script(name, &[]);
+        assert!(
+            out.status.success(),
+            "{name}: stdout:\n{}\nstderr:\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}

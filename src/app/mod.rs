@@ -467,6 +467,9 @@ impl App {
                             "passed! {metric} = {shown} ≥ {threshold}. {}",
                             challenge.solution
                         ));
+                        lesson.message = Some(format!(
+                            "challenge passed! {metric} = {shown} ≥ {threshold} (c shows the solution)"
+                        ));
                         if !lesson.challenge.passed {
                             lesson.challenge.passed = true;
                             self.progress.challenge_passed(&lesson.lesson.id, score);
@@ -475,6 +478,7 @@ impl App {
                         lesson.challenge.message = Some(format!(
                             "not yet: {metric} = {shown}, the goal is ≥ {threshold}. Train more or change a setting."
                         ));
+                        lesson.message = lesson.challenge.message.clone();
                     }
                 }
             }

@@ -14,10 +14,16 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let Some(lesson) = app.lesson.as_ref() else {
         return;
     };
-    let [header, body, status, keys] = Layout::vertical([
+    // A message gets a line of its own when it does not fit beside the status.
+    let (status_text, message) = status_parts(lesson, th);
+    let own_line = message
+        .as_ref()
+        .is_some_and(|m| status_text.chars().count() + 3 + m.chars().count() > area.width as usize);
+    let [header, body, status, message_area, keys] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Min(10),
         Constraint::Length(1),
+        Constraint::Length(u16::from(own_line)),
         Constraint::Length(1),
     ])
     .areas(area);
@@ -26,7 +32,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let [text, right] = Layout::horizontal([Constraint::Length(text_w), Constraint::Min(40)]).areas(body);
     render_text(frame, text, app, lesson, th);
     render_right(frame, right, app, lesson, th);
-    render_status(frame, status, lesson, th);
+    render_status(frame, status, message_area, lesson, th);
     render_keys(frame, keys, lesson, th);
 }
 
@@ -222,14 +228,15 @@ fn render_params(
     frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
 }
 
-fn render_status(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) {
+/// The status line's text and the message to show with it.
+fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
     let snap = &lesson.snapshot;
     let state = match &snap.status {
-        Status::Running => Span::styled(format!("{} running", th.running()), th.good()),
-        Status::Paused => Span::styled(format!("{} paused", th.paused()), th.warn()),
-        Status::Converged => Span::styled(format!("{} converged", th.done_mark()), th.good()),
-        Status::Diverged(_) => Span::styled("! diverged", th.bad()),
-        Status::Failed(_) => Span::styled("! error", th.bad()),
+        Status::Running => format!("{} running", th.running()),
+        Status::Paused => format!("{} paused", th.paused()),
+        Status::Converged => format!("{} converged", th.done_mark()),
+        Status::Diverged(_) => "! diverged".to_string(),
+        Status::Failed(_) => "! error".to_string(),
     };
     let speed = match lesson.speed {
         Speed::Full => "full".to_string(),
@@ -255,15 +262,31 @@ fn render_status(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme
     };
     parts.push(format!("speed {speed}"));
     parts.push(format!("seed {}", snap.seed));
-    let mut spans = vec![state, Span::raw(" ")];
-    spans.push(Span::raw(th.text(&parts.join(" · "))));
+    let text = format!("{state} {}", th.text(&parts.join(" · ")));
     let message = match &snap.status {
         Status::Diverged(why) | Status::Failed(why) => Some(why.clone()),
         _ => lesson.message.clone(),
     };
-    if let Some(m) = message {
-        spans.push(Span::styled(" │ ".to_string(), th.dim()));
-        spans.push(Span::styled(th.text(&m), th.accent()));
+    (text, message.map(|m| th.text(&m)))
+}
+
+fn render_status(frame: &mut Frame, area: Rect, message_area: Rect, lesson: &LessonState, th: &Theme) {
+    let (text, message) = status_parts(lesson, th);
+    let style = match &lesson.snapshot.status {
+        Status::Running | Status::Converged => th.good(),
+        Status::Paused => th.plain(),
+        Status::Diverged(_) | Status::Failed(_) => th.bad(),
+    };
+    let mut spans = vec![Span::styled(text, style)];
+    match message {
+        Some(m) if message_area.height > 0 => {
+            frame.render_widget(Paragraph::new(Line::styled(m, th.accent())), message_area);
+        }
+        Some(m) => {
+            spans.push(Span::styled(" │ ".to_string(), th.dim()));
+            spans.push(Span::styled(m, th.accent()));
+        }
+        None => {}
     }
     frame.render_widget(Paragraph::new(Line::from(spans)), area);
 }
@@ -297,6 +320,11 @@ fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) 
     frame.render_widget(Paragraph::new(keys_line(&refs, th)), area);
 }
 
+fn is_bullet(line: &str) -> bool {
+    let t = line.trim_start();
+    t.starts_with("• ") || t.starts_with("- ") || t.starts_with("* ")
+}
+
 /// Joins a page's hard-wrapped lines into paragraphs (blank lines separate them) so the
 /// pane wraps them to its own width; indented lines (formulas, tables) stay as written.
 pub(super) fn reflow(text: &str) -> Vec<String> {
@@ -312,9 +340,17 @@ pub(super) fn reflow(text: &str) -> Vec<String> {
         if line.trim().is_empty() {
             flush(&mut paragraph, &mut out);
             out.push(String::new());
+        } else if (line.starts_with(' ') || line.starts_with('\t'))
+            && paragraph.first().is_some_and(|first| is_bullet(first))
+        {
+            // An indented continuation of a bulleted item joins it.
+            paragraph.push(line.trim());
         } else if line.starts_with(' ') || line.starts_with('\t') {
             flush(&mut paragraph, &mut out);
             out.push(line.to_string());
+        } else if is_bullet(line) {
+            flush(&mut paragraph, &mut out);
+            paragraph.push(line.trim_end());
         } else {
             paragraph.push(line.trim_end());
         }
@@ -338,7 +374,10 @@ mod tests {
 
     #[test]
     fn reflows_paragraphs_and_keeps_indented_lines() {
-        let text = "one\ntwo\n\n  Q(s,a) ← r\nthree";
-        assert_eq!(reflow(text), vec!["one two", "", "  Q(s,a) ← r", "three"]);
+        let text = "one\ntwo\n\n  Q(s,a) ← r\nthree\n• a\n  b\n• c";
+        assert_eq!(
+            reflow(text),
+            vec!["one two", "", "  Q(s,a) ← r", "three", "• a b", "• c"]
+        );
     }
 }
