@@ -224,7 +224,7 @@ fn render_chart(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
         let mut d = Dataset::default()
             .marker(Marker::Braille)
             .graph_type(GraphType::Line)
-            .style(style(Color::Yellow))
+            .style(style(Color::Red))
             .data(m);
         if i == 0 {
             d = d.name("edit");

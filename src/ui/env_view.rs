@@ -261,7 +261,7 @@ fn render_cartpole(frame: &mut Frame, area: Rect, c: &CartPoleFrame, th: &Theme)
         let cart_h = 0.25;
         let pole = 1.0;
         let (x, theta) = (c.x, c.theta);
-        let pole_color = if th.color { Color::Yellow } else { Color::Reset };
+        let pole_color = if th.color { Color::Red } else { Color::Reset };
         let canvas = Canvas::default()
             .marker(Marker::Braille)
             .x_bounds([x_lo, x_hi])
