@@ -243,11 +243,31 @@ fn walk_through(w: u16, h: u16) {
 
 fn play_on_its_own() {
     let tmux = Tmux::start("play", 80, 24);
-    tmux.type_text(&format!("{} play Taxi-v3", bin()));
+    tmux.type_text(&format!("NO_COLOR=1 {} play Taxi-v3", bin()));
     tmux.keys(&["Enter"]);
     tmux.wait_for("play mode", |s| {
         s.contains("you are the agent") && s.contains("Pickup")
     });
+    // NO_COLOR: bold and reverse only, never a colour.
+    let styled =
+        String::from_utf8_lossy(&tmux.run(&["capture-pane", "-e", "-p", "-t", "t"]).stdout).to_string();
+    for code in styled
+        .split("\x1b[")
+        .skip(1)
+        .filter_map(|rest| rest.split_once('m').map(|(c, _)| c))
+    {
+        for part in code.split(';') {
+            let n: u32 = part.parse().unwrap_or(0);
+            assert!(
+                !((30..=37).contains(&n)
+                    || (40..=47).contains(&n)
+                    || (90..=107).contains(&n)
+                    || n == 38
+                    || n == 48),
+                "NO_COLOR, yet a colour code `{code}`"
+            );
+        }
+    }
     tmux.keys(&["Up", "Up", "Right", "d"]);
     tmux.wait_for("four moves and a penalty", |s| {
         s.contains("steps 4") && s.contains("penalties 1")
