@@ -38,7 +38,7 @@ fn title(snap: &Snapshot) -> String {
 pub(super) fn preferred_height(snap: &Snapshot, width: u16) -> u16 {
     let n_actions = snap.action_names.len().max(1);
     let body = match (&snap.frame, &snap.view.q_table, &snap.planner) {
-        (Some(EnvFrame::Grid(g)), Some(_), _) if width as usize >= g.ncol * 17 + 2 => g.nrow * 3 + 2,
+        (Some(EnvFrame::Grid(g)), Some(_), _) if width as usize >= g.ncol * 19 => g.nrow * 3 + 2,
         (Some(EnvFrame::Grid(g)), _, Some(_)) | (Some(EnvFrame::Grid(g)), Some(_), _) => g.nrow + 2,
         (Some(EnvFrame::Taxi(_)), _, _) => n_actions + 3,
         _ => n_actions + 2,
@@ -134,7 +134,7 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
                 .map(|s| q(s).iter().copied().fold(f64::NEG_INFINITY, f64::max))
                 .collect();
             let policy: Vec<Vec<usize>> = (0..g.nrow * g.ncol).map(|s| argmax_all(q(s))).collect();
-            let four = width as usize >= g.ncol * 17 && height as usize > g.nrow * 3;
+            let four = width as usize >= g.ncol * 19 && height as usize > g.nrow * 3;
             if four {
                 out.extend(four_value_grid(
                     g.nrow, g.ncol, table, &g.cells, &read, written, th,
@@ -374,24 +374,41 @@ fn four_value_grid(
     written: Option<usize>,
     th: &Theme,
 ) -> Vec<Line<'static>> {
+    let blocked = |s: usize| {
+        matches!(
+            cells.get(s),
+            Some(Cell::Wall | Cell::Hole | Cell::Goal | Cell::Terminal(_))
+        )
+    };
+    let best = |s: usize| {
+        table[s * 4..s * 4 + 4]
+            .iter()
+            .copied()
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let (lo, hi) = (0..nrow * ncol)
+        .filter(|&s| !blocked(s))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+            (lo.min(best(s)), hi.max(best(s)))
+        });
     let mut lines = Vec::new();
     for r in 0..nrow {
         let mut rows: [Vec<Span<'static>>; 3] = [Vec::new(), Vec::new(), Vec::new()];
         for c in 0..ncol {
             let s = r * ncol + c;
             let q = &table[s * 4..s * 4 + 4];
-            let mut style = Style::new();
+            let mut style = if blocked(s) {
+                Style::new()
+            } else {
+                th.ramp(if hi > lo { (best(s) - lo) / (hi - lo) } else { 0.5 })
+            };
             if read.contains(&s) {
                 style = style.add_modifier(Modifier::UNDERLINED);
             }
             if Some(s) == written {
                 style = style.add_modifier(Modifier::BOLD | Modifier::REVERSED);
             }
-            let blocked = matches!(
-                cells.get(s),
-                Some(Cell::Wall | Cell::Hole | Cell::Goal | Cell::Terminal(_))
-            );
-            if blocked {
+            if blocked(s) {
                 let label = match cells.get(s) {
                     Some(Cell::Wall) => "#".to_string(),
                     Some(Cell::Hole) => "O".to_string(),
@@ -399,18 +416,18 @@ fn four_value_grid(
                     Some(Cell::Terminal(x)) => crate::app::params::format_number(*x),
                     _ => String::new(),
                 };
-                rows[0].push(Span::styled(format!("{:17}", ""), style));
-                rows[1].push(Span::styled(format!("{label:^17}"), style));
-                rows[2].push(Span::styled(format!("{:17}", ""), style));
+                rows[0].push(Span::styled(format!("{:19}", ""), style));
+                rows[1].push(Span::styled(format!("{label:^19}"), style));
+                rows[2].push(Span::styled(format!("{:19}", ""), style));
                 continue;
             }
             let a = arrows(&argmax_all(q), 4, th, 3);
-            rows[0].push(Span::styled(format!("{:^17}", short(q[3], 5)), style));
+            rows[0].push(Span::styled(format!("{:^19}", short(q[3], 5)), style));
             rows[1].push(Span::styled(
-                format!("{:>5} {a:^5} {:<5}", short(q[0], 5), short(q[2], 5)),
+                format!(" {:>5} {a:^5} {:<5} ", short(q[0], 5), short(q[2], 5)),
                 style,
             ));
-            rows[2].push(Span::styled(format!("{:^17}", short(q[1], 5)), style));
+            rows[2].push(Span::styled(format!("{:^19}", short(q[1], 5)), style));
         }
         for row in rows {
             lines.push(Line::from(row));

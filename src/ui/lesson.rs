@@ -97,12 +97,27 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
     } else {
         params_h + chart_h
     };
+    // The environment beside the agent's view.
+    let env_w = snap
+        .frame
+        .as_ref()
+        .map_or(20, |f| env_view::preferred_size(f).0)
+        .clamp(16, area.width / 2);
+    // CartPole's drawing gains from width; its agent view (two bars) needs little.
+    let env_w = if matches!(snap.frame, Some(crate::rl::env::Frame::CartPole(_))) {
+        (area.width * 3 / 5).max(env_w)
+    } else {
+        env_w
+    };
     // Large screens: the views take the height they need and the charts get the rest.
     let wanted_top = snap
         .frame
         .as_ref()
         .map_or(8, |f| env_view::preferred_size(f).1)
-        .max(agent_view::preferred_height(snap, area.width.saturating_sub(24)));
+        .max(agent_view::preferred_height(
+            snap,
+            area.width.saturating_sub(env_w + 2),
+        ));
     let top_h = if small {
         area.height.saturating_sub(bottom_h).max(6)
     } else {
@@ -110,18 +125,6 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
     };
     let [top, bottom] = Layout::vertical([Constraint::Length(top_h), Constraint::Min(3)]).areas(area);
 
-    // The environment beside the agent's view.
-    let env_w = snap
-        .frame
-        .as_ref()
-        .map_or(20, |f| env_view::preferred_size(f).0)
-        .clamp(16, top.width / 2);
-    // CartPole's drawing gains from width; its agent view (two bars) needs little.
-    let env_w = if matches!(snap.frame, Some(crate::rl::env::Frame::CartPole(_))) {
-        (top.width * 3 / 5).max(env_w)
-    } else {
-        env_w
-    };
     let [env_area, agent_area] =
         Layout::horizontal([Constraint::Length(env_w), Constraint::Min(20)]).areas(top);
     match &snap.frame {
@@ -260,7 +263,7 @@ fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
         }
         v
     };
-    parts.push(format!("speed {speed}"));
+    parts.push(speed);
     parts.push(format!("seed {}", snap.seed));
     let text = format!("{state} {}", th.text(&parts.join(" · ")));
     let message = match &snap.status {
