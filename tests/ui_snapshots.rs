@@ -103,6 +103,7 @@ fn frozen_lake_q_table_and_params() {
     let mut app = app();
     app.open_lesson_id("frozen-lake").unwrap();
     app.command(Command::Train(Budget::Episodes(300)));
+    insta::assert_snapshot!("frozen_lake_four_q_values_160x48", screen(&app, 160, 48));
     press(&mut app, &["tab", "right"]);
     snap_both("frozen_lake_q_table", &app);
     app.ascii = true;
