@@ -6,9 +6,37 @@
 use crate::app::{App, Key};
 use crate::commands::Failure;
 use crate::train::worker::FRAME;
+use ratatui::crossterm::cursor::Show;
 use ratatui::crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
+use ratatui::crossterm::execute;
+use ratatui::crossterm::terminal::{
+    EnterAlternateScreen, LeaveAlternateScreen, disable_raw_mode, enable_raw_mode,
+};
 use std::io::IsTerminal;
 use std::time::Instant;
+
+/// Raw mode and the alternate screen, with a panic hook that restores the terminal before
+/// a panic of the UI prints. The training thread's panics are caught there and shown on
+/// screen (the terminal stays the tutor's).
+fn init() -> std::io::Result<ratatui::DefaultTerminal> {
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        if std::thread::current().name() == Some(crate::train::worker::THREAD_NAME) {
+            return;
+        }
+        restore();
+        previous(info);
+    }));
+    enable_raw_mode()?;
+    execute!(std::io::stdout(), EnterAlternateScreen)?;
+    ratatui::Terminal::new(ratatui::backend::CrosstermBackend::new(std::io::stdout()))
+}
+
+/// Raw mode off, the alternate screen left, the cursor shown. Safe to call more than once.
+pub fn restore() {
+    let _ = disable_raw_mode();
+    let _ = execute!(std::io::stdout(), LeaveAlternateScreen, Show);
+}
 
 /// Converts a crossterm key to the app's own key type.
 pub fn convert_key(key: KeyEvent) -> Option<Key> {
@@ -91,11 +119,12 @@ pub fn build_app(lessons: Vec<crate::lesson::Lesson>, ascii: bool, start: &Start
 /// Runs the tutor in the terminal until the student quits.
 pub fn run(mut app: App) -> Result<(), Failure> {
     require_terminal()?;
-    // try_init installs a panic hook that restores the terminal before the panic prints.
-    let mut terminal =
-        ratatui::try_init().map_err(|e| Failure::Failed(format!("could not set up the terminal: {e}")))?;
+    let mut terminal = init().map_err(|e| {
+        restore();
+        Failure::Failed(format!("could not set up the terminal: {e}"))
+    })?;
     let result = event_loop(&mut terminal, &mut app);
-    ratatui::restore();
+    restore();
     result.map_err(|e| Failure::Failed(format!("terminal error: {e}")))
 }
 

@@ -13,7 +13,7 @@ use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
 use crate::lesson::{Goal, Lesson, Setup};
 use crate::train::SessionConfig;
 use crate::train::worker::{
-    Command, InlineTrainer, PlannerConfig, RunSpec, Snapshot, Speed, ThreadTrainer, Trainer,
+    Command, InlineTrainer, PlannerConfig, RunSpec, Snapshot, Speed, Status, ThreadTrainer, Trainer,
 };
 use params::PanelRow;
 use play::PlayState;
@@ -389,7 +389,13 @@ impl App {
             return false;
         };
         lesson.trainer.tick();
-        let fresh = lesson.poll();
+        let mut fresh = lesson.poll();
+        if let Some(why) = lesson.trainer.failure() {
+            lesson.snapshot.status = Status::Failed(format!(
+                "training stopped by a bug: {why}. Press q and open the lesson again; please report this"
+            ));
+            fresh = true;
+        }
         if fresh {
             self.after_snapshot();
         }

@@ -907,6 +907,10 @@ pub trait Trainer {
     fn send(&mut self, command: Command);
     /// The newest snapshot, if there is one the caller has not had yet.
     fn latest(&mut self) -> Option<Snapshot>;
+    /// The training stopped because of a bug (a panic in the engine): why, once.
+    fn failure(&mut self) -> Option<String> {
+        None
+    }
     /// Virtual time: advance one frame (the inline driver trains a frame's worth when
     /// running; the thread driver ignores it, its worker keeps real time).
     fn tick(&mut self) {}
@@ -933,11 +937,16 @@ impl<T> SlotSender<T> {
     }
 }
 
+/// The worker thread's name (the terminal's panic hook tells its panics from the UI's).
+pub const THREAD_NAME: &str = "rltutor-trainer";
+
 /// Training on a worker thread.
 pub struct ThreadTrainer {
     commands: Sender<Command>,
     slot: Arc<Slot<Snapshot>>,
     handle: Option<JoinHandle<()>>,
+    /// Set if the worker panicked (a bug): its message, reported once.
+    failure: Arc<Mutex<Option<String>>>,
 }
 
 impl ThreadTrainer {
@@ -949,14 +958,28 @@ impl ThreadTrainer {
         let out = SlotSender {
             slot: Arc::clone(&slot),
         };
+        let failure = Arc::new(Mutex::new(None));
+        let failed = Arc::clone(&failure);
         let handle = std::thread::Builder::new()
-            .name("rltutor-trainer".to_string())
-            .spawn(move || worker_loop(Runner::new(spec), rx, out))
+            .name(THREAD_NAME.to_string())
+            .spawn(move || {
+                // A panic here is a bug in the engine; the UI says so instead of dying.
+                let run = std::panic::AssertUnwindSafe(|| worker_loop(Runner::new(spec), rx, out));
+                if let Err(payload) = std::panic::catch_unwind(run) {
+                    let message = payload
+                        .downcast_ref::<&str>()
+                        .map(|s| s.to_string())
+                        .or_else(|| payload.downcast_ref::<String>().cloned())
+                        .unwrap_or_else(|| "unknown panic".to_string());
+                    *failed.lock().unwrap_or_else(|e| e.into_inner()) = Some(message);
+                }
+            })
             .expect("spawn the training thread");
         Self {
             commands,
             slot,
             handle: Some(handle),
+            failure,
         }
     }
 }
@@ -969,6 +992,10 @@ impl Trainer for ThreadTrainer {
 
     fn latest(&mut self) -> Option<Snapshot> {
         self.slot.value.lock().unwrap_or_else(|e| e.into_inner()).take()
+    }
+
+    fn failure(&mut self) -> Option<String> {
+        self.failure.lock().unwrap_or_else(|e| e.into_inner()).take()
     }
 }
 
