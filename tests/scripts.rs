@@ -449,7 +449,10 @@ fn size_and_out_shape_the_snapshots() {
     let text = stdout(&out);
     assert!(text.starts_with("--- snapshot menu ---\n"), "{text}");
     assert!(text.contains("--- end snapshot menu ---\n"), "{text}");
-    assert!(text.ends_with("\"sweeps\":null,\"delta\":null}\n"), "{text}");
+    assert!(
+        text.ends_with("\"sweeps\":null,\"delta\":null,\"challenge_passed\":null}\n"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -13,7 +13,7 @@ use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
 use crate::lesson::{Goal, Lesson, Setup};
 use crate::train::SessionConfig;
 use crate::train::worker::{
-    Command, InlineTrainer, PlannerConfig, RunSpec, Snapshot, Speed, ThreadTrainer, Trainer,
+    Command, InlineTrainer, PlannerConfig, RunSpec, Snapshot, Speed, Status, ThreadTrainer, Trainer,
 };
 use params::PanelRow;
 use play::PlayState;
@@ -389,7 +389,13 @@ impl App {
             return false;
         };
         lesson.trainer.tick();
-        let fresh = lesson.poll();
+        let mut fresh = lesson.poll();
+        if let Some(why) = lesson.trainer.failure() {
+            lesson.snapshot.status = Status::Failed(format!(
+                "training stopped by a bug: {why}. Press q and open the lesson again; please report this"
+            ));
+            fresh = true;
+        }
         if fresh {
             self.after_snapshot();
         }
@@ -467,6 +473,9 @@ impl App {
                             "passed! {metric} = {shown} ≥ {threshold}. {}",
                             challenge.solution
                         ));
+                        lesson.message = Some(format!(
+                            "challenge passed! {metric} = {shown} ≥ {threshold} (c shows the solution)"
+                        ));
                         if !lesson.challenge.passed {
                             lesson.challenge.passed = true;
                             self.progress.challenge_passed(&lesson.lesson.id, score);
@@ -475,6 +484,7 @@ impl App {
                         lesson.challenge.message = Some(format!(
                             "not yet: {metric} = {shown}, the goal is ≥ {threshold}. Train more or change a setting."
                         ));
+                        lesson.message = lesson.challenge.message.clone();
                     }
                 }
             }

@@ -21,6 +21,7 @@ pub const METRICS: &[&str] = &[
     "eval_success_rate",
     "sweeps",
     "delta",
+    "challenge_passed",
 ];
 
 /// A number as JSON: whole numbers without a fraction (`500`, not `500.0`), `null` when
@@ -315,9 +316,15 @@ impl<'a> Executor<'a> {
         Err(self.failed(what))
     }
 
-    /// A metric's value now, if it has one.
+    /// A metric's value now, if it has one: the lesson's `page` (1-based) and
+    /// `challenge_passed` (1 or 0), else what the training snapshot knows by that name.
     pub fn metric(&self, name: &str) -> Option<f64> {
-        self.app.lesson.as_ref().and_then(|l| l.snapshot.metric(name))
+        let lesson = self.app.lesson.as_ref()?;
+        match name {
+            "page" => Some(lesson.page as f64 + 1.0),
+            "challenge_passed" => Some(f64::from(u8::from(lesson.challenge.passed))),
+            _ => lesson.snapshot.metric(name),
+        }
     }
 
     fn expect_metric(&self, name: &str, op: Op, wanted: f64) -> Result<(), Stop> {
