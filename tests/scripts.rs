@@ -162,93 +162,79 @@ fn run_summary(args: &[&str]) -> serde_json::Value {
 
 #[test]
 fn a_script_reaches_the_numbers_of_rltutor_run() {
-    // Taxi, Q-learning, by episodes, with a seed and a live edit made in the panel.
-    let (_, out) = run_script_text(
-        "taxi-vs-run",
-        "lesson taxi\nkey pagedown\nkey pagedown\nkey pagedown\nkey pagedown\n\
-         seed 3\nset alpha 0.2\ntrain 1500 episodes\neval 100\nprint metrics\n",
-        &[],
-    );
-    assert!(out.status.success(), "{}", stderr(&out));
-    let script = &metrics_lines(&out)[0];
-    let run = run_summary(&[
-        "run",
-        "--env",
-        "Taxi-v3",
-        "--agent",
-        "q-learning",
-        "--seed",
-        "3",
-        "--set",
-        "alpha=0.2",
-        "--set",
-        "gamma=0.99",
-        "--set",
-        "epsilon=0.1",
-        "--episodes",
-        "1500",
-        "--eval-episodes",
-        "100",
-        "--json",
-    ]);
-    assert_same(&script["episodes"], &run["episodes"], "episodes");
-    assert_same(&script["steps"], &run["env_steps"], "steps");
-    assert_same(
-        &script["mean_return_100"],
-        &run["mean_return_100"],
-        "mean_return_100",
-    );
-    assert_same(
-        &script["eval_mean_return"],
-        &run["eval"]["mean_return"],
-        "eval_mean_return",
-    );
-    assert_same(
-        &script["eval_success_rate"],
-        &run["eval"]["success_rate"],
-        "eval_success_rate",
-    );
+    // Taxi, Q-learning, by episodes, with a seed and a live edit made in the panel; then
+    // FrozenLake (slippery, page 7) by steps. `run` gets the page's settings as --set.
+    let cases = [
+        (
+            "taxi",
+            5,
+            "seed 3\nset alpha 0.2\ntrain 1500 episodes\neval 100\n",
+            "3",
+            "alpha=0.2",
+            ["--episodes", "1500"],
+            "100",
+        ),
+        (
+            "frozen-lake",
+            7,
+            "train 20000 steps\neval 500\n",
+            "0",
+            "",
+            ["--steps", "20000"],
+            "500",
+        ),
+    ];
+    for (id, page, commands, seed, edit, budget, eval) in cases {
+        let lesson = rltutor::lesson::builtin()
+            .into_iter()
+            .find(|l| l.id == id)
+            .expect("a built-in lesson");
+        let setup = lesson.setup_at(page - 1).clone();
+        let agent = setup.agent.as_ref().expect("an agent page").kind.clone();
+        let mut text = format!("lesson {id}\n");
+        text.push_str(&"key right\n".repeat(page - 1));
+        text.push_str(&format!(
+            "expect screen \"Page {page}/\"\n{commands}print metrics\n"
+        ));
+        let (_, out) = run_script_text(id, &text, &[]);
+        assert!(out.status.success(), "{id}: {}", stderr(&out));
+        let script = &metrics_lines(&out)[0];
 
-    // FrozenLake (slippery, from page 7), by steps.
-    let mut text = String::from("lesson frozen-lake\n");
-    text.push_str(&"key right\n".repeat(6));
-    text.push_str("expect screen \"Page 7/9\"\ntrain 20000 steps\neval 500\nprint metrics\n");
-    let (_, out) = run_script_text("frozen-lake-steps", &text, &[]);
-    assert!(out.status.success(), "{}", stderr(&out));
-    let script = &metrics_lines(&out)[0];
-    let run = run_summary(&[
-        "run",
-        "--env",
-        "FrozenLake-v1",
-        "--env-arg",
-        "is_slippery=true",
-        "--agent",
-        "q-learning",
-        "--set",
-        "alpha=0.1",
-        "--set",
-        "gamma=0.99",
-        "--set",
-        "epsilon=0.1",
-        "--steps",
-        "20000",
-        "--eval-episodes",
-        "500",
-        "--json",
-    ]);
-    assert_eq!(script["steps"], 20000);
-    assert_same(&script["steps"], &run["env_steps"], "steps");
-    assert_same(&script["episodes"], &run["episodes"], "episodes");
-    assert_same(
-        &script["mean_return_100"],
-        &run["mean_return_100"],
-        "mean_return_100",
-    );
-    assert_same(
-        &script["eval_mean_return"],
-        &run["eval"]["mean_return"],
-        "eval_mean_return",
-    );
+        let mut args: Vec<String> = ["run", "--env", &setup.env, "--agent", &agent, "--seed", seed]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        for (k, v) in setup.env_arg_pairs() {
+            args.extend(["--env-arg".to_string(), format!("{k}={v}")]);
+        }
+        for (k, v) in setup
+            .agent
+            .as_ref()
+            .map(|a| a.setting_pairs())
+            .unwrap_or_default()
+        {
+            args.extend(["--set".to_string(), format!("{k}={v}")]);
+        }
+        if !edit.is_empty() {
+            args.extend(["--set".to_string(), edit.to_string()]);
+        }
+        args.extend(budget.iter().map(|s| s.to_string()));
+        args.extend(["--eval-episodes", eval, "--json"].iter().map(|s| s.to_string()));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let run = run_summary(&args);
+        for (ours, theirs) in [
+            ("episodes", &run["episodes"]),
+            ("steps", &run["env_steps"]),
+            ("mean_return_100", &run["mean_return_100"]),
+            ("eval_mean_return", &run["eval"]["mean_return"]),
+            ("eval_success_rate", &run["eval"]["success_rate"]),
+        ] {
+            assert_same(&script[ours], theirs, &format!("{id}: {ours}"));
+        }
+        if id == "frozen-lake" {
+            assert_eq!(script["steps"], 20000);
+        }
+    }
 }
 
 /// Every lesson whose challenge is graded by a greedy evaluation: its challenge setup
@@ -287,6 +273,8 @@ fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
             &episodes.to_string(),
             "--eval-episodes",
             &eval.to_string(),
+            // The script trains exactly what it is told; so must run.
+            "--no-early-stop",
             "--json",
         ]);
         for (ours, theirs) in [
