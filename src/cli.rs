@@ -150,7 +150,7 @@ pub struct RunArgs {
     pub lesson: Option<String>,
     #[arg(long)]
     pub env: Option<String>,
-    /// random, q-learning, sarsa, dqn or reinforce.
+    /// random, q-learning, sarsa, dqn, reinforce, a2c, ppo or imitation.
     #[arg(long)]
     pub agent: Option<String>,
     /// Train for this many episodes. Without --episodes or --steps the agent's default
