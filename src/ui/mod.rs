@@ -1,0 +1,192 @@
+//! The screen: a pure function of the [`App`]. `draw` picks the screen and the overlay;
+//! private `render_*` helpers draw each region. Panels fold down to 80x24; below that a
+//! message asks for a larger terminal.
+
+mod agent_view;
+mod charts;
+mod env_view;
+mod lesson;
+mod menu;
+mod overlays;
+mod play;
+pub mod theme;
+
+use crate::app::{App, Overlay, Screen};
+use ratatui::Frame;
+use ratatui::layout::{Alignment, Constraint, Layout, Rect};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Block, Borders, Clear, Paragraph, Wrap};
+pub use theme::Theme;
+
+/// The smallest screen the tutor draws on.
+pub const MIN_WIDTH: u16 = 80;
+pub const MIN_HEIGHT: u16 = 24;
+
+pub fn theme(app: &App) -> Theme {
+    Theme {
+        color: app.color,
+        ascii: app.ascii,
+    }
+}
+
+/// Draws the whole screen.
+pub fn draw(app: &App, frame: &mut Frame) {
+    let area = frame.area();
+    let th = theme(app);
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        render_too_small(frame, area, &th);
+        return;
+    }
+    if app.play.is_some() {
+        play::render(frame, area, app, &th);
+    } else {
+        match app.screen {
+            Screen::Menu => menu::render(frame, area, app, &th),
+            Screen::Lesson => lesson::render(frame, area, app, &th),
+            Screen::Play => {}
+        }
+    }
+    match app.overlay {
+        Some(Overlay::Help) => overlays::render_help(frame, area, app.help_scroll, &th),
+        Some(Overlay::Microscope) => overlays::render_microscope(frame, area, app, &th),
+        Some(Overlay::Challenge) => overlays::render_challenge(frame, area, app, &th),
+        Some(Overlay::Hints) => overlays::render_hints(frame, area, app, &th),
+        None => {}
+    }
+    if th.ascii {
+        asciify(frame.buffer_mut());
+    }
+}
+
+/// The last word of `--ascii`: any glyph that is still not ASCII (a symbol in lesson text,
+/// a widget's own border) becomes its nearest ASCII character. Most text is spelled out in
+/// ASCII before it is drawn ([`Theme::text`]); this catches the rest, one cell at a time.
+fn asciify(buffer: &mut ratatui::buffer::Buffer) {
+    let area = buffer.area;
+    for y in area.top()..area.bottom() {
+        for x in area.left()..area.right() {
+            let cell = &mut buffer[(x, y)];
+            if cell.symbol().is_ascii() {
+                continue;
+            }
+            let c = cell.symbol().chars().next().unwrap_or(' ');
+            let replacement = match c {
+                '─' | '━' | '═' | '−' | '–' | '—' | '╌' => '-',
+                '│' | '┃' | '║' | '╎' => '|',
+                '┌' | '┐' | '└' | '┘' | '╭' | '╮' | '╰' | '╯' | '├' | '┤' | '┬' | '┴' | '┼' => {
+                    '+'
+                }
+                '·' | '•' | '…' | '×' => '.',
+                '←' | '≤' | '‹' => '<',
+                '→' | '≥' | '›' => '>',
+                '↑' => '^',
+                '↓' => 'v',
+                '✓' => 'v',
+                '★' => '*',
+                '█' | '▇' | '▆' | '▅' => '#',
+                '▄' | '▃' => '=',
+                '▂' | '▁' => '.',
+                '°' => 'o',
+                '±' => '~',
+                'α' => 'a',
+                'β' => 'b',
+                'γ' => 'g',
+                'δ' | 'Δ' => 'd',
+                'ε' => 'e',
+                'θ' => 't',
+                'π' => 'p',
+                'Σ' | '∑' => 'S',
+                '’' | '‘' | '′' => '\'',
+                '“' | '”' => '"',
+                '\u{2800}' => ' ',
+                c if ('\u{2801}'..='\u{28ff}').contains(&c) => '.',
+                _ => '?',
+            };
+            cell.set_char(replacement);
+        }
+    }
+}
+
+/// The screen as plain text, one line per row (trailing spaces trimmed): what the script
+/// mode prints and the tests compare.
+pub fn render_text(app: &App, width: u16, height: u16) -> String {
+    let backend = ratatui::backend::TestBackend::new(width, height);
+    let mut terminal = ratatui::Terminal::new(backend).expect("a test backend never fails");
+    terminal
+        .draw(|frame| draw(app, frame))
+        .expect("a test backend never fails");
+    let buffer = terminal.backend().buffer();
+    let mut out = String::new();
+    for y in 0..height {
+        let mut line = String::new();
+        for x in 0..width {
+            line.push_str(buffer[(x, y)].symbol());
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+fn render_too_small(frame: &mut Frame, area: Rect, th: &Theme) {
+    let text = vec![
+        Line::styled("Please enlarge the terminal", th.warn()),
+        Line::raw(format!("to at least {MIN_WIDTH}x{MIN_HEIGHT}")),
+        Line::raw(format!("(now {}x{})", area.width, area.height)),
+        Line::raw("Ctrl-C quits"),
+    ];
+    let top = area.height.saturating_sub(text.len() as u16) / 2;
+    let [_, middle] = Layout::vertical([Constraint::Length(top), Constraint::Min(0)]).areas(area);
+    frame.render_widget(
+        Paragraph::new(text)
+            .alignment(Alignment::Center)
+            .wrap(Wrap { trim: true }),
+        middle,
+    );
+}
+
+/// A bordered block with a title, in the theme's border set.
+fn block<'a>(title: impl Into<Line<'a>>, th: &Theme) -> Block<'a> {
+    Block::default()
+        .borders(Borders::ALL)
+        .border_set(th.border())
+        .title(title)
+}
+
+/// A line of `key description` pairs, keys highlighted.
+fn keys_line<'a>(pairs: &[(&'a str, &'a str)], th: &Theme) -> Line<'a> {
+    let mut spans = Vec::new();
+    for (i, (k, what)) in pairs.iter().enumerate() {
+        if i > 0 {
+            spans.push(Span::styled(if th.ascii { " | " } else { " · " }, th.dim()));
+        }
+        spans.push(Span::styled(*k, th.key()));
+        spans.push(Span::raw(" "));
+        spans.push(Span::raw(*what));
+    }
+    Line::from(spans)
+}
+
+/// A centred rectangle of at most `w`x`h` inside `area`.
+fn centered(area: Rect, w: u16, h: u16) -> Rect {
+    let w = w.min(area.width);
+    let h = h.min(area.height);
+    Rect {
+        x: area.x + (area.width - w) / 2,
+        y: area.y + (area.height - h) / 2,
+        width: w,
+        height: h,
+    }
+}
+
+/// Clears an area for a popup.
+fn popup(frame: &mut Frame, area: Rect) {
+    frame.render_widget(Clear, area);
+}
+
+/// A number in a fixed width, right-aligned, with no float noise.
+fn num(x: f64, width: usize) -> String {
+    let s = crate::app::params::format_number(x);
+    let s = if s.len() > width { format!("{x:.1e}") } else { s };
+    format!("{s:>width$}")
+}
