@@ -1,6 +1,6 @@
 //! The lesson menu: the lessons in order with progress marks, a description pane, keys.
 
-use super::{Theme, block, keys_line};
+use super::{Theme, block, keys_line, paragraphs};
 use crate::app::App;
 use crate::lesson::Goal;
 use ratatui::Frame;
@@ -94,17 +94,16 @@ fn render_description(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         (Some(a), None) => format!("{} on {}", a.kind, setup.env),
         (None, None) => setup.env.clone(),
     };
-    let mut lines = vec![
-        Line::styled(th.text(&lesson.title), th.title()),
-        Line::raw(""),
-        Line::raw(th.text(&lesson.summary)),
+    let mut lines = vec![Line::styled(th.text(&lesson.title), th.title()), Line::raw("")];
+    lines.extend(paragraphs(&lesson.summary, th));
+    lines.extend([
         Line::raw(""),
         Line::from(vec![Span::styled("Runs: ", th.dim()), Span::raw(what)]),
         Line::from(vec![
             Span::styled("Pages: ", th.dim()),
             Span::raw(lesson.pages.len().to_string()),
         ]),
-    ];
+    ]);
     let marks = app.progress.get(&lesson.id);
     if let Some(challenge) = &lesson.challenge {
         let kind = match &challenge.goal {
@@ -118,7 +117,7 @@ fn render_description(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
             Span::raw(kind),
             Span::raw(if marks.challenge_passed { " (passed)" } else { "" }),
         ]));
-        lines.push(Line::raw(th.text(&challenge.description)));
+        lines.extend(paragraphs(&challenge.description, th));
     }
     if let Some(furthest) = marks.furthest_page {
         lines.push(Line::raw(""));

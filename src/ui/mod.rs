@@ -184,6 +184,16 @@ fn popup(frame: &mut Frame, area: Rect) {
     frame.render_widget(Clear, area);
 }
 
+/// Text from a lesson file as lines for a wrapping paragraph: hard-wrapped lines are
+/// joined into their paragraphs (a `Line` does not break at a newline, it would glue the
+/// words together).
+fn paragraphs(text: &str, th: &Theme) -> Vec<Line<'static>> {
+    lesson::reflow(&th.text(text))
+        .into_iter()
+        .map(Line::raw)
+        .collect()
+}
+
 /// A number in a fixed width, right-aligned, with no float noise.
 fn num(x: f64, width: usize) -> String {
     let s = crate::app::params::format_number(x);

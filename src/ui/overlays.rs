@@ -1,6 +1,6 @@
 //! Popups over the screen: help, the update microscope, the challenge, the hints.
 
-use super::{Theme, block, centered, num, popup};
+use super::{Theme, block, centered, num, paragraphs, popup};
 use crate::app::App;
 use crate::app::keymap::HELP;
 use crate::app::params::format_number;
@@ -191,7 +191,8 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
     let Some(challenge) = lesson.lesson.challenge.as_ref() else {
         return;
     };
-    let mut lines = vec![Line::raw(th.text(&challenge.description)), Line::raw("")];
+    let mut lines = paragraphs(&challenge.description, th);
+    lines.push(Line::raw(""));
     match &challenge.goal {
         Goal::Evaluate {
             metric,
@@ -237,7 +238,7 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
         } else {
             th.warn()
         };
-        lines.push(Line::styled(th.text(m), style));
+        lines.extend(paragraphs(m, th).into_iter().map(|l| l.style(style)));
     }
     lines.push(Line::raw(""));
     lines.push(Line::styled(
@@ -278,7 +279,7 @@ pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme)
     }
     for (i, h) in hints.iter().take(lesson.challenge.hints_shown).enumerate() {
         lines.push(Line::styled(format!("Hint {}", i + 1), th.title()));
-        lines.push(Line::raw(th.text(h)));
+        lines.extend(paragraphs(h, th));
         lines.push(Line::raw(""));
     }
     let more = hints.len().saturating_sub(lesson.challenge.hints_shown);
