@@ -47,7 +47,7 @@ fn main() {
             }
         }
     }
-    if let Some(last) = session.metrics().episodes.last() {
+    if let Some(last) = session.metrics().last() {
         println!("\nlast episode: return {} {:?}", last.ret, last.report);
     }
 }

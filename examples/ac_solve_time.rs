@@ -71,7 +71,7 @@ fn main() {
                             break;
                         }
                     }
-                    let record = session.metrics().episodes.last().expect("an episode ended");
+                    let record = session.metrics().last().expect("an episode ended");
                     if !full && record.report.iter().any(|&(k, v)| k == "learning" && v == 0.0) {
                         stopped = "stop_return";
                         break;
@@ -90,7 +90,7 @@ fn main() {
         println!(
             "{{\"agent\":\"{kind}\",\"seed\":{seed},\"stopped_by\":\"{stopped}\",\"env_steps\":{},\"episodes\":{},\"train_s\":{train_s:.3},\"eval_mean\":{:.2},\"solved\":{solved}{}}}",
             session.metrics().total_steps,
-            session.metrics().episodes.len(),
+            session.metrics().episode_count(),
             eval.mean_return,
             diverged.map_or(String::new(), |d| format!(",\"diverged\":{d:?}"))
         );

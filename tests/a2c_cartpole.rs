@@ -21,7 +21,7 @@ fn session(seed: u64, settings: &[(&str, &str)]) -> Session {
 
 fn learning_stopped(s: &Session) -> bool {
     s.metrics()
-        .episodes
+        .recent()
         .last()
         .is_some_and(|r| r.report.iter().any(|&(k, v)| k == "learning" && v == 0.0))
 }
@@ -40,7 +40,7 @@ fn a2c_solves_cartpole_with_its_defaults() {
     assert!(eval.mean_return >= 475.0, "greedy mean {}", eval.mean_return);
     let report: Vec<&str> = s
         .metrics()
-        .episodes
+        .recent()
         .last()
         .unwrap()
         .report

@@ -250,7 +250,7 @@ fn dqn_solves_cartpole_v1_with_its_defaults() {
 fn episode_reports_and_inspection_show_epsilon_loss_and_q() {
     let mut session = cartpole_session("dqn", &[], 4);
     session.run_steps(2000).unwrap();
-    let last = session.metrics().episodes.last().unwrap();
+    let last = session.metrics().last().unwrap();
     let names: Vec<&str> = last.report.iter().map(|(n, _)| *n).collect();
     assert_eq!(names, ["epsilon", "loss", "mean_max_q"]);
     let obs = session.obs();

@@ -21,7 +21,7 @@ fn session(seed: u64, settings: &[(&str, &str)]) -> Session {
 
 fn learning_stopped(s: &Session) -> bool {
     s.metrics()
-        .episodes
+        .recent()
         .last()
         .is_some_and(|r| r.report.iter().any(|&(k, v)| k == "learning" && v == 0.0))
 }
@@ -47,7 +47,7 @@ fn ppo_solves_cartpole_with_its_defaults() {
     assert!(e.notes.iter().any(|n| n.contains("clipping")));
     let report: Vec<&str> = s
         .metrics()
-        .episodes
+        .recent()
         .last()
         .unwrap()
         .report

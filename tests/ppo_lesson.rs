@@ -35,7 +35,7 @@ fn the_actor_critic_challenge_passes_with_the_defaults_in_about_100_episodes() {
     session.run_episodes(episodes).unwrap();
     let stopped = session
         .metrics()
-        .episodes
+        .recent()
         .iter()
         .position(|r| r.report.iter().any(|&(k, v)| k == "learning" && v == 0.0));
     let stopped_at = stopped.expect("learning stopped") + 1;

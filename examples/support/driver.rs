@@ -52,15 +52,15 @@ pub fn train_until_solved(
     let mut best_eval = None;
     let mut running_reward = 10.0;
     let done = |session: &Session, solved: bool, best_eval, eval_wall| Outcome {
-        solved_at: solved.then(|| (session.metrics().total_steps, session.metrics().episodes.len())),
+        solved_at: solved.then(|| (session.metrics().total_steps, session.metrics().episode_count())),
         env_steps: session.metrics().total_steps,
-        episodes: session.metrics().episodes.len(),
+        episodes: session.metrics().episode_count(),
         best_eval,
         wall: start.elapsed(),
         eval_wall,
     };
     while session.metrics().total_steps < limits.max_steps
-        && session.metrics().episodes.len() < limits.max_episodes
+        && session.metrics().episode_count() < limits.max_episodes
     {
         let event = session.step()?;
         let Some((ret, _)) = event.episode_end else {

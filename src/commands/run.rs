@@ -91,7 +91,7 @@ fn eval_json(eval: Option<&EvalResult>) -> String {
 /// The per-episode metrics as CSV.
 pub fn csv(metrics: &Metrics) -> String {
     let keys: Vec<&str> = metrics
-        .episodes
+        .recent()
         .first()
         .map(|r| r.report.iter().map(|(k, _)| *k).collect())
         .unwrap_or_default();
@@ -103,7 +103,7 @@ pub fn csv(metrics: &Metrics) -> String {
     }
     out.push('\n');
     let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
-    for r in &metrics.episodes {
+    for r in metrics.recent() {
         out.push_str(&format!(
             "{},{},{},{},{},{},{}",
             r.episode,
@@ -371,6 +371,9 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         seed: args.seed,
     };
     let mut session = Session::with_agent(config, agent)?;
+    if args.csv.is_some() {
+        session.keep_all_episodes();
+    }
     let budget = budget.unwrap_or_else(|| session.default_budget());
     let check_every = (!args.no_early_stop)
         .then(|| session.agent().solved_check_every())
@@ -388,7 +391,7 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
             "env": env_id,
             "env_args": env_args.iter().map(|(k, v)| [k, v]).collect::<Vec<_>>(),
             "seed": args.seed,
-            "episodes": session.metrics().episodes.len(),
+            "episodes": session.metrics().episode_count(),
             "env_steps": session.metrics().total_steps,
         });
         let text = serde_json::to_string_pretty(&saved).expect("agent state is plain JSON") + "\n";
@@ -472,7 +475,7 @@ fn train(
                 stopped_solved = session.check_solved() == Some(true);
             }
             let metrics = session.metrics();
-            let record = metrics.episodes.last().expect("an episode just ended");
+            let record = metrics.last().expect("an episode just ended");
             let average = metrics.moving_average(WINDOW).unwrap_or(record.ret);
             if json {
                 out.line(&episode_line(record, average));
@@ -511,7 +514,7 @@ fn train(
     if json {
         let mut line = format!(
             "{{\"type\":\"summary\",\"episodes\":{},\"env_steps\":{},\"wall_s\":{},\"eval\":{},\"solved\":{},\"env\":{},\"agent\":{},\"seed\":{},\"mean_return_100\":{}",
-            metrics.episodes.len(),
+            metrics.episode_count(),
             metrics.total_steps,
             num(wall),
             eval_json(eval.as_ref()),
@@ -540,7 +543,7 @@ fn train(
         "Trained {} on {} for {} episodes ({} steps) in {:.2} s.\n",
         session.agent().kind(),
         session.env().id(),
-        metrics.episodes.len(),
+        metrics.episode_count(),
         metrics.total_steps,
         train_wall
     );
@@ -552,7 +555,7 @@ fn train(
     if let Some(avg) = metrics.mean_return_100() {
         text.push_str(&format!(
             "Mean return of the last {} training episodes: {avg:.3}\n",
-            metrics.episodes.len().min(WINDOW)
+            metrics.episode_count().min(WINDOW)
         ));
     }
     if let Some(e) = &eval {

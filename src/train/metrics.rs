@@ -14,23 +14,70 @@ pub struct EpisodeRecord {
     pub report: Vec<(&'static str, f64)>,
 }
 
-/// Everything a run has recorded so far.
-#[derive(Clone, Debug, Default, PartialEq)]
+/// How many of the latest episode records a session keeps by default: enough for every
+/// chart and moving average, and a bounded memory however long the tutor runs at full
+/// speed (a record is about 150 bytes; tens of millions of Taxi episodes would not fit).
+pub const KEPT_EPISODES: usize = 10_000;
+
+/// Everything a run has recorded so far: a count of all episodes, and the records of the
+/// latest ones (all of them after [`Metrics::keep_all`]).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Metrics {
-    pub episodes: Vec<EpisodeRecord>,
+    /// The latest records, oldest first; between `keep` and `2 * keep` of them once full
+    /// (trimmed in halves so that pushing stays O(1) amortised).
+    records: Vec<EpisodeRecord>,
+    episode_count: usize,
+    keep: Option<usize>,
     pub total_steps: u64,
 }
 
+impl Default for Metrics {
+    fn default() -> Self {
+        Self {
+            records: Vec::new(),
+            episode_count: 0,
+            keep: Some(KEPT_EPISODES),
+            total_steps: 0,
+        }
+    }
+}
+
 impl Metrics {
+    /// From now on, keep every record (none is dropped any more).
+    pub fn keep_all(&mut self) {
+        self.keep = None;
+    }
+
     pub fn push(&mut self, record: EpisodeRecord) {
-        self.episodes.push(record);
+        self.episode_count += 1;
+        self.records.push(record);
+        if let Some(keep) = self.keep
+            && self.records.len() >= 2 * keep
+        {
+            self.records.drain(..self.records.len() - keep);
+        }
+    }
+
+    /// How many episodes have finished.
+    pub fn episode_count(&self) -> usize {
+        self.episode_count
+    }
+
+    /// The records kept: the latest [`KEPT_EPISODES`] at least (all, after `keep_all`).
+    pub fn recent(&self) -> &[EpisodeRecord] {
+        &self.records
+    }
+
+    /// The record of the episode that finished last.
+    pub fn last(&self) -> Option<&EpisodeRecord> {
+        self.records.last()
     }
 
     /// The mean return of the last `window` episodes (fewer at the start), `None` before any.
     pub fn moving_average(&self, window: usize) -> Option<f64> {
-        let n = self.episodes.len().min(window);
+        let n = self.records.len().min(window);
         (n > 0).then(|| {
-            self.episodes[self.episodes.len() - n..]
+            self.records[self.records.len() - n..]
                 .iter()
                 .map(|e| e.ret)
                 .sum::<f64>()
@@ -39,13 +86,18 @@ impl Metrics {
     }
 
     /// The mean return of the `window` episodes up to and including the `n`-th (1-based;
-    /// fewer at the start), `None` for `n = 0` or beyond the episodes recorded.
+    /// fewer at the start), `None` for `n = 0`, beyond the episodes recorded, or when that
+    /// window is no longer kept.
     pub fn moving_average_at(&self, n: usize, window: usize) -> Option<f64> {
-        if n == 0 || n > self.episodes.len() || window == 0 {
+        let first = self.records.first()?.episode;
+        if n < first || n > self.episode_count || window == 0 {
             return None;
         }
-        let from = n.saturating_sub(window);
-        let slice = &self.episodes[from..n];
+        let from = n.saturating_sub(window) + 1;
+        if from < first && first > 1 {
+            return None;
+        }
+        let slice = &self.records[from.max(first) - first..=n - first];
         Some(slice.iter().map(|e| e.ret).sum::<f64>() / slice.len() as f64)
     }
 
@@ -111,5 +163,28 @@ mod tests {
         assert_eq!(m.moving_average_at(5, 100), Some(3.0));
         assert_eq!(m.moving_average_at(6, 3), None);
         assert_eq!(m.moving_average(2), Some(4.5));
+    }
+
+    #[test]
+    fn keeps_a_bounded_tail_but_counts_every_episode() {
+        let mut m = Metrics::default();
+        let n = 3 * KEPT_EPISODES + 7;
+        for i in 1..=n {
+            m.push(record(i, i as f64));
+        }
+        assert_eq!(m.episode_count(), n);
+        assert!(m.recent().len() >= KEPT_EPISODES && m.recent().len() < 2 * KEPT_EPISODES);
+        assert_eq!(m.last().map(|r| r.episode), Some(n));
+        assert_eq!(m.moving_average(2), Some(n as f64 - 0.5));
+        assert_eq!(m.moving_average_at(n, 3), Some(n as f64 - 1.0));
+        assert_eq!(m.moving_average_at(5, 3), None);
+
+        let mut all = Metrics::default();
+        all.keep_all();
+        for i in 1..=n {
+            all.push(record(i, 1.0));
+        }
+        assert_eq!(all.recent().len(), n);
+        assert_eq!(all.moving_average_at(5, 3), Some(1.0));
     }
 }

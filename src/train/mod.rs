@@ -130,6 +130,12 @@ impl Session {
         self.agent.as_mut()
     }
 
+    /// Keep every episode's record from now on (by default only the latest
+    /// [`metrics::KEPT_EPISODES`] are kept, so that memory stays bounded).
+    pub fn keep_all_episodes(&mut self) {
+        self.metrics.keep_all();
+    }
+
     pub fn metrics(&self) -> &Metrics {
         &self.metrics
     }
@@ -212,7 +218,7 @@ impl Session {
         self.agent.end_episode();
         let mean = |sum: f64, n: usize| (n > 0).then(|| sum / n as f64);
         let record = EpisodeRecord {
-            episode: self.metrics.episodes.len() + 1,
+            episode: self.metrics.episode_count() + 1,
             ret: self.episode_return,
             length: self.episode_length,
             success: self.env.is_success(last),
@@ -240,8 +246,8 @@ impl Session {
 
     /// Runs until `n` more episodes have finished.
     pub fn run_episodes(&mut self, n: usize) -> Result<(), Diverged> {
-        let target = self.metrics.episodes.len() + n;
-        while self.metrics.episodes.len() < target {
+        let target = self.metrics.episode_count() + n;
+        while self.metrics.episode_count() < target {
             self.step()?;
         }
         Ok(())

@@ -509,7 +509,7 @@ impl Runner {
 
     fn episodes(&self) -> usize {
         match &self.work {
-            Work::Agent(s) => s.metrics().episodes.len(),
+            Work::Agent(s) => s.metrics().episode_count(),
             _ => 0,
         }
     }
@@ -646,7 +646,7 @@ fn fill_from_session(snap: &mut Snapshot, session: &Session) {
     snap.reward_threshold = env.reward_threshold();
     snap.max_episode_steps = env.max_episode_steps();
     snap.explanation = agent.explain_last_update();
-    snap.episodes = metrics.episodes.len();
+    snap.episodes = metrics.episode_count();
     snap.total_steps = metrics.total_steps;
     snap.episode_step = session.episode_length();
     snap.episode_return = session.episode_return();
@@ -657,13 +657,13 @@ fn fill_from_session(snap: &mut Snapshot, session: &Session) {
         Frame::CartPole(c) => c.last_action,
         Frame::Dice(d) => d.last_action,
     };
-    let tail = &metrics.episodes[metrics.episodes.len().saturating_sub(HISTORY)..];
+    let tail = &metrics.recent()[metrics.recent().len().saturating_sub(HISTORY)..];
     snap.history_start = tail.first().map_or(1, |e| e.episode);
     snap.returns = tail.iter().map(|e| e.ret).collect();
     snap.lengths = tail.iter().map(|e| e.length as f64).collect();
     snap.losses = tail.iter().filter_map(|e| e.mean_loss).collect();
     snap.mean_return_100 = metrics.mean_return_100();
-    let last100 = &metrics.episodes[metrics.episodes.len().saturating_sub(100)..];
+    let last100 = &metrics.recent()[metrics.recent().len().saturating_sub(100)..];
     snap.success_rate_100 = (!last100.is_empty())
         .then(|| last100.iter().filter(|e| e.success).count() as f64 / last100.len() as f64);
     snap.params = agent
@@ -673,7 +673,6 @@ fn fill_from_session(snap: &mut Snapshot, session: &Session) {
         .map(|(spec, (_, value))| ParamRow { spec, value })
         .collect();
     snap.epsilon = metrics
-        .episodes
         .last()
         .and_then(|e| e.report.iter().find(|(k, _)| *k == "epsilon").map(|(_, v)| *v))
         .or_else(|| snap.param("epsilon").and_then(|v| v.as_f64()));
