@@ -320,7 +320,7 @@ fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) 
     };
     let pairs: Vec<(String, &str)> = pairs.into_iter().map(|(k, w)| (th.text(k), w)).collect();
     let refs: Vec<(&str, &str)> = pairs.iter().map(|(k, w)| (k.as_str(), *w)).collect();
-    frame.render_widget(Paragraph::new(keys_line(&refs, th)), area);
+    frame.render_widget(Paragraph::new(keys_line(&refs, th, area.width)), area);
 }
 
 fn is_bullet(line: &str) -> bool {

@@ -46,6 +46,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
                 ("q", "quit"),
             ],
             th,
+            keys.width,
         )),
         keys,
     );

@@ -154,11 +154,26 @@ fn block<'a>(title: impl Into<Line<'a>>, th: &Theme) -> Block<'a> {
 }
 
 /// A line of `key description` pairs, keys highlighted.
-fn keys_line<'a>(pairs: &[(&'a str, &'a str)], th: &Theme) -> Line<'a> {
+/// The keys bar: `key what · key what · …`. Pairs that do not fit in `width` are left out
+/// from the end, except the help key `?`, which always stays (it lists them all).
+fn keys_line<'a>(pairs: &[(&'a str, &'a str)], th: &Theme, width: u16) -> Line<'a> {
+    let sep = if th.ascii { " | " } else { " · " };
+    let cost = |(k, what): &(&str, &str)| k.chars().count() + 1 + what.chars().count();
+    let mut shown: Vec<(&str, &str)> = pairs.to_vec();
+    let total = |shown: &[(&str, &str)]| {
+        shown.iter().map(cost).sum::<usize>() + sep.chars().count() * shown.len().saturating_sub(1)
+    };
+    while total(&shown) > usize::from(width) && shown.len() > 1 {
+        let drop = shown
+            .iter()
+            .rposition(|(k, _)| *k != "?")
+            .unwrap_or(shown.len() - 1);
+        shown.remove(drop);
+    }
     let mut spans = Vec::new();
-    for (i, (k, what)) in pairs.iter().enumerate() {
+    for (i, (k, what)) in shown.iter().enumerate() {
         if i > 0 {
-            spans.push(Span::styled(if th.ascii { " | " } else { " · " }, th.dim()));
+            spans.push(Span::styled(sep, th.dim()));
         }
         spans.push(Span::styled(*k, th.key()));
         spans.push(Span::raw(" "));

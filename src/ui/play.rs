@@ -149,6 +149,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
                 ("Esc", "stop playing"),
             ],
             th,
+            keys.width,
         )),
         keys,
     );
