@@ -69,3 +69,14 @@ fn the_lessons_challenges_pass_as_their_hints_say() {
         );
     }
 }
+
+#[test]
+fn a_panel_edit_survives_turning_to_a_page_with_the_same_setup() {
+    let out = script("edits_survive_page_turns.script", &[]);
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -549,10 +549,13 @@ impl App {
         if page == lesson.page {
             return;
         }
+        // Rebuild only when the new page asks for another setup than the page before: a
+        // page that keeps the setup keeps the run, with the student's edits and training.
+        let before = run_spec(lesson.setup());
         lesson.page = page;
         lesson.scroll = 0;
         let spec = run_spec(lesson.setup());
-        if spec != lesson.spec {
+        if spec != before {
             lesson.spec = spec.clone();
             lesson.selected_param = 0;
             lesson.editing = None;
