@@ -80,3 +80,14 @@ fn a_panel_edit_survives_turning_to_a_page_with_the_same_setup() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn a_planner_edit_starts_the_planner_again() {
+    let out = script("planner_edit_restarts.script", &[]);
+    assert!(
+        out.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -480,6 +480,10 @@ impl Runner {
         };
         match result {
             Ok(ParamEffect::Live) => {
+                // A planner starts again from V = 0 with the new setting: not converged.
+                if matches!(self.work, Work::Planner(_)) && self.status == Status::Converged {
+                    self.status = Status::Paused;
+                }
                 self.marks.push(ParamMark {
                     episode,
                     label: format!("{name}={value}"),
