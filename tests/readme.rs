@@ -13,10 +13,7 @@ fn the_readme_screenshot_is_what_its_script_prints() {
         .expect("run the binary");
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let printed = String::from_utf8(out.stdout).expect("utf-8");
-    let screen: Vec<&str> = printed
-        .lines()
-        .filter(|l| !l.starts_with("--- "))
-        .collect();
+    let screen: Vec<&str> = printed.lines().filter(|l| !l.starts_with("--- ")).collect();
     let readme = std::fs::read_to_string(format!("{root}/README.md")).expect("README.md");
     assert!(
         readme.contains(&screen.join("\n")),

@@ -831,11 +831,7 @@ impl Agent for A2cAgent {
     }
 
     fn save(&self) -> Value {
-        let params: serde_json::Map<String, Value> = self
-            .param_values()
-            .into_iter()
-            .map(|(name, value)| (name.to_string(), value.to_json()))
-            .collect();
+        let params = super::params_json(self);
         json!({
             "format": "rltutor-agent",
             "version": 1,

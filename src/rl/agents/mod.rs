@@ -167,6 +167,16 @@ pub mod q_learning;
 pub mod random;
 pub mod reinforce;
 
+/// An agent's hyperparameters as a JSON object `{name: value}`, for its save file.
+pub fn params_json(agent: &dyn Agent) -> serde_json::Value {
+    let params: serde_json::Map<String, serde_json::Value> = agent
+        .param_values()
+        .into_iter()
+        .map(|(name, value)| (name.to_string(), value.to_json()))
+        .collect();
+    serde_json::Value::Object(params)
+}
+
 /// The agents `run --agent` and lessons accept.
 pub const AGENT_KINDS: &[&str] = &[
     "random",
