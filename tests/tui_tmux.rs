@@ -276,6 +276,47 @@ fn play_on_its_own() {
     check_terminal_is_clean(&tmux);
 }
 
+/// Every built-in lesson opens with `rltutor learn ID` and from the menu (the n-th entry),
+/// and the shell comes back clean after each.
+fn every_lesson_opens() {
+    const LESSONS: &[(&str, &str)] = &[
+        ("mdp", "DiceGame"),
+        ("bellman", "GridWorld-4x4"),
+        ("frozen-lake", "FrozenLake-v1"),
+        ("taxi", "Taxi-v3"),
+        ("cartpole-dqn", "CartPole-v1"),
+        ("policy-gradient", "CartPole-v1"),
+        ("actor-critic", "CartPole-v1"),
+    ];
+    let tmux = Tmux::start("lessons", 80, 24);
+    for (n, (id, env)) in LESSONS.iter().enumerate() {
+        tmux.keys(&["clear", "Enter"]);
+        tmux.type_text(&format!("{} learn {id}", bin()));
+        tmux.keys(&["Enter"]);
+        tmux.wait_for(&format!("`learn {id}`"), |s| {
+            s.contains("Page 1/") && s.contains(env)
+        });
+        tmux.keys(&["C-c"]);
+        check_terminal_is_clean(&tmux);
+
+        tmux.keys(&["clear", "Enter"]);
+        tmux.type_text(bin());
+        tmux.keys(&["Enter"]);
+        tmux.wait_for("the menu", |s| s.contains("About this lesson"));
+        for _ in 0..n {
+            tmux.keys(&["Down"]);
+        }
+        tmux.keys(&["Enter"]);
+        tmux.wait_for(&format!("{id} from the menu"), |s| {
+            s.contains("Page 1/") && s.contains(env)
+        });
+        tmux.keys(&["q"]);
+        tmux.wait_for("the menu again", |s| s.contains("About this lesson"));
+        tmux.keys(&["q"]);
+        check_terminal_is_clean(&tmux);
+    }
+}
+
 #[test]
 fn the_tutor_in_a_real_terminal() {
     if !tmux_available() {
@@ -285,4 +326,5 @@ fn the_tutor_in_a_real_terminal() {
     walk_through(80, 24);
     walk_through(160, 48);
     play_on_its_own();
+    every_lesson_opens();
 }
