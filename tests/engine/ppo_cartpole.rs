@@ -1,29 +1,14 @@
 //! PPO learns CartPole-v1 with its defaults, explains its clipped update, and a saved
 //! agent evaluates and continues exactly like the one it was saved from.
 
+use crate::support::learning_stopped;
+
 use rltutor::rl::agents::{self, EnvInfo, TrainingBudget};
 use rltutor::rl::envs;
-use rltutor::train::{Session, SessionConfig};
+use rltutor::train::Session;
 
 fn session(seed: u64, settings: &[(&str, &str)]) -> Session {
-    Session::new(SessionConfig {
-        env_id: "CartPole-v1".to_string(),
-        env_args: Vec::new(),
-        agent: "ppo".to_string(),
-        settings: settings
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect(),
-        seed,
-    })
-    .unwrap()
-}
-
-fn learning_stopped(s: &Session) -> bool {
-    s.metrics()
-        .recent()
-        .last()
-        .is_some_and(|r| r.report.iter().any(|&(k, v)| k == "learning" && v == 0.0))
+    crate::support::session("CartPole-v1", "ppo", settings, seed)
 }
 
 #[test]

@@ -11,14 +11,6 @@ fn fixtures(name: &str) -> PathBuf {
         .join(name)
 }
 
-/// A fresh, empty XDG data folder so that no test reads or writes the user's progress.
-fn data_home(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rltutor-lesson-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn rltutor(data: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_rltutor"))
         .args(args)
@@ -40,7 +32,8 @@ fn every_builtin_lesson_parses_and_validates() {
             panic!("{name} is invalid:\n{}", shown.join("\n"));
         }
     }
-    let data = data_home("builtin-check");
+    let data_dir = crate::support::temp_dir();
+    let data = data_dir.path();
     let out = rltutor(&data, &["lessons", "check"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let n = lesson::builtin_files().len();
@@ -87,7 +80,8 @@ fn builtin_lessons_follow_the_course_conventions() {
 
 #[test]
 fn lessons_check_reports_file_line_and_field_of_every_mistake() {
-    let data = data_home("bad");
+    let data_dir = crate::support::temp_dir();
+    let data = data_dir.path();
     let out = rltutor(&data, &["lessons", "check", fixtures("bad").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stdout));
     let err = text(&out.stderr);
@@ -115,7 +109,8 @@ fn lessons_check_reports_file_line_and_field_of_every_mistake() {
 
 #[test]
 fn a_teachers_lesson_appears_in_the_list_and_can_override_a_builtin() {
-    let data = data_home("extra");
+    let data_dir = crate::support::temp_dir();
+    let data = data_dir.path();
     let good = fixtures("good");
     let out = rltutor(&data, &["lessons", "check", good.to_str().unwrap()]);
     assert!(out.status.success(), "{}", text(&out.stderr));
@@ -170,7 +165,8 @@ fn a_teachers_lesson_appears_in_the_list_and_can_override_a_builtin() {
 
 #[test]
 fn a_bad_lessons_dir_is_refused_with_exit_2() {
-    let data = data_home("bad-dir");
+    let data_dir = crate::support::temp_dir();
+    let data = data_dir.path();
     let bad = fixtures("bad");
     let out = rltutor(&data, &["--lessons-dir", bad.to_str().unwrap(), "lessons"]);
     assert_eq!(out.status.code(), Some(2));

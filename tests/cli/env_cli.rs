@@ -1,21 +1,9 @@
 //! `rltutor env list|trace|render` through the real binary: what they print, in which
 //! shape, and that a seeded trace repeats across runs.
 
-use serde_json::Value;
-use std::process::Command;
+use crate::support::stdout_of as rltutor;
 
-fn rltutor(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "rltutor {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
-}
+use serde_json::Value;
 
 #[test]
 fn list_shows_every_environment_with_its_arguments() {

@@ -2,29 +2,16 @@
 //! gymnasium 1.4.0): transition tables entry for entry, ansi renderings byte for byte, and
 //! CartPole trajectories bit for bit, through the real binary and through the library.
 
+use crate::support::stdout_of as rltutor;
+
 use rltutor::rl::env::{Env, Obs};
 use rltutor::rl::envs::cartpole::CartPole;
 use serde_json::Value;
-use std::process::Command;
 
 fn fixture(name: &str) -> Value {
     let path = format!("{}/tests/fixtures/gymnasium/{name}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     serde_json::from_str(&text).unwrap()
-}
-
-/// Runs the binary; returns stdout, panicking with stderr if it failed.
-fn rltutor(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "rltutor {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
 }
 
 fn f64_of(v: &Value) -> f64 {

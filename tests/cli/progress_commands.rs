@@ -6,13 +6,6 @@ use rltutor::lesson::progress::{Progress, ProgressStore};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-fn data_home(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rltutor-progress-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
 fn progress_file(data: &Path) -> PathBuf {
     data.join("rltutor").join("progress.json")
 }
@@ -51,7 +44,8 @@ fn some_progress() -> Progress {
 
 #[test]
 fn a_damaged_file_is_moved_aside_reported_and_the_commands_start_fresh() {
-    let data = data_home("damaged");
+    let data_dir = crate::support::temp_dir();
+    let data = data_dir.path();
     let file = progress_file(&data);
     std::fs::create_dir_all(file.parent().unwrap()).unwrap();
     let damaged = "{\"version\": 1, \"lessons\": {\"taxi\": {\"done\": tru";
@@ -88,7 +82,8 @@ fn a_damaged_file_is_moved_aside_reported_and_the_commands_start_fresh() {
 
 #[test]
 fn progress_survives_save_and_reopen_and_is_shown() {
-    let data = data_home("reopen");
+    let data_dir = crate::support::temp_dir();
+    let data = data_dir.path();
     let store = ProgressStore::at(progress_file(&data));
     store.save(&some_progress()).unwrap();
     let (reopened, notice) = ProgressStore::at(progress_file(&data)).load().unwrap();
@@ -119,7 +114,8 @@ fn progress_survives_save_and_reopen_and_is_shown() {
 
 #[test]
 fn export_then_import_round_trips_and_leaves_no_temp_files() {
-    let data = data_home("roundtrip");
+    let data_dir = crate::support::temp_dir();
+    let data = data_dir.path();
     ProgressStore::at(progress_file(&data))
         .save(&some_progress())
         .unwrap();
@@ -141,7 +137,8 @@ fn export_then_import_round_trips_and_leaves_no_temp_files() {
 
 #[test]
 fn a_damaged_import_is_refused_and_changes_nothing() {
-    let data = data_home("bad-import");
+    let data_dir = crate::support::temp_dir();
+    let data = data_dir.path();
     ProgressStore::at(progress_file(&data))
         .save(&some_progress())
         .unwrap();
@@ -172,7 +169,8 @@ fn a_damaged_import_is_refused_and_changes_nothing() {
 
 #[test]
 fn reset_without_a_terminal_needs_yes_and_checks_the_id() {
-    let data = data_home("reset");
+    let data_dir = crate::support::temp_dir();
+    let data = data_dir.path();
     ProgressStore::at(progress_file(&data))
         .save(&some_progress())
         .unwrap();

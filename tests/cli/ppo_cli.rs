@@ -1,21 +1,7 @@
 //! PPO and A2C (and the baseline's settings) through `rltutor run`: the defaults solve
 //! CartPole-v1, bad settings are refused with exit code 2, `--set help` lists them.
 
-use std::process::Command;
-
-fn rltutor(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn lines(out: &std::process::Output) -> Vec<serde_json::Value> {
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).expect("JSON lines"))
-        .collect()
-}
+use crate::support::{lines, rltutor};
 
 #[test]
 fn ppo_with_no_budget_given_solves_cartpole_and_stops_early() {

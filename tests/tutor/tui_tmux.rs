@@ -5,24 +5,23 @@
 //! back, Ctrl-C — and afterwards the shell's terminal is clean (canonical mode and echo
 //! on, the alternate screen left, the cursor shown).
 //!
-//! Skipped, with a notice, only when tmux is not installed (CI installs it).
+//! Skipped, with a notice, only when tmux is not installed outside CI; under CI (`CI` set)
+//! a missing tmux fails the test.
 
-use std::path::PathBuf;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
 struct Tmux {
     socket: String,
-    data_dir: PathBuf,
+    data_dir: tempfile::TempDir,
 }
 
 impl Tmux {
     fn start(name: &str, w: u16, h: u16) -> Tmux {
         let socket = format!("rltutor-test-{}-{name}", std::process::id());
-        let data_dir = std::env::temp_dir().join(format!("rltutor-tmux-{}-{name}", std::process::id()));
-        std::fs::create_dir_all(&data_dir).unwrap();
+        let data_dir = crate::support::temp_dir();
         let tmux = Tmux { socket, data_dir };
-        let data = format!("XDG_DATA_HOME={}", tmux.data_dir.display());
+        let data = format!("XDG_DATA_HOME={}", tmux.data_dir.path().display());
         let out = tmux.run(&[
             "new-session",
             "-d",
@@ -117,7 +116,6 @@ impl Tmux {
 impl Drop for Tmux {
     fn drop(&mut self) {
         let _ = self.run(&["kill-server"]);
-        let _ = std::fs::remove_dir_all(&self.data_dir);
     }
 }
 
@@ -320,6 +318,11 @@ fn every_lesson_opens() {
 #[test]
 fn the_tutor_in_a_real_terminal() {
     if !tmux_available() {
+        // CI installs tmux (.ci/run), so there a missing tmux is a failure, not a skip.
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "tmux is not installed, and CI must run the end-to-end terminal test"
+        );
         println!("tmux is not installed: skipping the end-to-end terminal test (CI installs it)");
         return;
     }

@@ -1,8 +1,7 @@
 //! DQN: the Bellman target, hyperparameter validation, divergence, save/load, and a
 //! learning test on CartPole-v1.
 
-#[path = "../examples/support/driver.rs"]
-mod driver;
+use crate::driver;
 
 use rltutor::rl::agents::dqn::DqnAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
@@ -10,6 +9,10 @@ use rltutor::rl::env::{Obs, ObservationSpace};
 use rltutor::rl::envs;
 use rltutor::rl::params::ParamError;
 use rltutor::train::{Session, SessionConfig, evaluate};
+
+fn cartpole_session(agent: &str, settings: &[(&str, &str)], seed: u64) -> Session {
+    crate::support::session("CartPole-v1", agent, settings, seed)
+}
 
 fn line_info() -> EnvInfo {
     EnvInfo {
@@ -156,20 +159,6 @@ fn hyperparameters_are_validated_with_clear_messages() {
     assert_eq!(agent.set_param("hidden", "32,16"), Ok(ParamEffect::Restart));
     assert_eq!(agent.network().sizes(), vec![1, 32, 16, 2]);
     assert_eq!(agent.set_param("double_dqn", "true"), Ok(ParamEffect::Live));
-}
-
-fn cartpole_session(agent: &str, settings: &[(&str, &str)], seed: u64) -> Session {
-    Session::new(SessionConfig {
-        env_id: "CartPole-v1".to_string(),
-        env_args: Vec::new(),
-        agent: agent.to_string(),
-        settings: settings
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect(),
-        seed,
-    })
-    .unwrap()
 }
 
 #[test]

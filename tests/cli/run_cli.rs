@@ -1,22 +1,8 @@
 //! `rltutor run` end to end: JSON lines, determinism, save/load, bad input.
 
+use crate::support::{lines, rltutor};
+
 use serde_json::Value;
-use std::process::Command;
-
-fn rltutor(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn lines(out: &std::process::Output) -> Vec<Value> {
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
-        .collect()
-}
 
 /// The raw output bytes with the wall-clock value blanked (the only field that may differ).
 fn without_wall(out: &std::process::Output) -> String {
@@ -25,12 +11,6 @@ fn without_wall(out: &std::process::Output) -> String {
     let start = text.find("\"wall_s\":").expect("a summary with wall_s") + "\"wall_s\":".len();
     let end = start + text[start..].find(',').unwrap();
     format!("{}{}", &text[..start], &text[end..])
-}
-
-fn temp(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("rltutor-run-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
 }
 
 #[test]
@@ -118,7 +98,8 @@ fn steps_budget_counts_environment_steps() {
 
 #[test]
 fn saved_agents_evaluate_identically_after_loading() {
-    let file = temp("taxi.json");
+    let file_dir = crate::support::temp_dir();
+    let file = file_dir.path().join("taxi.json");
     let file_s = file.to_str().unwrap();
     let trained = lines(&rltutor(&[
         "run",
@@ -149,7 +130,8 @@ fn saved_agents_evaluate_identically_after_loading() {
     assert_eq!(a, b);
     assert_eq!(loaded[0]["episodes"], 0);
     // The same for SARSA on the bucketed CartPole.
-    let file = temp("cartpole.json");
+    let file_dir = crate::support::temp_dir();
+    let file = file_dir.path().join("cartpole.json");
     let file_s = file.to_str().unwrap();
     let trained = lines(&rltutor(&[
         "run",
@@ -253,7 +235,8 @@ fn lessons_train_their_challenge_setup() {
 
 #[test]
 fn csv_has_a_row_per_episode() {
-    let file = temp("metrics.csv");
+    let file_dir = crate::support::temp_dir();
+    let file = file_dir.path().join("metrics.csv");
     let out = rltutor(&[
         "run",
         "--env",
@@ -336,7 +319,8 @@ fn bad_input_is_refused_with_exit_code_2() {
     assert_bad_input(&["run", "--env", "Taxi-v3"], &["--agent"]);
     assert_bad_input(&["run", "--lesson", "taxy"], &["taxy", "did you mean `taxi`"]);
 
-    let damaged = temp("damaged.json");
+    let damaged_dir = crate::support::temp_dir();
+    let damaged = damaged_dir.path().join("damaged.json");
     std::fs::write(
         &damaged,
         "{\"format\": \"rltutor-agent\", \"version\": 1, \"kind\": \"q-lea",
@@ -352,7 +336,8 @@ fn bad_input_is_refused_with_exit_code_2() {
     );
 
     // A file for another environment, and a file whose table was cut short.
-    let file = temp("fl.json");
+    let file_dir = crate::support::temp_dir();
+    let file = file_dir.path().join("fl.json");
     let file_s = file.to_str().unwrap();
     lines(&rltutor(&[
         "run",

@@ -1,14 +1,17 @@
 //! REINFORCE: learning only at an episode's end, the explanation's numbers, validation,
 //! save/load, and learning tests on CartPole-v1.
 
-#[path = "../examples/support/driver.rs"]
-mod driver;
+use crate::driver;
 
 use rltutor::rl::agents::reinforce::ReinforceAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
 use rltutor::rl::env::{Obs, ObservationSpace};
 use rltutor::rl::envs;
 use rltutor::train::{Session, SessionConfig, evaluate};
+
+fn session(settings: &[(&str, &str)], seed: u64) -> Session {
+    crate::support::session("CartPole-v1", "reinforce", settings, seed)
+}
 
 fn line_info() -> EnvInfo {
     EnvInfo {
@@ -122,20 +125,6 @@ fn hyperparameters_are_validated() {
     );
     assert_eq!(agent.set_param("hidden", "16,16"), Ok(ParamEffect::Restart));
     assert_eq!(agent.policy().sizes(), vec![1, 16, 16, 2]);
-}
-
-fn session(settings: &[(&str, &str)], seed: u64) -> Session {
-    Session::new(SessionConfig {
-        env_id: "CartPole-v1".to_string(),
-        env_args: Vec::new(),
-        agent: "reinforce".to_string(),
-        settings: settings
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect(),
-        seed,
-    })
-    .unwrap()
 }
 
 #[test]

@@ -1,20 +1,6 @@
 //! The supervised baseline through `rltutor run`: its default budget and what it reports.
 
-use std::process::Command;
-
-fn rltutor(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn lines(out: &std::process::Output) -> Vec<serde_json::Value> {
-    String::from_utf8_lossy(&out.stdout)
-        .lines()
-        .map(|l| serde_json::from_str(l).expect("JSON lines"))
-        .collect()
-}
+use crate::support::{lines, rltutor};
 
 #[test]
 fn imitation_runs_its_games_then_plays_and_reports_its_score() {

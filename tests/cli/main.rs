@@ -1,0 +1,17 @@
+//! The command line end to end: every test here runs the real `rltutor` binary.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod env_cli;
+mod env_errors;
+mod imitation_cli;
+mod lesson_docs;
+mod lesson_files;
+mod planning_cli;
+mod ppo_cli;
+mod progress_commands;
+mod readme;
+mod run_cli;
+mod run_neural;
+mod scripts;

@@ -1,0 +1,22 @@
+//! The engine's tests: environments against Gymnasium, the network library's maths,
+//! planners against the textbooks, and every agent learning. One binary, so the crate is
+//! linked once (see CONTRIBUTING.md).
+
+#[path = "../support/mod.rs"]
+mod support;
+
+#[path = "../../examples/support/driver.rs"]
+mod driver;
+
+mod a2c_cartpole;
+mod dqn_agent;
+mod env_gymnasium;
+mod env_props;
+mod imitation_cartpole;
+mod lesson_challenges;
+mod nn_maths;
+mod planning_reference;
+mod ppo_cartpole;
+mod ppo_lesson;
+mod reinforce_agent;
+mod tabular_learning;

@@ -1,0 +1,12 @@
+//! The tutor: the app's state machine, its screens (insta snapshots), scripts, random keys,
+//! and a real terminal through tmux.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod script_random;
+mod tui_tmux;
+mod ui_app;
+mod ui_random_keys;
+mod ui_script;
+mod ui_snapshots;
