@@ -225,8 +225,8 @@ fn env_default(env_id: &str, arg: &str) -> Option<String> {
     crate::rl::envs::entries()
         .iter()
         .find(|e| e.id.eq_ignore_ascii_case(env_id))
-        .and_then(|e| e.args.iter().find(|(name, _, _)| *name == arg))
-        .map(|(_, _, default)| default.to_string())
+        .and_then(|e| e.args().into_iter().find(|a| a.name == arg))
+        .map(|a| a.default.into_owned())
 }
 
 fn value_text(value: &ParamValue) -> String {

@@ -53,9 +53,10 @@ fn list() -> Result<(), Failure> {
         }
         text.push('\n');
         text.push_str(&format!("    {}\n", entry.summary));
-        for (name, accepted, default) in entry.args {
+        for arg in entry.args() {
             text.push_str(&format!(
-                "    --env-arg {name}=…   {accepted} (default {default})\n"
+                "    --env-arg {}=…   {} (default {})\n",
+                arg.name, arg.meaning, arg.default
             ));
         }
     }

@@ -152,7 +152,7 @@ fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Problem>) -> 
             e.id.eq_ignore_ascii_case(&setup.env)
                 || e.aliases.iter().any(|a| a.eq_ignore_ascii_case(&setup.env))
         })
-        .map(|e| e.args.iter().map(|(name, _, _)| *name).collect())
+        .map(|e| e.args().iter().map(|a| a.name).collect())
         .unwrap_or_default();
     let info = EnvInfo::of(env.as_ref());
     let mut facts = Facts {

@@ -292,20 +292,23 @@ pub trait Env: Send {
         None
     }
 
-    /// The step limit of the registered environment (`None`: unlimited).
+    /// The step limit of the registered environment (`None`: unlimited). Answered by the
+    /// [`TimeLimit`] an environment is made in.
     fn max_episode_steps(&self) -> Option<usize> {
         None
     }
 
-    /// The mean return at which Gymnasium calls the environment solved.
+    /// The mean return at which the registration calls the environment solved (as
+    /// Gymnasium's `env.spec.reward_threshold`: an environment made outside the registry
+    /// has none).
     fn reward_threshold(&self) -> Option<f64> {
         None
     }
 
-    /// Whether an episode that ended with this step counts as a success (FrozenLake and
-    /// Taxi: reaching the goal or delivering; CartPole overrides it: lasting to the limit).
+    /// Whether an episode that ended with this step counts as a success, by the
+    /// registration's [`SuccessRule`] (outside the registry, the default rule).
     fn is_success(&self, last: &Step) -> bool {
-        last.terminated && last.reward > 0.0
+        SuccessRule::default().is_met(last)
     }
 
     /// A fresh copy of this environment in its current state (used to evaluate on seeds of
@@ -313,25 +316,58 @@ pub trait Env: Send {
     fn clone_box(&self) -> Box<dyn Env>;
 }
 
+/// When an episode counts as a success, one of the facts an environment is registered with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SuccessRule {
+    /// It terminated with a positive last reward: FrozenLake's goal, Taxi's delivery,
+    /// GridWorld-4x3's +1 exit (so never on GridWorld-4x4, and on every DiceGame ending).
+    #[default]
+    EndsWithAReward,
+    /// It was cut off by the time limit without terminating: CartPole's pole stayed up.
+    LastsToTheLimit,
+}
+
+impl SuccessRule {
+    pub fn is_met(self, last: &Step) -> bool {
+        match self {
+            SuccessRule::EndsWithAReward => last.terminated && last.reward > 0.0,
+            SuccessRule::LastsToTheLimit => last.truncated && !last.terminated,
+        }
+    }
+}
+
 /// Cuts episodes off after `max_steps` steps (`truncated = true`), as Gymnasium's
 /// `TimeLimit`, and like Gymnasium's `OrderEnforcing` refuses to step an episode that has
-/// ended until it is reset.
+/// ended until it is reset. The registry makes every environment in one, with the
+/// registration's reward threshold and success rule ([`TimeLimit::registered`]).
 #[derive(Clone)]
 pub struct TimeLimit<E> {
     inner: E,
     max_steps: Option<usize>,
     elapsed: usize,
     over: bool,
+    reward_threshold: Option<f64>,
+    success: SuccessRule,
 }
 
 impl<E: Env + Clone + 'static> TimeLimit<E> {
+    /// An environment outside the registry: no reward threshold, the default success rule.
     pub fn new(inner: E, max_steps: Option<usize>) -> Self {
         Self {
             inner,
             max_steps,
             elapsed: 0,
             over: false,
+            reward_threshold: None,
+            success: SuccessRule::default(),
         }
+    }
+
+    /// With the facts of the environment's registration.
+    pub fn registered(mut self, reward_threshold: Option<f64>, success: SuccessRule) -> Self {
+        self.reward_threshold = reward_threshold;
+        self.success = success;
+        self
     }
 
     pub fn inner(&self) -> &E {
@@ -415,11 +451,11 @@ impl<E: Env + Clone + 'static> Env for TimeLimit<E> {
     }
 
     fn reward_threshold(&self) -> Option<f64> {
-        self.inner.reward_threshold()
+        self.reward_threshold
     }
 
     fn is_success(&self, last: &Step) -> bool {
-        self.inner.is_success(last)
+        self.success.is_met(last)
     }
 
     fn clone_box(&self) -> Box<dyn Env> {

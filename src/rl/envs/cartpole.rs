@@ -34,6 +34,7 @@
 //! Explicit Euler with time step 0.02, in Gymnasium's order of operations, with libm's
 //! `sin`/`cos` (Rust's `f64::sin`/`cos`): every recorded Gymnasium step is reproduced exactly.
 
+use super::last_action_line;
 use crate::rl::env::{CartPoleFrame, Env, EnvError, Frame, Obs, ObsVec, ObservationSpace, Step};
 use crate::rl::seeding::Rng;
 use rand::{RngExt, SeedableRng};
@@ -59,7 +60,6 @@ pub const X_THRESHOLD: f64 = 2.4;
 #[derive(Clone, Debug)]
 pub struct CartPole {
     id: &'static str,
-    reward_threshold: f64,
     /// `[x, x_dot, theta, theta_dot]`.
     state: [f64; 4],
     /// Gymnasium's `steps_beyond_terminated`: `None` until the pole has fallen.
@@ -69,10 +69,9 @@ pub struct CartPole {
 }
 
 impl CartPole {
-    fn new(id: &'static str, reward_threshold: f64) -> Self {
+    fn new(id: &'static str) -> Self {
         let mut env = Self {
             id,
-            reward_threshold,
             state: [0.0; 4],
             steps_beyond_terminated: None,
             last_action: None,
@@ -84,12 +83,12 @@ impl CartPole {
 
     /// `CartPole-v1` without its time limit.
     pub fn v1() -> Self {
-        Self::new("CartPole-v1", 475.0)
+        Self::new("CartPole-v1")
     }
 
     /// `CartPole-v0` without its time limit.
     pub fn v0() -> Self {
-        Self::new("CartPole-v0", 195.0)
+        Self::new("CartPole-v0")
     }
 
     /// `[x, x_dot, theta, theta_dot]`.
@@ -268,11 +267,7 @@ impl Env for CartPole {
                 .clamp(0.0, (WIDTH - 1) as f64) as usize
         };
         let cart = column(x);
-        let mut out = String::new();
-        match self.last_action {
-            Some(a) => out.push_str(&format!("  ({})\n", ACTION_NAMES[a])),
-            None => out.push('\n'),
-        }
+        let mut out = last_action_line(ACTION_NAMES, self.last_action);
         // The pole: row k above the cart is k rows up, shifted by k·tan(theta) columns
         // (doubled, since a character cell is about twice as tall as it is wide).
         let glyph = if theta.abs() < 0.05 {
@@ -309,19 +304,6 @@ impl Env for CartPole {
             out.push_str("the pole has fallen (or the cart left the track)\n");
         }
         out
-    }
-
-    fn max_episode_steps(&self) -> Option<usize> {
-        None
-    }
-
-    fn reward_threshold(&self) -> Option<f64> {
-        Some(self.reward_threshold)
-    }
-
-    /// Lasting to the time limit without the pole falling.
-    fn is_success(&self, last: &Step) -> bool {
-        last.truncated && !last.terminated
     }
 
     fn clone_box(&self) -> Box<dyn Env> {

@@ -28,8 +28,9 @@
 //! `P[0][stay]` lists one entry per die face 1..6, each with probability 1/6 (faces 1 and 2
 //! end the game), so the face rolled is the entry drawn and the game can show it.
 
-use super::TabularCore;
-use crate::rl::env::{DiceFrame, Env, EnvError, Frame, Obs, ObservationSpace, Step, check_action};
+use super::last_action_line;
+use super::tabular_env::{TabularEnv, TabularWorld, parse_state_index};
+use crate::rl::env::{DiceFrame, EnvError, Frame};
 use crate::rl::tabular::{TabularModel, Transition};
 
 pub const ACTION_NAMES: &[&str] = &["stay", "quit"];
@@ -67,9 +68,11 @@ fn build_table() -> TabularModel {
 }
 
 /// The dice game; see the module documentation.
-#[derive(Clone, Debug)]
-pub struct DiceGame {
-    core: TabularCore,
+pub type DiceGame = TabularEnv<Die>;
+
+/// The die, which remembers its last roll for the frame and the text.
+#[derive(Clone, Debug, Default)]
+pub struct Die {
     last_roll: Option<u8>,
 }
 
@@ -81,98 +84,47 @@ impl Default for DiceGame {
 
 impl DiceGame {
     pub fn new() -> Self {
-        Self {
-            core: TabularCore::new(build_table()),
-            last_roll: None,
-        }
+        TabularEnv::from_table(Die::default(), build_table())
     }
 
     /// The die's last roll, 1..=6, if the last step was a stay in the game.
     pub fn last_roll(&self) -> Option<u8> {
-        self.last_roll
+        self.world().last_roll
     }
 }
 
-impl Env for DiceGame {
-    fn id(&self) -> &str {
+impl TabularWorld for Die {
+    const ACTION_NAMES: &'static [&'static str] = ACTION_NAMES;
+    const DRAWS_FOR_CERTAIN_OUTCOMES: bool = true;
+
+    fn id(&self) -> &'static str {
         "DiceGame"
     }
 
-    fn reset(&mut self, seed: Option<u64>) -> Obs {
-        self.last_roll = None;
-        Obs::Discrete(self.core.reset(seed))
-    }
-
-    fn step(&mut self, action: usize) -> Result<Step, EnvError> {
-        check_action(self, action)?;
-        let from = self.core.state;
-        let (entry, t) = self.core.step_indexed(action);
+    /// A stay in the game rolls the die: the entry drawn is the face (see the table).
+    fn after_step(&mut self, from: usize, action: usize, entry: usize) {
         self.last_roll = (from == IN && action == STAY).then_some(entry as u8 + 1);
-        Ok(Step {
-            obs: Obs::Discrete(t.next),
-            reward: t.reward,
-            terminated: t.terminated,
-            truncated: false,
-        })
     }
 
-    fn n_actions(&self) -> usize {
-        2
-    }
-
-    fn action_names(&self) -> &'static [&'static str] {
-        ACTION_NAMES
-    }
-
-    fn observation_space(&self) -> ObservationSpace {
-        ObservationSpace::Discrete(2)
-    }
-
-    fn state(&self) -> Obs {
-        Obs::Discrete(self.core.state)
-    }
-
-    fn set_state(&mut self, state: Obs) -> Result<(), EnvError> {
-        self.core.state = self.core.check_state("DiceGame", state)?;
-        self.core.last_action = None;
+    fn on_new_episode(&mut self) {
         self.last_roll = None;
-        Ok(())
     }
 
-    fn set_last_action(&mut self, action: Option<usize>) {
-        self.core.last_action = action.filter(|a| *a < 2);
-    }
-
-    /// `0`/`1`, or the state names `in`/`end`.
-    fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {
-        match STATE_NAMES
-            .iter()
-            .position(|n| n.eq_ignore_ascii_case(text.trim()))
-        {
-            Some(s) => Ok(Obs::Discrete(s)),
-            None => self.core.parse_state("DiceGame", text),
-        }
-    }
-
-    fn frame(&self) -> Frame {
+    fn frame(&self, state: usize, last_action: Option<usize>) -> Frame {
         Frame::Dice(DiceFrame {
-            state: self.core.state,
+            state,
             last_roll: self.last_roll,
-            last_action: self.core.last_action,
+            last_action,
         })
     }
 
-    fn ansi(&self) -> String {
-        let mut out = String::new();
-        match self.core.last_action {
-            Some(a) => out.push_str(&format!("  ({})\n", ACTION_NAMES[a])),
-            None => out.push('\n'),
-        }
+    fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
+        let mut out = last_action_line(ACTION_NAMES, last_action);
         if let Some(roll) = self.last_roll {
             let verdict = if roll <= 2 { "the game ends" } else { "play on" };
             out.push_str(&format!("rolled a {roll}: {verdict}\n"));
         }
-        out.push_str(if self.core.state == IN {
+        out.push_str(if state == IN {
             "in the game: stay (+3, then roll) or quit (+5)?\n"
         } else {
             "the game has ended\n"
@@ -180,18 +132,22 @@ impl Env for DiceGame {
         out
     }
 
-    fn tabular(&self) -> Option<&TabularModel> {
-        Some(&self.core.model)
-    }
-
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
+    /// `0`/`1`, or the state names `in`/`end`.
+    fn parse_state(&self, text: &str, n_states: usize) -> Result<usize, EnvError> {
+        match STATE_NAMES
+            .iter()
+            .position(|n| n.eq_ignore_ascii_case(text.trim()))
+        {
+            Some(s) => Ok(s),
+            None => parse_state_index(self.id(), text, n_states),
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rl::env::Env;
 
     #[test]
     fn the_roll_decides_the_end() {

@@ -32,12 +32,11 @@
 //! 1/3, and the three sum to exactly 1). Entries that land on the same cell are kept apart,
 //! as Gymnasium lists them. Not slippery: one entry with probability 1.
 
-use super::TabularCore;
-use super::tabular_core::colorize;
-use crate::rl::env::{Cell, Env, EnvError, Frame, GridFrame, Obs, ObservationSpace, Step};
+use super::registry::Args;
+use super::tabular_env::{TabularEnv, TabularWorld};
+use super::{grid, last_action_line};
+use crate::rl::env::{Cell, EnvError, Frame};
 use crate::rl::tabular::{TabularModel, Transition};
-
-pub const ACTION_NAMES: &[&str] = &["Left", "Down", "Right", "Up"];
 
 /// Gymnasium's `MAPS`.
 pub const MAP_4X4: &[&str] = &["SFFF", "FHFH", "FFFH", "HFFG"];
@@ -92,73 +91,90 @@ pub fn parse_desc(text: &str) -> Result<Vec<String>, EnvError> {
     Ok(rows)
 }
 
+/// `FrozenLake-v1`'s arguments: a named map or a custom one, and `is_slippery`.
+pub fn from_args(args: &Args) -> Result<FrozenLake, EnvError> {
+    let rows = match (args.given("desc"), args.given("map_name")) {
+        (Some(desc), Some(_)) => {
+            return Err(EnvError::BadArg {
+                key: "desc".into(),
+                value: desc.into(),
+                expected: "either desc or map_name, not both".into(),
+            });
+        }
+        (Some(desc), None) => parse_desc(desc)?,
+        (None, _) => named_map(args.text("map_name"))?,
+    };
+    Ok(FrozenLake::new(args.id(), &rows, args.bool("is_slippery")?))
+}
+
+/// `FrozenLake8x8-v1`'s arguments: `is_slippery` on the 8x8 map.
+pub fn eight_by_eight_from_args(args: &Args) -> Result<FrozenLake, EnvError> {
+    Ok(FrozenLake::new(
+        args.id(),
+        &named_map("8x8")?,
+        args.bool("is_slippery")?,
+    ))
+}
+
 /// FrozenLake; see the module documentation.
+pub type FrozenLake = TabularEnv<Lake>;
+
+/// A lake's map: `S`, `F`, `H` and `G` as [`Cell`]s, row-major.
 #[derive(Clone, Debug)]
-pub struct FrozenLake {
+pub struct Lake {
     id: &'static str,
-    desc: Vec<Vec<u8>>,
     nrow: usize,
     ncol: usize,
-    core: TabularCore,
+    cells: Vec<Cell>,
 }
 
 impl FrozenLake {
     /// A lake on validated rows (see [`parse_desc`], [`named_map`]).
     pub fn new(id: &'static str, rows: &[String], is_slippery: bool) -> Self {
-        let desc: Vec<Vec<u8>> = rows.iter().map(|r| r.as_bytes().to_vec()).collect();
-        let model = build_table(&desc, is_slippery);
-        Self {
+        let cells = rows
+            .iter()
+            .flat_map(|r| r.bytes())
+            .map(|letter| match letter {
+                b'S' => Cell::Start,
+                b'H' => Cell::Hole,
+                b'G' => Cell::Goal,
+                _ => Cell::Free,
+            })
+            .collect();
+        let lake = Lake {
             id,
-            nrow: desc.len(),
-            ncol: desc[0].len(),
-            desc,
-            core: TabularCore::new(model),
-        }
-    }
-
-    pub fn nrow(&self) -> usize {
-        self.nrow
-    }
-
-    pub fn ncol(&self) -> usize {
-        self.ncol
-    }
-}
-
-/// Where a move from `(row, col)` leads; off the grid leaves the agent in place.
-fn inc(nrow: usize, ncol: usize, row: usize, col: usize, action: usize) -> (usize, usize) {
-    match action {
-        0 => (row, col.saturating_sub(1)),
-        1 => ((row + 1).min(nrow - 1), col),
-        2 => (row, (col + 1).min(ncol - 1)),
-        _ => (row.saturating_sub(1), col),
+            nrow: rows.len(),
+            ncol: rows[0].len(),
+            cells,
+        };
+        let model = build_table(&lake, is_slippery);
+        TabularEnv::from_table(lake, model)
     }
 }
 
 /// Gymnasium's `P` for a map, entry for entry.
-#[allow(clippy::needless_range_loop, reason = "the loops of Gymnasium's construction")]
-fn build_table(desc: &[Vec<u8>], is_slippery: bool) -> TabularModel {
-    let (nrow, ncol) = (desc.len(), desc[0].len());
+fn build_table(lake: &Lake, is_slippery: bool) -> TabularModel {
+    let (nrow, ncol) = (lake.nrow, lake.ncol);
+    let ends = |cell: Cell| matches!(cell, Cell::Goal | Cell::Hole);
     let success_rate = 1.0 / 3.0;
     let fail_rate = (1.0 - success_rate) / 2.0;
     let outcome = |row: usize, col: usize, action: usize, prob: f64| {
-        let (r, c) = inc(nrow, ncol, row, col, action);
-        let letter = desc[r][c];
+        let (r, c) = grid::aim(nrow, ncol, row, col, action);
+        let next = r * ncol + c;
         Transition {
             prob,
-            next: r * ncol + c,
-            reward: if letter == b'G' { 1.0 } else { 0.0 },
-            terminated: letter == b'G' || letter == b'H',
+            next,
+            reward: if lake.cells[next] == Cell::Goal { 1.0 } else { 0.0 },
+            terminated: ends(lake.cells[next]),
         }
     };
     let mut p = Vec::with_capacity(nrow * ncol);
     for row in 0..nrow {
         for col in 0..ncol {
             let s = row * ncol + col;
-            let letter = desc[row][col];
             let actions = (0..4)
                 .map(|a| {
-                    if letter == b'G' || letter == b'H' {
+                    if ends(lake.cells[s]) {
                         vec![Transition {
                             prob: 1.0,
                             next: s,
@@ -180,131 +196,51 @@ fn build_table(desc: &[Vec<u8>], is_slippery: bool) -> TabularModel {
     }
     // Gymnasium spreads the start over every `S` cell; a valid map has exactly one.
     let starts: Vec<usize> = (0..nrow * ncol)
-        .filter(|&s| desc[s / ncol][s % ncol] == b'S')
+        .filter(|&s| lake.cells[s] == Cell::Start)
         .collect();
     let initial = starts.iter().map(|&s| (s, 1.0 / starts.len() as f64)).collect();
     TabularModel::new(p, initial)
 }
 
-impl Env for FrozenLake {
-    fn id(&self) -> &str {
+impl TabularWorld for Lake {
+    const ACTION_NAMES: &'static [&'static str] = grid::ACTION_NAMES;
+
+    fn id(&self) -> &'static str {
         self.id
     }
 
-    fn reset(&mut self, seed: Option<u64>) -> Obs {
-        Obs::Discrete(self.core.reset(seed))
-    }
-
-    #[inline]
-    fn step(&mut self, action: usize) -> Result<Step, EnvError> {
-        if action >= 4 {
-            return Err(super::refuse_action(self, action));
-        }
-        let t = self.core.step(action);
-        Ok(Step {
-            obs: Obs::Discrete(t.next),
-            reward: t.reward,
-            terminated: t.terminated,
-            truncated: false,
-        })
-    }
-
-    fn n_actions(&self) -> usize {
-        4
-    }
-
-    fn action_names(&self) -> &'static [&'static str] {
-        ACTION_NAMES
-    }
-
-    fn observation_space(&self) -> ObservationSpace {
-        ObservationSpace::Discrete(self.nrow * self.ncol)
-    }
-
-    fn state(&self) -> Obs {
-        Obs::Discrete(self.core.state)
-    }
-
-    fn set_state(&mut self, state: Obs) -> Result<(), EnvError> {
-        self.core.state = self.core.check_state(self.id, state)?;
-        self.core.last_action = None;
-        Ok(())
-    }
-
-    fn set_last_action(&mut self, action: Option<usize>) {
-        self.core.last_action = action.filter(|a| *a < 4);
-    }
-
-    fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {
-        self.core.parse_state(self.id, text)
-    }
-
-    fn frame(&self) -> Frame {
-        let cells = self
-            .desc
-            .iter()
-            .flatten()
-            .map(|c| match c {
-                b'S' => Cell::Start,
-                b'H' => Cell::Hole,
-                b'G' => Cell::Goal,
-                _ => Cell::Free,
-            })
-            .collect();
-        Frame::Grid(GridFrame {
-            nrow: self.nrow,
-            ncol: self.ncol,
-            cells,
-            agent: self.core.state,
-            last_action: self.core.last_action,
-        })
+    fn frame(&self, state: usize, last_action: Option<usize>) -> Frame {
+        grid::frame(self.nrow, self.ncol, &self.cells, state, last_action)
     }
 
     /// Gymnasium's `_render_text`: the last action line (or an empty line), then the map
     /// with the agent's cell on a red background.
-    fn ansi(&self) -> String {
-        let (row, col) = (self.core.state / self.ncol, self.core.state % self.ncol);
-        let mut out = String::new();
-        match self.core.last_action {
-            Some(a) => out.push_str(&format!("  ({})\n", ACTION_NAMES[a])),
-            None => out.push('\n'),
-        }
-        for (r, line) in self.desc.iter().enumerate() {
-            for (c, &letter) in line.iter().enumerate() {
-                let letter = (letter as char).to_string();
-                if (r, c) == (row, col) {
-                    out.push_str(&colorize(&letter, "41"));
-                } else {
-                    out.push_str(&letter);
-                }
-            }
-            out.push('\n');
-        }
-        out
-    }
-
-    fn tabular(&self) -> Option<&crate::rl::tabular::TabularModel> {
-        Some(&self.core.model)
-    }
-
-    fn reward_threshold(&self) -> Option<f64> {
-        // Gymnasium's registrations: 0.70 for FrozenLake-v1 (any map), 0.85 for FrozenLake8x8-v1.
-        Some(if self.id == "FrozenLake8x8-v1" { 0.85 } else { 0.70 })
-    }
-
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
+    fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
+        let map = grid::draw(self.ncol, &self.cells, state, |cell| match cell {
+            Cell::Start => 'S',
+            Cell::Hole => 'H',
+            Cell::Goal => 'G',
+            _ => 'F',
+        });
+        last_action_line(Self::ACTION_NAMES, last_action) + &map
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rl::env::Env;
 
     #[test]
     fn slip_probabilities_are_gymnasiums() {
         let lake = FrozenLake::new("FrozenLake-v1", &named_map("4x4").unwrap(), true);
-        let probs: Vec<f64> = lake.core.model.outcomes(0, 0).iter().map(|t| t.prob).collect();
+        let probs: Vec<f64> = lake
+            .tabular()
+            .unwrap()
+            .outcomes(0, 0)
+            .iter()
+            .map(|t| t.prob)
+            .collect();
         assert_eq!(
             probs,
             [0.33333333333333337, 0.3333333333333333, 0.33333333333333337]

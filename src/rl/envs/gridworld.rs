@@ -44,21 +44,29 @@
 //! With noise, the entries of action `a` are the directions `[(a−1) mod 4, a, (a+1) mod 4]`
 //! in that order (as FrozenLake), duplicates kept; without noise one entry with probability 1.
 
-use super::TabularCore;
-use super::tabular_core::colorize;
-use crate::rl::env::{Cell, Env, EnvError, Frame, GridFrame, Obs, ObservationSpace, Step};
+use super::registry::Args;
+use super::tabular_env::{TabularEnv, TabularWorld, parse_state_index};
+use super::{grid, last_action_line};
+use crate::rl::env::{Cell, EnvError, Frame};
 use crate::rl::tabular::{TabularModel, Transition};
 
-pub const ACTION_NAMES: &[&str] = &["Left", "Down", "Right", "Up"];
-
 /// A grid world; see the module documentation.
+pub type GridWorld = TabularEnv<Grid>;
+
+/// A grid world's cells, row-major.
 #[derive(Clone, Debug)]
-pub struct GridWorld {
+pub struct Grid {
     id: &'static str,
     nrow: usize,
     ncol: usize,
     cells: Vec<Cell>,
-    core: TabularCore,
+}
+
+/// `GridWorld-4x3`'s arguments: `living_reward` and `noise`.
+pub fn russell_norvig_from_args(args: &Args) -> Result<GridWorld, EnvError> {
+    let living_reward = args.float("living_reward", .., "a number")?;
+    let noise = args.float("noise", 0.0..1.0, "a number in [0, 1)")?;
+    Ok(GridWorld::russell_norvig(living_reward, noise))
 }
 
 impl GridWorld {
@@ -75,15 +83,14 @@ impl GridWorld {
         } else {
             vec![(0, 1.0)]
         };
-        let model = build_table(
+        let grid = Grid {
+            id: "GridWorld-4x3",
             nrow,
             ncol,
-            &cells,
-            &directions,
-            living_reward,
-            vec![(2 * ncol, 1.0)],
-        );
-        Self::new("GridWorld-4x3", nrow, ncol, cells, model)
+            cells,
+        };
+        let model = build_table(&grid, &directions, living_reward, vec![(2 * ncol, 1.0)]);
+        TabularEnv::from_table(grid, model)
     }
 
     /// Sutton and Barto's 4x4 world (Example 4.1).
@@ -94,30 +101,14 @@ impl GridWorld {
         cells[nrow * ncol - 1] = Cell::Terminal(0.0);
         let starts: Vec<usize> = (1..nrow * ncol - 1).collect();
         let initial = starts.iter().map(|&s| (s, 1.0 / starts.len() as f64)).collect();
-        let model = build_table(nrow, ncol, &cells, &[(0, 1.0)], -1.0, initial);
-        Self::new("GridWorld-4x4", nrow, ncol, cells, model)
-    }
-
-    fn new(id: &'static str, nrow: usize, ncol: usize, cells: Vec<Cell>, model: TabularModel) -> Self {
-        Self {
-            id,
+        let grid = Grid {
+            id: "GridWorld-4x4",
             nrow,
             ncol,
             cells,
-            core: TabularCore::new(model),
-        }
-    }
-
-    pub fn nrow(&self) -> usize {
-        self.nrow
-    }
-
-    pub fn ncol(&self) -> usize {
-        self.ncol
-    }
-
-    pub fn cells(&self) -> &[Cell] {
-        &self.cells
+        };
+        let model = build_table(&grid, &[(0, 1.0)], -1.0, initial);
+        TabularEnv::from_table(grid, model)
     }
 }
 
@@ -128,22 +119,16 @@ fn is_absorbing(cell: Cell) -> bool {
 /// `P[s][a]`: `directions` are `(turn, probability)` with turn −1, 0, +1 relative to the
 /// intended action.
 fn build_table(
-    nrow: usize,
-    ncol: usize,
-    cells: &[Cell],
+    grid: &Grid,
     directions: &[(isize, f64)],
     step_reward: f64,
     initial: Vec<(usize, f64)>,
 ) -> TabularModel {
-    let blocked = |r: usize, c: usize| cells[r * ncol + c] == Cell::Wall;
+    let Grid { nrow, ncol, .. } = *grid;
+    let cells = &grid.cells;
     let target = |row: usize, col: usize, action: usize| {
-        let (r, c) = match action {
-            0 => (row, col.saturating_sub(1)),
-            1 => ((row + 1).min(nrow - 1), col),
-            2 => (row, (col + 1).min(ncol - 1)),
-            _ => (row.saturating_sub(1), col),
-        };
-        if blocked(r, c) {
+        let (r, c) = grid::aim(nrow, ncol, row, col, action);
+        if cells[r * ncol + c] == Cell::Wall {
             row * ncol + col
         } else {
             r * ncol + c
@@ -186,137 +171,66 @@ fn build_table(
     TabularModel::new(p, initial)
 }
 
-impl Env for GridWorld {
-    fn id(&self) -> &str {
+impl TabularWorld for Grid {
+    const ACTION_NAMES: &'static [&'static str] = grid::ACTION_NAMES;
+
+    fn id(&self) -> &'static str {
         self.id
     }
 
-    fn reset(&mut self, seed: Option<u64>) -> Obs {
-        Obs::Discrete(self.core.reset(seed))
-    }
-
-    #[inline]
-    fn step(&mut self, action: usize) -> Result<Step, EnvError> {
-        if action >= 4 {
-            return Err(super::refuse_action(self, action));
-        }
-        let t = self.core.step(action);
-        Ok(Step {
-            obs: Obs::Discrete(t.next),
-            reward: t.reward,
-            terminated: t.terminated,
-            truncated: false,
-        })
-    }
-
-    fn n_actions(&self) -> usize {
-        4
-    }
-
-    fn action_names(&self) -> &'static [&'static str] {
-        ACTION_NAMES
-    }
-
-    fn observation_space(&self) -> ObservationSpace {
-        ObservationSpace::Discrete(self.nrow * self.ncol)
-    }
-
-    fn state(&self) -> Obs {
-        Obs::Discrete(self.core.state)
-    }
-
-    fn set_state(&mut self, state: Obs) -> Result<(), EnvError> {
-        let s = self.core.check_state(self.id, state)?;
-        if self.cells[s] == Cell::Wall {
-            return Err(EnvError::BadState {
-                env: self.id.to_string(),
-                state: s.to_string(),
-                expected: "a cell that is not the wall".into(),
-            });
-        }
-        self.core.state = s;
-        self.core.last_action = None;
-        Ok(())
-    }
-
-    fn set_last_action(&mut self, action: Option<usize>) {
-        self.core.last_action = action.filter(|a| *a < 4);
-    }
-
-    fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {
-        let state = self.core.parse_state(self.id, text)?;
-        if state.as_discrete().is_some_and(|s| self.cells[s] == Cell::Wall) {
-            return Err(EnvError::BadState {
-                env: self.id.to_string(),
-                state: text.to_string(),
-                expected: format!(
-                    "a state index in 0..{} other than the wall",
-                    self.nrow * self.ncol
-                ),
-            });
-        }
-        Ok(state)
-    }
-
-    fn frame(&self) -> Frame {
-        Frame::Grid(GridFrame {
-            nrow: self.nrow,
-            ncol: self.ncol,
-            cells: self.cells.clone(),
-            agent: self.core.state,
-            last_action: self.core.last_action,
-        })
+    fn frame(&self, state: usize, last_action: Option<usize>) -> Frame {
+        grid::frame(self.nrow, self.ncol, &self.cells, state, last_action)
     }
 
     /// FrozenLake's layout: the last action line, then one character per cell (`S` start,
     /// `.` free, `#` wall, `+`/`-` the exits, `T` a terminal corner) with the agent's cell on
     /// a red background, then the agent's position in words (so `--plain` shows it too).
-    fn ansi(&self) -> String {
-        let mut out = String::new();
-        match self.core.last_action {
-            Some(a) => out.push_str(&format!("  ({})\n", ACTION_NAMES[a])),
-            None => out.push('\n'),
-        }
-        for row in 0..self.nrow {
-            for col in 0..self.ncol {
-                let s = row * self.ncol + col;
-                let glyph = match self.cells[s] {
-                    Cell::Start => "S",
-                    Cell::Wall => "#",
-                    Cell::Terminal(r) if r > 0.0 => "+",
-                    Cell::Terminal(r) if r < 0.0 => "-",
-                    Cell::Terminal(_) => "T",
-                    _ => ".",
-                };
-                if s == self.core.state {
-                    out.push_str(&colorize(glyph, "41"));
-                } else {
-                    out.push_str(glyph);
-                }
-            }
-            out.push('\n');
-        }
-        let s = self.core.state;
-        out.push_str(&format!(
-            "agent at row {}, col {} (state {s})\n",
-            s / self.ncol,
-            s % self.ncol
-        ));
-        out
+    fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
+        let map = grid::draw(self.ncol, &self.cells, state, |cell| match cell {
+            Cell::Start => 'S',
+            Cell::Wall => '#',
+            Cell::Terminal(r) if r > 0.0 => '+',
+            Cell::Terminal(r) if r < 0.0 => '-',
+            Cell::Terminal(_) => 'T',
+            _ => '.',
+        });
+        let position = format!(
+            "agent at row {}, col {} (state {state})\n",
+            state / self.ncol,
+            state % self.ncol
+        );
+        last_action_line(Self::ACTION_NAMES, last_action) + &map + &position
     }
 
-    fn tabular(&self) -> Option<&TabularModel> {
-        Some(&self.core.model)
+    /// A state index, but not the wall's.
+    fn parse_state(&self, text: &str, n_states: usize) -> Result<usize, EnvError> {
+        let state = parse_state_index(self.id, text, n_states)?;
+        if self.cells[state] == Cell::Wall {
+            return Err(EnvError::BadState {
+                env: self.id.to_string(),
+                state: text.to_string(),
+                expected: format!("a state index in 0..{n_states} other than the wall"),
+            });
+        }
+        Ok(state)
     }
 
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
+    fn check_state(&self, state: usize) -> Result<(), EnvError> {
+        if self.cells[state] == Cell::Wall {
+            return Err(EnvError::BadState {
+                env: self.id.to_string(),
+                state: state.to_string(),
+                expected: "a cell that is not the wall".into(),
+            });
+        }
+        Ok(())
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rl::env::Env;
 
     #[test]
     fn russell_norvig_moves() {

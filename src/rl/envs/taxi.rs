@@ -39,9 +39,9 @@
 //! ## Arguments
 //! `max_episode_steps`.
 
-use super::TabularCore;
-use super::tabular_core::colorize;
-use crate::rl::env::{Env, EnvError, Frame, Obs, ObservationSpace, Step, TaxiFrame};
+use super::tabular_env::{TabularEnv, TabularWorld};
+use super::{colorize, last_action_line};
+use crate::rl::env::{Frame, TaxiFrame};
 use crate::rl::tabular::{TabularModel, Transition};
 
 pub const ACTION_NAMES: &[&str] = &["South", "North", "East", "West", "Pickup", "Dropoff"];
@@ -143,10 +143,11 @@ fn build_table() -> TabularModel {
 }
 
 /// Taxi; see the module documentation.
+pub type Taxi = TabularEnv<TaxiMap>;
+
+/// Taxi's world: the fixed map of [`MAP`].
 #[derive(Clone, Debug)]
-pub struct Taxi {
-    core: TabularCore,
-}
+pub struct TaxiMap;
 
 impl Default for Taxi {
     fn default() -> Self {
@@ -156,73 +157,25 @@ impl Default for Taxi {
 
 impl Taxi {
     pub fn new() -> Self {
-        Self {
-            core: TabularCore::new(build_table()),
-        }
+        TabularEnv::from_table(TaxiMap, build_table())
     }
 }
 
-impl Env for Taxi {
-    fn id(&self) -> &str {
+impl TabularWorld for TaxiMap {
+    const ACTION_NAMES: &'static [&'static str] = ACTION_NAMES;
+
+    fn id(&self) -> &'static str {
         "Taxi-v3"
     }
 
-    fn reset(&mut self, seed: Option<u64>) -> Obs {
-        Obs::Discrete(self.core.reset(seed))
-    }
-
-    #[inline]
-    fn step(&mut self, action: usize) -> Result<Step, EnvError> {
-        if action >= 6 {
-            return Err(super::refuse_action(self, action));
-        }
-        let t = self.core.step(action);
-        Ok(Step {
-            obs: Obs::Discrete(t.next),
-            reward: t.reward,
-            terminated: t.terminated,
-            truncated: false,
-        })
-    }
-
-    fn n_actions(&self) -> usize {
-        6
-    }
-
-    fn action_names(&self) -> &'static [&'static str] {
-        ACTION_NAMES
-    }
-
-    fn observation_space(&self) -> ObservationSpace {
-        ObservationSpace::Discrete(N_STATES)
-    }
-
-    fn state(&self) -> Obs {
-        Obs::Discrete(self.core.state)
-    }
-
-    fn set_state(&mut self, state: Obs) -> Result<(), EnvError> {
-        self.core.state = self.core.check_state("Taxi-v3", state)?;
-        self.core.last_action = None;
-        Ok(())
-    }
-
-    fn set_last_action(&mut self, action: Option<usize>) {
-        self.core.last_action = action.filter(|a| *a < 6);
-    }
-
-    fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {
-        self.core.parse_state("Taxi-v3", text)
-    }
-
-    fn frame(&self) -> Frame {
-        let (taxi_row, taxi_col, passenger, destination) = decode(self.core.state);
+    fn frame(&self, state: usize, last_action: Option<usize>) -> Frame {
+        let (taxi_row, taxi_col, passenger, destination) = decode(state);
         Frame::Taxi(TaxiFrame {
             taxi_row,
             taxi_col,
             passenger,
             destination,
-            last_action: self.core.last_action,
+            last_action,
             map: MAP.iter().map(|r| r.to_string()).collect(),
         })
     }
@@ -230,12 +183,12 @@ impl Env for Taxi {
     /// Gymnasium's `_render_text`: the taxi on yellow (empty) or green (carrying, a blank
     /// cell drawn as `_`), the waiting passenger's landmark in bold blue, the destination in
     /// magenta (applied in this order, so they nest), then the last action or an empty line.
-    fn ansi(&self) -> String {
+    fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
         let mut out: Vec<Vec<String>> = MAP
             .iter()
             .map(|r| r.chars().map(|c| c.to_string()).collect())
             .collect();
-        let (taxi_row, taxi_col, pass_idx, dest_idx) = decode(self.core.state);
+        let (taxi_row, taxi_col, pass_idx, dest_idx) = decode(state);
         let taxi_cell = &mut out[1 + taxi_row][2 * taxi_col + 1];
         if pass_idx < 4 {
             *taxi_cell = colorize(taxi_cell, "43");
@@ -251,33 +204,14 @@ impl Env for Taxi {
         *cell = colorize(cell, "35");
         let mut text = out.iter().map(|row| row.concat()).collect::<Vec<_>>().join("\n");
         text.push('\n');
-        match self.core.last_action {
-            Some(a) => text.push_str(&format!("  ({})\n", ACTION_NAMES[a])),
-            None => text.push('\n'),
-        }
-        text
-    }
-
-    fn tabular(&self) -> Option<&TabularModel> {
-        Some(&self.core.model)
-    }
-
-    /// Gymnasium registers Taxi-v3 with `reward_threshold=8` (next to a comment "optimum =
-    /// 8.46"), but the exact optimal mean return from the start distribution is 7.93, so 8 is
-    /// reached only by evaluation noise and an optimal agent would be told it failed. We call
-    /// Taxi solved at 7.5, the lessons' challenge, a little below the optimum.
-    fn reward_threshold(&self) -> Option<f64> {
-        Some(7.5)
-    }
-
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
+        text + &last_action_line(ACTION_NAMES, last_action)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rl::env::Env;
 
     #[test]
     fn encode_and_decode_are_inverse() {

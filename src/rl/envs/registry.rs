@@ -1,0 +1,410 @@
+//! The registration table, as Gymnasium's `register` calls: one row per environment with
+//! everything the tutor knows of it before making it. [`find`], [`make`], [`entries`],
+//! `env list`, the reward threshold and the time limit all read it.
+//!
+//! Adding an environment is its file and one row of [`ENTRIES`].
+
+use super::{cartpole, dice, frozen_lake, gridworld, taxi};
+use crate::rl::env::{Env, EnvError, SuccessRule, TimeLimit};
+use crate::rl::params::did_you_mean;
+use std::borrow::Cow;
+use std::ops::RangeBounds;
+
+/// One registered environment.
+#[derive(Clone, Copy, Debug)]
+pub struct EnvEntry {
+    pub id: &'static str,
+    pub aliases: &'static [&'static str],
+    /// One line for `env list`.
+    pub summary: &'static str,
+    /// The environment's own arguments; every entry also accepts `max_episode_steps`
+    /// ([`EnvEntry::args`] lists them all).
+    pub own_args: &'static [EnvArg],
+    /// The time limit (`None`: unlimited), unless `max_episode_steps=` overrides it.
+    pub max_episode_steps: Option<usize>,
+    /// The mean return at which the environment counts as solved.
+    pub reward_threshold: Option<f64>,
+    pub success: SuccessRule,
+    /// Builds the environment from checked arguments, finishing with [`Args::limited`].
+    pub make: fn(&Args) -> Result<Box<dyn Env>, EnvError>,
+}
+
+/// An argument an environment accepts as `K=V`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvArg {
+    pub name: &'static str,
+    /// The accepted values and what they do, as `env list` shows it.
+    pub meaning: &'static str,
+    /// The value when the argument is not given, as it would be written.
+    pub default: Cow<'static, str>,
+}
+
+impl EnvArg {
+    pub const fn new(name: &'static str, meaning: &'static str, default: &'static str) -> Self {
+        Self {
+            name,
+            meaning,
+            default: Cow::Borrowed(default),
+        }
+    }
+}
+
+const MAX_STEPS_ARG: &str = "max_episode_steps";
+
+impl EnvEntry {
+    /// Every accepted argument in `env list` order: the environment's own, then
+    /// `max_episode_steps` with the registered limit as its default.
+    pub fn args(&self) -> Vec<EnvArg> {
+        let limit = EnvArg {
+            name: MAX_STEPS_ARG,
+            meaning: "a whole number >= 1, or `none`: cut episodes off after this many steps",
+            default: match self.max_episode_steps {
+                Some(n) => Cow::Owned(n.to_string()),
+                None => Cow::Borrowed("none"),
+            },
+        };
+        self.own_args.iter().cloned().chain([limit]).collect()
+    }
+
+    /// Makes the environment from `K=V` arguments, wrapped in its time limit.
+    pub fn make(&self, args: &[(String, String)]) -> Result<Box<dyn Env>, EnvError> {
+        (self.make)(&Args::new(self, args)?)
+    }
+}
+
+/// The registered environments, in the order `env list` shows them.
+pub static ENTRIES: &[EnvEntry] = &[
+    EnvEntry {
+        id: "CartPole-v1",
+        aliases: &["cartpole"],
+        summary: "balance a pole on a cart; 500-step limit, solved at a mean return of 475",
+        own_args: &[],
+        max_episode_steps: Some(500),
+        reward_threshold: Some(475.0),
+        success: SuccessRule::LastsToTheLimit,
+        make: |args| args.limited(cartpole::CartPole::v1()),
+    },
+    EnvEntry {
+        id: "CartPole-v0",
+        aliases: &[],
+        summary: "CartPole with a 200-step limit, solved at 195",
+        own_args: &[],
+        max_episode_steps: Some(200),
+        reward_threshold: Some(195.0),
+        success: SuccessRule::LastsToTheLimit,
+        make: |args| args.limited(cartpole::CartPole::v0()),
+    },
+    EnvEntry {
+        id: "FrozenLake-v1",
+        aliases: &["frozenlake"],
+        summary: "cross a frozen lake from S to G without falling into a hole H; 100-step limit",
+        own_args: &[
+            EnvArg::new("map_name", "4x4 or 8x8", "4x4"),
+            EnvArg::new(
+                "is_slippery",
+                "true or false: move as intended only 1/3 of the time",
+                "true",
+            ),
+            EnvArg::new(
+                "desc",
+                "a custom map, rows separated by commas (e.g. SFFF,FHFH,FFFH,HFFG): S, F, H, G only, one S, at least one G",
+                "none",
+            ),
+        ],
+        max_episode_steps: Some(100),
+        // Gymnasium's registration, whatever the map.
+        reward_threshold: Some(0.70),
+        success: SuccessRule::EndsWithAReward,
+        make: |args| args.limited(frozen_lake::from_args(args)?),
+    },
+    EnvEntry {
+        id: "FrozenLake8x8-v1",
+        aliases: &[],
+        summary: "FrozenLake on the 8x8 map, slippery, 200-step limit",
+        own_args: &[EnvArg::new("is_slippery", "true or false", "true")],
+        max_episode_steps: Some(200),
+        reward_threshold: Some(0.85),
+        success: SuccessRule::EndsWithAReward,
+        make: |args| args.limited(frozen_lake::eight_by_eight_from_args(args)?),
+    },
+    EnvEntry {
+        id: "Taxi-v3",
+        aliases: &["taxi"],
+        summary: "pick up a passenger and drop them at their destination; 500 states, 6 actions, 200-step limit",
+        own_args: &[],
+        max_episode_steps: Some(200),
+        // Gymnasium registers Taxi-v3 with `reward_threshold=8` (next to a comment "optimum =
+        // 8.46"), but the exact optimal mean return from the start distribution is 7.93, so 8
+        // is reached only by evaluation noise and an optimal agent would be told it failed.
+        // We call Taxi solved at 7.5, the lessons' challenge, a little below the optimum.
+        reward_threshold: Some(7.5),
+        success: SuccessRule::EndsWithAReward,
+        make: |args| args.limited(taxi::Taxi::new()),
+    },
+    EnvEntry {
+        id: "GridWorld-4x3",
+        aliases: &["gridworld"],
+        summary: "the Russell-Norvig 4x3 world: +1 and -1 exits, a wall, noisy moves; 100-step limit",
+        own_args: &[
+            EnvArg::new(
+                "living_reward",
+                "a number: the reward of every step from a non-terminal cell",
+                "-0.04",
+            ),
+            EnvArg::new(
+                "noise",
+                "a number in [0, 1): the chance of slipping to one of the two perpendicular directions",
+                "0.2",
+            ),
+        ],
+        max_episode_steps: Some(100),
+        reward_threshold: None,
+        success: SuccessRule::EndsWithAReward,
+        make: |args| args.limited(gridworld::russell_norvig_from_args(args)?),
+    },
+    EnvEntry {
+        id: "GridWorld-4x4",
+        aliases: &[],
+        summary: "the Sutton-Barto 4x4 world (Example 4.1): terminal corners, -1 per step, deterministic; 100-step limit",
+        own_args: &[],
+        max_episode_steps: Some(100),
+        reward_threshold: None,
+        success: SuccessRule::EndsWithAReward,
+        make: |args| args.limited(gridworld::GridWorld::sutton_barto()),
+    },
+    EnvEntry {
+        id: "DiceGame",
+        aliases: &["dice"],
+        summary: "stay (+3, then a die: 1 or 2 ends the game) or quit (+5, the game ends); no step limit",
+        own_args: &[],
+        max_episode_steps: None,
+        reward_threshold: None,
+        success: SuccessRule::EndsWithAReward,
+        make: |args| args.limited(dice::DiceGame::new()),
+    },
+];
+
+/// Every registered environment, in the order `env list` shows them.
+pub fn entries() -> &'static [EnvEntry] {
+    ENTRIES
+}
+
+/// Finds an entry by id or alias, case-insensitively.
+pub fn find(id: &str) -> Result<&'static EnvEntry, EnvError> {
+    let wanted = id.trim();
+    ENTRIES
+        .iter()
+        .find(|e| {
+            e.id.eq_ignore_ascii_case(wanted) || e.aliases.iter().any(|a| a.eq_ignore_ascii_case(wanted))
+        })
+        .ok_or_else(|| {
+            let ids: Vec<&str> = ENTRIES.iter().map(|e| e.id).collect();
+            let aliases: Vec<&str> = ENTRIES.iter().flat_map(|e| e.aliases.iter().copied()).collect();
+            let mut suggestion = did_you_mean(wanted, &ids);
+            if suggestion.is_empty() {
+                suggestion = did_you_mean(wanted, &aliases);
+            }
+            EnvError::UnknownEnv {
+                id: id.to_string(),
+                suggestion,
+                known: ids.join(", "),
+            }
+        })
+}
+
+/// Makes an environment from its id and `K=V` arguments, wrapped in its time limit.
+pub fn make(id: &str, args: &[(String, String)]) -> Result<Box<dyn Env>, EnvError> {
+    find(id)?.make(args)
+}
+
+/// The `K=V` arguments of one `make` call, checked against the entry's accepted names;
+/// an argument not given reads as its registered default.
+pub struct Args<'a> {
+    entry: &'a EnvEntry,
+    accepted: Vec<EnvArg>,
+    pairs: &'a [(String, String)],
+}
+
+impl<'a> Args<'a> {
+    fn new(entry: &'a EnvEntry, pairs: &'a [(String, String)]) -> Result<Self, EnvError> {
+        let accepted = entry.args();
+        let names: Vec<&str> = accepted.iter().map(|a| a.name).collect();
+        for (i, (key, value)) in pairs.iter().enumerate() {
+            if !names.contains(&key.as_str()) {
+                return Err(EnvError::UnknownArg {
+                    env: entry.id.to_string(),
+                    key: key.clone(),
+                    suggestion: did_you_mean(key, &names),
+                    accepted: names.join(", "),
+                });
+            }
+            if pairs[..i].iter().any(|(k, _)| k == key) {
+                return Err(EnvError::BadArg {
+                    key: key.clone(),
+                    value: value.clone(),
+                    expected: "each argument given once".into(),
+                });
+            }
+        }
+        Ok(Self {
+            entry,
+            accepted,
+            pairs,
+        })
+    }
+
+    /// The id of the entry being made.
+    pub fn id(&self) -> &'static str {
+        self.entry.id
+    }
+
+    /// The value given on the command line, if any.
+    pub fn given(&self, key: &str) -> Option<&'a str> {
+        self.pairs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+    }
+
+    /// The value given, or else the registered default. Panics on a name the entry does
+    /// not register: that is a bug in its constructor.
+    pub fn text(&self, key: &str) -> &str {
+        self.given(key).unwrap_or_else(|| {
+            let arg = self.accepted.iter().find(|a| a.name == key);
+            arg.unwrap_or_else(|| panic!("{} registers no argument {key}", self.entry.id))
+                .default
+                .as_ref()
+        })
+    }
+
+    fn bad(key: &str, value: &str, expected: &str) -> EnvError {
+        EnvError::BadArg {
+            key: key.to_string(),
+            value: value.to_string(),
+            expected: expected.to_string(),
+        }
+    }
+
+    /// `true` or `false`, in any case.
+    pub fn bool(&self, key: &str) -> Result<bool, EnvError> {
+        match self.text(key) {
+            v if v.eq_ignore_ascii_case("true") => Ok(true),
+            v if v.eq_ignore_ascii_case("false") => Ok(false),
+            v => Err(Self::bad(key, v, "true or false")),
+        }
+    }
+
+    /// A finite number in `range`; `expected` says which in the error.
+    pub fn float(&self, key: &str, range: impl RangeBounds<f64>, expected: &str) -> Result<f64, EnvError> {
+        let v = self.text(key);
+        match v.parse::<f64>() {
+            Ok(x) if x.is_finite() && range.contains(&x) => Ok(x),
+            _ => Err(Self::bad(key, v, expected)),
+        }
+    }
+
+    /// The time limit: the registered one, or the `max_episode_steps` given.
+    pub fn max_episode_steps(&self) -> Result<Option<usize>, EnvError> {
+        match self.given(MAX_STEPS_ARG) {
+            None => Ok(self.entry.max_episode_steps),
+            Some(v) if v.eq_ignore_ascii_case("none") => Ok(None),
+            Some(v) => match v.parse::<usize>() {
+                Ok(n) if n >= 1 => Ok(Some(n)),
+                _ => Err(Self::bad(MAX_STEPS_ARG, v, "a whole number >= 1, or `none`")),
+            },
+        }
+    }
+
+    /// The environment as the registry hands it out: in its time limit, with the
+    /// registration's reward threshold and success rule.
+    pub fn limited<E: Env + Clone + 'static>(&self, env: E) -> Result<Box<dyn Env>, EnvError> {
+        let limited = TimeLimit::new(env, self.max_episode_steps()?)
+            .registered(self.entry.reward_threshold, self.entry.success);
+        Ok(Box::new(limited))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pairs(items: &[(&str, &str)]) -> Vec<(String, String)> {
+        items
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect()
+    }
+
+    #[test]
+    fn ids_and_aliases_match_case_insensitively() {
+        for (id, want) in [
+            ("taxi", "Taxi-v3"),
+            ("TAXI-V3", "Taxi-v3"),
+            ("cartpole", "CartPole-v1"),
+            ("frozenlake", "FrozenLake-v1"),
+            ("gridworld", "GridWorld-4x3"),
+            ("dicegame", "DiceGame"),
+        ] {
+            assert_eq!(make(id, &[]).unwrap().id(), want);
+        }
+    }
+
+    #[test]
+    fn unknown_id_suggests_the_nearest() {
+        let err = make("CartPol-v1", &[]).err().unwrap();
+        assert!(err.to_string().contains("did you mean `CartPole-v1`"), "{err}");
+    }
+
+    #[test]
+    fn bad_args_name_the_value() {
+        let err = make("FrozenLake-v1", &pairs(&[("is_slippery", "maybe")]))
+            .err()
+            .unwrap();
+        assert!(err.to_string().contains("`maybe`") && err.to_string().contains("true or false"));
+        let err = make("GridWorld-4x3", &pairs(&[("noise", "1")])).err().unwrap();
+        assert!(err.to_string().contains("[0, 1)"), "{err}");
+        let err = make("Taxi-v3", &pairs(&[("is_slippery", "true")])).err().unwrap();
+        assert!(err.to_string().contains("max_episode_steps"), "{err}");
+    }
+
+    #[test]
+    fn time_limits_follow_the_registration() {
+        let limit = |id: &str, args: &[(&str, &str)]| make(id, &pairs(args)).unwrap().max_episode_steps();
+        assert_eq!(limit("CartPole-v1", &[]), Some(500));
+        assert_eq!(limit("CartPole-v0", &[]), Some(200));
+        assert_eq!(limit("FrozenLake-v1", &[("map_name", "8x8")]), Some(100));
+        assert_eq!(limit("FrozenLake8x8-v1", &[]), Some(200));
+        assert_eq!(limit("Taxi-v3", &[("max_episode_steps", "7")]), Some(7));
+        assert_eq!(limit("DiceGame", &[]), None);
+    }
+
+    /// Each row's facts reach the environment it makes, and its summary states the same
+    /// time limit.
+    #[test]
+    fn every_row_makes_what_it_registers() {
+        for entry in entries() {
+            let env = make(entry.id, &[]).unwrap();
+            assert_eq!(env.id(), entry.id);
+            assert_eq!(env.max_episode_steps(), entry.max_episode_steps, "{}", entry.id);
+            assert_eq!(env.reward_threshold(), entry.reward_threshold, "{}", entry.id);
+            let limit = match entry.max_episode_steps {
+                Some(n) => format!("{n}-step limit"),
+                None => "no step limit".to_string(),
+            };
+            assert!(entry.summary.contains(&limit), "{}: {}", entry.id, entry.summary);
+        }
+    }
+
+    #[test]
+    fn the_success_rule_is_the_registrations() {
+        let end = |reward, terminated, truncated| crate::rl::env::Step {
+            obs: crate::rl::env::Obs::Discrete(0),
+            reward,
+            terminated,
+            truncated,
+        };
+        let cartpole = make("CartPole-v1", &[]).unwrap();
+        assert!(cartpole.is_success(&end(1.0, false, true)));
+        assert!(!cartpole.is_success(&end(1.0, true, false)));
+        let taxi = make("Taxi-v3", &[]).unwrap();
+        assert!(taxi.is_success(&end(20.0, true, false)));
+        assert!(!taxi.is_success(&end(-1.0, false, true)));
+    }
+}
