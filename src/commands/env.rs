@@ -200,18 +200,10 @@ fn table(id: &str, env_args: &[String]) -> Result<(), Failure> {
         Failure::bad(format!(
             "`{}` has no transition table (its state is continuous); `env table` works for the tabular environments: {}",
             env.id(),
-            tabular_ids().join(", ")
+            envs::tabular_ids().join(", ")
         ))
     })?;
     let mut text = model.to_json().to_string();
     text.push('\n');
     emit(&text)
-}
-
-fn tabular_ids() -> Vec<&'static str> {
-    envs::entries()
-        .iter()
-        .filter(|e| envs::make(e.id, &[]).is_ok_and(|env| env.tabular().is_some()))
-        .map(|e| e.id)
-        .collect()
 }

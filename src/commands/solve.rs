@@ -36,15 +36,6 @@ fn parse_theta(text: &str) -> Result<f64, Failure> {
     }
 }
 
-/// The registered environments that have a transition table.
-fn tabular_ids() -> Vec<&'static str> {
-    envs::entries()
-        .iter()
-        .filter(|e| envs::make(e.id, &[]).is_ok_and(|env| env.tabular().is_some()))
-        .map(|e| e.id)
-        .collect()
-}
-
 /// Runs the planner to convergence: the final report.
 pub fn solve(
     env: &dyn Env,
@@ -57,7 +48,7 @@ pub fn solve(
         Failure::bad(format!(
             "`{}` has no transition table, so it cannot be solved by dynamic programming; solve works on: {}",
             env.id(),
-            tabular_ids().join(", ")
+            envs::tabular_ids().join(", ")
         ))
     })?;
     policy.check(model).map_err(Failure::bad)?;

@@ -15,7 +15,7 @@ pub mod registry;
 pub mod tabular_env;
 pub mod taxi;
 
-pub use registry::{Args, EnvArg, EnvEntry, entries, find, make};
+pub use registry::{Args, EnvArg, EnvEntry, entries, find, make, tabular_ids};
 pub use tabular_env::{TabularEnv, TabularWorld};
 
 use crate::rl::env::{Env, EnvError};

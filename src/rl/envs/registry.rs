@@ -189,6 +189,16 @@ pub fn entries() -> &'static [EnvEntry] {
     ENTRIES
 }
 
+/// The ids of the registered environments that have a transition table (the ones
+/// dynamic programming and `env table` work on).
+pub fn tabular_ids() -> Vec<&'static str> {
+    ENTRIES
+        .iter()
+        .filter(|e| e.make(&[]).is_ok_and(|env| env.tabular().is_some()))
+        .map(|e| e.id)
+        .collect()
+}
+
 /// Finds an entry by id or alias, case-insensitively.
 pub fn find(id: &str) -> Result<&'static EnvEntry, EnvError> {
     let wanted = id.trim();
