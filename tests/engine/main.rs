@@ -12,6 +12,7 @@ mod a2c_cartpole;
 mod dqn_agent;
 mod env_gymnasium;
 mod env_props;
+mod env_registration;
 mod imitation_cartpole;
 mod lesson_challenges;
 mod nn_maths;
