@@ -15,7 +15,7 @@ use std::path::PathBuf;
 )]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Option<Command>,
+    pub command: Option<CliCommand>,
 
     /// Load lessons from this folder too (they add to or override the built-in ones).
     #[arg(long, global = true, value_name = "DIR")]
@@ -27,7 +27,7 @@ pub struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
-pub enum Command {
+pub enum CliCommand {
     /// Open the tutor at one lesson.
     Learn {
         /// A lesson id, as `rltutor lessons` lists them.

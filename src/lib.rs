@@ -6,6 +6,7 @@
 pub mod app;
 pub mod cli;
 pub mod commands;
+pub mod error;
 pub mod lesson;
 pub mod rl;
 pub mod script;

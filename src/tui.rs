@@ -4,7 +4,7 @@
 //! to ~30 frames a second, only when something changed, and never waits on training.
 
 use crate::app::{App, Key};
-use crate::commands::Failure;
+use crate::error::Failure;
 use crate::train::worker::FRAME;
 use ratatui::crossterm::cursor::Show;
 use ratatui::crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};

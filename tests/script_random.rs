@@ -5,7 +5,7 @@
 
 use proptest::prelude::*;
 use rand::RngExt;
-use rltutor::script::parse::{self, Command};
+use rltutor::script::parse::{self, ScriptCommand};
 use rltutor::script::{Executor, Stop};
 
 proptest! {
@@ -39,13 +39,13 @@ proptest! {
             // What parses is within the limits the executor relies on.
             for l in lines {
                 match l.command {
-                    Command::Size { width, height } => {
+                    ScriptCommand::Size { width, height } => {
                         prop_assert!((1..=parse::MAX_SIDE).contains(&width));
                         prop_assert!((1..=parse::MAX_SIDE).contains(&height));
                     }
-                    Command::Eval(n) => prop_assert!((1..=parse::MAX_EVAL_EPISODES).contains(&n)),
-                    Command::ExpectMetric { value, .. } => prop_assert!(value.is_finite()),
-                    Command::Set { value, .. } => prop_assert!(value.chars().count() <= parse::MAX_VALUE_LEN),
+                    ScriptCommand::Eval(n) => prop_assert!((1..=parse::MAX_EVAL_EPISODES).contains(&n)),
+                    ScriptCommand::ExpectMetric { value, .. } => prop_assert!(value.is_finite()),
+                    ScriptCommand::Set { value, .. } => prop_assert!(value.chars().count() <= parse::MAX_VALUE_LEN),
                     _ => {}
                 }
             }

@@ -1,8 +1,9 @@
 //! `rltutor env list|trace|render|table`: the environments, headless. The JSON forms are the
 //! contract DESIGN.md describes; tests compare them with Gymnasium's own output.
 
-use super::{Failure, parse_pairs};
+use super::parse_pairs;
 use crate::cli::EnvCommand;
+use crate::error::Failure;
 use crate::rl::env::{Env, Obs, check_action, strip_ansi};
 use crate::rl::envs;
 use std::io::Write;

@@ -1,17 +1,11 @@
 //! `rltutor lessons [--json]` lists the lessons with their progress;
 //! `rltutor lessons check [DIR|FILE]` validates lesson files.
 
-use super::Failure;
 use crate::cli::{LessonsArgs, LessonsCommand};
+use crate::error::Failure;
 use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
 use crate::lesson::{self, Lesson, LessonError, Problem};
 use std::path::Path;
-
-impl From<LessonError> for Failure {
-    fn from(e: LessonError) -> Self {
-        Failure::BadInput(e.to_string())
-    }
-}
 
 pub fn run(args: &LessonsArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
     match &args.command {

@@ -7,44 +7,8 @@ pub mod progress;
 pub mod run;
 pub mod solve;
 
-use crate::cli::{Cli, Command};
-use std::process::ExitCode;
-
-/// Why a command did not succeed.
-#[derive(Debug, thiserror::Error)]
-pub enum Failure {
-    /// Bad input: unknown id, malformed value, invalid file. Exit code 2.
-    #[error("{0}")]
-    BadInput(String),
-    /// A check that did not hold (a script's `expect`, training that diverged). Exit code 1.
-    #[error("{0}")]
-    Failed(String),
-}
-
-impl Failure {
-    pub fn bad(message: impl Into<String>) -> Self {
-        Failure::BadInput(message.into())
-    }
-
-    pub fn exit_code(&self) -> ExitCode {
-        match self {
-            Failure::BadInput(_) => ExitCode::from(2),
-            Failure::Failed(_) => ExitCode::from(1),
-        }
-    }
-}
-
-impl From<crate::rl::env::EnvError> for Failure {
-    fn from(e: crate::rl::env::EnvError) -> Self {
-        Failure::BadInput(e.to_string())
-    }
-}
-
-impl From<crate::train::SessionError> for Failure {
-    fn from(e: crate::train::SessionError) -> Self {
-        Failure::BadInput(e.to_string())
-    }
-}
+use crate::cli::{Cli, CliCommand};
+use crate::error::Failure;
 
 /// Splits `K=V` arguments, refusing anything without an `=`.
 pub fn parse_pairs(flag: &str, items: &[String]) -> Result<Vec<(String, String)>, Failure> {
@@ -82,8 +46,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
     let ascii = cli.ascii;
     match cli.command {
         None => tutor(&cli, crate::tui::Start::Menu),
-        Some(Command::Learn { ref lesson }) => tutor(&cli, crate::tui::Start::Lesson(lesson.clone())),
-        Some(Command::Play {
+        Some(CliCommand::Learn { ref lesson }) => tutor(&cli, crate::tui::Start::Lesson(lesson.clone())),
+        Some(CliCommand::Play {
             ref env,
             ref env_args,
         }) => {
@@ -96,11 +60,11 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
                 },
             )
         }
-        Some(Command::Script(ref args)) => crate::script::run(args, ascii, cli.lessons_dir.as_deref()),
-        Some(Command::Env(command)) => env::run(command),
-        Some(Command::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
-        Some(Command::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
-        Some(Command::Solve(args)) => solve::run(args, ascii),
-        Some(Command::Run(args)) => run::run(args, cli.lessons_dir.as_deref()),
+        Some(CliCommand::Script(ref args)) => crate::script::run(args, ascii, cli.lessons_dir.as_deref()),
+        Some(CliCommand::Env(command)) => env::run(command),
+        Some(CliCommand::Lessons(args)) => lessons::run(&args, cli.lessons_dir.as_deref()),
+        Some(CliCommand::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
+        Some(CliCommand::Solve(args)) => solve::run(args, ascii),
+        Some(CliCommand::Run(args)) => run::run(args, cli.lessons_dir.as_deref()),
     }
 }

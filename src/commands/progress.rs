@@ -1,9 +1,9 @@
 //! `rltutor progress` shows the saved progress; `progress reset [ID]`, `progress export FILE`
 //! and `progress import FILE` change or copy it.
 
-use super::Failure;
 use super::lessons::progress_mark;
 use crate::cli::{ProgressArgs, ProgressCommand};
+use crate::error::Failure;
 use crate::lesson::progress::{Progress, ProgressStore};
 use crate::lesson::{self, Lesson};
 use std::io::{BufRead, IsTerminal, Write};

@@ -14,8 +14,9 @@
 //! (q-learning/sarsa: Taxi 3,000 episodes, FrozenLake 4x4 30,000, FrozenLake 8x8 60,000,
 //! CartPole 300, others 1,000), else 500 episodes.
 
-use super::{Failure, parse_pairs};
+use super::parse_pairs;
 use crate::cli::RunArgs;
+use crate::error::Failure;
 use crate::rl::agents::{self, Agent, EnvInfo, TrainingBudget};
 use crate::rl::envs;
 use crate::rl::params::ParamSpec;

@@ -4,8 +4,9 @@
 //! `--json` prints `{"values":[…],"policy":[…],"sweeps":k}`; without it, a value grid
 //! with policy arrows for grid worlds and a table of states otherwise.
 
-use super::{Failure, parse_pairs};
+use super::parse_pairs;
 use crate::cli::SolveArgs;
+use crate::error::Failure;
 use crate::rl::env::{Cell, Env, Frame};
 use crate::rl::envs;
 use crate::rl::planning::{Method, Planner, Policy, SweepReport};

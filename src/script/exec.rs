@@ -2,7 +2,7 @@
 //! `update` as in the terminal, training runs on the inline trainer in virtual time, and
 //! the screen is `crate::ui::draw` rendered into a test backend.
 
-use super::parse::{Amount, Command, Line, Op};
+use super::parse::{Amount, Line, Op, ScriptCommand};
 use super::screen;
 use crate::app::{App, Driver, Focus, Key, ProgressLink, Screen};
 use crate::lesson::Lesson;
@@ -101,28 +101,28 @@ impl<'a> Executor<'a> {
             )));
         }
         match &line.command {
-            Command::Size { width, height } => {
+            ScriptCommand::Size { width, height } => {
                 self.width = *width;
                 self.height = *height;
             }
-            Command::Menu => self.open_menu(),
-            Command::Lesson(id) => self.app.open_lesson_id(id).map_err(Stop::Bad)?,
-            Command::Keys(keys) => self.press(keys.iter().copied()),
-            Command::Type(text) => self.press(text.chars().map(Key::Char)),
-            Command::Seed(seed) => self.set_seed(*seed)?,
-            Command::Set { name, value } => self.set_param(name, value)?,
-            Command::Train(amount) => self.train(*amount)?,
-            Command::Sweep(n) => self.sweep(*n)?,
-            Command::Wait(frames) => {
+            ScriptCommand::Menu => self.open_menu(),
+            ScriptCommand::Lesson(id) => self.app.open_lesson_id(id).map_err(Stop::Bad)?,
+            ScriptCommand::Keys(keys) => self.press(keys.iter().copied()),
+            ScriptCommand::Type(text) => self.press(text.chars().map(Key::Char)),
+            ScriptCommand::Seed(seed) => self.set_seed(*seed)?,
+            ScriptCommand::Set { name, value } => self.set_param(name, value)?,
+            ScriptCommand::Train(amount) => self.train(*amount)?,
+            ScriptCommand::Sweep(n) => self.sweep(*n)?,
+            ScriptCommand::Wait(frames) => {
                 for _ in 0..*frames {
                     self.app.tick();
                 }
             }
-            Command::Eval(n) => self.evaluate(*n)?,
-            Command::ExpectScreen { text, present } => self.expect_screen(text, *present)?,
-            Command::ExpectMetric { name, op, value } => self.expect_metric(name, *op, *value)?,
-            Command::Snapshot(name) => self.snapshot(name)?,
-            Command::PrintMetrics => {
+            ScriptCommand::Eval(n) => self.evaluate(*n)?,
+            ScriptCommand::ExpectScreen { text, present } => self.expect_screen(text, *present)?,
+            ScriptCommand::ExpectMetric { name, op, value } => self.expect_metric(name, *op, *value)?,
+            ScriptCommand::Snapshot(name) => self.snapshot(name)?,
+            ScriptCommand::PrintMetrics => {
                 let json = self.metrics_json();
                 self.write(&format!("{json}\n"));
             }

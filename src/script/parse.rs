@@ -90,7 +90,7 @@ impl Op {
 
 /// One command of a script.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Command {
+pub enum ScriptCommand {
     Size {
         width: u16,
         height: u16,
@@ -128,7 +128,7 @@ pub enum Command {
 pub struct Line {
     pub number: usize,
     pub text: String,
-    pub command: Command,
+    pub command: ScriptCommand,
 }
 
 /// A line that is not a command, with why.
@@ -245,16 +245,16 @@ fn text_argument(usage: &str, rest: &str) -> Result<String, String> {
     Ok(out)
 }
 
-fn parse_line(line: &str) -> Result<Command, String> {
+fn parse_line(line: &str) -> Result<ScriptCommand, String> {
     let (word, rest) = first_word(line);
     match word {
         "size" => {
             let arg = one_argument("size WxH", rest)?;
             let (width, height) = parse_size(arg)?;
-            Ok(Command::Size { width, height })
+            Ok(ScriptCommand::Size { width, height })
         }
-        "menu" => no_arguments("menu", rest).map(|()| Command::Menu),
-        "lesson" => one_argument("lesson ID", rest).map(|id| Command::Lesson(id.to_string())),
+        "menu" => no_arguments("menu", rest).map(|()| ScriptCommand::Menu),
+        "lesson" => one_argument("lesson ID", rest).map(|id| ScriptCommand::Lesson(id.to_string())),
         "key" => {
             if rest.is_empty() {
                 return Err(
@@ -265,7 +265,7 @@ fn parse_line(line: &str) -> Result<Command, String> {
             rest.split_whitespace()
                 .map(Key::parse)
                 .collect::<Result<Vec<_>, _>>()
-                .map(Command::Keys)
+                .map(ScriptCommand::Keys)
         }
         "type" => {
             let text = text_argument("type TEXT", rest)?;
@@ -275,11 +275,11 @@ fn parse_line(line: &str) -> Result<Command, String> {
                         .to_string(),
                 );
             }
-            Ok(Command::Type(text))
+            Ok(ScriptCommand::Type(text))
         }
         "seed" => {
             let arg = one_argument("seed S", rest)?;
-            arg.parse::<u64>().map(Command::Seed).map_err(|_| {
+            arg.parse::<u64>().map(ScriptCommand::Seed).map_err(|_| {
                 format!(
                     "the seed must be a whole number from 0 to {}, got `{arg}`",
                     u64::MAX
@@ -296,7 +296,7 @@ fn parse_line(line: &str) -> Result<Command, String> {
                     "the value `{value}` is longer than the panel's {MAX_VALUE_LEN} characters"
                 ));
             }
-            Ok(Command::Set {
+            Ok(ScriptCommand::Set {
                 name: name.to_string(),
                 value: value.to_string(),
             })
@@ -308,23 +308,22 @@ fn parse_line(line: &str) -> Result<Command, String> {
                 .map_err(|_| format!("the command is `{usage}`, e.g. `train 500 episodes`"))?;
             match unit {
                 "steps" | "step" => {
-                    count::<u64>("the number of steps", n).map(|n| Command::Train(Amount::Steps(n)))
+                    count::<u64>("the number of steps", n).map(|n| ScriptCommand::Train(Amount::Steps(n)))
                 }
-                "episodes" | "episode" => {
-                    count::<usize>("the number of episodes", n).map(|n| Command::Train(Amount::Episodes(n)))
-                }
+                "episodes" | "episode" => count::<usize>("the number of episodes", n)
+                    .map(|n| ScriptCommand::Train(Amount::Episodes(n))),
                 other => Err(format!("unknown unit `{other}`: the command is `{usage}`")),
             }
         }
         "sweep" => {
             let n = one_argument("sweep N", rest)?;
-            count::<usize>("the number of sweeps", n).map(Command::Sweep)
+            count::<usize>("the number of sweeps", n).map(ScriptCommand::Sweep)
         }
         "wait" => {
             let usage = "wait N frames";
             let (n, unit) = first_word(rest);
             match one_argument(usage, unit) {
-                Ok("frames" | "frame") => count::<u32>("the number of frames", n).map(Command::Wait),
+                Ok("frames" | "frame") => count::<u32>("the number of frames", n).map(ScriptCommand::Wait),
                 _ => Err(format!(
                     "the command is `{usage}`, e.g. `wait 30 frames` (one frame is 1/30 s of the live tutor)"
                 )),
@@ -332,7 +331,7 @@ fn parse_line(line: &str) -> Result<Command, String> {
         }
         "tick" => {
             let n = one_argument("tick N", rest)?;
-            count::<u32>("the number of frames", n).map(Command::Wait)
+            count::<u32>("the number of frames", n).map(ScriptCommand::Wait)
         }
         "eval" => {
             let n = one_argument("eval N", rest)?;
@@ -340,7 +339,7 @@ fn parse_line(line: &str) -> Result<Command, String> {
             if n > MAX_EVAL_EPISODES {
                 return Err(format!("eval runs at most {MAX_EVAL_EPISODES} episodes, got {n}"));
             }
-            Ok(Command::Eval(n))
+            Ok(ScriptCommand::Eval(n))
         }
         "expect" => parse_expect(rest),
         "snapshot" => {
@@ -350,7 +349,7 @@ fn parse_line(line: &str) -> Result<Command, String> {
                     .chars()
                     .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
             if ok {
-                Ok(Command::Snapshot(name.to_string()))
+                Ok(ScriptCommand::Snapshot(name.to_string()))
             } else {
                 Err(format!(
                     "bad snapshot name `{name}`: use letters, digits, `-`, `_` and `.` (it becomes a file name)"
@@ -358,7 +357,7 @@ fn parse_line(line: &str) -> Result<Command, String> {
             }
         }
         "print" => match rest {
-            "metrics" => Ok(Command::PrintMetrics),
+            "metrics" => Ok(ScriptCommand::PrintMetrics),
             _ => Err("the command is `print metrics`".to_string()),
         },
         other => Err(format!(
@@ -368,10 +367,10 @@ fn parse_line(line: &str) -> Result<Command, String> {
     }
 }
 
-fn parse_expect(rest: &str) -> Result<Command, String> {
+fn parse_expect(rest: &str) -> Result<ScriptCommand, String> {
     let (what, args) = first_word(rest);
     match what {
-        "screen" => Ok(Command::ExpectScreen {
+        "screen" => Ok(ScriptCommand::ExpectScreen {
             text: text_argument("expect screen \"TEXT\"", args)?,
             present: true,
         }),
@@ -380,7 +379,7 @@ fn parse_expect(rest: &str) -> Result<Command, String> {
             if screen != "screen" {
                 return Err("the command is `expect no screen \"TEXT\"`".to_string());
             }
-            Ok(Command::ExpectScreen {
+            Ok(ScriptCommand::ExpectScreen {
                 text: text_argument("expect no screen \"TEXT\"", text)?,
                 present: false,
             })
@@ -408,7 +407,7 @@ fn parse_expect(rest: &str) -> Result<Command, String> {
                 .ok()
                 .filter(|v| v.is_finite())
                 .ok_or_else(|| format!("the value to compare with must be a number, got `{value}`"))?;
-            Ok(Command::ExpectMetric {
+            Ok(ScriptCommand::ExpectMetric {
                 name: name.to_string(),
                 op,
                 value,
@@ -425,7 +424,7 @@ fn parse_expect(rest: &str) -> Result<Command, String> {
 mod tests {
     use super::*;
 
-    fn one(line: &str) -> Result<Command, String> {
+    fn one(line: &str) -> Result<ScriptCommand, String> {
         parse(line)
             .map(|mut l| l.remove(0).command)
             .map_err(|e| e.message)
@@ -435,55 +434,58 @@ mod tests {
     fn parses_every_command() {
         assert_eq!(
             one("size 80x24"),
-            Ok(Command::Size {
+            Ok(ScriptCommand::Size {
                 width: 80,
                 height: 24
             })
         );
-        assert_eq!(one("menu"), Ok(Command::Menu));
-        assert_eq!(one("lesson taxi"), Ok(Command::Lesson("taxi".into())));
-        assert_eq!(one("key ctrl-c"), Ok(Command::Keys(vec![Key::Ctrl('c')])));
-        assert_eq!(one("key space"), Ok(Command::Keys(vec![Key::Char(' ')])));
+        assert_eq!(one("menu"), Ok(ScriptCommand::Menu));
+        assert_eq!(one("lesson taxi"), Ok(ScriptCommand::Lesson("taxi".into())));
+        assert_eq!(one("key ctrl-c"), Ok(ScriptCommand::Keys(vec![Key::Ctrl('c')])));
+        assert_eq!(one("key space"), Ok(ScriptCommand::Keys(vec![Key::Char(' ')])));
         assert_eq!(
             one("key right l enter"),
-            Ok(Command::Keys(vec![Key::Right, Key::Char('l'), Key::Enter]))
+            Ok(ScriptCommand::Keys(vec![Key::Right, Key::Char('l'), Key::Enter]))
         );
-        assert_eq!(one("tick 3"), Ok(Command::Wait(3)));
-        assert_eq!(one("type 0.5"), Ok(Command::Type("0.5".into())));
-        assert_eq!(one("type \"a \\\"b\\\"\""), Ok(Command::Type("a \"b\"".into())));
-        assert_eq!(one("seed 7"), Ok(Command::Seed(7)));
+        assert_eq!(one("tick 3"), Ok(ScriptCommand::Wait(3)));
+        assert_eq!(one("type 0.5"), Ok(ScriptCommand::Type("0.5".into())));
+        assert_eq!(
+            one("type \"a \\\"b\\\"\""),
+            Ok(ScriptCommand::Type("a \"b\"".into()))
+        );
+        assert_eq!(one("seed 7"), Ok(ScriptCommand::Seed(7)));
         assert_eq!(
             one("set alpha 0.5"),
-            Ok(Command::Set {
+            Ok(ScriptCommand::Set {
                 name: "alpha".into(),
                 value: "0.5".into()
             })
         );
         assert_eq!(
             one("train 500 episodes"),
-            Ok(Command::Train(Amount::Episodes(500)))
+            Ok(ScriptCommand::Train(Amount::Episodes(500)))
         );
-        assert_eq!(one("train 10 steps"), Ok(Command::Train(Amount::Steps(10))));
-        assert_eq!(one("sweep 3"), Ok(Command::Sweep(3)));
-        assert_eq!(one("wait 30 frames"), Ok(Command::Wait(30)));
-        assert_eq!(one("eval 100"), Ok(Command::Eval(100)));
+        assert_eq!(one("train 10 steps"), Ok(ScriptCommand::Train(Amount::Steps(10))));
+        assert_eq!(one("sweep 3"), Ok(ScriptCommand::Sweep(3)));
+        assert_eq!(one("wait 30 frames"), Ok(ScriptCommand::Wait(30)));
+        assert_eq!(one("eval 100"), Ok(ScriptCommand::Eval(100)));
         assert_eq!(
             one("expect screen \"TD error\""),
-            Ok(Command::ExpectScreen {
+            Ok(ScriptCommand::ExpectScreen {
                 text: "TD error".into(),
                 present: true
             })
         );
         assert_eq!(
             one("expect no screen \"passed\""),
-            Ok(Command::ExpectScreen {
+            Ok(ScriptCommand::ExpectScreen {
                 text: "passed".into(),
                 present: false
             })
         );
         assert_eq!(
             one("expect metric mean_return_100 >= 7.5"),
-            Ok(Command::ExpectMetric {
+            Ok(ScriptCommand::ExpectMetric {
                 name: "mean_return_100".into(),
                 op: Op::Ge,
                 value: 7.5
@@ -491,9 +493,9 @@ mod tests {
         );
         assert_eq!(
             one("snapshot after-training"),
-            Ok(Command::Snapshot("after-training".into()))
+            Ok(ScriptCommand::Snapshot("after-training".into()))
         );
-        assert_eq!(one("print metrics"), Ok(Command::PrintMetrics));
+        assert_eq!(one("print metrics"), Ok(ScriptCommand::PrintMetrics));
     }
 
     #[test]

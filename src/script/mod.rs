@@ -13,7 +13,7 @@ pub mod parse;
 pub mod screen;
 
 use crate::cli::ScriptArgs;
-use crate::commands::Failure;
+use crate::error::Failure;
 use crate::lesson::Lesson;
 pub use exec::{Executor, Stop};
 use std::path::Path;
@@ -65,7 +65,7 @@ pub fn check(name: &str, text: &str, lessons: &[Lesson]) -> Result<Vec<parse::Li
         ))
     })?;
     for line in &lines {
-        if let parse::Command::Lesson(id) = &line.command
+        if let parse::ScriptCommand::Lesson(id) = &line.command
             && !lessons.iter().any(|l| &l.id == id)
         {
             let ids: Vec<&str> = lessons.iter().map(|l| l.id.as_str()).collect();
