@@ -1,6 +1,7 @@
 //! The command line, as clap derive types. DESIGN.md's contract: other tools and scripts
 //! rely on these names.
 
+use crate::error::Failure;
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
@@ -46,14 +47,41 @@ pub enum CliCommand {
     Play {
         /// An environment id, as `rltutor env list` shows them.
         env: String,
-        /// An environment argument `K=V` (repeatable).
-        #[arg(long = "env-arg", value_name = "K=V")]
-        env_args: Vec<String>,
+        #[command(flatten)]
+        env_args: EnvArgs,
     },
     /// Run a scripted headless session of the tutor.
     Script(ScriptArgs),
     /// Show, reset, export or import your saved progress.
     Progress(ProgressArgs),
+}
+
+/// `--env-arg K=V`, shared by every command that makes an environment.
+#[derive(Debug, Default, Args)]
+pub struct EnvArgs {
+    /// An environment argument `K=V` (repeatable).
+    #[arg(long = "env-arg", value_name = "K=V")]
+    pub env_arg: Vec<String>,
+}
+
+impl EnvArgs {
+    /// The arguments as `(key, value)` pairs for [`crate::rl::envs::make`].
+    pub fn pairs(&self) -> Result<Vec<(String, String)>, Failure> {
+        parse_pairs("--env-arg", &self.env_arg)
+    }
+}
+
+/// Splits `K=V` arguments, refusing anything without an `=`.
+pub fn parse_pairs(flag: &str, items: &[String]) -> Result<Vec<(String, String)>, Failure> {
+    items
+        .iter()
+        .map(|item| match item.split_once('=') {
+            Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.trim().to_string())),
+            _ => Err(Failure::bad(format!(
+                "bad {flag} `{item}`: expected KEY=VALUE, e.g. {flag} is_slippery=false"
+            ))),
+        })
+        .collect()
 }
 
 #[derive(Debug, Args)]
@@ -81,8 +109,8 @@ pub enum EnvCommand {
     /// Step an environment through given actions and print what happened.
     Trace {
         env: String,
-        #[arg(long = "env-arg", value_name = "K=V")]
-        env_args: Vec<String>,
+        #[command(flatten)]
+        env_args: EnvArgs,
         /// Seed for the reset.
         #[arg(long)]
         seed: Option<u64>,
@@ -99,8 +127,8 @@ pub enum EnvCommand {
     /// Print an environment's text rendering (Gymnasium's ansi where it has one).
     Render {
         env: String,
-        #[arg(long = "env-arg", value_name = "K=V")]
-        env_args: Vec<String>,
+        #[command(flatten)]
+        env_args: EnvArgs,
         /// The state to draw.
         #[arg(long, allow_hyphen_values = true)]
         state: String,
@@ -114,8 +142,8 @@ pub enum EnvCommand {
     /// Print the transition table P[s][a] of a tabular environment.
     Table {
         env: String,
-        #[arg(long = "env-arg", value_name = "K=V")]
-        env_args: Vec<String>,
+        #[command(flatten)]
+        env_args: EnvArgs,
         /// As JSON (the only format).
         #[arg(long)]
         json: bool,
@@ -137,8 +165,8 @@ pub struct SolveArgs {
     /// Stop when the largest change of a sweep is below this.
     #[arg(long)]
     pub theta: Option<String>,
-    #[arg(long = "env-arg", value_name = "K=V")]
-    pub env_args: Vec<String>,
+    #[command(flatten)]
+    pub env_args: EnvArgs,
     #[arg(long)]
     pub json: bool,
 }
@@ -167,8 +195,8 @@ pub struct RunArgs {
     /// A hyperparameter `K=V` (repeatable); `--set help` lists them.
     #[arg(long = "set", value_name = "K=V")]
     pub settings: Vec<String>,
-    #[arg(long = "env-arg", value_name = "K=V")]
-    pub env_args: Vec<String>,
+    #[command(flatten)]
+    pub env_args: EnvArgs,
     /// Greedy evaluation episodes after training.
     #[arg(long, default_value_t = 100)]
     pub eval_episodes: usize,

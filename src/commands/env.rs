@@ -1,8 +1,7 @@
 //! `rltutor env list|trace|render|table`: the environments, headless. The JSON forms are the
 //! contract DESIGN.md describes; tests compare them with Gymnasium's own output.
 
-use super::parse_pairs;
-use crate::cli::EnvCommand;
+use crate::cli::{EnvArgs, EnvCommand};
 use crate::error::Failure;
 use crate::rl::env::{Env, Obs, check_action, strip_ansi};
 use crate::rl::envs;
@@ -30,9 +29,8 @@ pub fn run(command: EnvCommand) -> Result<(), Failure> {
     }
 }
 
-fn make(id: &str, env_args: &[String]) -> Result<Box<dyn Env>, Failure> {
-    let pairs = parse_pairs("--env-arg", env_args)?;
-    Ok(envs::make(id, &pairs)?)
+fn make(id: &str, env_args: &EnvArgs) -> Result<Box<dyn Env>, Failure> {
+    Ok(envs::make(id, &env_args.pairs()?)?)
 }
 
 /// Writes to stdout, treating a closed pipe (`| head`) as the end rather than an error.
@@ -96,7 +94,7 @@ fn parse_action(env: &dyn Env, text: &str) -> Result<usize, Failure> {
 
 fn trace(
     id: &str,
-    env_args: &[String],
+    env_args: &EnvArgs,
     seed: Option<u64>,
     state: Option<&str>,
     actions: &[String],
@@ -180,7 +178,7 @@ fn show_obs(obs: &Obs) -> String {
 
 fn render(
     id: &str,
-    env_args: &[String],
+    env_args: &EnvArgs,
     state: &str,
     last_action: Option<&str>,
     plain: bool,
@@ -194,7 +192,7 @@ fn render(
     emit(&if plain { strip_ansi(&text) } else { text })
 }
 
-fn table(id: &str, env_args: &[String]) -> Result<(), Failure> {
+fn table(id: &str, env_args: &EnvArgs) -> Result<(), Failure> {
     let env = make(id, env_args)?;
     let model = env.tabular().ok_or_else(|| {
         Failure::bad(format!(

@@ -10,19 +10,6 @@ pub mod solve;
 use crate::cli::{Cli, CliCommand};
 use crate::error::Failure;
 
-/// Splits `K=V` arguments, refusing anything without an `=`.
-pub fn parse_pairs(flag: &str, items: &[String]) -> Result<Vec<(String, String)>, Failure> {
-    items
-        .iter()
-        .map(|item| match item.split_once('=') {
-            Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.trim().to_string())),
-            _ => Err(Failure::bad(format!(
-                "bad {flag} `{item}`: expected KEY=VALUE, e.g. {flag} is_slippery=false"
-            ))),
-        })
-        .collect()
-}
-
 /// The tutor in the terminal: the start is checked first (exit 2 for an unknown lesson or
 /// environment), then a terminal is required (exit 2 without one).
 fn tutor(cli: &Cli, start: crate::tui::Start) -> Result<(), Failure> {
@@ -51,7 +38,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             ref env,
             ref env_args,
         }) => {
-            let env_args = parse_pairs("--env-arg", env_args)?;
+            let env_args = env_args.pairs()?;
             tutor(
                 &cli,
                 crate::tui::Start::Play {

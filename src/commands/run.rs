@@ -14,8 +14,8 @@
 //! (q-learning/sarsa: Taxi 3,000 episodes, FrozenLake 4x4 30,000, FrozenLake 8x8 60,000,
 //! CartPole 300, others 1,000), else 500 episodes.
 
-use super::parse_pairs;
 use crate::cli::RunArgs;
+use crate::cli::parse_pairs;
 use crate::error::Failure;
 use crate::rl::agents::{self, Agent, EnvInfo, TrainingBudget};
 use crate::rl::envs;
@@ -254,11 +254,11 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         }
         args.env = Some(lesson.env);
         args.agent = Some(lesson.agent);
-        args.env_args = lesson
+        args.env_args.env_arg = lesson
             .env_args
             .iter()
             .map(|(k, v)| format!("{k}={v}"))
-            .chain(args.env_args)
+            .chain(args.env_args.env_arg)
             .collect();
         lesson_settings = lesson.settings;
         if args.seed == 0 {
@@ -278,7 +278,7 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         .collect();
     let mut settings = lesson_settings;
     settings.extend(parse_pairs("--set", &settings_text)?);
-    let env_args = parse_pairs("--env-arg", &args.env_args)?;
+    let env_args = args.env_args.pairs()?;
     let budget = match (&args.episodes, &args.steps) {
         (Some(n), _) => Some(TrainingBudget::Episodes(parse_count("--episodes", n)? as usize)),
         (None, Some(n)) => Some(TrainingBudget::Steps(parse_count("--steps", n)?)),

@@ -4,7 +4,6 @@
 //! `--json` prints `{"values":[…],"policy":[…],"sweeps":k}`; without it, a value grid
 //! with policy arrows for grid worlds and a table of states otherwise.
 
-use super::parse_pairs;
 use crate::cli::SolveArgs;
 use crate::error::Failure;
 use crate::rl::env::{Cell, Env, Frame};
@@ -93,7 +92,7 @@ pub fn run(args: SolveArgs, ascii: bool) -> Result<(), Failure> {
             ))
         })?,
     };
-    let env_args = parse_pairs("--env-arg", &args.env_args)?;
+    let env_args = args.env_args.pairs()?;
     let env = envs::make(&args.env, &env_args)?;
     let report = solve(env.as_ref(), method, gamma, theta, policy)?;
     let text = if args.json {
