@@ -7,6 +7,7 @@ pub mod app;
 pub mod cli;
 pub mod commands;
 pub mod error;
+pub mod files;
 pub mod lesson;
 pub mod rl;
 pub mod script;

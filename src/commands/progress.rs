@@ -25,7 +25,8 @@ pub fn run(args: &ProgressArgs, lessons_dir: Option<&Path>) -> Result<(), Failur
             reset(&store, progress, &lessons, lesson.as_deref(), *yes)
         }
         Some(ProgressCommand::Export { file }) => {
-            lesson::progress::write_atomically(file, progress.to_json().as_bytes())
+            ProgressStore::at(file)
+                .save(&progress)
                 .map_err(|e| Failure::bad(format!("cannot write `{}`: {e}", file.display())))?;
             println!("Progress written to {}", file.display());
             Ok(())

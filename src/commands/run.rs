@@ -161,9 +161,7 @@ fn read_saved(path: &Path) -> Result<serde_json::Value, Failure> {
 }
 
 fn write_file(path: &Path, what: &str, text: &str) -> Result<(), Failure> {
-    let tmp = path.with_extension("tmp-rltutor");
-    std::fs::write(&tmp, text)
-        .and_then(|()| std::fs::rename(&tmp, path))
+    crate::files::write_atomically(path, text.as_bytes())
         .map_err(|e| Failure::bad(format!("cannot write {what} file `{}`: {e}", path.display())))
 }
 

@@ -9,13 +9,29 @@
 
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
-use std::io::{self, Write};
+use std::io;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{SystemTime, UNIX_EPOCH};
 
 /// The format version this build writes and reads.
 pub const PROGRESS_VERSION: u32 = 1;
+
+/// Why a progress file was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum ProgressFileError {
+    #[error("not UTF-8 text")]
+    NotUtf8,
+    #[error("not valid JSON ({0})")]
+    NotJson(serde_json::Error),
+    #[error("format version {0}, but this rltutor reads version {PROGRESS_VERSION}")]
+    OtherVersion(u64),
+    #[error("no `version` number: not an rltutor progress file")]
+    NoVersion,
+    #[error("not an rltutor progress file ({0})")]
+    NotProgress(serde_json::Error),
+    #[error("lesson `{0}` has a best score that is not a number")]
+    ScoreNotANumber(String),
+}
 
 /// One lesson's progress.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -108,24 +124,20 @@ impl Progress {
     }
 
     /// Reads progress JSON, refusing anything malformed or from another format version.
-    pub fn from_json(text: &str) -> Result<Self, String> {
-        let value: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| format!("not valid JSON ({e})"))?;
+    pub fn from_json(text: &str) -> Result<Self, ProgressFileError> {
+        let value: serde_json::Value = serde_json::from_str(text).map_err(ProgressFileError::NotJson)?;
         match value.get("version").and_then(serde_json::Value::as_u64) {
             Some(v) if v == u64::from(PROGRESS_VERSION) => {}
-            Some(v) => {
-                return Err(format!(
-                    "format version {v}, but this rltutor reads version {PROGRESS_VERSION}"
-                ));
-            }
-            None => return Err("no `version` number: not an rltutor progress file".to_string()),
+            Some(v) => return Err(ProgressFileError::OtherVersion(v)),
+            None => return Err(ProgressFileError::NoVersion),
         }
-        let progress: Progress =
-            serde_json::from_value(value).map_err(|e| format!("not an rltutor progress file ({e})"))?;
-        for (id, p) in &progress.lessons {
-            if p.best_score.is_some_and(|s| !s.is_finite()) {
-                return Err(format!("lesson `{id}` has a best score that is not a number"));
-            }
+        let progress: Progress = serde_json::from_value(value).map_err(ProgressFileError::NotProgress)?;
+        if let Some((id, _)) = progress
+            .lessons
+            .iter()
+            .find(|(_, p)| p.best_score.is_some_and(|s| !s.is_finite()))
+        {
+            return Err(ProgressFileError::ScoreNotANumber(id.clone()));
         }
         Ok(progress)
     }
@@ -180,7 +192,7 @@ impl ProgressStore {
             Err(e) => return Err(e),
         };
         let parsed = String::from_utf8(bytes)
-            .map_err(|_| "not UTF-8 text".to_string())
+            .map_err(|_| ProgressFileError::NotUtf8)
             .and_then(|text| Progress::from_json(&text));
         match parsed {
             Ok(progress) => Ok((progress, None)),
@@ -216,132 +228,13 @@ impl ProgressStore {
         Ok(aside)
     }
 
-    /// Saves atomically: a temporary file in the same folder, flushed to disk, then renamed
-    /// over the old file.
+    /// Saves atomically (see [`crate::files::write_atomically`]), making the folder first.
     pub fn save(&self, progress: &Progress) -> io::Result<()> {
-        write_atomically(&self.path, progress.to_json().as_bytes())
-    }
-}
-
-/// Progress that saves itself: every change is written at once, and a failed write is kept
-/// as a notice for the tutor to show (the change stays in memory). What the tutor holds.
-#[derive(Debug)]
-pub struct SavedProgress {
-    store: Option<ProgressStore>,
-    progress: Progress,
-    notice: Option<String>,
-}
-
-impl SavedProgress {
-    /// The user's saved progress. A damaged file has been moved aside (the notice says
-    /// where); without a data folder, progress is kept in memory only (the notice says so).
-    pub fn open_default() -> Self {
-        match ProgressStore::open_default() {
-            Ok((store, progress, notice)) => Self {
-                store: Some(store),
-                progress,
-                notice,
-            },
-            Err(e) => Self::in_memory(Some(format!("progress will not be saved: {e}"))),
+        if let Some(dir) = self.path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)?;
         }
+        crate::files::write_atomically(&self.path, progress.to_json().as_bytes())
     }
-
-    /// Progress in one file (tests, a chosen location).
-    pub fn open(store: ProgressStore) -> io::Result<Self> {
-        let (progress, notice) = store.load()?;
-        Ok(Self {
-            store: Some(store),
-            progress,
-            notice,
-        })
-    }
-
-    /// Progress that is never written (scripts, tests).
-    pub fn in_memory(notice: Option<String>) -> Self {
-        Self {
-            store: None,
-            progress: Progress::default(),
-            notice,
-        }
-    }
-
-    pub fn progress(&self) -> &Progress {
-        &self.progress
-    }
-
-    pub fn get(&self, id: &str) -> LessonProgress {
-        self.progress.get(id)
-    }
-
-    /// The last thing worth telling the student (a damaged file moved aside, a failed save).
-    pub fn take_notice(&mut self) -> Option<String> {
-        self.notice.take()
-    }
-
-    fn change(&mut self, apply: impl FnOnce(&mut Progress)) {
-        let before = self.progress.clone();
-        apply(&mut self.progress);
-        if self.progress == before {
-            return;
-        }
-        if let Some(store) = &self.store
-            && let Err(e) = store.save(&self.progress)
-        {
-            self.notice = Some(format!(
-                "could not save progress to {}: {e}",
-                store.path().display()
-            ));
-        }
-    }
-
-    pub fn mark_page_seen(&mut self, id: &str, page: usize) {
-        self.change(|p| p.mark_page_seen(id, page));
-    }
-
-    pub fn mark_done(&mut self, id: &str) {
-        self.change(|p| p.mark_done(id));
-    }
-
-    pub fn mark_challenge_passed(&mut self, id: &str, score: f64) {
-        self.change(|p| p.mark_challenge_passed(id, score));
-    }
-
-    pub fn record_score(&mut self, id: &str, score: f64) {
-        self.change(|p| p.record_score(id, score));
-    }
-
-    pub fn reveal_hints(&mut self, id: &str, count: usize) {
-        self.change(|p| p.reveal_hints(id, count));
-    }
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same folder and a rename, so
-/// readers see the old content or the new, never half of either.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&dir)?;
-    let name = path
-        .file_name()
-        .map_or_else(|| "file".into(), |n| n.to_string_lossy().into_owned());
-    let temp = dir.join(format!(
-        ".{name}.tmp-{}-{}",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let result = (|| {
-        let mut file = std::fs::File::create(&temp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    result
 }
 
 #[cfg(test)]
@@ -419,38 +312,11 @@ mod tests {
     }
 
     #[test]
-    fn saved_progress_writes_every_change_and_reports_a_failed_save() {
-        let dir = temp_dir("saved");
-        let path = dir.join("progress.json");
-        let mut saved = SavedProgress::open(ProgressStore::at(&path)).unwrap();
-        saved.mark_page_seen("taxi", 2);
-        saved.reveal_hints("taxi", 1);
-        let (on_disk, _) = ProgressStore::at(&path).load().unwrap();
-        assert_eq!(&on_disk, saved.progress());
-        assert_eq!(saved.take_notice(), None);
-
-        // A folder where the file should be: the save fails, the change is kept, the
-        // student is told.
-        let blocked = dir.join("blocked");
-        std::fs::create_dir_all(blocked.join("progress.json")).unwrap();
-        // (Reading it fails too: a folder is not a file.)
-        assert!(SavedProgress::open(ProgressStore::at(blocked.join("progress.json"))).is_err());
-        let mut saved = SavedProgress {
-            store: Some(ProgressStore::at(blocked.join("progress.json"))),
-            progress: Progress::default(),
-            notice: None,
-        };
-        saved.mark_done("mdp");
-        assert!(saved.get("mdp").done);
-        assert!(saved.take_notice().is_some_and(|n| n.contains("could not save")));
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
     fn other_versions_and_strangers_are_refused() {
         assert!(
             Progress::from_json("{\"version\": 2, \"lessons\": {}}")
                 .unwrap_err()
+                .to_string()
                 .contains("version 2")
         );
         assert!(Progress::from_json("{\"lessons\": {}}").is_err());
