@@ -1,0 +1,314 @@
+//! `rltutor run (--lesson L | --env E --agent A) [--episodes N | --steps N] ...`: trains an
+//! agent headless, then evaluates it greedily on evaluation seeds of its own.
+//!
+//! With `--json`, one line per finished episode
+//! `{"type":"episode","episode":n,"return":…,"length":…,"success":…,"mean_abs_td_error":…,
+//! "moving_average_100":…, …what the agent reports (epsilon, alpha, loss…)}` and a final
+//! `{"type":"summary","episodes":…,"env_steps":…,"wall_s":…,"eval":{"episodes":…,
+//! "mean_return":…,"std_return":…,"success_rate":…},"solved":…}`. `solved` is whether the
+//! greedy evaluation's mean return reached the environment's reward threshold (`null`
+//! without a threshold or an evaluation). Without `--json`: a progress bar on a terminal
+//! and a short summary.
+//!
+//! Without `--episodes`/`--steps` the agent's default budget for the environment is used
+//! (q-learning/sarsa: Taxi 3,000 episodes, FrozenLake 4x4 30,000, FrozenLake 8x8 60,000,
+//! CartPole 300, others 1,000), else 500 episodes.
+
+mod output;
+mod setup;
+
+use crate::cli::{RunArgs, parse_pairs};
+use crate::error::Failure;
+use crate::rl::agents::{EnvInfo, TrainingBudget};
+use crate::rl::envs;
+use crate::train::{EvalResult, Session, SessionConfig};
+use output::{EpisodeLine, EvalSummary, Out, SummaryLine, WINDOW, json_line};
+use std::io::IsTerminal;
+use std::path::Path;
+use std::time::Instant;
+
+fn parse_count(flag: &str, text: &str) -> Result<u64, Failure> {
+    text.trim()
+        .parse::<u64>()
+        .map_err(|_| Failure::bad(format!("{flag} must be a whole number ≥ 0, got `{text}`")))
+}
+
+/// `--set help` among the settings.
+fn is_help(setting: &str) -> bool {
+    setting.trim().eq_ignore_ascii_case("help")
+}
+
+/// `rltutor run`. With `--lesson`, the lesson's challenge setup is trained (its env, env
+/// args, agent and settings; `--env-arg`/`--set` add to them), for the challenge's
+/// training budget unless `--episodes`/`--steps` say otherwise, with the lesson's seed
+/// unless `--seed` gives a nonzero one.
+pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
+    let from_lesson = match args.lesson.clone() {
+        Some(id) => setup::apply_lesson(&mut args, &id, lessons_dir)?,
+        None => setup::FromLesson::default(),
+    };
+    let wants_help = args.settings.iter().any(|s| is_help(s));
+    let given: Vec<String> = args.settings.iter().filter(|s| !is_help(s)).cloned().collect();
+    let mut settings = from_lesson.settings;
+    settings.extend(parse_pairs("--set", &given)?);
+    let env_args = args.env_args.pairs()?;
+    let budget = match (&args.episodes, &args.steps) {
+        (Some(n), _) => Some(TrainingBudget::Episodes(parse_count("--episodes", n)? as usize)),
+        (None, Some(n)) => Some(TrainingBudget::Steps(parse_count("--steps", n)?)),
+        (None, None) => from_lesson.budget,
+    };
+    let saved = args.load.as_deref().map(setup::Saved::read).transpose()?;
+    let (env_id, env_args) = match setup::chosen_env(args.env.as_deref(), env_args, saved.as_ref())? {
+        Some(chosen) => chosen,
+        None if wants_help => {
+            print!(
+                "{}",
+                setup::help_without_env(args.agent.as_deref().unwrap_or("q-learning"))?
+            );
+            return Ok(());
+        }
+        None => {
+            return Err(Failure::bad(
+                "say what to train: --env ENV --agent AGENT (or --lesson LESSON, or --load FILE); `rltutor env list` lists the environments",
+            ));
+        }
+    };
+    let info = EnvInfo::of(envs::make(&env_id, &env_args)?.as_ref());
+    let agent = setup::agent(saved.as_ref(), args.agent.as_deref(), &info, &settings, args.seed)?;
+    if wants_help {
+        print!(
+            "{}",
+            output::params_help(agent.kind(), Some(&info.id), &agent.param_specs())
+        );
+        return Ok(());
+    }
+
+    let config = SessionConfig {
+        env_id,
+        env_args,
+        agent: agent.kind().to_string(),
+        settings,
+        seed: args.seed,
+    };
+    let mut session = Session::with_agent(config, agent)?;
+    if args.csv.is_some() {
+        session.keep_all_episodes();
+    }
+    let budget = budget.unwrap_or_else(|| session.default_budget());
+    let check_every = (!args.no_early_stop)
+        .then(|| session.agent().solved_check_every())
+        .flatten();
+    let report = train_and_evaluate(&mut session, budget, check_every, args.json, args.eval_episodes);
+    write_files(&args, &session)?;
+    match session.diverged() {
+        Some(d) => Err(Failure::Failed(format!("training {d}"))),
+        None => {
+            if let Some(text) = report {
+                print!("{text}");
+            }
+            Ok(())
+        }
+    }
+}
+
+/// `--csv` always; `--save` unless training diverged.
+fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
+    let write = |path: &Path, what: &str, text: &str| {
+        crate::files::write_atomically(path, text.as_bytes())
+            .map_err(|e| Failure::bad(format!("cannot write {what} file `{}`: {e}", path.display())))
+    };
+    if let Some(path) = &args.csv {
+        write(path, "--csv", &output::csv(session.metrics()))?;
+    }
+    if let Some(path) = &args.save
+        && session.diverged().is_none()
+    {
+        let config = session.config();
+        let mut saved = session.agent().save();
+        saved["run"] = serde_json::json!({
+            "env": config.env_id,
+            "env_args": config.env_args.iter().map(|(k, v)| [k, v]).collect::<Vec<_>>(),
+            "seed": config.seed,
+            "episodes": session.metrics().episode_count(),
+            "env_steps": session.metrics().total_steps,
+        });
+        let text = serde_json::to_string_pretty(&saved).expect("agent state is plain JSON") + "\n";
+        write(path, "--save", &text)?;
+    }
+    Ok(())
+}
+
+/// How training went, before the evaluation.
+struct Trained {
+    /// The greedy check on the agent's own seeds reached the threshold, so training stopped.
+    stopped_solved: bool,
+    wall_s: f64,
+}
+
+/// Trains for the budget, printing episode lines (`--json`) or a progress bar (terminal),
+/// then evaluates and prints the summary line. Returns the human summary (without `--json`,
+/// unless training diverged: then it has gone to stderr).
+fn train_and_evaluate(
+    session: &mut Session,
+    budget: TrainingBudget,
+    check_every: Option<u64>,
+    json: bool,
+    eval_episodes: usize,
+) -> Option<String> {
+    let start = Instant::now();
+    let mut out = Out::new();
+    let trained = train(session, budget, check_every, json.then_some(&mut out), start);
+    let eval = (session.diverged().is_none() && eval_episodes > 0).then(|| session.evaluate(eval_episodes));
+    let solved = eval
+        .as_ref()
+        .zip(session.env().reward_threshold())
+        .map(|(e, threshold)| e.mean_return >= threshold);
+    if json {
+        let metrics = session.metrics();
+        out.line(&json_line(&SummaryLine {
+            kind: "summary",
+            episodes: metrics.episode_count(),
+            env_steps: metrics.total_steps,
+            wall_s: start.elapsed().as_secs_f64(),
+            eval: eval.as_ref().map(EvalSummary::from),
+            solved,
+            env: session.env().id(),
+            agent: session.agent().kind(),
+            seed: session.config().seed,
+            mean_return_100: metrics.mean_return_100(),
+            stopped_when_solved: check_every.map(|_| trained.stopped_solved),
+            diverged: session.diverged().map(ToString::to_string),
+        }));
+        out.flush();
+        return None;
+    }
+    out.flush();
+    let text = human_summary(session, &trained, eval.as_ref(), solved);
+    if session.diverged().is_some() {
+        eprint!("{text}");
+        return None;
+    }
+    Some(text)
+}
+
+/// Steps the session until the budget is spent, training diverges, or (every `check_every`
+/// steps, at an episode's end) a greedy check finds it solved.
+fn train(
+    session: &mut Session,
+    budget: TrainingBudget,
+    check_every: Option<u64>,
+    mut json: Option<&mut Out>,
+    start: Instant,
+) -> Trained {
+    let bar = progress_bar(budget, json.is_none());
+    let (mut steps, mut episodes, mut last_check) = (0u64, 0u64, 0u64);
+    let mut stopped_solved = false;
+    let finished = |steps: u64, episodes: u64| match budget {
+        TrainingBudget::Episodes(n) => episodes >= n as u64,
+        TrainingBudget::Steps(n) => steps >= n,
+    };
+    while !finished(steps, episodes) {
+        let Ok(event) = session.step() else { break };
+        steps += 1;
+        if event.episode_end.is_some() {
+            episodes += 1;
+            if let Some(every) = check_every
+                && steps - last_check >= every
+            {
+                last_check = steps;
+                stopped_solved = session.check_solved() == Some(true);
+            }
+            let metrics = session.metrics();
+            let record = metrics.last().expect("an episode just ended");
+            let average = metrics.moving_average(WINDOW).unwrap_or(record.ret);
+            if let Some(out) = json.as_deref_mut() {
+                out.line(&json_line(&EpisodeLine::new(record, average)));
+            }
+            if let Some(bar) = &bar {
+                if matches!(budget, TrainingBudget::Episodes(_)) {
+                    bar.set_position(episodes);
+                }
+                if episodes.is_multiple_of(10) {
+                    bar.set_message(format!("mean({WINDOW}) {average:.2}"));
+                }
+            }
+        }
+        if let (Some(bar), TrainingBudget::Steps(_)) = (&bar, budget)
+            && steps.is_multiple_of(1000)
+        {
+            bar.set_position(steps);
+        }
+        if stopped_solved {
+            break;
+        }
+    }
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    Trained {
+        stopped_solved,
+        wall_s: start.elapsed().as_secs_f64(),
+    }
+}
+
+/// A progress bar when a person is watching (not `--json`, stdout a terminal).
+fn progress_bar(budget: TrainingBudget, human: bool) -> Option<indicatif::ProgressBar> {
+    let (total, unit) = match budget {
+        TrainingBudget::Episodes(n) => (n as u64, "episodes"),
+        TrainingBudget::Steps(n) => (n, "steps"),
+    };
+    (human && std::io::stdout().is_terminal() && total > 0).then(|| {
+        let bar = indicatif::ProgressBar::new(total);
+        let style = indicatif::ProgressStyle::with_template(&format!(
+            "{{wide_bar}} {{pos}}/{{len}} {unit}  {{msg}}  {{elapsed}}"
+        ))
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar());
+        bar.set_style(style);
+        bar
+    })
+}
+
+/// The few lines printed without `--json`.
+fn human_summary(
+    session: &Session,
+    trained: &Trained,
+    eval: Option<&EvalResult>,
+    solved: Option<bool>,
+) -> String {
+    let metrics = session.metrics();
+    let mut text = format!(
+        "Trained {} on {} for {} episodes ({} steps) in {:.2} s.\n",
+        session.agent().kind(),
+        session.env().id(),
+        metrics.episode_count(),
+        metrics.total_steps,
+        trained.wall_s
+    );
+    if trained.stopped_solved {
+        text.push_str(
+            "Stopped early: a greedy check on seeds of its own reached the threshold (--no-early-stop trains the whole budget).\n",
+        );
+    }
+    if let Some(avg) = metrics.mean_return_100() {
+        text.push_str(&format!(
+            "Mean return of the last {} training episodes: {avg:.3}\n",
+            metrics.episode_count().min(WINDOW)
+        ));
+    }
+    if let Some(e) = eval {
+        text.push_str(&format!(
+            "Greedy evaluation over {} episodes: mean return {:.3} ± {:.3}, success {:.1}%\n",
+            e.episodes,
+            e.mean_return,
+            e.std_return,
+            100.0 * e.success_rate
+        ));
+    }
+    if let (Some(s), Some(t)) = (solved, session.env().reward_threshold()) {
+        text.push_str(&format!(
+            "Solved (greedy mean ≥ {t}): {}\n",
+            if s { "yes" } else { "no" }
+        ));
+    }
+    text
+}

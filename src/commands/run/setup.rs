@@ -1,0 +1,185 @@
+//! What `rltutor run` trains: a lesson's setup, a file written by `--save`, or the
+//! environment and agent named on the command line.
+
+use crate::cli::RunArgs;
+use crate::error::Failure;
+use crate::rl::agents::{self, Agent, EnvInfo, TrainingBudget};
+use std::path::Path;
+
+/// What a lesson adds to a run after [`apply_lesson`] has filled in its environment, agent
+/// and seed: its agent settings and its challenge's training budget.
+#[derive(Default)]
+pub struct FromLesson {
+    pub settings: Vec<(String, String)>,
+    pub budget: Option<TrainingBudget>,
+}
+
+/// Fills `args` with lesson `id`'s challenge setup (its env, env args, agent, and seed unless
+/// `--seed` gives a nonzero one); `--env-arg`s given on the command line come after the
+/// lesson's, so they win.
+pub fn apply_lesson(args: &mut RunArgs, id: &str, lessons_dir: Option<&Path>) -> Result<FromLesson, Failure> {
+    use crate::lesson::{self, model::Goal};
+    let lessons = lesson::load_all(lessons_dir)?;
+    let found = lesson::find(&lessons, id)?;
+    // The setup its challenge is graded in, else the last page's that trains an agent.
+    let setup = std::iter::once(found.challenge_setup())
+        .chain((0..found.pages.len()).rev().map(|i| found.setup_at(i)))
+        .chain(std::iter::once(&found.setup))
+        .find(|s| s.agent.is_some())
+        .ok_or_else(|| {
+            Failure::bad(format!(
+                "lesson `{id}` trains no agent (its pages plan with a planner): try `rltutor solve {}`",
+                found.setup.env
+            ))
+        })?;
+    if args.load.is_some() {
+        return Err(Failure::bad(
+            "--lesson and --load cannot be combined: a lesson starts a fresh agent",
+        ));
+    }
+    let agent = setup.agent.as_ref().expect("found by having one");
+    args.env = Some(setup.env.clone());
+    args.agent = Some(agent.kind.clone());
+    let given = std::mem::take(&mut args.env_args.env_arg);
+    args.env_args.env_arg = setup
+        .env_arg_pairs()
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .chain(given)
+        .collect();
+    if args.seed == 0 {
+        args.seed = setup.seed;
+    }
+    let budget = match found.challenge.as_ref().map(|c| &c.goal) {
+        Some(Goal::Evaluate {
+            max_train_episodes: Some(n),
+            ..
+        }) => Some(TrainingBudget::Episodes(*n)),
+        _ => None,
+    };
+    Ok(FromLesson {
+        settings: agent.setting_pairs(),
+        budget,
+    })
+}
+
+/// A file written by `--save`, read for `--load`.
+pub struct Saved {
+    pub json: serde_json::Value,
+    pub path: String,
+}
+
+impl Saved {
+    pub fn read(path: &Path) -> Result<Self, Failure> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Failure::bad(format!("cannot read --load file `{}`: {e}", path.display())))?;
+        let json = serde_json::from_str(&text).map_err(|e| {
+            Failure::bad(format!(
+                "--load file `{}` is damaged: it is not valid JSON ({e}); load a file written by `rltutor run --save`",
+                path.display()
+            ))
+        })?;
+        Ok(Self {
+            json,
+            path: path.display().to_string(),
+        })
+    }
+
+    /// The environment the agent was trained on, and its arguments.
+    fn env(&self) -> Result<(String, Vec<(String, String)>), Failure> {
+        let json = &self.json;
+        let id = json["run"]["env"]
+            .as_str()
+            .or(json["env"]["id"].as_str())
+            .ok_or_else(|| {
+                Failure::bad(format!(
+                    "--load file `{}` does not say which environment it was trained on; add --env ENV",
+                    self.path
+                ))
+            })?;
+        let args = json["run"]["env_args"]
+            .as_array()
+            .map(|pairs| {
+                pairs
+                    .iter()
+                    .filter_map(|p| Some((p[0].as_str()?.to_string(), p[1].as_str()?.to_string())))
+                    .collect()
+            })
+            .unwrap_or_default();
+        Ok((id.to_string(), args))
+    }
+}
+
+/// The environment to train on: `--env`, else the one the loaded agent was trained on (with
+/// its arguments unless `--env-arg` gives others). `None` when neither says.
+pub fn chosen_env(
+    env: Option<&str>,
+    env_args: Vec<(String, String)>,
+    saved: Option<&Saved>,
+) -> Result<Option<(String, Vec<(String, String)>)>, Failure> {
+    Ok(match (env, saved) {
+        (Some(env), _) => Some((env.to_string(), env_args)),
+        (None, Some(saved)) => {
+            let (id, saved_args) = saved.env()?;
+            Some((id, if env_args.is_empty() { saved_args } else { env_args }))
+        }
+        (None, None) => None,
+    })
+}
+
+/// The agent: the loaded one with `settings` applied (refusing a different `--agent`), or
+/// a fresh `kind`.
+pub fn agent(
+    saved: Option<&Saved>,
+    kind: Option<&str>,
+    info: &EnvInfo,
+    settings: &[(String, String)],
+    seed: u64,
+) -> Result<Box<dyn Agent>, Failure> {
+    let Some(saved) = saved else {
+        let kind = kind.ok_or_else(|| {
+            Failure::bad(format!(
+                "--agent is needed with --env: agents are: {}",
+                agents::AGENT_KINDS.join(", ")
+            ))
+        })?;
+        return agents::make(kind, info, settings, seed).map_err(|e| Failure::bad(e.to_string()));
+    };
+    let mut agent = agents::load(&saved.json, info)
+        .map_err(|why| Failure::bad(format!("cannot load `{}` for `{}`: {why}", saved.path, info.id)))?;
+    if let Some(kind) = kind
+        && !kind.eq_ignore_ascii_case(agent.kind())
+    {
+        return Err(Failure::bad(format!(
+            "--agent {kind} does not match the loaded file, which holds a `{}` agent",
+            agent.kind()
+        )));
+    }
+    for (name, value) in settings {
+        agent
+            .set_param(name, value)
+            .map_err(|e| Failure::bad(e.to_string()))?;
+    }
+    Ok(agent)
+}
+
+/// `--set help` without an environment: the agent's hyperparameters with their
+/// environment-free defaults.
+pub fn help_without_env(kind: &str) -> Result<String, Failure> {
+    let info = EnvInfo {
+        id: String::new(),
+        observation_space: crate::rl::env::ObservationSpace::Discrete(1),
+        n_actions: 2,
+        max_abs_reward: Some(1.0),
+    };
+    let agent = agents::make(kind, &info, &[], 0).map_err(|e| {
+        Failure::bad(format!(
+            "{e}; add --env ENV to list the hyperparameters of `{kind}` there"
+        ))
+    })?;
+    Ok(super::output::params_help(
+        agent.kind(),
+        None,
+        &agent.param_specs(),
+    ))
+}
