@@ -60,7 +60,7 @@ pub fn check(name: &str, text: &str, lessons: &[Lesson]) -> Result<Vec<parse::Li
         Failure::bad(format!(
             "{name}:{}: {}. The commands are: {}",
             e.line,
-            e.message,
+            e.error,
             parse::COMMANDS.join(", ")
         ))
     })?;

@@ -68,6 +68,11 @@ impl Op {
         ("!=", Op::Ne),
     ];
 
+    /// The comparisons as a script writes them, for messages.
+    fn symbols() -> String {
+        Op::ALL.iter().map(|(s, _)| *s).collect::<Vec<_>>().join(" ")
+    }
+
     pub fn symbol(self) -> &'static str {
         Op::ALL
             .iter()
@@ -135,7 +140,60 @@ pub struct Line {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParseError {
     pub line: usize,
-    pub message: String,
+    pub error: LineError,
+}
+
+/// What is wrong with one line of a script.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LineError {
+    #[error("unknown command `{word}`{suggestion}")]
+    UnknownCommand { word: String, suggestion: String },
+    #[error("`{command}` takes no arguments, got `{rest}`")]
+    NoArguments { command: &'static str, rest: String },
+    #[error("missing argument: the command is `{usage}`")]
+    MissingArgument { usage: &'static str },
+    #[error("too many arguments (`{extra}`): the command is `{usage}`")]
+    TooManyArguments { usage: &'static str, extra: String },
+    /// The arguments do not fit the command's form; `hint` follows the form (an example).
+    #[error("the command is `{usage}`{hint}")]
+    Usage { usage: &'static str, hint: &'static str },
+    #[error("{what} must be a whole number ≥ 1, got `{text}`")]
+    NotACount { what: &'static str, text: String },
+    #[error("bad size `{0}`: expected WIDTHxHEIGHT with each side from 1 to {MAX_SIDE}, e.g. 100x30")]
+    BadSize(String),
+    #[error("missing text: the command is `{usage}`")]
+    MissingText { usage: &'static str },
+    #[error("the text `{0}` has no closing `\"`")]
+    Unclosed(String),
+    #[error("unknown escape `\\{escape}` in `{text}`: use \\\" or \\\\")]
+    UnknownEscape { escape: char, text: String },
+    #[error("unexpected `{0}` after the closing `\"`")]
+    AfterClosingQuote(String),
+    #[error("the text is empty: the command is `{usage}`")]
+    EmptyText { usage: &'static str },
+    #[error("missing key: the command is `key K [K...]`, e.g. `key space` or `key right right`")]
+    MissingKey,
+    /// A key name the tutor does not know (the keymap's own message).
+    #[error("{0}")]
+    UnknownKey(String),
+    #[error("`type` takes printable characters; use `key enter`, `key tab`… for the others")]
+    NotPrintable,
+    #[error("the seed must be a whole number from 0 to {max}, got `{0}`", max = u64::MAX)]
+    BadSeed(String),
+    #[error("the value `{0}` is longer than the panel's {MAX_VALUE_LEN} characters")]
+    ValueTooLong(String),
+    #[error("unknown unit `{unit}`: the command is `{usage}`")]
+    UnknownUnit { unit: String, usage: &'static str },
+    #[error("eval runs at most {MAX_EVAL_EPISODES} episodes, got {0}")]
+    TooManyEvalEpisodes(usize),
+    #[error("bad snapshot name `{0}`: use letters, digits, `-`, `_` and `.` (it becomes a file name)")]
+    BadSnapshotName(String),
+    #[error("unknown comparison `{0}`: use one of {symbols}", symbols = Op::symbols())]
+    UnknownComparison(String),
+    #[error("the value to compare with must be a number, got `{0}`")]
+    NotANumber(String),
+    #[error("`expect` is followed by `screen \"TEXT\"`, `no screen \"TEXT\"` or `metric NAME OP VALUE`")]
+    BadExpect,
 }
 
 /// Parses a whole script; the first bad line is the error.
@@ -147,10 +205,7 @@ pub fn parse(text: &str) -> Result<Vec<Line>, ParseError> {
         if trimmed.is_empty() || trimmed.starts_with('#') {
             continue;
         }
-        let command = parse_line(trimmed).map_err(|message| ParseError {
-            line: number,
-            message,
-        })?;
+        let command = parse_line(trimmed).map_err(|error| ParseError { line: number, error })?;
         lines.push(Line {
             number,
             text: trimmed.to_string(),
@@ -161,10 +216,8 @@ pub fn parse(text: &str) -> Result<Vec<Line>, ParseError> {
 }
 
 /// Parses `WxH` (also `W×H`), e.g. `100x30`.
-pub fn parse_size(text: &str) -> Result<(u16, u16), String> {
-    let bad = || {
-        format!("bad size `{text}`: expected WIDTHxHEIGHT with each side from 1 to {MAX_SIDE}, e.g. 100x30")
-    };
+pub fn parse_size(text: &str) -> Result<(u16, u16), LineError> {
+    let bad = || LineError::BadSize(text.to_string());
     let (w, h) = text.trim().split_once(['x', 'X', '×']).ok_or_else(bad)?;
     let side = |s: &str| {
         s.trim()
@@ -186,158 +239,122 @@ fn first_word(text: &str) -> (&str, &str) {
     }
 }
 
-fn no_arguments(command: &str, rest: &str) -> Result<(), String> {
+fn no_arguments(command: &'static str, rest: &str) -> Result<(), LineError> {
     if rest.is_empty() {
         Ok(())
     } else {
-        Err(format!("`{command}` takes no arguments, got `{rest}`"))
+        Err(LineError::NoArguments {
+            command,
+            rest: rest.to_string(),
+        })
     }
 }
 
-fn one_argument<'a>(usage: &str, rest: &'a str) -> Result<&'a str, String> {
+fn one_argument<'a>(usage: &'static str, rest: &'a str) -> Result<&'a str, LineError> {
     let (word, more) = first_word(rest);
     if word.is_empty() {
-        return Err(format!("missing argument: the command is `{usage}`"));
+        return Err(LineError::MissingArgument { usage });
     }
     if !more.is_empty() {
-        return Err(format!("too many arguments (`{more}`): the command is `{usage}`"));
+        return Err(LineError::TooManyArguments {
+            usage,
+            extra: more.to_string(),
+        });
     }
     Ok(word)
 }
 
-fn count<T: std::str::FromStr + PartialOrd + From<u8>>(what: &str, text: &str) -> Result<T, String> {
+fn count<T: std::str::FromStr + PartialOrd + From<u8>>(
+    what: &'static str,
+    text: &str,
+) -> Result<T, LineError> {
     match text.parse::<T>() {
         Ok(n) if n >= T::from(1) => Ok(n),
-        _ => Err(format!("{what} must be a whole number ≥ 1, got `{text}`")),
+        _ => Err(LineError::NotACount {
+            what,
+            text: text.to_string(),
+        }),
     }
 }
 
 /// A `"quoted"` string (with `\"` and `\\` escapes), or the rest of the line as it is.
-fn text_argument(usage: &str, rest: &str) -> Result<String, String> {
+fn text_argument(usage: &'static str, rest: &str) -> Result<String, LineError> {
     if rest.is_empty() {
-        return Err(format!("missing text: the command is `{usage}`"));
+        return Err(LineError::MissingText { usage });
     }
     let Some(inner) = rest.strip_prefix('"') else {
         return Ok(rest.to_string());
     };
+    let unclosed = || LineError::Unclosed(rest.to_string());
     let mut out = String::new();
     let mut chars = inner.chars();
     loop {
-        match chars.next() {
-            None => return Err(format!("the text `{rest}` has no closing `\"`")),
-            Some('"') => break,
-            Some('\\') => match chars.next() {
-                Some(c @ ('"' | '\\')) => out.push(c),
-                Some('n') => out.push('\n'),
-                Some(c) => return Err(format!("unknown escape `\\{c}` in `{rest}`: use \\\" or \\\\")),
-                None => return Err(format!("the text `{rest}` has no closing `\"`")),
+        match chars.next().ok_or_else(unclosed)? {
+            '"' => break,
+            '\\' => match chars.next().ok_or_else(unclosed)? {
+                c @ ('"' | '\\') => out.push(c),
+                'n' => out.push('\n'),
+                escape => {
+                    return Err(LineError::UnknownEscape {
+                        escape,
+                        text: rest.to_string(),
+                    });
+                }
             },
-            Some(c) => out.push(c),
+            c => out.push(c),
         }
     }
     let after: String = chars.collect();
     if !after.trim().is_empty() {
-        return Err(format!("unexpected `{}` after the closing `\"`", after.trim()));
+        return Err(LineError::AfterClosingQuote(after.trim().to_string()));
     }
     if out.is_empty() {
-        return Err(format!("the text is empty: the command is `{usage}`"));
+        return Err(LineError::EmptyText { usage });
     }
     Ok(out)
 }
 
-fn parse_line(line: &str) -> Result<ScriptCommand, String> {
+fn parse_line(line: &str) -> Result<ScriptCommand, LineError> {
     let (word, rest) = first_word(line);
     match word {
         "size" => {
-            let arg = one_argument("size WxH", rest)?;
-            let (width, height) = parse_size(arg)?;
+            let (width, height) = parse_size(one_argument("size WxH", rest)?)?;
             Ok(ScriptCommand::Size { width, height })
         }
         "menu" => no_arguments("menu", rest).map(|()| ScriptCommand::Menu),
         "lesson" => one_argument("lesson ID", rest).map(|id| ScriptCommand::Lesson(id.to_string())),
-        "key" => {
-            if rest.is_empty() {
-                return Err(
-                    "missing key: the command is `key K [K...]`, e.g. `key space` or `key right right`"
-                        .to_string(),
-                );
-            }
-            rest.split_whitespace()
-                .map(Key::parse)
-                .collect::<Result<Vec<_>, _>>()
-                .map(ScriptCommand::Keys)
-        }
+        "key" => parse_keys(rest),
         "type" => {
             let text = text_argument("type TEXT", rest)?;
             if text.chars().any(char::is_control) {
-                return Err(
-                    "`type` takes printable characters; use `key enter`, `key tab`… for the others"
-                        .to_string(),
-                );
+                return Err(LineError::NotPrintable);
             }
             Ok(ScriptCommand::Type(text))
         }
         "seed" => {
             let arg = one_argument("seed S", rest)?;
-            arg.parse::<u64>().map(ScriptCommand::Seed).map_err(|_| {
-                format!(
-                    "the seed must be a whole number from 0 to {}, got `{arg}`",
-                    u64::MAX
-                )
-            })
+            arg.parse::<u64>()
+                .map(ScriptCommand::Seed)
+                .map_err(|_| LineError::BadSeed(arg.to_string()))
         }
-        "set" => {
-            let (name, value) = first_word(rest);
-            if name.is_empty() || value.is_empty() {
-                return Err("the command is `set PARAM VALUE`, e.g. `set alpha 0.5`".to_string());
-            }
-            if value.chars().count() > MAX_VALUE_LEN {
-                return Err(format!(
-                    "the value `{value}` is longer than the panel's {MAX_VALUE_LEN} characters"
-                ));
-            }
-            Ok(ScriptCommand::Set {
-                name: name.to_string(),
-                value: value.to_string(),
-            })
-        }
-        "train" => {
-            let usage = "train N steps|episodes";
-            let (n, unit) = first_word(rest);
-            let unit = one_argument(usage, unit)
-                .map_err(|_| format!("the command is `{usage}`, e.g. `train 500 episodes`"))?;
-            match unit {
-                "steps" | "step" => {
-                    count::<u64>("the number of steps", n).map(|n| ScriptCommand::Train(Amount::Steps(n)))
-                }
-                "episodes" | "episode" => count::<usize>("the number of episodes", n)
-                    .map(|n| ScriptCommand::Train(Amount::Episodes(n))),
-                other => Err(format!("unknown unit `{other}`: the command is `{usage}`")),
-            }
-        }
-        "sweep" => {
-            let n = one_argument("sweep N", rest)?;
-            count::<usize>("the number of sweeps", n).map(ScriptCommand::Sweep)
-        }
+        "set" => parse_set(rest),
+        "train" => parse_train(rest),
+        "sweep" => count("the number of sweeps", one_argument("sweep N", rest)?).map(ScriptCommand::Sweep),
         "wait" => {
-            let usage = "wait N frames";
             let (n, unit) = first_word(rest);
-            match one_argument(usage, unit) {
-                Ok("frames" | "frame") => count::<u32>("the number of frames", n).map(ScriptCommand::Wait),
-                _ => Err(format!(
-                    "the command is `{usage}`, e.g. `wait 30 frames` (one frame is 1/30 s of the live tutor)"
-                )),
+            match one_argument("wait N frames", unit) {
+                Ok("frames" | "frame") => count("the number of frames", n).map(ScriptCommand::Wait),
+                _ => Err(LineError::Usage {
+                    usage: "wait N frames",
+                    hint: ", e.g. `wait 30 frames` (one frame is 1/30 s of the live tutor)",
+                }),
             }
         }
-        "tick" => {
-            let n = one_argument("tick N", rest)?;
-            count::<u32>("the number of frames", n).map(ScriptCommand::Wait)
-        }
+        "tick" => count("the number of frames", one_argument("tick N", rest)?).map(ScriptCommand::Wait),
         "eval" => {
-            let n = one_argument("eval N", rest)?;
-            let n = count::<usize>("the number of evaluation episodes", n)?;
+            let n = count("the number of evaluation episodes", one_argument("eval N", rest)?)?;
             if n > MAX_EVAL_EPISODES {
-                return Err(format!("eval runs at most {MAX_EVAL_EPISODES} episodes, got {n}"));
+                return Err(LineError::TooManyEvalEpisodes(n));
             }
             Ok(ScriptCommand::Eval(n))
         }
@@ -351,23 +368,70 @@ fn parse_line(line: &str) -> Result<ScriptCommand, String> {
             if ok {
                 Ok(ScriptCommand::Snapshot(name.to_string()))
             } else {
-                Err(format!(
-                    "bad snapshot name `{name}`: use letters, digits, `-`, `_` and `.` (it becomes a file name)"
-                ))
+                Err(LineError::BadSnapshotName(name.to_string()))
             }
         }
         "print" => match rest {
             "metrics" => Ok(ScriptCommand::PrintMetrics),
-            _ => Err("the command is `print metrics`".to_string()),
+            _ => Err(LineError::Usage {
+                usage: "print metrics",
+                hint: "",
+            }),
         },
-        other => Err(format!(
-            "unknown command `{other}`{}",
-            did_you_mean(other, COMMAND_WORDS)
-        )),
+        other => Err(LineError::UnknownCommand {
+            word: other.to_string(),
+            suggestion: did_you_mean(other, COMMAND_WORDS),
+        }),
     }
 }
 
-fn parse_expect(rest: &str) -> Result<ScriptCommand, String> {
+fn parse_keys(rest: &str) -> Result<ScriptCommand, LineError> {
+    if rest.is_empty() {
+        return Err(LineError::MissingKey);
+    }
+    rest.split_whitespace()
+        .map(|name| Key::parse(name).map_err(|e| LineError::UnknownKey(e.to_string())))
+        .collect::<Result<Vec<_>, _>>()
+        .map(ScriptCommand::Keys)
+}
+
+fn parse_set(rest: &str) -> Result<ScriptCommand, LineError> {
+    let (name, value) = first_word(rest);
+    if name.is_empty() || value.is_empty() {
+        return Err(LineError::Usage {
+            usage: "set PARAM VALUE",
+            hint: ", e.g. `set alpha 0.5`",
+        });
+    }
+    if value.chars().count() > MAX_VALUE_LEN {
+        return Err(LineError::ValueTooLong(value.to_string()));
+    }
+    Ok(ScriptCommand::Set {
+        name: name.to_string(),
+        value: value.to_string(),
+    })
+}
+
+fn parse_train(rest: &str) -> Result<ScriptCommand, LineError> {
+    let usage = "train N steps|episodes";
+    let (n, unit) = first_word(rest);
+    let unit = one_argument(usage, unit).map_err(|_| LineError::Usage {
+        usage,
+        hint: ", e.g. `train 500 episodes`",
+    })?;
+    match unit {
+        "steps" | "step" => count("the number of steps", n).map(|n| ScriptCommand::Train(Amount::Steps(n))),
+        "episodes" | "episode" => {
+            count("the number of episodes", n).map(|n| ScriptCommand::Train(Amount::Episodes(n)))
+        }
+        other => Err(LineError::UnknownUnit {
+            unit: other.to_string(),
+            usage,
+        }),
+    }
+}
+
+fn parse_expect(rest: &str) -> Result<ScriptCommand, LineError> {
     let (what, args) = first_word(rest);
     match what {
         "screen" => Ok(ScriptCommand::ExpectScreen {
@@ -375,49 +439,44 @@ fn parse_expect(rest: &str) -> Result<ScriptCommand, String> {
             present: true,
         }),
         "no" => {
+            let usage = "expect no screen \"TEXT\"";
             let (screen, text) = first_word(args);
             if screen != "screen" {
-                return Err("the command is `expect no screen \"TEXT\"`".to_string());
+                return Err(LineError::Usage { usage, hint: "" });
             }
             Ok(ScriptCommand::ExpectScreen {
-                text: text_argument("expect no screen \"TEXT\"", text)?,
+                text: text_argument(usage, text)?,
                 present: false,
             })
         }
-        "metric" => {
-            let usage = "expect metric NAME OP VALUE";
-            let parts: Vec<&str> = args.split_whitespace().collect();
-            let [name, op, value] = parts[..] else {
-                return Err(format!(
-                    "the command is `{usage}`, e.g. `expect metric mean_return_100 >= 7`"
-                ));
-            };
-            let op = Op::ALL
-                .iter()
-                .find(|(s, _)| *s == op)
-                .map(|(_, o)| *o)
-                .ok_or_else(|| {
-                    format!(
-                        "unknown comparison `{op}`: use one of {}",
-                        Op::ALL.iter().map(|(s, _)| *s).collect::<Vec<_>>().join(" ")
-                    )
-                })?;
-            let value = value
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("the value to compare with must be a number, got `{value}`"))?;
-            Ok(ScriptCommand::ExpectMetric {
-                name: name.to_string(),
-                op,
-                value,
-            })
-        }
-        _ => Err(
-            "`expect` is followed by `screen \"TEXT\"`, `no screen \"TEXT\"` or `metric NAME OP VALUE`"
-                .to_string(),
-        ),
+        "metric" => parse_expect_metric(args),
+        _ => Err(LineError::BadExpect),
     }
+}
+
+fn parse_expect_metric(args: &str) -> Result<ScriptCommand, LineError> {
+    let parts: Vec<&str> = args.split_whitespace().collect();
+    let [name, op, value] = parts[..] else {
+        return Err(LineError::Usage {
+            usage: "expect metric NAME OP VALUE",
+            hint: ", e.g. `expect metric mean_return_100 >= 7`",
+        });
+    };
+    let op = Op::ALL
+        .iter()
+        .find(|(s, _)| *s == op)
+        .map(|(_, o)| *o)
+        .ok_or_else(|| LineError::UnknownComparison(op.to_string()))?;
+    let value = value
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| LineError::NotANumber(value.to_string()))?;
+    Ok(ScriptCommand::ExpectMetric {
+        name: name.to_string(),
+        op,
+        value,
+    })
 }
 
 #[cfg(test)]
@@ -427,7 +486,7 @@ mod tests {
     fn one(line: &str) -> Result<ScriptCommand, String> {
         parse(line)
             .map(|mut l| l.remove(0).command)
-            .map_err(|e| e.message)
+            .map_err(|e| e.error.to_string())
     }
 
     #[test]
@@ -511,9 +570,9 @@ mod tests {
         let err = parse("menu\ntrian 5 episodes\n").unwrap_err();
         assert_eq!(err.line, 2);
         assert!(
-            err.message.contains("`trian`") && err.message.contains("`train`"),
+            matches!(&err.error, LineError::UnknownCommand { word, suggestion } if word == "trian" && suggestion.contains("`train`")),
             "{}",
-            err.message
+            err.error
         );
         for (line, needle) in [
             ("train 5 epochs", "`epochs`"),
