@@ -134,7 +134,7 @@ pub fn parse(file_name: &str, text: &str) -> Result<Lesson, Vec<Problem>> {
 /// is otherwise well-formed, so that the semantic checks can still run on it.
 fn deserialize(file_name: &str, text: &str) -> (Option<Lesson>, Vec<Problem>) {
     let locator = locate::Locator::new(text);
-    let unknown = check::unknown_keys(text);
+    let unknown = check::keys::unknown_keys(text);
     let mut problems: Vec<Problem> = unknown
         .iter()
         .map(|p| p.clone().at_file(file_name, &locator))
@@ -142,7 +142,7 @@ fn deserialize(file_name: &str, text: &str) -> (Option<Lesson>, Vec<Problem>) {
     // Without the unknown keys, what else is wrong? Spans then refer to the stripped text,
     // so a field found there is looked up again in the original.
     let stripped = (!unknown.is_empty())
-        .then(|| check::without_keys(text, unknown.iter().map(|p| &p.field)))
+        .then(|| check::keys::without_keys(text, unknown.iter().map(|p| &p.field)))
         .flatten();
     let source = stripped.as_deref().unwrap_or(text);
     match toml::from_str::<Lesson>(source) {
@@ -162,7 +162,7 @@ fn deserialize(file_name: &str, text: &str) -> (Option<Lesson>, Vec<Problem>) {
                     file: file_name.to_string(),
                     line,
                     field,
-                    message: check::explain_toml_error(e.message()),
+                    message: check::keys::explain_toml_error(e.message()),
                 });
             }
             (None, problems)

@@ -1,0 +1,279 @@
+//! The checks a lesson file must pass beyond its types: the environment, agent and planner
+//! exist, every setting is in range, editable settings name real ones, challenge thresholds
+//! make sense, placeholders are known. Each problem names its field; [`super::parse`] adds
+//! the file and line.
+
+mod challenge;
+pub mod keys;
+mod setup;
+
+use super::locate::FieldPath;
+use super::model::Lesson;
+use super::{Problem, text};
+use crate::rl::params;
+use challenge::check_challenge;
+use setup::{Facts, check_setup};
+
+/// Checks a lesson. An empty list means it is valid.
+pub fn validate(lesson: &Lesson) -> Vec<Problem> {
+    let root = FieldPath::root();
+    let mut problems = check_header(lesson);
+    // The facts of each setup in order: the lesson's, then each page's own.
+    let mut facts = vec![check_setup(&lesson.setup, &root.key("setup"), &mut problems)];
+    for (i, page) in lesson.pages.iter().enumerate() {
+        let path = root.key("page").index(i);
+        if page.title.trim().is_empty() {
+            problems.push(Problem::new(path.key("title"), "must not be empty"));
+        }
+        if page.text.trim().is_empty() {
+            problems.push(Problem::new(path.key("text"), "must not be empty"));
+        }
+        if let Some(setup) = &page.setup {
+            facts.push(check_setup(setup, &path.key("setup"), &mut problems));
+        }
+    }
+
+    check_placeholders(lesson, &facts, &mut problems);
+    if let Some(challenge) = &lesson.challenge {
+        let setup_facts = check_setup(lesson.challenge_setup(), &FieldPath::root(), &mut Vec::new());
+        check_challenge(lesson, challenge, setup_facts.as_ref(), &mut problems);
+    }
+    problems
+}
+
+/// The lesson's own fields: its id, title and summary, and that it has pages.
+fn check_header(lesson: &Lesson) -> Vec<Problem> {
+    let root = FieldPath::root();
+    let mut problems = Vec::new();
+    let mut push = |field: FieldPath, message: String| problems.push(Problem::new(field, message));
+
+    if lesson.id.is_empty()
+        || !lesson
+            .id
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '-')
+    {
+        push(
+            root.key("id"),
+            format!(
+                "`{}` is not a lesson id: use lowercase letters, digits and `-` (e.g. `frozen-lake`)",
+                lesson.id
+            ),
+        );
+    }
+    for (name, value) in [("title", &lesson.title), ("summary", &lesson.summary)] {
+        if value.trim().is_empty() {
+            push(root.key(name), "must not be empty".to_string());
+        }
+    }
+    if lesson.pages.is_empty() {
+        push(
+            root.key("page"),
+            "a lesson needs at least one page (`[[page]]` with `title` and `text`)".to_string(),
+        );
+    }
+    problems
+}
+
+/// Placeholders: the live numbers, plus the hyperparameters and environment arguments
+/// (`env.NAME`) of the setup in force on that page — what the screen can show there.
+/// `facts` holds one entry per setup, the lesson's first.
+fn check_placeholders(lesson: &Lesson, facts: &[Option<Facts>], problems: &mut Vec<Problem>) {
+    let root = FieldPath::root();
+    let mut in_force = 0;
+    for (i, page) in lesson.pages.iter().enumerate() {
+        if page.setup.is_some() {
+            in_force += 1;
+        }
+        let mut settings: Vec<String> = Vec::new();
+        let page_facts = facts.get(in_force).and_then(Option::as_ref);
+        if page_facts.is_none_or(|f| f.agent_failed) {
+            // The setup's environment or agent is already reported as wrong.
+            continue;
+        }
+        if let Some(f) = page_facts {
+            settings.extend(f.params.iter().map(|s| s.name.to_string()));
+            settings.extend(f.env_args.iter().map(|a| format!("env.{a}")));
+        }
+        settings.retain(|s| !text::PLACEHOLDERS.contains(&s.as_str()));
+        for name in text::placeholders(&page.text) {
+            let known = text::PLACEHOLDERS.contains(&name) || settings.iter().any(|k| k == name);
+            if !known && !text::is_state_value(name) {
+                let mut refs: Vec<&str> = text::PLACEHOLDERS.to_vec();
+                refs.extend(settings.iter().map(String::as_str));
+                problems.push(Problem::new(
+                    root.key("page").index(i).key("text"),
+                    format!(
+                        "unknown placeholder `{{{name}}}`{}; a page can show {}, V(STATE){}{} (write `{{{{` for a literal brace)",
+                        params::did_you_mean(name, &refs),
+                        text::PLACEHOLDERS.join(", "),
+                        if settings.is_empty() { "" } else { ", and this page's settings: " },
+                        settings.join(", ")
+                    ),
+                ));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The problems of a lesson made of a header, `body` and one page.
+    fn problems(body: &str) -> Vec<String> {
+        let text = format!(
+            "id = \"t\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n{body}\n[[page]]\ntitle = \"p\"\ntext = \"t\"\n"
+        );
+        match super::super::parse("t.toml", &text) {
+            Ok(_) => Vec::new(),
+            Err(found) => found.iter().map(|p| p.to_string()).collect(),
+        }
+    }
+
+    fn assert_one(body: &str, expected: &str) {
+        let found = problems(body);
+        assert!(
+            found.iter().any(|p| p.contains(expected)),
+            "expected {expected:?} in {found:#?}"
+        );
+    }
+
+    #[test]
+    fn a_valid_setup_has_no_problems() {
+        let body = "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.noise\", min = 0.0, max = 0.5 }, { name = \"gamma\" }]\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n";
+        assert_eq!(problems(body), Vec::<String>::new());
+    }
+
+    #[test]
+    fn environments_and_their_arguments_are_checked() {
+        assert_one(
+            "[setup]\nenv = \"FrozenLak-v1\"\n",
+            "t.toml:6: setup.env: unknown environment `FrozenLak-v1`",
+        );
+        assert_one(
+            "[setup]\nenv = \"FrozenLake-v1\"\nenv_args = { slippery = true }\n",
+            "t.toml:7: setup.env_args.slippery:",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.noise\", min = 0.0, max = 1.5 }]\n",
+            "t.toml:7: setup.editable[1].max:",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x3\"\neditable = [{ name = \"env.nois\" }]\n",
+            "setup.editable[1].name: `GridWorld-4x3` has no argument `nois` (did you mean `noise`?)",
+        );
+    }
+
+    #[test]
+    fn planners_are_checked() {
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.planner]\nmethod = \"value-iteraton\"\ngamma = 1.0\n",
+            "setup.planner.method: unknown planner method `value-iteraton` (did you mean `value-iteration`?)",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.5\n",
+            "t.toml:9: setup.planner.gamma: gamma must be a number in [0, 1], got `1.5`",
+        );
+        assert_one(
+            "[setup]\nenv = \"CartPole-v1\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\n",
+            "setup.env: a planner needs a transition table",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\npolicy = \"uniform\"\n",
+            "setup.planner.policy: `policy` is only for method = \"policy-evaluation\"",
+        );
+        assert_one(
+            "[setup]\nenv = \"GridWorld-4x4\"\n[setup.agent]\nkind = \"random\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\n",
+            "not both",
+        );
+    }
+
+    #[test]
+    fn agents_and_editable_settings_are_checked() {
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-lerning\"\n",
+            "t.toml:8: setup.agent.kind: unknown agent `q-lerning` (did you mean `q-learning`?)",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-learning\"\nsettings = { epsilon_schedule = \"sometimes\" }\n",
+            "setup.agent.settings.epsilon_schedule: epsilon_schedule must be one of: constant",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\neditable = [{ name = \"alpha\", min = 0.5, max = 0.1 }]\n[setup.agent]\nkind = \"q-learning\"\n",
+            "setup.editable[1].min: min (0.5) is above max (0.1)",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\neditable = [{ name = \"epsilon_schedule\", min = 0.0 }]\n[setup.agent]\nkind = \"q-learning\"\n",
+            "so it takes no min/max",
+        );
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\neditable = [{ name = \"theta\" }]\n[setup.agent]\nkind = \"q-learning\"\n",
+            "setup.editable[1].name: `theta` is not a setting of this setup",
+        );
+    }
+
+    #[test]
+    fn challenges_are_checked() {
+        let setup = "[setup]\nenv = \"CartPole-v1\"\n[setup.agent]\nkind = \"random\"\n";
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"mean_return\"\nthreshold = 600\n"
+            ),
+            "challenge.goal.threshold: threshold 600 cannot be reached: an episode of `CartPole-v1` returns at most 500",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"succes_rate\"\nthreshold = 0.5\n"
+            ),
+            "unknown metric `succes_rate` (did you mean `success_rate`?)",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"success_rate\"\nthreshold = 70\n"
+            ),
+            "threshold must be a fraction in [0, 1], got `70`",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"answer\"\nanswer = 0.6\ntolerance = -1\n"
+            ),
+            "challenge.goal.tolerance: must be a number ≥ 0",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evalute\"\n"
+            ),
+            "(did you mean `evaluate`?)",
+        );
+        let grid =
+            "[setup]\nenv = \"GridWorld-4x3\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n";
+        assert_one(
+            &format!(
+                "{grid}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"policy\"\nparts = [{{ description = \"x\", state = 12, action = 4 }}]\n"
+            ),
+            "challenge.goal.parts[1].state: state 12 is out of range: the environment has states 0..12",
+        );
+        assert_one(
+            &format!(
+                "{setup}[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"policy\"\nparts = [{{ description = \"x\", state = 0, action = 0 }}]\n"
+            ),
+            "a `policy` challenge checks a planner's policy",
+        );
+    }
+
+    #[test]
+    fn placeholders_must_be_known_on_their_page() {
+        let found = problems("[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"random\"\n");
+        assert!(found.is_empty(), "{found:?}");
+        let text = "id = \"t\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-learning\"\n[[page]]\ntitle = \"p\"\ntext = \"\"\"\nα = {alpha}, decay {epsilon_decay}\n{env.max_episode_steps} {V(3)}\nbatch {batch_size}\"\"\"\n";
+        let found: Vec<String> = super::super::parse("t.toml", text)
+            .unwrap_err()
+            .iter()
+            .map(|p| p.to_string())
+            .collect();
+        assert_eq!(found.len(), 1, "{found:?}");
+        assert!(
+            found[0].starts_with("t.toml:14: page[1].text: unknown placeholder `{batch_size}`"),
+            "{found:?}"
+        );
+    }
+}
