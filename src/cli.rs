@@ -178,8 +178,7 @@ pub struct RunArgs {
     pub lesson: Option<String>,
     #[arg(long)]
     pub env: Option<String>,
-    /// random, q-learning, sarsa, dqn, reinforce, a2c, ppo or imitation.
-    #[arg(long)]
+    #[arg(long, help = agent_kinds_help())]
     pub agent: Option<String>,
     /// Train for this many episodes. Without --episodes or --steps the agent's default
     /// budget for the environment is used: q-learning/sarsa train Taxi-v3 3000 episodes,
@@ -217,6 +216,14 @@ pub struct RunArgs {
     /// Load an agent saved with --save and continue from it.
     #[arg(long, value_name = "FILE")]
     pub load: Option<PathBuf>,
+}
+
+/// `--agent`'s help, "random, q-learning, ... or imitation": the agents table's kinds.
+fn agent_kinds_help() -> String {
+    match crate::rl::agents::AGENT_KINDS.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => crate::rl::agents::AGENT_KINDS.join(""),
+    }
 }
 
 #[derive(Debug, Args)]
