@@ -58,7 +58,7 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         (None, None) => from_lesson.budget,
     };
     let saved = args.load.as_deref().map(setup::Saved::read).transpose()?;
-    let (env_id, env_args) = match setup::chosen_env(args.env.as_deref(), env_args, saved.as_ref())? {
+    let env = match setup::chosen_env(args.env.as_deref(), env_args, saved.as_ref())? {
         Some(chosen) => chosen,
         None if wants_help => {
             print!(
@@ -73,7 +73,7 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
             ));
         }
     };
-    let info = EnvInfo::of(envs::make(&env_id, &env_args)?.as_ref());
+    let info = EnvInfo::of(envs::make(&env.id, &env.args)?.as_ref());
     let agent = setup::agent(saved.as_ref(), args.agent.as_deref(), &info, &settings, args.seed)?;
     if wants_help {
         print!(
@@ -84,8 +84,8 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
     }
 
     let config = SessionConfig {
-        env_id,
-        env_args,
+        env_id: env.id,
+        env_args: env.args,
         agent: agent.kind().to_string(),
         settings,
         seed: args.seed,

@@ -86,7 +86,7 @@ impl Saved {
     }
 
     /// The environment the agent was trained on, and its arguments.
-    fn env(&self) -> Result<(String, Vec<(String, String)>), Failure> {
+    fn env(&self) -> Result<ChosenEnv, Failure> {
         let json = &self.json;
         let id = json["run"]["env"]
             .as_str()
@@ -106,8 +106,17 @@ impl Saved {
                     .collect()
             })
             .unwrap_or_default();
-        Ok((id.to_string(), args))
+        Ok(ChosenEnv {
+            id: id.to_string(),
+            args,
+        })
     }
+}
+
+/// An environment id with its arguments.
+pub struct ChosenEnv {
+    pub id: String,
+    pub args: Vec<(String, String)>,
 }
 
 /// The environment to train on: `--env`, else the one the loaded agent was trained on (with
@@ -116,12 +125,22 @@ pub fn chosen_env(
     env: Option<&str>,
     env_args: Vec<(String, String)>,
     saved: Option<&Saved>,
-) -> Result<Option<(String, Vec<(String, String)>)>, Failure> {
+) -> Result<Option<ChosenEnv>, Failure> {
     Ok(match (env, saved) {
-        (Some(env), _) => Some((env.to_string(), env_args)),
+        (Some(env), _) => Some(ChosenEnv {
+            id: env.to_string(),
+            args: env_args,
+        }),
         (None, Some(saved)) => {
-            let (id, saved_args) = saved.env()?;
-            Some((id, if env_args.is_empty() { saved_args } else { env_args }))
+            let trained_on = saved.env()?;
+            Some(ChosenEnv {
+                id: trained_on.id,
+                args: if env_args.is_empty() {
+                    trained_on.args
+                } else {
+                    env_args
+                },
+            })
         }
         (None, None) => None,
     })
