@@ -241,13 +241,6 @@ impl ProgressStore {
 mod tests {
     use super::*;
 
-    fn temp_dir(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("rltutor-progress-{name}-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&dir);
-        std::fs::create_dir_all(&dir).unwrap();
-        dir
-    }
-
     #[test]
     fn marks_only_move_forward() {
         let mut p = Progress::default();
@@ -267,7 +260,8 @@ mod tests {
 
     #[test]
     fn save_then_load_round_trips_and_leaves_no_temp_files() {
-        let dir = temp_dir("roundtrip");
+        let temp = tempfile::tempdir().unwrap();
+        let dir = temp.path();
         let store = ProgressStore::at(dir.join("sub").join("progress.json"));
         let mut p = Progress::default();
         p.mark_page_seen("mdp", 2);
@@ -283,12 +277,12 @@ mod tests {
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
             .collect();
         assert_eq!(names, vec!["progress.json".to_string()]);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn a_damaged_file_is_moved_aside_not_deleted() {
-        let dir = temp_dir("damaged");
+        let temp = tempfile::tempdir().unwrap();
+        let dir = temp.path();
         let path = dir.join("progress.json");
         std::fs::write(&path, "{\"version\": 1, \"lessons\": {\"taxi\": ").unwrap();
         let (progress, notice) = ProgressStore::at(&path).load().unwrap();
@@ -299,7 +293,7 @@ mod tests {
             "{notice}"
         );
         assert!(!path.exists());
-        let aside: Vec<_> = std::fs::read_dir(&dir)
+        let aside: Vec<_> = std::fs::read_dir(dir)
             .unwrap()
             .map(|e| e.unwrap().path())
             .collect();
@@ -308,7 +302,6 @@ mod tests {
             std::fs::read_to_string(&aside[0]).unwrap(),
             "{\"version\": 1, \"lessons\": {\"taxi\": "
         );
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
