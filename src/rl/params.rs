@@ -217,26 +217,225 @@ pub fn did_you_mean(word: &str, candidates: &[&str]) -> String {
     let word_l = word.to_ascii_lowercase();
     candidates
         .iter()
-        .map(|c| (edit_distance(&word_l, &c.to_ascii_lowercase()), *c))
+        .map(|c| (strsim::levenshtein(&word_l, &c.to_ascii_lowercase()), *c))
         .filter(|(d, c)| *d <= (c.len() / 3).max(2))
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| format!(" (did you mean `{c}`?)"))
         .unwrap_or_default()
 }
 
-/// Levenshtein distance.
-pub fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let cost = usize::from(ca != *cb);
-            cur[j + 1] = (prev[j] + cost).min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
+
+/// `[min, max]`, nudged additively in the tutor's panel.
+pub fn float(min: f64, max: f64) -> ParamKind {
+    ParamKind::Float {
+        min,
+        max,
+        log_scale: false,
     }
-    prev[b.len()]
+}
+
+/// `[min, max]`, nudged multiplicatively (learning rates and other scales).
+pub fn log_float(min: f64, max: f64) -> ParamKind {
+    ParamKind::Float {
+        min,
+        max,
+        log_scale: true,
+    }
+}
+
+pub fn int(min: i64, max: i64) -> ParamKind {
+    ParamKind::Int { min, max }
+}
+
+/// Hidden layer sizes of a network: 1 to 8 layers of 1 to 4096 units.
+pub fn hidden_sizes() -> ParamKind {
+    ParamKind::IntList {
+        min: 1,
+        max: 4096,
+        min_len: 1,
+        max_len: 8,
+    }
+}
+
+/// A hyperparameter's Rust type, seen as a [`ParamValue`].
+pub trait ParamType: Sized {
+    fn to_param(&self) -> ParamValue;
+    /// `None` when `value` is of another kind than this type holds.
+    fn from_param(value: &ParamValue) -> Option<Self>;
+}
+
+impl ParamType for f64 {
+    fn to_param(&self) -> ParamValue {
+        ParamValue::Float(*self)
+    }
+    fn from_param(value: &ParamValue) -> Option<Self> {
+        match value {
+            ParamValue::Float(x) => Some(*x),
+            _ => None,
+        }
+    }
+}
+
+impl ParamType for bool {
+    fn to_param(&self) -> ParamValue {
+        ParamValue::Bool(*self)
+    }
+    fn from_param(value: &ParamValue) -> Option<Self> {
+        match value {
+            ParamValue::Bool(b) => Some(*b),
+            _ => None,
+        }
+    }
+}
+
+impl ParamType for Vec<f64> {
+    fn to_param(&self) -> ParamValue {
+        ParamValue::FloatList(self.clone())
+    }
+    fn from_param(value: &ParamValue) -> Option<Self> {
+        match value {
+            ParamValue::FloatList(v) => Some(v.clone()),
+            _ => None,
+        }
+    }
+}
+
+/// Whole-number types; the spec's range keeps values within them.
+macro_rules! int_param_type {
+    ($($t:ty),*) => {$(
+        impl ParamType for $t {
+            fn to_param(&self) -> ParamValue {
+                ParamValue::Int(*self as i64)
+            }
+            fn from_param(value: &ParamValue) -> Option<Self> {
+                match value {
+                    ParamValue::Int(i) => Some(*i as $t),
+                    _ => None,
+                }
+            }
+        }
+        impl ParamType for Vec<$t> {
+            fn to_param(&self) -> ParamValue {
+                ParamValue::IntList(self.iter().map(|&x| x as i64).collect())
+            }
+            fn from_param(value: &ParamValue) -> Option<Self> {
+                match value {
+                    ParamValue::IntList(v) => Some(v.iter().map(|&x| x as $t).collect()),
+                    _ => None,
+                }
+            }
+        }
+    )*};
+}
+int_param_type!(i64, u64, usize);
+
+/// A [`ParamType`] for an enum of named choices with `name()` and `from_name()`.
+macro_rules! choice_param_type {
+    ($t:ty) => {
+        impl $crate::rl::params::ParamType for $t {
+            fn to_param(&self) -> $crate::rl::params::ParamValue {
+                $crate::rl::params::ParamValue::Choice(self.name().to_string())
+            }
+            fn from_param(value: &$crate::rl::params::ParamValue) -> Option<Self> {
+                match value {
+                    $crate::rl::params::ParamValue::Choice(name) => Self::from_name(name),
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+pub(crate) use choice_param_type;
+
+choice_param_type!(crate::rl::nn::Activation);
+choice_param_type!(crate::rl::nn::Loss);
+choice_param_type!(crate::rl::schedule::ScheduleKind);
+
+/// A set of hyperparameters, declared once by [`hyperparams!`].
+pub trait Hyperparams {
+    /// Every hyperparameter's spec, in the declared order, with `self`'s values as defaults.
+    fn specs(&self) -> Vec<ParamSpec>;
+    /// Every hyperparameter's value, in the declared order.
+    fn values(&self) -> Vec<(&'static str, ParamValue)>;
+    /// Stores a value parsed by the spec named `name`.
+    fn assign(&mut self, name: &str, value: &ParamValue);
+}
+
+/// Declares an agent's hyperparameters, one line each:
+/// `name: Type = default, kind, live?, "doc";` where `live` is `true` when a change may
+/// take effect while the agent trains and `false` when it needs the agent rebuilt.
+/// It generates the struct, a constructor of the defaults (whose expressions may read the
+/// environment, named in the header), and [`Hyperparams`]: the specs `--set help`, the
+/// tutor's panel and lesson files read, the values a save file keeps, and the setter.
+/// Kind expressions may read the defaults through the name given after `specs`.
+macro_rules! hyperparams {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident;
+        defaults: fn $ctor:ident($env:ident);
+        specs: $d:ident;
+        $( $field:ident: $ty:ty = $default:expr, $kind:expr, $live:expr, $doc:literal; )*
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Debug, PartialEq)]
+        pub struct $name {
+            $( #[doc = $doc] pub $field: $ty, )*
+        }
+
+        impl $name {
+            /// The defaults for an environment.
+            #[allow(unused_variables)]
+            pub fn $ctor($env: &$crate::rl::agents::EnvInfo) -> Self {
+                Self { $( $field: $default, )* }
+            }
+        }
+
+        impl $crate::rl::params::Hyperparams for $name {
+            fn specs(&self) -> Vec<$crate::rl::params::ParamSpec> {
+                let $d = self;
+                vec![$(
+                    $crate::rl::params::ParamSpec {
+                        name: stringify!($field),
+                        doc: $doc,
+                        kind: $kind,
+                        default: $crate::rl::params::ParamType::to_param(&$d.$field),
+                        live: $live,
+                    },
+                )*]
+            }
+
+            fn values(&self) -> Vec<(&'static str, $crate::rl::params::ParamValue)> {
+                vec![$( (stringify!($field), $crate::rl::params::ParamType::to_param(&self.$field)), )*]
+            }
+
+            fn assign(&mut self, name: &str, value: &$crate::rl::params::ParamValue) {
+                match name {
+                    $( stringify!($field) => {
+                        self.$field = $crate::rl::params::ParamType::from_param(value).unwrap_or_else(|| {
+                            panic!("hyperparameter `{name}` is declared with a kind its type cannot hold: {value:?}")
+                        });
+                    } )*
+                    _ => panic!("`{name}` is not a hyperparameter of {}", stringify!($name)),
+                }
+            }
+        }
+    };
+}
+pub(crate) use hyperparams;
+
+/// Parses `text` for the hyperparameter `name` of `agent` (looked up in `specs`) and stores
+/// it in `config`. Returns whether the change is live (`false`: the agent must be rebuilt).
+pub fn set_in(
+    agent: &str,
+    config: &mut impl Hyperparams,
+    specs: &[ParamSpec],
+    name: &str,
+    text: &str,
+) -> Result<bool, ParamError> {
+    let spec = find(agent, specs, name)?;
+    let value = spec.parse(text)?;
+    config.assign(spec.name, &value);
+    Ok(spec.live)
 }
 
 #[cfg(test)]

@@ -23,6 +23,10 @@ impl ScheduleKind {
     /// The names the command line accepts, in this order.
     pub const NAMES: &'static [&'static str] = &["constant", "linear", "exponential", "thesis"];
 
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::parse(name)
+    }
+
     pub fn parse(name: &str) -> Option<Self> {
         match name.to_ascii_lowercase().as_str() {
             "constant" => Some(Self::Constant),

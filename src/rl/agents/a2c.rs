@@ -16,7 +16,7 @@
 //! episodes reaches it, learning stops and the policy is kept — the cure for the forgetting
 //! that plain actor-critic shows on CartPole after it has solved it.
 
-use super::dqn::{ObsEncoder, apply_saved_params, argmax, check_header};
+use super::common::{ObsEncoder, apply_saved_params, argmax, check_header};
 use super::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
 };

@@ -9,13 +9,19 @@
 //! zoo's 8000 (16% of 50k): over 21 seeds this solved CartPole-v1 on all of them, the zoo's
 //! schedule on 20.
 
+use super::common::{
+    ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, layer_sizes, reward_threshold,
+};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::persist::{
     adam_from_json, adam_to_json, mlp_from_json, mlp_to_json, rng_from_json, rng_to_json,
 };
 use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
-use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
+use crate::rl::params::{
+    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, choice_param_type, float, hidden_sizes,
+    hyperparams, int, log_float,
+};
 use crate::rl::replay::ReplayBuffer;
 use crate::rl::seeding::{self, Rng};
 use rand::RngExt;
@@ -32,314 +38,64 @@ pub enum EpsilonSchedule {
     Exponential,
 }
 
-/// DQN's hyperparameters; each field's doc line is the one `param_specs` shows.
-#[derive(Clone, Debug, PartialEq)]
-pub struct DqnConfig {
-    pub learning_rate: f64,
-    pub gamma: f64,
-    pub batch_size: usize,
-    pub buffer_size: usize,
-    pub learning_starts: u64,
-    pub train_freq: u64,
-    pub gradient_steps: usize,
-    pub target_update: u64,
-    pub tau: f64,
-    pub loss: Loss,
-    pub epsilon: f64,
-    pub epsilon_min: f64,
-    pub epsilon_schedule: EpsilonSchedule,
-    pub exploration_steps: u64,
-    pub epsilon_decay: f64,
-    pub hidden: Vec<usize>,
-    pub activation: Activation,
-    pub double_dqn: bool,
-    /// 0 turns clipping off.
-    pub max_grad_norm: f64,
-    pub scale_obs: bool,
-    pub early_stop: bool,
-    pub early_stop_window: usize,
-}
+impl EpsilonSchedule {
+    pub const NAMES: &'static [&'static str] = &["linear", "exponential"];
 
-impl Default for DqnConfig {
-    fn default() -> Self {
-        Self {
-            learning_rate: 2.3e-3,
-            gamma: 0.99,
-            batch_size: 64,
-            buffer_size: 100_000,
-            learning_starts: 1000,
-            train_freq: 256,
-            gradient_steps: 128,
-            target_update: 10,
-            tau: 1.0,
-            loss: Loss::Huber,
-            epsilon: 1.0,
-            epsilon_min: 0.04,
-            epsilon_schedule: EpsilonSchedule::Linear,
-            exploration_steps: 5000,
-            epsilon_decay: 0.9995,
-            hidden: vec![64, 64],
-            activation: Activation::Relu,
-            double_dqn: false,
-            max_grad_norm: 10.0,
-            scale_obs: false,
-            early_stop: true,
-            early_stop_window: 100,
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Linear => "linear",
+            Self::Exponential => "exponential",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "linear" => Some(Self::Linear),
+            "exponential" => Some(Self::Exponential),
+            _ => None,
         }
     }
 }
 
-fn float(min: f64, max: f64, log_scale: bool) -> ParamKind {
-    ParamKind::Float { min, max, log_scale }
-}
+choice_param_type!(EpsilonSchedule);
 
-fn int(min: i64, max: i64) -> ParamKind {
-    ParamKind::Int { min, max }
-}
-
-/// DQN's hyperparameters with docs, defaults, ranges and whether a live edit is safe.
-pub fn dqn_param_specs() -> Vec<ParamSpec> {
-    let d = DqnConfig::default();
-    let spec = |name, doc, kind, default, live| ParamSpec {
-        name,
-        doc,
-        kind,
-        default,
-        live,
-    };
-    vec![
-        spec(
-            "learning_rate",
-            "Adam's step size; large values (≥ 0.1) make the Q-values diverge",
-            float(1e-6, 10.0, true),
-            ParamValue::Float(d.learning_rate),
-            true,
-        ),
-        spec(
-            "gamma",
-            "discount factor γ of future rewards",
-            float(0.0, 0.9999, false),
-            ParamValue::Float(d.gamma),
-            true,
-        ),
-        spec(
-            "batch_size",
-            "transitions per gradient step, sampled from the replay buffer",
-            int(1, 4096),
-            ParamValue::Int(d.batch_size as i64),
-            true,
-        ),
-        spec(
-            "buffer_size",
-            "how many recent transitions the replay buffer keeps",
-            int(1, 10_000_000),
-            ParamValue::Int(d.buffer_size as i64),
-            false,
-        ),
-        spec(
-            "learning_starts",
-            "env steps of pure collection before the first gradient step",
-            int(0, 10_000_000),
-            ParamValue::Int(d.learning_starts as i64),
-            true,
-        ),
-        spec(
-            "train_freq",
-            "train every this many env steps",
-            int(1, 100_000),
-            ParamValue::Int(d.train_freq as i64),
-            true,
-        ),
-        spec(
-            "gradient_steps",
-            "gradient steps each time it trains",
-            int(1, 100_000),
-            ParamValue::Int(d.gradient_steps as i64),
-            true,
-        ),
-        spec(
-            "target_update",
-            "env steps between target-network updates",
-            int(1, 1_000_000),
-            ParamValue::Int(d.target_update as i64),
-            true,
-        ),
-        spec(
-            "tau",
-            "target update weight: 1 copies the online network, < 1 blends it in (soft update)",
-            float(0.0, 1.0, false),
-            ParamValue::Float(d.tau),
-            true,
-        ),
-        spec(
-            "loss",
-            "huber (gentle on large TD errors) or mse",
-            ParamKind::Choice(Loss::NAMES),
-            ParamValue::Choice(d.loss.name().into()),
-            true,
-        ),
-        spec(
-            "epsilon",
-            "exploration rate ε at the start",
-            float(0.0, 1.0, false),
-            ParamValue::Float(d.epsilon),
-            true,
-        ),
-        spec(
-            "epsilon_min",
-            "exploration rate ε once the schedule has run",
-            float(0.0, 1.0, false),
-            ParamValue::Float(d.epsilon_min),
-            true,
-        ),
-        spec(
-            "epsilon_schedule",
-            "linear over exploration_steps, or exponential by epsilon_decay per step",
-            ParamKind::Choice(&["linear", "exponential"]),
-            ParamValue::Choice("linear".into()),
-            true,
-        ),
-        spec(
-            "exploration_steps",
-            "env steps over which ε falls linearly (SB3's exploration_fraction × total steps)",
-            int(1, 100_000_000),
-            ParamValue::Int(d.exploration_steps as i64),
-            true,
-        ),
-        spec(
-            "epsilon_decay",
-            "ε's factor per env step with the exponential schedule",
-            float(0.0, 1.0, false),
-            ParamValue::Float(d.epsilon_decay),
-            true,
-        ),
-        spec(
-            "hidden",
-            "hidden layer sizes of the Q-network, e.g. 64,64 (changing it restarts)",
-            ParamKind::IntList {
-                min: 1,
-                max: 4096,
-                min_len: 1,
-                max_len: 8,
-            },
-            ParamValue::IntList(d.hidden.iter().map(|&h| h as i64).collect()),
-            false,
-        ),
-        spec(
-            "activation",
-            "non-linearity of the hidden layers (changing it restarts)",
-            ParamKind::Choice(Activation::NAMES),
-            ParamValue::Choice(d.activation.name().into()),
-            false,
-        ),
-        spec(
-            "double_dqn",
-            "Double DQN: the online network picks a′, the target network values it",
-            ParamKind::Bool,
-            ParamValue::Bool(d.double_dqn),
-            true,
-        ),
-        spec(
-            "max_grad_norm",
-            "clip the gradient's global norm to this (0: no clipping)",
-            float(0.0, 1e6, false),
-            ParamValue::Float(d.max_grad_norm),
-            true,
-        ),
-        spec(
-            "scale_obs",
-            "divide each observation component by its finite bound (changing it restarts)",
-            ParamKind::Bool,
-            ParamValue::Bool(d.scale_obs),
-            false,
-        ),
-        spec(
-            "early_stop",
-            "stop learning once the mean return of the last early_stop_window episodes reaches the env's solved threshold (against catastrophic forgetting)",
-            ParamKind::Bool,
-            ParamValue::Bool(d.early_stop),
-            true,
-        ),
-        spec(
-            "early_stop_window",
-            "training episodes early_stop averages over (Gymnasium's solved measure: 100)",
-            int(1, 1000),
-            ParamValue::Int(d.early_stop_window as i64),
-            true,
-        ),
-    ]
-}
-
-/// Turns observations into network inputs: vectors as they are (optionally scaled), state
-/// indices one-hot.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) struct ObsEncoder {
-    dim: usize,
-    /// `Some(scale)` for vector observations, `None` for one-hot states.
-    scale: Option<Vec<f32>>,
-}
-
-impl ObsEncoder {
-    pub(crate) fn new(space: &ObservationSpace, scale_obs: bool) -> Self {
-        match space {
-            ObservationSpace::Discrete(n) => Self { dim: *n, scale: None },
-            ObservationSpace::Box { high, .. } => Self {
-                dim: high.len(),
-                scale: Some(
-                    high.iter()
-                        .map(|&h| {
-                            if scale_obs && h.is_finite() && h > 0.0 {
-                                (1.0 / h) as f32
-                            } else {
-                                1.0
-                            }
-                        })
-                        .collect(),
-                ),
-            },
-        }
-    }
-
-    pub(crate) fn dim(&self) -> usize {
-        self.dim
-    }
-
-    /// Writes the encoding of `obs` into `out` (`dim` long).
-    pub(crate) fn encode(&self, obs: &Obs, out: &mut [f32]) {
-        match (obs, &self.scale) {
-            (Obs::Vector(v), Some(scale)) => {
-                for ((o, &x), &s) in out.iter_mut().zip(v.as_slice()).zip(scale) {
-                    // Gymnasium hands CartPole's state to agents cast to f32.
-                    *o = (x as f32) * s;
-                }
-            }
-            (Obs::Discrete(s), None) => {
-                out.fill(0.0);
-                if *s < out.len() {
-                    out[*s] = 1.0;
-                }
-            }
-            // An env handing the wrong kind of observation is a bug in the caller.
-            _ => panic!("observation {obs:?} does not match the agent's observation space"),
-        }
-    }
-}
-
-/// The index of the largest value, ties broken uniformly with `rng` (if given) or towards
-/// the lowest index.
-pub(crate) fn argmax(values: &[f32], rng: Option<&mut Rng>) -> usize {
-    let max = values.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-    let ties = values.iter().filter(|&&v| v == max).count();
-    let pick = match rng {
-        Some(rng) if ties > 1 => rng.random_range(0..ties),
-        _ => 0,
-    };
-    values
-        .iter()
-        .enumerate()
-        .filter(|&(_, &v)| v == max)
-        .nth(pick)
-        .map_or(0, |(i, _)| i)
+hyperparams! {
+    /// DQN's hyperparameters.
+    pub struct DqnConfig;
+    defaults: fn for_env(env);
+    specs: d;
+    learning_rate: f64 = 2.3e-3, log_float(1e-6, 10.0), true,
+        "Adam's step size; large values (≥ 0.1) make the Q-values diverge";
+    gamma: f64 = 0.99, float(0.0, 0.9999), true, "discount factor γ of future rewards";
+    batch_size: usize = 64, int(1, 4096), true, "transitions per gradient step, sampled from the replay buffer";
+    buffer_size: usize = 100_000, int(1, 10_000_000), false, "how many recent transitions the replay buffer keeps";
+    learning_starts: u64 = 1000, int(0, 10_000_000), true, "env steps of pure collection before the first gradient step";
+    train_freq: u64 = 256, int(1, 100_000), true, "train every this many env steps";
+    gradient_steps: usize = 128, int(1, 100_000), true, "gradient steps each time it trains";
+    target_update: u64 = 10, int(1, 1_000_000), true, "env steps between target-network updates";
+    tau: f64 = 1.0, float(0.0, 1.0), true,
+        "target update weight: 1 copies the online network, < 1 blends it in (soft update)";
+    loss: Loss = Loss::Huber, ParamKind::Choice(Loss::NAMES), true, "huber (gentle on large TD errors) or mse";
+    epsilon: f64 = 1.0, float(0.0, 1.0), true, "exploration rate ε at the start";
+    epsilon_min: f64 = 0.04, float(0.0, 1.0), true, "exploration rate ε once the schedule has run";
+    epsilon_schedule: EpsilonSchedule = EpsilonSchedule::Linear, ParamKind::Choice(EpsilonSchedule::NAMES), true,
+        "linear over exploration_steps, or exponential by epsilon_decay per step";
+    exploration_steps: u64 = 5000, int(1, 100_000_000), true,
+        "env steps over which ε falls linearly (SB3's exploration_fraction × total steps)";
+    epsilon_decay: f64 = 0.9995, float(0.0, 1.0), true, "ε's factor per env step with the exponential schedule";
+    hidden: Vec<usize> = vec![64, 64], hidden_sizes(), false,
+        "hidden layer sizes of the Q-network, e.g. 64,64 (changing it restarts)";
+    activation: Activation = Activation::Relu, ParamKind::Choice(Activation::NAMES), false,
+        "non-linearity of the hidden layers (changing it restarts)";
+    double_dqn: bool = false, ParamKind::Bool, true,
+        "Double DQN: the online network picks a′, the target network values it";
+    max_grad_norm: f64 = 10.0, float(0.0, 1e6), true, "clip the gradient's global norm to this (0: no clipping)";
+    scale_obs: bool = false, ParamKind::Bool, false,
+        "divide each observation component by its finite bound (changing it restarts)";
+    early_stop: bool = true, ParamKind::Bool, true,
+        "stop learning once the mean return of the last early_stop_window episodes reaches the env's solved threshold (against catastrophic forgetting)";
+    early_stop_window: usize = 100, int(1, 1000), true,
+        "training episodes early_stop averages over (Gymnasium's solved measure: 100)";
 }
 
 /// The numbers of one sampled transition in the last gradient step, for the explanation.
@@ -402,17 +158,13 @@ pub struct DqnAgent {
 
 impl DqnAgent {
     pub fn new(env: &EnvInfo, seed: u64) -> Self {
-        Self::with_config(env, DqnConfig::default(), seed)
+        Self::with_config(env, DqnConfig::for_env(env), seed)
     }
 
     pub fn with_config(env: &EnvInfo, cfg: DqnConfig, seed: u64) -> Self {
         let encoder = ObsEncoder::new(&env.observation_space, cfg.scale_obs);
-        let reward_threshold = crate::rl::envs::make(&env.id, &[])
-            .ok()
-            .and_then(|e| e.reward_threshold());
-        let mut sizes = vec![encoder.dim()];
-        sizes.extend(&cfg.hidden);
-        sizes.push(env.n_actions);
+        let reward_threshold = reward_threshold(&env.id);
+        let sizes = layer_sizes(encoder.dim(), &cfg.hidden, env.n_actions);
         let q = Mlp::new(&sizes, cfg.activation, &mut seeding::stream(seed, "init"));
         let q_target = q.clone();
         let optimizer = Adam::new(&q, cfg.learning_rate as f32, clip_norm(cfg.max_grad_norm));
@@ -659,77 +411,27 @@ impl DqnAgent {
     }
 
     /// Rebuilds networks, optimizer, buffer and counters (for `hidden`, `activation`, ...).
-    fn rebuild(&mut self) {
-        let env = EnvInfo {
+    /// What the agent knows of its environment, to rebuild itself.
+    fn env_info(&self) -> EnvInfo {
+        EnvInfo {
             id: String::new(),
             observation_space: self.observation_space.clone(),
             n_actions: self.n_actions,
             max_abs_reward: Some(self.max_abs_reward),
-        };
+        }
+    }
+
+    fn rebuild(&mut self) {
         let threshold = self.reward_threshold;
-        *self = Self::with_config(&env, self.cfg.clone(), self.seed);
+        *self = Self::with_config(&self.env_info(), self.cfg.clone(), self.seed);
         self.reward_threshold = threshold;
     }
 
-    fn apply(&mut self, name: &str, value: ParamValue) -> ParamEffect {
-        let c = &mut self.cfg;
-        let f = value.as_f64().unwrap_or_default();
-        let choice = match &value {
-            ParamValue::Choice(s) => s.clone(),
-            _ => String::new(),
-        };
-        match name {
-            "learning_rate" => {
-                c.learning_rate = f;
-                self.optimizer.set_learning_rate(f as f32);
-            }
-            "gamma" => c.gamma = f,
-            "batch_size" => c.batch_size = f as usize,
-            "buffer_size" => {
-                c.buffer_size = f as usize;
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            "learning_starts" => c.learning_starts = f as u64,
-            "train_freq" => c.train_freq = f as u64,
-            "gradient_steps" => c.gradient_steps = f as usize,
-            "target_update" => c.target_update = f as u64,
-            "tau" => c.tau = f,
-            "loss" => c.loss = Loss::from_name(&choice).unwrap_or(Loss::Huber),
-            "epsilon" => c.epsilon = f,
-            "epsilon_min" => c.epsilon_min = f,
-            "epsilon_schedule" => {
-                c.epsilon_schedule = if choice == "exponential" {
-                    EpsilonSchedule::Exponential
-                } else {
-                    EpsilonSchedule::Linear
-                }
-            }
-            "exploration_steps" => c.exploration_steps = f as u64,
-            "epsilon_decay" => c.epsilon_decay = f,
-            "hidden" | "activation" | "scale_obs" => {
-                match (name, &value) {
-                    ("hidden", ParamValue::IntList(v)) => c.hidden = v.iter().map(|&h| h as usize).collect(),
-                    ("activation", _) => {
-                        c.activation = Activation::from_name(&choice).unwrap_or(Activation::Relu)
-                    }
-                    ("scale_obs", ParamValue::Bool(b)) => c.scale_obs = *b,
-                    _ => {}
-                }
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            "double_dqn" => c.double_dqn = value == ParamValue::Bool(true),
-            "max_grad_norm" => {
-                c.max_grad_norm = f;
-                self.optimizer.max_grad_norm = clip_norm(f);
-            }
-            "early_stop" => c.early_stop = value == ParamValue::Bool(true),
-            "early_stop_window" => c.early_stop_window = f as usize,
-            _ => {}
-        }
+    /// Puts the live hyperparameters that other parts hold a copy of into effect.
+    fn apply_live_params(&mut self) {
+        self.optimizer.set_learning_rate(self.cfg.learning_rate as f32);
+        self.optimizer.max_grad_norm = clip_norm(self.cfg.max_grad_norm);
         self.epsilon_now = self.epsilon_at(self.env_steps);
-        ParamEffect::Live
     }
 
     /// Restores an agent saved by [`Agent::save`], so that it acts and evaluates exactly as
@@ -772,42 +474,6 @@ impl DqnAgent {
         agent.epsilon_now = agent.epsilon_at(agent.env_steps);
         Ok(agent)
     }
-}
-
-fn clip_norm(max_grad_norm: f64) -> Option<f32> {
-    (max_grad_norm > 0.0).then_some(max_grad_norm as f32)
-}
-
-/// Checks `format`, `version` and `kind` of a saved agent.
-pub(crate) fn check_header(json: &Value, kind: &str) -> Result<(), String> {
-    if json["format"] != "rltutor-agent" {
-        return Err("not a saved rltutor agent (`format` is not \"rltutor-agent\")".to_string());
-    }
-    if json["version"] != 1 {
-        return Err(format!(
-            "saved agent version {} is not supported (expected 1)",
-            json["version"]
-        ));
-    }
-    if json["kind"] != kind {
-        return Err(format!("saved agent is `{}`, not `{kind}`", json["kind"]));
-    }
-    Ok(())
-}
-
-/// Applies saved hyperparameters (`{"name": value}`) through `set_param`.
-pub(crate) fn apply_saved_params(agent: &mut dyn Agent, params: &Value) -> Result<(), String> {
-    let map = params.as_object().ok_or("`params` must be an object")?;
-    for spec in agent.param_specs() {
-        let Some(v) = map.get(spec.name) else { continue };
-        let text = match v {
-            Value::Array(items) => items.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(","),
-            Value::String(s) => s.clone(),
-            other => other.to_string(),
-        };
-        agent.set_param(spec.name, &text).map_err(|e| e.to_string())?;
-    }
-    Ok(())
 }
 
 impl Agent for DqnAgent {
@@ -912,50 +578,22 @@ impl Agent for DqnAgent {
     }
 
     fn param_specs(&self) -> Vec<ParamSpec> {
-        dqn_param_specs()
+        DqnConfig::for_env(&self.env_info()).specs()
     }
 
     fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        let c = &self.cfg;
-        let int = |x: u64| ParamValue::Int(x as i64);
-        let schedule = match c.epsilon_schedule {
-            EpsilonSchedule::Linear => "linear",
-            EpsilonSchedule::Exponential => "exponential",
-        };
-        vec![
-            ("learning_rate", ParamValue::Float(c.learning_rate)),
-            ("gamma", ParamValue::Float(c.gamma)),
-            ("batch_size", int(c.batch_size as u64)),
-            ("buffer_size", int(c.buffer_size as u64)),
-            ("learning_starts", int(c.learning_starts)),
-            ("train_freq", int(c.train_freq)),
-            ("gradient_steps", int(c.gradient_steps as u64)),
-            ("target_update", int(c.target_update)),
-            ("tau", ParamValue::Float(c.tau)),
-            ("loss", ParamValue::Choice(c.loss.name().to_string())),
-            ("epsilon", ParamValue::Float(c.epsilon)),
-            ("epsilon_min", ParamValue::Float(c.epsilon_min)),
-            ("epsilon_schedule", ParamValue::Choice(schedule.to_string())),
-            ("exploration_steps", int(c.exploration_steps)),
-            ("epsilon_decay", ParamValue::Float(c.epsilon_decay)),
-            (
-                "hidden",
-                ParamValue::IntList(c.hidden.iter().map(|&h| h as i64).collect()),
-            ),
-            ("activation", ParamValue::Choice(c.activation.name().to_string())),
-            ("double_dqn", ParamValue::Bool(c.double_dqn)),
-            ("max_grad_norm", ParamValue::Float(c.max_grad_norm)),
-            ("scale_obs", ParamValue::Bool(c.scale_obs)),
-            ("early_stop", ParamValue::Bool(c.early_stop)),
-            ("early_stop_window", int(c.early_stop_window as u64)),
-        ]
+        self.cfg.values()
     }
 
     fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        let specs = dqn_param_specs();
-        let spec = params::find("dqn", &specs, name)?;
-        let parsed = spec.parse(value)?;
-        Ok(self.apply(spec.name, parsed))
+        let specs = self.param_specs();
+        if params::set_in("dqn", &mut self.cfg, &specs, name, value)? {
+            self.apply_live_params();
+            Ok(ParamEffect::Live)
+        } else {
+            self.rebuild();
+            Ok(ParamEffect::Restart)
+        }
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {

@@ -10,8 +10,7 @@
 //! learns. It imitates players that were only lucky, so it stops well short of the
 //! solved line: there is no reward signal past the threshold to climb.
 
-use super::a2c::{float, hidden_kind, int_list, spec};
-use super::dqn::{ObsEncoder, apply_saved_params, argmax, check_header};
+use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, layer_sizes};
 use super::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
 };
@@ -21,109 +20,32 @@ use crate::rl::nn::persist::{
     adam_from_json, adam_to_json, mlp_from_json, mlp_to_json, rng_from_json, rng_to_json,
 };
 use crate::rl::nn::{Activation, Adam, Mlp, Optimizer, Workspace};
-use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
+use crate::rl::params::{
+    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, int,
+    log_float,
+};
 use crate::rl::seeding::{self, Rng};
 use rand::RngExt;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 
-/// The baseline's hyperparameters.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ImitationConfig {
-    /// Random games played for data.
-    pub games: usize,
-    /// Games with at least this return are kept.
-    pub score_threshold: f64,
-    pub epochs: usize,
-    pub hidden: Vec<usize>,
-    pub activation: Activation,
-    pub learning_rate: f64,
-    pub batch_size: usize,
-    /// Greedy episodes `rltutor run` plays after training, by default.
-    pub play_episodes: usize,
-}
-
-impl Default for ImitationConfig {
-    fn default() -> Self {
-        Self {
-            games: 10_000,
-            score_threshold: 50.0,
-            epochs: 5,
-            hidden: vec![128, 128],
-            activation: Activation::Relu,
-            learning_rate: 1e-3,
-            batch_size: 64,
-            play_episodes: 100,
-        }
-    }
-}
-
-pub fn imitation_param_specs() -> Vec<ParamSpec> {
-    let d = ImitationConfig::default();
-    vec![
-        spec(
-            "games",
-            "random games played to collect data (the first training episodes)",
-            ParamKind::Int {
-                min: 1,
-                max: 10_000_000,
-            },
-            ParamValue::Int(d.games as i64),
-            false,
-        ),
-        spec(
-            "score_threshold",
-            "keep a random game's (state, action) pairs only if its return reaches this",
-            float(-1e9, 1e9, false),
-            ParamValue::Float(d.score_threshold),
-            true,
-        ),
-        spec(
-            "epochs",
-            "passes of the classifier over the kept pairs",
-            ParamKind::Int { min: 1, max: 1000 },
-            ParamValue::Int(d.epochs as i64),
-            true,
-        ),
-        spec(
-            "hidden",
-            "hidden layer sizes of the classifier, e.g. 128,128",
-            hidden_kind(),
-            int_list(&d.hidden),
-            false,
-        ),
-        spec(
-            "activation",
-            "non-linearity of the hidden layers",
-            ParamKind::Choice(Activation::NAMES),
-            ParamValue::Choice(d.activation.name().into()),
-            false,
-        ),
-        spec(
-            "learning_rate",
-            "Adam's step size for the classifier",
-            float(1e-6, 1.0, true),
-            ParamValue::Float(d.learning_rate),
-            true,
-        ),
-        spec(
-            "batch_size",
-            "minibatch size of the classifier's training",
-            ParamKind::Int { min: 1, max: 65_536 },
-            ParamValue::Int(d.batch_size as i64),
-            true,
-        ),
-        spec(
-            "play_episodes",
-            "greedy episodes `rltutor run` plays after training when given no --episodes/--steps",
-            ParamKind::Int {
-                min: 0,
-                max: 10_000_000,
-            },
-            ParamValue::Int(d.play_episodes as i64),
-            true,
-        ),
-    ]
+hyperparams! {
+    /// The baseline's hyperparameters.
+    pub struct ImitationConfig;
+    defaults: fn for_env(env);
+    specs: d;
+    games: usize = 10_000, int(1, 10_000_000), false,
+        "random games played to collect data (the first training episodes)";
+    score_threshold: f64 = 50.0, float(-1e9, 1e9), true,
+        "keep a random game's (state, action) pairs only if its return reaches this";
+    epochs: usize = 5, int(1, 1000), true, "passes of the classifier over the kept pairs";
+    hidden: Vec<usize> = vec![128, 128], hidden_sizes(), false, "hidden layer sizes of the classifier, e.g. 128,128";
+    activation: Activation = Activation::Relu, ParamKind::Choice(Activation::NAMES), false,
+        "non-linearity of the hidden layers";
+    learning_rate: f64 = 1e-3, log_float(1e-6, 1.0), true, "Adam's step size for the classifier";
+    batch_size: usize = 64, int(1, 65_536), true, "minibatch size of the classifier's training";
+    play_episodes: usize = 100, int(0, 10_000_000), true,
+        "greedy episodes `rltutor run` plays after training when given no --episodes/--steps";
 }
 
 /// What the training of the classifier did.
@@ -168,14 +90,12 @@ pub struct ImitationAgent {
 
 impl ImitationAgent {
     pub fn new(env: &EnvInfo, seed: u64) -> Self {
-        Self::with_config(env, ImitationConfig::default(), seed)
+        Self::with_config(env, ImitationConfig::for_env(env), seed)
     }
 
     pub fn with_config(env: &EnvInfo, cfg: ImitationConfig, seed: u64) -> Self {
         let encoder = ObsEncoder::new(&env.observation_space, false);
-        let mut sizes = vec![encoder.dim()];
-        sizes.extend(&cfg.hidden);
-        sizes.push(env.n_actions);
+        let sizes = layer_sizes(encoder.dim(), &cfg.hidden, env.n_actions);
         let net = Mlp::new(&sizes, cfg.activation, &mut seeding::stream(seed, "init"));
         Self {
             seed,
@@ -308,46 +228,18 @@ impl ImitationAgent {
         Ok(loss)
     }
 
-    fn rebuild(&mut self) {
-        let env = EnvInfo {
+    /// What the agent knows of its environment, to rebuild itself.
+    fn env_info(&self) -> EnvInfo {
+        EnvInfo {
             id: String::new(),
             observation_space: self.observation_space.clone(),
             n_actions: self.n_actions,
             max_abs_reward: None,
-        };
-        *self = Self::with_config(&env, self.cfg.clone(), self.seed);
+        }
     }
 
-    fn apply(&mut self, name: &str, value: ParamValue) -> ParamEffect {
-        let f = value.as_f64().unwrap_or_default();
-        let c = &mut self.cfg;
-        match (name, value) {
-            ("score_threshold", _) => c.score_threshold = f,
-            ("epochs", _) => c.epochs = f as usize,
-            ("learning_rate", _) => {
-                c.learning_rate = f;
-                self.optimizer.set_learning_rate(f as f32);
-            }
-            ("batch_size", _) => c.batch_size = f as usize,
-            ("play_episodes", _) => c.play_episodes = f as usize,
-            ("games", _) => {
-                c.games = f as usize;
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            ("hidden", ParamValue::IntList(v)) => {
-                c.hidden = v.iter().map(|&h| h as usize).collect();
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            ("activation", ParamValue::Choice(s)) => {
-                c.activation = Activation::from_name(&s).unwrap_or(Activation::Relu);
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            _ => {}
-        }
-        ParamEffect::Live
+    fn rebuild(&mut self) {
+        *self = Self::with_config(&self.env_info(), self.cfg.clone(), self.seed);
     }
 
     pub fn load(json: &Value, env: &EnvInfo) -> Result<Self, String> {
@@ -458,28 +350,22 @@ impl Agent for ImitationAgent {
     }
 
     fn param_specs(&self) -> Vec<ParamSpec> {
-        imitation_param_specs()
+        ImitationConfig::for_env(&self.env_info()).specs()
     }
 
     fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        let c = &self.cfg;
-        vec![
-            ("games", ParamValue::Int(c.games as i64)),
-            ("score_threshold", ParamValue::Float(c.score_threshold)),
-            ("epochs", ParamValue::Int(c.epochs as i64)),
-            ("hidden", int_list(&c.hidden)),
-            ("activation", ParamValue::Choice(c.activation.name().to_string())),
-            ("learning_rate", ParamValue::Float(c.learning_rate)),
-            ("batch_size", ParamValue::Int(c.batch_size as i64)),
-            ("play_episodes", ParamValue::Int(c.play_episodes as i64)),
-        ]
+        self.cfg.values()
     }
 
     fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        let specs = imitation_param_specs();
-        let spec = params::find("imitation", &specs, name)?;
-        let parsed = spec.parse(value)?;
-        Ok(self.apply(spec.name, parsed))
+        let specs = self.param_specs();
+        if params::set_in("imitation", &mut self.cfg, &specs, name, value)? {
+            self.optimizer.set_learning_rate(self.cfg.learning_rate as f32);
+            Ok(ParamEffect::Live)
+        } else {
+            self.rebuild();
+            Ok(ParamEffect::Restart)
+        }
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {

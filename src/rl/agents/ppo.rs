@@ -20,7 +20,7 @@
 use super::a2c::{
     EarlyStop, SOLVED_CHECK_EVERY, diverged, float, hidden_kind, int_list, normalize, solved_return, spec,
 };
-use super::dqn::{ObsEncoder, apply_saved_params, argmax, check_header};
+use super::common::{ObsEncoder, apply_saved_params, argmax, check_header};
 use super::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
 };

@@ -4,7 +4,7 @@
 //! and standard deviation 1, the episode's losses summed, one Adam step. An optional
 //! learned baseline (a value network) subtracts `V(s_t)` from the return.
 
-use super::dqn::{ObsEncoder, apply_saved_params, argmax, check_header};
+use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, layer_sizes};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::persist::{
@@ -12,114 +12,29 @@ use crate::rl::nn::persist::{
 };
 use crate::rl::nn::softmax::{policy_gradient_loss, softmax};
 use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
-use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
+use crate::rl::params::{
+    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, log_float,
+};
 use crate::rl::seeding::{self, Rng};
 use rand::RngExt;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 
-/// REINFORCE's hyperparameters.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReinforceConfig {
-    pub learning_rate: f64,
-    pub gamma: f64,
-    pub hidden: Vec<usize>,
-    pub activation: Activation,
-    pub normalize_returns: bool,
-    pub baseline: bool,
-    pub value_learning_rate: f64,
-    /// 0 turns clipping off.
-    pub max_grad_norm: f64,
-}
-
-impl Default for ReinforceConfig {
-    fn default() -> Self {
-        Self {
-            learning_rate: 1e-2,
-            gamma: 0.99,
-            hidden: vec![128],
-            activation: Activation::Relu,
-            normalize_returns: true,
-            baseline: false,
-            value_learning_rate: 1e-2,
-            max_grad_norm: 0.0,
-        }
-    }
-}
-
-pub fn reinforce_param_specs() -> Vec<ParamSpec> {
-    let d = ReinforceConfig::default();
-    let float = |min, max, log_scale| ParamKind::Float { min, max, log_scale };
-    let spec = |name, doc, kind, default, live| ParamSpec {
-        name,
-        doc,
-        kind,
-        default,
-        live,
-    };
-    vec![
-        spec(
-            "learning_rate",
-            "Adam's step size for the policy network",
-            float(1e-6, 10.0, true),
-            ParamValue::Float(d.learning_rate),
-            true,
-        ),
-        spec(
-            "gamma",
-            "discount factor γ in the returns G_t = r_t + γ·G_{t+1}",
-            float(0.0, 1.0, false),
-            ParamValue::Float(d.gamma),
-            true,
-        ),
-        spec(
-            "hidden",
-            "hidden layer sizes of the policy (and value) network, e.g. 128 (changing it restarts)",
-            ParamKind::IntList {
-                min: 1,
-                max: 4096,
-                min_len: 1,
-                max_len: 8,
-            },
-            ParamValue::IntList(d.hidden.iter().map(|&h| h as i64).collect()),
-            false,
-        ),
-        spec(
-            "activation",
-            "non-linearity of the hidden layers (changing it restarts)",
-            ParamKind::Choice(Activation::NAMES),
-            ParamValue::Choice(d.activation.name().into()),
-            false,
-        ),
-        spec(
-            "normalize_returns",
-            "scale each episode's returns to mean 0, standard deviation 1",
-            ParamKind::Bool,
-            ParamValue::Bool(d.normalize_returns),
-            true,
-        ),
-        spec(
-            "baseline",
-            "subtract a learned value V(s_t) from the return (less variance)",
-            ParamKind::Bool,
-            ParamValue::Bool(d.baseline),
-            true,
-        ),
-        spec(
-            "value_learning_rate",
-            "Adam's step size for the baseline's value network",
-            float(1e-6, 10.0, true),
-            ParamValue::Float(d.value_learning_rate),
-            true,
-        ),
-        spec(
-            "max_grad_norm",
-            "clip the gradient's global norm to this (0: no clipping)",
-            float(0.0, 1e6, false),
-            ParamValue::Float(d.max_grad_norm),
-            true,
-        ),
-    ]
+hyperparams! {
+    /// REINFORCE's hyperparameters.
+    pub struct ReinforceConfig;
+    defaults: fn for_env(env);
+    specs: d;
+    learning_rate: f64 = 1e-2, log_float(1e-6, 10.0), true, "Adam's step size for the policy network";
+    gamma: f64 = 0.99, float(0.0, 1.0), true, "discount factor γ in the returns G_t = r_t + γ·G_{t+1}";
+    hidden: Vec<usize> = vec![128], hidden_sizes(), false,
+        "hidden layer sizes of the policy (and value) network, e.g. 128 (changing it restarts)";
+    activation: Activation = Activation::Relu, ParamKind::Choice(Activation::NAMES), false,
+        "non-linearity of the hidden layers (changing it restarts)";
+    normalize_returns: bool = true, ParamKind::Bool, true, "scale each episode's returns to mean 0, standard deviation 1";
+    baseline: bool = false, ParamKind::Bool, true, "subtract a learned value V(s_t) from the return (less variance)";
+    value_learning_rate: f64 = 1e-2, log_float(1e-6, 10.0), true, "Adam's step size for the baseline's value network";
+    max_grad_norm: f64 = 0.0, float(0.0, 1e6), true, "clip the gradient's global norm to this (0: no clipping)";
 }
 
 /// The numbers of one step of the last update, for the explanation.
@@ -170,21 +85,16 @@ pub struct ReinforceAgent {
 
 impl ReinforceAgent {
     pub fn new(env: &EnvInfo, seed: u64) -> Self {
-        Self::with_config(env, ReinforceConfig::default(), seed)
+        Self::with_config(env, ReinforceConfig::for_env(env), seed)
     }
 
     pub fn with_config(env: &EnvInfo, cfg: ReinforceConfig, seed: u64) -> Self {
         let encoder = ObsEncoder::new(&env.observation_space, false);
         let mut init = seeding::stream(seed, "init");
-        let sizes = |outputs: usize| {
-            let mut s = vec![encoder.dim()];
-            s.extend(&cfg.hidden);
-            s.push(outputs);
-            s
-        };
+        let sizes = |outputs: usize| layer_sizes(encoder.dim(), &cfg.hidden, outputs);
         let policy = Mlp::new(&sizes(env.n_actions), cfg.activation, &mut init);
         let value = Mlp::new(&sizes(1), cfg.activation, &mut init);
-        let clip = (cfg.max_grad_norm > 0.0).then_some(cfg.max_grad_norm as f32);
+        let clip = clip_norm(cfg.max_grad_norm);
         Self {
             optimizer: Adam::new(&policy, cfg.learning_rate as f32, clip),
             value_optimizer: Adam::new(&value, cfg.value_learning_rate as f32, clip),
@@ -345,50 +255,28 @@ impl ReinforceAgent {
         Ok(loss)
     }
 
-    fn rebuild(&mut self) {
-        let env = EnvInfo {
+    /// What the agent knows of its environment, to rebuild itself.
+    fn env_info(&self) -> EnvInfo {
+        EnvInfo {
             id: String::new(),
             observation_space: self.observation_space.clone(),
             n_actions: self.n_actions,
             max_abs_reward: None,
-        };
-        *self = Self::with_config(&env, self.cfg.clone(), self.seed);
+        }
     }
 
-    fn apply(&mut self, name: &str, value: ParamValue) -> ParamEffect {
-        let c = &mut self.cfg;
-        let f = value.as_f64().unwrap_or_default();
-        match (name, value) {
-            ("learning_rate", _) => {
-                c.learning_rate = f;
-                self.optimizer.set_learning_rate(f as f32);
-            }
-            ("gamma", _) => c.gamma = f,
-            ("normalize_returns", ParamValue::Bool(b)) => c.normalize_returns = b,
-            ("baseline", ParamValue::Bool(b)) => c.baseline = b,
-            ("value_learning_rate", _) => {
-                c.value_learning_rate = f;
-                self.value_optimizer.set_learning_rate(f as f32);
-            }
-            ("max_grad_norm", _) => {
-                c.max_grad_norm = f;
-                let clip = (f > 0.0).then_some(f as f32);
-                self.optimizer.max_grad_norm = clip;
-                self.value_optimizer.max_grad_norm = clip;
-            }
-            ("hidden", ParamValue::IntList(v)) => {
-                c.hidden = v.iter().map(|&h| h as usize).collect();
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            ("activation", ParamValue::Choice(s)) => {
-                c.activation = Activation::from_name(&s).unwrap_or(Activation::Relu);
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            _ => {}
-        }
-        ParamEffect::Live
+    fn rebuild(&mut self) {
+        *self = Self::with_config(&self.env_info(), self.cfg.clone(), self.seed);
+    }
+
+    /// Puts the live hyperparameters the optimizers hold a copy of into effect.
+    fn apply_live_params(&mut self) {
+        let clip = clip_norm(self.cfg.max_grad_norm);
+        self.optimizer.set_learning_rate(self.cfg.learning_rate as f32);
+        self.value_optimizer
+            .set_learning_rate(self.cfg.value_learning_rate as f32);
+        self.optimizer.max_grad_norm = clip;
+        self.value_optimizer.max_grad_norm = clip;
     }
 
     /// Restores an agent saved by [`Agent::save`] (between episodes: a half-finished
@@ -484,31 +372,22 @@ impl Agent for ReinforceAgent {
     }
 
     fn param_specs(&self) -> Vec<ParamSpec> {
-        reinforce_param_specs()
+        ReinforceConfig::for_env(&self.env_info()).specs()
     }
 
     fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        let c = &self.cfg;
-        vec![
-            ("learning_rate", ParamValue::Float(c.learning_rate)),
-            ("gamma", ParamValue::Float(c.gamma)),
-            (
-                "hidden",
-                ParamValue::IntList(c.hidden.iter().map(|&h| h as i64).collect()),
-            ),
-            ("activation", ParamValue::Choice(c.activation.name().to_string())),
-            ("normalize_returns", ParamValue::Bool(c.normalize_returns)),
-            ("baseline", ParamValue::Bool(c.baseline)),
-            ("value_learning_rate", ParamValue::Float(c.value_learning_rate)),
-            ("max_grad_norm", ParamValue::Float(c.max_grad_norm)),
-        ]
+        self.cfg.values()
     }
 
     fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        let specs = reinforce_param_specs();
-        let spec = params::find("reinforce", &specs, name)?;
-        let parsed = spec.parse(value)?;
-        Ok(self.apply(spec.name, parsed))
+        let specs = self.param_specs();
+        if params::set_in("reinforce", &mut self.cfg, &specs, name, value)? {
+            self.apply_live_params();
+            Ok(ParamEffect::Live)
+        } else {
+            self.rebuild();
+            Ok(ParamEffect::Restart)
+        }
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {

@@ -1,0 +1,171 @@
+//! Pieces every neural agent uses: turning observations into network inputs, greedy
+//! choices, the checks and parameter replay of a save file, and the environment's solved
+//! line.
+
+use super::{Agent, Diverged, EnvInfo};
+use crate::rl::env::{Obs, ObservationSpace};
+use crate::rl::seeding::Rng;
+use rand::RngExt;
+use serde_json::Value;
+
+/// Turns observations into network inputs: vectors as they are (optionally scaled), state
+/// indices one-hot.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct ObsEncoder {
+    dim: usize,
+    /// `Some(scale)` for vector observations, `None` for one-hot states.
+    scale: Option<Vec<f32>>,
+}
+
+impl ObsEncoder {
+    pub(crate) fn new(space: &ObservationSpace, scale_obs: bool) -> Self {
+        match space {
+            ObservationSpace::Discrete(n) => Self { dim: *n, scale: None },
+            ObservationSpace::Box { high, .. } => Self {
+                dim: high.len(),
+                scale: Some(
+                    high.iter()
+                        .map(|&h| {
+                            if scale_obs && h.is_finite() && h > 0.0 {
+                                (1.0 / h) as f32
+                            } else {
+                                1.0
+                            }
+                        })
+                        .collect(),
+                ),
+            },
+        }
+    }
+
+    pub(crate) fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Writes the encoding of `obs` into `out` (`dim` long).
+    pub(crate) fn encode(&self, obs: &Obs, out: &mut [f32]) {
+        match (obs, &self.scale) {
+            (Obs::Vector(v), Some(scale)) => {
+                for ((o, &x), &s) in out.iter_mut().zip(v.as_slice()).zip(scale) {
+                    // Gymnasium hands CartPole's state to agents cast to f32.
+                    *o = (x as f32) * s;
+                }
+            }
+            (Obs::Discrete(s), None) => {
+                out.fill(0.0);
+                if *s < out.len() {
+                    out[*s] = 1.0;
+                }
+            }
+            // An env handing the wrong kind of observation is a bug in the caller.
+            _ => panic!("observation {obs:?} does not match the agent's observation space"),
+        }
+    }
+
+    /// Appends the encoding of `obs` to `out`.
+    pub(crate) fn push(&self, obs: &Obs, out: &mut Vec<f32>) {
+        let start = out.len();
+        out.resize(start + self.dim, 0.0);
+        self.encode(obs, &mut out[start..]);
+    }
+}
+
+/// The index of the largest value, ties broken uniformly with `rng` (if given) or towards
+/// the lowest index.
+pub(crate) fn argmax(values: &[f32], rng: Option<&mut Rng>) -> usize {
+    let max = values.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    let ties = values.iter().filter(|&&v| v == max).count();
+    let pick = match rng {
+        Some(rng) if ties > 1 => rng.random_range(0..ties),
+        _ => 0,
+    };
+    values
+        .iter()
+        .enumerate()
+        .filter(|&(_, &v)| v == max)
+        .nth(pick)
+        .map_or(0, |(i, _)| i)
+}
+
+/// The layer sizes of a network from `inputs` through `hidden` to `outputs`.
+pub(crate) fn layer_sizes(inputs: usize, hidden: &[usize], outputs: usize) -> Vec<usize> {
+    let mut sizes = vec![inputs];
+    sizes.extend(hidden);
+    sizes.push(outputs);
+    sizes
+}
+
+/// The gradient-norm clip of a `max_grad_norm` setting (0 turns clipping off).
+pub(crate) fn clip_norm(max_grad_norm: f64) -> Option<f32> {
+    (max_grad_norm > 0.0).then_some(max_grad_norm as f32)
+}
+
+/// The environment's solved line (CartPole-v1: 475), if it has one.
+pub(crate) fn reward_threshold(env_id: &str) -> Option<f64> {
+    crate::rl::envs::make(env_id, &[])
+        .ok()
+        .and_then(|e| e.reward_threshold())
+}
+
+/// The environment's solved line, or 0 when it has none.
+pub(crate) fn solved_return(env: &EnvInfo) -> f64 {
+    reward_threshold(&env.id).unwrap_or(0.0)
+}
+
+/// Training stopped by a number that is no longer finite; lowering the learning rate helps.
+pub(crate) fn diverged(step: u64, what: &str) -> Diverged {
+    Diverged {
+        step,
+        what: what.to_string(),
+        advice: "learning_rate".to_string(),
+    }
+}
+
+/// Scales to mean 0, standard deviation 1 (population std, + 1e-8 as SB3).
+pub(crate) fn normalize(x: &mut [f64]) {
+    let n = x.len() as f64;
+    let mean = x.iter().sum::<f64>() / n;
+    let std = (x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
+    for v in x {
+        *v = (*v - mean) / (std + 1e-8);
+    }
+}
+
+/// Checks `format`, `version` and `kind` of a saved agent.
+pub(crate) fn check_header(json: &Value, kind: &str) -> Result<(), String> {
+    if json["format"] != "rltutor-agent" {
+        return Err("not a saved rltutor agent (`format` is not \"rltutor-agent\")".to_string());
+    }
+    if json["version"] != 1 {
+        return Err(format!(
+            "saved agent version {} is not supported (expected 1)",
+            json["version"]
+        ));
+    }
+    if json["kind"] != kind {
+        return Err(format!("saved agent is `{}`, not `{kind}`", json["kind"]));
+    }
+    Ok(())
+}
+
+/// A saved parameter value as the text `set_param` parses.
+pub(crate) fn param_text(value: &Value) -> String {
+    match value {
+        Value::String(s) => s.clone(),
+        Value::Array(items) => items.iter().map(param_text).collect::<Vec<_>>().join(","),
+        other => other.to_string(),
+    }
+}
+
+/// Applies saved hyperparameters (`{"name": value}`) through `set_param`, in the order of
+/// the agent's specs.
+pub(crate) fn apply_saved_params(agent: &mut dyn Agent, params: &Value) -> Result<(), String> {
+    let map = params.as_object().ok_or("`params` must be an object")?;
+    for spec in agent.param_specs() {
+        let Some(v) = map.get(spec.name) else { continue };
+        agent
+            .set_param(spec.name, &param_text(v))
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
