@@ -160,6 +160,7 @@ pub trait Agent: Send {
 }
 
 pub mod a2c;
+mod actor_critic;
 mod common;
 pub mod dqn;
 pub mod imitation;

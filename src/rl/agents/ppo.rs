@@ -17,207 +17,67 @@
 //! Early stopping of learning (`stop_return`), as in A2C: once the mean return of the last
 //! `stop_window` training episodes reaches it, the policy is kept as it is.
 
-use super::a2c::{
-    EarlyStop, SOLVED_CHECK_EVERY, diverged, float, hidden_kind, int_list, normalize, solved_return, spec,
-};
-use super::common::{ObsEncoder, apply_saved_params, argmax, check_header};
+use super::actor_critic::{AcCore, NetSettings, SOLVED_CHECK_EVERY};
+use super::common::{apply_saved_params, check_header, normalize, solved_return};
 use super::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
 };
-use crate::rl::env::{Obs, ObservationSpace};
+use crate::rl::env::Obs;
 use crate::rl::nn::Activation;
-use crate::rl::nn::actor_critic::{
-    AcOptim, ActorCritic, add_entropy_grad, add_log_prob_grad, entropy, policy_of, sample,
+use crate::rl::nn::actor_critic::{add_entropy_grad, add_log_prob_grad, entropy, policy_of};
+use crate::rl::nn::persist::rng_from_json;
+use crate::rl::params::{
+    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, int,
+    log_float,
 };
-use crate::rl::nn::persist::{rng_from_json, rng_to_json};
-use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
 use crate::rl::seeding::{self, Rng};
 use rand::RngExt;
 use serde_json::{Value, json};
 
-/// PPO's hyperparameters.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PpoConfig {
-    pub learning_rate: f64,
-    pub gamma: f64,
-    pub gae_lambda: f64,
-    pub n_steps: usize,
-    pub batch_size: usize,
-    pub n_epochs: usize,
-    pub clip_range: f64,
-    pub ent_coef: f64,
-    pub vf_coef: f64,
-    /// 0: no early stop of the epochs.
-    pub target_kl: f64,
-    pub hidden: Vec<usize>,
-    pub activation: Activation,
-    pub shared: bool,
-    pub max_grad_norm: f64,
-    pub normalize_advantage: bool,
-    pub stop_return: f64,
-    pub stop_window: usize,
-    pub train_steps: u64,
+hyperparams! {
+    /// PPO's hyperparameters: close to the RL Zoo's CartPole-v1 settings (γ 0.98, λ 0.8,
+    /// learning rate 1e-3), with 256-step rollouts from one environment instead of 8×32;
+    /// `stop_return` defaults to the environment's solved line.
+    pub struct PpoConfig;
+    defaults: fn for_env(env);
+    specs: d;
+    learning_rate: f64 = 1e-3, log_float(1e-6, 1.0), true, "Adam's step size for the actor and the critic";
+    gamma: f64 = 0.98, float(0.0, 1.0), true, "discount factor γ";
+    gae_lambda: f64 = 0.8, float(0.0, 1.0), true,
+        "λ of GAE(λ): 0 is the one-step TD error, 1 the Monte-Carlo advantage";
+    n_steps: usize = 256, int(1, 1 << 20), true, "transitions per rollout before the policy is updated";
+    batch_size: usize = 64, int(1, 1 << 20), true, "minibatch size of the gradient steps";
+    n_epochs: usize = 10, int(1, 1000), true, "passes over each rollout";
+    clip_range: f64 = 0.2, float(0.0, 10.0), true, "ε: the ratio π/π_old is clipped to [1−ε, 1+ε] in the surrogate";
+    ent_coef: f64 = 0.0, float(0.0, 1.0), true, "weight of the entropy bonus";
+    vf_coef: f64 = 0.5, float(0.0, 100.0), true, "weight of the value loss (R − V(s))²";
+    target_kl: f64 = 0.0, float(0.0, 10.0), true,
+        "stop a rollout's epochs when the approximate KL exceeds 1.5× this (0: never)";
+    hidden: Vec<usize> = vec![64, 64], hidden_sizes(), false,
+        "hidden layer sizes of the actor and the critic, e.g. 64,64";
+    activation: Activation = Activation::Tanh, ParamKind::Choice(Activation::NAMES), false,
+        "non-linearity of the hidden layers";
+    shared: bool = false, ParamKind::Bool, false, "one network with two heads (policy and value) instead of two";
+    max_grad_norm: f64 = 0.5, float(0.0, 1e6), true, "clip each network's gradient norm to this (0: no clipping)";
+    normalize_advantage: bool = true, ParamKind::Bool, true,
+        "scale each minibatch's advantages to mean 0, standard deviation 1";
+    stop_return: f64 = solved_return(env), float(0.0, 1e9), true,
+        "stop learning once the mean return of the last stop_window episodes reaches this (0: never)";
+    stop_window: usize = 10, int(1, 10_000), true, "training episodes averaged for stop_return";
+    train_steps: u64 = 200_000, int(1, 1_000_000_000), true,
+        "environment steps `rltutor run` trains for when given no --episodes/--steps";
 }
 
 impl PpoConfig {
-    /// The defaults: close to the RL Zoo's CartPole-v1 settings (γ 0.98, λ 0.8, 20 epochs,
-    /// learning rate 1e-3), with 256-step rollouts from one environment instead of 8×32.
-    pub fn for_env(env: &EnvInfo) -> Self {
-        Self {
-            learning_rate: 1e-3,
-            gamma: 0.98,
-            gae_lambda: 0.8,
-            n_steps: 256,
-            batch_size: 64,
-            n_epochs: 10,
-            clip_range: 0.2,
-            ent_coef: 0.0,
-            vf_coef: 0.5,
-            target_kl: 0.0,
-            hidden: vec![64, 64],
-            activation: Activation::Tanh,
-            shared: false,
-            max_grad_norm: 0.5,
-            normalize_advantage: true,
-            stop_return: solved_return(env),
-            stop_window: 10,
-            train_steps: 200_000,
+    fn nets(&self) -> NetSettings<'_> {
+        NetSettings {
+            hidden: &self.hidden,
+            activation: self.activation,
+            shared: self.shared,
+            learning_rate: self.learning_rate,
+            max_grad_norm: self.max_grad_norm,
         }
     }
-}
-
-pub fn ppo_param_specs(d: &PpoConfig) -> Vec<ParamSpec> {
-    vec![
-        spec(
-            "learning_rate",
-            "Adam's step size for the actor and the critic",
-            float(1e-6, 1.0, true),
-            ParamValue::Float(d.learning_rate),
-            true,
-        ),
-        spec(
-            "gamma",
-            "discount factor γ",
-            float(0.0, 1.0, false),
-            ParamValue::Float(d.gamma),
-            true,
-        ),
-        spec(
-            "gae_lambda",
-            "λ of GAE(λ): 0 is the one-step TD error, 1 the Monte-Carlo advantage",
-            float(0.0, 1.0, false),
-            ParamValue::Float(d.gae_lambda),
-            true,
-        ),
-        spec(
-            "n_steps",
-            "transitions per rollout before the policy is updated",
-            ParamKind::Int { min: 1, max: 1 << 20 },
-            ParamValue::Int(d.n_steps as i64),
-            true,
-        ),
-        spec(
-            "batch_size",
-            "minibatch size of the gradient steps",
-            ParamKind::Int { min: 1, max: 1 << 20 },
-            ParamValue::Int(d.batch_size as i64),
-            true,
-        ),
-        spec(
-            "n_epochs",
-            "passes over each rollout",
-            ParamKind::Int { min: 1, max: 1000 },
-            ParamValue::Int(d.n_epochs as i64),
-            true,
-        ),
-        spec(
-            "clip_range",
-            "ε: the ratio π/π_old is clipped to [1−ε, 1+ε] in the surrogate",
-            float(0.0, 10.0, false),
-            ParamValue::Float(d.clip_range),
-            true,
-        ),
-        spec(
-            "ent_coef",
-            "weight of the entropy bonus",
-            float(0.0, 1.0, false),
-            ParamValue::Float(d.ent_coef),
-            true,
-        ),
-        spec(
-            "vf_coef",
-            "weight of the value loss (R − V(s))²",
-            float(0.0, 100.0, false),
-            ParamValue::Float(d.vf_coef),
-            true,
-        ),
-        spec(
-            "target_kl",
-            "stop a rollout's epochs when the approximate KL exceeds 1.5× this (0: never)",
-            float(0.0, 10.0, false),
-            ParamValue::Float(d.target_kl),
-            true,
-        ),
-        spec(
-            "hidden",
-            "hidden layer sizes of the actor and the critic, e.g. 64,64",
-            hidden_kind(),
-            int_list(&d.hidden),
-            false,
-        ),
-        spec(
-            "activation",
-            "non-linearity of the hidden layers",
-            ParamKind::Choice(Activation::NAMES),
-            ParamValue::Choice(d.activation.name().into()),
-            false,
-        ),
-        spec(
-            "shared",
-            "one network with two heads (policy and value) instead of two",
-            ParamKind::Bool,
-            ParamValue::Bool(d.shared),
-            false,
-        ),
-        spec(
-            "max_grad_norm",
-            "clip each network's gradient norm to this (0: no clipping)",
-            float(0.0, 1e6, false),
-            ParamValue::Float(d.max_grad_norm),
-            true,
-        ),
-        spec(
-            "normalize_advantage",
-            "scale each minibatch's advantages to mean 0, standard deviation 1",
-            ParamKind::Bool,
-            ParamValue::Bool(d.normalize_advantage),
-            true,
-        ),
-        spec(
-            "stop_return",
-            "stop learning once the mean return of the last stop_window episodes reaches this (0: never)",
-            float(0.0, 1e9, false),
-            ParamValue::Float(d.stop_return),
-            true,
-        ),
-        spec(
-            "stop_window",
-            "training episodes averaged for stop_return",
-            ParamKind::Int { min: 1, max: 10_000 },
-            ParamValue::Int(d.stop_window as i64),
-            true,
-        ),
-        spec(
-            "train_steps",
-            "environment steps `rltutor run` trains for when given no --episodes/--steps",
-            ParamKind::Int {
-                min: 1,
-                max: 1_000_000_000,
-            },
-            ParamValue::Int(d.train_steps as i64),
-            true,
-        ),
-    ]
 }
 
 /// One sampled transition of the last gradient step, for the explanation.
@@ -240,13 +100,7 @@ struct PpoTrace {
 
 pub struct PpoAgent {
     cfg: PpoConfig,
-    seed: u64,
-    n_actions: usize,
-    env_id: String,
-    observation_space: ObservationSpace,
-    encoder: ObsEncoder,
-    net: ActorCritic,
-    explore_rng: Rng,
+    core: AcCore,
     minibatch_rng: Rng,
 
     // The rollout under way.
@@ -267,17 +121,9 @@ pub struct PpoAgent {
     targets: Vec<f64>,
 
     // Scratch.
-    inputs: Vec<f32>,
     order: Vec<usize>,
     mb_adv: Vec<f64>,
-    grad_logits: Vec<f32>,
-    grad_values: Vec<f32>,
-    probs: Vec<f32>,
-    log_probs: Vec<f32>,
 
-    early_stop: EarlyStop,
-    env_steps: u64,
-    updates: u64,
     /// (entropy, value loss, policy loss, approx KL, clip fraction) of the last update.
     last_report: Option<[f64; 5]>,
     last_trace: Option<PpoTrace>,
@@ -289,23 +135,8 @@ impl PpoAgent {
     }
 
     pub fn with_config(env: &EnvInfo, cfg: PpoConfig, seed: u64) -> Self {
-        let encoder = ObsEncoder::new(&env.observation_space, false);
-        let net = ActorCritic::new(
-            encoder.dim(),
-            &cfg.hidden,
-            cfg.activation,
-            env.n_actions,
-            cfg.shared,
-            Self::optim(&cfg),
-            &mut seeding::stream(seed, "init"),
-        );
+        let core = AcCore::new(env, &cfg.nets(), seed);
         Self {
-            seed,
-            n_actions: env.n_actions,
-            env_id: env.id.clone(),
-            observation_space: env.observation_space.clone(),
-            net,
-            explore_rng: seeding::stream(seed, "explore"),
             minibatch_rng: seeding::stream(seed, "minibatch"),
             obs: Vec::new(),
             actions: Vec::new(),
@@ -313,32 +144,17 @@ impl PpoAgent {
             terminated: Vec::new(),
             done: Vec::new(),
             truncated_next: Vec::new(),
-            last_next_obs: vec![0.0; encoder.dim()],
+            last_next_obs: vec![0.0; core.encoder.dim()],
             old_log_probs: Vec::new(),
             old_values: Vec::new(),
             advantages: Vec::new(),
             targets: Vec::new(),
-            inputs: Vec::new(),
             order: Vec::new(),
             mb_adv: Vec::new(),
-            grad_logits: Vec::new(),
-            grad_values: Vec::new(),
-            probs: vec![0.0; env.n_actions],
-            log_probs: vec![0.0; env.n_actions],
-            early_stop: EarlyStop::default(),
-            env_steps: 0,
-            updates: 0,
             last_report: None,
             last_trace: None,
-            encoder,
+            core,
             cfg,
-        }
-    }
-
-    fn optim(cfg: &PpoConfig) -> AcOptim {
-        AcOptim {
-            learning_rate: cfg.learning_rate as f32,
-            max_grad_norm: (cfg.max_grad_norm > 0.0).then_some(cfg.max_grad_norm as f32),
         }
     }
 
@@ -347,46 +163,29 @@ impl PpoAgent {
     }
 
     pub fn learning_stopped(&self) -> bool {
-        self.early_stop.stopped
+        self.core.early_stop.stopped
     }
 
     pub fn updates_done(&self) -> u64 {
-        self.updates
-    }
-
-    /// π(·|s) and log π(·|s) into the scratch buffers (the actor alone).
-    fn probabilities_at(&mut self, obs: &Obs) {
-        self.inputs.resize(self.encoder.dim(), 0.0);
-        self.encoder.encode(obs, &mut self.inputs);
-        self.net.forward_policy(&self.inputs, 1);
-        policy_of(self.net.logits(0), &mut self.probs, &mut self.log_probs);
-    }
-
-    /// π(·|s) and log π(·|s) into the scratch buffers; returns V(s).
-    fn policy_at(&mut self, obs: &Obs) -> f32 {
-        self.inputs.resize(self.encoder.dim(), 0.0);
-        self.encoder.encode(obs, &mut self.inputs);
-        self.net.forward(&self.inputs, 1);
-        policy_of(self.net.logits(0), &mut self.probs, &mut self.log_probs);
-        self.net.value(0)
+        self.core.updates
     }
 
     /// The value of one encoded state.
     fn value_of(&mut self, encoded: &[f32]) -> f64 {
-        self.net.forward(encoded, 1);
-        f64::from(self.net.value(0))
+        self.core.net.forward(encoded, 1);
+        f64::from(self.core.net.value(0))
     }
 
     /// log π_old and V_old of the rollout, then GAE(λ) advantages and value targets.
     fn compute_advantages(&mut self) {
         let n = self.actions.len();
-        self.net.forward(&self.obs, n);
+        self.core.net.forward(&self.obs, n);
         self.old_log_probs.clear();
         self.old_values.clear();
         for t in 0..n {
-            policy_of(self.net.logits(t), &mut self.probs, &mut self.log_probs);
-            self.old_log_probs.push(self.log_probs[self.actions[t]]);
-            self.old_values.push(self.net.value(t));
+            policy_of(self.core.net.logits(t), &mut self.core.probs, &mut self.core.log_probs);
+            self.old_log_probs.push(self.core.log_probs[self.actions[t]]);
+            self.old_values.push(self.core.net.value(t));
         }
         // V(s′) after the rollout's last step, and after each truncated step.
         let last_next = self.last_next_obs.clone();
@@ -428,8 +227,8 @@ impl PpoAgent {
     fn update(&mut self) -> Result<f64, Diverged> {
         self.compute_advantages();
         let n = self.actions.len();
-        let dim = self.encoder.dim();
-        let a_n = self.n_actions;
+        let dim = self.core.encoder.dim();
+        let a_n = self.core.n_actions;
         let eps = self.cfg.clip_range;
         let batch_size = self.cfg.batch_size.min(n);
         let (mut sum_policy, mut sum_value, mut sum_entropy, mut steps) = (0.0, 0.0, 0.0, 0usize);
@@ -449,9 +248,9 @@ impl PpoAgent {
             while start < n {
                 let end = (start + batch_size).min(n);
                 let b = end - start;
-                self.inputs.clear();
+                self.core.inputs.clear();
                 for &i in &self.order[start..end] {
-                    self.inputs.extend_from_slice(&self.obs[i * dim..(i + 1) * dim]);
+                    self.core.inputs.extend_from_slice(&self.obs[i * dim..(i + 1) * dim]);
                 }
                 self.mb_adv.clear();
                 self.mb_adv
@@ -459,19 +258,16 @@ impl PpoAgent {
                 if self.cfg.normalize_advantage && b > 1 {
                     normalize(&mut self.mb_adv);
                 }
-                self.net.forward(&self.inputs, b);
-                self.grad_logits.clear();
-                self.grad_logits.resize(b * a_n, 0.0);
-                self.grad_values.clear();
-                self.grad_values.resize(b, 0.0);
+                self.core.net.forward(&self.core.inputs, b);
+                self.core.clear_grads(b);
                 let inv_b = 1.0 / b as f32;
                 let (mut policy_loss, mut value_loss, mut entropy_sum) = (0.0, 0.0, 0.0);
                 let (mut mb_kl, mut mb_clipped) = (0.0, 0usize);
                 for j in 0..b {
                     let i = self.order[start + j];
                     let a = self.actions[i];
-                    policy_of(self.net.logits(j), &mut self.probs, &mut self.log_probs);
-                    let log_ratio = f64::from(self.log_probs[a] - self.old_log_probs[i]);
+                    policy_of(self.core.net.logits(j), &mut self.core.probs, &mut self.core.log_probs);
+                    let log_ratio = f64::from(self.core.log_probs[a] - self.old_log_probs[i]);
                     let ratio = log_ratio.exp();
                     let adv = self.mb_adv[j];
                     let unclipped = ratio * adv;
@@ -481,29 +277,29 @@ impl PpoAgent {
                     policy_loss -= unclipped.min(clipped);
                     mb_kl += (ratio - 1.0) - log_ratio;
                     mb_clipped += usize::from((ratio - 1.0).abs() > eps);
-                    let v = self.net.value(j);
+                    let v = self.core.net.value(j);
                     let err = self.targets[i] as f32 - v;
                     value_loss += f64::from(err * err);
-                    let h = entropy(&self.probs, &self.log_probs);
+                    let h = entropy(&self.core.probs, &self.core.log_probs);
                     entropy_sum += f64::from(h);
-                    let g = &mut self.grad_logits[j * a_n..(j + 1) * a_n];
+                    let g = &mut self.core.grad_logits[j * a_n..(j + 1) * a_n];
                     if !clip_engaged {
                         // ∂(−ρ·A)/∂z = −A·ρ·∂log π(a|s)/∂z.
-                        add_log_prob_grad(&self.probs, a, -(adv * ratio) as f32 * inv_b, g);
+                        add_log_prob_grad(&self.core.probs, a, -(adv * ratio) as f32 * inv_b, g);
                     }
                     add_entropy_grad(
-                        &self.probs,
-                        &self.log_probs,
+                        &self.core.probs,
+                        &self.core.log_probs,
                         -(self.cfg.ent_coef as f32) * inv_b,
                         g,
                     );
-                    self.grad_values[j] = -2.0 * self.cfg.vf_coef as f32 * err * inv_b;
+                    self.core.grad_values[j] = -2.0 * self.cfg.vf_coef as f32 * err * inv_b;
                     if j == 0 {
                         self.last_trace = Some(PpoTrace {
                             action: a,
                             advantage: adv,
                             old_log_prob: f64::from(self.old_log_probs[i]),
-                            new_log_prob: f64::from(self.log_probs[a]),
+                            new_log_prob: f64::from(self.core.log_probs[a]),
                             ratio,
                             clipped: clip_engaged,
                             surrogate: unclipped.min(clipped),
@@ -529,20 +325,8 @@ impl PpoAgent {
                 }
                 let (p, v, h) = (policy_loss / bf, value_loss / bf, entropy_sum / bf);
                 let loss = p + self.cfg.vf_coef * v - self.cfg.ent_coef * h;
-                if !loss.is_finite() {
-                    return Err(diverged(
-                        self.env_steps,
-                        if loss.is_nan() {
-                            "loss is NaN"
-                        } else {
-                            "loss is infinite"
-                        },
-                    ));
-                }
-                self.net.backward_and_step(&self.grad_logits, &self.grad_values);
-                if !self.net.is_finite() {
-                    return Err(diverged(self.env_steps, "a weight is no longer a finite number"));
-                }
+                self.core.check_loss(loss)?;
+                self.core.step()?;
                 sum_policy += p;
                 sum_value += v;
                 sum_entropy += h;
@@ -567,7 +351,7 @@ impl PpoAgent {
                 clipped_count as f64 / kl_count,
             ]);
         }
-        self.updates += 1;
+        self.core.updates += 1;
         Ok(last_loss)
     }
 
@@ -581,53 +365,7 @@ impl PpoAgent {
     }
 
     fn rebuild(&mut self) {
-        let env = EnvInfo {
-            id: self.env_id.clone(),
-            observation_space: self.observation_space.clone(),
-            n_actions: self.n_actions,
-            max_abs_reward: None,
-        };
-        *self = Self::with_config(&env, self.cfg.clone(), self.seed);
-    }
-
-    fn apply(&mut self, name: &str, value: ParamValue) -> ParamEffect {
-        let f = value.as_f64().unwrap_or_default();
-        let c = &mut self.cfg;
-        match (name, value) {
-            ("learning_rate", _) => c.learning_rate = f,
-            ("max_grad_norm", _) => c.max_grad_norm = f,
-            ("gamma", _) => c.gamma = f,
-            ("gae_lambda", _) => c.gae_lambda = f,
-            ("n_steps", _) => c.n_steps = f as usize,
-            ("batch_size", _) => c.batch_size = f as usize,
-            ("n_epochs", _) => c.n_epochs = f as usize,
-            ("clip_range", _) => c.clip_range = f,
-            ("ent_coef", _) => c.ent_coef = f,
-            ("vf_coef", _) => c.vf_coef = f,
-            ("target_kl", _) => c.target_kl = f,
-            ("normalize_advantage", ParamValue::Bool(b)) => c.normalize_advantage = b,
-            ("stop_return", _) => c.stop_return = f,
-            ("stop_window", _) => c.stop_window = f as usize,
-            ("train_steps", _) => c.train_steps = f as u64,
-            ("hidden", ParamValue::IntList(v)) => {
-                c.hidden = v.iter().map(|&h| h as usize).collect();
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            ("activation", ParamValue::Choice(s)) => {
-                c.activation = Activation::from_name(&s).unwrap_or(Activation::Tanh);
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            ("shared", ParamValue::Bool(b)) => {
-                c.shared = b;
-                self.rebuild();
-                return ParamEffect::Restart;
-            }
-            _ => {}
-        }
-        self.net.set_optim(Self::optim(&self.cfg));
-        ParamEffect::Live
+        *self = Self::with_config(&self.core.env_info(), self.cfg.clone(), self.core.seed);
     }
 
     /// Restores an agent saved by [`Agent::save`], the rollout under way included.
@@ -636,10 +374,8 @@ impl PpoAgent {
         let seed = json["seed"].as_u64().ok_or("`seed` must be a whole number")?;
         let mut agent = Self::new(env, seed);
         apply_saved_params(&mut agent, &json["params"])?;
-        agent.net.restore_json(&json["networks"])?;
-        agent.explore_rng = rng_from_json(&json["rng"]["explore"])?;
+        agent.core.restore(json)?;
         agent.minibatch_rng = rng_from_json(&json["rng"]["minibatch"])?;
-        agent.early_stop = EarlyStop::from_json(&json["early_stop"])?;
         let r = &json["rollout"];
         fn field<T: serde::de::DeserializeOwned>(v: &Value, what: &str) -> Result<T, String> {
             serde_json::from_value(v[what].clone()).map_err(|e| format!("rollout `{what}`: {e}"))
@@ -650,12 +386,12 @@ impl PpoAgent {
         agent.terminated = field(r, "terminated")?;
         agent.done = field(r, "done")?;
         agent.truncated_next = field(r, "truncated_next")?;
-        let (n, dim) = (agent.actions.len(), agent.encoder.dim());
+        let (n, dim) = (agent.actions.len(), agent.core.encoder.dim());
         if agent.obs.len() != n * dim
             || agent.rewards.len() != n
             || agent.terminated.len() != n
             || agent.done.len() != n
-            || agent.actions.iter().any(|&a| a >= agent.n_actions)
+            || agent.actions.iter().any(|&a| a >= agent.core.n_actions)
             || agent
                 .truncated_next
                 .iter()
@@ -663,13 +399,6 @@ impl PpoAgent {
         {
             return Err("the saved rollout's fields do not fit together".to_string());
         }
-        let counters = &json["counters"];
-        agent.env_steps = counters["env_steps"]
-            .as_u64()
-            .ok_or("counter `env_steps` must be a whole number")?;
-        agent.updates = counters["updates"]
-            .as_u64()
-            .ok_or("counter `updates` must be a whole number")?;
         Ok(agent)
     }
 }
@@ -689,40 +418,35 @@ impl Agent for PpoAgent {
     }
 
     fn act(&mut self, obs: &Obs) -> usize {
-        self.probabilities_at(obs);
-        sample(&self.probs, &mut self.explore_rng)
+        self.core.act(obs)
     }
 
     fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
-        self.probabilities_at(obs);
-        argmax(&self.probs, Some(rng))
+        self.core.greedy_action(obs, rng)
     }
 
     fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
-        self.env_steps += 1;
-        let was_stopped = self.early_stop.stopped;
-        self.early_stop
-            .record(e.reward, e.done(), self.cfg.stop_return, self.cfg.stop_window);
-        if was_stopped {
+        if !self
+            .core
+            .still_learning(e, self.cfg.stop_return, self.cfg.stop_window)
+        {
             return Ok(Learned::default());
         }
-        let dim = self.encoder.dim();
-        let start = self.obs.len();
-        self.obs.resize(start + dim, 0.0);
-        self.encoder.encode(&e.obs, &mut self.obs[start..]);
+        let encoder = &self.core.encoder;
+        encoder.push(&e.obs, &mut self.obs);
         self.actions.push(e.action);
         self.rewards.push(e.reward);
         self.terminated.push(e.terminated);
         self.done.push(e.done());
         if e.truncated && !e.terminated {
-            let mut next = vec![0.0; dim];
-            self.encoder.encode(&e.next_obs, &mut next);
+            let mut next = Vec::new();
+            encoder.push(&e.next_obs, &mut next);
             self.truncated_next.push((self.actions.len() - 1, next));
         }
         if self.actions.len() < self.cfg.n_steps {
             return Ok(Learned::default());
         }
-        self.encoder.encode(&e.next_obs, &mut self.last_next_obs);
+        encoder.encode(&e.next_obs, &mut self.last_next_obs);
         let result = self.update();
         self.clear_rollout();
         let loss = result?;
@@ -733,63 +457,27 @@ impl Agent for PpoAgent {
     }
 
     fn param_specs(&self) -> Vec<ParamSpec> {
-        let env = EnvInfo {
-            id: self.env_id.clone(),
-            observation_space: self.observation_space.clone(),
-            n_actions: self.n_actions,
-            max_abs_reward: None,
-        };
-        ppo_param_specs(&PpoConfig::for_env(&env))
+        PpoConfig::for_env(&self.core.env_info()).specs()
     }
 
     fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        let c = &self.cfg;
-        vec![
-            ("learning_rate", ParamValue::Float(c.learning_rate)),
-            ("gamma", ParamValue::Float(c.gamma)),
-            ("gae_lambda", ParamValue::Float(c.gae_lambda)),
-            ("n_steps", ParamValue::Int(c.n_steps as i64)),
-            ("batch_size", ParamValue::Int(c.batch_size as i64)),
-            ("n_epochs", ParamValue::Int(c.n_epochs as i64)),
-            ("clip_range", ParamValue::Float(c.clip_range)),
-            ("ent_coef", ParamValue::Float(c.ent_coef)),
-            ("vf_coef", ParamValue::Float(c.vf_coef)),
-            ("target_kl", ParamValue::Float(c.target_kl)),
-            ("hidden", int_list(&c.hidden)),
-            ("activation", ParamValue::Choice(c.activation.name().to_string())),
-            ("shared", ParamValue::Bool(c.shared)),
-            ("max_grad_norm", ParamValue::Float(c.max_grad_norm)),
-            ("normalize_advantage", ParamValue::Bool(c.normalize_advantage)),
-            ("stop_return", ParamValue::Float(c.stop_return)),
-            ("stop_window", ParamValue::Int(c.stop_window as i64)),
-            ("train_steps", ParamValue::Int(c.train_steps as i64)),
-        ]
+        self.cfg.values()
     }
 
     fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
         let specs = self.param_specs();
-        let spec = params::find("ppo", &specs, name)?;
-        let parsed = spec.parse(value)?;
-        Ok(self.apply(spec.name, parsed))
+        if params::set_in("ppo", &mut self.cfg, &specs, name, value)? {
+            self.core.net.set_optim(self.cfg.nets().optim());
+            Ok(ParamEffect::Live)
+        } else {
+            self.rebuild();
+            Ok(ParamEffect::Restart)
+        }
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
-        let v = self.policy_at(obs);
-        let mut scalars = vec![
-            ("V(s)", f64::from(v)),
-            ("entropy", f64::from(entropy(&self.probs, &self.log_probs))),
-            ("rollout", self.actions.len() as f64),
-            ("updates", self.updates as f64),
-        ];
-        if self.early_stop.stopped {
-            scalars.push(("learning_stopped", 1.0));
-        }
-        AgentView {
-            q_values: None,
-            probabilities: Some(self.probs.iter().map(|&p| f64::from(p)).collect()),
-            q_table: None,
-            scalars,
-        }
+        let rollout = self.actions.len() as f64;
+        self.core.inspect(obs, &[("rollout", rollout)])
     }
 
     fn explain_last_update(&self) -> Option<Explanation> {
@@ -896,24 +584,15 @@ impl Agent for PpoAgent {
                 ("clip_fraction", cf),
             ]);
         }
-        report.push(("learning", if self.early_stop.stopped { 0.0 } else { 1.0 }));
-        report
+        self.core.episode_report(report)
     }
 
     fn save(&self) -> Value {
-        let params = super::params_json(self);
-        json!({
+        let mut json = json!({
             "format": "rltutor-agent",
             "version": 1,
             "kind": "ppo",
-            "seed": self.seed,
-            "params": params,
-            "networks": self.net.to_json(),
-            "rng": {
-                "explore": rng_to_json(&self.explore_rng),
-                "minibatch": rng_to_json(&self.minibatch_rng),
-            },
-            "early_stop": self.early_stop.to_json(),
+            "params": super::params_json(self),
             "rollout": {
                 "obs": self.obs,
                 "actions": self.actions,
@@ -922,8 +601,9 @@ impl Agent for PpoAgent {
                 "done": self.done,
                 "truncated_next": self.truncated_next,
             },
-            "counters": {"env_steps": self.env_steps, "updates": self.updates},
-        })
+        });
+        self.core.save_into(&mut json, &[("minibatch", &self.minibatch_rng)]);
+        json
     }
 }
 
@@ -980,3 +660,4 @@ mod tests {
         }
     }
 }
+

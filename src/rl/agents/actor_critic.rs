@@ -1,0 +1,272 @@
+//! What A2C and PPO share: a softmax actor and a value critic over one encoded
+//! observation, acting by sampling π(·|s), early stopping on the recent training returns,
+//! the divergence checks of an update, and the parts of the tutor's view and the save file
+//! that do not depend on the loss. Each algorithm keeps only its rollout and its update.
+
+use super::common::{ObsEncoder, argmax, clip_norm, diverged};
+use super::{AgentView, Diverged, EnvInfo, Experience};
+use crate::rl::env::{Obs, ObservationSpace};
+use crate::rl::nn::Activation;
+use crate::rl::nn::actor_critic::{AcOptim, ActorCritic, entropy, policy_of, sample};
+use crate::rl::nn::persist::{rng_from_json, rng_to_json};
+use crate::rl::seeding::{self, Rng};
+use serde_json::{Value, json};
+use std::collections::VecDeque;
+
+/// Env steps between `rltutor run`'s greedy "solved?" checks, for A2C and PPO.
+pub(crate) const SOLVED_CHECK_EVERY: u64 = 2000;
+
+/// Early stopping on the recent training returns.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct EarlyStop {
+    pub(crate) recent: VecDeque<f64>,
+    pub(crate) episode_return: f64,
+    pub(crate) stopped: bool,
+}
+
+impl EarlyStop {
+    /// Adds a reward; at an episode's end, checks the window. Returns whether learning
+    /// has stopped.
+    pub(crate) fn record(&mut self, reward: f64, done: bool, stop_return: f64, window: usize) -> bool {
+        self.episode_return += reward;
+        if done {
+            self.recent.push_back(self.episode_return);
+            self.episode_return = 0.0;
+            while self.recent.len() > window {
+                self.recent.pop_front();
+            }
+            let mean = self.recent.iter().sum::<f64>() / self.recent.len() as f64;
+            if stop_return > 0.0 && self.recent.len() == window && mean >= stop_return {
+                self.stopped = true;
+            }
+        }
+        self.stopped
+    }
+
+    pub(crate) fn to_json(&self) -> Value {
+        json!({"recent": self.recent, "episode_return": self.episode_return, "stopped": self.stopped})
+    }
+
+    pub(crate) fn from_json(v: &Value) -> Result<Self, String> {
+        let recent: VecDeque<f64> =
+            serde_json::from_value(v["recent"].clone()).map_err(|e| format!("early stop `recent`: {e}"))?;
+        Ok(Self {
+            recent,
+            episode_return: v["episode_return"]
+                .as_f64()
+                .ok_or("early stop `episode_return` must be a number")?,
+            stopped: v["stopped"]
+                .as_bool()
+                .ok_or("early stop `stopped` must be true or false")?,
+        })
+    }
+}
+
+/// The shape and optimiser settings of the two networks.
+pub(crate) struct NetSettings<'a> {
+    pub(crate) hidden: &'a [usize],
+    pub(crate) activation: Activation,
+    pub(crate) shared: bool,
+    pub(crate) learning_rate: f64,
+    pub(crate) max_grad_norm: f64,
+}
+
+impl NetSettings<'_> {
+    pub(crate) fn optim(&self) -> AcOptim {
+        AcOptim {
+            learning_rate: self.learning_rate as f32,
+            max_grad_norm: clip_norm(self.max_grad_norm),
+        }
+    }
+}
+
+/// The actor, the critic and the bookkeeping around them.
+pub(crate) struct AcCore {
+    pub(crate) seed: u64,
+    pub(crate) n_actions: usize,
+    env_id: String,
+    observation_space: ObservationSpace,
+    pub(crate) encoder: ObsEncoder,
+    pub(crate) net: ActorCritic,
+    pub(crate) explore_rng: Rng,
+
+    // Scratch buffers, kept to avoid allocating per step.
+    pub(crate) inputs: Vec<f32>,
+    pub(crate) probs: Vec<f32>,
+    pub(crate) log_probs: Vec<f32>,
+    pub(crate) grad_logits: Vec<f32>,
+    pub(crate) grad_values: Vec<f32>,
+
+    pub(crate) early_stop: EarlyStop,
+    pub(crate) env_steps: u64,
+    pub(crate) updates: u64,
+}
+
+impl AcCore {
+    pub(crate) fn new(env: &EnvInfo, net: &NetSettings, seed: u64) -> Self {
+        let encoder = ObsEncoder::new(&env.observation_space, false);
+        let ac = ActorCritic::new(
+            encoder.dim(),
+            net.hidden,
+            net.activation,
+            env.n_actions,
+            net.shared,
+            net.optim(),
+            &mut seeding::stream(seed, "init"),
+        );
+        Self {
+            seed,
+            n_actions: env.n_actions,
+            env_id: env.id.clone(),
+            observation_space: env.observation_space.clone(),
+            net: ac,
+            explore_rng: seeding::stream(seed, "explore"),
+            inputs: Vec::new(),
+            probs: vec![0.0; env.n_actions],
+            log_probs: vec![0.0; env.n_actions],
+            grad_logits: Vec::new(),
+            grad_values: Vec::new(),
+            early_stop: EarlyStop::default(),
+            env_steps: 0,
+            updates: 0,
+            encoder,
+        }
+    }
+
+    /// The environment the agent was made for, to rebuild it or list its defaults.
+    pub(crate) fn env_info(&self) -> EnvInfo {
+        EnvInfo {
+            id: self.env_id.clone(),
+            observation_space: self.observation_space.clone(),
+            n_actions: self.n_actions,
+            max_abs_reward: None,
+        }
+    }
+
+    /// π(·|s) and log π(·|s) into the scratch buffers (the actor alone).
+    pub(crate) fn probabilities_at(&mut self, obs: &Obs) {
+        self.inputs.resize(self.encoder.dim(), 0.0);
+        self.encoder.encode(obs, &mut self.inputs);
+        self.net.forward_policy(&self.inputs, 1);
+        policy_of(self.net.logits(0), &mut self.probs, &mut self.log_probs);
+    }
+
+    /// π(·|s) and log π(·|s) into the scratch buffers; returns V(s).
+    pub(crate) fn policy_at(&mut self, obs: &Obs) -> f32 {
+        self.inputs.resize(self.encoder.dim(), 0.0);
+        self.encoder.encode(obs, &mut self.inputs);
+        self.net.forward(&self.inputs, 1);
+        policy_of(self.net.logits(0), &mut self.probs, &mut self.log_probs);
+        self.net.value(0)
+    }
+
+    /// `a ~ π(·|s)` from the agent's exploration stream.
+    pub(crate) fn act(&mut self, obs: &Obs) -> usize {
+        self.probabilities_at(obs);
+        sample(&self.probs, &mut self.explore_rng)
+    }
+
+    /// The most probable action, ties broken with the evaluator's `rng`.
+    pub(crate) fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
+        self.probabilities_at(obs);
+        argmax(&self.probs, Some(rng))
+    }
+
+    /// Counts the step towards early stopping; returns whether the agent still learns from
+    /// it (a step that ends the window still counts as learned from).
+    pub(crate) fn still_learning(&mut self, e: &Experience, stop_return: f64, stop_window: usize) -> bool {
+        self.env_steps += 1;
+        let was_stopped = self.early_stop.stopped;
+        self.early_stop
+            .record(e.reward, e.done(), stop_return, stop_window);
+        !was_stopped
+    }
+
+    /// Zeroed gradient buffers for a batch of `batch` forward passes.
+    pub(crate) fn clear_grads(&mut self, batch: usize) {
+        self.grad_logits.clear();
+        self.grad_logits.resize(batch * self.n_actions, 0.0);
+        self.grad_values.clear();
+        self.grad_values.resize(batch, 0.0);
+    }
+
+    /// Fails when the loss is not a number.
+    pub(crate) fn check_loss(&self, loss: f64) -> Result<(), Diverged> {
+        if loss.is_finite() {
+            return Ok(());
+        }
+        let what = if loss.is_nan() {
+            "loss is NaN"
+        } else {
+            "loss is infinite"
+        };
+        Err(diverged(self.env_steps, what))
+    }
+
+    /// One optimiser step on the gradients in the buffers; fails when a weight is no
+    /// longer finite.
+    pub(crate) fn step(&mut self) -> Result<(), Diverged> {
+        self.net.backward_and_step(&self.grad_logits, &self.grad_values);
+        if !self.net.is_finite() {
+            return Err(diverged(self.env_steps, "a weight is no longer a finite number"));
+        }
+        Ok(())
+    }
+
+    /// V(s), the entropy of π(·|s), `extra` numbers, the update count, and whether learning
+    /// has stopped.
+    pub(crate) fn inspect(&mut self, obs: &Obs, extra: &[(&'static str, f64)]) -> AgentView {
+        let v = self.policy_at(obs);
+        let mut scalars = vec![
+            ("V(s)", f64::from(v)),
+            ("entropy", f64::from(entropy(&self.probs, &self.log_probs))),
+        ];
+        scalars.extend_from_slice(extra);
+        scalars.push(("updates", self.updates as f64));
+        if self.early_stop.stopped {
+            scalars.push(("learning_stopped", 1.0));
+        }
+        AgentView {
+            q_values: None,
+            probabilities: Some(self.probs.iter().map(|&p| f64::from(p)).collect()),
+            q_table: None,
+            scalars,
+        }
+    }
+
+    /// The per-episode report: the algorithm's numbers, then whether it still learns.
+    pub(crate) fn episode_report(&self, mut report: Vec<(&'static str, f64)>) -> Vec<(&'static str, f64)> {
+        report.push(("learning", if self.early_stop.stopped { 0.0 } else { 1.0 }));
+        report
+    }
+
+    /// The save file's fields common to both algorithms; `rngs` are the algorithm's own
+    /// streams besides exploration.
+    pub(crate) fn save_into(&self, json: &mut Value, rngs: &[(&str, &Rng)]) {
+        let mut rng = serde_json::Map::new();
+        rng.insert("explore".to_string(), rng_to_json(&self.explore_rng));
+        for (name, r) in rngs {
+            rng.insert(name.to_string(), rng_to_json(r));
+        }
+        json["seed"] = json!(self.seed);
+        json["networks"] = self.net.to_json();
+        json["rng"] = Value::Object(rng);
+        json["early_stop"] = self.early_stop.to_json();
+        json["counters"] = json!({"env_steps": self.env_steps, "updates": self.updates});
+    }
+
+    /// Restores what [`AcCore::save_into`] wrote.
+    pub(crate) fn restore(&mut self, json: &Value) -> Result<(), String> {
+        self.net.restore_json(&json["networks"])?;
+        self.explore_rng = rng_from_json(&json["rng"]["explore"])?;
+        self.early_stop = EarlyStop::from_json(&json["early_stop"])?;
+        let counters = &json["counters"];
+        self.env_steps = counters["env_steps"]
+            .as_u64()
+            .ok_or("counter `env_steps` must be a whole number")?;
+        self.updates = counters["updates"]
+            .as_u64()
+            .ok_or("counter `updates` must be a whole number")?;
+        Ok(())
+    }
+}
