@@ -150,8 +150,7 @@ pub struct RunArgs {
     pub lesson: Option<String>,
     #[arg(long)]
     pub env: Option<String>,
-    /// random, q-learning, sarsa, dqn, reinforce, a2c, ppo or imitation.
-    #[arg(long)]
+    #[arg(long, help = agent_help())]
     pub agent: Option<String>,
     /// Train for this many episodes. Without --episodes or --steps the agent's default
     /// budget for the environment is used: q-learning/sarsa train Taxi-v3 3000 episodes,
@@ -231,5 +230,13 @@ mod tests {
     #[test]
     fn cli_is_well_formed() {
         Cli::command().debug_assert();
+    }
+}
+
+/// `run --agent`'s help: the agents of [`crate::rl::agents::AGENTS`], e.g. "random, dqn or ppo".
+fn agent_help() -> String {
+    match crate::rl::agents::AGENT_KINDS.split_last() {
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
     }
 }

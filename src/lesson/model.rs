@@ -49,7 +49,7 @@ pub struct Setup {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AgentSetup {
-    /// `random`, `q-learning`, `sarsa`, `dqn`, `reinforce`, `a2c`, `ppo`, `imitation`.
+    /// An agent id from [`crate::rl::agents::AGENTS`] (`q-learning`, `dqn`, ...).
     pub kind: String,
     /// Hyperparameters that differ from the agent's defaults.
     #[serde(default)]

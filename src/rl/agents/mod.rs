@@ -179,17 +179,87 @@ pub fn params_json(agent: &dyn Agent) -> serde_json::Value {
     serde_json::Value::Object(params)
 }
 
-/// The agents `run --agent` and lessons accept.
-pub const AGENT_KINDS: &[&str] = &[
-    "random",
-    "q-learning",
-    "sarsa",
-    "dqn",
-    "reinforce",
-    "a2c",
-    "ppo",
-    "imitation",
+/// One kind of agent: its id, what it is, and how to make or restore one.
+pub struct AgentKind {
+    /// The id `run --agent` and lesson files use.
+    pub id: &'static str,
+    /// One line: what it is.
+    pub summary: &'static str,
+    make: fn(&EnvInfo, u64) -> Result<Box<dyn Agent>, MakeAgentError>,
+    load: fn(&serde_json::Value, &EnvInfo) -> Result<Box<dyn Agent>, String>,
+}
+
+fn boxed<A: Agent + 'static, E>(agent: Result<A, E>) -> Result<Box<dyn Agent>, E> {
+    agent.map(|a| Box::new(a) as Box<dyn Agent>)
+}
+
+/// Every agent `run --agent` and lessons accept, in the order they are listed.
+pub const AGENTS: &[AgentKind] = &[
+    AgentKind {
+        id: "random",
+        summary: "uniformly random actions; learns nothing",
+        make: |env, seed| boxed(Ok(random::RandomAgent::new(env, seed))),
+        load: |json, env| boxed(random::RandomAgent::load(json, env)),
+    },
+    AgentKind {
+        id: "q-learning",
+        summary: "tabular Q-learning with ε-greedy exploration",
+        make: |env, seed| boxed(q_learning::TabularQ::new(q_learning::Rule::QLearning, env, seed)),
+        load: |json, env| boxed(q_learning::TabularQ::load(q_learning::Rule::QLearning, json, env)),
+    },
+    AgentKind {
+        id: "sarsa",
+        summary: "tabular SARSA with ε-greedy exploration",
+        make: |env, seed| boxed(q_learning::TabularQ::new(q_learning::Rule::Sarsa, env, seed)),
+        load: |json, env| boxed(q_learning::TabularQ::load(q_learning::Rule::Sarsa, json, env)),
+    },
+    AgentKind {
+        id: "dqn",
+        summary: "deep Q-learning with a replay buffer and a target network",
+        make: |env, seed| boxed(Ok(dqn::DqnAgent::new(env, seed))),
+        load: |json, env| boxed(dqn::DqnAgent::load(json, env)),
+    },
+    AgentKind {
+        id: "reinforce",
+        summary: "Monte-Carlo policy gradient, one update per episode",
+        make: |env, seed| boxed(Ok(reinforce::ReinforceAgent::new(env, seed))),
+        load: |json, env| boxed(reinforce::ReinforceAgent::load(json, env)),
+    },
+    AgentKind {
+        id: "a2c",
+        summary: "advantage actor-critic on n-step returns",
+        make: |env, seed| boxed(Ok(a2c::A2cAgent::new(env, seed))),
+        load: |json, env| boxed(a2c::A2cAgent::load(json, env)),
+    },
+    AgentKind {
+        id: "ppo",
+        summary: "proximal policy optimisation with GAE(λ) and a clipped surrogate",
+        make: |env, seed| boxed(Ok(ppo::PpoAgent::new(env, seed))),
+        load: |json, env| boxed(ppo::PpoAgent::load(json, env)),
+    },
+    AgentKind {
+        id: "imitation",
+        summary: "a classifier trained on the lucky games of a random player",
+        make: |env, seed| boxed(Ok(imitation::ImitationAgent::new(env, seed))),
+        load: |json, env| boxed(imitation::ImitationAgent::load(json, env)),
+    },
 ];
+
+/// The ids of [`AGENTS`], in order.
+pub const AGENT_KINDS: &[&str] = &{
+    let mut ids = [""; AGENTS.len()];
+    let mut i = 0;
+    while i < AGENTS.len() {
+        ids[i] = AGENTS[i].id;
+        i += 1;
+    }
+    ids
+};
+
+/// The kind with this id (case-insensitive).
+pub fn kind(id: &str) -> Option<&'static AgentKind> {
+    AGENTS.iter().find(|k| k.id.eq_ignore_ascii_case(id))
+}
 
 /// Everything an agent needs to know about the environment to be built.
 #[derive(Clone, Debug, PartialEq)]
@@ -237,22 +307,13 @@ pub fn make(
     settings: &[(String, String)],
     seed: u64,
 ) -> Result<Box<dyn Agent>, MakeAgentError> {
-    let mut agent: Box<dyn Agent> = match kind.to_ascii_lowercase().as_str() {
-        "random" => Box::new(random::RandomAgent::new(env, seed)),
-        "q-learning" => Box::new(q_learning::TabularQ::new(q_learning::Rule::QLearning, env, seed)?),
-        "sarsa" => Box::new(q_learning::TabularQ::new(q_learning::Rule::Sarsa, env, seed)?),
-        "dqn" => Box::new(dqn::DqnAgent::new(env, seed)),
-        "reinforce" => Box::new(reinforce::ReinforceAgent::new(env, seed)),
-        "a2c" => Box::new(a2c::A2cAgent::new(env, seed)),
-        "ppo" => Box::new(ppo::PpoAgent::new(env, seed)),
-        "imitation" => Box::new(imitation::ImitationAgent::new(env, seed)),
-        _ => {
-            return Err(MakeAgentError::UnknownAgent {
-                kind: kind.to_string(),
-                suggestion: crate::rl::params::did_you_mean(kind, AGENT_KINDS),
-            });
-        }
+    let Some(agent_kind) = self::kind(kind) else {
+        return Err(MakeAgentError::UnknownAgent {
+            kind: kind.to_string(),
+            suggestion: crate::rl::params::did_you_mean(kind, AGENT_KINDS),
+        });
     };
+    let mut agent = (agent_kind.make)(env, seed)?;
     for (name, value) in settings {
         agent.set_param(name, value)?;
     }
@@ -275,25 +336,11 @@ pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, S
         ));
     }
     let kind = json["kind"].as_str().ok_or("it names no agent `kind`")?;
-    match kind {
-        "random" => Ok(Box::new(random::RandomAgent::load(json, env)?)),
-        "q-learning" => Ok(Box::new(q_learning::TabularQ::load(
-            q_learning::Rule::QLearning,
-            json,
-            env,
-        )?)),
-        "sarsa" => Ok(Box::new(q_learning::TabularQ::load(
-            q_learning::Rule::Sarsa,
-            json,
-            env,
-        )?)),
-        "dqn" => Ok(Box::new(dqn::DqnAgent::load(json, env)?)),
-        "reinforce" => Ok(Box::new(reinforce::ReinforceAgent::load(json, env)?)),
-        "a2c" => Ok(Box::new(a2c::A2cAgent::load(json, env)?)),
-        "ppo" => Ok(Box::new(ppo::PpoAgent::load(json, env)?)),
-        "imitation" => Ok(Box::new(imitation::ImitationAgent::load(json, env)?)),
-        other => Err(format!(
-            "it holds a `{other}` agent, which this rltutor cannot load; loadable agents: random, q-learning, sarsa, dqn, reinforce, a2c, ppo, imitation"
-        )),
-    }
+    let agent_kind = AGENTS.iter().find(|k| k.id == kind).ok_or_else(|| {
+        format!(
+            "it holds a `{kind}` agent, which this rltutor cannot load; loadable agents: {}",
+            AGENT_KINDS.join(", ")
+        )
+    })?;
+    (agent_kind.load)(json, env)
 }

@@ -11,7 +11,7 @@
 //! still bootstraps. Continuous observations (CartPole) are bucketed by a
 //! [`Discretizer`] first. ε and α follow a [`Schedule`] over finished episodes.
 //!
-//! The defaults depend on the environment (see [`Defaults::for_env`]) so that
+//! The defaults depend on the environment (see [`TabularParams::for_env`]) so that
 //! `--agent q-learning` with no `--set` learns each of the course's environments.
 
 use super::{
@@ -20,7 +20,10 @@ use super::{
 };
 use crate::rl::discretize::{self, Discretizer};
 use crate::rl::env::{Obs, ObservationSpace};
-use crate::rl::params::{self, ParamError, ParamKind, ParamSpec, ParamValue};
+use super::common::param_text;
+use crate::rl::params::{
+    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hyperparams, int, log_float,
+};
 use crate::rl::schedule::{Schedule, ScheduleKind};
 use crate::rl::seeding::{self, Rng};
 pub use crate::rl::seeding::{rng_from_json, rng_to_json};
@@ -44,28 +47,66 @@ impl Rule {
     }
 }
 
-/// Every hyperparameter, with the values it starts from.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Defaults {
-    pub alpha: f64,
-    pub alpha_schedule: ScheduleKind,
-    pub alpha_min: f64,
-    pub alpha_decay: f64,
-    pub gamma: f64,
-    pub epsilon: f64,
-    pub epsilon_schedule: ScheduleKind,
-    pub epsilon_min: f64,
-    pub epsilon_decay: f64,
-    pub decay_episodes: i64,
-    pub thesis_k: f64,
-    pub initial_q: f64,
-    pub buckets: Vec<i64>,
-    pub bounds: Vec<f64>,
-    /// Episodes `run` trains for when given no `--episodes`/`--steps`.
-    pub episodes: usize,
+hyperparams! {
+    /// Every hyperparameter, with the values it starts from on environments that are not
+    /// tuned for (see [`TabularParams::for_env`]).
+    pub struct TabularParams;
+    defaults: fn generic(env);
+    specs: d;
+    alpha: f64 = 0.1, float(0.0, 1.0), true,
+        "learning rate α: how far an update moves Q(s,a) toward its target (the start value when alpha_schedule decays; default by env: Taxi 0.5, FrozenLake 0.1, CartPole 1 on the thesis schedule, others 0.1)";
+    alpha_schedule: ScheduleKind = ScheduleKind::Constant, ParamKind::Choice(ScheduleKind::NAMES), true,
+        "how α changes per episode: constant, linear (to alpha_min over decay_episodes), exponential (×alpha_decay), thesis (max(alpha_min, min(1, 1 − log10((episode+1)/thesis_k))))";
+    alpha_min: f64 = 0.01, float(0.0, 1.0), true, "the floor α decays to";
+    alpha_decay: f64 = 0.999, float(0.0, 1.0), true, "exponential α schedule: the factor per episode";
+    gamma: f64 = 0.99, float(0.0, 1.0), true,
+        "discount factor γ: how much a reward one step later counts (default 0.99; CartPole 1)";
+    epsilon: f64 = 1.0, float(0.0, 1.0), true,
+        "exploration rate ε: the chance of a uniformly random action (the start value when epsilon_schedule decays; CartPole's thesis schedule starts at 1)";
+    epsilon_schedule: ScheduleKind = ScheduleKind::Exponential, ParamKind::Choice(ScheduleKind::NAMES), true,
+        "how ε changes per episode: constant, linear (to epsilon_min over decay_episodes), exponential (×epsilon_decay), thesis (max(epsilon_min, min(1, 1 − log10((episode+1)/thesis_k))))";
+    epsilon_min: f64 = 0.05, float(0.0, 1.0), true,
+        "the floor ε decays to (default by env: Taxi and FrozenLake 0.01, CartPole 0.1, others 0.05)";
+    epsilon_decay: f64 = 0.995, float(0.0, 1.0), true, "exponential ε schedule: the factor per episode";
+    decay_episodes: i64 = 800, int(1, 1_000_000_000), true,
+        "linear schedules: episodes from the start value to the floor (default 800; FrozenLake 4/5 of its budget, for its linear α)";
+    thesis_k: f64 = 25.0, log_float(1e-3, 1e9), true,
+        "thesis schedules: the divisor k (the value stays 1 until episode k/10 − 1 and reaches 0 at episode 10k)";
+    initial_q: f64 = 0.0, float(-1e6, 1e6), false,
+        "the value every Q(s,a) starts at (optimism above the true values drives exploration)";
+    buckets: Vec<i64> = Vec::new(),
+        ParamKind::IntList { min: 1, max: 1000, min_len: d.buckets.len(), max_len: d.buckets.len() }, false,
+        "buckets per observation dimension, comma-separated (CartPole default 1,1,6,12: x and x_dot ignored)";
+    bounds: Vec<f64> = Vec::new(),
+        ParamKind::FloatList { min_len: d.bounds.len(), max_len: 2 * d.bounds.len() }, false,
+        "the bucketed range per dimension: ±b each, or low,high pairs (CartPole default 2.4,0.5,12°,50°/s in radians)";
 }
 
-impl Defaults {
+/// The hyperparameters that shape the table of continuous observations; environments with
+/// discrete states have none.
+const SHAPE_PARAMS: [&str; 2] = ["buckets", "bounds"];
+
+/// Whether a FrozenLake map is the 8x8 one (or larger), which needs longer schedules.
+fn is_big_lake(env: &EnvInfo) -> bool {
+    env.id.to_ascii_lowercase().contains("8x8") || env.observation_space.n_states().is_some_and(|n| n > 16)
+}
+
+/// Episodes `run` trains for when given no `--episodes`/`--steps` (see
+/// [`TabularParams::for_env`]).
+pub fn default_episodes(env: &EnvInfo) -> usize {
+    let id = env.id.to_ascii_lowercase();
+    if id.starts_with("taxi") {
+        3_000
+    } else if id.starts_with("frozenlake") {
+        if is_big_lake(env) { 60_000 } else { 30_000 }
+    } else if matches!(env.observation_space, ObservationSpace::Box { .. }) {
+        300
+    } else {
+        1_000
+    }
+}
+
+impl TabularParams {
     /// The defaults for an environment. Tuned so that the defaults pass the learning
     /// targets in `tests/tabular_learning.rs`:
     /// ε decays exponentially per episode (`ε ← max(ε_min, ε·epsilon_decay)`) except on
@@ -81,42 +122,22 @@ impl Defaults {
     ///   by ×0.995; 1,000 episodes.
     pub fn for_env(env: &EnvInfo) -> Self {
         let id = env.id.to_ascii_lowercase();
-        let generic = Self {
-            alpha: 0.1,
-            alpha_schedule: ScheduleKind::Constant,
-            alpha_min: 0.01,
-            alpha_decay: 0.999,
-            gamma: 0.99,
-            epsilon: 1.0,
-            epsilon_schedule: ScheduleKind::Exponential,
-            epsilon_min: 0.05,
-            epsilon_decay: 0.995,
-            decay_episodes: 800,
-            thesis_k: 25.0,
-            initial_q: 0.0,
-            buckets: Vec::new(),
-            bounds: Vec::new(),
-            episodes: 1_000,
-        };
+        let generic = Self::generic(env);
         if id.starts_with("taxi") {
             Self {
                 alpha: 0.5,
                 epsilon_min: 0.01,
                 epsilon_decay: 0.998,
-                episodes: 3_000,
                 ..generic
             }
         } else if id.starts_with("frozenlake") {
-            let big = id.contains("8x8") || env.observation_space.n_states().is_some_and(|n| n > 16);
-            let episodes = if big { 60_000 } else { 30_000 };
             Self {
                 alpha: 0.1,
                 alpha_schedule: ScheduleKind::Linear,
                 alpha_min: 0.005,
                 epsilon_min: 0.01,
-                epsilon_decay: if big { 0.9999 } else { 0.9998 },
-                decay_episodes: (episodes * 4 / 5) as i64,
-                episodes,
+                epsilon_decay: if is_big_lake(env) { 0.9999 } else { 0.9998 },
+                decay_episodes: (default_episodes(env) * 4 / 5) as i64,
                 ..generic
             }
         } else if let ObservationSpace::Box { low, .. } = &env.observation_space {
@@ -138,7 +159,6 @@ impl Defaults {
                 epsilon_min: 0.1,
                 buckets,
                 bounds,
-                episodes: 300,
                 ..generic
             }
         } else {
@@ -174,8 +194,10 @@ pub struct TabularQ {
     obs_dims: usize,
     discretizer: Option<Discretizer>,
     /// The values `--set help` shows as defaults (chosen by the environment).
-    defaults: Defaults,
-    hp: Defaults,
+    defaults: TabularParams,
+    hp: TabularParams,
+    /// Episodes `run` trains for by default.
+    episodes: usize,
     q: Vec<f64>,
     episode: u64,
     steps: u64,
@@ -202,7 +224,7 @@ impl TabularQ {
                 why: "it has no actions".to_string(),
             });
         }
-        let hp = Defaults::for_env(env);
+        let hp = TabularParams::for_env(env);
         let mut agent = Self {
             rule,
             env_id: env.id.clone(),
@@ -211,6 +233,7 @@ impl TabularQ {
             discretizer: None,
             defaults: hp.clone(),
             hp,
+            episodes: default_episodes(env),
             q: Vec::new(),
             episode: 0,
             steps: 0,
@@ -367,210 +390,52 @@ impl TabularQ {
         }
     }
 
+    /// Whether the agent takes hyperparameter `name` (the shape ones only on continuous
+    /// observations).
+    fn takes(&self, name: &str) -> bool {
+        self.obs_dims > 0 || !SHAPE_PARAMS.contains(&name)
+    }
+
     fn specs(&self) -> Vec<ParamSpec> {
-        let unit = |name, doc, default: f64| ParamSpec {
-            name,
-            doc,
-            kind: ParamKind::Float {
-                min: 0.0,
-                max: 1.0,
-                log_scale: false,
-            },
-            default: ParamValue::Float(default),
-            live: true,
-        };
-        let choice = |name, doc, default: ScheduleKind| ParamSpec {
-            name,
-            doc,
-            kind: ParamKind::Choice(ScheduleKind::NAMES),
-            default: ParamValue::Choice(default.name().to_string()),
-            live: true,
-        };
-        let defaults = &self.defaults;
-        let mut specs = vec![
-            unit(
-                "alpha",
-                "learning rate α: how far an update moves Q(s,a) toward its target (the start value when alpha_schedule decays; default by env: Taxi 0.5, FrozenLake 0.1, CartPole 1 on the thesis schedule, others 0.1)",
-                defaults.alpha,
-            ),
-            choice(
-                "alpha_schedule",
-                "how α changes per episode: constant, linear (to alpha_min over decay_episodes), exponential (×alpha_decay), thesis (max(alpha_min, min(1, 1 − log10((episode+1)/thesis_k))))",
-                defaults.alpha_schedule,
-            ),
-            unit("alpha_min", "the floor α decays to", defaults.alpha_min),
-            unit(
-                "alpha_decay",
-                "exponential α schedule: the factor per episode",
-                defaults.alpha_decay,
-            ),
-            unit(
-                "gamma",
-                "discount factor γ: how much a reward one step later counts (default 0.99; CartPole 1)",
-                defaults.gamma,
-            ),
-            unit(
-                "epsilon",
-                "exploration rate ε: the chance of a uniformly random action (the start value when epsilon_schedule decays; CartPole's thesis schedule starts at 1)",
-                defaults.epsilon,
-            ),
-            choice(
-                "epsilon_schedule",
-                "how ε changes per episode: constant, linear (to epsilon_min over decay_episodes), exponential (×epsilon_decay), thesis (max(epsilon_min, min(1, 1 − log10((episode+1)/thesis_k))))",
-                defaults.epsilon_schedule,
-            ),
-            unit(
-                "epsilon_min",
-                "the floor ε decays to (default by env: Taxi and FrozenLake 0.01, CartPole 0.1, others 0.05)",
-                defaults.epsilon_min,
-            ),
-            unit(
-                "epsilon_decay",
-                "exponential ε schedule: the factor per episode",
-                defaults.epsilon_decay,
-            ),
-            ParamSpec {
-                name: "decay_episodes",
-                doc: "linear schedules: episodes from the start value to the floor (default 800; FrozenLake 4/5 of its budget, for its linear α)",
-                kind: ParamKind::Int {
-                    min: 1,
-                    max: 1_000_000_000,
-                },
-                default: ParamValue::Int(defaults.decay_episodes),
-                live: true,
-            },
-            ParamSpec {
-                name: "thesis_k",
-                doc: "thesis schedules: the divisor k (the value stays 1 until episode k/10 − 1 and reaches 0 at episode 10k)",
-                kind: ParamKind::Float {
-                    min: 1e-3,
-                    max: 1e9,
-                    log_scale: true,
-                },
-                default: ParamValue::Float(defaults.thesis_k),
-                live: true,
-            },
-            ParamSpec {
-                name: "initial_q",
-                doc: "the value every Q(s,a) starts at (optimism above the true values drives exploration)",
-                kind: ParamKind::Float {
-                    min: -1e6,
-                    max: 1e6,
-                    log_scale: false,
-                },
-                default: ParamValue::Float(defaults.initial_q),
-                live: false,
-            },
-        ];
-        if self.obs_dims > 0 {
-            let dims = self.obs_dims;
-            specs.push(ParamSpec {
-                name: "buckets",
-                doc: "buckets per observation dimension, comma-separated (CartPole default 1,1,6,12: x and x_dot ignored)",
-                kind: ParamKind::IntList {
-                    min: 1,
-                    max: 1000,
-                    min_len: dims,
-                    max_len: dims,
-                },
-                default: ParamValue::IntList(defaults.buckets.clone()),
-                live: false,
-            });
-            specs.push(ParamSpec {
-                name: "bounds",
-                doc: "the bucketed range per dimension: ±b each, or low,high pairs (CartPole default 2.4,0.5,12°,50°/s in radians)",
-                kind: ParamKind::FloatList {
-                    min_len: dims,
-                    max_len: 2 * dims,
-                },
-                default: ParamValue::FloatList(defaults.bounds.clone()),
-                live: false,
-            });
-        }
+        let mut specs = self.defaults.specs();
+        specs.retain(|s| self.takes(s.name));
         specs
     }
 
     fn values(&self) -> Vec<(&'static str, ParamValue)> {
-        let h = &self.hp;
-        let mut values = vec![
-            ("alpha", ParamValue::Float(h.alpha)),
-            (
-                "alpha_schedule",
-                ParamValue::Choice(h.alpha_schedule.name().to_string()),
-            ),
-            ("alpha_min", ParamValue::Float(h.alpha_min)),
-            ("alpha_decay", ParamValue::Float(h.alpha_decay)),
-            ("gamma", ParamValue::Float(h.gamma)),
-            ("epsilon", ParamValue::Float(h.epsilon)),
-            (
-                "epsilon_schedule",
-                ParamValue::Choice(h.epsilon_schedule.name().to_string()),
-            ),
-            ("epsilon_min", ParamValue::Float(h.epsilon_min)),
-            ("epsilon_decay", ParamValue::Float(h.epsilon_decay)),
-            ("decay_episodes", ParamValue::Int(h.decay_episodes)),
-            ("thesis_k", ParamValue::Float(h.thesis_k)),
-            ("initial_q", ParamValue::Float(h.initial_q)),
-        ];
-        if self.obs_dims > 0 {
-            values.push(("buckets", ParamValue::IntList(h.buckets.clone())));
-            values.push(("bounds", ParamValue::FloatList(h.bounds.clone())));
-        }
+        let mut values = self.hp.values();
+        values.retain(|(name, _)| self.takes(name));
         values
     }
 
-    fn apply(&mut self, name: &str, value: ParamValue) -> Result<ParamEffect, ParamError> {
-        let float = value.as_f64().unwrap_or(0.0);
-        let kind = |v: &ParamValue| match v {
-            ParamValue::Choice(s) => ScheduleKind::parse(s).unwrap_or(ScheduleKind::Constant),
-            _ => ScheduleKind::Constant,
-        };
-        let h = &mut self.hp;
-        match name {
-            "alpha" => h.alpha = float,
-            "alpha_schedule" => h.alpha_schedule = kind(&value),
-            "alpha_min" => h.alpha_min = float,
-            "alpha_decay" => h.alpha_decay = float,
-            "gamma" => h.gamma = float,
-            "epsilon" => h.epsilon = float,
-            "epsilon_schedule" => h.epsilon_schedule = kind(&value),
-            "epsilon_min" => h.epsilon_min = float,
-            "epsilon_decay" => h.epsilon_decay = float,
-            "decay_episodes" => h.decay_episodes = float as i64,
-            "thesis_k" => h.thesis_k = float,
-            "initial_q" => {
-                h.initial_q = float;
-                self.reset_table();
-                return Ok(ParamEffect::Restart);
-            }
-            "buckets" | "bounds" => {
-                let old = (h.buckets.clone(), h.bounds.clone());
-                match (name, value) {
-                    ("buckets", ParamValue::IntList(b)) => h.buckets = b,
-                    (_, ParamValue::FloatList(b)) => h.bounds = b,
-                    _ => {}
-                }
-                let text = if name == "buckets" {
-                    ParamValue::IntList(self.hp.buckets.clone()).to_string()
-                } else {
-                    ParamValue::FloatList(self.hp.bounds.clone()).to_string()
-                };
-                if let Err(why) = self.rebuild_discretizer() {
-                    (self.hp.buckets, self.hp.bounds) = old;
-                    self.rebuild_discretizer().ok();
-                    return Err(ParamError::Invalid {
-                        name: name.to_string(),
-                        value: text,
-                        expected: why,
-                    });
-                }
-                self.reset_table();
-                return Ok(ParamEffect::Restart);
-            }
-            _ => unreachable!("names are checked against the specs first"),
+    /// Puts a changed hyperparameter into effect: the schedules for live ones; a new table
+    /// (and for the shape ones, a new discretizer) otherwise. A shape the discretizer
+    /// refuses is undone.
+    fn apply(&mut self, name: &str, live: bool, before: TabularParams) -> Result<ParamEffect, ParamError> {
+        if live {
+            self.refresh_schedules();
+            return Ok(ParamEffect::Live);
         }
-        self.refresh_schedules();
-        Ok(ParamEffect::Live)
+        if SHAPE_PARAMS.contains(&name)
+            && let Err(why) = self.rebuild_discretizer()
+        {
+            let text = self
+                .hp
+                .values()
+                .into_iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, v)| v.to_string())
+                .unwrap_or_default();
+            self.hp = before;
+            self.rebuild_discretizer().ok();
+            return Err(ParamError::Invalid {
+                name: name.to_string(),
+                value: text,
+                expected: why,
+            });
+        }
+        self.reset_table();
+        Ok(ParamEffect::Restart)
     }
 
     fn reset_table(&mut self) {
@@ -597,7 +462,7 @@ impl TabularQ {
         let params = json["params"].as_object().ok_or("it has no `params` object")?;
         let specs = agent.specs();
         // Shape parameters first, so the table is sized before it is filled.
-        for name in ["buckets", "bounds"]
+        for name in SHAPE_PARAMS
             .into_iter()
             .chain(specs.iter().map(|s| s.name))
         {
@@ -647,15 +512,6 @@ fn schedule(kind: ScheduleKind, start: f64, min: f64, decay: f64, episodes: i64,
         ScheduleKind::Linear => Schedule::linear(start, min, episodes as f64),
         ScheduleKind::Exponential => Schedule::exponential(start, min, decay),
         ScheduleKind::Thesis => Schedule::thesis(min, k),
-    }
-}
-
-/// A saved parameter value as the text `set_param` parses.
-fn param_text(value: &serde_json::Value) -> String {
-    match value {
-        serde_json::Value::String(s) => s.clone(),
-        serde_json::Value::Array(items) => items.iter().map(param_text).collect::<Vec<_>>().join(","),
-        other => other.to_string(),
     }
 }
 
@@ -764,11 +620,10 @@ impl Agent for TabularQ {
 
     fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
         let specs = self.specs();
-        let spec = params::find(self.rule.kind(), &specs, name)?;
-        let parsed = spec.parse(value)?;
+        let kind = self.rule.kind();
         if name == "bounds"
-            && let ParamValue::FloatList(b) = &parsed
-            && let Err(expected) = Discretizer::parse_bounds(b, self.obs_dims)
+            && let ParamValue::FloatList(b) = params::find(kind, &specs, name)?.parse(value)?
+            && let Err(expected) = Discretizer::parse_bounds(&b, self.obs_dims)
         {
             return Err(ParamError::Invalid {
                 name: name.to_string(),
@@ -776,7 +631,9 @@ impl Agent for TabularQ {
                 expected,
             });
         }
-        self.apply(name, parsed)
+        let before = self.hp.clone();
+        let live = params::set_in(kind, &mut self.hp, &specs, name, value)?;
+        self.apply(name, live, before)
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
@@ -878,7 +735,7 @@ impl Agent for TabularQ {
     }
 
     fn default_budget(&self) -> Option<TrainingBudget> {
-        Some(TrainingBudget::Episodes(self.hp.episodes))
+        Some(TrainingBudget::Episodes(self.episodes))
     }
 
     fn save(&self) -> serde_json::Value {
