@@ -344,3 +344,48 @@ pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, S
     })?;
     (agent_kind.load)(json, env)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn envs() -> Vec<EnvInfo> {
+        ["CartPole-v1", "Taxi-v3"]
+            .iter()
+            .map(|id| EnvInfo::of(crate::rl::envs::make(id, &[]).unwrap().as_ref()))
+            .collect()
+    }
+
+    /// Every declared hyperparameter takes its own default back (so its kind fits its
+    /// type), and the values come in the specs' order.
+    #[test]
+    fn every_hyperparameter_takes_its_default() {
+        for env in envs() {
+            for kind in AGENTS {
+                let Ok(mut agent) = make(kind.id, &env, &[], 1) else { continue };
+                let specs = agent.param_specs();
+                let names: Vec<&str> = agent.param_values().iter().map(|(n, _)| *n).collect();
+                assert_eq!(names, specs.iter().map(|s| s.name).collect::<Vec<_>>(), "{}", kind.id);
+                for spec in &specs {
+                    agent
+                        .set_param(spec.name, &spec.default.to_string())
+                        .unwrap_or_else(|e| panic!("{} {}: {e}", kind.id, spec.name));
+                    let value = agent.param_values().into_iter().find(|(n, _)| *n == spec.name);
+                    assert_eq!(value.map(|(_, v)| v), Some(spec.default.clone()), "{} {}", kind.id, spec.name);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_table_names_each_agent_once_and_makes_it() {
+        let env = &envs()[0];
+        for (i, kind) in AGENTS.iter().enumerate() {
+            assert_eq!(AGENT_KINDS[i], kind.id);
+            assert_eq!(make(kind.id, env, &[], 0).unwrap().kind(), kind.id);
+        }
+        let mut ids = AGENT_KINDS.to_vec();
+        ids.dedup();
+        assert_eq!(ids.len(), AGENTS.len());
+    }
+}
