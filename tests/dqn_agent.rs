@@ -191,7 +191,7 @@ fn a_saved_agent_loads_and_evaluates_exactly_like_the_original() {
     session.run_steps(3000).unwrap();
     let saved = session.agent().save();
     assert_eq!(saved["format"], "rltutor-agent");
-    assert_eq!(saved["version"], 1);
+    assert_eq!(saved["version"], agents::SAVE_VERSION);
     assert_eq!(saved["kind"], "dqn");
     let text = serde_json::to_string(&saved).unwrap();
     let env = envs::make("CartPole-v1", &[]).unwrap();
@@ -221,9 +221,9 @@ fn a_saved_agent_loads_and_evaluates_exactly_like_the_original() {
 fn loading_refuses_other_kinds_and_versions() {
     let info = line_info();
     let mut saved = DqnAgent::new(&info, 0).save();
-    saved["version"] = 2.into();
-    assert!(agents::load(&saved, &info).err().unwrap().contains("version 2"));
-    saved["version"] = 1.into();
+    saved["version"] = 3.into();
+    assert!(agents::load(&saved, &info).err().unwrap().contains("version 3"));
+    saved["version"] = agents::SAVE_VERSION.into();
     saved["kind"] = "dqm".into();
     assert!(agents::load(&saved, &info).err().unwrap().contains("`dqm`"));
 }

@@ -1,5 +1,6 @@
 //! Save files written by the binary before the agent kit was restructured (one per agent,
-//! in `tests/fixtures/saves/`) still load, save back to the same JSON, and go on training.
+//! in `tests/fixtures/saves/`, format version 1) still load, save back the same state in
+//! the current version, and go on training exactly as a load of the new file does.
 
 use rltutor::rl::agents::{self, EnvInfo, Experience};
 use rltutor::rl::env::Env;
@@ -53,21 +54,46 @@ fn train(agent: &mut dyn agents::Agent, env: &mut dyn Env, episodes: usize) -> V
     actions
 }
 
+/// `json` without the fields named.
+fn without(json: &serde_json::Value, fields: &[&str]) -> serde_json::Value {
+    let mut json = json.clone();
+    for field in fields {
+        json.as_object_mut().unwrap().remove(*field);
+    }
+    json
+}
+
 #[test]
 fn every_old_save_file_loads_saves_back_the_same_and_continues() {
     for &(name, env_id) in FIXTURES {
         let saved = fixture(name);
+        assert_eq!(saved["version"], 1, "{name}");
         let mut env = envs::make(env_id, &[]).unwrap();
         let info = EnvInfo::of(env.as_ref());
         let mut agent = agents::load(&saved, &info).unwrap_or_else(|e| panic!("{name}: {e}"));
-        // `run` (what the command line trained it with) is written by `rltutor run`, not the agent.
-        let mut agent_part = saved.clone();
-        agent_part.as_object_mut().unwrap().remove("run");
-        assert_eq!(agent.save(), agent_part, "{name}: saving the loaded agent changed the file");
-        let mut again = agents::load(&saved, &info).unwrap();
+        let resaved = agent.save();
+        assert_eq!(resaved["version"], agents::SAVE_VERSION, "{name}");
+        // `run` (what the command line trained it with) is written by `rltutor run`, not
+        // the agent; the random-stream states changed form with the version.
+        assert_eq!(
+            without(&resaved, &["version", "rng"]),
+            without(&saved, &["version", "rng", "run"]),
+            "{name}: saving the loaded agent changed its state"
+        );
+        let mut from_new_file = agents::load(&resaved, &info).unwrap();
+        assert_eq!(from_new_file.save(), resaved, "{name}");
         let first = train(agent.as_mut(), env.as_mut(), 3);
-        let second = train(again.as_mut(), env.as_mut(), 3);
+        let second = train(from_new_file.as_mut(), env.as_mut(), 3);
         assert!(!first.is_empty(), "{name}");
-        assert_eq!(first, second, "{name}: two loads of one file went different ways");
+        assert_eq!(first, second, "{name}: the old file and its re-save went different ways");
     }
+}
+
+#[test]
+fn a_damaged_random_stream_names_the_field() {
+    let mut saved = fixture("save_cp_dqn.json");
+    saved["rng"]["replay"]["word_pos"] = "lots".into();
+    let info = EnvInfo::of(envs::make("CartPole-v1", &[]).unwrap().as_ref());
+    let err = agents::load(&saved, &info).err().unwrap();
+    assert!(err.contains("`rng.replay`") && err.contains("`word_pos`"), "{err}");
 }

@@ -4,6 +4,7 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use serde::Deserialize;
 
 /// The random generator used everywhere: ChaCha8 gives the same numbers on every
 /// platform and across rand versions.
@@ -26,39 +27,34 @@ pub fn stream(seed: u64, name: &str) -> Rng {
     Rng::seed_from_u64(derive_seed(seed, name))
 }
 
-/// The full state of a ChaCha8 stream: seed, stream id and position.
+/// The full state of a stream (seed, stream id and position) as JSON, in rand_chacha's
+/// serde form: `{"seed": [32 bytes], "stream": n, "word_pos": n}`.
 pub fn rng_to_json(rng: &Rng) -> serde_json::Value {
-    let seed: String = rng.get_seed().iter().map(|b| format!("{b:02x}")).collect();
-    serde_json::json!({
-        "seed": seed,
-        "stream": rng.get_stream().to_string(),
-        "word_pos": rng.get_word_pos().to_string(),
-    })
+    // A ChaCha state is plain numbers; only a position beyond 2^64 words (more than a
+    // hundred years of drawing) would not fit a JSON number.
+    serde_json::to_value(rng).expect("a random stream's state is plain numbers")
 }
 
 /// The inverse of [`rng_to_json`].
 pub fn rng_from_json(json: &serde_json::Value) -> Result<Rng, String> {
-    let bad = || "its random-stream state (`rng`) is damaged".to_string();
-    let hex = json["seed"].as_str().ok_or_else(bad)?;
-    if hex.len() != 64 {
-        return Err(bad());
-    }
-    let mut seed = [0u8; 32];
-    for (i, byte) in seed.iter_mut().enumerate() {
-        *byte = u8::from_str_radix(hex.get(2 * i..2 * i + 2).ok_or_else(bad)?, 16).map_err(|_| bad())?;
-    }
-    let stream: u64 = json["stream"]
-        .as_str()
-        .and_then(|s| s.parse().ok())
-        .ok_or_else(bad)?;
-    let word_pos: u128 = json["word_pos"]
-        .as_str()
-        .and_then(|s| s.parse().ok())
-        .ok_or_else(bad)?;
-    let mut rng = Rng::from_seed(seed);
-    rng.set_stream(stream);
-    rng.set_word_pos(word_pos);
-    Ok(rng)
+    Rng::deserialize(json).map_err(|e| {
+        format!("its random-stream state is damaged ({e}); it must be {{\"seed\": [32 bytes], \"stream\": n, \"word_pos\": n}}")
+    })
+}
+
+/// A stream's state as save files of version 1 wrote it — `{"seed": "64 hex digits",
+/// "stream": "n" or n, "word_pos": "n"}` — in the form [`rng_from_json`] reads.
+pub fn rng_json_from_v1(old: &serde_json::Value) -> Result<serde_json::Value, String> {
+    let bad = |what: &str| format!("its random-stream state is damaged: bad `{what}`");
+    let hex = old["seed"].as_str().filter(|h| h.len() == 64).ok_or_else(|| bad("seed"))?;
+    let seed = (0..32)
+        .map(|i| hex.get(2 * i..2 * i + 2).and_then(|b| u8::from_str_radix(b, 16).ok()))
+        .collect::<Option<Vec<u8>>>()
+        .ok_or_else(|| bad("seed"))?;
+    let number = |v: &serde_json::Value| v.as_u64().or_else(|| v.as_str().and_then(|s| s.parse().ok()));
+    let stream = number(&old["stream"]).ok_or_else(|| bad("stream"))?;
+    let word_pos = number(&old["word_pos"]).ok_or_else(|| bad("word_pos"))?;
+    Ok(serde_json::json!({"seed": seed, "stream": stream, "word_pos": word_pos}))
 }
 
 fn splitmix64(mut z: u64) -> u64 {
@@ -77,5 +73,23 @@ mod tests {
         assert_ne!(derive_seed(1, "env"), derive_seed(1, "explore"));
         assert_ne!(derive_seed(1, "env"), derive_seed(2, "env"));
         assert_eq!(derive_seed(7, "env"), derive_seed(7, "env"));
+    }
+
+    #[test]
+    fn rng_state_round_trips_and_version_1_states_continue() {
+        use rand::RngExt;
+        let mut rng = stream(3, "x");
+        for _ in 0..17 {
+            rng.random::<u32>();
+        }
+        let mut back = rng_from_json(&rng_to_json(&rng)).unwrap();
+        let seed: String = rng.get_seed().iter().map(|b| format!("{b:02x}")).collect();
+        let v1 = serde_json::json!({"seed": seed, "stream": "0", "word_pos": rng.get_word_pos().to_string()});
+        let mut migrated = rng_from_json(&rng_json_from_v1(&v1).unwrap()).unwrap();
+        let next = rng.random::<u64>();
+        assert_eq!(back.random::<u64>(), next);
+        assert_eq!(migrated.random::<u64>(), next);
+        let damaged = serde_json::json!({"seed": "zz", "stream": 0, "word_pos": "1"});
+        assert!(rng_json_from_v1(&damaged).unwrap_err().contains("`seed`"));
     }
 }

@@ -449,7 +449,7 @@ impl Agent for A2cAgent {
     fn save(&self) -> Value {
         let mut json = json!({
             "format": "rltutor-agent",
-            "version": 1,
+            "version": super::SAVE_VERSION,
             "kind": "a2c",
             "params": super::params_json(self),
             "segment": {"obs": self.seg_obs, "actions": self.seg_actions, "rewards": self.seg_rewards},

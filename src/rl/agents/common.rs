@@ -136,10 +136,11 @@ pub(crate) fn check_header(json: &Value, kind: &str) -> Result<(), String> {
     if json["format"] != "rltutor-agent" {
         return Err("not a saved rltutor agent (`format` is not \"rltutor-agent\")".to_string());
     }
-    if json["version"] != 1 {
+    if json["version"] != super::SAVE_VERSION {
         return Err(format!(
-            "saved agent version {} is not supported (expected 1)",
-            json["version"]
+            "saved agent version {} is not supported (expected {})",
+            json["version"],
+            super::SAVE_VERSION
         ));
     }
     if json["kind"] != kind {

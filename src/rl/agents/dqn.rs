@@ -15,8 +15,9 @@ use super::common::{
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::persist::{
-    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json, rng_from_json, rng_to_json,
+    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json,
 };
+use crate::rl::seeding::{rng_from_json, rng_to_json};
 use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
 use crate::rl::params::{
     self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, choice_param_type, float, hidden_sizes,
@@ -701,7 +702,7 @@ impl Agent for DqnAgent {
         let params = super::params_json(self);
         json!({
             "format": "rltutor-agent",
-            "version": 1,
+            "version": super::SAVE_VERSION,
             "kind": "dqn",
             "seed": self.seed,
             "params": params,

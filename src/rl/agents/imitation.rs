@@ -17,8 +17,9 @@ use super::{
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::actor_critic::{add_log_prob_grad, policy_of};
 use crate::rl::nn::persist::{
-    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json, rng_from_json, rng_to_json,
+    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json,
 };
+use crate::rl::seeding::{rng_from_json, rng_to_json};
 use crate::rl::nn::{Activation, Adam, Mlp, Optimizer, Workspace};
 use crate::rl::params::{
     self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, int,
@@ -464,7 +465,7 @@ impl Agent for ImitationAgent {
         let params = super::params_json(self);
         json!({
             "format": "rltutor-agent",
-            "version": 1,
+            "version": super::SAVE_VERSION,
             "kind": "imitation",
             "seed": self.seed,
             "params": params,

@@ -320,6 +320,27 @@ pub fn make(
     Ok(agent)
 }
 
+/// The version of the save files [`Agent::save`] writes. Version 1 wrote random-stream
+/// states in a hand-made form (hex seed, numbers as strings); version 2 writes them in
+/// rand_chacha's serde form.
+pub const SAVE_VERSION: u64 = 2;
+
+/// A version-1 save file in the current form: its random-stream states rewritten.
+fn migrate_v1(json: &serde_json::Value) -> Result<serde_json::Value, String> {
+    let mut json = json.clone();
+    let rng = &mut json["rng"];
+    // Tabular and random agents saved one stream as `rng`, neural ones named streams.
+    if rng.get("seed").is_some() {
+        *rng = crate::rl::seeding::rng_json_from_v1(rng)?;
+    } else if let Some(streams) = rng.as_object_mut() {
+        for (name, state) in streams.iter_mut() {
+            *state = crate::rl::seeding::rng_json_from_v1(state).map_err(|e| format!("`rng.{name}`: {e}"))?;
+        }
+    }
+    json["version"] = SAVE_VERSION.into();
+    Ok(json)
+}
+
 /// Restores an agent saved with [`Agent::save`] for the environment `env`, dispatching on
 /// its `kind`. The loaded agent acts and continues exactly as the saved one would have
 /// (tables, counters, hyperparameters and random-stream positions are all restored).
@@ -328,13 +349,20 @@ pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, S
     if json["format"] != "rltutor-agent" {
         return Err("it is not an rltutor agent file (no `\"format\": \"rltutor-agent\"`)".to_string());
     }
-    let version = json["version"].as_u64();
-    if version != Some(1) {
-        return Err(format!(
-            "it has format version {}, and this rltutor reads version 1",
-            json["version"]
-        ));
-    }
+    let migrated;
+    let json = match json["version"].as_u64() {
+        Some(SAVE_VERSION) => json,
+        Some(1) => {
+            migrated = migrate_v1(json)?;
+            &migrated
+        }
+        _ => {
+            return Err(format!(
+                "it has format version {}, and this rltutor reads versions 1 and {SAVE_VERSION}",
+                json["version"]
+            ));
+        }
+    };
     let kind = json["kind"].as_str().ok_or("it names no agent `kind`")?;
     let agent_kind = AGENTS.iter().find(|k| k.id == kind).ok_or_else(|| {
         format!(

@@ -25,7 +25,7 @@ use super::{
 use crate::rl::env::Obs;
 use crate::rl::nn::Activation;
 use crate::rl::nn::actor_critic::{add_entropy_grad, add_log_prob_grad, entropy, policy_of};
-use crate::rl::nn::persist::rng_from_json;
+use crate::rl::seeding::rng_from_json;
 use crate::rl::params::{
     self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, int,
     log_float,
@@ -590,7 +590,7 @@ impl Agent for PpoAgent {
     fn save(&self) -> Value {
         let mut json = json!({
             "format": "rltutor-agent",
-            "version": 1,
+            "version": super::SAVE_VERSION,
             "kind": "ppo",
             "params": super::params_json(self),
             "rollout": {

@@ -26,7 +26,7 @@ use crate::rl::params::{
 };
 use crate::rl::schedule::{Schedule, ScheduleKind};
 use crate::rl::seeding::{self, Rng};
-pub use crate::rl::seeding::{rng_from_json, rng_to_json};
+use crate::rl::seeding::{rng_from_json, rng_to_json};
 use rand::RngExt;
 
 /// Which target the update uses.
@@ -746,7 +746,7 @@ impl Agent for TabularQ {
             .collect();
         serde_json::json!({
             "format": "rltutor-agent",
-            "version": 1,
+            "version": super::SAVE_VERSION,
             "kind": self.rule.kind(),
             "env": {"id": self.env_id, "n_states": self.n_states(), "n_actions": self.n_actions},
             "params": params,

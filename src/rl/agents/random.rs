@@ -69,7 +69,7 @@ impl Agent for RandomAgent {
     fn save(&self) -> serde_json::Value {
         serde_json::json!({
             "format": "rltutor-agent",
-            "version": 1,
+            "version": super::SAVE_VERSION,
             "kind": "random",
             "rng": seeding::rng_to_json(&self.rng),
         })

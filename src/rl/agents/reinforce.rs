@@ -8,8 +8,9 @@ use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, clip_n
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::persist::{
-    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json, rng_from_json, rng_to_json,
+    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json,
 };
+use crate::rl::seeding::{rng_from_json, rng_to_json};
 use crate::rl::nn::softmax::{policy_gradient_loss, softmax};
 use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
 use crate::rl::params::{
@@ -483,7 +484,7 @@ impl Agent for ReinforceAgent {
         let params = super::params_json(self);
         json!({
             "format": "rltutor-agent",
-            "version": 1,
+            "version": super::SAVE_VERSION,
             "kind": "reinforce",
             "seed": self.seed,
             "params": params,

@@ -1,4 +1,4 @@
-//! Networks, optimizer state and random streams as JSON, for saving agents.
+//! Networks and optimizer state as JSON, for saving agents.
 //! Floats are written as JSON numbers (f32 → f64 is exact, and serde_json's
 //! `float_roundtrip` reads them back bit for bit).
 
@@ -57,52 +57,10 @@ pub fn adam_from_json(adam: &mut Adam<f32>, value: &Value) -> Result<(), String>
     Ok(())
 }
 
-/// A ChaCha8 stream's full state: seed, stream id and position.
-pub fn rng_to_json(rng: &Rng) -> Value {
-    let seed: String = rng.get_seed().iter().map(|b| format!("{b:02x}")).collect();
-    json!({
-        "seed": seed,
-        "stream": rng.get_stream(),
-        "word_pos": rng.get_word_pos().to_string(),
-    })
-}
-
-pub fn rng_from_json(value: &Value) -> Result<Rng, String> {
-    let bad = |what: &str| format!("random stream: bad `{what}`");
-    let hex = value["seed"].as_str().ok_or_else(|| bad("seed"))?;
-    if hex.len() != 64 {
-        return Err(bad("seed"));
-    }
-    let mut seed = [0u8; 32];
-    for (i, byte) in seed.iter_mut().enumerate() {
-        *byte = u8::from_str_radix(&hex[2 * i..2 * i + 2], 16).map_err(|_| bad("seed"))?;
-    }
-    let stream = value["stream"].as_u64().ok_or_else(|| bad("stream"))?;
-    let word_pos: u128 = value["word_pos"]
-        .as_str()
-        .and_then(|s| s.parse().ok())
-        .ok_or_else(|| bad("word_pos"))?;
-    let mut rng = Rng::from_seed(seed);
-    rng.set_stream(stream);
-    rng.set_word_pos(word_pos);
-    Ok(rng)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::rl::seeding;
-    use rand::RngExt;
-
-    #[test]
-    fn rng_state_round_trips() {
-        let mut rng = seeding::stream(3, "x");
-        for _ in 0..17 {
-            rng.random::<u32>();
-        }
-        let mut back = rng_from_json(&rng_to_json(&rng)).unwrap();
-        assert_eq!(rng.random::<u64>(), back.random::<u64>());
-    }
 
     #[test]
     fn mlp_round_trips() {
