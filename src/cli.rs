@@ -222,6 +222,14 @@ pub enum ProgressCommand {
     Import { file: PathBuf },
 }
 
+/// `run --agent`'s help: the agents of [`crate::rl::agents::AGENTS`], e.g. "random, dqn or ppo".
+fn agent_help() -> String {
+    match crate::rl::agents::AGENT_KINDS.split_last() {
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+        None => String::new(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -230,13 +238,5 @@ mod tests {
     #[test]
     fn cli_is_well_formed() {
         Cli::command().debug_assert();
-    }
-}
-
-/// `run --agent`'s help: the agents of [`crate::rl::agents::AGENTS`], e.g. "random, dqn or ppo".
-fn agent_help() -> String {
-    match crate::rl::agents::AGENT_KINDS.split_last() {
-        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
-        None => String::new(),
     }
 }

@@ -36,10 +36,10 @@ fn train(agent: &mut dyn agents::Agent, env: &mut dyn Env, episodes: usize) -> V
             actions.push(action);
             let step = env.step(action).unwrap();
             let experience = Experience {
-                obs: obs.clone(),
+                obs,
                 action,
                 reward: step.reward,
-                next_obs: step.obs.clone(),
+                next_obs: step.obs,
                 terminated: step.terminated,
                 truncated: step.truncated,
             };
@@ -85,7 +85,10 @@ fn every_old_save_file_loads_saves_back_the_same_and_continues() {
         let first = train(agent.as_mut(), env.as_mut(), 3);
         let second = train(from_new_file.as_mut(), env.as_mut(), 3);
         assert!(!first.is_empty(), "{name}");
-        assert_eq!(first, second, "{name}: the old file and its re-save went different ways");
+        assert_eq!(
+            first, second,
+            "{name}: the old file and its re-save went different ways"
+        );
     }
 }
 
@@ -95,5 +98,8 @@ fn a_damaged_random_stream_names_the_field() {
     saved["rng"]["replay"]["word_pos"] = "lots".into();
     let info = EnvInfo::of(envs::make("CartPole-v1", &[]).unwrap().as_ref());
     let err = agents::load(&saved, &info).err().unwrap();
-    assert!(err.contains("`rng.replay`") && err.contains("`word_pos`"), "{err}");
+    assert!(
+        err.contains("`rng.replay`") && err.contains("`word_pos`"),
+        "{err}"
+    );
 }

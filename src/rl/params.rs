@@ -224,7 +224,6 @@ pub fn did_you_mean(word: &str, candidates: &[&str]) -> String {
         .unwrap_or_default()
 }
 
-
 /// `[min, max]`, nudged additively in the tutor's panel.
 pub fn float(min: f64, max: f64) -> ParamKind {
     ParamKind::Float {

@@ -46,9 +46,15 @@ pub fn rng_from_json(json: &serde_json::Value) -> Result<Rng, String> {
 /// "stream": "n" or n, "word_pos": "n"}` — in the form [`rng_from_json`] reads.
 pub fn rng_json_from_v1(old: &serde_json::Value) -> Result<serde_json::Value, String> {
     let bad = |what: &str| format!("its random-stream state is damaged: bad `{what}`");
-    let hex = old["seed"].as_str().filter(|h| h.len() == 64).ok_or_else(|| bad("seed"))?;
+    let hex = old["seed"]
+        .as_str()
+        .filter(|h| h.len() == 64)
+        .ok_or_else(|| bad("seed"))?;
     let seed = (0..32)
-        .map(|i| hex.get(2 * i..2 * i + 2).and_then(|b| u8::from_str_radix(b, 16).ok()))
+        .map(|i| {
+            hex.get(2 * i..2 * i + 2)
+                .and_then(|b| u8::from_str_radix(b, 16).ok())
+        })
         .collect::<Option<Vec<u8>>>()
         .ok_or_else(|| bad("seed"))?;
     let number = |v: &serde_json::Value| v.as_u64().or_else(|| v.as_str().and_then(|s| s.parse().ok()));

@@ -8,8 +8,8 @@ use super::{AgentView, Diverged, EnvInfo, Experience};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::Activation;
 use crate::rl::nn::actor_critic::{AcOptim, ActorCritic, entropy, policy_of, sample};
-use crate::rl::seeding::{rng_from_json, rng_to_json};
 use crate::rl::seeding::{self, Rng};
+use crate::rl::seeding::{rng_from_json, rng_to_json};
 use serde_json::{Value, json};
 use std::collections::VecDeque;
 

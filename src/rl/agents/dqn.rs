@@ -14,10 +14,7 @@ use super::common::{
 };
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
-use crate::rl::nn::persist::{
-    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json,
-};
-use crate::rl::seeding::{rng_from_json, rng_to_json};
+use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_from_json, mlp_to_json};
 use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
 use crate::rl::params::{
     self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, choice_param_type, float, hidden_sizes,
@@ -25,6 +22,7 @@ use crate::rl::params::{
 };
 use crate::rl::replay::ReplayBuffer;
 use crate::rl::seeding::{self, Rng};
+use crate::rl::seeding::{rng_from_json, rng_to_json};
 use rand::RngExt;
 use serde_json::{Value, json};
 use std::collections::VecDeque;

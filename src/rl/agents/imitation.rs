@@ -16,16 +16,14 @@ use super::{
 };
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::actor_critic::{add_log_prob_grad, policy_of};
-use crate::rl::nn::persist::{
-    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json,
-};
-use crate::rl::seeding::{rng_from_json, rng_to_json};
+use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_from_json, mlp_to_json};
 use crate::rl::nn::{Activation, Adam, Mlp, Optimizer, Workspace};
 use crate::rl::params::{
     self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, int,
     log_float,
 };
 use crate::rl::seeding::{self, Rng};
+use crate::rl::seeding::{rng_from_json, rng_to_json};
 use rand::RngExt;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;

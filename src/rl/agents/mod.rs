@@ -185,9 +185,14 @@ pub struct AgentKind {
     pub id: &'static str,
     /// One line: what it is.
     pub summary: &'static str,
-    make: fn(&EnvInfo, u64) -> Result<Box<dyn Agent>, MakeAgentError>,
-    load: fn(&serde_json::Value, &EnvInfo) -> Result<Box<dyn Agent>, String>,
+    make: MakeFn,
+    load: LoadFn,
 }
+
+/// Makes an agent with its defaults for an environment, seeded.
+type MakeFn = fn(&EnvInfo, u64) -> Result<Box<dyn Agent>, MakeAgentError>;
+/// Restores an agent from its save file (already checked and migrated to the current version).
+type LoadFn = fn(&serde_json::Value, &EnvInfo) -> Result<Box<dyn Agent>, String>;
 
 fn boxed<A: Agent + 'static, E>(agent: Result<A, E>) -> Result<Box<dyn Agent>, E> {
     agent.map(|a| Box::new(a) as Box<dyn Agent>)
@@ -390,16 +395,29 @@ mod tests {
     fn every_hyperparameter_takes_its_default() {
         for env in envs() {
             for kind in AGENTS {
-                let Ok(mut agent) = make(kind.id, &env, &[], 1) else { continue };
+                let Ok(mut agent) = make(kind.id, &env, &[], 1) else {
+                    continue;
+                };
                 let specs = agent.param_specs();
                 let names: Vec<&str> = agent.param_values().iter().map(|(n, _)| *n).collect();
-                assert_eq!(names, specs.iter().map(|s| s.name).collect::<Vec<_>>(), "{}", kind.id);
+                assert_eq!(
+                    names,
+                    specs.iter().map(|s| s.name).collect::<Vec<_>>(),
+                    "{}",
+                    kind.id
+                );
                 for spec in &specs {
                     agent
                         .set_param(spec.name, &spec.default.to_string())
                         .unwrap_or_else(|e| panic!("{} {}: {e}", kind.id, spec.name));
                     let value = agent.param_values().into_iter().find(|(n, _)| *n == spec.name);
-                    assert_eq!(value.map(|(_, v)| v), Some(spec.default.clone()), "{} {}", kind.id, spec.name);
+                    assert_eq!(
+                        value.map(|(_, v)| v),
+                        Some(spec.default.clone()),
+                        "{} {}",
+                        kind.id,
+                        spec.name
+                    );
                 }
             }
         }

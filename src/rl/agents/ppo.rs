@@ -25,11 +25,11 @@ use super::{
 use crate::rl::env::Obs;
 use crate::rl::nn::Activation;
 use crate::rl::nn::actor_critic::{add_entropy_grad, add_log_prob_grad, entropy, policy_of};
-use crate::rl::seeding::rng_from_json;
 use crate::rl::params::{
     self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, int,
     log_float,
 };
+use crate::rl::seeding::rng_from_json;
 use crate::rl::seeding::{self, Rng};
 use rand::RngExt;
 use serde_json::{Value, json};
@@ -183,7 +183,11 @@ impl PpoAgent {
         self.old_log_probs.clear();
         self.old_values.clear();
         for t in 0..n {
-            policy_of(self.core.net.logits(t), &mut self.core.probs, &mut self.core.log_probs);
+            policy_of(
+                self.core.net.logits(t),
+                &mut self.core.probs,
+                &mut self.core.log_probs,
+            );
             self.old_log_probs.push(self.core.log_probs[self.actions[t]]);
             self.old_values.push(self.core.net.value(t));
         }
@@ -250,7 +254,9 @@ impl PpoAgent {
                 let b = end - start;
                 self.core.inputs.clear();
                 for &i in &self.order[start..end] {
-                    self.core.inputs.extend_from_slice(&self.obs[i * dim..(i + 1) * dim]);
+                    self.core
+                        .inputs
+                        .extend_from_slice(&self.obs[i * dim..(i + 1) * dim]);
                 }
                 self.mb_adv.clear();
                 self.mb_adv
@@ -266,7 +272,11 @@ impl PpoAgent {
                 for j in 0..b {
                     let i = self.order[start + j];
                     let a = self.actions[i];
-                    policy_of(self.core.net.logits(j), &mut self.core.probs, &mut self.core.log_probs);
+                    policy_of(
+                        self.core.net.logits(j),
+                        &mut self.core.probs,
+                        &mut self.core.log_probs,
+                    );
                     let log_ratio = f64::from(self.core.log_probs[a] - self.old_log_probs[i]);
                     let ratio = log_ratio.exp();
                     let adv = self.mb_adv[j];
@@ -602,7 +612,8 @@ impl Agent for PpoAgent {
                 "truncated_next": self.truncated_next,
             },
         });
-        self.core.save_into(&mut json, &[("minibatch", &self.minibatch_rng)]);
+        self.core
+            .save_into(&mut json, &[("minibatch", &self.minibatch_rng)]);
         json
     }
 }
@@ -660,4 +671,3 @@ mod tests {
         }
     }
 }
-

@@ -14,13 +14,13 @@
 //! The defaults depend on the environment (see [`TabularParams::for_env`]) so that
 //! `--agent q-learning` with no `--set` learns each of the course's environments.
 
+use super::common::param_text;
 use super::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, MakeAgentError, ParamEffect, Term,
     TrainingBudget,
 };
 use crate::rl::discretize::{self, Discretizer};
 use crate::rl::env::{Obs, ObservationSpace};
-use super::common::param_text;
 use crate::rl::params::{
     self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hyperparams, int, log_float,
 };
@@ -462,10 +462,7 @@ impl TabularQ {
         let params = json["params"].as_object().ok_or("it has no `params` object")?;
         let specs = agent.specs();
         // Shape parameters first, so the table is sized before it is filled.
-        for name in SHAPE_PARAMS
-            .into_iter()
-            .chain(specs.iter().map(|s| s.name))
-        {
+        for name in SHAPE_PARAMS.into_iter().chain(specs.iter().map(|s| s.name)) {
             if let Some(value) = params.get(name) {
                 agent
                     .set_param(name, &param_text(value))

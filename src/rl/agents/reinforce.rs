@@ -7,16 +7,15 @@
 use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, layer_sizes};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
-use crate::rl::nn::persist::{
-    adam_from_json, adam_to_json, mlp_from_json, mlp_to_json,
-};
-use crate::rl::seeding::{rng_from_json, rng_to_json};
+use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_from_json, mlp_to_json};
 use crate::rl::nn::softmax::{policy_gradient_loss, softmax};
 use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
 use crate::rl::params::{
-    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, log_float,
+    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams,
+    log_float,
 };
 use crate::rl::seeding::{self, Rng};
+use crate::rl::seeding::{rng_from_json, rng_to_json};
 use rand::RngExt;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
