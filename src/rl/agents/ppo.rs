@@ -98,6 +98,17 @@ struct PpoTrace {
     stopped_early: bool,
 }
 
+/// The sums over one minibatch of the loss terms and the clipping statistics.
+struct MinibatchSums {
+    policy_loss: f64,
+    value_loss: f64,
+    entropy_sum: f64,
+    /// Σ (ρ − 1) − log ρ, the approximate KL times the batch size.
+    kl_sum: f64,
+    /// Samples with |ρ − 1| > ε.
+    clipped: usize,
+}
+
 pub struct PpoAgent {
     cfg: PpoConfig,
     core: AcCore,
@@ -227,13 +238,11 @@ impl PpoAgent {
             .extend((0..n).map(|t| self.advantages[t] + f64::from(self.old_values[t])));
     }
 
-    /// The PPO update on a full rollout.
+    /// The PPO update on a full rollout: `n_epochs` passes in shuffled minibatches, each a
+    /// gradient step on the clipped surrogate, stopping early when the policy moved too far.
     fn update(&mut self) -> Result<f64, Diverged> {
         self.compute_advantages();
         let n = self.actions.len();
-        let dim = self.core.encoder.dim();
-        let a_n = self.core.n_actions;
-        let eps = self.cfg.clip_range;
         let batch_size = self.cfg.batch_size.min(n);
         let (mut sum_policy, mut sum_value, mut sum_entropy, mut steps) = (0.0, 0.0, 0.0, 0usize);
         let (mut kl_sum, mut clipped_count, mut kl_count) = (0.0, 0usize, 0usize);
@@ -252,88 +261,19 @@ impl PpoAgent {
             while start < n {
                 let end = (start + batch_size).min(n);
                 let b = end - start;
-                self.core.inputs.clear();
-                for &i in &self.order[start..end] {
-                    self.core
-                        .inputs
-                        .extend_from_slice(&self.obs[i * dim..(i + 1) * dim]);
-                }
-                self.mb_adv.clear();
-                self.mb_adv
-                    .extend(self.order[start..end].iter().map(|&i| self.advantages[i]));
-                if self.cfg.normalize_advantage && b > 1 {
-                    normalize(&mut self.mb_adv);
-                }
-                self.core.net.forward(&self.core.inputs, b);
-                self.core.clear_grads(b);
-                let inv_b = 1.0 / b as f32;
-                let (mut policy_loss, mut value_loss, mut entropy_sum) = (0.0, 0.0, 0.0);
-                let (mut mb_kl, mut mb_clipped) = (0.0, 0usize);
-                for j in 0..b {
-                    let i = self.order[start + j];
-                    let a = self.actions[i];
-                    policy_of(
-                        self.core.net.logits(j),
-                        &mut self.core.probs,
-                        &mut self.core.log_probs,
-                    );
-                    let log_ratio = f64::from(self.core.log_probs[a] - self.old_log_probs[i]);
-                    let ratio = log_ratio.exp();
-                    let adv = self.mb_adv[j];
-                    let unclipped = ratio * adv;
-                    let clipped = ratio.clamp(1.0 - eps, 1.0 + eps) * adv;
-                    // The clipped term is the minimum (and flat in θ) when clipping engages.
-                    let clip_engaged = clipped < unclipped;
-                    policy_loss -= unclipped.min(clipped);
-                    mb_kl += (ratio - 1.0) - log_ratio;
-                    mb_clipped += usize::from((ratio - 1.0).abs() > eps);
-                    let v = self.core.net.value(j);
-                    let err = self.targets[i] as f32 - v;
-                    value_loss += f64::from(err * err);
-                    let h = entropy(&self.core.probs, &self.core.log_probs);
-                    entropy_sum += f64::from(h);
-                    let g = &mut self.core.grad_logits[j * a_n..(j + 1) * a_n];
-                    if !clip_engaged {
-                        // ∂(−ρ·A)/∂z = −A·ρ·∂log π(a|s)/∂z.
-                        add_log_prob_grad(&self.core.probs, a, -(adv * ratio) as f32 * inv_b, g);
-                    }
-                    add_entropy_grad(
-                        &self.core.probs,
-                        &self.core.log_probs,
-                        -(self.cfg.ent_coef as f32) * inv_b,
-                        g,
-                    );
-                    self.core.grad_values[j] = -2.0 * self.cfg.vf_coef as f32 * err * inv_b;
-                    if j == 0 {
-                        self.last_trace = Some(PpoTrace {
-                            action: a,
-                            advantage: adv,
-                            old_log_prob: f64::from(self.old_log_probs[i]),
-                            new_log_prob: f64::from(self.core.log_probs[a]),
-                            ratio,
-                            clipped: clip_engaged,
-                            surrogate: unclipped.min(clipped),
-                            value: f64::from(v),
-                            target: self.targets[i],
-                            epoch,
-                            approx_kl: 0.0,
-                            clip_fraction: 0.0,
-                            stopped_early: false,
-                        });
-                    }
-                }
+                let mb = self.minibatch_gradients(start..end, epoch);
                 let bf = b as f64;
-                let approx_kl = mb_kl / bf;
-                kl_sum += mb_kl;
+                let approx_kl = mb.kl_sum / bf;
+                kl_sum += mb.kl_sum;
                 kl_count += b;
-                clipped_count += mb_clipped;
+                clipped_count += mb.clipped;
                 last_kl = approx_kl;
                 // As SB3: check the KL of this minibatch before stepping on it.
                 if self.cfg.target_kl > 0.0 && approx_kl > 1.5 * self.cfg.target_kl {
                     stopped_early = true;
                     break 'epochs;
                 }
-                let (p, v, h) = (policy_loss / bf, value_loss / bf, entropy_sum / bf);
+                let (p, v, h) = (mb.policy_loss / bf, mb.value_loss / bf, mb.entropy_sum / bf);
                 let loss = p + self.cfg.vf_coef * v - self.cfg.ent_coef * h;
                 self.core.check_loss(loss)?;
                 self.core.step()?;
@@ -363,6 +303,93 @@ impl PpoAgent {
         }
         self.core.updates += 1;
         Ok(last_loss)
+    }
+
+    /// The gradients of the loss on the minibatch `self.order[batch]` into the core's
+    /// buffers, with the sums of its terms; the first sample's numbers go to the trace.
+    fn minibatch_gradients(&mut self, batch: std::ops::Range<usize>, epoch: usize) -> MinibatchSums {
+        let (start, end) = (batch.start, batch.end);
+        let b = end - start;
+        let dim = self.core.encoder.dim();
+        let a_n = self.core.n_actions;
+        let eps = self.cfg.clip_range;
+        self.core.inputs.clear();
+        for &i in &self.order[start..end] {
+            self.core
+                .inputs
+                .extend_from_slice(&self.obs[i * dim..(i + 1) * dim]);
+        }
+        self.mb_adv.clear();
+        self.mb_adv
+            .extend(self.order[start..end].iter().map(|&i| self.advantages[i]));
+        if self.cfg.normalize_advantage && b > 1 {
+            normalize(&mut self.mb_adv);
+        }
+        self.core.net.forward(&self.core.inputs, b);
+        self.core.clear_grads(b);
+        let inv_b = 1.0 / b as f32;
+        let (mut policy_loss, mut value_loss, mut entropy_sum) = (0.0, 0.0, 0.0);
+        let (mut mb_kl, mut mb_clipped) = (0.0, 0usize);
+        for j in 0..b {
+            let i = self.order[start + j];
+            let a = self.actions[i];
+            policy_of(
+                self.core.net.logits(j),
+                &mut self.core.probs,
+                &mut self.core.log_probs,
+            );
+            let log_ratio = f64::from(self.core.log_probs[a] - self.old_log_probs[i]);
+            let ratio = log_ratio.exp();
+            let adv = self.mb_adv[j];
+            let unclipped = ratio * adv;
+            let clipped = ratio.clamp(1.0 - eps, 1.0 + eps) * adv;
+            // The clipped term is the minimum (and flat in θ) when clipping engages.
+            let clip_engaged = clipped < unclipped;
+            policy_loss -= unclipped.min(clipped);
+            mb_kl += (ratio - 1.0) - log_ratio;
+            mb_clipped += usize::from((ratio - 1.0).abs() > eps);
+            let v = self.core.net.value(j);
+            let err = self.targets[i] as f32 - v;
+            value_loss += f64::from(err * err);
+            let h = entropy(&self.core.probs, &self.core.log_probs);
+            entropy_sum += f64::from(h);
+            let g = &mut self.core.grad_logits[j * a_n..(j + 1) * a_n];
+            if !clip_engaged {
+                // ∂(−ρ·A)/∂z = −A·ρ·∂log π(a|s)/∂z.
+                add_log_prob_grad(&self.core.probs, a, -(adv * ratio) as f32 * inv_b, g);
+            }
+            add_entropy_grad(
+                &self.core.probs,
+                &self.core.log_probs,
+                -(self.cfg.ent_coef as f32) * inv_b,
+                g,
+            );
+            self.core.grad_values[j] = -2.0 * self.cfg.vf_coef as f32 * err * inv_b;
+            if j == 0 {
+                self.last_trace = Some(PpoTrace {
+                    action: a,
+                    advantage: adv,
+                    old_log_prob: f64::from(self.old_log_probs[i]),
+                    new_log_prob: f64::from(self.core.log_probs[a]),
+                    ratio,
+                    clipped: clip_engaged,
+                    surrogate: unclipped.min(clipped),
+                    value: f64::from(v),
+                    target: self.targets[i],
+                    epoch,
+                    approx_kl: 0.0,
+                    clip_fraction: 0.0,
+                    stopped_early: false,
+                });
+            }
+        }
+        MinibatchSums {
+            policy_loss,
+            value_loss,
+            entropy_sum,
+            kl_sum: mb_kl,
+            clipped: mb_clipped,
+        }
     }
 
     fn clear_rollout(&mut self) {
