@@ -258,6 +258,7 @@ pub enum ProgressCommand {
     Import { file: PathBuf },
 }
 
+/// `run --agent`'s help: the agents of [`crate::rl::agents::AGENTS`], e.g. "random, dqn or ppo".
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -49,7 +49,7 @@ pub struct Setup {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AgentSetup {
-    /// An agent kind from the agents table, [`crate::rl::agents::AGENT_KINDS`].
+    /// An agent id from [`crate::rl::agents::AGENTS`] (`q-learning`, `dqn`, ...).
     pub kind: String,
     /// Hyperparameters that differ from the agent's defaults.
     #[serde(default)]

@@ -20,4 +20,5 @@ mod planning_reference;
 mod ppo_cartpole;
 mod ppo_lesson;
 mod reinforce_agent;
+mod saved_agents;
 mod tabular_learning;
