@@ -8,7 +8,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use rltutor::app::{App, Driver, Key, ProgressLink};
-use rltutor::train::worker::{Budget, Command, Runner};
+use rltutor::train::runner::{Budget, Command, Runner};
 use std::hint::black_box;
 
 fn lesson_app(id: &str, pages: usize, episodes: usize) -> App {

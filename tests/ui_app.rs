@@ -1,7 +1,7 @@
 //! The app's behaviour without a screen: edits, pages, progress, challenges.
 
 use rltutor::app::{App, Driver, Focus, Key, ProgressLink};
-use rltutor::train::worker::{Budget, Command, RunSpec};
+use rltutor::train::runner::{Budget, Command, RunSpec};
 
 fn app() -> App {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons");

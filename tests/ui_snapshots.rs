@@ -6,7 +6,7 @@
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use rltutor::app::{App, Driver, Key, ProgressLink};
-use rltutor::train::worker::{Budget, Command};
+use rltutor::train::runner::{Budget, Command};
 
 const SIZES: [(u16, u16); 2] = [(80, 24), (120, 40)];
 

@@ -2,19 +2,23 @@
 //! [`update`] applies them; the UI (`crate::ui`) only reads the [`App`]. Nothing here
 //! knows the terminal, so the tests and the script mode drive exactly what a student sees.
 
+pub mod fmt;
 pub mod key;
 pub mod keymap;
 pub mod params;
 pub mod play;
 
+pub use crate::lesson::Goal;
+pub use fmt::format_number;
 pub use key::Key;
 
 use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
-use crate::lesson::{Goal, Lesson, Setup};
+use crate::lesson::{Lesson, Setup};
 use crate::train::SessionConfig;
-use crate::train::worker::{
-    Command, InlineTrainer, PlannerConfig, RunSpec, Snapshot, Speed, Status, ThreadTrainer, Trainer,
-};
+use crate::train::drivers::{InlineTrainer, ThreadTrainer, Trainer};
+use crate::train::planner_run::PlannerConfig;
+use crate::train::runner::{Command, RunSpec};
+use crate::train::snapshot::{Snapshot, Speed, Status};
 use params::PanelRow;
 use play::PlayState;
 
@@ -432,8 +436,8 @@ impl App {
             lesson.message = Some(format!(
                 "greedy evaluation, {} episodes: mean return {} ± {}, success {:.0}%",
                 r.episodes,
-                params::format_number(r.mean_return),
-                params::format_number(r.std_return),
+                format_number(r.mean_return),
+                format_number(r.std_return),
                 r.success_rate * 100.0
             ));
             lesson.pending_eval = None;
@@ -460,7 +464,7 @@ impl App {
                         _ => r.mean_return,
                     };
                     let over_budget = max_train_episodes.is_some_and(|max| report.trained_episodes > max);
-                    let shown = params::format_number(score);
+                    let shown = format_number(score);
                     self.progress.score(&lesson.lesson.id, score);
                     if over_budget {
                         lesson.challenge.message = Some(format!(
@@ -761,10 +765,8 @@ impl App {
                         }
                     }
                     Ok(x) => {
-                        lesson.challenge.message = Some(format!(
-                            "{} is not it yet. Press H for a hint.",
-                            params::format_number(x)
-                        ))
+                        lesson.challenge.message =
+                            Some(format!("{} is not it yet. Press H for a hint.", format_number(x)))
                     }
                     Err(_) => {
                         lesson.challenge.message =
@@ -933,7 +935,7 @@ pub fn fill_placeholders(text: &str, snapshot: &Snapshot, env_args: &[(String, S
         }
         snapshot
             .metric(name)
-            .map(params::format_number)
+            .map(format_number)
             .or_else(|| snapshot.param(name).map(|v| v.to_string()))
     })
 }

@@ -1,9 +1,10 @@
 //! The hyperparameter panel's rows: what the student may edit, the current values, the
 //! accepted ranges (narrowed by the lesson), and how ←/→ nudges a value.
 
+use super::format_number;
 use crate::lesson::Editable;
 use crate::rl::params::{ParamKind, ParamSpec, ParamValue};
-use crate::train::worker::Snapshot;
+use crate::train::snapshot::Snapshot;
 
 /// What a row edits.
 #[derive(Clone, Debug, PartialEq)]
@@ -156,24 +157,6 @@ fn nice_step(raw: f64) -> f64 {
         .unwrap_or(10.0 * power)
 }
 
-/// A number as the panel shows it: up to 4 significant decimals, no float noise.
-pub fn format_number(x: f64) -> String {
-    if x == 0.0 {
-        return "0".to_string();
-    }
-    if x.abs() < 1e-3 || x.abs() >= 1e6 {
-        let s = format!("{x:.2e}");
-        return s.replace(".00e", "e");
-    }
-    let digits = (4 - x.abs().log10().floor() as i32 - 1).clamp(0, 6) as usize;
-    let s = format!("{x:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
-}
-
 /// The panel's rows for a snapshot, restricted to what the lesson lets the student edit
 /// (everything the agent or planner has, when the lesson does not say).
 pub fn rows(snapshot: &Snapshot, editable: &[Editable], env_args: &[(String, String)]) -> Vec<PanelRow> {
@@ -289,14 +272,5 @@ mod tests {
         assert!(err.contains("`0.9`") && err.contains("[0.01, 0.5]"), "{err}");
         let err = row.validate("abc").unwrap_err();
         assert!(err.contains("`abc`"), "{err}");
-    }
-
-    #[test]
-    fn formats_numbers_without_float_noise() {
-        assert_eq!(format_number(0.30000000000000004), "0.3");
-        assert_eq!(format_number(0.99), "0.99");
-        assert_eq!(format_number(1e-10), "1e-10");
-        assert_eq!(format_number(-12.5), "-12.5");
-        assert_eq!(format_number(1234.5678), "1235");
     }
 }

@@ -182,6 +182,18 @@ pub enum Frame {
     Dice(DiceFrame),
 }
 
+impl Frame {
+    /// The action that led to this frame (`None` right after a reset).
+    pub fn last_action(&self) -> Option<usize> {
+        match self {
+            Frame::Grid(g) => g.last_action,
+            Frame::Taxi(t) => t.last_action,
+            Frame::CartPole(c) => c.last_action,
+            Frame::Dice(d) => d.last_action,
+        }
+    }
+}
+
 /// One cell of a grid world.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Cell {

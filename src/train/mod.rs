@@ -2,7 +2,11 @@
 //! deterministically, with per-episode metrics and greedy evaluation on seeds of its own.
 //! The tutor's worker thread, the script mode and `rltutor run` all drive this one type.
 
+pub mod drivers;
 pub mod metrics;
+pub mod planner_run;
+pub mod runner;
+pub mod snapshot;
 pub mod worker;
 
 use crate::rl::agents::{

@@ -4,8 +4,7 @@
 //! Cells an update read are underlined, the one it wrote is bold and named below.
 
 use super::{Theme, block, num};
-use crate::rl::env::{Cell, Frame as EnvFrame};
-use crate::train::worker::Snapshot;
+use crate::train::snapshot::{Cell, Frame as EnvFrame, Snapshot};
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::{Modifier, Style};
@@ -78,11 +77,9 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             out.push(Line::styled(
                 format!(
                     "Δ {} · changed {} · γ {}",
-                    planner
-                        .delta
-                        .map_or("–".into(), crate::app::params::format_number),
+                    planner.delta.map_or("–".into(), crate::app::format_number),
                     planner.changed.len(),
-                    crate::app::params::format_number(planner.gamma)
+                    crate::app::format_number(planner.gamma)
                 ),
                 th.dim(),
             ));
@@ -229,13 +226,7 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             .scalars
             .iter()
             .filter(|(k, _)| width >= 40 || MAIN.contains(k))
-            .map(|(k, v)| {
-                format!(
-                    "{} {}",
-                    th.text(&symbol(k)),
-                    crate::app::params::format_number(*v)
-                )
-            })
+            .map(|(k, v)| format!("{} {}", th.text(&symbol(k)), crate::app::format_number(*v)))
             .collect();
         out.push(Line::styled(text.join(" · "), th.dim()));
     }
@@ -317,7 +308,7 @@ pub(super) fn value_grid(
                 Some(Cell::Wall) => "#".repeat(cell_w),
                 Some(Cell::Hole) => format!("{:^cell_w$}", "O"),
                 Some(Cell::Goal) => format!("{:^cell_w$}", "G"),
-                Some(Cell::Terminal(x)) => format!("{:^cell_w$}", crate::app::params::format_number(x)),
+                Some(Cell::Terminal(x)) => format!("{:^cell_w$}", crate::app::format_number(x)),
                 _ => {
                     let arrow_room = if cell_w >= 8 { 2 } else { 1 };
                     let a = arrows(
@@ -413,7 +404,7 @@ fn four_value_grid(
                     Some(Cell::Wall) => "#".to_string(),
                     Some(Cell::Hole) => "O".to_string(),
                     Some(Cell::Goal) => "G".to_string(),
-                    Some(Cell::Terminal(x)) => crate::app::params::format_number(*x),
+                    Some(Cell::Terminal(x)) => crate::app::format_number(*x),
                     _ => String::new(),
                 };
                 rows[0].push(Span::styled(format!("{:19}", ""), style));

@@ -3,8 +3,8 @@
 //! Small panels get sparklines and the numbers in words.
 
 use super::{Theme, block};
-use crate::app::params::format_number;
-use crate::train::worker::Snapshot;
+use crate::app::format_number;
+use crate::train::snapshot::Snapshot;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Style};

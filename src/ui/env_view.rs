@@ -3,7 +3,7 @@
 //! small state diagram with the last roll.
 
 use super::{Theme, block};
-use crate::rl::env::{CartPoleFrame, Cell, DiceFrame, Frame as EnvFrame, GridFrame, TaxiFrame};
+use crate::train::snapshot::{CartPoleFrame, Cell, DiceFrame, Frame as EnvFrame, GridFrame, TaxiFrame};
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
@@ -44,8 +44,8 @@ fn cell_glyph(cell: Cell, th: &Theme) -> (String, Style) {
         Cell::Hole => ("O".into(), th.hole()),
         Cell::Goal => ("G".into(), th.good()),
         Cell::Wall => ("#".into(), th.plain()),
-        Cell::Terminal(r) if r > 0.0 => (format!("+{}", crate::app::params::format_number(r)), th.good()),
-        Cell::Terminal(r) => (crate::app::params::format_number(r), th.bad()),
+        Cell::Terminal(r) if r > 0.0 => (format!("+{}", crate::app::format_number(r)), th.good()),
+        Cell::Terminal(r) => (crate::app::format_number(r), th.bad()),
     }
 }
 

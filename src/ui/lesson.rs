@@ -4,7 +4,7 @@
 use super::{Theme, agent_view, block, charts, env_view, keys_line};
 use crate::app::params::PanelRow;
 use crate::app::{App, Focus, LessonState};
-use crate::train::worker::{Speed, Status};
+use crate::train::snapshot::{Speed, Status};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
@@ -104,7 +104,7 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
         .map_or(20, |f| env_view::preferred_size(f).0)
         .clamp(16, area.width / 2);
     // CartPole's drawing gains from width; its agent view (two bars) needs little.
-    let env_w = if matches!(snap.frame, Some(crate::rl::env::Frame::CartPole(_))) {
+    let env_w = if matches!(snap.frame, Some(crate::train::snapshot::Frame::CartPole(_))) {
         (area.width * 3 / 5).max(env_w)
     } else {
         env_w
@@ -248,7 +248,7 @@ fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
     let mut parts = if let Some(p) = &snap.planner {
         vec![
             format!("sweep {}", p.sweeps),
-            format!("γ {}", crate::app::params::format_number(p.gamma)),
+            format!("γ {}", crate::app::format_number(p.gamma)),
         ]
     } else {
         let mut v = vec![
@@ -256,10 +256,10 @@ fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
             format!("step {} · {} steps", snap.episode_step, compact(snap.total_steps)),
         ];
         if let Some(eps) = snap.epsilon {
-            v.push(format!("ε {}", crate::app::params::format_number(eps)));
+            v.push(format!("ε {}", crate::app::format_number(eps)));
         }
         if let Some(r) = snap.last_reward {
-            v.push(format!("r {}", crate::app::params::format_number(r)));
+            v.push(format!("r {}", crate::app::format_number(r)));
         }
         v
     };

@@ -2,7 +2,7 @@
 
 use super::{Theme, block, keys_line, paragraphs};
 use crate::app::App;
-use crate::lesson::Goal;
+use crate::app::Goal;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};

@@ -211,7 +211,7 @@ fn paragraphs(text: &str, th: &Theme) -> Vec<Line<'static>> {
 
 /// A number in a fixed width, right-aligned, with no float noise.
 fn num(x: f64, width: usize) -> String {
-    let s = crate::app::params::format_number(x);
+    let s = crate::app::format_number(x);
     let s = if s.len() > width { format!("{x:.1e}") } else { s };
     format!("{s:>width$}")
 }

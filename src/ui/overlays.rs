@@ -2,11 +2,10 @@
 
 use super::{Theme, block, centered, num, paragraphs, popup};
 use crate::app::App;
+use crate::app::Goal;
+use crate::app::format_number;
 use crate::app::keymap::HELP;
-use crate::app::params::format_number;
-use crate::lesson::Goal;
-use crate::rl::agents::Explanation;
-use crate::rl::planning::BackupExplanation;
+use crate::train::snapshot::{BackupExplanation, Explanation};
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};

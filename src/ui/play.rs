@@ -3,7 +3,7 @@
 
 use super::{Theme, block, env_view, keys_line};
 use crate::app::App;
-use crate::app::params::format_number;
+use crate::app::format_number;
 use crate::app::play::{EpisodeSummary, play_keys};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
@@ -155,10 +155,10 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     );
 }
 
-fn obs_text(obs: &crate::rl::env::Obs) -> String {
+fn obs_text(obs: &crate::train::snapshot::Obs) -> String {
     match obs {
-        crate::rl::env::Obs::Discrete(s) => s.to_string(),
-        crate::rl::env::Obs::Vector(v) => v
+        crate::train::snapshot::Obs::Discrete(s) => s.to_string(),
+        crate::train::snapshot::Obs::Vector(v) => v
             .as_slice()
             .iter()
             .map(|x| format!("{x:+.3}"))
