@@ -1055,7 +1055,10 @@ pub fn update(app: &mut App, action: Action) {
         Action::Hint => app.hint(),
         Action::MoveCursor(dx, dy) => app.move_cursor(dx, dy),
         Action::HelpScroll(by) => {
-            let lines: usize = keymap::HELP.iter().map(|(_, keys)| keys.len() + 2).sum();
+            let lines: usize = keymap::help_sections()
+                .iter()
+                .map(|(_, keys)| keys.len() + 2)
+                .sum();
             app.help_scroll = (i32::from(app.help_scroll) + by).clamp(0, lines as i32) as u16;
         }
     }

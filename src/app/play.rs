@@ -1,9 +1,11 @@
 //! Play mode: the student is the agent. Each key is an action; the reward and the state
 //! are shown; "compare" runs a random agent on the same episode start for a side-by-side.
 
+use super::{Key, keymap};
 use crate::rl::agents::{self, EnvInfo};
 use crate::rl::env::{Env, Frame, Obs};
 use crate::rl::envs;
+use crate::rl::envs::taxi::IN_TAXI;
 use crate::rl::seeding;
 
 /// A reward at or below this counts as a penalty (Taxi's illegal pick-up or drop-off).
@@ -92,6 +94,60 @@ impl PlayState {
         self.env.n_actions()
     }
 
+    /// The action a key takes in this environment, from its action names (see
+    /// [`keymap::play_keys`]), or Taxi's Enter.
+    pub fn action_for(&self, key: Key) -> Option<usize> {
+        if key == Key::Enter {
+            return self.enter_action();
+        }
+        keymap::play_keys(self.action_names())
+            .into_iter()
+            .find(|k| k.keys.contains(&key))
+            .map(|k| k.action)
+    }
+
+    /// The keys of each action as the play screen lists them: (keys, action).
+    pub fn keys(&self) -> Vec<(String, usize)> {
+        let enter = self.enter_choices();
+        keymap::play_keys(self.action_names())
+            .into_iter()
+            .map(|k| {
+                let label = k.label();
+                if enter.contains(&k.action) {
+                    (format!("{label}/Enter"), k.action)
+                } else {
+                    (label, k.action)
+                }
+            })
+            .collect()
+    }
+
+    /// A smart key beside the table's: in Taxi, Enter picks up while the passenger waits
+    /// and drops off once aboard.
+    fn enter_action(&self) -> Option<usize> {
+        let Frame::Taxi(taxi) = self.frame() else {
+            return None;
+        };
+        let wanted = if taxi.passenger == IN_TAXI {
+            DROPOFF
+        } else {
+            PICKUP
+        };
+        self.action_names().iter().position(|name| *name == wanted)
+    }
+
+    /// The actions Enter can take here.
+    fn enter_choices(&self) -> Vec<usize> {
+        if !matches!(self.frame(), Frame::Taxi(_)) {
+            return Vec::new();
+        }
+        let names = self.action_names();
+        [PICKUP, DROPOFF]
+            .iter()
+            .filter_map(|wanted| names.iter().position(|name| name == wanted))
+            .collect()
+    }
+
     /// Takes an action as the student.
     pub fn act(&mut self, action: usize) {
         if self.done.is_some() {
@@ -168,30 +224,6 @@ pub fn run_random_episode(
     }
 }
 
-/// The keys of play mode for an environment: (key label, action) pairs shown on screen.
-pub fn play_keys(env_id: &str, action_names: &[&str]) -> Vec<(String, usize)> {
-    let id = env_id.to_ascii_lowercase();
-    if id.starts_with("taxi") {
-        vec![
-            ("↓/j".into(), 0),
-            ("↑/k".into(), 1),
-            ("→/l".into(), 2),
-            ("←/h".into(), 3),
-            ("p/Enter".into(), 4),
-            ("d/Enter".into(), 5),
-        ]
-    } else if id.starts_with("cartpole") {
-        vec![("←/h".into(), 0), ("→/l".into(), 1)]
-    } else if id.starts_with("dice") {
-        vec![("s".into(), 0), ("x".into(), 1)]
-    } else if action_names.len() == 4 {
-        vec![
-            ("←/h".into(), 0),
-            ("↓/j".into(), 1),
-            ("→/l".into(), 2),
-            ("↑/k".into(), 3),
-        ]
-    } else {
-        (0..action_names.len()).map(|a| (a.to_string(), a)).collect()
-    }
-}
+/// The names of the actions Taxi's Enter chooses between.
+const PICKUP: &str = "Pickup";
+const DROPOFF: &str = "Dropoff";

@@ -2,6 +2,7 @@
 //! agent's view, the charts, the hyperparameter panel and a status line.
 
 use super::{Theme, agent_view, block, charts, env_view, keys_line};
+use crate::app::keymap::{self, KeyBar};
 use crate::app::params::PanelRow;
 use crate::app::{App, Focus, LessonState};
 use crate::train::snapshot::{Speed, Status};
@@ -295,29 +296,12 @@ fn render_status(frame: &mut Frame, area: Rect, message_area: Rect, lesson: &Les
 }
 
 fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) {
-    let pairs: Vec<(&str, &str)> = match lesson.focus {
-        Focus::Params if lesson.editing.is_some() => vec![("Enter", "apply"), ("Esc", "cancel")],
-        Focus::Params => vec![
-            ("↑ ↓", "choose"),
-            ("← →", "nudge"),
-            ("Enter", "type"),
-            ("Tab", "back"),
-            ("Space", "run/pause"),
-            ("?", "help"),
-        ],
-        Focus::Text => vec![
-            ("Space", "run/pause"),
-            ("n", "step"),
-            ("+/-", "speed"),
-            ("Tab", "params"),
-            ("← →", "page"),
-            ("p", "play"),
-            ("g", "eval"),
-            ("c", "challenge"),
-            ("?", "help"),
-            ("q", "back"),
-        ],
+    let bar = match lesson.focus {
+        Focus::Params if lesson.editing.is_some() => KeyBar::Editing,
+        Focus::Params => KeyBar::Panel,
+        Focus::Text => KeyBar::Text,
     };
+    let pairs = keymap::key_bar(bar, th.ascii);
     let pairs: Vec<(String, &str)> = pairs.into_iter().map(|(k, w)| (th.text(k), w)).collect();
     let refs: Vec<(&str, &str)> = pairs.iter().map(|(k, w)| (k.as_str(), *w)).collect();
     frame.render_widget(Paragraph::new(keys_line(&refs, th, area.width)), area);

@@ -3,6 +3,7 @@
 use super::{Theme, block, keys_line, paragraphs};
 use crate::app::App;
 use crate::app::Goal;
+use crate::app::keymap::{self, KeyBar};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
@@ -39,12 +40,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     render_description(frame, desc, app, th);
     frame.render_widget(
         Paragraph::new(keys_line(
-            &[
-                (if th.ascii { "up/down" } else { "↑↓" }, "choose"),
-                ("Enter", "open"),
-                ("?", "help"),
-                ("q", "quit"),
-            ],
+            &keymap::key_bar(KeyBar::Menu, th.ascii),
             th,
             keys.width,
         )),

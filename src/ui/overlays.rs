@@ -4,7 +4,7 @@ use super::{Theme, block, centered, num, paragraphs, popup};
 use crate::app::App;
 use crate::app::Goal;
 use crate::app::format_number;
-use crate::app::keymap::HELP;
+use crate::app::keymap;
 use crate::train::snapshot::{BackupExplanation, Explanation};
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -15,7 +15,7 @@ pub(super) fn render_help(frame: &mut Frame, area: Rect, scroll: u16, th: &Theme
     let two_columns = area.width >= 120;
     let mut columns: Vec<Vec<Line>> = vec![Vec::new(), Vec::new()];
     let key_w = 14;
-    for (i, (title, keys)) in HELP.iter().enumerate() {
+    for (i, (title, keys)) in keymap::help_sections().iter().enumerate() {
         let col = if two_columns && i >= 2 { 1 } else { 0 };
         let lines = &mut columns[col];
         if !lines.is_empty() {

@@ -4,7 +4,8 @@
 use super::{Theme, block, env_view, keys_line};
 use crate::app::App;
 use crate::app::format_number;
-use crate::app::play::{EpisodeSummary, play_keys};
+use crate::app::keymap::{self, KeyBar};
+use crate::app::play::EpisodeSummary;
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
@@ -36,7 +37,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
 
     let names = play.action_names();
     let mut lines = vec![Line::styled("Your keys", th.title())];
-    for (key, action) in play_keys(&play.env_id, names) {
+    for (key, action) in play.keys() {
         lines.push(Line::from(vec![
             Span::styled(format!("  {:<9}", th.text(&key)), th.key()),
             Span::raw(names.get(action).copied().unwrap_or("?").to_string()),
@@ -142,12 +143,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     );
     frame.render_widget(
         Paragraph::new(keys_line(
-            &[
-                ("c", "compare with random"),
-                ("r", "new episode"),
-                ("?", "help"),
-                ("Esc", "stop playing"),
-            ],
+            &keymap::key_bar(KeyBar::Play, th.ascii),
             th,
             keys.width,
         )),
