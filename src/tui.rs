@@ -108,10 +108,12 @@ pub fn build_app(lessons: Vec<crate::lesson::Lesson>, ascii: bool, start: &Start
         Start::Menu => {}
         Start::Lesson(id) => {
             if let Err(why) = app.open_lesson_id(id) {
-                return Err(Failure::bad(why));
+                return Err(Failure::bad(why.to_string()));
             }
         }
-        Start::Play { env, env_args } => app.open_play(env, env_args).map_err(Failure::bad)?,
+        Start::Play { env, env_args } => app
+            .open_play(env, env_args)
+            .map_err(|e| Failure::bad(e.to_string()))?,
     }
     Ok(app)
 }

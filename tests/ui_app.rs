@@ -125,7 +125,7 @@ fn a_policy_goal_passes_once_the_planner_converges_to_it() {
 #[test]
 fn an_unknown_lesson_lists_the_lessons() {
     let mut app = app();
-    let err = app.open_lesson_id("taxi-driver").unwrap_err();
+    let err = app.open_lesson_id("taxi-driver").unwrap_err().to_string();
     assert!(
         err.contains("taxi-driver") && err.contains("frozen-lake") && err.contains("taxi"),
         "{err}"

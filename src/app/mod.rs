@@ -2,18 +2,26 @@
 //! [`update`] applies them; the UI (`crate::ui`) only reads the [`App`]. Nothing here
 //! knows the terminal, so the tests and the script mode drive exactly what a student sees.
 
+mod challenge;
+mod editor;
 pub mod fmt;
 pub mod key;
 pub mod keymap;
 pub mod params;
 pub mod play;
+mod progress_link;
+mod update;
 
 pub use crate::lesson::Goal;
+pub use challenge::ChallengeState;
 pub use fmt::format_number;
 pub use key::Key;
+pub use progress_link::ProgressLink;
+pub use update::update;
 
-use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
 use crate::lesson::{Lesson, Setup};
+use crate::rl::agents::MakeAgentError;
+use crate::rl::env::EnvError;
 use crate::train::SessionConfig;
 use crate::train::drivers::{InlineTrainer, ThreadTrainer, Trainer};
 use crate::train::planner_run::PlannerConfig;
@@ -21,6 +29,29 @@ use crate::train::runner::{Command, RunSpec};
 use crate::train::snapshot::{Snapshot, Speed, Status};
 use params::PanelRow;
 use play::PlayState;
+
+/// Why the app refused a request from its caller (the command line, a script).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AppError {
+    #[error("unknown lesson `{id}`; lessons are: {known}")]
+    UnknownLesson { id: String, known: String },
+    #[error("no lesson is open")]
+    NoLesson,
+    #[error("`{name}` cannot be edited here{suggestion}; editable: {editable}")]
+    NotEditable {
+        name: String,
+        /// Empty, or ` (did you mean `X`?)`.
+        suggestion: String,
+        editable: String,
+    },
+    /// The panel refused the value; its reason.
+    #[error("{0}")]
+    Refused(String),
+    #[error(transparent)]
+    Env(#[from] EnvError),
+    #[error(transparent)]
+    Agent(#[from] MakeAgentError),
+}
 
 /// Which driver runs training.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -109,20 +140,6 @@ pub enum Action {
     HelpScroll(i32),
 }
 
-/// The challenge's state on the lesson screen.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct ChallengeState {
-    pub hints_shown: usize,
-    pub answer: String,
-    pub typing: bool,
-    /// The evaluation number whose result grades the challenge.
-    pub pending: Option<u64>,
-    pub passed: bool,
-    pub message: Option<String>,
-    /// For policy goals: which parts have held at some point.
-    pub parts_held: Vec<bool>,
-}
-
 pub struct LessonState {
     pub lesson: Lesson,
     pub page: usize,
@@ -147,75 +164,6 @@ pub struct LessonState {
     /// The state the microscope explains in planner pages.
     pub cursor: usize,
     pub message: Option<String>,
-}
-
-/// Saved progress as the app uses it: read for the menu's marks, written (atomically, by
-/// the store) after every change. Without a store (tests, scripts) it lives in memory.
-pub struct ProgressLink {
-    progress: Progress,
-    store: Option<ProgressStore>,
-    /// The last save's failure, shown to the student.
-    pub save_error: Option<String>,
-}
-
-impl ProgressLink {
-    pub fn in_memory() -> Self {
-        Self {
-            progress: Progress::default(),
-            store: None,
-            save_error: None,
-        }
-    }
-
-    pub fn with_store(store: ProgressStore, progress: Progress) -> Self {
-        Self {
-            progress,
-            store: Some(store),
-            save_error: None,
-        }
-    }
-
-    pub fn get(&self, lesson: &str) -> LessonProgress {
-        self.progress.get(lesson)
-    }
-
-    pub fn progress(&self) -> &Progress {
-        &self.progress
-    }
-
-    fn change(&mut self, f: impl FnOnce(&mut Progress)) {
-        let before = self.progress.clone();
-        f(&mut self.progress);
-        if self.progress == before {
-            return;
-        }
-        if let Some(store) = &self.store {
-            self.save_error = store
-                .save(&self.progress)
-                .err()
-                .map(|e| format!("could not save your progress to {}: {e}", store.path().display()));
-        }
-    }
-
-    pub fn page_seen(&mut self, lesson: &str, page: usize) {
-        self.change(|p| p.mark_page_seen(lesson, page));
-    }
-
-    pub fn lesson_done(&mut self, lesson: &str) {
-        self.change(|p| p.mark_done(lesson));
-    }
-
-    pub fn challenge_passed(&mut self, lesson: &str, score: f64) {
-        self.change(|p| p.mark_challenge_passed(lesson, score));
-    }
-
-    pub fn score(&mut self, lesson: &str, score: f64) {
-        self.change(|p| p.record_score(lesson, score));
-    }
-
-    pub fn hints_revealed(&mut self, lesson: &str, count: usize) {
-        self.change(|p| p.reveal_hints(lesson, count));
-    }
 }
 
 pub struct App {
@@ -311,21 +259,22 @@ impl App {
     }
 
     /// Opens a lesson by id; an unknown id is refused with the ids that exist.
-    pub fn open_lesson_id(&mut self, id: &str) -> Result<(), String> {
+    pub fn open_lesson_id(&mut self, id: &str) -> Result<(), AppError> {
         match self.lessons.iter().position(|l| l.id == id) {
             Some(i) => {
                 self.menu_selected = i;
                 self.open_lesson(i);
                 Ok(())
             }
-            None => Err(format!(
-                "unknown lesson `{id}`; lessons are: {}",
-                self.lessons
+            None => Err(AppError::UnknownLesson {
+                id: id.to_string(),
+                known: self
+                    .lessons
                     .iter()
                     .map(|l| l.id.as_str())
                     .collect::<Vec<_>>()
-                    .join(", ")
-            )),
+                    .join(", "),
+            }),
         }
     }
 
@@ -373,7 +322,7 @@ impl App {
     }
 
     /// `rltutor play ENV`: play mode on its own.
-    pub fn open_play(&mut self, env_id: &str, env_args: &[(String, String)]) -> Result<(), String> {
+    pub fn open_play(&mut self, env_id: &str, env_args: &[(String, String)]) -> Result<(), AppError> {
         self.play = Some(PlayState::new(env_id, env_args, 0)?);
         self.screen = Screen::Play;
         Ok(())
@@ -442,79 +391,7 @@ impl App {
             ));
             lesson.pending_eval = None;
         }
-        let Some(challenge) = lesson.lesson.challenge.clone() else {
-            return;
-        };
-        match &challenge.goal {
-            Goal::Evaluate {
-                metric,
-                threshold,
-                max_train_episodes,
-                ..
-            } => {
-                if let (Some(wanted), Some(report)) =
-                    (lesson.challenge.pending, lesson.snapshot.eval.as_ref())
-                    && report.number == wanted
-                {
-                    lesson.challenge.pending = None;
-                    let r = &report.result;
-                    let score = match metric.as_str() {
-                        "success_rate" => r.success_rate,
-                        "mean_minus_std" => r.mean_return - r.std_return,
-                        _ => r.mean_return,
-                    };
-                    let over_budget = max_train_episodes.is_some_and(|max| report.trained_episodes > max);
-                    let shown = format_number(score);
-                    self.progress.score(&lesson.lesson.id, score);
-                    if over_budget {
-                        lesson.challenge.message = Some(format!(
-                            "{metric} = {shown}, but the agent trained {} episodes, more than the budget of {}: press r and train again",
-                            report.trained_episodes,
-                            max_train_episodes.unwrap_or(0)
-                        ));
-                    } else if score >= *threshold {
-                        lesson.challenge.message = Some(format!(
-                            "passed! {metric} = {shown} ≥ {threshold}. {}",
-                            challenge.solution
-                        ));
-                        lesson.message = Some(format!(
-                            "challenge passed! {metric} = {shown} ≥ {threshold} (c shows the solution)"
-                        ));
-                        if !lesson.challenge.passed {
-                            lesson.challenge.passed = true;
-                            self.progress.challenge_passed(&lesson.lesson.id, score);
-                        }
-                    } else {
-                        lesson.challenge.message = Some(format!(
-                            "not yet: {metric} = {shown}, the goal is ≥ {threshold}. Train more or change a setting."
-                        ));
-                        lesson.message = lesson.challenge.message.clone();
-                    }
-                }
-            }
-            Goal::Policy { parts } => {
-                if let Some(planner) = lesson.snapshot.planner.as_ref()
-                    && planner.done
-                {
-                    for (i, part) in parts.iter().enumerate() {
-                        if planner.greedy.get(part.state) == Some(&part.action)
-                            && let Some(held) = lesson.challenge.parts_held.get_mut(i)
-                        {
-                            *held = true;
-                        }
-                    }
-                    if !lesson.challenge.passed
-                        && !lesson.challenge.parts_held.is_empty()
-                        && lesson.challenge.parts_held.iter().all(|h| *h)
-                    {
-                        lesson.challenge.passed = true;
-                        lesson.challenge.message = Some(format!("passed! {}", challenge.solution));
-                        self.progress.challenge_passed(&lesson.lesson.id, 1.0);
-                    }
-                }
-            }
-            Goal::Answer { .. } => {}
-        }
+        self.grade_from_snapshot();
     }
 
     // ---- the actions' logic -------------------------------------------------------
@@ -601,234 +478,6 @@ impl App {
         }
     }
 
-    fn select_param(&mut self, delta: i32) {
-        if let Some(lesson) = self.lesson.as_mut() {
-            let n = lesson.panel_rows().len();
-            if n > 0 {
-                lesson.selected_param = (lesson.selected_param as i32 + delta).rem_euclid(n as i32) as usize;
-            }
-            lesson.param_error = None;
-            lesson.param_note = None;
-            lesson.editing = None;
-        }
-    }
-
-    fn nudge_param(&mut self, direction: i32) {
-        let Some(lesson) = self.lesson.as_ref() else {
-            return;
-        };
-        let rows = lesson.panel_rows();
-        let Some(row) = rows.get(lesson.selected_param) else {
-            return;
-        };
-        match row.nudged(direction) {
-            Some(value) if value != row.value => self.apply_param(row, &value),
-            Some(_) => {}
-            None => {
-                if let Some(lesson) = self.lesson.as_mut() {
-                    lesson.param_error = Some(format!("{}: press Enter and type a value", row.name));
-                }
-            }
-        }
-    }
-
-    /// Validates and applies a value to a panel row.
-    fn apply_param(&mut self, row: &PanelRow, text: &str) {
-        let Some(lesson) = self.lesson.as_mut() else {
-            return;
-        };
-        let value = match row.validate(text) {
-            Ok(v) => v,
-            Err(why) => {
-                lesson.param_error = Some(why);
-                return;
-            }
-        };
-        lesson.param_error = None;
-        if let Some(arg) = row.name.strip_prefix("env.") {
-            // An environment argument: check it by making the environment, then rebuild.
-            let mut args: Vec<(String, String)> = lesson.spec.env_args().to_vec();
-            args.retain(|(k, _)| k != arg);
-            args.push((arg.to_string(), value.clone()));
-            if let Err(e) = crate::rl::envs::make(lesson.spec.env_id(), &args) {
-                lesson.param_error = Some(e.to_string());
-                return;
-            }
-            match &mut lesson.spec {
-                RunSpec::Agent(c) => c.env_args = args,
-                RunSpec::Planner(p) => p.env_args = args,
-            }
-            let spec = lesson.spec.clone();
-            lesson.send(Command::Rebuild(spec));
-            lesson.send(Command::SetSpeed(lesson.speed));
-            lesson.message = Some(format!("{} = {value}: the environment was rebuilt", row.name));
-        } else {
-            // Keep the spec in step, so a reset or a page change keeps the edit.
-            match &mut lesson.spec {
-                RunSpec::Agent(c) => {
-                    c.settings.retain(|(k, _)| *k != row.name);
-                    c.settings.push((row.name.clone(), value.clone()));
-                }
-                RunSpec::Planner(p) => {
-                    let x: f64 = value.parse().unwrap_or(p.gamma);
-                    if row.name == "gamma" {
-                        p.gamma = x;
-                    } else if row.name == "theta" {
-                        p.theta = x;
-                    }
-                }
-            }
-            lesson.send(Command::SetParam {
-                name: row.name.clone(),
-                value,
-            });
-        }
-        self.after_snapshot();
-    }
-
-    fn start_edit(&mut self) {
-        if let Some(lesson) = self.lesson.as_mut() {
-            let rows = lesson.panel_rows();
-            if let Some(row) = rows.get(lesson.selected_param) {
-                lesson.editing = Some(row.value.clone());
-                lesson.param_error = None;
-            }
-        }
-    }
-
-    fn submit(&mut self) {
-        if self.overlay == Some(Overlay::Challenge) {
-            self.submit_answer();
-            return;
-        }
-        let Some(lesson) = self.lesson.as_mut() else {
-            return;
-        };
-        let Some(text) = lesson.editing.take() else {
-            return;
-        };
-        let rows = lesson.panel_rows();
-        if let Some(row) = rows.get(lesson.selected_param) {
-            let row = row.clone();
-            self.apply_param(&row, &text);
-            // A refused value stays in the box to be corrected.
-            if let Some(lesson) = self.lesson.as_mut()
-                && lesson.param_error.is_some()
-            {
-                lesson.editing = Some(text);
-            }
-        }
-    }
-
-    fn input(&mut self, c: char) {
-        let Some(lesson) = self.lesson.as_mut() else {
-            return;
-        };
-        if self.overlay == Some(Overlay::Challenge) {
-            if lesson.challenge.answer.len() < 24 {
-                lesson.challenge.answer.push(c);
-            }
-        } else if let Some(text) = lesson.editing.as_mut()
-            && text.len() < 40
-        {
-            text.push(c);
-        }
-    }
-
-    fn backspace(&mut self) {
-        let Some(lesson) = self.lesson.as_mut() else {
-            return;
-        };
-        if self.overlay == Some(Overlay::Challenge) {
-            lesson.challenge.answer.pop();
-        } else if let Some(text) = lesson.editing.as_mut() {
-            text.pop();
-        }
-    }
-
-    fn submit_answer(&mut self) {
-        let Some(lesson) = self.lesson.as_mut() else {
-            return;
-        };
-        let Some(challenge) = lesson.lesson.challenge.clone() else {
-            return;
-        };
-        match challenge.goal {
-            Goal::Answer { answer, tolerance } => {
-                let typed = lesson.challenge.answer.trim().to_string();
-                match typed.parse::<f64>() {
-                    Ok(x) if (x - answer).abs() <= tolerance => {
-                        lesson.challenge.message = Some(format!("passed! {}", challenge.solution));
-                        if !lesson.challenge.passed {
-                            lesson.challenge.passed = true;
-                            self.progress.challenge_passed(&lesson.lesson.id, x);
-                        }
-                    }
-                    Ok(x) => {
-                        lesson.challenge.message =
-                            Some(format!("{} is not it yet. Press H for a hint.", format_number(x)))
-                    }
-                    Err(_) => {
-                        lesson.challenge.message =
-                            Some(format!("`{typed}` is not a number: type one, e.g. 0.5"));
-                    }
-                }
-            }
-            Goal::Evaluate { .. } => self.grade(),
-            Goal::Policy { .. } => {}
-        }
-    }
-
-    fn grade(&mut self) {
-        let Some(lesson) = self.lesson.as_mut() else {
-            return;
-        };
-        if let Some(Goal::Evaluate { eval_episodes, .. }) = lesson.lesson.challenge.as_ref().map(|c| &c.goal)
-        {
-            let episodes = eval_episodes.unwrap_or(100);
-            lesson.challenge.pending = Some(lesson.snapshot.evaluations + 1);
-            lesson.challenge.message = Some(format!("grading: {episodes} greedy episodes on fixed seeds…"));
-            lesson.send(Command::Evaluate { episodes });
-            self.after_snapshot();
-        }
-    }
-
-    fn evaluate(&mut self) {
-        // On the last page (the challenge's setup) with an evaluation goal, `g` grades it.
-        let grades = self.lesson.as_ref().is_some_and(|l| {
-            matches!(
-                l.lesson.challenge.as_ref().map(|c| &c.goal),
-                Some(Goal::Evaluate { .. })
-            ) && l.page + 1 == l.lesson.pages.len()
-        });
-        if grades {
-            self.grade();
-            return;
-        }
-        if let Some(lesson) = self.lesson.as_mut() {
-            if lesson.is_planner() {
-                lesson.message = Some("a planner has no agent to evaluate: press n to sweep".to_string());
-                return;
-            }
-            lesson.pending_eval = Some(lesson.snapshot.evaluations + 1);
-            lesson.message = Some("evaluating greedily…".to_string());
-            lesson.send(Command::Evaluate { episodes: 100 });
-            self.after_snapshot();
-        }
-    }
-
-    fn hint(&mut self) {
-        if let Some(lesson) = self.lesson.as_mut() {
-            let n = lesson.lesson.challenge.as_ref().map_or(0, |c| c.hints.len());
-            if self.overlay == Some(Overlay::Hints) || lesson.challenge.hints_shown == 0 {
-                lesson.challenge.hints_shown = (lesson.challenge.hints_shown + 1).min(n);
-                let (id, shown) = (lesson.lesson.id.clone(), lesson.challenge.hints_shown);
-                self.progress.hints_revealed(&id, shown);
-            }
-            self.overlay = Some(Overlay::Hints);
-        }
-    }
-
     fn enter_play(&mut self) {
         if let Some(lesson) = self.lesson.as_mut() {
             let seed = lesson.spec.seed();
@@ -838,7 +487,7 @@ impl App {
                     self.play = Some(play);
                     self.overlay = None;
                 }
-                Err(e) => lesson.message = Some(e),
+                Err(e) => lesson.message = Some(e.to_string()),
             }
         }
     }
@@ -877,32 +526,6 @@ impl App {
         self.after_snapshot();
     }
 
-    /// Sets a hyperparameter by name through the panel's validation (scripts' `set`);
-    /// refuses a name the lesson does not let the student edit, or a bad value.
-    pub fn set_param_by_name(&mut self, name: &str, value: &str) -> Result<(), String> {
-        let Some(lesson) = self.lesson.as_ref() else {
-            return Err("no lesson is open".to_string());
-        };
-        let rows = lesson.panel_rows();
-        let Some(row) = rows.iter().find(|r| r.name == name).cloned() else {
-            let names: Vec<&str> = rows.iter().map(|r| r.name.as_str()).collect();
-            return Err(format!(
-                "`{name}` cannot be edited here{}; editable: {}",
-                crate::rl::params::did_you_mean(name, &names),
-                if names.is_empty() {
-                    "nothing".to_string()
-                } else {
-                    names.join(", ")
-                }
-            ));
-        };
-        self.apply_param(&row, value);
-        match self.lesson.as_mut().and_then(|l| l.param_error.take()) {
-            Some(why) => Err(why),
-            None => Ok(()),
-        }
-    }
-
     /// A greedy evaluation of `episodes` episodes, reported in the status line.
     pub fn evaluate_episodes(&mut self, episodes: usize) {
         if let Some(lesson) = self.lesson.as_mut() {
@@ -938,128 +561,4 @@ pub fn fill_placeholders(text: &str, snapshot: &Snapshot, env_args: &[(String, S
             .map(format_number)
             .or_else(|| snapshot.param(name).map(|v| v.to_string()))
     })
-}
-
-/// Applies an action to the app: the one place state changes.
-pub fn update(app: &mut App, action: Action) {
-    match action {
-        Action::Quit => app.quit = true,
-        Action::Back => app.back(),
-        Action::ToggleHelp => {
-            app.help_scroll = 0;
-            app.overlay = if app.overlay == Some(Overlay::Help) {
-                None
-            } else {
-                Some(Overlay::Help)
-            }
-        }
-        Action::CloseOverlay => app.overlay = None,
-        Action::MenuUp => app.menu_selected = app.menu_selected.saturating_sub(1),
-        Action::MenuDown => {
-            app.menu_selected = (app.menu_selected + 1).min(app.lessons.len().saturating_sub(1));
-        }
-        Action::OpenSelected => app.open_lesson(app.menu_selected),
-        Action::NextPage => {
-            if let Some(page) = app.lesson.as_ref().map(|l| l.page + 1) {
-                app.go_to_page(page);
-            }
-        }
-        Action::PrevPage => {
-            if let Some(page) = app.lesson.as_ref().map(|l| l.page.saturating_sub(1)) {
-                app.go_to_page(page);
-            }
-        }
-        Action::ScrollUp => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.scroll = l.scroll.saturating_sub(1);
-            }
-        }
-        Action::ScrollDown => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.scroll = (l.scroll + 1).min(200);
-            }
-        }
-        Action::ToggleRun => app.toggle_run(),
-        Action::StepOnce => app.step_once(),
-        Action::Faster => app.set_speed(Speed::faster),
-        Action::Slower => app.set_speed(Speed::slower),
-        Action::FullSpeed => app.set_speed(|s| {
-            if s == Speed::Full {
-                Speed::PerSecond(30)
-            } else {
-                Speed::Full
-            }
-        }),
-        Action::ToggleFocus => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.focus = match l.focus {
-                    Focus::Text => Focus::Params,
-                    Focus::Params => Focus::Text,
-                };
-                l.editing = None;
-                l.param_error = None;
-            }
-        }
-        Action::ParamUp => app.select_param(-1),
-        Action::ParamDown => app.select_param(1),
-        Action::Nudge(direction) => app.nudge_param(direction),
-        Action::StartEdit => app.start_edit(),
-        Action::Input(c) => app.input(c),
-        Action::InputBackspace => app.backspace(),
-        Action::Submit => app.submit(),
-        Action::Cancel => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.editing = None;
-                l.param_error = None;
-                l.challenge.typing = false;
-            }
-        }
-        Action::ResetAgent => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.send(Command::Reset);
-            }
-            app.after_snapshot();
-        }
-        Action::EnterPlay => app.enter_play(),
-        Action::PlayAction(a) => {
-            if let Some(p) = app.play.as_mut() {
-                p.act(a);
-            }
-        }
-        Action::PlayRestart => {
-            if let Some(p) = app.play.as_mut() {
-                p.restart();
-            }
-        }
-        Action::PlayCompare => {
-            if let Some(p) = app.play.as_mut() {
-                p.compare_with_random();
-                // The trained agent drives the same start, greedily.
-                let reset_seed = p.episode_seed;
-                if let Some(lesson) = app.lesson.as_mut()
-                    && !lesson.is_planner()
-                {
-                    lesson.send(Command::Demo { reset_seed });
-                }
-            }
-        }
-        Action::Evaluate => app.evaluate(),
-        Action::OpenChallenge => {
-            if app.lesson.as_ref().is_some_and(|l| l.lesson.challenge.is_some()) {
-                app.overlay = Some(Overlay::Challenge);
-            } else if let Some(l) = app.lesson.as_mut() {
-                l.message = Some("this lesson has no challenge".to_string());
-            }
-        }
-        Action::Grade => app.grade(),
-        Action::Hint => app.hint(),
-        Action::MoveCursor(dx, dy) => app.move_cursor(dx, dy),
-        Action::HelpScroll(by) => {
-            let lines: usize = keymap::help_sections()
-                .iter()
-                .map(|(_, keys)| keys.len() + 2)
-                .sum();
-            app.help_scroll = (i32::from(app.help_scroll) + by).clamp(0, lines as i32) as u16;
-        }
-    }
 }

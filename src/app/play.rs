@@ -1,7 +1,7 @@
 //! Play mode: the student is the agent. Each key is an action; the reward and the state
 //! are shown; "compare" runs a random agent on the same episode start for a side-by-side.
 
-use super::{Key, keymap};
+use super::{AppError, Key, keymap};
 use crate::rl::agents::{self, EnvInfo};
 use crate::rl::env::{Env, Frame, Obs};
 use crate::rl::envs;
@@ -43,8 +43,8 @@ pub struct PlayState {
 }
 
 impl PlayState {
-    pub fn new(env_id: &str, env_args: &[(String, String)], seed: u64) -> Result<Self, String> {
-        let env = envs::make(env_id, env_args).map_err(|e| e.to_string())?;
+    pub fn new(env_id: &str, env_args: &[(String, String)], seed: u64) -> Result<Self, AppError> {
+        let env = envs::make(env_id, env_args)?;
         let obs = env.state();
         let mut play = Self {
             env_id: env.id().to_string(),
@@ -181,7 +181,7 @@ impl PlayState {
     pub fn compare_with_random(&mut self) {
         match run_random_episode(&self.env_id, &self.env_args, self.episode_seed) {
             Ok(summary) => self.random = Some(summary),
-            Err(e) => self.message = Some(e),
+            Err(e) => self.message = Some(e.to_string()),
         }
     }
 }
@@ -191,10 +191,9 @@ pub fn run_random_episode(
     env_id: &str,
     env_args: &[(String, String)],
     reset_seed: u64,
-) -> Result<EpisodeSummary, String> {
-    let mut env = envs::make(env_id, env_args).map_err(|e| e.to_string())?;
-    let mut agent =
-        agents::make("random", &EnvInfo::of(env.as_ref()), &[], reset_seed).map_err(|e| e.to_string())?;
+) -> Result<EpisodeSummary, AppError> {
+    let mut env = envs::make(env_id, env_args)?;
+    let mut agent = agents::make("random", &EnvInfo::of(env.as_ref()), &[], reset_seed)?;
     let mut obs = env.reset(Some(reset_seed));
     let mut summary = EpisodeSummary {
         steps: 0,
@@ -207,7 +206,7 @@ pub fn run_random_episode(
     const CAP: usize = 10_000;
     loop {
         let action = agent.act(&obs);
-        let step = env.step(action).map_err(|e| e.to_string())?;
+        let step = env.step(action)?;
         summary.steps += 1;
         summary.ret += step.reward;
         summary.penalties += usize::from(step.reward <= PENALTY);

@@ -106,7 +106,10 @@ impl<'a> Executor<'a> {
                 self.height = *height;
             }
             Command::Menu => self.open_menu(),
-            Command::Lesson(id) => self.app.open_lesson_id(id).map_err(Stop::Bad)?,
+            Command::Lesson(id) => self
+                .app
+                .open_lesson_id(id)
+                .map_err(|e| Stop::Bad(e.to_string()))?,
             Command::Keys(keys) => self.press(keys.iter().copied()),
             Command::Type(text) => self.press(text.chars().map(Key::Char)),
             Command::Seed(seed) => self.set_seed(*seed)?,

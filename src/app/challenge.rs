@@ -1,0 +1,185 @@
+//! The lesson's challenge: its state, grading an evaluation or a policy as snapshots
+//! arrive, checking a typed answer, and the hints.
+
+use super::{App, Goal, Overlay, format_number};
+use crate::train::runner::Command;
+
+/// The challenge's state on the lesson screen.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ChallengeState {
+    pub hints_shown: usize,
+    pub answer: String,
+    pub typing: bool,
+    /// The evaluation number whose result grades the challenge.
+    pub pending: Option<u64>,
+    pub passed: bool,
+    pub message: Option<String>,
+    /// For policy goals: which parts have held at some point.
+    pub parts_held: Vec<bool>,
+}
+
+impl App {
+    /// Grades the challenge against a snapshot that just arrived: an evaluation asked for
+    /// by grading, or a converged planner's policy.
+    pub(super) fn grade_from_snapshot(&mut self) {
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let Some(challenge) = lesson.lesson.challenge.clone() else {
+            return;
+        };
+        match &challenge.goal {
+            Goal::Evaluate {
+                metric,
+                threshold,
+                max_train_episodes,
+                ..
+            } => {
+                if let (Some(wanted), Some(report)) =
+                    (lesson.challenge.pending, lesson.snapshot.eval.as_ref())
+                    && report.number == wanted
+                {
+                    lesson.challenge.pending = None;
+                    let r = &report.result;
+                    let score = match metric.as_str() {
+                        "success_rate" => r.success_rate,
+                        "mean_minus_std" => r.mean_return - r.std_return,
+                        _ => r.mean_return,
+                    };
+                    let over_budget = max_train_episodes.is_some_and(|max| report.trained_episodes > max);
+                    let shown = format_number(score);
+                    self.progress.score(&lesson.lesson.id, score);
+                    if over_budget {
+                        lesson.challenge.message = Some(format!(
+                            "{metric} = {shown}, but the agent trained {} episodes, more than the budget of {}: press r and train again",
+                            report.trained_episodes,
+                            max_train_episodes.unwrap_or(0)
+                        ));
+                    } else if score >= *threshold {
+                        lesson.challenge.message = Some(format!(
+                            "passed! {metric} = {shown} ≥ {threshold}. {}",
+                            challenge.solution
+                        ));
+                        lesson.message = Some(format!(
+                            "challenge passed! {metric} = {shown} ≥ {threshold} (c shows the solution)"
+                        ));
+                        if !lesson.challenge.passed {
+                            lesson.challenge.passed = true;
+                            self.progress.challenge_passed(&lesson.lesson.id, score);
+                        }
+                    } else {
+                        lesson.challenge.message = Some(format!(
+                            "not yet: {metric} = {shown}, the goal is ≥ {threshold}. Train more or change a setting."
+                        ));
+                        lesson.message = lesson.challenge.message.clone();
+                    }
+                }
+            }
+            Goal::Policy { parts } => {
+                if let Some(planner) = lesson.snapshot.planner.as_ref()
+                    && planner.done
+                {
+                    for (i, part) in parts.iter().enumerate() {
+                        if planner.greedy.get(part.state) == Some(&part.action)
+                            && let Some(held) = lesson.challenge.parts_held.get_mut(i)
+                        {
+                            *held = true;
+                        }
+                    }
+                    if !lesson.challenge.passed
+                        && !lesson.challenge.parts_held.is_empty()
+                        && lesson.challenge.parts_held.iter().all(|h| *h)
+                    {
+                        lesson.challenge.passed = true;
+                        lesson.challenge.message = Some(format!("passed! {}", challenge.solution));
+                        self.progress.challenge_passed(&lesson.lesson.id, 1.0);
+                    }
+                }
+            }
+            Goal::Answer { .. } => {}
+        }
+    }
+
+    pub(super) fn submit_answer(&mut self) {
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let Some(challenge) = lesson.lesson.challenge.clone() else {
+            return;
+        };
+        match challenge.goal {
+            Goal::Answer { answer, tolerance } => {
+                let typed = lesson.challenge.answer.trim().to_string();
+                match typed.parse::<f64>() {
+                    Ok(x) if (x - answer).abs() <= tolerance => {
+                        lesson.challenge.message = Some(format!("passed! {}", challenge.solution));
+                        if !lesson.challenge.passed {
+                            lesson.challenge.passed = true;
+                            self.progress.challenge_passed(&lesson.lesson.id, x);
+                        }
+                    }
+                    Ok(x) => {
+                        lesson.challenge.message =
+                            Some(format!("{} is not it yet. Press H for a hint.", format_number(x)))
+                    }
+                    Err(_) => {
+                        lesson.challenge.message =
+                            Some(format!("`{typed}` is not a number: type one, e.g. 0.5"));
+                    }
+                }
+            }
+            Goal::Evaluate { .. } => self.grade(),
+            Goal::Policy { .. } => {}
+        }
+    }
+
+    pub(super) fn grade(&mut self) {
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        if let Some(Goal::Evaluate { eval_episodes, .. }) = lesson.lesson.challenge.as_ref().map(|c| &c.goal)
+        {
+            let episodes = eval_episodes.unwrap_or(100);
+            lesson.challenge.pending = Some(lesson.snapshot.evaluations + 1);
+            lesson.challenge.message = Some(format!("grading: {episodes} greedy episodes on fixed seeds…"));
+            lesson.send(Command::Evaluate { episodes });
+            self.after_snapshot();
+        }
+    }
+
+    pub(super) fn evaluate(&mut self) {
+        // On the last page (the challenge's setup) with an evaluation goal, `g` grades it.
+        let grades = self.lesson.as_ref().is_some_and(|l| {
+            matches!(
+                l.lesson.challenge.as_ref().map(|c| &c.goal),
+                Some(Goal::Evaluate { .. })
+            ) && l.page + 1 == l.lesson.pages.len()
+        });
+        if grades {
+            self.grade();
+            return;
+        }
+        if let Some(lesson) = self.lesson.as_mut() {
+            if lesson.is_planner() {
+                lesson.message = Some("a planner has no agent to evaluate: press n to sweep".to_string());
+                return;
+            }
+            lesson.pending_eval = Some(lesson.snapshot.evaluations + 1);
+            lesson.message = Some("evaluating greedily…".to_string());
+            lesson.send(Command::Evaluate { episodes: 100 });
+            self.after_snapshot();
+        }
+    }
+
+    pub(super) fn hint(&mut self) {
+        if let Some(lesson) = self.lesson.as_mut() {
+            let n = lesson.lesson.challenge.as_ref().map_or(0, |c| c.hints.len());
+            if self.overlay == Some(Overlay::Hints) || lesson.challenge.hints_shown == 0 {
+                lesson.challenge.hints_shown = (lesson.challenge.hints_shown + 1).min(n);
+                let (id, shown) = (lesson.lesson.id.clone(), lesson.challenge.hints_shown);
+                self.progress.hints_revealed(&id, shown);
+            }
+            self.overlay = Some(Overlay::Hints);
+        }
+    }
+}

@@ -1,0 +1,72 @@
+//! The app's link to saved progress.
+
+use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
+
+/// Saved progress as the app uses it: read for the menu's marks, written (atomically, by
+/// the store) after every change. Without a store (tests, scripts) it lives in memory.
+pub struct ProgressLink {
+    progress: Progress,
+    store: Option<ProgressStore>,
+    /// The last save's failure, shown to the student.
+    pub save_error: Option<String>,
+}
+
+impl ProgressLink {
+    pub fn in_memory() -> Self {
+        Self {
+            progress: Progress::default(),
+            store: None,
+            save_error: None,
+        }
+    }
+
+    pub fn with_store(store: ProgressStore, progress: Progress) -> Self {
+        Self {
+            progress,
+            store: Some(store),
+            save_error: None,
+        }
+    }
+
+    pub fn get(&self, lesson: &str) -> LessonProgress {
+        self.progress.get(lesson)
+    }
+
+    pub fn progress(&self) -> &Progress {
+        &self.progress
+    }
+
+    fn change(&mut self, f: impl FnOnce(&mut Progress)) {
+        let before = self.progress.clone();
+        f(&mut self.progress);
+        if self.progress == before {
+            return;
+        }
+        if let Some(store) = &self.store {
+            self.save_error = store
+                .save(&self.progress)
+                .err()
+                .map(|e| format!("could not save your progress to {}: {e}", store.path().display()));
+        }
+    }
+
+    pub fn page_seen(&mut self, lesson: &str, page: usize) {
+        self.change(|p| p.mark_page_seen(lesson, page));
+    }
+
+    pub fn lesson_done(&mut self, lesson: &str) {
+        self.change(|p| p.mark_done(lesson));
+    }
+
+    pub fn challenge_passed(&mut self, lesson: &str, score: f64) {
+        self.change(|p| p.mark_challenge_passed(lesson, score));
+    }
+
+    pub fn score(&mut self, lesson: &str, score: f64) {
+        self.change(|p| p.record_score(lesson, score));
+    }
+
+    pub fn hints_revealed(&mut self, lesson: &str, count: usize) {
+        self.change(|p| p.reveal_hints(lesson, count));
+    }
+}
