@@ -4,7 +4,7 @@
 //! Cells an update read are underlined, the one it wrote is bold and named below.
 
 use super::{Theme, block, num};
-use crate::train::snapshot::{Cell, Frame as EnvFrame, Snapshot};
+use crate::train::snapshot::{Cell, Frame as EnvFrame, GridFrame, PlannerView, Snapshot};
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::{Modifier, Style};
@@ -54,163 +54,18 @@ pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, cursor: Opt
 }
 
 fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height: u16) -> Vec<Line<'static>> {
+    if let Some(planner) = &snap.planner {
+        return fit(planner_lines(snap, planner, cursor, th, width, height), height);
+    }
     let names: Vec<String> = snap.action_names.iter().map(|s| s.to_string()).collect();
     let n_actions = names.len().max(1);
-    let explanation = snap.explanation.as_ref();
-    let read: Vec<usize> = explanation.map_or(Vec::new(), |e| e.cells_read.iter().map(|c| c.0).collect());
-    let written = explanation.and_then(|e| e.cell_written.map(|c| c.0));
-
-    if let Some(planner) = &snap.planner {
-        if let Some(EnvFrame::Grid(g)) = &snap.frame {
-            let mut out = value_grid(
-                g.nrow,
-                g.ncol,
-                &planner.values,
-                &planner.policy,
-                Some(&g.cells),
-                &planner.changed,
-                None,
-                cursor,
-                th,
-                width,
-            );
-            out.push(Line::styled(
-                format!(
-                    "Δ {} · changed {} · γ {}",
-                    planner.delta.map_or("–".into(), crate::app::format_number),
-                    planner.changed.len(),
-                    crate::app::format_number(planner.gamma)
-                ),
-                th.dim(),
-            ));
-            return fit(out, height);
-        }
-        let mut out = Vec::new();
-        let focus = cursor.unwrap_or(planner.focus);
-        let start = focus.saturating_sub(height.saturating_sub(2) as usize / 2);
-        for s in start
-            ..planner
-                .values
-                .len()
-                .min(start + height.saturating_sub(1) as usize)
-        {
-            let best: Vec<&str> = planner
-                .policy
-                .get(s)
-                .map(|p| {
-                    p.iter()
-                        .map(|&a| names.get(a).map_or("?", |n| n.as_str()))
-                        .collect()
-                })
-                .unwrap_or_default();
-            let style = if Some(s) == cursor {
-                th.selected()
-            } else {
-                th.plain()
-            };
-            let name = state_name(snap, s);
-            let best = if best.len() == n_actions && n_actions > 1 {
-                "any".to_string()
-            } else {
-                best.join("|")
-            };
-            out.push(Line::styled(
-                format!("V({name}) {} π {best}", num(planner.values[s], 7)),
-                style,
-            ));
-        }
-        return fit(out, height);
-    }
-
     let view = &snap.view;
     let mut out = Vec::new();
     match (&view.q_table, &snap.frame) {
         (Some(table), Some(EnvFrame::Grid(g))) if table.len() == g.nrow * g.ncol * n_actions => {
-            let q = |s: usize| &table[s * n_actions..(s + 1) * n_actions];
-            let values: Vec<f64> = (0..g.nrow * g.ncol)
-                .map(|s| q(s).iter().copied().fold(f64::NEG_INFINITY, f64::max))
-                .collect();
-            let policy: Vec<Vec<usize>> = (0..g.nrow * g.ncol).map(|s| argmax_all(q(s))).collect();
-            let four = width as usize >= g.ncol * 19 && height as usize > g.nrow * 3;
-            if four {
-                out.extend(four_value_grid(
-                    g.nrow, g.ncol, table, &g.cells, &read, written, th,
-                ));
-            } else {
-                out.extend(value_grid(
-                    g.nrow,
-                    g.ncol,
-                    &values,
-                    &policy,
-                    Some(&g.cells),
-                    &read,
-                    written,
-                    None,
-                    th,
-                    width,
-                ));
-            }
-            if let Some(s) = written {
-                let a = explanation.and_then(|e| e.cell_written).map_or(0, |c| c.1);
-                out.push(Line::styled(
-                    format!(
-                        "wrote Q({s},{}) (row {}, col {}); read: underlined",
-                        names.get(a).map_or("?", |n| n.as_str()),
-                        s / g.ncol,
-                        s % g.ncol
-                    ),
-                    th.dim(),
-                ));
-            }
+            out.extend(q_grid_lines(snap, table, g, th, width, height));
         }
-        (Some(table), frame) => {
-            if let Some(EnvFrame::Taxi(t)) = frame {
-                let names4 = ["R", "G", "Y", "B"];
-                let state = snap.obs.and_then(|o| o.as_discrete()).unwrap_or(0);
-                let passenger = if t.passenger == 4 {
-                    "in taxi"
-                } else {
-                    names4[t.passenger.min(3)]
-                };
-                let to = names4[t.destination.min(3)];
-                if width >= 44 {
-                    out.push(Line::raw(format!(
-                        "state {state}: taxi row {} col {}, passenger {passenger}, to {to}",
-                        t.taxi_row, t.taxi_col
-                    )));
-                } else {
-                    out.push(Line::raw(format!(
-                        "s {state}: row {} col {}",
-                        t.taxi_row, t.taxi_col
-                    )));
-                    out.push(Line::raw(format!("passenger {passenger}, to {to}")));
-                }
-            }
-            if let Some(EnvFrame::Dice(_)) = frame {
-                for s in 0..table.len() / n_actions {
-                    let row = &table[s * n_actions..(s + 1) * n_actions];
-                    let cells: Vec<String> = row
-                        .iter()
-                        .enumerate()
-                        .map(|(a, v)| format!("{} {}", names.get(a).map_or("?", |n| n.as_str()), num(*v, 7)))
-                        .collect();
-                    out.push(Line::raw(format!(
-                        "Q({}): {}",
-                        state_name(snap, s),
-                        cells.join("  ")
-                    )));
-                }
-            } else {
-                let state = snap.obs.and_then(|o| o.as_discrete()).unwrap_or(0);
-                let q: Vec<f64> = view.q_values.clone().unwrap_or_else(|| {
-                    table
-                        .get(state * n_actions..(state + 1) * n_actions)
-                        .unwrap_or(&[])
-                        .to_vec()
-                });
-                out.extend(bars(&names, &q, view.probabilities.as_deref(), th, width));
-            }
-        }
+        (Some(table), frame) => out.extend(q_state_lines(snap, table, frame.as_ref(), th, width)),
         (None, _) => {
             if let Some(q) = &view.q_values {
                 out.extend(bars(&names, q, view.probabilities.as_deref(), th, width));
@@ -234,6 +89,194 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
         out.push(Line::styled("nothing to show yet", th.dim()));
     }
     fit(out, height)
+}
+
+/// A planner's values: a grid of V with policy arrows on grid worlds, else a list of states.
+fn planner_lines(
+    snap: &Snapshot,
+    planner: &PlannerView,
+    cursor: Option<usize>,
+    th: &Theme,
+    width: u16,
+    height: u16,
+) -> Vec<Line<'static>> {
+    let names: Vec<String> = snap.action_names.iter().map(|s| s.to_string()).collect();
+    let n_actions = names.len().max(1);
+    if let Some(EnvFrame::Grid(g)) = &snap.frame {
+        let mut out = value_grid(
+            g.nrow,
+            g.ncol,
+            &planner.values,
+            &planner.policy,
+            Some(&g.cells),
+            &planner.changed,
+            None,
+            cursor,
+            th,
+            width,
+        );
+        out.push(Line::styled(
+            format!(
+                "Δ {} · changed {} · γ {}",
+                planner.delta.map_or("–".into(), crate::app::format_number),
+                planner.changed.len(),
+                crate::app::format_number(planner.gamma)
+            ),
+            th.dim(),
+        ));
+        return out;
+    }
+    let mut out = Vec::new();
+    let focus = cursor.unwrap_or(planner.focus);
+    let start = focus.saturating_sub(height.saturating_sub(2) as usize / 2);
+    for s in start
+        ..planner
+            .values
+            .len()
+            .min(start + height.saturating_sub(1) as usize)
+    {
+        let best: Vec<&str> = planner
+            .policy
+            .get(s)
+            .map(|p| {
+                p.iter()
+                    .map(|&a| names.get(a).map_or("?", |n| n.as_str()))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let style = if Some(s) == cursor {
+            th.selected()
+        } else {
+            th.plain()
+        };
+        let name = state_name(snap, s);
+        let best = if best.len() == n_actions && n_actions > 1 {
+            "any".to_string()
+        } else {
+            best.join("|")
+        };
+        out.push(Line::styled(
+            format!("V({name}) {} π {best}", num(planner.values[s], 7)),
+            style,
+        ));
+    }
+    out
+}
+
+/// A grid world's Q-table: four values per cell when there is room, else max Q and arrows.
+fn q_grid_lines(
+    snap: &Snapshot,
+    table: &[f64],
+    g: &GridFrame,
+    th: &Theme,
+    width: u16,
+    height: u16,
+) -> Vec<Line<'static>> {
+    let names: Vec<String> = snap.action_names.iter().map(|s| s.to_string()).collect();
+    let n_actions = names.len().max(1);
+    let explanation = snap.explanation.as_ref();
+    let read: Vec<usize> = explanation.map_or(Vec::new(), |e| e.cells_read.iter().map(|c| c.0).collect());
+    let written = explanation.and_then(|e| e.cell_written.map(|c| c.0));
+    let mut out = Vec::new();
+    let q = |s: usize| &table[s * n_actions..(s + 1) * n_actions];
+    let values: Vec<f64> = (0..g.nrow * g.ncol)
+        .map(|s| q(s).iter().copied().fold(f64::NEG_INFINITY, f64::max))
+        .collect();
+    let policy: Vec<Vec<usize>> = (0..g.nrow * g.ncol).map(|s| argmax_all(q(s))).collect();
+    let four = width as usize >= g.ncol * 19 && height as usize > g.nrow * 3;
+    if four {
+        out.extend(four_value_grid(
+            g.nrow, g.ncol, table, &g.cells, &read, written, th,
+        ));
+    } else {
+        out.extend(value_grid(
+            g.nrow,
+            g.ncol,
+            &values,
+            &policy,
+            Some(&g.cells),
+            &read,
+            written,
+            None,
+            th,
+            width,
+        ));
+    }
+    if let Some(s) = written {
+        let a = explanation.and_then(|e| e.cell_written).map_or(0, |c| c.1);
+        out.push(Line::styled(
+            format!(
+                "wrote Q({s},{}) (row {}, col {}); read: underlined",
+                names.get(a).map_or("?", |n| n.as_str()),
+                s / g.ncol,
+                s % g.ncol
+            ),
+            th.dim(),
+        ));
+    }
+    out
+}
+
+/// Another Q-table: the decoded Taxi state, then the current state's Q-values as bars (the
+/// whole table for the dice game, which has two states).
+fn q_state_lines(
+    snap: &Snapshot,
+    table: &[f64],
+    frame: Option<&EnvFrame>,
+    th: &Theme,
+    width: u16,
+) -> Vec<Line<'static>> {
+    let names: Vec<String> = snap.action_names.iter().map(|s| s.to_string()).collect();
+    let n_actions = names.len().max(1);
+    let view = &snap.view;
+    let mut out = Vec::new();
+    if let Some(EnvFrame::Taxi(t)) = frame {
+        let names4 = ["R", "G", "Y", "B"];
+        let state = snap.obs.and_then(|o| o.as_discrete()).unwrap_or(0);
+        let passenger = if t.passenger == 4 {
+            "in taxi"
+        } else {
+            names4[t.passenger.min(3)]
+        };
+        let to = names4[t.destination.min(3)];
+        if width >= 44 {
+            out.push(Line::raw(format!(
+                "state {state}: taxi row {} col {}, passenger {passenger}, to {to}",
+                t.taxi_row, t.taxi_col
+            )));
+        } else {
+            out.push(Line::raw(format!(
+                "s {state}: row {} col {}",
+                t.taxi_row, t.taxi_col
+            )));
+            out.push(Line::raw(format!("passenger {passenger}, to {to}")));
+        }
+    }
+    if let Some(EnvFrame::Dice(_)) = frame {
+        for s in 0..table.len() / n_actions {
+            let row = &table[s * n_actions..(s + 1) * n_actions];
+            let cells: Vec<String> = row
+                .iter()
+                .enumerate()
+                .map(|(a, v)| format!("{} {}", names.get(a).map_or("?", |n| n.as_str()), num(*v, 7)))
+                .collect();
+            out.push(Line::raw(format!(
+                "Q({}): {}",
+                state_name(snap, s),
+                cells.join("  ")
+            )));
+        }
+    } else {
+        let state = snap.obs.and_then(|o| o.as_discrete()).unwrap_or(0);
+        let q: Vec<f64> = view.q_values.clone().unwrap_or_else(|| {
+            table
+                .get(state * n_actions..(state + 1) * n_actions)
+                .unwrap_or(&[])
+                .to_vec()
+        });
+        out.extend(bars(&names, &q, view.probabilities.as_deref(), th, width));
+    }
+    out
 }
 
 fn symbol(name: &str) -> String {

@@ -107,27 +107,6 @@ fn asciify(buffer: &mut ratatui::buffer::Buffer) {
     }
 }
 
-/// The screen as plain text, one line per row (trailing spaces trimmed): what the script
-/// mode prints and the tests compare.
-pub fn render_text(app: &App, width: u16, height: u16) -> String {
-    let backend = ratatui::backend::TestBackend::new(width, height);
-    let mut terminal = ratatui::Terminal::new(backend).expect("a test backend never fails");
-    terminal
-        .draw(|frame| draw(app, frame))
-        .expect("a test backend never fails");
-    let buffer = terminal.backend().buffer();
-    let mut out = String::new();
-    for y in 0..height {
-        let mut line = String::new();
-        for x in 0..width {
-            line.push_str(buffer[(x, y)].symbol());
-        }
-        out.push_str(line.trim_end());
-        out.push('\n');
-    }
-    out
-}
-
 fn render_too_small(frame: &mut Frame, area: Rect, th: &Theme) {
     let text = vec![
         Line::styled("Please enlarge the terminal", th.warn()),

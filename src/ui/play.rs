@@ -5,7 +5,7 @@ use super::{Theme, block, env_view, keys_line};
 use crate::app::App;
 use crate::app::format_number;
 use crate::app::keymap::{self, KeyBar};
-use crate::app::play::EpisodeSummary;
+use crate::app::play::{EpisodeSummary, PlayState};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
@@ -35,6 +35,48 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     .areas(left);
     env_view::render(frame, env_area, &env, &play.env_id, th);
 
+    let mut lines = episode_lines(play, th);
+    lines.extend(compare_lines(app, play, th));
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .block(block(" Play ", th)),
+        right,
+    );
+    frame.render_widget(
+        Paragraph::new(keys_line(
+            &keymap::key_bar(KeyBar::Play, th.ascii),
+            th,
+            keys.width,
+        )),
+        keys,
+    );
+}
+
+fn obs_text(obs: &crate::train::snapshot::Obs) -> String {
+    match obs {
+        crate::train::snapshot::Obs::Discrete(s) => s.to_string(),
+        crate::train::snapshot::Obs::Vector(v) => v
+            .as_slice()
+            .iter()
+            .map(|x| format!("{x:+.3}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+    }
+}
+
+/// An agent's name short enough for the comparison's first column.
+fn short_kind(kind: &str) -> &str {
+    match kind {
+        "q-learning" => "Q",
+        "reinforce" => "PG",
+        "random" => "rand",
+        other => other,
+    }
+}
+
+/// The student's keys and how the episode goes.
+fn episode_lines(play: &PlayState, th: &Theme) -> Vec<Line<'static>> {
     let names = play.action_names();
     let mut lines = vec![Line::styled("Your keys", th.title())];
     for (key, action) in play.keys() {
@@ -74,6 +116,12 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     if let Some(m) = &play.message {
         lines.push(Line::styled(format!("  {}", th.text(m)), th.bad()));
     }
+    lines
+}
+
+/// The comparison: the student, a random agent and the trained agent from the same start.
+fn compare_lines(app: &App, play: &PlayState, th: &Theme) -> Vec<Line<'static>> {
+    let mut lines = Vec::new();
     lines.push(Line::raw(""));
     lines.push(Line::styled("Compare (c)", th.title()));
     let row = |who: &str, s: &EpisodeSummary| {
@@ -135,40 +183,5 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         )),
         th.dim(),
     ));
-    frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
-            .block(block(" Play ", th)),
-        right,
-    );
-    frame.render_widget(
-        Paragraph::new(keys_line(
-            &keymap::key_bar(KeyBar::Play, th.ascii),
-            th,
-            keys.width,
-        )),
-        keys,
-    );
-}
-
-fn obs_text(obs: &crate::train::snapshot::Obs) -> String {
-    match obs {
-        crate::train::snapshot::Obs::Discrete(s) => s.to_string(),
-        crate::train::snapshot::Obs::Vector(v) => v
-            .as_slice()
-            .iter()
-            .map(|x| format!("{x:+.3}"))
-            .collect::<Vec<_>>()
-            .join(", "),
-    }
-}
-
-/// An agent's name short enough for the comparison's first column.
-fn short_kind(kind: &str) -> &str {
-    match kind {
-        "q-learning" => "Q",
-        "reinforce" => "PG",
-        "random" => "rand",
-        other => other,
-    }
+    lines
 }
