@@ -54,18 +54,21 @@ pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, cursor: Opt
 }
 
 fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height: u16) -> Vec<Line<'static>> {
-    if let Some(planner) = &snap.planner {
-        return fit(planner_lines(snap, planner, cursor, th, width, height), height);
-    }
     let names: Vec<String> = snap.action_names.iter().map(|s| s.to_string()).collect();
     let n_actions = names.len().max(1);
+    if let Some(planner) = &snap.planner {
+        return fit(
+            planner_lines(snap, &names, planner, cursor, th, width, height),
+            height,
+        );
+    }
     let view = &snap.view;
     let mut out = Vec::new();
     match (&view.q_table, &snap.frame) {
         (Some(table), Some(EnvFrame::Grid(g))) if table.len() == g.nrow * g.ncol * n_actions => {
-            out.extend(q_grid_lines(snap, table, g, th, width, height));
+            out.extend(q_grid_lines(snap, &names, table, g, th, width, height));
         }
-        (Some(table), frame) => out.extend(q_state_lines(snap, table, frame.as_ref(), th, width)),
+        (Some(table), frame) => out.extend(q_state_lines(snap, &names, table, frame.as_ref(), th, width)),
         (None, _) => {
             if let Some(q) = &view.q_values {
                 out.extend(bars(&names, q, view.probabilities.as_deref(), th, width));
@@ -94,13 +97,13 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
 /// A planner's values: a grid of V with policy arrows on grid worlds, else a list of states.
 fn planner_lines(
     snap: &Snapshot,
+    names: &[String],
     planner: &PlannerView,
     cursor: Option<usize>,
     th: &Theme,
     width: u16,
     height: u16,
 ) -> Vec<Line<'static>> {
-    let names: Vec<String> = snap.action_names.iter().map(|s| s.to_string()).collect();
     let n_actions = names.len().max(1);
     if let Some(EnvFrame::Grid(g)) = &snap.frame {
         let mut out = value_grid(
@@ -166,13 +169,13 @@ fn planner_lines(
 /// A grid world's Q-table: four values per cell when there is room, else max Q and arrows.
 fn q_grid_lines(
     snap: &Snapshot,
+    names: &[String],
     table: &[f64],
     g: &GridFrame,
     th: &Theme,
     width: u16,
     height: u16,
 ) -> Vec<Line<'static>> {
-    let names: Vec<String> = snap.action_names.iter().map(|s| s.to_string()).collect();
     let n_actions = names.len().max(1);
     let explanation = snap.explanation.as_ref();
     let read: Vec<usize> = explanation.map_or(Vec::new(), |e| e.cells_read.iter().map(|c| c.0).collect());
@@ -221,12 +224,12 @@ fn q_grid_lines(
 /// whole table for the dice game, which has two states).
 fn q_state_lines(
     snap: &Snapshot,
+    names: &[String],
     table: &[f64],
     frame: Option<&EnvFrame>,
     th: &Theme,
     width: u16,
 ) -> Vec<Line<'static>> {
-    let names: Vec<String> = snap.action_names.iter().map(|s| s.to_string()).collect();
     let n_actions = names.len().max(1);
     let view = &snap.view;
     let mut out = Vec::new();
@@ -274,7 +277,7 @@ fn q_state_lines(
                 .unwrap_or(&[])
                 .to_vec()
         });
-        out.extend(bars(&names, &q, view.probabilities.as_deref(), th, width));
+        out.extend(bars(names, &q, view.probabilities.as_deref(), th, width));
     }
     out
 }
