@@ -106,7 +106,7 @@ impl<'a> Executor<'a> {
                 self.height = *height;
             }
             ScriptCommand::Menu => self.open_menu(),
-            ScriptCommand::Lesson(id) => self.app.open_lesson_id(id).map_err(Stop::Bad)?,
+            ScriptCommand::Lesson(id) => self.app.open_lesson_id(id).map_err(|e| Stop::Bad(e.to_string()))?,
             ScriptCommand::Keys(keys) => self.press(keys.iter().copied()),
             ScriptCommand::Type(text) => self.press(text.chars().map(Key::Char)),
             ScriptCommand::Seed(seed) => self.set_seed(*seed)?,

@@ -2,9 +2,10 @@
 //! agent's view, the charts, the hyperparameter panel and a status line.
 
 use super::{Theme, agent_view, block, charts, env_view, keys_line};
+use crate::app::keymap::{self, KeyBar};
 use crate::app::params::PanelRow;
 use crate::app::{App, Focus, LessonState};
-use crate::train::worker::{Speed, Status};
+use crate::train::snapshot::{Speed, Status};
 use ratatui::Frame;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
@@ -104,7 +105,7 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
         .map_or(20, |f| env_view::preferred_size(f).0)
         .clamp(16, area.width / 2);
     // CartPole's drawing gains from width; its agent view (two bars) needs little.
-    let env_w = if matches!(snap.frame, Some(crate::rl::env::Frame::CartPole(_))) {
+    let env_w = if matches!(snap.frame, Some(crate::train::snapshot::Frame::CartPole(_))) {
         (area.width * 3 / 5).max(env_w)
     } else {
         env_w
@@ -248,7 +249,7 @@ fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
     let mut parts = if let Some(p) = &snap.planner {
         vec![
             format!("sweep {}", p.sweeps),
-            format!("γ {}", crate::app::params::format_number(p.gamma)),
+            format!("γ {}", crate::app::format_number(p.gamma)),
         ]
     } else {
         let mut v = vec![
@@ -256,10 +257,10 @@ fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
             format!("step {} · {} steps", snap.episode_step, compact(snap.total_steps)),
         ];
         if let Some(eps) = snap.epsilon {
-            v.push(format!("ε {}", crate::app::params::format_number(eps)));
+            v.push(format!("ε {}", crate::app::format_number(eps)));
         }
         if let Some(r) = snap.last_reward {
-            v.push(format!("r {}", crate::app::params::format_number(r)));
+            v.push(format!("r {}", crate::app::format_number(r)));
         }
         v
     };
@@ -295,29 +296,12 @@ fn render_status(frame: &mut Frame, area: Rect, message_area: Rect, lesson: &Les
 }
 
 fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) {
-    let pairs: Vec<(&str, &str)> = match lesson.focus {
-        Focus::Params if lesson.editing.is_some() => vec![("Enter", "apply"), ("Esc", "cancel")],
-        Focus::Params => vec![
-            ("↑ ↓", "choose"),
-            ("← →", "nudge"),
-            ("Enter", "type"),
-            ("Tab", "back"),
-            ("Space", "run/pause"),
-            ("?", "help"),
-        ],
-        Focus::Text => vec![
-            ("Space", "run/pause"),
-            ("n", "step"),
-            ("+/-", "speed"),
-            ("Tab", "params"),
-            ("← →", "page"),
-            ("p", "play"),
-            ("g", "eval"),
-            ("c", "challenge"),
-            ("?", "help"),
-            ("q", "back"),
-        ],
+    let bar = match lesson.focus {
+        Focus::Params if lesson.editing.is_some() => KeyBar::Editing,
+        Focus::Params => KeyBar::Panel,
+        Focus::Text => KeyBar::Text,
     };
+    let pairs = keymap::key_bar(bar, th.ascii);
     let pairs: Vec<(String, &str)> = pairs.into_iter().map(|(k, w)| (th.text(k), w)).collect();
     let refs: Vec<(&str, &str)> = pairs.iter().map(|(k, w)| (k.as_str(), *w)).collect();
     frame.render_widget(Paragraph::new(keys_line(&refs, th, area.width)), area);

@@ -1,7 +1,7 @@
 //! The app's behaviour without a screen: edits, pages, progress, challenges.
 
 use rltutor::app::{App, Driver, Focus, Key, ProgressLink};
-use rltutor::train::worker::{Budget, Command, RunSpec};
+use rltutor::train::runner::{Budget, Command, RunSpec};
 
 fn app() -> App {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons");
@@ -125,7 +125,7 @@ fn a_policy_goal_passes_once_the_planner_converges_to_it() {
 #[test]
 fn an_unknown_lesson_lists_the_lessons() {
     let mut app = app();
-    let err = app.open_lesson_id("taxi-driver").unwrap_err();
+    let err = app.open_lesson_id("taxi-driver").unwrap_err().to_string();
     assert!(
         err.contains("taxi-driver") && err.contains("frozen-lake") && err.contains("taxi"),
         "{err}"
