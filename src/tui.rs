@@ -5,7 +5,7 @@
 
 use crate::app::{App, Key};
 use crate::error::Failure;
-use crate::train::worker::FRAME;
+use crate::train::drivers::FRAME;
 use ratatui::crossterm::cursor::Show;
 use ratatui::crossterm::event::{self, Event, KeyCode, KeyEvent, KeyEventKind, KeyModifiers};
 use ratatui::crossterm::execute;
@@ -21,7 +21,7 @@ use std::time::Instant;
 fn init() -> std::io::Result<ratatui::DefaultTerminal> {
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
-        if std::thread::current().name() == Some(crate::train::worker::THREAD_NAME) {
+        if std::thread::current().name() == Some(crate::train::drivers::THREAD_NAME) {
             return;
         }
         restore();

@@ -6,7 +6,7 @@ use super::parse::{Amount, Line, Op, ScriptCommand};
 use super::screen;
 use crate::app::{App, Driver, Focus, Key, ProgressLink, Screen};
 use crate::lesson::Lesson;
-use crate::train::worker::{Budget, Command as TrainerCommand, RunSpec};
+use crate::train::runner::{Budget, Command as TrainerCommand, RunSpec};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -106,7 +106,10 @@ impl<'a> Executor<'a> {
                 self.height = *height;
             }
             ScriptCommand::Menu => self.open_menu(),
-            ScriptCommand::Lesson(id) => self.app.open_lesson_id(id).map_err(|e| Stop::Bad(e.to_string()))?,
+            ScriptCommand::Lesson(id) => self
+                .app
+                .open_lesson_id(id)
+                .map_err(|e| Stop::Bad(e.to_string()))?,
             ScriptCommand::Keys(keys) => self.press(keys.iter().copied()),
             ScriptCommand::Type(text) => self.press(text.chars().map(Key::Char)),
             ScriptCommand::Seed(seed) => self.set_seed(*seed)?,

@@ -7,7 +7,6 @@ pub mod metrics;
 pub mod planner_run;
 pub mod runner;
 pub mod snapshot;
-pub mod worker;
 
 use crate::rl::agents::{
     self, Agent, Diverged, EnvInfo, Experience, MakeAgentError, ParamEffect, TrainingBudget,
