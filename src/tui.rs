@@ -1,7 +1,10 @@
 //! The terminal, set up and restored here and nowhere else: raw mode and the alternate
-//! screen on start; on exit, on Ctrl-C and on a panic (ratatui's hook) raw mode off, the
-//! alternate screen left, the cursor shown. The loop draws from the latest snapshot at up
+//! screen on start; on exit, on Ctrl-C, on SIGTERM/SIGHUP/SIGINT/SIGQUIT and on a panic
+//! (ratatui's hook) raw mode off, the alternate screen left, the cursor shown. Ctrl-Z (and
+//! SIGTSTP) suspends with the terminal restored; `fg` (SIGCONT, also after a SIGSTOP from
+//! outside) re-enters raw mode and redraws. The loop draws from the latest snapshot at up
 //! to ~30 frames a second, only when something changed, and never waits on training.
+//! Progress needs nothing at a signal: it is saved after every change.
 
 use crate::app::{App, Key};
 use crate::error::Failure;
@@ -118,24 +121,71 @@ pub fn build_app(lessons: Vec<crate::lesson::Lesson>, ascii: bool, start: &Start
     Ok(app)
 }
 
-/// Runs the tutor in the terminal until the student quits.
+/// Runs the tutor in the terminal until the student quits (or a signal ends it).
 pub fn run(mut app: App) -> Result<(), Failure> {
     require_terminal()?;
+    // Handlers first: a SIGTERM between entering raw mode and the loop must still restore.
+    let signals = signals::Signals::register()
+        .map_err(|e| Failure::Failed(format!("could not set up the signal handlers: {e}")))?;
     let mut terminal = init().map_err(|e| {
         restore();
         Failure::Failed(format!("could not set up the terminal: {e}"))
     })?;
-    let result = event_loop(&mut terminal, &mut app);
+    let result = event_loop(&mut terminal, &mut app, &signals);
     restore();
-    result.map_err(|e| Failure::Failed(format!("terminal error: {e}")))
+    match result {
+        Ok(None) => Ok(()),
+        Ok(Some(signal)) => Err(Failure::Failed(format!(
+            "stopped by {signal} (progress is saved after every change)"
+        ))),
+        Err(e) => Err(Failure::Failed(format!("terminal error: {e}"))),
+    }
 }
 
-fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io::Result<()> {
+/// Raw mode and the alternate screen again after a suspension, and a full redraw (the shell
+/// drew over the screen meanwhile, and ratatui's buffer no longer matches it).
+fn resume(terminal: &mut ratatui::DefaultTerminal) -> std::io::Result<()> {
+    // crossterm remembers that it turned raw mode on and would do nothing now; after a
+    // SIGSTOP from outside the shell has put its own modes back, so forget and redo it.
+    let _ = disable_raw_mode();
+    enable_raw_mode()?;
+    execute!(std::io::stdout(), EnterAlternateScreen)?;
+    terminal.clear()
+}
+
+/// Ctrl-Z: the terminal back to the shell, the process stopped until `fg`, then resumed.
+fn suspend(terminal: &mut ratatui::DefaultTerminal, signals: &signals::Signals) -> std::io::Result<()> {
+    restore();
+    signals::stop_self()?;
+    // Our own SIGCONT is handled here, not again by the loop.
+    signals.take_continued();
+    resume(terminal)
+}
+
+/// Runs until the student quits (`Ok(None)`) or a terminating signal arrives (its name).
+fn event_loop(
+    terminal: &mut ratatui::DefaultTerminal,
+    app: &mut App,
+    signals: &signals::Signals,
+) -> std::io::Result<Option<&'static str>> {
     let mut dirty = true;
     // Frames tick at a fixed rate whether or not anything is drawn, so that waiting for
     // the next one sleeps in `poll` (a paused tutor uses next to no CPU).
     let mut next_frame = Instant::now();
     loop {
+        if let Some(signal) = signals.terminating() {
+            return Ok(Some(signal));
+        }
+        if signals.take_stop_request() {
+            suspend(terminal, signals)?;
+            dirty = true;
+        }
+        if signals.take_continued() {
+            // Stopped from outside (SIGSTOP) and continued: the shell may have reset the
+            // terminal's modes and drawn over the screen.
+            resume(terminal)?;
+            dirty = true;
+        }
         let now = Instant::now();
         if now >= next_frame {
             next_frame = now + FRAME;
@@ -152,18 +202,19 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io
             dirty = false;
         }
         if app.quit {
-            return Ok(());
+            return Ok(None);
         }
         let timeout = next_frame.saturating_duration_since(Instant::now());
         if event::poll(timeout)? {
             // Take every event that is waiting, then draw once.
             loop {
                 match event::read()? {
-                    Event::Key(key) => {
-                        if let Some(key) = convert_key(key) {
-                            app.handle_key(key);
-                        }
-                    }
+                    Event::Key(key) => match convert_key(key) {
+                        // Raw mode turns off the terminal's own Ctrl-Z, so it arrives as a key.
+                        Some(Key::Ctrl('z')) => suspend(terminal, signals)?,
+                        Some(key) => app.handle_key(key),
+                        None => {}
+                    },
                     Event::Resize(_, _) => terminal.autoresize()?,
                     _ => {}
                 }
@@ -173,6 +224,107 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io
                 }
             }
         }
+    }
+}
+
+/// The signals the tutor acts on. Handlers only set flags (nothing else is safe inside a
+/// signal handler); the loop reads them once a frame. A second terminating signal while the
+/// first is still unhandled takes the default action, so a stuck tutor can still be ended.
+#[cfg(unix)]
+mod signals {
+    use signal_hook::consts::{SIGCONT, SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGTSTP};
+    use signal_hook::flag;
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicBool, Ordering};
+
+    const TERMINATING: [(i32, &str); 4] = [
+        (SIGTERM, "SIGTERM"),
+        (SIGHUP, "SIGHUP"),
+        (SIGINT, "SIGINT"),
+        (SIGQUIT, "SIGQUIT"),
+    ];
+
+    pub struct Signals {
+        terminating: Vec<(Arc<AtomicBool>, &'static str)>,
+        stop: Arc<AtomicBool>,
+        cont: Arc<AtomicBool>,
+        ids: Vec<signal_hook::SigId>,
+    }
+
+    impl Signals {
+        pub fn register() -> std::io::Result<Self> {
+            let mut ids = Vec::new();
+            let mut terminating = Vec::new();
+            for (signal, name) in TERMINATING {
+                let raised = Arc::new(AtomicBool::new(false));
+                ids.push(flag::register_conditional_default(signal, Arc::clone(&raised))?);
+                ids.push(flag::register(signal, Arc::clone(&raised))?);
+                terminating.push((raised, name));
+            }
+            let stop = Arc::new(AtomicBool::new(false));
+            let cont = Arc::new(AtomicBool::new(false));
+            ids.push(flag::register(SIGTSTP, Arc::clone(&stop))?);
+            ids.push(flag::register(SIGCONT, Arc::clone(&cont))?);
+            Ok(Self {
+                terminating,
+                stop,
+                cont,
+                ids,
+            })
+        }
+
+        pub fn terminating(&self) -> Option<&'static str> {
+            self.terminating
+                .iter()
+                .find(|(raised, _)| raised.load(Ordering::Relaxed))
+                .map(|(_, name)| *name)
+        }
+
+        pub fn take_stop_request(&self) -> bool {
+            self.stop.swap(false, Ordering::Relaxed)
+        }
+
+        pub fn take_continued(&self) -> bool {
+            self.cont.swap(false, Ordering::Relaxed)
+        }
+    }
+
+    impl Drop for Signals {
+        fn drop(&mut self) {
+            for id in self.ids.drain(..) {
+                signal_hook::low_level::unregister(id);
+            }
+        }
+    }
+
+    /// Stops the process as the terminal's own Ctrl-Z would; returns once continued.
+    pub fn stop_self() -> std::io::Result<()> {
+        signal_hook::low_level::raise(signal_hook::consts::SIGSTOP)
+    }
+}
+
+/// Elsewhere the tutor has no signals to act on.
+#[cfg(not(unix))]
+mod signals {
+    pub struct Signals;
+
+    impl Signals {
+        pub fn register() -> std::io::Result<Self> {
+            Ok(Self)
+        }
+        pub fn terminating(&self) -> Option<&'static str> {
+            None
+        }
+        pub fn take_stop_request(&self) -> bool {
+            false
+        }
+        pub fn take_continued(&self) -> bool {
+            false
+        }
+    }
+
+    pub fn stop_self() -> std::io::Result<()> {
+        Ok(())
     }
 }
 

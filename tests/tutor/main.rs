@@ -5,6 +5,7 @@
 mod support;
 
 mod script_random;
+mod tui_signals;
 mod tui_tmux;
 mod ui_app;
 mod ui_random_keys;

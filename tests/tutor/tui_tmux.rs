@@ -11,13 +11,13 @@
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-struct Tmux {
+pub(crate) struct Tmux {
     socket: String,
-    data_dir: tempfile::TempDir,
+    pub(crate) data_dir: tempfile::TempDir,
 }
 
 impl Tmux {
-    fn start(name: &str, w: u16, h: u16) -> Tmux {
+    pub(crate) fn start(name: &str, w: u16, h: u16) -> Tmux {
         let socket = format!("rltutor-test-{}-{name}", std::process::id());
         let data_dir = crate::support::temp_dir();
         let tmux = Tmux { socket, data_dir };
@@ -47,7 +47,7 @@ impl Tmux {
         tmux
     }
 
-    fn run(&self, args: &[&str]) -> Output {
+    pub(crate) fn run(&self, args: &[&str]) -> Output {
         Command::new("tmux")
             .arg("-L")
             .arg(&self.socket)
@@ -56,7 +56,7 @@ impl Tmux {
             .expect("run tmux")
     }
 
-    fn keys(&self, keys: &[&str]) {
+    pub(crate) fn keys(&self, keys: &[&str]) {
         for k in keys {
             let out = self.run(&["send-keys", "-t", "t", k]);
             assert!(out.status.success(), "send-keys {k}");
@@ -64,24 +64,24 @@ impl Tmux {
         }
     }
 
-    fn type_text(&self, text: &str) {
+    pub(crate) fn type_text(&self, text: &str) {
         let out = self.run(&["send-keys", "-t", "t", "-l", text]);
         assert!(out.status.success());
         std::thread::sleep(Duration::from_millis(60));
     }
 
-    fn screen(&self) -> String {
+    pub(crate) fn screen(&self) -> String {
         String::from_utf8_lossy(&self.run(&["capture-pane", "-p", "-t", "t"]).stdout).to_string()
     }
 
-    fn display(&self, format: &str) -> String {
+    pub(crate) fn display(&self, format: &str) -> String {
         String::from_utf8_lossy(&self.run(&["display-message", "-p", "-t", "t", format]).stdout)
             .trim()
             .to_string()
     }
 
     /// Waits (up to 15 s) until the screen satisfies `ok`; fails with the screen otherwise.
-    fn wait_for(&self, what: &str, ok: impl Fn(&str) -> bool) -> String {
+    pub(crate) fn wait_for(&self, what: &str, ok: impl Fn(&str) -> bool) -> String {
         let start = Instant::now();
         loop {
             let screen = self.screen();
@@ -119,14 +119,14 @@ impl Drop for Tmux {
     }
 }
 
-fn tmux_available() -> bool {
+pub(crate) fn tmux_available() -> bool {
     Command::new("tmux")
         .arg("-V")
         .output()
         .is_ok_and(|o| o.status.success())
 }
 
-fn bin() -> &'static str {
+pub(crate) fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_rltutor")
 }
 
@@ -138,7 +138,7 @@ fn number_before(screen: &str, label: &str) -> Option<u64> {
     digits.chars().rev().collect::<String>().parse().ok()
 }
 
-fn check_terminal_is_clean(tmux: &Tmux) {
+pub(crate) fn check_terminal_is_clean(tmux: &Tmux) {
     tmux.wait_for("the shell back", |s| !s.contains("rltutor ·"));
     assert_eq!(
         tmux.display("#{alternate_on}"),

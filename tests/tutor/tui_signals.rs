@@ -1,0 +1,94 @@
+//! Signals in a real terminal (tmux): SIGTERM and SIGHUP end the tutor with the terminal
+//! restored and a message naming the signal; Ctrl-Z suspends it with the terminal given
+//! back to the shell and `fg` redraws it and takes keys again; a SIGSTOP from outside,
+//! then `fg`, does the same. Skipped without tmux exactly as `tui_tmux` is.
+
+use crate::tui_tmux::{Tmux, bin, check_terminal_is_clean, tmux_available};
+use std::process::Command;
+
+/// The tutor's process id: the one child of the pane's shell.
+fn tutor_pid(tmux: &Tmux) -> String {
+    let shell = tmux.display("#{pane_pid}");
+    let start = std::time::Instant::now();
+    loop {
+        let out = Command::new("pgrep")
+            .args(["-P", &shell])
+            .output()
+            .expect("pgrep runs");
+        let pids = String::from_utf8_lossy(&out.stdout).trim().to_string();
+        if !pids.is_empty() {
+            assert!(!pids.contains('\n'), "one child of the shell: {pids}");
+            return pids;
+        }
+        assert!(start.elapsed().as_secs() < 15, "the tutor did not start");
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+}
+
+fn signal(pid: &str, name: &str) {
+    let status = Command::new("kill")
+        .args([&format!("-{name}"), pid])
+        .status()
+        .expect("kill runs");
+    assert!(status.success(), "kill -{name} {pid}");
+}
+
+fn open_menu(tmux: &Tmux) -> String {
+    tmux.keys(&["clear", "Enter"]);
+    tmux.type_text(&format!("{}; echo \"exit=$?\"", bin()));
+    tmux.keys(&["Enter"]);
+    tmux.wait_for("the menu", |s| s.contains("About this lesson"));
+    tutor_pid(tmux)
+}
+
+fn ended_by(tmux: &Tmux, name: &str) {
+    let pid = open_menu(tmux);
+    signal(&pid, name);
+    let screen = tmux.wait_for("the tutor's exit", |s| s.lines().any(|l| l.starts_with("exit=")));
+    assert!(
+        screen.contains(&format!("rltutor: stopped by SIG{name}")) && screen.contains("\nexit=1"),
+        "{screen}"
+    );
+    check_terminal_is_clean(tmux);
+}
+
+/// Suspended, the shell has the terminal; after `fg` the menu is drawn again and answers keys.
+/// SIGSTOP cannot be caught, so only the other two can give the terminal back first.
+fn suspended_and_back(tmux: &Tmux, suspend: impl Fn(&Tmux, &str), restores: bool) {
+    let pid = open_menu(tmux);
+    suspend(tmux, &pid);
+    tmux.wait_for("the shell's notice", |s| s.contains("Stopped"));
+    if restores {
+        assert_eq!(
+            tmux.display("#{alternate_on}"),
+            "0",
+            "the alternate screen was left"
+        );
+        assert_eq!(tmux.display("#{cursor_flag}"), "1", "the cursor is shown");
+    }
+    tmux.keys(&["clear", "Enter"]);
+    tmux.type_text("fg");
+    tmux.keys(&["Enter"]);
+    tmux.wait_for("the menu redrawn", |s| s.contains("About this lesson"));
+    tmux.keys(&["Enter"]);
+    tmux.wait_for("a lesson opened by a key", |s| s.contains("Page 1/"));
+    tmux.keys(&["q"]);
+    tmux.wait_for("the menu again", |s| s.contains("About this lesson"));
+    tmux.keys(&["q"]);
+    check_terminal_is_clean(tmux);
+}
+
+#[test]
+fn signals_restore_the_terminal_and_suspend_resumes() {
+    if !tmux_available() {
+        assert!(std::env::var_os("CI").is_none(), "CI must run the terminal tests");
+        println!("tmux is not installed: skipping the terminal signal test");
+        return;
+    }
+    let tmux = Tmux::start("signals", 80, 24);
+    ended_by(&tmux, "TERM");
+    ended_by(&tmux, "HUP");
+    suspended_and_back(&tmux, |tmux, _| tmux.keys(&["C-z"]), true);
+    suspended_and_back(&tmux, |_, pid| signal(pid, "TSTP"), true);
+    suspended_and_back(&tmux, |_, pid| signal(pid, "STOP"), false);
+}
