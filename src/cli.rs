@@ -160,10 +160,10 @@ pub struct SolveArgs {
     #[arg(long)]
     pub policy: Option<String>,
     /// The discount factor, in [0, 1].
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gamma: String,
     /// Stop when the largest change of a sweep is below this.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub theta: Option<String>,
     #[command(flatten)]
     pub env_args: EnvArgs,
@@ -189,24 +189,24 @@ pub struct RunArgs {
     /// Train for this many environment steps.
     #[arg(long, allow_hyphen_values = true)]
     pub steps: Option<String>,
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = seed, allow_hyphen_values = true)]
     pub seed: u64,
     /// A hyperparameter `K=V` (repeatable); `--set help` lists them.
     #[arg(long = "set", value_name = "K=V")]
     pub settings: Vec<String>,
     #[command(flatten)]
     pub env_args: EnvArgs,
-    /// Greedy evaluation episodes after training.
-    #[arg(long, default_value_t = 100)]
+    /// Greedy evaluation episodes after training (at most 100000).
+    #[arg(long, default_value_t = 100, value_parser = eval_episodes, allow_hyphen_values = true)]
     pub eval_episodes: usize,
     /// One JSON object per episode, then a summary.
     #[arg(long)]
     pub json: bool,
     /// Also write the per-episode metrics to this CSV file.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", value_parser = output_file)]
     pub csv: Option<PathBuf>,
     /// Save the trained agent to this file.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", value_parser = output_file)]
     pub save: Option<PathBuf>,
     /// Train the whole budget even when the agent stops once solved by default (DQN,
     /// REINFORCE, A2C, PPO check every few thousand steps with a greedy evaluation on seeds
@@ -214,8 +214,53 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_early_stop: bool,
     /// Load an agent saved with --save and continue from it.
-    #[arg(long, value_name = "FILE")]
+    #[arg(long, value_name = "FILE", value_parser = saved_agent_file)]
     pub load: Option<PathBuf>,
+}
+
+/// `--seed`: any 64-bit seed. A value parser of our own so that `-1` gets this message,
+/// not clap's "unexpected argument".
+fn seed(text: &str) -> Result<u64, String> {
+    text.trim()
+        .parse::<u64>()
+        .map_err(|_| format!("expected a whole number from 0 to {}", u64::MAX))
+}
+
+/// `--eval-episodes`: capped as a script's `eval` is, since the evaluation keeps every
+/// episode's return (a huge count would allocate before the first episode runs).
+fn eval_episodes(text: &str) -> Result<usize, String> {
+    let max = crate::script::parse::MAX_EVAL_EPISODES;
+    match text.trim().parse::<u64>() {
+        Ok(n) if n <= max as u64 => Ok(n as usize),
+        Ok(_) => Err(format!("at most {max} evaluation episodes are run; give 0 to {max}")),
+        Err(_) => Err(format!("expected a whole number from 0 to {max}")),
+    }
+}
+
+/// `--save`, `--csv`: checked before training, so a mistyped folder costs nothing.
+fn output_file(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    crate::files::check_writable(&path).map_err(|e| format!("cannot write there: {e}"))?;
+    Ok(path)
+}
+
+/// `--load`: an existing file that is a regular one and no larger than a saved agent can be
+/// (a device such as /dev/zero would be read for ever). A missing file is reported by `run`.
+fn saved_agent_file(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    if let Ok(meta) = std::fs::metadata(&path) {
+        let max = crate::files::MAX_SAVE_BYTES;
+        if !meta.is_file() {
+            return Err("not a regular file: give a file written by `rltutor run --save`".to_string());
+        }
+        if meta.len() > max {
+            return Err(format!(
+                "the file is larger than {}, the most a saved agent may be",
+                crate::files::mib(max)
+            ));
+        }
+    }
+    Ok(path)
 }
 
 /// `--agent`'s help, "random, q-learning, ... or imitation": the agents table's kinds.
@@ -254,8 +299,14 @@ pub enum ProgressCommand {
     },
     /// Write your progress to a file.
     Export { file: PathBuf },
-    /// Read progress from a file written by export.
-    Import { file: PathBuf },
+    /// Read progress from a file written by export (it replaces what is saved, which is
+    /// kept aside as progress.json.replaced-<time>).
+    Import {
+        file: PathBuf,
+        /// Do not ask for confirmation.
+        #[arg(long)]
+        yes: bool,
+    },
 }
 
 /// `run --agent`'s help: the agents of [`crate::rl::agents::AGENTS`], e.g. "random, dqn or ppo".
@@ -267,5 +318,14 @@ mod tests {
     #[test]
     fn cli_is_well_formed() {
         Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn counts_name_their_range() {
+        assert_eq!(eval_episodes("100000"), Ok(100_000));
+        for bad in ["100001", "18446744073709551615", "1000000000000", "-1", "x"] {
+            assert!(eval_episodes(bad).unwrap_err().contains("100000"), "{bad}");
+        }
+        assert!(seed("-1").unwrap_err().contains("18446744073709551615"));
     }
 }

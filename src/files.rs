@@ -58,6 +58,10 @@ pub fn read_text_limited(path: &Path, limit: u64) -> io::Result<String> {
 }
 
 /// Where a write to `path` lands: a symlink's final target (the link itself is kept).
+pub fn resolve(path: &Path) -> io::Result<PathBuf> {
+    through_links(path)
+}
+
 fn through_links(path: &Path) -> io::Result<PathBuf> {
     let mut path = path.to_path_buf();
     // A loop of links ends in the OS's own error when the target is opened; 40 is its limit.

@@ -25,13 +25,12 @@ pub fn run(args: &ProgressArgs, lessons_dir: Option<&Path>) -> Result<(), Failur
             reset(&store, progress, &lessons, lesson.as_deref(), *yes)
         }
         Some(ProgressCommand::Export { file }) => {
-            ProgressStore::at(file)
-                .save(&progress)
+            crate::files::write_atomically(file, progress.to_json().as_bytes())
                 .map_err(|e| Failure::bad(format!("cannot write `{}`: {e}", file.display())))?;
             println!("Progress written to {}", file.display());
             Ok(())
         }
-        Some(ProgressCommand::Import { file }) => import(&store, file),
+        Some(ProgressCommand::Import { file, yes }) => import(&store, &progress, file, *yes),
     }
 }
 
@@ -74,34 +73,39 @@ fn reset(
         Some(id) => format!("the progress of lesson `{id}`"),
         None => "all saved progress".to_string(),
     };
-    if !yes {
-        if !std::io::stdin().is_terminal() {
-            return Err(Failure::bad(format!(
-                "refusing to forget {what} without confirmation: stdin is not a terminal; add --yes to reset anyway"
-            )));
-        }
-        eprint!("Forget {what}? [y/N] ");
-        let _ = std::io::stderr().flush();
-        let mut answer = String::new();
-        std::io::stdin()
-            .lock()
-            .read_line(&mut answer)
-            .map_err(|e| Failure::bad(format!("cannot read the answer: {e}")))?;
-        if !matches!(answer.trim().to_ascii_lowercase().as_str(), "y" | "yes") {
-            println!("Nothing reset.");
-            return Ok(());
-        }
+    if !yes && !confirmed(&format!("Forget {what}?"), &format!("forget {what}"), "reset")? {
+        println!("Nothing reset.");
+        return Ok(());
     }
     progress.reset(id);
     store
-        .save(&progress)
+        .replace(&progress)
         .map_err(|e| Failure::bad(format!("cannot save `{}`: {e}", store.path().display())))?;
     println!("Forgot {what}.");
     Ok(())
 }
 
-fn import(store: &ProgressStore, file: &Path) -> Result<(), Failure> {
-    let text = std::fs::read_to_string(file)
+/// Asks `question [y/N]` on a terminal; refuses (naming `--yes`) when stdin is not one.
+fn confirmed(question: &str, doing: &str, command: &str) -> Result<bool, Failure> {
+    if !std::io::stdin().is_terminal() {
+        return Err(Failure::bad(format!(
+            "refusing to {doing} without confirmation: stdin is not a terminal; add --yes to {command} anyway"
+        )));
+    }
+    eprint!("{question} [y/N] ");
+    let _ = std::io::stderr().flush();
+    let mut answer = String::new();
+    std::io::stdin()
+        .lock()
+        .read_line(&mut answer)
+        .map_err(|e| Failure::bad(format!("cannot read the answer: {e}")))?;
+    Ok(matches!(answer.trim().to_ascii_lowercase().as_str(), "y" | "yes"))
+}
+
+/// Replaces the saved progress with a file's, after confirmation when something is saved
+/// (or `--yes`), keeping the replaced file aside as `progress.json.replaced-<time>`.
+fn import(store: &ProgressStore, saved: &Progress, file: &Path, yes: bool) -> Result<(), Failure> {
+    let text = crate::files::read_text_limited(file, crate::files::MAX_TEXT_BYTES)
         .map_err(|e| Failure::bad(format!("cannot read `{}`: {e}", file.display())))?;
     let imported = Progress::from_json(&text).map_err(|why| {
         Failure::bad(format!(
@@ -109,14 +113,36 @@ fn import(store: &ProgressStore, file: &Path) -> Result<(), Failure> {
             file.display()
         ))
     })?;
-    store
-        .save(&imported)
-        .map_err(|e| Failure::bad(format!("cannot save `{}`: {e}", store.path().display())))?;
+    let count = |p: &Progress| {
+        let n = p.lessons.len();
+        format!("{n} lesson{}", if n == 1 { "" } else { "s" })
+    };
+    if !saved.lessons.is_empty()
+        && !yes
+        && !confirmed(
+            &format!(
+                "Replace the saved progress of {} with the {} in {}?",
+                count(saved),
+                count(&imported),
+                file.display()
+            ),
+            "replace the saved progress",
+            "import",
+        )?
+    {
+        println!("Nothing imported.");
+        return Ok(());
+    }
+    let cannot_save = |e: std::io::Error| Failure::bad(format!("cannot save `{}`: {e}", store.path().display()));
+    let kept = store.keep_replaced().map_err(cannot_save)?;
+    store.replace(&imported).map_err(cannot_save)?;
     println!(
-        "Imported the progress of {} lesson{} from {} (it replaces what was saved).",
-        imported.lessons.len(),
-        if imported.lessons.len() == 1 { "" } else { "s" },
+        "Imported the progress of {} from {}.",
+        count(&imported),
         file.display()
     );
+    if let Some(kept) = kept {
+        println!("The progress it replaces is kept in {}.", kept.display());
+    }
     Ok(())
 }

@@ -19,8 +19,9 @@ pub const PROGRESS_VERSION: u32 = 1;
 /// Why a progress file was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum ProgressFileError {
-    #[error("not UTF-8 text")]
-    NotUtf8,
+    /// Too large or not UTF-8 (the size-limited reader's reason).
+    #[error("{0}")]
+    Unreadable(String),
     #[error("not valid JSON ({0})")]
     NotJson(serde_json::Error),
     #[error("format version {0}, but this rltutor reads version {PROGRESS_VERSION}")]
@@ -186,18 +187,22 @@ impl ProgressStore {
     /// Loads the saved progress: fresh if there is no file; fresh plus a notice if the file
     /// is damaged, after moving it aside (it is never deleted).
     pub fn load(&self) -> io::Result<(Progress, Option<String>)> {
-        let bytes = match std::fs::read(&self.path) {
-            Ok(bytes) => bytes,
-            Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok((Progress::default(), None)),
-            Err(e) => return Err(e),
+        let parsed = match self.read()? {
+            None => return Ok((Progress::default(), None)),
+            Some(parsed) => parsed,
         };
-        let parsed = String::from_utf8(bytes)
-            .map_err(|_| ProgressFileError::NotUtf8)
-            .and_then(|text| Progress::from_json(&text));
         match parsed {
             Ok(progress) => Ok((progress, None)),
             Err(why) => {
-                let aside = self.move_aside()?;
+                let aside = self.move_aside("damaged").map_err(|e| {
+                    io::Error::new(
+                        e.kind(),
+                        format!(
+                            "{} could not be read ({why}) and could not be moved aside: {e}",
+                            self.path.display()
+                        ),
+                    )
+                })?;
                 let notice = format!(
                     "your saved progress in {} could not be read ({why}); it was moved to {} and the tutor starts fresh",
                     self.path.display(),
@@ -208,33 +213,109 @@ impl ProgressStore {
         }
     }
 
-    /// Renames the file to `progress.json.damaged-<unix time>` (with `-2`, `-3`, ... if that
-    /// name is taken) and returns the new path.
-    fn move_aside(&self) -> io::Result<PathBuf> {
+    /// The file as progress: `None` when there is no file, the refusal when it is not one
+    /// rltutor wrote (too large, not UTF-8, not progress JSON), an error when it cannot be read.
+    fn read(&self) -> io::Result<Option<Result<Progress, ProgressFileError>>> {
+        match crate::files::read_text_limited(&self.path, crate::files::MAX_TEXT_BYTES) {
+            Ok(text) => Ok(Some(Progress::from_json(&text))),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
+            Err(e) if e.kind() == io::ErrorKind::InvalidData => Ok(Some(Err(ProgressFileError::Unreadable(
+                e.to_string(),
+            )))),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// Moves the file (a symlink's target, so the link stays) to
+    /// `progress.json.<label>-<unix time>` beside it (with `-2`, `-3`, ... if that name is
+    /// taken) and returns the new path. It is never deleted.
+    fn move_aside(&self, label: &str) -> io::Result<PathBuf> {
         let secs = SystemTime::now()
             .duration_since(UNIX_EPOCH)
             .map_or(0, |d| d.as_secs());
-        let name = self
-            .path
+        let target = crate::files::resolve(&self.path)?;
+        let name = target
             .file_name()
             .map_or_else(|| "progress.json".into(), |n| n.to_string_lossy().into_owned());
-        let mut aside = self.path.with_file_name(format!("{name}.damaged-{secs}"));
+        let mut aside = target.with_file_name(format!("{name}.{label}-{secs}"));
         let mut n = 2;
         while aside.exists() {
-            aside = self.path.with_file_name(format!("{name}.damaged-{secs}-{n}"));
+            aside = target.with_file_name(format!("{name}.{label}-{secs}-{n}"));
             n += 1;
         }
-        std::fs::rename(&self.path, &aside)?;
+        std::fs::rename(&target, &aside)?;
         Ok(aside)
     }
 
-    /// Saves atomically (see [`crate::files::write_atomically`]), making the folder first.
-    pub fn save(&self, progress: &Progress) -> io::Result<()> {
-        if let Some(dir) = self.path.parent().filter(|d| !d.as_os_str().is_empty()) {
-            std::fs::create_dir_all(dir)?;
-        }
+    /// Saves `progress` merged with what the file holds now (see [`merged`]), atomically and
+    /// under a lock, so two tutors on one data folder both keep what they recorded. Returns
+    /// what was written.
+    pub fn save(&self, progress: &Progress) -> io::Result<Progress> {
+        let _lock = self.lock()?;
+        let merged = match self.read()? {
+            Some(Ok(on_disk)) => merged(on_disk, progress),
+            // No file, or one that is not progress: ours is all there is.
+            _ => progress.clone(),
+        };
+        crate::files::write_atomically(&self.path, merged.to_json().as_bytes())?;
+        Ok(merged)
+    }
+
+    /// Writes `progress` over whatever is saved (reset, import, export): no merge.
+    pub fn replace(&self, progress: &Progress) -> io::Result<()> {
+        let _lock = self.lock()?;
         crate::files::write_atomically(&self.path, progress.to_json().as_bytes())
     }
+
+    /// Keeps the saved file as `progress.json.replaced-<time>` before a `replace` (import), and
+    /// returns its path; `None` when there was nothing saved.
+    pub fn keep_replaced(&self) -> io::Result<Option<PathBuf>> {
+        match std::fs::metadata(&self.path) {
+            Ok(_) => self.move_aside("replaced").map(Some),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// An exclusive lock on the folder the file is in (the file itself is replaced by each
+    /// save, so it cannot carry the lock; a lock file would be one more file in the folder),
+    /// making the folder first. Unix's `flock` locks a folder as it locks a file.
+    fn lock(&self) -> io::Result<std::fs::File> {
+        let target = crate::files::resolve(&self.path)?;
+        let dir = match target.parent() {
+            Some(dir) if !dir.as_os_str().is_empty() => dir.to_path_buf(),
+            _ => PathBuf::from("."),
+        };
+        std::fs::create_dir_all(&dir)?;
+        let lock = std::fs::File::open(&dir)?;
+        lock.lock()?;
+        Ok(lock)
+    }
+}
+
+/// Two records of the same lessons as one: every mark keeps its furthest value (pages seen,
+/// done, passed, the best score, the hints shown), so nothing either side recorded is lost.
+/// The pattern names every field, so a new field does not compile until it is merged here.
+pub fn merged(mut on_disk: Progress, ours: &Progress) -> Progress {
+    for (id, mine) in &ours.lessons {
+        let theirs = on_disk.lessons.entry(id.clone()).or_default();
+        let LessonProgress {
+            furthest_page,
+            done,
+            challenge_passed,
+            best_score,
+            hints_revealed,
+        } = *mine;
+        theirs.furthest_page = theirs.furthest_page.max(furthest_page);
+        theirs.done |= done;
+        theirs.challenge_passed |= challenge_passed;
+        theirs.best_score = match (theirs.best_score, best_score) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (a, b) => a.or(b),
+        };
+        theirs.hints_revealed = theirs.hints_revealed.max(hints_revealed);
+    }
+    on_disk
 }
 
 #[cfg(test)]
@@ -302,6 +383,42 @@ mod tests {
             std::fs::read_to_string(&aside[0]).unwrap(),
             "{\"version\": 1, \"lessons\": {\"taxi\": "
         );
+    }
+
+    #[test]
+    fn two_writers_both_keep_what_they_recorded() {
+        let temp = tempfile::tempdir().unwrap();
+        let path = temp.path().join("progress.json");
+        let (a, b) = (ProgressStore::at(&path), ProgressStore::at(&path));
+        let (mut pa, _) = a.load().unwrap();
+        let (mut pb, _) = b.load().unwrap();
+        pa.mark_page_seen("taxi", 4);
+        a.save(&pa).unwrap();
+        pb.mark_challenge_passed("mdp", 1.5);
+        pb.mark_page_seen("taxi", 1);
+        b.save(&pb).unwrap();
+        let (on_disk, _) = a.load().unwrap();
+        assert_eq!(on_disk.get("taxi").furthest_page, Some(4));
+        assert!(on_disk.get("mdp").challenge_passed);
+        assert_eq!(on_disk.get("mdp").best_score, Some(1.5));
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symlinked_progress_file_stays_a_link() {
+        let temp = tempfile::tempdir().unwrap();
+        let real = temp.path().join("elsewhere.json");
+        let link = temp.path().join("progress.json");
+        std::os::unix::fs::symlink(&real, &link).unwrap();
+        let store = ProgressStore::at(&link);
+        let mut p = Progress::default();
+        p.mark_done("taxi");
+        store.save(&p).unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert!(Progress::from_json(&std::fs::read_to_string(&real).unwrap()).unwrap().get("taxi").done);
+        let kept = store.keep_replaced().unwrap().expect("a copy");
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert!(kept.to_string_lossy().contains("elsewhere.json.replaced-"), "beside the target: {kept:?}");
     }
 
     #[test]

@@ -28,7 +28,7 @@ pub fn run(args: &ScriptArgs, ascii: bool, lessons_dir: Option<&Path>) -> Result
         None => DEFAULT_SIZE,
     };
     let name = args.file.display().to_string();
-    let text = std::fs::read_to_string(&args.file)
+    let text = crate::files::read_text_limited(&args.file, crate::files::MAX_TEXT_BYTES)
         .map_err(|e| Failure::bad(format!("cannot read the script `{name}`: {e}")))?;
     let lessons = crate::lesson::load_all(lessons_dir)?;
     let mut stdout = std::io::stdout().lock();

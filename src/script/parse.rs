@@ -37,6 +37,14 @@ pub const MAX_SIDE: u16 = 1000;
 /// The most episodes one `eval` runs.
 pub const MAX_EVAL_EPISODES: usize = 100_000;
 
+/// The most one `train` runs: a million episodes or a billion steps (hours of training; a
+/// larger count is a typo, and would otherwise run for ever).
+pub const MAX_TRAIN_EPISODES: u64 = 1_000_000;
+pub const MAX_TRAIN_STEPS: u64 = 1_000_000_000;
+
+/// The most one `wait` lasts: a million frames (over nine hours of the live tutor).
+pub const MAX_WAIT_FRAMES: u64 = 1_000_000;
+
 /// The longest value `set` and `type` accept (the tutor's input box holds 40 characters).
 pub const MAX_VALUE_LEN: usize = 40;
 
@@ -186,6 +194,8 @@ pub enum LineError {
     UnknownUnit { unit: String, usage: &'static str },
     #[error("eval runs at most {MAX_EVAL_EPISODES} episodes, got {0}")]
     TooManyEvalEpisodes(usize),
+    #[error("{what} is at most {max}, got {got}")]
+    TooMany { what: &'static str, max: u64, got: String },
     #[error("bad snapshot name `{0}`: use letters, digits, `-`, `_` and `.` (it becomes a file name)")]
     BadSnapshotName(String),
     #[error("unknown comparison `{0}`: use one of {symbols}", symbols = Op::symbols())]
@@ -199,6 +209,8 @@ pub enum LineError {
 /// Parses a whole script; the first bad line is the error.
 pub fn parse(text: &str) -> Result<Vec<Line>, ParseError> {
     let mut lines = Vec::new();
+    // Some editors start UTF-8 files with a byte-order mark; it is not part of line 1.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     for (i, raw) in text.lines().enumerate() {
         let number = i + 1;
         let trimmed = raw.trim();
@@ -262,6 +274,30 @@ fn one_argument<'a>(usage: &'static str, rest: &'a str) -> Result<&'a str, LineE
         });
     }
     Ok(word)
+}
+
+/// A count from 1 to `max` (a larger one names the cap, not "a whole number").
+fn capped<T: TryFrom<u64>>(what: &'static str, text: &str, max: u64) -> Result<T, LineError> {
+    let n: u64 = count(what, text).or_else(|e| {
+        // Digits too many for u64 are still "too many", not "not a number".
+        if !text.is_empty() && text.chars().all(|c| c.is_ascii_digit()) && text.trim_start_matches('0') != "" {
+            Ok(u64::MAX)
+        } else {
+            Err(e)
+        }
+    })?;
+    if n > max {
+        return Err(LineError::TooMany {
+            what,
+            max,
+            got: text.to_string(),
+        });
+    }
+    T::try_from(n).map_err(|_| LineError::TooMany {
+        what,
+        max,
+        got: text.to_string(),
+    })
 }
 
 fn count<T: std::str::FromStr + PartialOrd + From<u8>>(
@@ -339,18 +375,26 @@ fn parse_line(line: &str) -> Result<ScriptCommand, LineError> {
         }
         "set" => parse_set(rest),
         "train" => parse_train(rest),
-        "sweep" => count("the number of sweeps", one_argument("sweep N", rest)?).map(ScriptCommand::Sweep),
+        "sweep" => capped(
+            "the number of sweeps",
+            one_argument("sweep N", rest)?,
+            crate::commands::solve::MAX_SWEEPS as u64,
+        )
+        .map(ScriptCommand::Sweep),
         "wait" => {
             let (n, unit) = first_word(rest);
             match one_argument("wait N frames", unit) {
-                Ok("frames" | "frame") => count("the number of frames", n).map(ScriptCommand::Wait),
+                Ok("frames" | "frame") => {
+                    capped("the number of frames", n, MAX_WAIT_FRAMES).map(ScriptCommand::Wait)
+                }
                 _ => Err(LineError::Usage {
                     usage: "wait N frames",
                     hint: ", e.g. `wait 30 frames` (one frame is 1/30 s of the live tutor)",
                 }),
             }
         }
-        "tick" => count("the number of frames", one_argument("tick N", rest)?).map(ScriptCommand::Wait),
+        "tick" => capped("the number of frames", one_argument("tick N", rest)?, MAX_WAIT_FRAMES)
+            .map(ScriptCommand::Wait),
         "eval" => {
             let n = count("the number of evaluation episodes", one_argument("eval N", rest)?)?;
             if n > MAX_EVAL_EPISODES {
@@ -420,10 +464,11 @@ fn parse_train(rest: &str) -> Result<ScriptCommand, LineError> {
         hint: ", e.g. `train 500 episodes`",
     })?;
     match unit {
-        "steps" | "step" => count("the number of steps", n).map(|n| ScriptCommand::Train(Amount::Steps(n))),
-        "episodes" | "episode" => {
-            count("the number of episodes", n).map(|n| ScriptCommand::Train(Amount::Episodes(n)))
+        "steps" | "step" => {
+            capped("the number of steps", n, MAX_TRAIN_STEPS).map(|n| ScriptCommand::Train(Amount::Steps(n)))
         }
+        "episodes" | "episode" => capped("the number of episodes", n, MAX_TRAIN_EPISODES)
+            .map(|n| ScriptCommand::Train(Amount::Episodes(n))),
         other => Err(LineError::UnknownUnit {
             unit: other.to_string(),
             usage,
@@ -487,6 +532,31 @@ mod tests {
         parse(line)
             .map(|mut l| l.remove(0).command)
             .map_err(|e| e.error.to_string())
+    }
+
+    #[test]
+    fn every_count_is_capped_and_the_cap_is_named() {
+        for (line, cap) in [
+            ("train 18446744073709551615 episodes", "1000000"),
+            ("train 99999999999999999999999 steps", "1000000000"),
+            ("train 1000001 episodes", "1000000"),
+            ("sweep 18446744073709551616", "1000000"),
+            ("wait 4294967296 frames", "1000000"),
+            ("tick 1000001", "1000000"),
+        ] {
+            let e = one(line).unwrap_err();
+            assert!(e.contains(&format!("at most {cap}")), "{line}: {e}");
+        }
+        assert_eq!(
+            one("train 1000000 episodes"),
+            Ok(ScriptCommand::Train(Amount::Episodes(1_000_000)))
+        );
+        assert!(one("train 0 episodes").unwrap_err().contains("≥ 1"));
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_not_a_command() {
+        assert_eq!(one("\u{feff}menu"), Ok(ScriptCommand::Menu));
     }
 
     #[test]
