@@ -232,7 +232,9 @@ fn eval_episodes(text: &str) -> Result<usize, String> {
     let max = crate::script::parse::MAX_EVAL_EPISODES;
     match text.trim().parse::<u64>() {
         Ok(n) if n <= max as u64 => Ok(n as usize),
-        Ok(_) => Err(format!("at most {max} evaluation episodes are run; give 0 to {max}")),
+        Ok(_) => Err(format!(
+            "at most {max} evaluation episodes are run; give 0 to {max}"
+        )),
         Err(_) => Err(format!("expected a whole number from 0 to {max}")),
     }
 }

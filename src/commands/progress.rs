@@ -133,8 +133,14 @@ fn import(store: &ProgressStore, saved: &Progress, file: &Path, yes: bool) -> Re
         println!("Nothing imported.");
         return Ok(());
     }
-    let cannot_save = |e: std::io::Error| Failure::bad(format!("cannot save `{}`: {e}", store.path().display()));
-    let kept = store.keep_replaced().map_err(cannot_save)?;
+    let cannot_save =
+        |e: std::io::Error| Failure::bad(format!("cannot save `{}`: {e}", store.path().display()));
+    // Nothing saved, nothing to keep.
+    let kept = if saved.lessons.is_empty() {
+        None
+    } else {
+        store.keep_replaced().map_err(cannot_save)?
+    };
     store.replace(&imported).map_err(cannot_save)?;
     println!(
         "Imported the progress of {} from {}.",

@@ -219,9 +219,9 @@ impl ProgressStore {
         match crate::files::read_text_limited(&self.path, crate::files::MAX_TEXT_BYTES) {
             Ok(text) => Ok(Some(Progress::from_json(&text))),
             Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(None),
-            Err(e) if e.kind() == io::ErrorKind::InvalidData => Ok(Some(Err(ProgressFileError::Unreadable(
-                e.to_string(),
-            )))),
+            Err(e) if e.kind() == io::ErrorKind::InvalidData => {
+                Ok(Some(Err(ProgressFileError::Unreadable(e.to_string()))))
+            }
             Err(e) => Err(e),
         }
     }
@@ -415,10 +415,18 @@ mod tests {
         p.mark_done("taxi");
         store.save(&p).unwrap();
         assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
-        assert!(Progress::from_json(&std::fs::read_to_string(&real).unwrap()).unwrap().get("taxi").done);
+        assert!(
+            Progress::from_json(&std::fs::read_to_string(&real).unwrap())
+                .unwrap()
+                .get("taxi")
+                .done
+        );
         let kept = store.keep_replaced().unwrap().expect("a copy");
         assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
-        assert!(kept.to_string_lossy().contains("elsewhere.json.replaced-"), "beside the target: {kept:?}");
+        assert!(
+            kept.to_string_lossy().contains("elsewhere.json.replaced-"),
+            "beside the target: {kept:?}"
+        );
     }
 
     #[test]

@@ -195,7 +195,11 @@ pub enum LineError {
     #[error("eval runs at most {MAX_EVAL_EPISODES} episodes, got {0}")]
     TooManyEvalEpisodes(usize),
     #[error("{what} is at most {max}, got {got}")]
-    TooMany { what: &'static str, max: u64, got: String },
+    TooMany {
+        what: &'static str,
+        max: u64,
+        got: String,
+    },
     #[error("bad snapshot name `{0}`: use letters, digits, `-`, `_` and `.` (it becomes a file name)")]
     BadSnapshotName(String),
     #[error("unknown comparison `{0}`: use one of {symbols}", symbols = Op::symbols())]
@@ -280,7 +284,8 @@ fn one_argument<'a>(usage: &'static str, rest: &'a str) -> Result<&'a str, LineE
 fn capped<T: TryFrom<u64>>(what: &'static str, text: &str, max: u64) -> Result<T, LineError> {
     let n: u64 = count(what, text).or_else(|e| {
         // Digits too many for u64 are still "too many", not "not a number".
-        if !text.is_empty() && text.chars().all(|c| c.is_ascii_digit()) && text.trim_start_matches('0') != "" {
+        if !text.is_empty() && text.chars().all(|c| c.is_ascii_digit()) && text.trim_start_matches('0') != ""
+        {
             Ok(u64::MAX)
         } else {
             Err(e)
@@ -393,8 +398,12 @@ fn parse_line(line: &str) -> Result<ScriptCommand, LineError> {
                 }),
             }
         }
-        "tick" => capped("the number of frames", one_argument("tick N", rest)?, MAX_WAIT_FRAMES)
-            .map(ScriptCommand::Wait),
+        "tick" => capped(
+            "the number of frames",
+            one_argument("tick N", rest)?,
+            MAX_WAIT_FRAMES,
+        )
+        .map(ScriptCommand::Wait),
         "eval" => {
             let n = count("the number of evaluation episodes", one_argument("eval N", rest)?)?;
             if n > MAX_EVAL_EPISODES {

@@ -5,6 +5,7 @@ mod support;
 
 mod env_cli;
 mod env_errors;
+mod faults;
 mod imitation_cli;
 mod lesson_docs;
 mod lesson_files;

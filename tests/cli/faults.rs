@@ -1,0 +1,261 @@
+//! Faults from the fault hunt (issue 17), through the real binary, one test per class:
+//! a closed stdout ends every command quietly; every count is capped with the cap named;
+//! every file read is size-limited; files are written through symlinks, devices are written
+//! to (never replaced) with their real error, and an unwritable `--save` is refused before
+//! any training; `progress import` confirms and keeps what it replaces. Bad input is exit 2
+//! with a message naming the value and what is accepted, never a panic (101).
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+
+fn rltutor_in(data: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rltutor"))
+        .args(args)
+        .env("XDG_DATA_HOME", data)
+        .env("HOME", data)
+        .stdin(Stdio::null())
+        .output()
+        .expect("the binary runs")
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// Exit 2 and a message containing every one of `names`.
+fn refused(out: &Output, names: &[&str]) {
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "exit 2 expected: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for name in names {
+        assert!(err.contains(name), "`{name}` is named: {err}");
+    }
+}
+
+/// Every plain-output command whose reader has gone ends quietly: exit 0, nothing on
+/// stderr. The pipe's read end is closed before the command starts, so its first write
+/// fails (no race with a fast reader).
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_ends_every_command_quietly() {
+    let data_dir = crate::support::temp_dir();
+    let commands: &[&[&str]] = &[
+        &["lessons"],
+        &["lessons", "--json"],
+        &["lessons", "check"],
+        &["progress"],
+        &["env", "list"],
+        &[
+            "solve",
+            "GridWorld-4x4",
+            "--method",
+            "value-iteration",
+            "--gamma",
+            "0.9",
+        ],
+        &["run", "--env", "Taxi-v3", "--agent", "random", "--episodes", "2"],
+        &[
+            "run",
+            "--env",
+            "Taxi-v3",
+            "--agent",
+            "random",
+            "--episodes",
+            "2",
+            "--json",
+        ],
+        &[
+            "run",
+            "--env",
+            "Taxi-v3",
+            "--agent",
+            "q-learning",
+            "--set",
+            "help",
+        ],
+    ];
+    for args in commands {
+        let (reader, writer) = std::io::pipe().expect("a pipe");
+        drop(reader);
+        let out = Command::new(env!("CARGO_BIN_EXE_rltutor"))
+            .args(*args)
+            .env("XDG_DATA_HOME", data_dir.path())
+            .stdin(Stdio::null())
+            .stdout(writer)
+            .stderr(Stdio::piped())
+            .output()
+            .expect("the binary runs");
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {}", text(&out.stderr));
+        assert_eq!(text(&out.stderr), "", "{args:?}");
+    }
+}
+
+#[test]
+fn counts_are_capped_and_signed_numbers_name_their_flag() {
+    let data = crate::support::temp_dir();
+    let run = ["run", "--env", "Taxi-v3", "--agent", "random", "--episodes", "1"];
+    for n in ["18446744073709551615", "1000000000000", "100001", "-1"] {
+        let out = rltutor_in(data.path(), &[&run[..], &["--eval-episodes", n]].concat());
+        refused(&out, &["--eval-episodes", n, "100000"]);
+    }
+    let out = rltutor_in(data.path(), &[&run[..], &["--seed", "-1"]].concat());
+    refused(&out, &["--seed", "-1", "18446744073709551615"]);
+    let out = rltutor_in(
+        data.path(),
+        &[
+            "solve",
+            "DiceGame",
+            "--method",
+            "value-iteration",
+            "--gamma",
+            "-1",
+        ],
+    );
+    refused(&out, &["-1"]);
+    assert!(
+        !text(&out.stderr).contains("unexpected argument"),
+        "{}",
+        text(&out.stderr)
+    );
+
+    let script = data.path().join("huge.script");
+    std::fs::write(&script, "lesson taxi\ntrain 18446744073709551615 episodes\n").unwrap();
+    let out = rltutor_in(data.path(), &["script", script.to_str().unwrap()]);
+    refused(&out, &["huge.script:2:", "at most 1000000"]);
+}
+
+/// /dev/zero never ends: every command that reads a file the user names stops at its limit.
+#[cfg(unix)]
+#[test]
+fn input_files_are_size_limited() {
+    let data = crate::support::temp_dir();
+    let out = rltutor_in(data.path(), &["run", "--load", "/dev/zero", "--episodes", "0"]);
+    refused(&out, &["--load", "/dev/zero", "not a regular file"]);
+    let out = rltutor_in(data.path(), &["progress", "import", "/dev/zero", "--yes"]);
+    refused(&out, &["/dev/zero", "larger than 16 MiB"]);
+    let out = rltutor_in(data.path(), &["script", "/dev/zero"]);
+    refused(&out, &["/dev/zero", "larger than 16 MiB"]);
+    let big = data.path().join("big.script");
+    std::fs::write(&big, vec![b'#'; (16 << 20) + 1]).unwrap();
+    let out = rltutor_in(data.path(), &["script", big.to_str().unwrap()]);
+    refused(&out, &["big.script", "larger than 16 MiB"]);
+}
+
+#[test]
+fn a_script_may_start_with_a_byte_order_mark() {
+    let data = crate::support::temp_dir();
+    let script = data.path().join("bom.script");
+    std::fs::write(&script, "\u{feff}lesson mdp\nexpect screen \"Page 1/\"\n").unwrap();
+    let out = rltutor_in(data.path(), &["script", script.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
+
+/// `--save` to a folder, to a missing folder: refused at once (no training spent), and
+/// nothing left behind; onto a device: written to, never replaced; /dev/full's real error.
+#[test]
+fn output_paths_are_checked_before_training() {
+    let data = crate::support::temp_dir();
+    let dir = data.path().join("out");
+    std::fs::create_dir(&dir).unwrap();
+    // A budget that would take minutes: the refusal must come first.
+    let run = [
+        "run",
+        "--env",
+        "CartPole-v1",
+        "--agent",
+        "dqn",
+        "--steps",
+        "100000000",
+    ];
+    for (path, why) in [
+        (dir.to_str().unwrap().to_string(), "folder"),
+        (
+            dir.join("no/such/agent.json").to_str().unwrap().to_string(),
+            "does not exist",
+        ),
+    ] {
+        for flag in ["--save", "--csv"] {
+            let start = std::time::Instant::now();
+            let out = rltutor_in(data.path(), &[&run[..], &[flag, &path]].concat());
+            refused(&out, &[flag, &path, why]);
+            assert!(start.elapsed().as_secs() < 60, "refused before training");
+        }
+    }
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "nothing left behind");
+}
+
+#[cfg(unix)]
+#[test]
+fn devices_are_written_to_and_their_errors_are_the_real_ones() {
+    let data = crate::support::temp_dir();
+    let out = rltutor_in(data.path(), &["progress", "export", "/dev/null"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
+    if Path::new("/dev/full").exists() {
+        let out = rltutor_in(data.path(), &["progress", "export", "/dev/full"]);
+        refused(&out, &["/dev/full", "No space left on device"]);
+        let run = ["run", "--env", "Taxi-v3", "--agent", "random", "--episodes", "1"];
+        let out = rltutor_in(data.path(), &[&run[..], &["--save", "/dev/full"]].concat());
+        assert_ne!(out.status.code(), Some(0), "{}", text(&out.stderr));
+        assert!(
+            text(&out.stderr).contains("No space left on device"),
+            "{}",
+            text(&out.stderr)
+        );
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn a_symlinked_progress_file_is_written_through() {
+    let data = crate::support::temp_dir();
+    let folder = data.path().join("rltutor");
+    std::fs::create_dir_all(&folder).unwrap();
+    let real = data.path().join("synced-progress.json");
+    std::fs::write(
+        &real,
+        "{\"version\": 1, \"lessons\": {\"taxi\": {\"done\": true}}}\n",
+    )
+    .unwrap();
+    std::os::unix::fs::symlink(&real, folder.join("progress.json")).unwrap();
+    let out = rltutor_in(data.path(), &["progress", "reset", "taxi", "--yes"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let link = std::fs::symlink_metadata(folder.join("progress.json")).unwrap();
+    assert!(link.file_type().is_symlink(), "the link is kept");
+    assert!(
+        !std::fs::read_to_string(&real).unwrap().contains("taxi"),
+        "its target was written"
+    );
+}
+
+#[test]
+fn import_confirms_and_keeps_what_it_replaces() {
+    let data = crate::support::temp_dir();
+    let folder = data.path().join("rltutor");
+    std::fs::create_dir_all(&folder).unwrap();
+    let saved = "{\"version\": 1, \"lessons\": {\"taxi\": {\"done\": true}}}\n";
+    std::fs::write(folder.join("progress.json"), saved).unwrap();
+    let empty = data.path().join("empty.json");
+    std::fs::write(&empty, "{\"version\": 1}").unwrap();
+
+    let out = rltutor_in(data.path(), &["progress", "import", empty.to_str().unwrap()]);
+    refused(&out, &["--yes", "replace"]);
+    assert_eq!(
+        std::fs::read_to_string(folder.join("progress.json")).unwrap(),
+        saved
+    );
+
+    let out = rltutor_in(
+        data.path(),
+        &["progress", "import", empty.to_str().unwrap(), "--yes"],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let kept: Vec<_> = std::fs::read_dir(&folder)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.to_string_lossy().contains("progress.json.replaced-"))
+        .collect();
+    assert_eq!(kept.len(), 1, "the replaced file is kept aside");
+    assert_eq!(std::fs::read_to_string(&kept[0]).unwrap(), saved);
+    assert!(text(&out.stdout).contains(&kept[0].display().to_string()));
+}
