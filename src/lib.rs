@@ -9,6 +9,7 @@ pub mod commands;
 pub mod error;
 pub mod files;
 pub mod lesson;
+pub mod plain;
 pub mod rl;
 pub mod script;
 pub mod train;

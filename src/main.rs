@@ -8,7 +8,8 @@ fn main() -> ExitCode {
     match rltutor::commands::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
-            eprintln!("rltutor: {failure}");
+            // Messages quote what the user gave (ids, file names, values) as it was given.
+            eprintln!("rltutor: {}", rltutor::plain::printable(&failure.to_string()));
             failure.exit_code()
         }
     }

@@ -5,6 +5,7 @@ use crate::cli::{LessonsArgs, LessonsCommand};
 use crate::error::Failure;
 use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
 use crate::lesson::{self, Lesson, LessonError, Problem};
+use crate::plain::printable;
 use std::path::Path;
 
 pub fn run(args: &LessonsArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
@@ -20,7 +21,7 @@ pub(crate) fn saved_progress() -> Progress {
     match ProgressStore::open_default() {
         Ok((_, progress, notice)) => {
             if let Some(notice) = notice {
-                eprintln!("rltutor: {notice}");
+                eprintln!("rltutor: {}", printable(&notice));
             }
             progress
         }
@@ -113,13 +114,13 @@ fn list(lessons_dir: Option<&Path>, json: bool) -> Result<(), Failure> {
     }
     for l in &lessons {
         let mark = progress_mark(l, &progress.get(&l.id));
-        println!("{:<16} {:<48} {mark}", l.id, l.title);
+        println!("{}", printable(&format!("{:<16} {:<48} {mark}", l.id, l.title)));
         let what = format!("{} · {}", envs_of(l).join(", "), agents_of(l).join(", "));
         for line in wrap(&what, 62) {
-            println!("{:<16} {line}", "");
+            println!("{:<16} {}", "", printable(&line));
         }
         for line in wrap(&l.summary, 60) {
-            println!("{:<16} {line}", "");
+            println!("{:<16} {}", "", printable(&line));
         }
         println!();
     }

@@ -6,6 +6,7 @@ use crate::cli::{ProgressArgs, ProgressCommand};
 use crate::error::Failure;
 use crate::lesson::progress::{Progress, ProgressStore};
 use crate::lesson::{self, Lesson};
+use crate::plain::printable;
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::Path;
 
@@ -13,7 +14,7 @@ pub fn run(args: &ProgressArgs, lessons_dir: Option<&Path>) -> Result<(), Failur
     let (store, progress, notice) = ProgressStore::open_default()
         .map_err(|e| Failure::bad(format!("cannot open the saved progress: {e}")))?;
     if let Some(notice) = notice {
-        eprintln!("rltutor: {notice}");
+        eprintln!("rltutor: {}", printable(&notice));
     }
     match &args.command {
         None => {
@@ -47,11 +48,11 @@ fn show(store: &ProgressStore, progress: &Progress, lessons: &[Lesson]) {
                 line.push_str(&format!(" hints {}/{}", p.hints_revealed, challenge.hints.len()));
             }
         }
-        println!("{}", line.trim_end());
+        println!("{}", printable(line.trim_end()));
     }
     for id in progress.lessons.keys() {
         if !lessons.iter().any(|l| &l.id == id) {
-            println!("{id:<16} (no such lesson loaded; kept)");
+            println!("{:<16} (no such lesson loaded; kept)", printable(id));
         }
     }
 }

@@ -259,3 +259,45 @@ fn import_confirms_and_keeps_what_it_replaces() {
     assert_eq!(std::fs::read_to_string(&kept[0]).unwrap(), saved);
     assert!(text(&out.stdout).contains(&kept[0].display().to_string()));
 }
+
+/// A lesson whose id and title hold escape sequences: `lessons` and `progress` show them
+/// escaped, never raw (no ESC byte reaches the terminal).
+#[test]
+fn control_characters_never_reach_the_terminal_raw() {
+    let data = crate::support::temp_dir();
+    let dir = data.path().join("lessons");
+    std::fs::create_dir(&dir).unwrap();
+    let good = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("lessons")
+            .join("01-mdp.toml"),
+    )
+    .unwrap();
+    let title_line = good
+        .lines()
+        .find(|l| l.starts_with("title"))
+        .expect("a title line");
+    let evil = good.replacen(title_line, "title = \"Evil\\u001b]0;owned\\u0007\\u001b[2J\"", 1);
+    std::fs::write(dir.join("mdp.toml"), evil).unwrap();
+    let dir_arg = dir.to_str().unwrap();
+    for args in [
+        &["--lessons-dir", dir_arg, "lessons"][..],
+        &["--lessons-dir", dir_arg, "progress"],
+    ] {
+        let out = rltutor_in(data.path(), args);
+        assert!(out.status.success(), "{args:?}: {}", text(&out.stderr));
+        assert!(
+            !out.stdout.contains(&0x1b) && !out.stdout.contains(&0x07),
+            "{args:?}"
+        );
+    }
+    let out = rltutor_in(data.path(), &["--lessons-dir", dir_arg, "lessons"]);
+    assert!(
+        text(&out.stdout).contains("Evil\\u{1b}]0;owned\\u{7}\\u{1b}[2J"),
+        "{}",
+        text(&out.stdout)
+    );
+    let out = rltutor_in(data.path(), &["learn", "no\u{1b}[2Jsuch"]);
+    refused(&out, &["no\\u{1b}[2Jsuch"]);
+    assert!(!out.stderr.contains(&0x1b));
+}

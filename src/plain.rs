@@ -1,0 +1,47 @@
+//! Text on its way to a terminal as plain output (`lessons`, `progress`, error messages).
+//! Lesson titles and ids, file names and values the user typed can hold control characters;
+//! written raw, `ESC ]0;…BEL` retitles the window and `ESC[2J` clears the screen. Every such
+//! character is shown escaped instead (`\u{1b}`), so what is printed is what the file says.
+
+use std::borrow::Cow;
+
+/// Whether `c` would act on the terminal instead of being shown: control characters other
+/// than newline and tab, and the bidirectional overrides that reorder what follows them.
+fn acts_on_terminal(c: char) -> bool {
+    (c.is_control() && c != '\n' && c != '\t')
+        || matches!(c, '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+}
+
+/// `text` with every character that would act on the terminal written as `\u{..}`.
+pub fn printable(text: &str) -> Cow<'_, str> {
+    if !text.chars().any(acts_on_terminal) {
+        return Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if acts_on_terminal(c) {
+            out.extend(c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    Cow::Owned(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escape_sequences_are_shown_not_obeyed() {
+        assert_eq!(
+            printable("a\u{1b}]0;owned\u{7}\u{1b}[2Jb"),
+            "a\\u{1b}]0;owned\\u{7}\\u{1b}[2Jb"
+        );
+        assert_eq!(printable("x\ry\u{202e}z"), "x\\u{d}y\\u{202e}z");
+        assert!(matches!(
+            printable("Taxi: 500 states\n\tγ = 0.9 ✓"),
+            Cow::Borrowed(_)
+        ));
+    }
+}
