@@ -58,6 +58,36 @@ pub fn solve(
         .map_err(|e| Failure::Failed(format!("{method} on `{}` with γ = {gamma}: {e}", env.id())))
 }
 
+/// The `rltutor solve` command that solves what a lesson's first planner page plans: its
+/// environment, method, γ (and θ and policy when the page gives them).
+pub fn command_for(lesson: &crate::lesson::Lesson) -> String {
+    let setups = std::iter::once(&lesson.setup).chain(lesson.pages.iter().filter_map(|p| p.setup.as_ref()));
+    let Some((setup, planner)) = setups.filter_map(|s| s.planner.as_ref().map(|p| (s, p))).next() else {
+        return format!(
+            "rltutor solve {} --method value-iteration --gamma 0.9",
+            lesson.setup.env
+        );
+    };
+    let mut command = format!(
+        "rltutor solve {} --method {} --gamma {}",
+        setup.env, planner.method, planner.gamma
+    );
+    for (key, value) in &setup.env_args {
+        let value = match value {
+            toml::Value::String(text) => text.clone(),
+            other => other.to_string(),
+        };
+        command.push_str(&format!(" --env-arg {key}={value}"));
+    }
+    if let Some(theta) = planner.theta {
+        command.push_str(&format!(" --theta {theta}"));
+    }
+    if let Some(policy) = &planner.policy {
+        command.push_str(&format!(" --policy {policy}"));
+    }
+    command
+}
+
 pub fn run(args: SolveArgs, ascii: bool) -> Result<(), Failure> {
     let method = Method::parse(&args.method).ok_or_else(|| {
         Failure::bad(format!(

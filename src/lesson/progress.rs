@@ -26,6 +26,8 @@ pub enum ProgressFileError {
     NotJson(serde_json::Error),
     #[error("format version {0}, but this rltutor reads version {PROGRESS_VERSION}")]
     OtherVersion(u64),
+    #[error("`version` is {0}, but it is a whole number (this rltutor writes {PROGRESS_VERSION})")]
+    VersionNotWhole(String),
     #[error("no `version` number: not an rltutor progress file")]
     NoVersion,
     #[error("not an rltutor progress file ({0})")]
@@ -127,9 +129,12 @@ impl Progress {
     /// Reads progress JSON, refusing anything malformed or from another format version.
     pub fn from_json(text: &str) -> Result<Self, ProgressFileError> {
         let value: serde_json::Value = serde_json::from_str(text).map_err(ProgressFileError::NotJson)?;
-        match value.get("version").and_then(serde_json::Value::as_u64) {
-            Some(v) if v == u64::from(PROGRESS_VERSION) => {}
-            Some(v) => return Err(ProgressFileError::OtherVersion(v)),
+        match value.get("version") {
+            Some(v) if v.as_u64() == Some(u64::from(PROGRESS_VERSION)) => {}
+            Some(v) => match v.as_u64() {
+                Some(other) => return Err(ProgressFileError::OtherVersion(other)),
+                None => return Err(ProgressFileError::VersionNotWhole(v.to_string())),
+            },
             None => return Err(ProgressFileError::NoVersion),
         }
         let progress: Progress = serde_json::from_value(value).map_err(ProgressFileError::NotProgress)?;
@@ -438,6 +443,11 @@ mod tests {
                 .contains("version 2")
         );
         assert!(Progress::from_json("{\"lessons\": {}}").is_err());
+        let e = Progress::from_json("{\"version\": 1.0}").unwrap_err().to_string();
+        assert!(
+            e.contains("`version` is 1.0") && e.contains("whole number"),
+            "{e}"
+        );
         assert!(Progress::from_json("{\"version\": 1, \"lesons\": {}}").is_err());
         assert!(Progress::from_json("[1, 2]").is_err());
         assert!(Progress::from_json("{\"version\": 1}").is_ok());

@@ -301,3 +301,29 @@ fn control_characters_never_reach_the_terminal_raw() {
     refused(&out, &["no\\u{1b}[2Jsuch"]);
     assert!(!out.stderr.contains(&0x1b));
 }
+
+/// `run --lesson mdp` points to `solve`; the command it suggests must work as printed.
+#[test]
+fn the_suggested_solve_command_runs() {
+    let data = crate::support::temp_dir();
+    let out = rltutor_in(data.path(), &["run", "--lesson", "mdp"]);
+    refused(&out, &["rltutor solve DiceGame --method"]);
+    let err = text(&out.stderr);
+    let command = err
+        .split("try `")
+        .nth(1)
+        .and_then(|r| r.split('`').next())
+        .expect("a command");
+    let args: Vec<&str> = command.split_whitespace().skip(1).collect();
+    let out = rltutor_in(data.path(), &args);
+    assert!(out.status.success(), "`{command}`: {}", text(&out.stderr));
+}
+
+#[test]
+fn a_version_that_is_not_whole_is_named() {
+    let data = crate::support::temp_dir();
+    let file = data.path().join("v.json");
+    std::fs::write(&file, "{\"version\": 1.0, \"lessons\": {}}").unwrap();
+    let out = rltutor_in(data.path(), &["progress", "import", file.to_str().unwrap()]);
+    refused(&out, &["`version` is 1.0", "whole number"]);
+}

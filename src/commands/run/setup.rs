@@ -28,8 +28,8 @@ pub fn apply_lesson(args: &mut RunArgs, id: &str, lessons_dir: Option<&Path>) ->
         .find(|s| s.agent.is_some())
         .ok_or_else(|| {
             Failure::bad(format!(
-                "lesson `{id}` trains no agent (its pages plan with a planner): try `rltutor solve {}`",
-                found.setup.env
+                "lesson `{id}` trains no agent (its pages plan with a planner): try `{}`",
+                crate::commands::solve::command_for(found)
             ))
         })?;
     if args.load.is_some() {
