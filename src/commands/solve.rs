@@ -8,8 +8,9 @@ use crate::cli::SolveArgs;
 use crate::error::Failure;
 use crate::rl::env::{Cell, Env, Frame};
 use crate::rl::envs;
-use crate::rl::planning::{Method, Planner, Policy, SweepReport};
-use std::io::Write;
+use crate::rl::planning::{Method, PlanError, Planner, Policy, SweepReport};
+use std::io::{IsTerminal, Write};
+use std::time::{Duration, Instant};
 
 /// The default stopping threshold (as planning_optimal.json uses).
 pub const DEFAULT_THETA: f64 = 1e-10;
@@ -53,9 +54,56 @@ pub fn solve(
     })?;
     policy.check(model).map_err(Failure::bad)?;
     let mut planner = Planner::new(method, gamma, theta, policy);
-    planner
-        .run(model, MAX_SWEEPS)
-        .map_err(|e| Failure::Failed(format!("{method} on `{}` with γ = {gamma}: {e}", env.id())))
+    let progress = Progress::new(std::io::stderr().is_terminal());
+    // In batches of sweeps, so that a long solve (a 300x300 lake) shows that it is working;
+    // a batch grows until it takes about a tenth of a second.
+    let mut batch = 1;
+    let result = loop {
+        let cap = planner.sweeps().saturating_add(batch).min(MAX_SWEEPS);
+        let started = Instant::now();
+        match planner.run(model, cap) {
+            Err(PlanError::NotConverged { sweeps, delta }) if cap < MAX_SWEEPS => {
+                if started.elapsed() < Duration::from_millis(100) {
+                    batch = batch.saturating_mul(2);
+                }
+                progress.show(sweeps, delta);
+            }
+            other => break other,
+        }
+    };
+    progress.clear();
+    result.map_err(|e| Failure::Failed(format!("{method} on `{}` with γ = {gamma}: {e}", env.id())))
+}
+
+/// "solving: sweep 1200 (of at most 1000000), last change 3.2e-4" on stderr, once a solve
+/// has taken a second, when stderr is a terminal; cleared when it ends.
+struct Progress {
+    terminal: bool,
+    started: Instant,
+    shown: std::cell::Cell<bool>,
+}
+
+impl Progress {
+    fn new(terminal: bool) -> Self {
+        Self {
+            terminal,
+            started: Instant::now(),
+            shown: std::cell::Cell::new(false),
+        }
+    }
+
+    fn show(&self, sweeps: usize, delta: f64) {
+        if self.terminal && self.started.elapsed() >= Duration::from_secs(1) {
+            eprint!("\r\x1b[Ksolving: sweep {sweeps} (of at most {MAX_SWEEPS}), last change {delta:.1e}");
+            self.shown.set(true);
+        }
+    }
+
+    fn clear(&self) {
+        if self.shown.get() {
+            eprint!("\r\x1b[K");
+        }
+    }
 }
 
 /// The `rltutor solve` command that solves what a lesson's first planner page plans: its
