@@ -78,6 +78,33 @@ fn suspended_and_back(tmux: &Tmux, suspend: impl Fn(&Tmux, &str), restores: bool
     check_terminal_is_clean(tmux);
 }
 
+/// A paste far larger than one read (10,000 characters into the value box; 5,000 keys on
+/// the menu) is all read: Ctrl-C right after it ends the tutor at once.
+fn a_burst_of_input_is_all_read(tmux: &Tmux) {
+    for (opening, keys) in [("learn bellman", vec!["Tab", "Enter"]), ("", vec![])] {
+        tmux.keys(&["clear", "Enter"]);
+        tmux.type_text(&format!("{} {opening}; echo \"exit=$?\"", bin()));
+        tmux.keys(&["Enter"]);
+        tmux.wait_for("the tutor", |s| s.contains("rltutor"));
+        tutor_pid(tmux);
+        tmux.keys(&keys);
+        let burst = if opening.is_empty() {
+            "j".repeat(5000)
+        } else {
+            "9".repeat(10_000)
+        };
+        let file = tmux.data_dir.path().join("paste.txt");
+        std::fs::write(&file, burst).unwrap();
+        tmux.run(&["load-buffer", file.to_str().unwrap()]);
+        tmux.run(&["paste-buffer", "-t", "t"]);
+        tmux.keys(&["C-c"]);
+        tmux.wait_for("the tutor ended by Ctrl-C", |s| {
+            s.lines().any(|l| l.starts_with("exit=0"))
+        });
+        check_terminal_is_clean(tmux);
+    }
+}
+
 #[test]
 fn signals_restore_the_terminal_and_suspend_resumes() {
     if !tmux_available() {
@@ -91,4 +118,5 @@ fn signals_restore_the_terminal_and_suspend_resumes() {
     suspended_and_back(&tmux, |tmux, _| tmux.keys(&["C-z"]), true);
     suspended_and_back(&tmux, |_, pid| signal(pid, "TSTP"), true);
     suspended_and_back(&tmux, |_, pid| signal(pid, "STOP"), false);
+    a_burst_of_input_is_all_read(&tmux);
 }
