@@ -284,7 +284,9 @@ fn one_argument<'a>(usage: &'static str, rest: &'a str) -> Result<&'a str, LineE
 fn capped<T: TryFrom<u64>>(what: &'static str, text: &str, max: u64) -> Result<T, LineError> {
     let n: u64 = count(what, text).or_else(|e| {
         // Digits too many for u64 are still "too many", not "not a number".
-        if !text.is_empty() && text.chars().all(|c| c.is_ascii_digit()) && text.trim_start_matches('0') != ""
+        if !text.is_empty()
+            && text.chars().all(|c| c.is_ascii_digit())
+            && !text.trim_start_matches('0').is_empty()
         {
             Ok(u64::MAX)
         } else {
