@@ -3,7 +3,7 @@
 
 use crate::cli::{EnvArgs, EnvCommand};
 use crate::error::Failure;
-use crate::rl::env::{Env, Obs, check_action, strip_ansi};
+use crate::rl::env::{Env, Frame, Obs, check_action, strip_ansi};
 use crate::rl::envs;
 use std::io::Write;
 
@@ -114,9 +114,10 @@ fn trace(
         obs = env.state();
     }
     let names = env.action_names();
+    let board = board_shape(env.as_ref());
     let mut text = String::new();
     if json {
-        text.push_str(&format!("{{\"t\":0,\"obs\":{}}}", obs.to_json()));
+        text.push_str(&format!("{{\"t\":0,\"obs\":{}}}", obs_json(&obs, board.as_ref())));
     } else {
         text.push_str(&format!(
             "{:>4}  {:<12} {:>10}  {:<10} {:<9}  obs\n",
@@ -129,7 +130,7 @@ fn trace(
             "",
             "",
             "",
-            show_obs(&obs)
+            show_obs(&obs, board.as_ref())
         ));
     }
     text.push('\n');
@@ -141,7 +142,7 @@ fn trace(
             text.push_str(&format!(
                 "{{\"t\":{},\"action\":{action},\"obs\":{},\"reward\":{},\"terminated\":{},\"truncated\":{}}}",
                 k + 1,
-                step.obs.to_json(),
+                obs_json(&step.obs, board.as_ref()),
                 serde_json::json!(step.reward),
                 step.terminated,
                 step.truncated
@@ -154,7 +155,7 @@ fn trace(
                 step.reward,
                 step.terminated,
                 step.truncated,
-                show_obs(&step.obs)
+                show_obs(&step.obs, board.as_ref())
             ));
         }
         text.push('\n');
@@ -165,10 +166,69 @@ fn trace(
     emit(&text)
 }
 
-fn show_obs(obs: &Obs) -> String {
-    match obs {
-        Obs::Discrete(s) => s.to_string(),
-        Obs::Vector(v) => v
+/// A board environment's observation shape: rows, columns and the channels' names.
+struct Board {
+    nrow: usize,
+    ncol: usize,
+    channels: &'static [&'static str],
+}
+
+fn board_shape(env: &dyn Env) -> Option<Board> {
+    match env.frame() {
+        Frame::MinAtar(m) => Some(Board {
+            nrow: m.nrow,
+            ncol: m.ncol,
+            channels: m.channels,
+        }),
+        _ => None,
+    }
+}
+
+/// The observation as JSON; a board's as nested rows × columns × channels of 0/1 (MinAtar's
+/// `env.state()` layout), which `--state` reads back.
+fn obs_json(obs: &Obs, board: Option<&Board>) -> serde_json::Value {
+    match (obs.as_vector(), board) {
+        (Some(v), Some(b)) => {
+            let k = b.channels.len();
+            let rows: Vec<Vec<Vec<u8>>> = v
+                .chunks(b.ncol * k)
+                .map(|row| {
+                    row.chunks(k)
+                        .map(|cell| cell.iter().map(|&x| x as u8).collect())
+                        .collect()
+                })
+                .collect();
+            serde_json::json!(rows)
+        }
+        _ => obs.to_json(),
+    }
+}
+
+/// The observation as text: a number, a list of numbers, or a board's rows one per line,
+/// each cell its channels' bits (`0101`: the second and fourth channels set).
+fn show_obs(obs: &Obs, board: Option<&Board>) -> String {
+    match (obs, board) {
+        (Obs::Vector(v), Some(b)) => {
+            let k = b.channels.len();
+            let mut text = format!(
+                "{} rows × {} columns × {} channels ({})",
+                b.nrow,
+                b.ncol,
+                k,
+                b.channels.join(", ")
+            );
+            for row in v.as_slice().chunks(b.ncol * k) {
+                text.push_str("\n      ");
+                let cells: Vec<String> = row
+                    .chunks(k)
+                    .map(|cell| cell.iter().map(|&x| if x == 1.0 { '1' } else { '0' }).collect())
+                    .collect();
+                text.push_str(&cells.join(" "));
+            }
+            text
+        }
+        (Obs::Discrete(s), _) => s.to_string(),
+        (Obs::Vector(v), None) => v
             .as_slice()
             .iter()
             .map(|x| x.to_string())

@@ -5,8 +5,10 @@
 use crate::rl::tabular::TabularModel;
 use std::fmt;
 
-/// The largest observation vector any environment returns (CartPole has 4).
-pub const MAX_OBS_DIM: usize = 8;
+/// The largest observation vector any environment returns (CartPole has 4, MinAtar's
+/// Breakout 10 × 10 × 4 = 400). Kept inline so that `Obs` stays `Copy` and a step never
+/// allocates, at the price of a 3.2 kB value.
+pub const MAX_OBS_DIM: usize = 400;
 
 /// A fixed-capacity vector of floats, so that stepping a continuous environment never
 /// allocates.
@@ -180,6 +182,8 @@ pub enum Frame {
     Taxi(TaxiFrame),
     CartPole(CartPoleFrame),
     Dice(DiceFrame),
+    /// A MinAtar game: a board of binary channels, exactly what its agent observes.
+    MinAtar(MinAtarFrame),
 }
 
 impl Frame {
@@ -190,6 +194,7 @@ impl Frame {
             Frame::Taxi(t) => t.last_action,
             Frame::CartPole(c) => c.last_action,
             Frame::Dice(d) => d.last_action,
+            Frame::MinAtar(m) => m.last_action,
         }
     }
 }
@@ -253,6 +258,25 @@ pub struct DiceFrame {
     /// The die's last roll, 1..=6, if the last action was `stay`.
     pub last_roll: Option<u8>,
     pub last_action: Option<usize>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct MinAtarFrame {
+    pub nrow: usize,
+    pub ncol: usize,
+    /// The channels' names in order (Breakout: paddle, ball, trail, brick).
+    pub channels: &'static [&'static str],
+    /// Rows × columns × channels, row-major, as the observation: cell `(r, c)`'s channel `k`
+    /// is at `(r · ncol + c) · channels.len() + k`.
+    pub cells: Vec<bool>,
+    pub last_action: Option<usize>,
+}
+
+impl MinAtarFrame {
+    /// Whether channel `k` is set in cell `(r, c)`.
+    pub fn get(&self, r: usize, c: usize, k: usize) -> bool {
+        self.cells[(r * self.ncol + c) * self.channels.len() + k]
+    }
 }
 
 /// A reinforcement-learning environment with Gymnasium's API.

@@ -3,7 +3,9 @@
 //! small state diagram with the last roll.
 
 use super::{Theme, block};
-use crate::train::snapshot::{CartPoleFrame, Cell, DiceFrame, Frame as EnvFrame, GridFrame, TaxiFrame};
+use crate::train::snapshot::{
+    CartPoleFrame, Cell, DiceFrame, Frame as EnvFrame, GridFrame, MinAtarFrame, TaxiFrame,
+};
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
@@ -19,6 +21,7 @@ pub(super) fn preferred_size(env: &EnvFrame) -> (u16, u16) {
         EnvFrame::Taxi(_) => (24, 12),
         EnvFrame::CartPole(_) => (40, 12),
         EnvFrame::Dice(_) => (26, 8),
+        EnvFrame::MinAtar(m) => ((m.ncol as u16) * 2 + 2, m.nrow as u16 + 3),
     }
 }
 
@@ -34,6 +37,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, env: &EnvFrame, title: &str,
         EnvFrame::Taxi(t) => frame.render_widget(Paragraph::new(taxi_lines(t, th)), inner),
         EnvFrame::CartPole(c) => render_cartpole(frame, inner, c, th),
         EnvFrame::Dice(d) => frame.render_widget(Paragraph::new(dice_lines(d, th)), inner),
+        EnvFrame::MinAtar(m) => frame.render_widget(Paragraph::new(minatar_lines(m, th)), inner),
     }
 }
 
@@ -399,4 +403,42 @@ mod tests {
         assert!(text(0.5).contains('/'));
         assert!(text(-0.5).contains('\\'));
     }
+}
+
+/// A MinAtar board cell by cell, two characters per cell so that it is about square: the
+/// channels as the network sees them, the first set one of ball `o`, paddle `==`, trail
+/// `.`, brick `[]` drawn (Breakout's channel names; other names get the channel's digit).
+pub(super) fn minatar_lines(m: &MinAtarFrame, th: &Theme) -> Vec<Line<'static>> {
+    // Drawing priority: what moves first, the bricks last.
+    let order = ["ball", "paddle", "trail", "brick"];
+    let look = |name: &str| match name {
+        "ball" => ("o ", th.accent()),
+        "paddle" => ("==", th.good()),
+        "trail" => (". ", th.dim()),
+        "brick" => ("[]", th.hole()),
+        _ => ("??", th.plain()),
+    };
+    let mut lines = Vec::with_capacity(m.nrow + 1);
+    for r in 0..m.nrow {
+        let spans: Vec<Span<'static>> = (0..m.ncol)
+            .map(|c| {
+                let set = order
+                    .iter()
+                    .filter_map(|name| m.channels.iter().position(|n| n == name))
+                    .chain(0..m.channels.len())
+                    .find(|&k| m.get(r, c, k));
+                match set {
+                    Some(k) if order.contains(&m.channels[k]) => {
+                        let (glyph, style) = look(m.channels[k]);
+                        Span::styled(glyph, style)
+                    }
+                    Some(k) => Span::raw(format!("{k:<2}")),
+                    None => Span::raw("  "),
+                }
+            })
+            .collect();
+        lines.push(Line::from(spans));
+    }
+    lines.push(Line::styled("o ball . trail == paddle", th.dim()));
+    lines
 }

@@ -15,6 +15,7 @@ mod env_props;
 mod env_registration;
 mod imitation_cartpole;
 mod lesson_challenges;
+mod minatar;
 mod nn_maths;
 mod planning_reference;
 mod ppo_cartpole;

@@ -11,6 +11,7 @@ pub mod dice;
 pub mod frozen_lake;
 pub mod grid;
 pub mod gridworld;
+pub mod minatar_breakout;
 pub mod registry;
 pub mod tabular_env;
 pub mod taxi;

@@ -4,7 +4,7 @@
 //!
 //! Adding an environment is its file and one row of [`ENTRIES`].
 
-use super::{cartpole, dice, frozen_lake, gridworld, taxi};
+use super::{cartpole, dice, frozen_lake, gridworld, minatar_breakout, taxi};
 use crate::rl::env::{Env, EnvError, SuccessRule, TimeLimit};
 use crate::rl::params::did_you_mean;
 use std::borrow::Cow;
@@ -182,6 +182,42 @@ pub static ENTRIES: &[EnvEntry] = &[
         success: SuccessRule::EndsWithAReward,
         make: |args| args.limited(dice::DiceGame::new()),
     },
+    EnvEntry {
+        id: "MinAtar/Breakout-v1",
+        aliases: &["breakout", "minatar-breakout"],
+        summary: "MinAtar's Breakout: a 10x10 board of 4 binary channels, paddle Noop/Left/Right, +1 a brick; no step limit",
+        own_args: BREAKOUT_ARGS,
+        // minatar/gym.py registers no step limit and no reward threshold.
+        max_episode_steps: None,
+        reward_threshold: None,
+        // An episode only ever ends by missing the ball (reward 0): none is a success.
+        success: SuccessRule::EndsWithAReward,
+        make: |args| args.limited(minatar_breakout::Breakout::from_args(args, false)?),
+    },
+    EnvEntry {
+        id: "MinAtar/Breakout-v0",
+        aliases: &[],
+        summary: "MinAtar's Breakout with the full action set n, l, u, r, d, f; no step limit",
+        own_args: BREAKOUT_ARGS,
+        max_episode_steps: None,
+        reward_threshold: None,
+        success: SuccessRule::EndsWithAReward,
+        make: |args| args.limited(minatar_breakout::Breakout::from_args(args, true)?),
+    },
+];
+
+/// Breakout's own arguments (both versions).
+const BREAKOUT_ARGS: &[EnvArg] = &[
+    EnvArg::new(
+        "sticky",
+        "a probability in [0, 1]: the chance that a step repeats the previous action (MinAtar's sticky_action_prob)",
+        "0.1",
+    ),
+    EnvArg::new(
+        "ball_start",
+        "0 (column 0, moving down-right), 1 (column 9, moving down-left) or random",
+        "random",
+    ),
 ];
 
 /// Every registered environment, in the order `env list` shows them.

@@ -1,0 +1,288 @@
+//! MinAtar's Breakout against the real MinAtar (tests/fixtures/minatar/breakout_traj.json,
+//! recorded with MinAtar 1.0.15, `sticky_action_prob=0`): every state, reward and terminal
+//! flag of every recorded trajectory, through the library and through `env trace`; the
+//! minimal action set, sticky actions, the start side and reading states back.
+
+use crate::support::{pairs, stdout_of};
+use rand::RngExt;
+use rltutor::rl::env::{Env, Obs};
+use rltutor::rl::envs::make;
+use rltutor::rl::envs::minatar_breakout::{Breakout, OBS_LEN, obs_index};
+use rltutor::rl::seeding;
+use serde_json::Value;
+
+struct Trajectory {
+    index: u64,
+    /// 0: the ball starts in column 0, 1: in column 9.
+    side: usize,
+    /// MinAtar's full action indices.
+    actions: Vec<usize>,
+    rewards: Vec<f64>,
+    terminal: Vec<bool>,
+    /// Flattened rows × columns × channels, from the reset on.
+    states: Vec<Vec<f64>>,
+}
+
+fn flatten(state: &Value) -> Vec<f64> {
+    let mut out = Vec::with_capacity(OBS_LEN);
+    for row in state.as_array().unwrap() {
+        for cell in row.as_array().unwrap() {
+            for v in cell.as_array().unwrap() {
+                out.push(v.as_f64().unwrap());
+            }
+        }
+    }
+    assert_eq!(out.len(), OBS_LEN);
+    out
+}
+
+fn trajectories() -> Vec<Trajectory> {
+    let path = format!(
+        "{}/tests/fixtures/minatar/breakout_traj.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let data: Value = serde_json::from_str(&text).unwrap();
+    let list: Vec<Trajectory> = data["trajectories"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| {
+            let start = (t["start"]["ball_x"].as_u64(), t["start"]["ball_dir"].as_u64());
+            let side = match start {
+                (Some(0), Some(2)) => 0,
+                (Some(9), Some(3)) => 1,
+                other => panic!("unexpected start {other:?}"),
+            };
+            let nums = |k: &str| -> Vec<f64> {
+                t[k].as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_f64().unwrap())
+                    .collect()
+            };
+            Trajectory {
+                index: t["index"].as_u64().unwrap(),
+                side,
+                actions: nums("actions").iter().map(|&a| a as usize).collect(),
+                rewards: nums("rewards"),
+                terminal: t["terminal"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|v| v.as_bool().unwrap())
+                    .collect(),
+                states: t["states"].as_array().unwrap().iter().map(flatten).collect(),
+            }
+        })
+        .collect();
+    assert!(list.len() >= 10, "the fixture holds {} trajectories", list.len());
+    list
+}
+
+fn breakout(version: &str, side: usize) -> Box<dyn Env> {
+    let id = format!("MinAtar/Breakout-{version}");
+    let side = side.to_string();
+    make(&id, &pairs(&[("sticky", "0"), ("ball_start", &side)])).unwrap()
+}
+
+fn vector(obs: &Obs) -> Vec<f64> {
+    obs.as_vector().unwrap().to_vec()
+}
+
+/// Plays a trajectory (`map` turns MinAtar's action into the env's) and checks each step.
+fn replay(env: &mut dyn Env, t: &Trajectory, map: impl Fn(usize) -> usize) {
+    let what = |k: usize| format!("trajectory {} step {k}", t.index);
+    assert_eq!(vector(&env.reset(Some(t.index))), t.states[0], "{}", what(0));
+    for (k, &a) in t.actions.iter().enumerate() {
+        let step = env.step(map(a)).unwrap();
+        assert_eq!(vector(&step.obs), t.states[k + 1], "{}: state", what(k + 1));
+        assert_eq!(step.reward, t.rewards[k], "{}: reward", what(k + 1));
+        assert_eq!(step.terminated, t.terminal[k], "{}: terminal", what(k + 1));
+        assert!(!step.truncated, "{}", what(k + 1));
+    }
+}
+
+#[test]
+fn every_reference_trajectory_is_reproduced_with_the_full_action_set() {
+    let all = trajectories();
+    let steps: usize = all.iter().map(|t| t.actions.len()).sum();
+    let (rewards, ends) = (
+        all.iter().flat_map(|t| &t.rewards).sum::<f64>(),
+        all.iter().filter(|t| t.terminal.last() == Some(&true)).count(),
+    );
+    // The fixture exercises bricks and endings, not only empty moves.
+    assert!(
+        steps > 200 && rewards >= 10.0 && ends >= 5,
+        "{steps} {rewards} {ends}"
+    );
+    for t in &all {
+        replay(breakout("v0", t.side).as_mut(), t, |a| a);
+    }
+}
+
+/// `-v1` is the minimal set n, l, r: MinAtar's u, d, f do nothing in Breakout, so they
+/// replay as `Noop`.
+#[test]
+fn the_minimal_action_set_reproduces_them_too() {
+    for t in &trajectories() {
+        let to_minimal = |a: usize| match a {
+            1 => 1,
+            3 => 2,
+            _ => 0,
+        };
+        replay(breakout("v1", t.side).as_mut(), t, to_minimal);
+    }
+    let env = breakout("v1", 0);
+    assert_eq!(env.action_names(), &["Noop", "Left", "Right"]);
+    assert_eq!(breakout("v0", 0).n_actions(), 6);
+}
+
+#[test]
+fn env_trace_prints_minatars_states() {
+    let t = trajectories()
+        .into_iter()
+        .max_by_key(|t| t.actions.len())
+        .unwrap();
+    let actions: Vec<String> = t.actions.iter().map(|a| a.to_string()).collect();
+    let side = format!("ball_start={}", t.side);
+    let out = stdout_of(&[
+        "env",
+        "trace",
+        "MinAtar/Breakout-v0",
+        "--env-arg",
+        "sticky=0",
+        "--env-arg",
+        &side,
+        "--actions",
+        &actions.join(","),
+        "--json",
+    ]);
+    let lines: Vec<Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), t.states.len());
+    for (k, line) in lines.iter().enumerate() {
+        assert_eq!(flatten(&line["obs"]), t.states[k], "t = {k}");
+        if k > 0 {
+            assert_eq!(line["reward"].as_f64(), Some(t.rewards[k - 1]));
+            assert_eq!(line["terminated"].as_bool(), Some(t.terminal[k - 1]));
+        }
+    }
+    // The text form: one line per row, each cell its four channel bits.
+    let text = stdout_of(&[
+        "env",
+        "trace",
+        "breakout",
+        "--env-arg",
+        "ball_start=1",
+        "--actions",
+        "Left",
+    ]);
+    assert!(
+        text.contains("10 rows × 10 columns × 4 channels (paddle, ball, trail, brick)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("0001 0001 0001 0001 0001 0001 0001 0001 0001 0111"),
+        "{text}"
+    );
+}
+
+/// Every recorded state read back with `set_state` (direction from the trail) steps to the
+/// recorded next state.
+#[test]
+fn states_read_back_step_as_minatar() {
+    let mut env = breakout("v0", 0);
+    let mut checked = 0;
+    for t in &trajectories() {
+        for (k, &a) in t.actions.iter().enumerate() {
+            env.set_state(Obs::vector(&t.states[k])).unwrap();
+            assert_eq!(vector(&env.state()), t.states[k]);
+            if t.terminal.get(k.wrapping_sub(1)) == Some(&true) {
+                continue;
+            }
+            let step = env.step(a).unwrap();
+            let here = format!("trajectory {} step {k}", t.index);
+            assert_eq!(vector(&step.obs), t.states[k + 1], "{here}");
+            assert_eq!(step.reward, t.rewards[k], "{here}");
+            checked += 1;
+        }
+    }
+    assert!(checked > 200);
+}
+
+#[test]
+fn bad_states_and_arguments_are_refused_with_what_is_accepted() {
+    let env = breakout("v1", 0);
+    for bad in ["1,2,3", "3,5,4,4", "3,10,2,4", "x"] {
+        let err = env.parse_state(bad).unwrap_err().to_string();
+        assert!(
+            err.contains(bad) && err.contains("ball_x,ball_y,ball_dir,paddle"),
+            "{err}"
+        );
+    }
+    let mut two_balls = vector(&env.state());
+    two_balls[obs_index(6, 6, 1)] = 1.0;
+    let err = breakout("v1", 0).set_state(Obs::vector(&two_balls)).unwrap_err();
+    assert!(err.to_string().contains("the ball must be one cell"), "{err}");
+    for (key, value, expected) in [("sticky", "1.5", "[0, 1]"), ("ball_start", "2", "random")] {
+        let err = make("breakout", &pairs(&[(key, value)]))
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(err.contains(value) && err.contains(expected), "{err}");
+    }
+}
+
+/// A sticky step repeats the previous executed action. With the chosen action uniform
+/// over Left/Right, a step executes something else than chosen with probability P/2; with
+/// P = 1 the paddle never leaves its column (the previous action starts as Noop).
+#[test]
+fn sticky_actions_repeat_the_previous_action() {
+    let mismatch_rate = |p: f64| {
+        let mut env = Breakout::new(false, p, None);
+        env.reset(Some(3));
+        let mut choices = seeding::stream(9, "choices");
+        let (mut counted, mut mismatched) = (0, 0);
+        for _ in 0..20_000 {
+            let paddle = env.ball_and_paddle().3;
+            let chosen = if choices.random::<bool>() { 1 } else { 2 };
+            let step = env.step(chosen).unwrap();
+            let moved = env.ball_and_paddle().3 as i64 - paddle as i64;
+            if (1..9).contains(&paddle) && !step.terminated {
+                counted += 1;
+                let wanted = if chosen == 1 { -1 } else { 1 };
+                if moved != wanted {
+                    mismatched += 1;
+                }
+            }
+            if step.terminated {
+                env.reset(None);
+            }
+        }
+        mismatched as f64 / counted as f64
+    };
+    assert_eq!(mismatch_rate(0.0), 0.0);
+    let rate = mismatch_rate(0.4);
+    assert!((rate - 0.2).abs() < 0.02, "{rate}");
+    let mut stuck = Breakout::new(false, 1.0, Some(0));
+    for _ in 0..5 {
+        stuck.step(1).unwrap();
+    }
+    assert_eq!(stuck.ball_and_paddle().3, 4);
+}
+
+#[test]
+fn the_start_side_is_drawn_per_seed_or_fixed() {
+    let side = |env: &mut dyn Env, seed| vector(&env.reset(Some(seed)))[obs_index(3, 0, 1)] == 1.0;
+    let mut random = make("breakout", &[]).unwrap();
+    let left = (0..200).filter(|&s| side(random.as_mut(), s)).count();
+    assert!((70..130).contains(&left), "{left} of 200 starts on the left");
+    assert_eq!(
+        (0..20).map(|s| side(random.as_mut(), s)).collect::<Vec<_>>(),
+        (0..20).map(|s| side(random.as_mut(), s)).collect::<Vec<_>>()
+    );
+    let mut fixed = breakout("v1", 1);
+    assert!((0..20).all(|s| !side(fixed.as_mut(), s)));
+    assert_eq!(random.max_episode_steps(), None);
+    assert_eq!(random.reward_threshold(), None);
+}
