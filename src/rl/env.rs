@@ -54,6 +54,10 @@ impl fmt::Debug for ObsVec {
 /// What an environment shows the agent: a state index for tabular environments, a vector
 /// of floats for continuous ones (CartPole's f64 state; Gymnasium returns it cast to f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "a Copy observation that never allocates, sized for MinAtar's 400 values"
+)]
 pub enum Obs {
     Discrete(usize),
     Vector(ObsVec),

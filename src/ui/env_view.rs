@@ -377,34 +377,6 @@ fn cartpole_ascii(c: &CartPoleFrame, w: u16, h: u16, x_lo: f64, x_hi: f64) -> Ve
         .collect()
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ascii_cartpole_leans_with_the_pole() {
-        let frame = |theta: f64| CartPoleFrame {
-            x: 0.0,
-            x_dot: 0.0,
-            theta,
-            theta_dot: 0.0,
-            x_threshold: 2.4,
-            theta_threshold: 0.2095,
-            last_action: None,
-        };
-        let text = |theta| {
-            cartpole_ascii(&frame(theta), 40, 8, -3.0, 3.0)
-                .iter()
-                .map(|l| l.to_string())
-                .collect::<Vec<_>>()
-                .join("\n")
-        };
-        assert!(text(0.0).contains('|') && text(0.0).contains("[__]"));
-        assert!(text(0.5).contains('/'));
-        assert!(text(-0.5).contains('\\'));
-    }
-}
-
 /// A MinAtar board cell by cell, two characters per cell so that it is about square: the
 /// channels as the network sees them, the first set one of ball `o`, paddle `==`, trail
 /// `.`, brick `[]` drawn (Breakout's channel names; other names get the channel's digit).
@@ -441,4 +413,32 @@ pub(super) fn minatar_lines(m: &MinAtarFrame, th: &Theme) -> Vec<Line<'static>> 
     }
     lines.push(Line::styled("o ball . trail == paddle", th.dim()));
     lines
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ascii_cartpole_leans_with_the_pole() {
+        let frame = |theta: f64| CartPoleFrame {
+            x: 0.0,
+            x_dot: 0.0,
+            theta,
+            theta_dot: 0.0,
+            x_threshold: 2.4,
+            theta_threshold: 0.2095,
+            last_action: None,
+        };
+        let text = |theta| {
+            cartpole_ascii(&frame(theta), 40, 8, -3.0, 3.0)
+                .iter()
+                .map(|l| l.to_string())
+                .collect::<Vec<_>>()
+                .join("\n")
+        };
+        assert!(text(0.0).contains('|') && text(0.0).contains("[__]"));
+        assert!(text(0.5).contains('/'));
+        assert!(text(-0.5).contains('\\'));
+    }
 }

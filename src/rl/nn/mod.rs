@@ -13,6 +13,7 @@
 //! nalgebra issue #1616's out-of-bounds writes with strided transposed views) are involved.
 
 pub mod actor_critic;
+pub mod conv;
 pub mod gemm;
 pub mod init;
 pub mod linear;
