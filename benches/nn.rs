@@ -2,13 +2,16 @@
 //!
 //! `cargo bench --bench nn` — targets: one DQN gradient step (batch 64, 4-64-64-2, forward
 //! of online and target networks, Huber loss, backward, Adam) ≤ 80 µs; choosing an action
-//! (batch-1 forward) ≤ 1 µs.
+//! (batch-1 forward) ≤ 1 µs. One training step of MinAtar's convolutional Q-network
+//! (batch 32, 10×10×4 → 16 filters 3×3 → 128 → 3) is reported against its FLOP count
+//! (`cargo bench --bench nn -- conv`).
 
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rand::RngExt;
 use rltutor::rl::agents::dqn::DqnAgent;
 use rltutor::rl::agents::{Agent, EnvInfo, Experience};
 use rltutor::rl::env::{Obs, ObservationSpace};
+use rltutor::rl::nn::conv::ConvNet;
 use rltutor::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer};
 use rltutor::rl::seeding;
 use std::hint::black_box;
@@ -79,5 +82,58 @@ fn bench(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench);
+/// MinAtar's DQN network on Breakout, f32, batch 32 of random 0/1 boards: forward, Huber
+/// loss, backward, and a plain gradient step (`θ ← θ − lr·g`, so that the figure is the
+/// network's; an optimizer adds a few operations per parameter). The throughput criterion
+/// prints is in FLOP/s: 2 per multiply-add of the forward pass, and of the backward pass's
+/// weight gradients (as many) and input gradients (every linear layer's; the convolution's
+/// input gradient is not needed and not computed).
+fn conv_bench(c: &mut Criterion) {
+    const BATCH: usize = 32;
+    let mut net = ConvNet::<f32>::new((10, 10, 4), 16, 3, &[128], 3, &mut seeding::stream(0, "init"));
+    let mut ws = net.workspace(BATCH);
+    let mut rng = seeding::stream(1, "boards");
+    for x in ws.input.iter_mut() {
+        *x = f32::from(u8::from(rng.random_bool(0.1)));
+    }
+    let forward_macs = net.forward_macs();
+    let head_input_macs: usize = net.head.iter().map(|l| l.fan_in() * l.fan_out()).sum();
+    let step_flops = 2 * BATCH * (2 * forward_macs + head_input_macs);
+    println!(
+        "conv Q-network: {} parameters, {forward_macs} multiply-adds per sample forward; one batch-{BATCH} training step = {step_flops} FLOP ({:.2} MFLOP)",
+        net.n_params(),
+        step_flops as f64 / 1e6
+    );
+    let targets = vec![0.5f32; 3 * BATCH];
+    let mut grad = vec![0.0f32; 3 * BATCH];
+    let mut group = c.benchmark_group("conv");
+    group.throughput(Throughput::Elements(step_flops as u64));
+    group.bench_function(
+        "conv q-network train step (batch 32, 10x10x4 -> 16x3x3 -> 128 -> 3)",
+        |b| {
+            b.iter(|| {
+                net.forward(&mut ws);
+                let loss = Loss::Huber.mean_with_grad(ws.output().as_slice(), &targets, &mut grad);
+                ws.grad_output.as_mut_slice().copy_from_slice(&grad);
+                net.backward(&mut ws);
+                net.for_each_param(|_, p, g| {
+                    for (p, &g) in p.iter_mut().zip(g) {
+                        *p -= 1e-4 * g;
+                    }
+                });
+                black_box(loss)
+            })
+        },
+    );
+    group.throughput(Throughput::Elements((2 * BATCH * forward_macs) as u64));
+    group.bench_function("conv q-network forward (batch 32)", |b| {
+        b.iter(|| {
+            net.forward(&mut ws);
+            black_box(ws.output()[0])
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench, conv_bench);
 criterion_main!(benches);

@@ -187,16 +187,13 @@ fn board_shape(env: &dyn Env) -> Option<Board> {
 /// The observation as JSON; a board's as nested rows × columns × channels of 0/1 (MinAtar's
 /// `env.state()` layout), which `--state` reads back.
 fn obs_json(obs: &Obs, board: Option<&Board>) -> serde_json::Value {
-    match (obs.as_vector(), board) {
-        (Some(v), Some(b)) => {
+    match (obs.as_binary(), board) {
+        (Some(bits), Some(b)) => {
+            let values: Vec<u8> = bits.iter().map(u8::from).collect();
             let k = b.channels.len();
-            let rows: Vec<Vec<Vec<u8>>> = v
+            let rows: Vec<Vec<&[u8]>> = values
                 .chunks(b.ncol * k)
-                .map(|row| {
-                    row.chunks(k)
-                        .map(|cell| cell.iter().map(|&x| x as u8).collect())
-                        .collect()
-                })
+                .map(|row| row.chunks(k).collect())
                 .collect();
             serde_json::json!(rows)
         }
@@ -208,7 +205,7 @@ fn obs_json(obs: &Obs, board: Option<&Board>) -> serde_json::Value {
 /// each cell its channels' bits (`0101`: the second and fourth channels set).
 fn show_obs(obs: &Obs, board: Option<&Board>) -> String {
     match (obs, board) {
-        (Obs::Vector(v), Some(b)) => {
+        (Obs::Binary(bits), Some(b)) => {
             let k = b.channels.len();
             let mut text = format!(
                 "{} rows × {} columns × {} channels ({})",
@@ -217,18 +214,21 @@ fn show_obs(obs: &Obs, board: Option<&Board>) -> String {
                 k,
                 b.channels.join(", ")
             );
-            for row in v.as_slice().chunks(b.ncol * k) {
+            let values: Vec<char> = bits.iter().map(|x| if x { '1' } else { '0' }).collect();
+            for row in values.chunks(b.ncol * k) {
                 text.push_str("\n      ");
-                let cells: Vec<String> = row
-                    .chunks(k)
-                    .map(|cell| cell.iter().map(|&x| if x == 1.0 { '1' } else { '0' }).collect())
-                    .collect();
+                let cells: Vec<String> = row.chunks(k).map(|cell| cell.iter().collect()).collect();
                 text.push_str(&cells.join(" "));
             }
             text
         }
         (Obs::Discrete(s), _) => s.to_string(),
-        (Obs::Vector(v), None) => v
+        (Obs::Binary(bits), None) => bits
+            .iter()
+            .map(|x| if x { "1" } else { "0" })
+            .collect::<Vec<_>>()
+            .join(", "),
+        (Obs::Vector(v), _) => v
             .as_slice()
             .iter()
             .map(|x| x.to_string())

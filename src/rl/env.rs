@@ -5,10 +5,92 @@
 use crate::rl::tabular::TabularModel;
 use std::fmt;
 
-/// The largest observation vector any environment returns (CartPole has 4, MinAtar's
-/// Breakout 10 × 10 × 4 = 400). Kept inline so that `Obs` stays `Copy` and a step never
-/// allocates, at the price of a 3.2 kB value.
-pub const MAX_OBS_DIM: usize = 400;
+/// The largest observation vector any environment returns (CartPole has 4). Binary
+/// observations (MinAtar's 400 cells) are bits instead ([`BinaryObs`]): as floats they
+/// would make every `Obs`, and so every step of every environment, a 3.2 kB copy.
+pub const MAX_OBS_DIM: usize = 8;
+
+/// The most values a [`BinaryObs`] holds (MinAtar's 10 × 10 × 4 = 400 fit).
+pub const MAX_BINARY_OBS: usize = 64 * 7;
+
+/// A fixed-capacity vector of 0/1 values stored as bits, so that a board observation stays
+/// as small as CartPole's four floats and stepping never allocates.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub struct BinaryObs {
+    len: u16,
+    words: [u64; MAX_BINARY_OBS / 64],
+}
+
+impl BinaryObs {
+    /// `len` values, value `i` being `f(i)`. Panics above [`MAX_BINARY_OBS`]: a bug in an
+    /// environment.
+    pub fn from_fn(len: usize, f: impl Fn(usize) -> bool) -> Self {
+        assert!(len <= MAX_BINARY_OBS, "binary observation too long");
+        let mut words = [0u64; MAX_BINARY_OBS / 64];
+        for i in (0..len).filter(|&i| f(i)) {
+            words[i / 64] |= 1 << (i % 64);
+        }
+        Self {
+            len: len as u16,
+            words,
+        }
+    }
+
+    /// From floats that are all exactly 0 or 1 (`None` otherwise, or when too long).
+    pub fn from_values(values: &[f64]) -> Option<Self> {
+        let binary = values.len() <= MAX_BINARY_OBS && values.iter().all(|&v| v == 0.0 || v == 1.0);
+        binary.then(|| Self::from_fn(values.len(), |i| values[i] == 1.0))
+    }
+
+    pub fn len(&self) -> usize {
+        usize::from(self.len)
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// Value `i`. Panics when `i` is out of range.
+    pub fn get(&self, i: usize) -> bool {
+        assert!(
+            i < self.len(),
+            "index {i} of a binary observation of {}",
+            self.len
+        );
+        self.words[i / 64] >> (i % 64) & 1 == 1
+    }
+
+    /// Sets value `i`. Panics when `i` is out of range.
+    pub fn set(&mut self, i: usize, value: bool) {
+        assert!(
+            i < self.len(),
+            "index {i} of a binary observation of {}",
+            self.len
+        );
+        let bit = 1u64 << (i % 64);
+        if value {
+            self.words[i / 64] |= bit;
+        } else {
+            self.words[i / 64] &= !bit;
+        }
+    }
+
+    pub fn iter(&self) -> impl Iterator<Item = bool> + '_ {
+        (0..self.len()).map(|i| self.get(i))
+    }
+
+    /// The values as floats 0.0/1.0 (what a network reads).
+    pub fn to_f64(&self) -> Vec<f64> {
+        self.iter().map(|b| f64::from(u8::from(b))).collect()
+    }
+}
+
+impl fmt::Debug for BinaryObs {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let bits: String = self.iter().map(|b| if b { '1' } else { '0' }).collect();
+        write!(f, "BinaryObs({bits})")
+    }
+}
 
 /// A fixed-capacity vector of floats, so that stepping a continuous environment never
 /// allocates.
@@ -54,13 +136,11 @@ impl fmt::Debug for ObsVec {
 /// What an environment shows the agent: a state index for tabular environments, a vector
 /// of floats for continuous ones (CartPole's f64 state; Gymnasium returns it cast to f32).
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[allow(
-    clippy::large_enum_variant,
-    reason = "a Copy observation that never allocates, sized for MinAtar's 400 values"
-)]
 pub enum Obs {
     Discrete(usize),
     Vector(ObsVec),
+    /// A vector of 0/1 values as bits: a MinAtar board (see the environment for its order).
+    Binary(BinaryObs),
 }
 
 impl Obs {
@@ -71,22 +151,31 @@ impl Obs {
     pub fn as_discrete(&self) -> Option<usize> {
         match self {
             Obs::Discrete(s) => Some(*s),
-            Obs::Vector(_) => None,
+            Obs::Vector(_) | Obs::Binary(_) => None,
         }
     }
 
     pub fn as_vector(&self) -> Option<&[f64]> {
         match self {
-            Obs::Discrete(_) => None,
             Obs::Vector(v) => Some(v.as_slice()),
+            Obs::Discrete(_) | Obs::Binary(_) => None,
         }
     }
 
-    /// The observation as JSON: an integer, or an array of floats.
+    pub fn as_binary(&self) -> Option<&BinaryObs> {
+        match self {
+            Obs::Binary(b) => Some(b),
+            Obs::Discrete(_) | Obs::Vector(_) => None,
+        }
+    }
+
+    /// The observation as JSON: an integer, or an array of floats (of 0/1 integers for a
+    /// binary one).
     pub fn to_json(&self) -> serde_json::Value {
         match self {
             Obs::Discrete(s) => serde_json::json!(s),
             Obs::Vector(v) => serde_json::json!(v.as_slice()),
+            Obs::Binary(b) => serde_json::json!(b.iter().map(u8::from).collect::<Vec<_>>()),
         }
     }
 }

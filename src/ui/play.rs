@@ -62,6 +62,9 @@ fn obs_text(obs: &crate::train::snapshot::Obs) -> String {
             .map(|x| format!("{x:+.3}"))
             .collect::<Vec<_>>()
             .join(", "),
+        crate::train::snapshot::Obs::Binary(b) => {
+            format!("{} values 0/1, {} set", b.len(), b.iter().filter(|&x| x).count())
+        }
     }
 }
 

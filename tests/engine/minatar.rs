@@ -5,7 +5,7 @@
 
 use crate::support::{pairs, stdout_of};
 use rand::RngExt;
-use rltutor::rl::env::{Env, Obs};
+use rltutor::rl::env::{BinaryObs, Env, Obs};
 use rltutor::rl::envs::make;
 use rltutor::rl::envs::minatar_breakout::{Breakout, OBS_LEN, obs_index};
 use rltutor::rl::seeding;
@@ -87,7 +87,7 @@ fn breakout(version: &str, side: usize) -> Box<dyn Env> {
 }
 
 fn vector(obs: &Obs) -> Vec<f64> {
-    obs.as_vector().unwrap().to_vec()
+    obs.as_binary().expect("a binary observation").to_f64()
 }
 
 /// Plays a trajectory (`map` turns MinAtar's action into the env's) and checks each step.
@@ -195,7 +195,8 @@ fn states_read_back_step_as_minatar() {
     let mut checked = 0;
     for t in &trajectories() {
         for (k, &a) in t.actions.iter().enumerate() {
-            env.set_state(Obs::vector(&t.states[k])).unwrap();
+            let state = BinaryObs::from_values(&t.states[k]).unwrap();
+            env.set_state(Obs::Binary(state)).unwrap();
             assert_eq!(vector(&env.state()), t.states[k]);
             if t.terminal.get(k.wrapping_sub(1)) == Some(&true) {
                 continue;
@@ -222,7 +223,9 @@ fn bad_states_and_arguments_are_refused_with_what_is_accepted() {
     }
     let mut two_balls = vector(&env.state());
     two_balls[obs_index(6, 6, 1)] = 1.0;
-    let err = breakout("v1", 0).set_state(Obs::vector(&two_balls)).unwrap_err();
+    let err = breakout("v1", 0)
+        .set_state(Obs::Binary(BinaryObs::from_values(&two_balls).unwrap()))
+        .unwrap_err();
     assert!(err.to_string().contains("the ball must be one cell"), "{err}");
     for (key, value, expected) in [("sticky", "1.5", "[0, 1]"), ("ball_start", "2", "random")] {
         let err = make("breakout", &pairs(&[(key, value)]))
@@ -285,4 +288,16 @@ fn the_start_side_is_drawn_per_seed_or_fixed() {
     assert!((0..20).all(|s| !side(fixed.as_mut(), s)));
     assert_eq!(random.max_episode_steps(), None);
     assert_eq!(random.reward_threshold(), None);
+}
+
+/// A board observation is bits, so an `Obs` (and every step of every environment) stays
+/// as small as CartPole's four floats make it.
+#[test]
+fn a_board_observation_stays_small() {
+    assert!(std::mem::size_of::<Obs>() <= 80, "{}", std::mem::size_of::<Obs>());
+    let values: Vec<f64> = (0..OBS_LEN).map(|i| f64::from(u8::from(i % 7 == 0))).collect();
+    let bits = BinaryObs::from_values(&values).unwrap();
+    assert_eq!(bits.len(), OBS_LEN);
+    assert_eq!(bits.to_f64(), values);
+    assert!(BinaryObs::from_values(&[0.0, 0.5]).is_none());
 }

@@ -324,7 +324,7 @@ impl TabularQ {
         match (obs, &self.discretizer) {
             (Obs::Discrete(s), _) => *s,
             (Obs::Vector(v), Some(d)) => d.index(v.as_slice()),
-            (Obs::Vector(_), None) => 0,
+            (Obs::Vector(_), None) | (Obs::Binary(_), _) => 0,
         }
     }
 

@@ -216,6 +216,7 @@ impl Env for CartPole {
             }
             Obs::Vector(v) => Err(bad(format!("{:?}", v.as_slice()))),
             Obs::Discrete(s) => Err(bad(s.to_string())),
+            Obs::Binary(b) => Err(bad(format!("{b:?}"))),
         }
     }
 

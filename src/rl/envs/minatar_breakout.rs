@@ -22,7 +22,9 @@
 //! ## Observation
 //! `Box(0, 1, (10, 10, 4))`, as MinAtar's `env.state()`, flattened row-major into 400 values:
 //! index `(row · 10 + column) · 4 + channel`, rows top to bottom, channels 0 paddle,
-//! 1 ball, 2 trail, 3 brick. Every value is 0 or 1.
+//! 1 ball, 2 trail, 3 brick. Every value is 0 or 1, so the observation is an
+//! [`Obs::Binary`] (bits: an `Obs` of 400 floats would make every environment's steps
+//! copy 3.2 kB); `BinaryObs::to_f64` gives the floats a network reads.
 //!
 //! ## Rewards
 //! +1 for each brick broken, 0 otherwise.
@@ -45,7 +47,7 @@
 //! `reset`). `ball_start=random|0|1`: the ball's starting side. `max_episode_steps`.
 
 use super::last_action_line;
-use crate::rl::env::{Env, EnvError, Frame, MinAtarFrame, Obs, ObservationSpace, Step};
+use crate::rl::env::{BinaryObs, Env, EnvError, Frame, MinAtarFrame, Obs, ObservationSpace, Step};
 use crate::rl::envs::Args;
 use crate::rl::seeding::Rng;
 use rand::{RngExt, SeedableRng};
@@ -366,8 +368,18 @@ impl Env for Breakout {
         }
     }
 
+    /// [`Breakout::observation`] as bits, set directly (a step allocates nothing).
     fn state(&self) -> Obs {
-        Obs::vector(&self.observation())
+        let mut obs = BinaryObs::from_fn(OBS_LEN, |_| false);
+        obs.set(obs_index(self.ball_y as usize, self.ball_x as usize, BALL), true);
+        obs.set(obs_index(9, self.pos as usize, PADDLE), true);
+        obs.set(obs_index(self.last_y as usize, self.last_x as usize, TRAIL), true);
+        for (r, row) in self.bricks.iter().enumerate() {
+            for c in (0..SIZE).filter(|&c| row[c]) {
+                obs.set(obs_index(r, c, BRICK), true);
+            }
+        }
+        Obs::Binary(obs)
     }
 
     /// From an observation: the paddle (one cell of row 9), the ball and the trail (one cell
@@ -378,9 +390,12 @@ impl Env for Breakout {
     /// paddle's side) or a brick's (now down, elsewhere; the strike flag set). A ball on its
     /// trail is at a start, heading down and away from its wall. A ball in row 9 is over.
     fn set_state(&mut self, state: Obs) -> Result<(), EnvError> {
-        let Some(obs) = state.as_vector() else {
-            return Err(self.bad_state(format!("{state:?}"), "not a vector"));
+        let values = match state {
+            Obs::Binary(b) => b.to_f64(),
+            Obs::Vector(v) => v.as_slice().to_vec(),
+            Obs::Discrete(s) => return Err(self.bad_state(s.to_string(), "not a board")),
         };
+        let obs = values.as_slice();
         let shown = || format!("{} values", obs.len());
         if obs.len() != OBS_LEN {
             return Err(self.bad_state(shown(), "not 400 values"));
@@ -445,7 +460,9 @@ impl Env for Breakout {
             })
             .collect();
         match numbers {
-            Some(v) if v.len() == OBS_LEN => Ok(Obs::vector(&v)),
+            Some(v) if v.len() == OBS_LEN => BinaryObs::from_values(&v)
+                .map(Obs::Binary)
+                .ok_or_else(|| self.bad_state(text.to_string(), "a value other than 0 or 1")),
             Some(v) if v.len() == 4 => {
                 let in_board = |x: f64| x.fract() == 0.0 && (0.0..=9.0).contains(&x);
                 if !(in_board(v[0]) && in_board(v[1]) && in_board(v[3])) {
@@ -455,7 +472,7 @@ impl Env for Breakout {
                     return Err(self.bad_state(text.to_string(), "a direction outside 0..3"));
                 }
                 let obs = self.short_state(v[0] as i32, v[1] as i32, v[2] as u8, v[3] as i32);
-                Ok(Obs::vector(&obs))
+                Ok(Obs::Binary(BinaryObs::from_fn(OBS_LEN, |i| obs[i] == 1.0)))
             }
             _ => Err(self.bad_state(text.to_string(), "not 400 or 4 numbers separated by commas")),
         }

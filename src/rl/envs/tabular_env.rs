@@ -148,6 +148,7 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
                     state: match other {
                         Obs::Discrete(s) => s.to_string(),
                         Obs::Vector(v) => format!("{:?}", v.as_slice()),
+                        Obs::Binary(b) => format!("{b:?}"),
                     },
                     expected: format!("a state index in 0..{n}"),
                 });
