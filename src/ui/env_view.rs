@@ -411,7 +411,7 @@ pub(super) fn minatar_lines(m: &MinAtarFrame, th: &Theme) -> Vec<Line<'static>> 
             .collect();
         lines.push(Line::from(spans));
     }
-    lines.push(Line::styled("o ball . trail == paddle", th.dim()));
+    lines.push(Line::styled("o ball . trail == paddle [] brick", th.dim()));
     lines
 }
 

@@ -51,6 +51,12 @@ impl ObsEncoder {
                     *o = (x as f32) * s;
                 }
             }
+            // A board's 0/1 values as floats (MinAtar), scaled like any vector.
+            (Obs::Binary(b), Some(scale)) => {
+                for ((o, x), &s) in out.iter_mut().zip(b.iter()).zip(scale) {
+                    *o = f32::from(u8::from(x)) * s;
+                }
+            }
             (Obs::Discrete(s), None) => {
                 out.fill(0.0);
                 if *s < out.len() {
