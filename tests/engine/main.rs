@@ -9,12 +9,14 @@ mod support;
 mod driver;
 
 mod a2c_cartpole;
+mod conv;
 mod dqn_agent;
 mod env_gymnasium;
 mod env_props;
 mod env_registration;
 mod imitation_cartpole;
 mod lesson_challenges;
+mod minatar;
 mod nn_maths;
 mod planning_reference;
 mod ppo_cartpole;
