@@ -1,11 +1,14 @@
 //! The lesson's challenge: its state, grading an evaluation or a policy as snapshots
 //! arrive, checking a typed answer, and the hints.
 
-use super::{App, Goal, Overlay, format_number};
+use super::grading::{SeedGrader, score};
+use super::predict::Question;
+use super::{App, Goal, LessonState, Overlay, format_number};
+use crate::rl::agents::Explanation;
 use crate::train::runner::Command;
 
 /// The challenge's state on the lesson screen.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Debug, Default)]
 pub struct ChallengeState {
     pub hints_shown: usize,
     pub answer: String,
@@ -16,6 +19,27 @@ pub struct ChallengeState {
     pub message: Option<String>,
     /// For policy goals: which parts have held at some point.
     pub parts_held: Vec<bool>,
+    /// For predict goals: the question on screen, and the explanation before the update
+    /// asked for (to tell the new one when it arrives).
+    pub question: Option<Question>,
+    pub awaiting: Option<Option<Explanation>>,
+    /// Right predictions in a row.
+    pub streak: usize,
+    /// For choose goals: the option chosen last.
+    pub chosen: Option<usize>,
+    /// A many-seed grading under way, and the last one's lines per seed.
+    pub grading: Option<SeedGrader>,
+    pub seed_lines: Vec<String>,
+}
+
+impl LessonState {
+    /// The challenge's training budget in episodes, on the challenge's page (the last).
+    pub fn challenge_budget(&self) -> Option<usize> {
+        if self.page + 1 != self.lesson.pages.len() {
+            return None;
+        }
+        self.lesson.challenge.as_ref()?.goal.budget()
+    }
 }
 
 impl App {
@@ -40,12 +64,7 @@ impl App {
                     && report.number == wanted
                 {
                     lesson.challenge.pending = None;
-                    let r = &report.result;
-                    let score = match metric.as_str() {
-                        "success_rate" => r.success_rate,
-                        "mean_minus_std" => r.mean_return - r.std_return,
-                        _ => r.mean_return,
-                    };
+                    let score = score(metric, &report.result);
                     let over_budget = max_train_episodes.is_some_and(|max| report.trained_episodes > max);
                     let shown = format_number(score);
                     self.progress.score(&lesson.lesson.id, score);
@@ -96,7 +115,11 @@ impl App {
                     }
                 }
             }
-            Goal::Answer { .. } => {}
+            Goal::Predict { term, .. } => {
+                let term = term.clone();
+                self.take_question(&term);
+            }
+            Goal::Answer { .. } | Goal::Fix { .. } | Goal::Choose { .. } => {}
         }
     }
 
@@ -128,7 +151,9 @@ impl App {
                     }
                 }
             }
-            Goal::Evaluate { .. } => self.grade(),
+            Goal::Evaluate { .. } | Goal::Fix { .. } => self.grade(),
+            Goal::Predict { .. } => self.submit_predict(),
+            Goal::Choose { .. } => self.submit_choice(),
             Goal::Policy { .. } => {}
         }
     }
@@ -137,7 +162,15 @@ impl App {
         let Some(lesson) = self.lesson.as_mut() else {
             return;
         };
-        if let Some(Goal::Evaluate { eval_episodes, .. }) = lesson.lesson.challenge.as_ref().map(|c| &c.goal)
+        if lesson.challenge.grading.is_some() {
+            return; // one grading at a time
+        }
+        let goal = lesson.lesson.challenge.as_ref().map(|c| c.goal.clone());
+        if let Some(g) = goal.as_ref().and_then(Goal::seed_grading) {
+            self.grade_on_seeds(g);
+            return;
+        }
+        if let Some(Goal::Evaluate { eval_episodes, .. }) = goal.as_ref()
         {
             let episodes = eval_episodes.unwrap_or(100);
             lesson.challenge.pending = Some(lesson.snapshot.evaluations + 1);
@@ -152,7 +185,7 @@ impl App {
         let grades = self.lesson.as_ref().is_some_and(|l| {
             matches!(
                 l.lesson.challenge.as_ref().map(|c| &c.goal),
-                Some(Goal::Evaluate { .. })
+                Some(Goal::Evaluate { .. } | Goal::Fix { .. })
             ) && l.page + 1 == l.lesson.pages.len()
         });
         if grades {
@@ -169,6 +202,16 @@ impl App {
             lesson.send(Command::Evaluate { episodes: 100 });
             self.after_snapshot();
         }
+    }
+
+    /// On the challenge's page (the last), the runner pauses training at the goal's budget;
+    /// on every other page training is free.
+    pub(super) fn sync_budget(&mut self) {
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let cap = lesson.challenge_budget();
+        lesson.send(Command::Cap(cap));
     }
 
     pub(super) fn hint(&mut self) {

@@ -5,10 +5,12 @@
 mod challenge;
 mod editor;
 pub mod fmt;
+pub mod grading;
 pub mod key;
 pub mod keymap;
 pub mod params;
 pub mod play;
+pub mod predict;
 mod progress_link;
 mod update;
 
@@ -318,6 +320,7 @@ impl App {
         self.screen = Screen::Lesson;
         self.overlay = None;
         self.play = None;
+        self.sync_budget();
         self.after_snapshot();
     }
 
@@ -352,6 +355,7 @@ impl App {
         if fresh {
             self.after_snapshot();
         }
+        self.poll_grading();
         fresh
     }
 
@@ -444,6 +448,7 @@ impl App {
             lesson.send(Command::SetSpeed(lesson.speed));
         }
         let id = lesson.lesson.id.clone();
+        self.sync_budget();
         self.progress.page_seen(&id, page);
         if page == last {
             self.progress.lesson_done(&id);

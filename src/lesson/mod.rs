@@ -12,7 +12,10 @@ pub mod text;
 
 pub use check::validate;
 pub use locate::FieldPath;
-pub use model::{AgentSetup, Challenge, Editable, Goal, Lesson, Page, PlannerSetup, PolicyPart, Setup};
+pub use model::{
+    AgentSetup, Challenge, ChoiceOption, Editable, Goal, Lesson, PLANNER_TERM, Page, PlannerSetup, PolicyPart,
+    SeedGrading, Setup,
+};
 pub use text::{PLACEHOLDERS, placeholders, render};
 
 use std::fmt;

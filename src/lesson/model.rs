@@ -107,6 +107,8 @@ pub struct Challenge {
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Goal {
     /// Train the agent, then a greedy evaluation must reach `threshold` on `metric`.
+    /// With `seeds`, grading trains a fresh agent with the student's settings on each of
+    /// the seeds 1..=seeds for exactly `max_train_episodes`, and `required` of them must pass.
     Evaluate {
         /// `mean_return`, `success_rate` or `mean_minus_std`.
         metric: String,
@@ -115,12 +117,109 @@ pub enum Goal {
         eval_episodes: Option<usize>,
         /// The training budget: the challenge must pass within this many episodes.
         max_train_episodes: Option<usize>,
+        /// Grade on this many fresh seeds (1..=seeds) instead of the trained agent.
+        seeds: Option<usize>,
+        /// How many of the seeds must pass (default: all).
+        required: Option<usize>,
+    },
+    /// The last page starts from a broken setup: change settings so that it learns. Graded
+    /// like a many-seed `evaluate`: a fresh agent per seed 1..=seeds, trained for exactly
+    /// `max_train_episodes` with the student's settings; `required` of them must pass.
+    Fix {
+        metric: String,
+        threshold: f64,
+        eval_episodes: Option<usize>,
+        max_train_episodes: usize,
+        seeds: usize,
+        required: Option<usize>,
     },
     /// Type a number (e.g. the γ at which quitting the dice game becomes right).
     Answer { answer: f64, tolerance: f64 },
     /// Find settings under which the planner's greedy policy does each of `parts`
     /// (each part must hold at some point, not necessarily at the same time).
     Policy { parts: Vec<PolicyPart> },
+    /// Before the microscope shows the next update, type the number it will show: graded
+    /// against the real update, `count` right in a row.
+    Predict {
+        /// The microscope's term: an agent's symbol (`Q(s,a)'`, `r + γ·…`, `δ`, `scale`)
+        /// or `V(s)'`, the value a planner's next sweep writes for the microscope's cell.
+        term: String,
+        /// Right answers needed in a row (default 1).
+        count: Option<usize>,
+        tolerance: f64,
+    },
+    /// A multiple-choice question (the challenge's description asks it).
+    Choose { options: Vec<ChoiceOption> },
+}
+
+/// One option of a `choose` goal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChoiceOption {
+    pub text: String,
+    #[serde(default)]
+    pub correct: bool,
+    /// Why this option is right or wrong, shown once it is chosen.
+    pub why: String,
+}
+
+/// The term a planner's `predict` goal names: the new value of the microscope's cell.
+pub const PLANNER_TERM: &str = "V(s)'";
+
+impl Goal {
+    /// For graded-on-seeds goals: (metric, threshold, eval episodes, budget, seeds, required).
+    pub fn seed_grading(&self) -> Option<SeedGrading<'_>> {
+        match self {
+            Goal::Evaluate {
+                metric,
+                threshold,
+                eval_episodes,
+                max_train_episodes: Some(budget),
+                seeds: Some(seeds),
+                required,
+            }
+            | Goal::Fix {
+                metric,
+                threshold,
+                eval_episodes,
+                max_train_episodes: budget,
+                seeds,
+                required,
+            } => Some(SeedGrading {
+                metric,
+                threshold: *threshold,
+                eval_episodes: eval_episodes.unwrap_or(100),
+                budget: *budget,
+                seeds: *seeds,
+                required: required.unwrap_or(*seeds),
+            }),
+            _ => None,
+        }
+    }
+
+    /// The training budget in episodes that the tutor enforces on the challenge's page.
+    pub fn budget(&self) -> Option<usize> {
+        match self {
+            Goal::Evaluate {
+                max_train_episodes, ..
+            } => *max_train_episodes,
+            Goal::Fix {
+                max_train_episodes, ..
+            } => Some(*max_train_episodes),
+            _ => None,
+        }
+    }
+}
+
+/// How a many-seed challenge is graded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SeedGrading<'a> {
+    pub metric: &'a str,
+    pub threshold: f64,
+    pub eval_episodes: usize,
+    pub budget: usize,
+    pub seeds: usize,
+    pub required: usize,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -86,6 +86,14 @@ pub enum Command {
     Demo {
         reset_seed: u64,
     },
+    /// A challenge's training budget in episodes: training pauses there and `Run` and
+    /// `Train` never go past it (`None` lifts it).
+    Cap(Option<usize>),
+    /// Steps until the agent makes an update it can explain (at most `max_steps`), then
+    /// paused: what a `predict` challenge asks about.
+    StepToUpdate {
+        max_steps: u64,
+    },
     Quit,
 }
 
@@ -110,6 +118,8 @@ pub struct Runner {
     evaluations: u64,
     demo: Option<DemoEpisode>,
     version: u64,
+    /// The challenge's budget in episodes ([`Command::Cap`]).
+    cap: Option<usize>,
 }
 
 impl Runner {
@@ -126,6 +136,7 @@ impl Runner {
             evaluations: 0,
             demo: None,
             version: 0,
+            cap: None,
         };
         runner.rebuild(spec);
         runner
@@ -168,6 +179,7 @@ impl Runner {
     pub fn apply(&mut self, command: Command) {
         self.version += 1;
         match command {
+            Command::Run if self.at_cap() => self.say_cap(),
             Command::Run => {
                 if matches!(self.status, Status::Paused | Status::Converged)
                     && !matches!(self.work, Work::Nothing)
@@ -222,7 +234,43 @@ impl Runner {
                     p.focus(state);
                 }
             }
+            Command::Cap(cap) => self.cap = cap,
+            Command::StepToUpdate { max_steps } => self.step_to_update(max_steps),
             Command::Quit => self.status = Status::Paused,
+        }
+    }
+
+    fn at_cap(&self) -> bool {
+        self.cap.is_some_and(|cap| self.episodes() >= cap)
+    }
+
+    fn say_cap(&mut self) {
+        if self.status == Status::Running {
+            self.status = Status::Paused;
+        }
+        self.message = Some(format!(
+            "budget reached: {} episodes — press g to grade or r to start again",
+            self.cap.unwrap_or(0)
+        ));
+    }
+
+    fn step_to_update(&mut self, max_steps: u64) {
+        if self.status == Status::Running {
+            self.status = Status::Paused;
+        }
+        let Work::Agent(session) = &mut self.work else {
+            return;
+        };
+        let before = session.agent().explain_last_update();
+        for _ in 0..max_steps {
+            if let Err(d) = session.step() {
+                self.status = Status::Diverged(d.to_string());
+                return;
+            }
+            let now = session.agent().explain_last_update();
+            if now.is_some() && now != before {
+                return;
+            }
         }
     }
 
@@ -282,7 +330,24 @@ impl Runner {
             return;
         }
         self.version += 1;
+        let cap = self.cap;
         match &mut self.work {
+            // Under a budget, step by step so that training stops on the very episode.
+            Work::Agent(session) if cap.is_some() => {
+                let cap = cap.unwrap_or(usize::MAX);
+                for _ in 0..n {
+                    if session.metrics().episode_count() >= cap {
+                        break;
+                    }
+                    if let Err(d) = session.step() {
+                        self.status = Status::Diverged(d.to_string());
+                        break;
+                    }
+                }
+                if self.at_cap() {
+                    self.say_cap();
+                }
+            }
             Work::Agent(session) => {
                 if let Err(d) = session.run_steps(n) {
                     self.status = Status::Diverged(d.to_string());
@@ -305,11 +370,16 @@ impl Runner {
             (Budget::Steps(n), _) => self.train_steps(n),
             (Budget::Sweeps(n), _) => self.train_steps(n as u64),
             (Budget::Episodes(n), Work::Agent(session)) => {
+                let done = session.metrics().episode_count();
+                let n = self.cap.map_or(n, |cap| n.min(cap.saturating_sub(done)));
                 if let Err(d) = session.run_episodes(n) {
                     self.status = Status::Diverged(d.to_string());
                 }
             }
             (Budget::Episodes(_), _) => {}
+        }
+        if self.at_cap() {
+            self.say_cap();
         }
         if self.status == Status::Running {
             self.status = Status::Paused;

@@ -253,7 +253,11 @@ fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
         ]
     } else {
         let mut v = vec![
-            format!("ep {}", compact(snap.episodes as u64 + 1)),
+            match lesson.challenge_budget() {
+                // Under the challenge's budget: how much of it is used.
+                Some(budget) => format!("episode {} / {budget}", snap.episodes),
+                None => format!("ep {}", compact(snap.episodes as u64 + 1)),
+            },
             format!("step {} · {} steps", snap.episode_step, compact(snap.total_steps)),
         ];
         if let Some(eps) = snap.epsilon {

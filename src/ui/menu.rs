@@ -107,6 +107,9 @@ fn render_description(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
             Goal::Evaluate { .. } => "train an agent that passes a greedy evaluation",
             Goal::Answer { .. } => "find a number",
             Goal::Policy { .. } => "find settings for a policy",
+            Goal::Fix { .. } => "fix a setup that does not learn",
+            Goal::Predict { .. } => "predict the next update's numbers",
+            Goal::Choose { .. } => "choose the right answer",
         };
         lines.push(Line::raw(""));
         lines.push(Line::from(vec![

@@ -197,19 +197,57 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
             metric,
             threshold,
             eval_episodes,
-            max_train_episodes,
+            ..
+        }
+        | Goal::Fix {
+            metric,
+            threshold,
+            eval_episodes,
+            ..
         } => {
+            let seeds = challenge.goal.seed_grading();
+            let budget = challenge.goal.budget();
+            let on = match seeds {
+                Some(g) => format!(
+                    " on {} of {} fresh seeds, each trained {} episodes with your settings",
+                    g.required, g.seeds, g.budget
+                ),
+                None => format!(
+                    " (fixed seeds){}",
+                    budget.map_or(String::new(), |m| format!(", within {m} training episodes"))
+                ),
+            };
             lines.push(Line::raw(th.text(&format!(
-                "Goal: greedy {metric} ≥ {threshold} over {} evaluation episodes (fixed seeds){}.",
+                "Goal: greedy {metric} ≥ {threshold} over {} evaluation episodes{on}.",
                 eval_episodes.unwrap_or(100),
-                max_train_episodes.map_or(String::new(), |m| format!(", within {m} training episodes"))
             ))));
-            lines.push(Line::raw(format!(
-                "Trained so far: {} episodes.",
-                lesson.snapshot.episodes
-            )));
+            lines.push(Line::raw(match budget {
+                Some(b) => format!("Trained so far: episode {} / {b}.", lesson.snapshot.episodes),
+                None => format!("Trained so far: {} episodes.", lesson.snapshot.episodes),
+            }));
+            for l in &lesson.challenge.seed_lines {
+                lines.push(Line::styled(th.text(l), th.dim()));
+            }
             lines.push(Line::raw(""));
             lines.push(Line::styled("Enter: grade now", th.key()));
+        }
+        Goal::Predict { count, .. } => {
+            predict_lines(&mut lines, lesson, count.unwrap_or(1), th);
+        }
+        Goal::Choose { options } => {
+            for (i, o) in options.iter().enumerate() {
+                let style = if lesson.challenge.chosen == Some(i) {
+                    th.selected()
+                } else {
+                    ratatui::style::Style::default()
+                };
+                lines.push(Line::styled(th.text(&format!("{}. {}", i + 1, o.text)), style));
+            }
+            lines.push(Line::from(vec![
+                Span::raw("Your choice: "),
+                Span::styled(format!("{}_", lesson.challenge.answer), th.selected()),
+            ]));
+            lines.push(Line::styled("type the option's number, Enter checks", th.key()));
         }
         Goal::Answer { .. } => {
             lines.push(Line::from(vec![
@@ -261,6 +299,46 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
             .block(block(title, th).border_style(th.focused_border())),
         rect,
     );
+}
+
+/// A `predict` question: what is known, the box for the number, and once answered the
+/// worked computation with the student's number beside the real one.
+fn predict_lines(lines: &mut Vec<Line<'static>>, lesson: &crate::app::LessonState, count: usize, th: &Theme) {
+    let state = &lesson.challenge;
+    lines.push(Line::raw(format!("Right in a row: {} of {count}", state.streak)));
+    match &state.question {
+        None => {
+            lines.push(Line::styled("Enter: let the agent make its next update, unseen", th.key()));
+        }
+        Some(q) => {
+            lines.push(Line::styled(th.text(&q.formula), th.accent()));
+            for g in &q.givens {
+                lines.push(Line::raw(th.text(g)));
+            }
+            match q.typed {
+                None => {
+                    lines.push(Line::from(vec![
+                        Span::raw(th.text(&format!("{} = ", q.symbol))),
+                        Span::styled(format!("{}_", state.answer), th.selected()),
+                    ]));
+                    lines.push(Line::styled("type your prediction, Enter checks", th.key()));
+                }
+                Some((x, right)) => {
+                    for w in &q.worked {
+                        lines.push(Line::styled(th.text(w), th.dim()));
+                    }
+                    let mark = if right { "right" } else { "wrong" };
+                    lines.push(Line::raw(th.text(&format!(
+                        "you: {} = {}   the update: {}   ({mark})",
+                        q.symbol,
+                        format_number(x),
+                        format_number(q.value)
+                    ))));
+                    lines.push(Line::styled("Enter: the next update", th.key()));
+                }
+            }
+        }
+    }
 }
 
 pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {

@@ -29,6 +29,7 @@ fn train_and_grade(l: &Lesson, episodes: usize) -> (EvalResult, String, f64) {
         threshold,
         eval_episodes,
         max_train_episodes,
+        ..
     }) = l.challenge.as_ref().map(|c| c.goal.clone())
     else {
         panic!("{} has an evaluate challenge", l.id);

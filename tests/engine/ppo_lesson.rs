@@ -17,6 +17,7 @@ fn the_actor_critic_challenge_passes_with_the_defaults_in_about_100_episodes() {
         threshold,
         eval_episodes,
         max_train_episodes,
+        ..
     }) = l.challenge.as_ref().map(|c| c.goal.clone())
     else {
         panic!("an evaluate challenge");

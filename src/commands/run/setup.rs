@@ -18,7 +18,7 @@ pub struct FromLesson {
 /// `--seed` gives a nonzero one); `--env-arg`s given on the command line come after the
 /// lesson's, so they win.
 pub fn apply_lesson(args: &mut RunArgs, id: &str, lessons_dir: Option<&Path>) -> Result<FromLesson, Failure> {
-    use crate::lesson::{self, model::Goal};
+    use crate::lesson;
     let lessons = lesson::load_all(lessons_dir)?;
     let found = lesson::find(&lessons, id)?;
     // The setup its challenge is graded in, else the last page's that trains an agent.
@@ -50,13 +50,11 @@ pub fn apply_lesson(args: &mut RunArgs, id: &str, lessons_dir: Option<&Path>) ->
     if args.seed == 0 {
         args.seed = setup.seed;
     }
-    let budget = match found.challenge.as_ref().map(|c| &c.goal) {
-        Some(Goal::Evaluate {
-            max_train_episodes: Some(n),
-            ..
-        }) => Some(TrainingBudget::Episodes(*n)),
-        _ => None,
-    };
+    let budget = found
+        .challenge
+        .as_ref()
+        .and_then(|c| c.goal.budget())
+        .map(TrainingBudget::Episodes);
     Ok(FromLesson {
         settings: agent.setting_pairs(),
         budget,

@@ -2,7 +2,7 @@
 
 use super::super::Problem;
 use super::super::locate::FieldPath;
-use super::super::model::{Challenge, Goal, Lesson, PolicyPart};
+use super::super::model::{ChoiceOption, Challenge, Goal, Lesson, PLANNER_TERM, PolicyPart};
 use super::setup::Facts;
 use crate::rl::params;
 
@@ -36,15 +36,51 @@ pub(super) fn check_challenge(
             threshold,
             eval_episodes,
             max_train_episodes,
-        } => check_evaluate(
-            lesson,
+            seeds,
+            required,
+        } => {
+            check_evaluate(
+                lesson,
+                metric,
+                *threshold,
+                *eval_episodes,
+                *max_train_episodes,
+                facts,
+                problems,
+            );
+            if seeds.is_some() && max_train_episodes.is_none() {
+                problems.push(Problem::new(
+                    gpath.key("seeds"),
+                    "grading on seeds trains each seed for the budget: set max_train_episodes too",
+                ));
+            }
+            check_seeds(*seeds, *required, problems);
+        }
+        Goal::Fix {
             metric,
-            *threshold,
-            *eval_episodes,
-            *max_train_episodes,
-            facts,
-            problems,
-        ),
+            threshold,
+            eval_episodes,
+            max_train_episodes,
+            seeds,
+            required,
+        } => {
+            check_evaluate(
+                lesson,
+                metric,
+                *threshold,
+                *eval_episodes,
+                Some(*max_train_episodes),
+                facts,
+                problems,
+            );
+            check_seeds(Some(*seeds), *required, problems);
+        }
+        Goal::Predict {
+            term,
+            count,
+            tolerance,
+        } => check_predict(lesson, term, *count, *tolerance, facts, problems),
+        Goal::Choose { options } => check_choose(options, problems),
         Goal::Answer { answer, tolerance } => {
             if !answer.is_finite() {
                 problems.push(Problem::new(
@@ -181,6 +217,137 @@ fn check_policy(lesson: &Lesson, parts: &[PolicyPart], facts: Option<&Facts>, pr
                         part.action, f.n_actions
                     ),
                 ));
+            }
+        }
+    }
+}
+
+/// `seeds` in [1, 100] and `required` in [1, seeds].
+fn check_seeds(seeds: Option<usize>, required: Option<usize>, problems: &mut Vec<Problem>) {
+    let gpath = goal_path();
+    if let Some(n) = seeds
+        && !(1..=100).contains(&n)
+    {
+        problems.push(Problem::new(
+            gpath.key("seeds"),
+            format!("seeds must be a whole number in [1, 100], got `{n}`"),
+        ));
+    }
+    match (seeds, required) {
+        (None, Some(_)) => problems.push(Problem::new(
+            gpath.key("required"),
+            "required counts passing seeds: set seeds too",
+        )),
+        (Some(n), Some(k)) if k == 0 || k > n => problems.push(Problem::new(
+            gpath.key("required"),
+            format!("required must be in [1, seeds = {n}], got `{k}`"),
+        )),
+        _ => {}
+    }
+}
+
+/// A term the microscope of the challenge's setup really shows, a count ≥ 1, a tolerance ≥ 0.
+fn check_predict(
+    lesson: &Lesson,
+    term: &str,
+    count: Option<usize>,
+    tolerance: f64,
+    facts: Option<&Facts>,
+    problems: &mut Vec<Problem>,
+) {
+    let gpath = goal_path();
+    if !(tolerance.is_finite() && tolerance >= 0.0) {
+        problems.push(Problem::new(
+            gpath.key("tolerance"),
+            format!("must be a number ≥ 0, got `{tolerance}`"),
+        ));
+    }
+    if let Some(n) = count
+        && !(1..=20).contains(&n)
+    {
+        problems.push(Problem::new(
+            gpath.key("count"),
+            format!("count must be a whole number in [1, 20], got `{n}`"),
+        ));
+    }
+    let Some(f) = facts else { return };
+    if f.has_planner {
+        if term != PLANNER_TERM {
+            problems.push(Problem::new(
+                gpath.key("term"),
+                format!("a planner's microscope predicts `{PLANNER_TERM}` (the value the next sweep writes), got `{term}`"),
+            ));
+        }
+        return;
+    }
+    if f.agent_failed {
+        return;
+    }
+    match microscope_terms(lesson) {
+        Some(terms) if !terms.iter().any(|t| t == term) => {
+            let names: Vec<&str> = terms.iter().map(String::as_str).collect();
+            problems.push(Problem::new(
+                gpath.key("term"),
+                format!(
+                    "the microscope of `{}` has no term `{term}`{}; its terms are: {}",
+                    lesson.challenge_setup().agent.as_ref().map_or("random", |a| a.kind.as_str()),
+                    params::did_you_mean(term, &names),
+                    names.join(", ")
+                ),
+            ));
+        }
+        Some(_) => {}
+        None => problems.push(Problem::new(
+            last_page_setup(lesson),
+            "a `predict` challenge needs an agent whose microscope explains its updates (none in 5000 steps)",
+        )),
+    }
+}
+
+/// The symbols of the first update the challenge's agent explains (it trains up to 5000
+/// steps to make one); `None` if it explains none.
+pub fn microscope_terms(lesson: &Lesson) -> Option<Vec<String>> {
+    let setup = lesson.challenge_setup();
+    let agent = setup.agent.as_ref()?;
+    let mut session = crate::train::Session::new(crate::train::SessionConfig {
+        env_id: setup.env.clone(),
+        env_args: setup.env_arg_pairs(),
+        agent: agent.kind.clone(),
+        settings: agent.setting_pairs(),
+        seed: setup.seed,
+    })
+    .ok()?;
+    for _ in 0..5000 {
+        if session.step().is_err() {
+            return None;
+        }
+        if let Some(e) = session.agent().explain_last_update() {
+            return Some(e.terms.into_iter().map(|t| t.symbol).collect());
+        }
+    }
+    None
+}
+
+/// At least two options, exactly one right, and no empty text.
+fn check_choose(options: &[ChoiceOption], problems: &mut Vec<Problem>) {
+    let gpath = goal_path();
+    if options.len() < 2 {
+        problems.push(Problem::new(
+            gpath.key("options"),
+            format!("a choose goal needs at least 2 options, got {}", options.len()),
+        ));
+    }
+    let right = options.iter().filter(|o| o.correct).count();
+    if right != 1 && !options.is_empty() {
+        problems.push(Problem::new(
+            gpath.key("options"),
+            format!("exactly one option must have correct = true, got {right}"),
+        ));
+    }
+    for (i, o) in options.iter().enumerate() {
+        for (name, value) in [("text", &o.text), ("why", &o.why)] {
+            if value.trim().is_empty() {
+                problems.push(Problem::new(gpath.key("options").index(i).key(name), "must not be empty"));
             }
         }
     }

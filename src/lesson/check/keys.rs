@@ -4,7 +4,7 @@
 use super::super::Problem;
 use super::super::locate::{FieldPath, Seg};
 use super::super::model::{
-    AgentSetup, Challenge, Editable, Goal, Lesson, Page, PlannerSetup, PolicyPart, Setup,
+    AgentSetup, Challenge, ChoiceOption, Editable, Goal, Lesson, Page, PlannerSetup, PolicyPart, Setup,
 };
 use crate::rl::params;
 use serde::de::DeserializeOwned;
@@ -31,6 +31,7 @@ fn allowed_keys(path: &[Seg]) -> Option<Vec<String>> {
         ["challenge"] => fields_of::<Challenge>(None),
         ["challenge", "goal"] => goal_keys(),
         ["challenge", "goal", "parts"] => fields_of::<PolicyPart>(None),
+        ["challenge", "goal", "options"] => fields_of::<ChoiceOption>(None),
         _ => return None,
     })
 }
@@ -226,6 +227,28 @@ mod tests {
                 threshold: 1.0,
                 eval_episodes: Some(10),
                 max_train_episodes: Some(10),
+                seeds: Some(3),
+                required: Some(2),
+            },
+            Goal::Fix {
+                metric: "mean_return".into(),
+                threshold: 1.0,
+                eval_episodes: Some(10),
+                max_train_episodes: 10,
+                seeds: 3,
+                required: Some(2),
+            },
+            Goal::Predict {
+                term: "Q(s,a)'".into(),
+                count: Some(2),
+                tolerance: 0.01,
+            },
+            Goal::Choose {
+                options: vec![ChoiceOption {
+                    text: "t".into(),
+                    correct: true,
+                    why: "w".into(),
+                }],
             },
             Goal::Answer {
                 answer: 0.6,

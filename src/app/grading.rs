@@ -1,0 +1,215 @@
+//! Grading a challenge on many seeds: a fresh agent with the student's settings on each
+//! of the seeds 1..=n, trained for exactly the budget, then evaluated greedily. On the
+//! thread driver it runs on a thread of its own (the tutor shows a progress line); on the
+//! inline driver (scripts, tests) it runs at once, in virtual time.
+
+use super::{App, Driver, format_number};
+use crate::lesson::SeedGrading;
+use crate::train::metrics::EvalResult;
+use crate::train::runner::{Command, RunSpec};
+use crate::train::{Session, SessionConfig};
+use std::sync::mpsc::{self, Receiver, TryRecvError};
+
+/// One seed's outcome.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SeedResult {
+    pub seed: u64,
+    /// The metric's value, or why the seed could not be trained.
+    pub score: Result<f64, String>,
+    pub passed: bool,
+}
+
+/// A many-seed grading under way (or done).
+pub struct SeedGrader {
+    pub metric: String,
+    pub threshold: f64,
+    pub seeds: usize,
+    pub required: usize,
+    pub budget: usize,
+    pub results: Vec<SeedResult>,
+    rx: Option<Receiver<SeedResult>>,
+}
+
+impl std::fmt::Debug for SeedGrader {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SeedGrader")
+            .field("results", &self.results)
+            .finish_non_exhaustive()
+    }
+}
+
+impl SeedGrader {
+    pub fn done(&self) -> bool {
+        self.results.len() >= self.seeds
+    }
+
+    pub fn passed_count(&self) -> usize {
+        self.results.iter().filter(|r| r.passed).count()
+    }
+
+    /// "grading: 3 of 10 seeds trained, 2 passed so far…"
+    pub fn progress_line(&self) -> String {
+        format!(
+            "grading: {} of {} seeds trained ({} episodes each), {} passed so far…",
+            self.results.len(),
+            self.seeds,
+            self.budget,
+            self.passed_count()
+        )
+    }
+}
+
+/// The score a metric gives an evaluation.
+pub fn score(metric: &str, r: &EvalResult) -> f64 {
+    match metric {
+        "success_rate" => r.success_rate,
+        "mean_minus_std" => r.mean_return - r.std_return,
+        _ => r.mean_return,
+    }
+}
+
+/// Trains one seed for the budget and grades it.
+fn grade_seed(config: &SessionConfig, seed: u64, g: &GradingSpec) -> SeedResult {
+    let run = || -> Result<f64, String> {
+        let mut session = Session::new(SessionConfig {
+            seed,
+            ..config.clone()
+        })
+        .map_err(|e| e.to_string())?;
+        session
+            .run_episodes(g.budget)
+            .map_err(|d| format!("training diverged: {d}"))?;
+        Ok(score(&g.metric, &session.evaluate(g.eval_episodes)))
+    };
+    let score = run();
+    let passed = score.as_ref().is_ok_and(|s| *s >= g.threshold);
+    SeedResult { seed, score, passed }
+}
+
+/// An owned copy of a goal's [`SeedGrading`] (it travels to the grading thread).
+#[derive(Clone, Debug)]
+struct GradingSpec {
+    metric: String,
+    threshold: f64,
+    eval_episodes: usize,
+    budget: usize,
+}
+
+impl App {
+    /// Starts grading the challenge on its seeds with the student's current settings.
+    pub(super) fn grade_on_seeds(&mut self, g: SeedGrading<'_>) {
+        let driver = self.driver;
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let RunSpec::Agent(config) = lesson.spec.clone() else {
+            return;
+        };
+        lesson.send(Command::Pause);
+        let spec = GradingSpec {
+            metric: g.metric.to_string(),
+            threshold: g.threshold,
+            eval_episodes: g.eval_episodes,
+            budget: g.budget,
+        };
+        let seeds: Vec<u64> = (1..=g.seeds as u64).collect();
+        let mut grader = SeedGrader {
+            metric: spec.metric.clone(),
+            threshold: g.threshold,
+            seeds: g.seeds,
+            required: g.required,
+            budget: g.budget,
+            results: Vec::new(),
+            rx: None,
+        };
+        match driver {
+            Driver::Inline => {
+                grader.results = seeds.iter().map(|&s| grade_seed(&config, s, &spec)).collect();
+            }
+            Driver::Thread => {
+                let (tx, rx) = mpsc::channel();
+                std::thread::spawn(move || {
+                    for s in seeds {
+                        if tx.send(grade_seed(&config, s, &spec)).is_err() {
+                            return; // the student left the lesson: stop
+                        }
+                    }
+                });
+                grader.rx = Some(rx);
+            }
+        }
+        lesson.challenge.message = Some(grader.progress_line());
+        lesson.challenge.grading = Some(grader);
+        self.poll_grading();
+    }
+
+    /// Takes the seeds graded since the last frame; when all are in, the verdict.
+    pub fn poll_grading(&mut self) {
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let Some(grader) = lesson.challenge.grading.as_mut() else {
+            return;
+        };
+        if let Some(rx) = grader.rx.as_ref() {
+            loop {
+                match rx.try_recv() {
+                    Ok(r) => grader.results.push(r),
+                    Err(TryRecvError::Empty) => break,
+                    Err(TryRecvError::Disconnected) => {
+                        grader.rx = None;
+                        break;
+                    }
+                }
+            }
+        }
+        if !grader.done() {
+            lesson.challenge.message = Some(grader.progress_line());
+            lesson.message = lesson.challenge.message.clone();
+            return;
+        }
+        let Some(grader) = lesson.challenge.grading.take() else {
+            return;
+        };
+        let passed = grader.passed_count();
+        let scores: Vec<String> = grader
+            .results
+            .iter()
+            .map(|r| match &r.score {
+                Ok(s) => format!("seed {}: {}{}", r.seed, format_number(*s), if r.passed { " ✓" } else { "" }),
+                Err(why) => format!("seed {}: {why}", r.seed),
+            })
+            .collect();
+        let best = grader
+            .results
+            .iter()
+            .filter_map(|r| r.score.as_ref().ok().copied())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let (metric, threshold, required, seeds) =
+            (grader.metric.clone(), grader.threshold, grader.required, grader.seeds);
+        let id = lesson.lesson.id.clone();
+        if best.is_finite() {
+            self.progress.score(&id, best);
+        }
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let summary = format!(
+            "{passed} of {seeds} seeds reached {metric} ≥ {} (needed {required})",
+            format_number(threshold)
+        );
+        lesson.challenge.seed_lines = scores;
+        if passed >= required {
+            let solution = lesson.lesson.challenge.as_ref().map(|c| c.solution.clone()).unwrap_or_default();
+            lesson.challenge.message = Some(format!("passed! {summary}. {solution}"));
+            lesson.message = Some(format!("challenge passed! {summary} (c shows the solution)"));
+            if !lesson.challenge.passed {
+                lesson.challenge.passed = true;
+                self.progress.challenge_passed(&id, passed as f64);
+            }
+        } else {
+            lesson.challenge.message = Some(format!("not yet: {summary}. Change a setting (H for a hint) and grade again."));
+            lesson.message = lesson.challenge.message.clone();
+        }
+    }
+}

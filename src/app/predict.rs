@@ -1,0 +1,259 @@
+//! The `predict` and `choose` challenges: a question built from the very update the agent
+//! (or the planner's next sweep) makes, graded against its number; and a multiple choice.
+
+use super::{App, Goal, format_number};
+use crate::lesson::PLANNER_TERM;
+use crate::rl::agents::Explanation;
+use crate::rl::planning::BackupExplanation;
+use crate::train::runner::Command;
+
+/// How many steps a `predict` question waits for an update (DQN learns only after its
+/// `learning_starts` steps, REINFORCE only at the end of an episode).
+const MAX_STEPS_TO_UPDATE: u64 = 20_000;
+
+/// One prediction: what the student is shown, the number to predict, and the worked
+/// computation revealed after the answer.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Question {
+    pub formula: String,
+    /// What is known before the update: `symbol = value  (meaning)` lines.
+    pub givens: Vec<String>,
+    /// The symbol to predict.
+    pub symbol: String,
+    /// The real update's number.
+    pub value: f64,
+    /// The rule with the numbers substituted, shown once answered.
+    pub worked: Vec<String>,
+    /// The student's number, once typed, and whether it was within the tolerance.
+    pub typed: Option<(f64, bool)>,
+}
+
+impl Question {
+    /// From an agent's update: every term before `symbol` is given; it and those after
+    /// (which follow from it) are hidden until the answer.
+    pub fn from_update(e: &Explanation, symbol: &str) -> Option<Self> {
+        let at = e.terms.iter().position(|t| t.symbol == symbol)?;
+        Some(Self {
+            formula: e.formula.clone(),
+            givens: e.terms[..at]
+                .iter()
+                .map(|t| format!("{} = {}   ({})", t.symbol, format_number(t.value), t.meaning))
+                .collect(),
+            symbol: symbol.to_string(),
+            value: e.terms[at].value,
+            worked: std::iter::once(e.substituted.clone())
+                .chain(
+                    e.terms[at..]
+                        .iter()
+                        .map(|t| format!("{} = {}   ({})", t.symbol, format_number(t.value), t.meaning)),
+                )
+                .chain(e.notes.iter().cloned())
+                .collect(),
+            typed: None,
+        })
+    }
+
+    /// From the backup a planner's next sweep will do for the microscope's cell.
+    pub fn from_backup(b: &BackupExplanation) -> Self {
+        let mut givens = vec![format!(
+            "s = {}, γ = {}, V(s) now = {}",
+            b.state,
+            format_number(b.gamma),
+            format_number(b.current_value)
+        )];
+        for ab in &b.actions {
+            let outcomes: Vec<String> = ab
+                .terms
+                .iter()
+                .map(|t| {
+                    let v = if t.terminated {
+                        "end".to_string()
+                    } else {
+                        format!("V={}", format_number(t.next_value))
+                    };
+                    format!(
+                        "p {} → s{} r {} {v}",
+                        format_number(t.prob),
+                        t.next,
+                        format_number(t.reward)
+                    )
+                })
+                .collect();
+            let weight = if ab.weight == 1.0 || ab.weight == 0.0 {
+                String::new()
+            } else {
+                format!(" (π {})", format_number(ab.weight))
+            };
+            givens.push(format!("a{}{weight}: {}", ab.action, outcomes.join("; ")));
+        }
+        Self {
+            formula: b.formula.clone(),
+            givens,
+            symbol: PLANNER_TERM.to_string(),
+            value: b.new_value,
+            worked: b.substituted.clone(),
+            typed: None,
+        }
+    }
+}
+
+impl App {
+    /// The `predict` goal's term, count and tolerance, if the challenge is one.
+    fn predict_goal(&self) -> Option<(String, usize, f64)> {
+        match self.lesson.as_ref()?.lesson.challenge.as_ref().map(|c| &c.goal)? {
+            Goal::Predict {
+                term,
+                count,
+                tolerance,
+            } => Some((term.clone(), count.unwrap_or(1), *tolerance)),
+            _ => None,
+        }
+    }
+
+    /// Enter in a `predict` challenge: a new question if none is open, else the answer.
+    pub(super) fn submit_predict(&mut self) {
+        let open = self
+            .lesson
+            .as_ref()
+            .and_then(|l| l.challenge.question.as_ref())
+            .is_some_and(|q| q.typed.is_none());
+        if open {
+            self.answer_prediction();
+        } else {
+            self.ask_prediction();
+        }
+    }
+
+    /// Lets the agent (or planner) make its next update unseen, and asks for its number.
+    fn ask_prediction(&mut self) {
+        let Some((term, ..)) = self.predict_goal() else {
+            return;
+        };
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        lesson.challenge.answer.clear();
+        if lesson.is_planner() {
+            // A question after an answer moves on one sweep: the backup after that is new.
+            if lesson.challenge.question.is_some() {
+                lesson.send(Command::StepOnce);
+            }
+            lesson.challenge.question = lesson
+                .snapshot
+                .planner
+                .as_ref()
+                .and_then(|p| p.backup.as_ref())
+                .map(Question::from_backup);
+            lesson.challenge.message = Some(format!(
+                "what will the next sweep write to V(s{})? Type it, then Enter.",
+                lesson.cursor
+            ));
+        } else {
+            lesson.challenge.awaiting = Some(lesson.snapshot.explanation.clone());
+            lesson.challenge.question = None;
+            lesson.challenge.message = Some("the agent is taking a step…".to_string());
+            lesson.send(Command::StepToUpdate {
+                max_steps: MAX_STEPS_TO_UPDATE,
+            });
+            self.take_question(&term);
+        }
+    }
+
+    /// When the update asked for has arrived in a snapshot, makes it the question.
+    pub(super) fn take_question(&mut self, term: &str) {
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let Some(before) = lesson.challenge.awaiting.as_ref() else {
+            return;
+        };
+        let now = lesson.snapshot.explanation.as_ref();
+        if now.is_none() || now == before.as_ref() {
+            return;
+        }
+        lesson.challenge.awaiting = None;
+        let question = now.and_then(|e| Question::from_update(e, term));
+        lesson.challenge.message = Some(match &question {
+            Some(q) => format!("the update is made but hidden: what is {}? Type it, then Enter.", q.symbol),
+            None => format!("this update has no `{term}`: press Enter for another"),
+        });
+        lesson.challenge.question = question;
+    }
+
+    fn answer_prediction(&mut self) {
+        let Some((_, count, tolerance)) = self.predict_goal() else {
+            return;
+        };
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let typed = lesson.challenge.answer.trim().to_string();
+        let Ok(x) = typed.parse::<f64>() else {
+            lesson.challenge.message = Some(format!("`{typed}` is not a number: type one, e.g. -0.1"));
+            return;
+        };
+        let Some(q) = lesson.challenge.question.as_mut() else {
+            return;
+        };
+        let right = (x - q.value).abs() <= tolerance;
+        q.typed = Some((x, right));
+        let real = format_number(q.value);
+        if right {
+            lesson.challenge.streak += 1;
+        } else {
+            lesson.challenge.streak = 0;
+        }
+        let streak = lesson.challenge.streak;
+        let id = lesson.lesson.id.clone();
+        if right && streak >= count {
+            let solution = lesson.lesson.challenge.as_ref().map(|c| c.solution.clone()).unwrap_or_default();
+            lesson.challenge.message = Some(format!("passed! {count} right in a row. {solution}"));
+            lesson.message = Some(format!("challenge passed! {count} predictions right (c shows them)"));
+            if !lesson.challenge.passed {
+                lesson.challenge.passed = true;
+                self.progress.challenge_passed(&id, streak as f64);
+            }
+        } else if right {
+            lesson.challenge.message = Some(format!(
+                "right: {real}. {streak} of {count} in a row; Enter for the next update."
+            ));
+        } else {
+            lesson.challenge.message = Some(format!(
+                "not quite: you said {}, the update made {real} (tolerance ±{}). The computation is above; Enter for another.",
+                format_number(x),
+                format_number(tolerance)
+            ));
+        }
+        lesson.challenge.answer.clear();
+    }
+
+    /// Enter in a `choose` challenge: the typed option number.
+    pub(super) fn submit_choice(&mut self) {
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let Some(Goal::Choose { options }) = lesson.lesson.challenge.as_ref().map(|c| c.goal.clone()) else {
+            return;
+        };
+        let typed = lesson.challenge.answer.trim().to_string();
+        lesson.challenge.answer.clear();
+        let n = options.len();
+        let Some(i) = typed.parse::<usize>().ok().filter(|i| (1..=n).contains(i)) else {
+            lesson.challenge.message = Some(format!("`{typed}` is not an option: type a number from 1 to {n}"));
+            return;
+        };
+        let option = &options[i - 1];
+        lesson.challenge.chosen = Some(i - 1);
+        if option.correct {
+            let solution = lesson.lesson.challenge.as_ref().map(|c| c.solution.clone()).unwrap_or_default();
+            lesson.challenge.message = Some(format!("passed! {} {solution}", option.why));
+            let id = lesson.lesson.id.clone();
+            if !lesson.challenge.passed {
+                lesson.challenge.passed = true;
+                self.progress.challenge_passed(&id, 1.0);
+            }
+        } else {
+            lesson.challenge.message = Some(format!("not {i}: {} Try another.", option.why));
+        }
+    }
+}
