@@ -189,9 +189,14 @@ mod tests {
                 "threshold",
                 "eval_episodes",
                 "max_train_episodes",
+                "seeds",
+                "required",
                 "answer",
                 "tolerance",
-                "parts"
+                "parts",
+                "term",
+                "count",
+                "options"
             ]
         );
     }

@@ -244,6 +244,34 @@ mod tests {
             ),
             "(did you mean `evaluate`?)",
         );
+        let taxi = "[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-learning\"\n";
+        let head = "[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\n";
+        assert_one(
+            &format!("{taxi}{head}kind = \"predict\"\nterm = \"Q(s,a)\\\"\"\ntolerance = 0.01\n"),
+            "challenge.goal.term: the microscope of `q-learning` has no term `Q(s,a)\"`",
+        );
+        assert_one(
+            &format!("{taxi}{head}kind = \"predict\"\nterm = \"Q(s,a)'\"\ncount = 0\ntolerance = 0.01\n"),
+            "challenge.goal.count: count must be a whole number in [1, 20], got `0`",
+        );
+        assert_one(
+            &format!(
+                "{taxi}{head}kind = \"fix\"\nmetric = \"mean_return\"\nthreshold = 7\nmax_train_episodes = 100\nseeds = 3\nrequired = 4\n"
+            ),
+            "challenge.goal.required: required must be in [1, seeds = 3], got `4`",
+        );
+        assert_one(
+            &format!(
+                "{taxi}{head}kind = \"evaluate\"\nmetric = \"mean_return\"\nthreshold = 7\nseeds = 3\n"
+            ),
+            "challenge.goal.seeds: grading on seeds trains each seed for the budget",
+        );
+        assert_one(
+            &format!(
+                "{taxi}{head}kind = \"choose\"\noptions = [{{ text = \"a\", why = \"w\" }}, {{ text = \"b\", why = \"w\" }}]\n"
+            ),
+            "challenge.goal.options: exactly one option must have correct = true, got 0",
+        );
         let grid =
             "[setup]\nenv = \"GridWorld-4x3\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n";
         assert_one(
