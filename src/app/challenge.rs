@@ -167,6 +167,12 @@ impl App {
         }
         let goal = lesson.lesson.challenge.as_ref().map(|c| c.goal.clone());
         if let Some(g) = goal.as_ref().and_then(Goal::seed_grading) {
+            // The challenge's setup is the last page's (a fix starts from it broken).
+            if lesson.page + 1 != lesson.lesson.pages.len() {
+                lesson.challenge.message =
+                    Some("this challenge is graded on the lesson's last page: go there (PgDn), then grade".to_string());
+                return;
+            }
             self.grade_on_seeds(g);
             return;
         }

@@ -41,13 +41,10 @@ impl Question {
                 .collect(),
             symbol: symbol.to_string(),
             value: e.terms[at].value,
+            // The rule with its numbers and the notes (terminal, clipped, ...); two notes
+            // at most, so that the popup fits 80x24.
             worked: std::iter::once(e.substituted.clone())
-                .chain(
-                    e.terms[at..]
-                        .iter()
-                        .map(|t| format!("{} = {}   ({})", t.symbol, format_number(t.value), t.meaning)),
-                )
-                .chain(e.notes.iter().cloned())
+                .chain(e.notes.iter().take(2).cloned())
                 .collect(),
             typed: None,
         })

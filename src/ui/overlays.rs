@@ -190,8 +190,15 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
     let Some(challenge) = lesson.lesson.challenge.as_ref() else {
         return;
     };
-    let mut lines = paragraphs(&challenge.description, th);
-    lines.push(Line::raw(""));
+    // While a prediction is on screen its numbers need the room: the description was
+    // read when the challenge opened.
+    let mut lines = if lesson.challenge.question.is_some() {
+        Vec::new()
+    } else {
+        let mut lines = paragraphs(&challenge.description, th);
+        lines.push(Line::raw(""));
+        lines
+    };
     match &challenge.goal {
         Goal::Evaluate {
             metric,
@@ -312,17 +319,19 @@ fn predict_lines(lines: &mut Vec<Line<'static>>, lesson: &crate::app::LessonStat
         }
         Some(q) => {
             lines.push(Line::styled(th.text(&q.formula), th.accent()));
-            for g in &q.givens {
-                lines.push(Line::raw(th.text(g)));
-            }
             match q.typed {
                 None => {
+                    for g in &q.givens {
+                        lines.push(Line::raw(th.text(g)));
+                    }
                     lines.push(Line::from(vec![
                         Span::raw(th.text(&format!("{} = ", q.symbol))),
                         Span::styled(format!("{}_", state.answer), th.selected()),
                     ]));
                     lines.push(Line::styled("type your prediction, Enter checks", th.key()));
                 }
+                // Answered: the worked computation replaces the givens (it repeats them
+                // with their numbers), so that the popup fits 80x24.
                 Some((x, right)) => {
                     for w in &q.worked {
                         lines.push(Line::styled(th.text(w), th.dim()));
