@@ -169,15 +169,16 @@ impl App {
         if let Some(g) = goal.as_ref().and_then(Goal::seed_grading) {
             // The challenge's setup is the last page's (a fix starts from it broken).
             if lesson.page + 1 != lesson.lesson.pages.len() {
-                lesson.challenge.message =
-                    Some("this challenge is graded on the lesson's last page: go there (PgDn), then grade".to_string());
+                lesson.challenge.message = Some(
+                    "this challenge is graded on the lesson's last page: go there (PgDn), then grade"
+                        .to_string(),
+                );
                 return;
             }
             self.grade_on_seeds(g);
             return;
         }
-        if let Some(Goal::Evaluate { eval_episodes, .. }) = goal.as_ref()
-        {
+        if let Some(Goal::Evaluate { eval_episodes, .. }) = goal.as_ref() {
             let episodes = eval_episodes.unwrap_or(100);
             lesson.challenge.pending = Some(lesson.snapshot.evaluations + 1);
             lesson.challenge.message = Some(format!("grading: {episodes} greedy episodes on fixed seeds…"));

@@ -176,7 +176,12 @@ impl App {
             .results
             .iter()
             .map(|r| match &r.score {
-                Ok(s) => format!("seed {}: {}{}", r.seed, format_number(*s), if r.passed { " ✓" } else { "" }),
+                Ok(s) => format!(
+                    "seed {}: {}{}",
+                    r.seed,
+                    format_number(*s),
+                    if r.passed { " ✓" } else { "" }
+                ),
                 Err(why) => format!("seed {}: {why}", r.seed),
             })
             .collect();
@@ -185,8 +190,12 @@ impl App {
             .iter()
             .filter_map(|r| r.score.as_ref().ok().copied())
             .fold(f64::NEG_INFINITY, f64::max);
-        let (metric, threshold, required, seeds) =
-            (grader.metric.clone(), grader.threshold, grader.required, grader.seeds);
+        let (metric, threshold, required, seeds) = (
+            grader.metric.clone(),
+            grader.threshold,
+            grader.required,
+            grader.seeds,
+        );
         let id = lesson.lesson.id.clone();
         if best.is_finite() {
             self.progress.score(&id, best);
@@ -200,7 +209,12 @@ impl App {
         );
         lesson.challenge.seed_lines = scores;
         if passed >= required {
-            let solution = lesson.lesson.challenge.as_ref().map(|c| c.solution.clone()).unwrap_or_default();
+            let solution = lesson
+                .lesson
+                .challenge
+                .as_ref()
+                .map(|c| c.solution.clone())
+                .unwrap_or_default();
             lesson.challenge.message = Some(format!("passed! {summary}. {solution}"));
             lesson.message = Some(format!("challenge passed! {summary} (c shows the solution)"));
             if !lesson.challenge.passed {
@@ -208,7 +222,9 @@ impl App {
                 self.progress.challenge_passed(&id, passed as f64);
             }
         } else {
-            lesson.challenge.message = Some(format!("not yet: {summary}. Change a setting (H for a hint) and grade again."));
+            lesson.challenge.message = Some(format!(
+                "not yet: {summary}. Change a setting (H for a hint) and grade again."
+            ));
             lesson.message = lesson.challenge.message.clone();
         }
     }

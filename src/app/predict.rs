@@ -171,7 +171,10 @@ impl App {
         lesson.challenge.awaiting = None;
         let question = now.and_then(|e| Question::from_update(e, term));
         lesson.challenge.message = Some(match &question {
-            Some(q) => format!("the update is made but hidden: what is {}? Type it, then Enter.", q.symbol),
+            Some(q) => format!(
+                "the update is made but hidden: what is {}? Type it, then Enter.",
+                q.symbol
+            ),
             None => format!("this update has no `{term}`: press Enter for another"),
         });
         lesson.challenge.question = question;
@@ -203,9 +206,16 @@ impl App {
         let streak = lesson.challenge.streak;
         let id = lesson.lesson.id.clone();
         if right && streak >= count {
-            let solution = lesson.lesson.challenge.as_ref().map(|c| c.solution.clone()).unwrap_or_default();
+            let solution = lesson
+                .lesson
+                .challenge
+                .as_ref()
+                .map(|c| c.solution.clone())
+                .unwrap_or_default();
             lesson.challenge.message = Some(format!("passed! {count} right in a row. {solution}"));
-            lesson.message = Some(format!("challenge passed! {count} predictions right (c shows them)"));
+            lesson.message = Some(format!(
+                "challenge passed! {count} predictions right (c shows them)"
+            ));
             if !lesson.challenge.passed {
                 lesson.challenge.passed = true;
                 self.progress.challenge_passed(&id, streak as f64);
@@ -236,13 +246,19 @@ impl App {
         lesson.challenge.answer.clear();
         let n = options.len();
         let Some(i) = typed.parse::<usize>().ok().filter(|i| (1..=n).contains(i)) else {
-            lesson.challenge.message = Some(format!("`{typed}` is not an option: type a number from 1 to {n}"));
+            lesson.challenge.message =
+                Some(format!("`{typed}` is not an option: type a number from 1 to {n}"));
             return;
         };
         let option = &options[i - 1];
         lesson.challenge.chosen = Some(i - 1);
         if option.correct {
-            let solution = lesson.lesson.challenge.as_ref().map(|c| c.solution.clone()).unwrap_or_default();
+            let solution = lesson
+                .lesson
+                .challenge
+                .as_ref()
+                .map(|c| c.solution.clone())
+                .unwrap_or_default();
             lesson.challenge.message = Some(format!("passed! {} {solution}", option.why));
             let id = lesson.lesson.id.clone();
             if !lesson.challenge.passed {

@@ -13,8 +13,8 @@ pub mod text;
 pub use check::validate;
 pub use locate::FieldPath;
 pub use model::{
-    AgentSetup, Challenge, ChoiceOption, Editable, Goal, Lesson, PLANNER_TERM, Page, PlannerSetup, PolicyPart,
-    SeedGrading, Setup,
+    AgentSetup, Challenge, ChoiceOption, Editable, Goal, Lesson, PLANNER_TERM, Page, PlannerSetup,
+    PolicyPart, SeedGrading, Setup,
 };
 pub use text::{PLACEHOLDERS, placeholders, render};
 

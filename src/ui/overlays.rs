@@ -315,7 +315,10 @@ fn predict_lines(lines: &mut Vec<Line<'static>>, lesson: &crate::app::LessonStat
     lines.push(Line::raw(format!("Right in a row: {} of {count}", state.streak)));
     match &state.question {
         None => {
-            lines.push(Line::styled("Enter: let the agent make its next update, unseen", th.key()));
+            lines.push(Line::styled(
+                "Enter: let the agent make its next update, unseen",
+                th.key(),
+            ));
         }
         Some(q) => {
             lines.push(Line::styled(th.text(&q.formula), th.accent()));

@@ -237,7 +237,7 @@ fn a_script_reaches_the_numbers_of_rltutor_run() {
     }
 }
 
-/// Every lesson whose challenge is graded by a greedy evaluation: its challenge setup
+/// Every lesson whose challenge is graded by a greedy evaluation (`evaluate`, `fix`): its challenge setup
 /// trained by `rltutor run --lesson ID` and by a script on the lesson's last page gives
 /// the same numbers. (Short budgets for the slow agents: the lesson scripts pass the
 /// challenges themselves.)
@@ -246,13 +246,16 @@ fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
     use rltutor::lesson::Goal;
     let mut compared = Vec::new();
     for lesson in rltutor::lesson::builtin() {
-        let Some(Goal::Evaluate { eval_episodes, .. }) = lesson.challenge.as_ref().map(|c| &c.goal) else {
+        let (Some(Goal::Evaluate { eval_episodes, .. }) | Some(Goal::Fix { eval_episodes, .. })) =
+            lesson.challenge.as_ref().map(|c| &c.goal)
+        else {
             continue;
         };
         let id = lesson.id.as_str();
+        // The budgets: a script's `train` on the challenge's page stops there.
         let (episodes, eval) = match id {
-            "taxi" => (5000, 100),
-            "frozen-lake" => (10000, eval_episodes.unwrap_or(100)),
+            "taxi" => (3000, 100),
+            "frozen-lake" => (5000, eval_episodes.unwrap_or(100)),
             // Enough for DQN to pass its `learning_starts` and take gradient steps.
             _ => (80, 10),
         };

@@ -1,120 +1,93 @@
-//! Every built-in challenge can be passed the way its hints and solution say, graded as
-//! the tutor grades: the challenge setup (its env, agent, settings and seed), greedy
-//! evaluation on the evaluation seeds, the lesson's own thresholds.
+//! The built-in challenges need understanding: each lesson's is a `predict` or a `fix`
+//! (at least four predict, three fix), the numbers the predict hints quote are the real
+//! backups, and a fix's broken setup fails on every grading seed. (The lesson scripts in
+//! `tests/scripts/` pass each challenge the way its hints say, and a second script per
+//! lesson shows the defaults failing.)
 
 use rltutor::lesson::{self, Goal, Lesson};
 use rltutor::rl::envs;
 use rltutor::rl::planning::{Method, Planner, Policy};
-use rltutor::train::{EvalResult, Session, SessionConfig};
+use rltutor::train::{Session, SessionConfig};
 
 fn lesson(id: &str) -> Lesson {
     let lessons = lesson::builtin();
     lesson::find(&lessons, id).unwrap().clone()
 }
 
-/// Trains the lesson's challenge setup for `episodes` and evaluates it as the grader does.
-fn train_and_grade(l: &Lesson, episodes: usize) -> (EvalResult, String, f64) {
-    let setup = l.challenge_setup();
-    let agent = setup.agent.as_ref().expect("the challenge trains an agent");
-    let mut session = Session::new(SessionConfig {
-        env_id: setup.env.clone(),
-        env_args: setup.env_arg_pairs(),
-        agent: agent.kind.clone(),
-        settings: agent.setting_pairs(),
-        seed: setup.seed,
-    })
-    .unwrap();
-    let Some(Goal::Evaluate {
-        metric,
-        threshold,
-        eval_episodes,
-        max_train_episodes,
-        ..
-    }) = l.challenge.as_ref().map(|c| c.goal.clone())
-    else {
-        panic!("{} has an evaluate challenge", l.id);
-    };
-    assert!(
-        episodes <= max_train_episodes.unwrap_or(usize::MAX),
-        "within the budget"
-    );
-    session.run_episodes(episodes).unwrap();
-    (session.evaluate(eval_episodes.unwrap_or(100)), metric, threshold)
+#[test]
+fn every_challenge_is_a_prediction_or_a_fix() {
+    let (mut predict, mut fix) = (0, 0);
+    for l in lesson::builtin() {
+        match l.challenge.as_ref().map(|c| &c.goal) {
+            Some(Goal::Predict { .. }) => predict += 1,
+            Some(Goal::Fix { .. }) => fix += 1,
+            other => panic!("{}: {other:?} is neither predict nor fix", l.id),
+        }
+        let hints = &l.challenge.as_ref().unwrap().hints;
+        assert_eq!(hints.len(), 3, "{}: a nudge, the concept, the answer", l.id);
+    }
+    assert!(predict >= 4 && fix >= 3, "{predict} predict, {fix} fix");
 }
 
-fn score(result: &EvalResult, metric: &str) -> f64 {
-    match metric {
-        "mean_return" => result.mean_return,
-        "success_rate" => result.success_rate,
-        "mean_minus_std" => result.mean_return - result.std_return,
-        other => panic!("unknown metric {other}"),
-    }
-}
-
-/// The greedy policy of value iteration on the lesson's setup with some env args changed.
-fn planned_policy(l: &Lesson, gamma: f64, env_args: &[(&str, &str)]) -> Vec<usize> {
+/// The backups of state `s` in the first sweeps of value iteration on a lesson's last page.
+fn backups(l: &Lesson, gamma: f64, state: usize, n: usize) -> Vec<f64> {
     let setup = l.challenge_setup();
-    let mut args = setup.env_arg_pairs();
-    for (k, v) in env_args {
-        args.retain(|(key, _)| key != k);
-        args.push((k.to_string(), v.to_string()));
-    }
-    let env = envs::make(&setup.env, &args).unwrap();
+    let env = envs::make(&setup.env, &setup.env_arg_pairs()).unwrap();
+    let model = env.tabular().unwrap();
     let mut planner = Planner::new(Method::ValueIteration, gamma, 1e-10, Policy::Uniform);
-    planner.run(env.tabular().unwrap(), 1_000_000).unwrap().policy
+    (0..n)
+        .map(|_| {
+            let v = planner.explain(model, state).new_value;
+            planner.sweep(model);
+            v
+        })
+        .collect()
 }
 
 #[test]
-fn mdp_quitting_becomes_right_at_the_answer() {
-    let l = lesson("mdp");
-    let Some(Goal::Answer { answer, tolerance }) = l.challenge.as_ref().map(|c| c.goal.clone()) else {
-        panic!("an answer challenge");
-    };
-    let (stay, quit) = (0, 1);
-    let policy_at = |gamma: f64| planned_policy(&l, gamma, &[])[0];
-    assert_eq!(policy_at(answer + 2.0 * tolerance), stay);
-    assert_eq!(policy_at(answer - 2.0 * tolerance), quit);
-    assert_eq!(policy_at(1.0), stay);
-}
-
-#[test]
-fn bellman_both_parts_hold_under_the_hinted_living_rewards() {
-    let l = lesson("bellman");
-    let Some(Goal::Policy { parts }) = l.challenge.as_ref().map(|c| c.goal.clone()) else {
-        panic!("a policy challenge");
-    };
-    assert_eq!(parts.len(), 2);
-    let safe = planned_policy(&l, 1.0, &[("living_reward", "-0.04")]);
-    assert_eq!(safe[parts[0].state], parts[0].action, "{safe:?}");
-    let dive = planned_policy(&l, 1.0, &[("living_reward", "-2")]);
-    assert_eq!(dive[parts[1].state], parts[1].action, "{dive:?}");
-    // Neither part holds by accident under the other setting.
-    assert_ne!(dive[parts[0].state], parts[0].action);
-    assert_ne!(safe[parts[1].state], parts[1].action);
-}
-
-#[test]
-fn frozen_lake_and_taxi_pass_with_their_settings_within_the_budget() {
-    for (id, episodes) in [("frozen-lake", 10_000), ("taxi", 5_000)] {
-        let l = lesson(id);
-        let (result, metric, threshold) = train_and_grade(&l, episodes);
-        let got = score(&result, &metric);
-        assert!(got >= threshold, "{id}: {metric} {got} < {threshold}");
+fn the_mdp_hint_quotes_the_real_backups() {
+    let got = backups(&lesson("mdp"), 1.0, 0, 3);
+    for (g, want) in got.iter().zip([5.0, 6.0 + 1.0 / 3.0, 7.0 + 2.0 / 9.0]) {
+        assert!((g - want).abs() < 1e-9, "{got:?}");
     }
 }
 
 #[test]
-fn cartpole_dqn_passes_where_the_hint_says() {
-    let l = lesson("cartpole-dqn");
-    let (result, metric, threshold) = train_and_grade(&l, 260);
-    let got = score(&result, &metric);
-    assert!(got >= threshold, "{metric} {got} < {threshold}");
+fn the_bellman_script_predicts_the_real_backups() {
+    let got = backups(&lesson("bellman"), 1.0, 0, 3);
+    for (g, want) in got.iter().zip([-0.04, -0.08, 0.392]) {
+        assert!((g - want).abs() < 1e-9, "{got:?}");
+    }
 }
 
+/// A fix challenge's broken last page, trained and graded as the tutor grades it on each
+/// grading seed: none passes.
 #[test]
-fn policy_gradient_passes_where_the_hint_says() {
-    let l = lesson("policy-gradient");
-    let (result, metric, threshold) = train_and_grade(&l, 550);
-    let got = score(&result, &metric);
-    assert!(got >= threshold, "{metric} {got} < {threshold}");
+fn every_broken_setup_fails_on_every_grading_seed() {
+    for l in lesson::builtin() {
+        let Some(g) = l.challenge.as_ref().and_then(|c| c.goal.seed_grading()) else {
+            continue;
+        };
+        let setup = l.challenge_setup();
+        let agent = setup.agent.as_ref().unwrap();
+        for seed in 1..=g.seeds as u64 {
+            let mut session = Session::new(SessionConfig {
+                env_id: setup.env.clone(),
+                env_args: setup.env_arg_pairs(),
+                agent: agent.kind.clone(),
+                settings: agent.setting_pairs(),
+                seed,
+            })
+            .unwrap();
+            session.run_episodes(g.budget).unwrap();
+            let r = session.evaluate(g.eval_episodes);
+            let score = rltutor::app::grading::score(g.metric, &r);
+            assert!(
+                score < g.threshold,
+                "{} seed {seed}: {} = {score}",
+                l.id,
+                g.metric
+            );
+        }
+    }
 }

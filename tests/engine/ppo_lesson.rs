@@ -1,28 +1,20 @@
-//! Lesson 7's challenge passes the way its hints say: PPO with the lesson's (default)
-//! settings and seed, about 100 training episodes, graded greedily on the evaluation seeds.
+//! Lesson 7's last page: PPO with the lesson's (default) settings and seed stops learning
+//! within about 100 training episodes, and its greedy policy then holds the pole.
 
-use rltutor::lesson::{self, Goal};
+use rltutor::lesson;
 use rltutor::train::{Session, SessionConfig};
 
 #[test]
-fn the_actor_critic_challenge_passes_with_the_defaults_in_about_100_episodes() {
+fn the_actor_critic_last_page_stops_learning_in_about_100_episodes() {
     let lessons = lesson::builtin();
     let l = lesson::find(&lessons, "actor-critic").unwrap();
     assert_eq!(l.order, 7);
     let setup = l.challenge_setup();
     let agent = setup.agent.as_ref().unwrap();
     assert_eq!(agent.kind, "ppo");
-    let Some(Goal::Evaluate {
-        metric,
-        threshold,
-        eval_episodes,
-        max_train_episodes,
-        ..
-    }) = l.challenge.as_ref().map(|c| c.goal.clone())
-    else {
-        panic!("an evaluate challenge");
-    };
-    assert_eq!(metric, "mean_return");
+    // The page's claim (stop_return 475): a greedy mean return of at least 475 over 100
+    // evaluation episodes once learning has stopped.
+    let (threshold, eval_episodes, max_train_episodes) = (475.0, Some(100), Some(1000));
     let mut session = Session::new(SessionConfig {
         env_id: setup.env.clone(),
         env_args: setup.env_arg_pairs(),

@@ -2,7 +2,7 @@
 
 use super::super::Problem;
 use super::super::locate::FieldPath;
-use super::super::model::{ChoiceOption, Challenge, Goal, Lesson, PLANNER_TERM, PolicyPart};
+use super::super::model::{Challenge, ChoiceOption, Goal, Lesson, PLANNER_TERM, PolicyPart};
 use super::setup::Facts;
 use crate::rl::params;
 
@@ -290,7 +290,11 @@ fn check_predict(
                 gpath.key("term"),
                 format!(
                     "the microscope of `{}` has no term `{term}`{}; its terms are: {}",
-                    lesson.challenge_setup().agent.as_ref().map_or("random", |a| a.kind.as_str()),
+                    lesson
+                        .challenge_setup()
+                        .agent
+                        .as_ref()
+                        .map_or("random", |a| a.kind.as_str()),
                     params::did_you_mean(term, &names),
                     names.join(", ")
                 ),
@@ -347,7 +351,10 @@ fn check_choose(options: &[ChoiceOption], problems: &mut Vec<Problem>) {
     for (i, o) in options.iter().enumerate() {
         for (name, value) in [("text", &o.text), ("why", &o.why)] {
             if value.trim().is_empty() {
-                problems.push(Problem::new(gpath.key("options").index(i).key(name), "must not be empty"));
+                problems.push(Problem::new(
+                    gpath.key("options").index(i).key(name),
+                    "must not be empty",
+                ));
             }
         }
     }

@@ -261,9 +261,7 @@ mod tests {
             "challenge.goal.required: required must be in [1, seeds = 3], got `4`",
         );
         assert_one(
-            &format!(
-                "{taxi}{head}kind = \"evaluate\"\nmetric = \"mean_return\"\nthreshold = 7\nseeds = 3\n"
-            ),
+            &format!("{taxi}{head}kind = \"evaluate\"\nmetric = \"mean_return\"\nthreshold = 7\nseeds = 3\n"),
             "challenge.goal.seeds: grading on seeds trains each seed for the budget",
         );
         assert_one(
