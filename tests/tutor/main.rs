@@ -7,6 +7,7 @@ mod support;
 mod script_random;
 mod tui_tmux;
 mod ui_app;
+mod ui_challenges;
 mod ui_random_keys;
 mod ui_script;
 mod ui_snapshots;
