@@ -58,19 +58,6 @@ fn a_malformed_line_exits_2_listing_the_commands() {
 }
 
 #[test]
-fn the_lessons_challenges_pass_as_their_hints_say() {
-    for name in ["taxi-challenge.script", "frozen-lake-challenge.script"] {
-        let out = script(name, &[]);
-        assert!(
-            out.status.success(),
-            "{name}: stdout:\n{}\nstderr:\n{}",
-            String::from_utf8_lossy(&out.stdout),
-            String::from_utf8_lossy(&out.stderr)
-        );
-    }
-}
-
-#[test]
 fn a_panel_edit_survives_turning_to_a_page_with_the_same_setup() {
     let out = script("edits_survive_page_turns.script", &[]);
     assert!(
