@@ -232,8 +232,12 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
                 Some(b) => format!("Trained so far: episode {} / {b}.", lesson.snapshot.episodes),
                 None => format!("Trained so far: {} episodes.", lesson.snapshot.episodes),
             }));
-            for l in &lesson.challenge.seed_lines {
-                lines.push(Line::styled(th.text(l), th.dim()));
+            // One wrapped line for all the seeds, so that ten of them fit 80x24.
+            if !lesson.challenge.seed_lines.is_empty() {
+                lines.push(Line::styled(
+                    th.text(&lesson.challenge.seed_lines.join(" · ")),
+                    th.dim(),
+                ));
             }
             lines.push(Line::raw(""));
             lines.push(Line::styled("Enter: grade now", th.key()));

@@ -123,6 +123,16 @@ fn every_lesson_has_a_script() {
         missing.is_empty(),
         "lessons without a script in tests/scripts/: {missing:?}"
     );
+    // And a second one showing that the untouched defaults, trained, do not pass.
+    let no_failing: Vec<String> = rltutor::lesson::builtin()
+        .into_iter()
+        .map(|l| l.id)
+        .filter(|id| !have.contains(&format!("{id}.defaults-fail")))
+        .collect();
+    assert!(
+        no_failing.is_empty(),
+        "lessons without a NAME.defaults-fail script in tests/scripts/: {no_failing:?}"
+    );
 }
 
 #[test]

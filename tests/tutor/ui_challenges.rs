@@ -51,7 +51,12 @@ fn a_fix_is_graded_on_its_seeds_in_the_background() {
     let mut app = live_app();
     last_page(&mut app, "taxi");
     until(&mut app, "the panel", |a| {
-        a.lesson.as_ref().unwrap().panel_rows().iter().any(|r| r.name == "gamma")
+        a.lesson
+            .as_ref()
+            .unwrap()
+            .panel_rows()
+            .iter()
+            .any(|r| r.name == "gamma")
     });
     app.set_param_by_name("gamma", "0.99").unwrap();
     press(&mut app, &[Key::Char('c'), Key::Enter]);
