@@ -8,6 +8,7 @@ mod script_random;
 mod tui_signals;
 mod tui_tmux;
 mod ui_app;
+mod ui_challenges;
 mod ui_random_keys;
 mod ui_script;
 mod ui_snapshots;
