@@ -56,33 +56,23 @@ fn main() {
         let TrainingBudget::Steps(budget) = session.default_budget() else {
             panic!("{kind} has no step budget");
         };
-        let check_every = session.agent().solved_check_every().expect("a2c and ppo check");
+        // The session's own solved check stops it (as in `rltutor run`); `--full` trains on.
+        session.set_stop_when_solved(!full);
         let start = Instant::now();
-        let (mut stopped, mut last_check) = ("budget", 0);
         let mut diverged = None;
-        while session.metrics().total_steps < budget {
-            match session.step() {
-                Ok(event) if event.episode_end.is_some() => {
-                    let steps = session.metrics().total_steps;
-                    if !full && steps - last_check >= check_every {
-                        last_check = steps;
-                        if session.check_solved() == Some(true) {
-                            stopped = "greedy check";
-                            break;
-                        }
-                    }
-                    let record = session.metrics().last().expect("an episode ended");
-                    if !full && record.report.iter().any(|&(k, v)| k == "learning" && v == 0.0) {
-                        stopped = "stop_return";
-                        break;
-                    }
-                }
-                Ok(_) => {}
-                Err(d) => {
-                    diverged = Some(d.to_string());
-                    break;
-                }
+        while session.metrics().total_steps < budget && !session.stopped_solved() {
+            if let Err(d) = session.step() {
+                diverged = Some(d.to_string());
+                break;
             }
+        }
+        let stopped = if session.stopped_solved() {
+            "greedy check"
+        } else {
+            "budget"
+        };
+        if !session.stopped_solved() {
+            session.restore_best();
         }
         let train_s = start.elapsed().as_secs_f64();
         let eval = session.evaluate(100);

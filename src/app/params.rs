@@ -5,6 +5,7 @@ use super::format_number;
 use crate::lesson::Editable;
 use crate::rl::params::{ParamKind, ParamSpec, ParamValue};
 use crate::train::snapshot::Snapshot;
+use crate::train::solved::STOP_WHEN_SOLVED;
 
 /// What a row edits.
 #[derive(Clone, Debug, PartialEq)]
@@ -180,7 +181,7 @@ pub fn rows(snapshot: &Snapshot, editable: &[Editable], env_args: &[(String, Str
             .filter_map(|p| from_spec(p.spec.name, None, None))
             .collect();
     }
-    editable
+    let mut rows: Vec<PanelRow> = editable
         .iter()
         .filter_map(|e| {
             if let Some(arg) = e.name.strip_prefix("env.") {
@@ -201,7 +202,14 @@ pub fn rows(snapshot: &Snapshot, editable: &[Editable], env_args: &[(String, Str
                 from_spec(&e.name, e.min, e.max)
             }
         })
-        .collect()
+        .collect();
+    // The session's own switch is every lesson's, whatever it lists for the agent.
+    if !editable.iter().any(|e| e.name == STOP_WHEN_SOLVED)
+        && let Some(row) = from_spec(STOP_WHEN_SOLVED, None, None)
+    {
+        rows.push(row);
+    }
+    rows
 }
 
 fn env_default(env_id: &str, arg: &str) -> Option<String> {

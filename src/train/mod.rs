@@ -7,15 +7,17 @@ pub mod metrics;
 pub mod planner_run;
 pub mod runner;
 pub mod snapshot;
+pub mod solved;
 
 use crate::rl::agents::{
     self, Agent, Diverged, EnvInfo, Experience, MakeAgentError, ParamEffect, TrainingBudget,
 };
 use crate::rl::env::{Env, EnvError, Obs, Step};
 use crate::rl::envs;
-use crate::rl::params::ParamError;
+use crate::rl::params::{ParamError, ParamSpec, ParamValue};
 use crate::rl::seeding;
 pub use metrics::{EpisodeRecord, EvalResult, Metrics};
+pub use solved::{CheckResult, Checkpoint, SolvedCheck};
 
 /// Episodes to train an agent that names no default budget of its own.
 pub const DEFAULT_EPISODES: usize = 500;
@@ -50,6 +52,8 @@ pub struct StepEvent {
     pub loss: Option<f64>,
     /// Set when this step ended an episode: its record.
     pub episode_end: Option<(f64, usize)>,
+    /// The solved check that ran after this step's episode ended, if one was due.
+    pub check: Option<CheckResult>,
 }
 
 pub struct Session {
@@ -66,18 +70,22 @@ pub struct Session {
     metrics: Metrics,
     diverged: Option<Diverged>,
     last_step: Option<Step>,
+    solved: SolvedCheck,
 }
 
 impl Session {
+    /// `config.settings` may hold the session's own [`solved::STOP_WHEN_SOLVED`]; the
+    /// rest go to the agent.
     pub fn new(config: SessionConfig) -> Result<Self, SessionError> {
         let env = envs::make(&config.env_id, &config.env_args)?;
+        let (agent_settings, _) = solved::split_settings(&config.settings)?;
         let agent = agents::make(
             &config.agent,
             &EnvInfo::of(env.as_ref()),
-            &config.settings,
+            &agent_settings,
             config.seed,
         )?;
-        Ok(Self::from_parts(config, env, agent))
+        Self::from_parts(config, env, agent)
     }
 
     /// A session around an agent made elsewhere (e.g. loaded with [`agents::load`]);
@@ -86,13 +94,22 @@ impl Session {
     /// [`Session::reset_agent`] rebuilds a comparable one.
     pub fn with_agent(config: SessionConfig, agent: Box<dyn Agent>) -> Result<Self, SessionError> {
         let env = envs::make(&config.env_id, &config.env_args)?;
-        Ok(Self::from_parts(config, env, agent))
+        Self::from_parts(config, env, agent)
     }
 
-    fn from_parts(config: SessionConfig, mut env: Box<dyn Env>, agent: Box<dyn Agent>) -> Self {
+    fn from_parts(
+        config: SessionConfig,
+        mut env: Box<dyn Env>,
+        agent: Box<dyn Agent>,
+    ) -> Result<Self, SessionError> {
+        let (_, stop) = solved::split_settings(&config.settings)?;
         // Gymnasium's habit: seed the first reset, then let the env's stream run on.
         let obs = env.reset(Some(seeding::derive_seed(config.seed, "env")));
-        Self {
+        // Checks need a threshold to check against, and an agent that names how often.
+        let every = env.reward_threshold().and_then(|_| agent.solved_check_every());
+        let mut solved = SolvedCheck::new(every);
+        solved.stop_when_solved = stop.unwrap_or(true);
+        Ok(Self {
             config,
             env,
             agent,
@@ -106,7 +123,8 @@ impl Session {
             metrics: Metrics::default(),
             diverged: None,
             last_step: None,
-        }
+            solved,
+        })
     }
 
     /// How long `rltutor run` trains when not told: the agent's own default for this
@@ -205,15 +223,18 @@ impl Session {
         self.last_step = Some(step);
         self.obs = step.obs;
         let mut episode_end = None;
+        let mut check = None;
         if step.done() {
             episode_end = Some((self.episode_return, self.episode_length));
             self.finish_episode(&step);
+            check = self.check_if_due();
         }
         Ok(StepEvent {
             experience,
             td_error: learned.td_error,
             loss: learned.loss,
             episode_end,
+            check,
         })
     }
 
@@ -239,18 +260,73 @@ impl Session {
         self.obs = self.env.reset(None);
     }
 
-    /// Runs `n` environment steps (fewer if training diverges).
+    /// The solved check, when one is due after an episode's end. When it completes the
+    /// passes that stop training, the best network found is put back in the agent's place,
+    /// so what stops (and what `g`, play and `--save` see) is the kept network.
+    fn check_if_due(&mut self) -> Option<CheckResult> {
+        let threshold = self.env.reward_threshold()?;
+        let steps = self.metrics.total_steps;
+        if !self.solved.due(steps) || self.solved.solved().is_some() && self.solved.stop_when_solved {
+            return None;
+        }
+        let at = (self.metrics.episode_count(), steps);
+        let result = self.solved.run(
+            self.env.as_ref(),
+            self.agent.as_mut(),
+            self.config.seed,
+            threshold,
+            at,
+        );
+        if self.solved.stops() {
+            self.restore_best();
+        }
+        Some(result)
+    }
+
+    /// The solved check's state: the last check, the best network, whether it has stopped.
+    pub fn solved_check(&self) -> &SolvedCheck {
+        &self.solved
+    }
+
+    /// Whether learning has stopped because the agent is solved (and stopping is on).
+    pub fn stopped_solved(&self) -> bool {
+        self.solved.stops()
+    }
+
+    /// Stop learning once solved (the default), or train on (checks and the checkpoint
+    /// continue).
+    pub fn set_stop_when_solved(&mut self, on: bool) {
+        self.solved.stop_when_solved = on;
+    }
+
+    /// Puts the best network the checks found in the agent's place (nothing happens
+    /// before the first check). Returns whether it did.
+    pub fn restore_best(&mut self) -> bool {
+        match self.solved.best() {
+            Some(best) => {
+                self.agent = best.agent.clone();
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Runs up to `n` environment steps: fewer if training diverges or the agent is found
+    /// solved (and stopping is on).
     pub fn run_steps(&mut self, n: u64) -> Result<(), Diverged> {
         for _ in 0..n {
+            if self.stopped_solved() {
+                break;
+            }
             self.step()?;
         }
         Ok(())
     }
 
-    /// Runs until `n` more episodes have finished.
+    /// Runs until `n` more episodes have finished, or the agent is found solved.
     pub fn run_episodes(&mut self, n: usize) -> Result<(), Diverged> {
         let target = self.metrics.episode_count() + n;
-        while self.metrics.episode_count() < target {
+        while self.metrics.episode_count() < target && !self.stopped_solved() {
             self.step()?;
         }
         Ok(())
@@ -263,36 +339,37 @@ impl Session {
         evaluate(self.env.as_ref(), self.agent.as_mut(), self.config.seed, n)
     }
 
-    /// Whether the agent has solved the environment by the stopping check: 10 greedy
-    /// episodes on the `check` seeds, and when their mean reaches the threshold, the
-    /// deciding 100. `None` when the environment has no threshold.
-    pub fn check_solved(&mut self) -> Option<bool> {
-        let threshold = self.env.reward_threshold()?;
-        let quick = evaluate_on(
-            self.env.as_ref(),
-            self.agent.as_mut(),
-            self.config.seed,
-            "check",
-            10,
-        );
-        Some(
-            quick.mean_return >= threshold
-                && evaluate_on(
-                    self.env.as_ref(),
-                    self.agent.as_mut(),
-                    self.config.seed,
-                    "check",
-                    100,
-                )
-                .mean_return
-                    >= threshold,
-        )
+    /// The agent's hyperparameters, and `stop_when_solved` when the session runs checks.
+    pub fn param_specs(&self) -> Vec<ParamSpec> {
+        let mut specs = self.agent.param_specs();
+        if self.solved.every().is_some() {
+            specs.push(solved::stop_when_solved_spec());
+        }
+        specs
+    }
+
+    /// The current values, in [`Session::param_specs`] order.
+    pub fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
+        let mut values = self.agent.param_values();
+        if self.solved.every().is_some() {
+            values.push((
+                solved::STOP_WHEN_SOLVED,
+                ParamValue::Bool(self.solved.stop_when_solved),
+            ));
+        }
+        values
     }
 
     /// Changes a hyperparameter; when the agent must be rebuilt for it, restarts the agent
     /// (and says so).
     pub fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, SessionError> {
-        let effect = self.agent.set_param(name, value)?;
+        let effect = match solved::split_settings(&[(name.to_string(), value.to_string())])? {
+            (_, Some(on)) if self.solved.every().is_some() => {
+                self.solved.stop_when_solved = on;
+                ParamEffect::Live
+            }
+            _ => self.agent.set_param(name, value)?,
+        };
         self.config.settings.retain(|(k, _)| k != name);
         self.config.settings.push((name.to_string(), value.to_string()));
         if effect == ParamEffect::Restart {
@@ -319,8 +396,21 @@ pub fn evaluate(env: &dyn Env, agent: &mut dyn Agent, seed: u64, n: usize) -> Ev
 /// `check` for the checks that decide when to stop, so a run is not stopped and graded on
 /// the same episodes).
 pub fn evaluate_on(env: &dyn Env, agent: &mut dyn Agent, seed: u64, stream: &str, n: usize) -> EvalResult {
+    evaluate_from(env, agent, seed, stream, 0, n)
+}
+
+/// [`evaluate_on`] from the stream's `first` seed on: episode `i` resets with
+/// `derive(seed, stream) + first + i` (the solved checks take fresh seeds this way).
+pub fn evaluate_from(
+    env: &dyn Env,
+    agent: &mut dyn Agent,
+    seed: u64,
+    stream: &str,
+    first: u64,
+    n: usize,
+) -> EvalResult {
     let mut env = env.clone_box();
-    let base = seeding::derive_seed(seed, stream);
+    let base = seeding::derive_seed(seed, stream).wrapping_add(first);
     let mut ties = seeding::stream(seed, &format!("{stream}-ties"));
     let mut returns = Vec::with_capacity(n);
     let mut lengths = Vec::with_capacity(n);

@@ -169,8 +169,15 @@ impl Runner {
         self.version += 1;
         match command {
             Command::Run => {
-                if matches!(self.status, Status::Paused | Status::Converged)
-                    && !matches!(self.work, Work::Nothing)
+                if let Some(episode) = self.session().filter(|s| s.stopped_solved()).map(solved_episode) {
+                    self.status = Status::Solved(episode);
+                    self.message = Some(format!(
+                        "solved at episode {episode}: learning paused (set stop_when_solved = false to train on)"
+                    ));
+                } else if matches!(
+                    self.status,
+                    Status::Paused | Status::Converged | Status::Solved(_)
+                ) && !matches!(self.work, Work::Nothing)
                 {
                     self.status = Status::Running;
                 }
@@ -286,6 +293,8 @@ impl Runner {
             Work::Agent(session) => {
                 if let Err(d) = session.run_steps(n) {
                     self.status = Status::Diverged(d.to_string());
+                } else if session.stopped_solved() {
+                    self.status = Status::Solved(solved_episode(session));
                 }
             }
             Work::Planner(planner) => {
@@ -307,6 +316,8 @@ impl Runner {
             (Budget::Episodes(n), Work::Agent(session)) => {
                 if let Err(d) = session.run_episodes(n) {
                     self.status = Status::Diverged(d.to_string());
+                } else if session.stopped_solved() {
+                    self.status = Status::Solved(solved_episode(session));
                 }
             }
             (Budget::Episodes(_), _) => {}
@@ -387,6 +398,14 @@ fn demo_episode(session: &mut Session, reset_seed: u64) -> DemoEpisode {
     }
 }
 
+/// The episode at which a stopped session was found solved.
+fn solved_episode(session: &Session) -> usize {
+    session
+        .solved_check()
+        .solved()
+        .map_or(session.metrics().episode_count(), |c| c.episode)
+}
+
 fn build(spec: &RunSpec) -> Result<Work, BuildError> {
     Ok(match spec {
         RunSpec::Agent(config) => Work::Agent(Box::new(Session::new(config.clone())?)),
@@ -421,12 +440,15 @@ fn fill_from_session(snap: &mut Snapshot, session: &Session) {
     let last100 = &metrics.recent()[metrics.recent().len().saturating_sub(100)..];
     snap.success_rate_100 = (!last100.is_empty())
         .then(|| last100.iter().filter(|e| e.success).count() as f64 / last100.len() as f64);
-    snap.params = agent
+    snap.params = session
         .param_specs()
         .into_iter()
-        .zip(agent.param_values())
+        .zip(session.param_values())
         .map(|(spec, (_, value))| ParamRow { spec, value })
         .collect();
+    let check = session.solved_check();
+    snap.solved_at = check.solved().map(|c| c.episode);
+    snap.best_check = check.best().map(|b| (b.check.episode, b.check.mean()));
     snap.epsilon = metrics
         .last()
         .and_then(|e| e.report.iter().find(|(k, _)| *k == "epsilon").map(|(_, v)| *v))

@@ -67,6 +67,9 @@ pub enum Status {
     Converged,
     /// The numbers blew up; the message says what to lower.
     Diverged(String),
+    /// The solved check found the agent solved at this episode: learning is paused and
+    /// the best network kept is the agent now (`stop_when_solved = false` trains on).
+    Solved(usize),
     /// The setup could not be built; the message says why.
     Failed(String),
 }
@@ -78,6 +81,7 @@ impl Status {
             Status::Running => "running",
             Status::Converged => "converged",
             Status::Diverged(_) => "diverged",
+            Status::Solved(_) => "solved",
             Status::Failed(_) => "error",
         }
     }
@@ -176,6 +180,10 @@ pub struct Snapshot {
     pub epsilon: Option<f64>,
     pub params: Vec<ParamRow>,
     pub marks: Vec<ParamMark>,
+    /// The episode at which the solved check found the agent solved (the chart marks it).
+    pub solved_at: Option<usize>,
+    /// The best greedy network the checks kept: the episode and its check's mean return.
+    pub best_check: Option<(usize, f64)>,
     pub status: Status,
     pub speed: Option<Speed>,
     /// The outcome of the last command worth telling (a restart, a refused value).
@@ -216,6 +224,9 @@ impl Snapshot {
             "theta" if planner.is_some() => planner.map(|p| p.theta),
             "eval_mean_return" => self.eval.as_ref().map(|e| e.result.mean_return),
             "eval_success_rate" => self.eval.as_ref().map(|e| e.result.success_rate),
+            "solved_at" => self.solved_at.map(|e| e as f64),
+            "best_check_episode" => self.best_check.map(|(e, _)| e as f64),
+            "best_check_mean" => self.best_check.map(|(_, m)| m),
             _ => {
                 if let Some(v) = self.param(name).and_then(|v| v.as_f64()) {
                     return Some(v);

@@ -60,6 +60,11 @@ fn legend_line(snap: &Snapshot) -> Line<'static> {
     if !snap.marks.is_empty() {
         parts.push("upright: an edit");
     }
+    let solved;
+    if let Some(episode) = snap.solved_at {
+        solved = format!("dotted upright: solved at ep {episode}");
+        parts.push(&solved);
+    }
     Line::raw(parts.join(" · "))
 }
 
@@ -189,6 +194,19 @@ fn render_chart(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
         .filter(|m| m.episode as f64 >= x_lo)
         .map(|m| vec![(m.episode as f64, y_lo), (m.episode as f64, y_hi)])
         .collect();
+    // The episode the solved check stopped at: a dotted upright (dots, so it reads apart
+    // from an edit's line without colour).
+    let solved_mark: Vec<(f64, f64)> = snap
+        .solved_at
+        .filter(|&e| e as f64 >= x_lo)
+        .map(|e| {
+            let steps = 12;
+            (0..=steps)
+                .step_by(2)
+                .map(|i| (e as f64, y_lo + (y_hi - y_lo) * i as f64 / steps as f64))
+                .collect()
+        })
+        .unwrap_or_default();
     let style = |c: Color| {
         if th.color {
             Style::new().fg(c)
@@ -230,6 +248,16 @@ fn render_chart(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
             d = d.name("edit");
         }
         datasets.push(d);
+    }
+    if !solved_mark.is_empty() {
+        datasets.push(
+            Dataset::default()
+                .name("solved at")
+                .marker(Marker::Dot)
+                .graph_type(GraphType::Scatter)
+                .style(style(Color::Yellow))
+                .data(&solved_mark),
+        );
     }
     let label = |x: f64| Span::raw(format_number(x));
     let chart = Chart::new(datasets)

@@ -239,6 +239,9 @@ fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
         Status::Running => format!("{} running", th.running()),
         Status::Paused => format!("{} paused", th.paused()),
         Status::Converged => format!("{} converged", th.done_mark()),
+        Status::Solved(episode) => {
+            format!("{} solved at episode {episode} · learning paused", th.done_mark())
+        }
         Status::Diverged(_) => "! diverged".to_string(),
         Status::Failed(_) => "! error".to_string(),
     };
@@ -277,7 +280,7 @@ fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
 fn render_status(frame: &mut Frame, area: Rect, message_area: Rect, lesson: &LessonState, th: &Theme) {
     let (text, message) = status_parts(lesson, th);
     let style = match &lesson.snapshot.status {
-        Status::Running | Status::Converged => th.good(),
+        Status::Running | Status::Converged | Status::Solved(_) => th.good(),
         Status::Paused => th.plain(),
         Status::Diverged(_) | Status::Failed(_) => th.bad(),
     };

@@ -46,6 +46,6 @@ fn ppo_and_a2c_list_their_hyperparameters() {
         let out = rltutor(&["run", "--env", "CartPole-v1", "--agent", agent, "--set", "help"]);
         assert!(out.status.success());
         let text = String::from_utf8_lossy(&out.stdout);
-        assert!(text.contains(name) && text.contains("stop_return"), "{text}");
+        assert!(text.contains(name) && text.contains("stop_when_solved"), "{text}");
     }
 }

@@ -251,44 +251,6 @@ fn episode_reports_and_inspection_show_epsilon_loss_and_q() {
     assert!(view.scalars.iter().any(|(n, _)| *n == "loss"));
 }
 
-#[test]
-fn early_stop_freezes_the_network_once_the_last_episodes_are_solved() {
-    let mut session = Session::new(SessionConfig {
-        env_id: "CartPole-v0".to_string(),
-        env_args: Vec::new(),
-        agent: "dqn".to_string(),
-        settings: vec![("early_stop_window".to_string(), "10".to_string())],
-        seed: 3,
-    })
-    .unwrap();
-    let stopped = |s: &mut Session| {
-        let obs = s.obs();
-        let view = s.agent_mut().inspect(&obs);
-        view.scalars
-            .iter()
-            .find(|(n, _)| *n == "learning_stopped")
-            .unwrap()
-            .1
-            == 1.0
-    };
-    let mut steps = 0;
-    while !stopped(&mut session) {
-        session.step().unwrap();
-        steps += 1;
-        assert!(
-            steps < 50_000,
-            "never stopped; last-10 mean {:?}",
-            session.metrics().moving_average(10)
-        );
-    }
-    assert!(session.metrics().moving_average(10).unwrap() >= 195.0);
-    // Frozen: no more losses, and the greedy policy keeps its score.
-    for _ in 0..2000 {
-        assert_eq!(session.step().unwrap().loss, None);
-    }
-    assert!(session.evaluate(100).mean_return >= 195.0);
-}
-
 fn epsilon_of(agent: &mut DqnAgent) -> f64 {
     let view = agent.inspect(&Obs::vector(&[0.0]));
     view.scalars.iter().find(|(n, _)| *n == "epsilon").unwrap().1

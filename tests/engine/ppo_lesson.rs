@@ -33,19 +33,12 @@ fn the_actor_critic_challenge_passes_with_the_defaults_in_about_100_episodes() {
     let episodes = 150;
     assert!(episodes <= max_train_episodes.unwrap());
     session.run_episodes(episodes).unwrap();
-    let stopped = session
-        .metrics()
-        .recent()
-        .iter()
-        .position(|r| r.report.iter().any(|&(k, v)| k == "learning" && v == 0.0));
-    let stopped_at = stopped.expect("learning stopped") + 1;
+    let stopped_at = session.solved_check().solved().expect("learning stopped").episode;
+    assert!(session.stopped_solved());
     assert!(
         (50..=150).contains(&stopped_at),
         "learning stopped after {stopped_at} episodes"
     );
-    let obs = session.obs();
-    let inspect = session.agent_mut().inspect(&obs);
-    assert!(inspect.scalars.contains(&("learning_stopped", 1.0)));
     let result = session.evaluate(eval_episodes.unwrap_or(100));
     assert!(
         result.mean_return >= threshold,

@@ -61,12 +61,9 @@ pub fn session(env: &str, agent: &str, settings: &[(&str, &str)], seed: u64) -> 
     .unwrap_or_else(|e| panic!("{agent} on {env}: {e}"))
 }
 
-/// Whether the session's agent has stopped learning (its last episode reports `learning = 0`).
+/// Whether the session has stopped learning: its solved check found the agent solved.
 pub fn learning_stopped(s: &Session) -> bool {
-    s.metrics()
-        .recent()
-        .last()
-        .is_some_and(|r| r.report.iter().any(|&(k, v)| k == "learning" && v == 0.0))
+    s.stopped_solved()
 }
 
 /// A temporary folder, removed when the returned guard is dropped.

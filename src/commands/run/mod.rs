@@ -21,8 +21,9 @@ use crate::cli::{RunArgs, parse_pairs};
 use crate::error::Failure;
 use crate::rl::agents::{EnvInfo, TrainingBudget};
 use crate::rl::envs;
+use crate::train::solved::split_settings;
 use crate::train::{EvalResult, Session, SessionConfig};
-use output::{EpisodeLine, EvalSummary, Out, SummaryLine, WINDOW, json_line};
+use output::{CheckAt, EpisodeLine, EvalSummary, LastNetwork, Out, SummaryLine, WINDOW, json_line};
 use std::io::IsTerminal;
 use std::path::Path;
 use std::time::Instant;
@@ -74,14 +75,14 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         }
     };
     let info = EnvInfo::of(envs::make(&env.id, &env.args)?.as_ref());
-    let agent = setup::agent(saved.as_ref(), args.agent.as_deref(), &info, &settings, args.seed)?;
-    if wants_help {
-        print!(
-            "{}",
-            output::params_help(agent.kind(), Some(&info.id), &agent.param_specs())
-        );
-        return Ok(());
-    }
+    let (agent_settings, _) = split_settings(&settings).map_err(|e| Failure::bad(e.to_string()))?;
+    let agent = setup::agent(
+        saved.as_ref(),
+        args.agent.as_deref(),
+        &info,
+        &agent_settings,
+        args.seed,
+    )?;
 
     let config = SessionConfig {
         env_id: env.id,
@@ -91,14 +92,22 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         seed: args.seed,
     };
     let mut session = Session::with_agent(config, agent)?;
+    if wants_help {
+        // The session's own stop_when_solved is listed with the agent's hyperparameters.
+        print!(
+            "{}",
+            output::params_help(session.agent().kind(), Some(&info.id), &session.param_specs())
+        );
+        return Ok(());
+    }
+    if args.no_early_stop {
+        session.set_stop_when_solved(false);
+    }
     if args.csv.is_some() {
         session.keep_all_episodes();
     }
     let budget = budget.unwrap_or_else(|| session.default_budget());
-    let check_every = (!args.no_early_stop)
-        .then(|| session.agent().solved_check_every())
-        .flatten();
-    let report = train_and_evaluate(&mut session, budget, check_every, args.json, args.eval_episodes);
+    let report = train_and_evaluate(&mut session, budget, args.json, args.eval_episodes);
     write_files(&args, &session)?;
     match session.diverged() {
         Some(d) => Err(Failure::Failed(format!("training {d}"))),
@@ -140,29 +149,41 @@ fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
 
 /// How training went, before the evaluation.
 struct Trained {
-    /// The greedy check on the agent's own seeds reached the threshold, so training stopped.
+    /// The session's solved check stopped training.
     stopped_solved: bool,
+    /// The episode count when training ended, and the evaluation of that last network when
+    /// the best one kept is another (budget spent, best found earlier).
+    last: Option<(usize, Option<EvalResult>)>,
     wall_s: f64,
 }
 
 /// Trains for the budget, printing episode lines (`--json`) or a progress bar (terminal),
-/// then evaluates and prints the summary line. Returns the human summary (without `--json`,
-/// unless training diverged: then it has gone to stderr).
+/// then puts the best network the checks kept in place, evaluates it and prints the summary
+/// line. Returns the human summary (without `--json`, unless training diverged: then it has
+/// gone to stderr).
 fn train_and_evaluate(
     session: &mut Session,
     budget: TrainingBudget,
-    check_every: Option<u64>,
     json: bool,
     eval_episodes: usize,
 ) -> Option<String> {
     let start = Instant::now();
     let mut out = Out::new();
-    let trained = train(session, budget, check_every, json.then_some(&mut out), start);
-    let eval = (session.diverged().is_none() && eval_episodes > 0).then(|| session.evaluate(eval_episodes));
+    let mut trained = train(session, budget, json.then_some(&mut out), start);
+    let evaluating = session.diverged().is_none() && eval_episodes > 0;
+    if !trained.stopped_solved && session.diverged().is_none() && session.solved_check().best().is_some() {
+        // Graded on the best network found, not on whatever the last update left; the last
+        // one is evaluated too, so the two can be compared.
+        let last_eval = evaluating.then(|| session.evaluate(eval_episodes));
+        trained.last = Some((session.metrics().episode_count(), last_eval));
+        session.restore_best();
+    }
+    let eval = evaluating.then(|| session.evaluate(eval_episodes));
     let solved = eval
         .as_ref()
         .zip(session.env().reward_threshold())
         .map(|(e, threshold)| e.mean_return >= threshold);
+    let checks = session.solved_check().every().is_some();
     if json {
         let metrics = session.metrics();
         out.line(&json_line(&SummaryLine {
@@ -176,7 +197,19 @@ fn train_and_evaluate(
             agent: session.agent().kind(),
             seed: session.config().seed,
             mean_return_100: metrics.mean_return_100(),
-            stopped_when_solved: check_every.map(|_| trained.stopped_solved),
+            stopped_when_solved: checks.then_some(trained.stopped_solved),
+            stopped_at: checks.then(|| {
+                session
+                    .solved_check()
+                    .solved()
+                    .filter(|_| trained.stopped_solved)
+                    .map(CheckAt::from)
+            }),
+            best: session.solved_check().best().map(|b| CheckAt::from(&b.check)),
+            last: trained.last.as_ref().map(|(episode, eval)| LastNetwork {
+                episode: *episode,
+                eval: eval.as_ref().map(EvalSummary::from),
+            }),
             diverged: session.diverged().map(ToString::to_string),
         }));
         out.flush();
@@ -191,33 +224,25 @@ fn train_and_evaluate(
     Some(text)
 }
 
-/// Steps the session until the budget is spent, training diverges, or (every `check_every`
-/// steps, at an episode's end) a greedy check finds it solved.
+/// Steps the session until the budget is spent, training diverges, or the session's solved
+/// check stops it (the same check the tutor and scripts run: [`crate::train::solved`]).
 fn train(
     session: &mut Session,
     budget: TrainingBudget,
-    check_every: Option<u64>,
     mut json: Option<&mut Out>,
     start: Instant,
 ) -> Trained {
     let bar = progress_bar(budget, json.is_none());
-    let (mut steps, mut episodes, mut last_check) = (0u64, 0u64, 0u64);
-    let mut stopped_solved = false;
+    let (mut steps, mut episodes) = (0u64, 0u64);
     let finished = |steps: u64, episodes: u64| match budget {
         TrainingBudget::Episodes(n) => episodes >= n as u64,
         TrainingBudget::Steps(n) => steps >= n,
     };
-    while !finished(steps, episodes) {
+    while !finished(steps, episodes) && !session.stopped_solved() {
         let Ok(event) = session.step() else { break };
         steps += 1;
         if event.episode_end.is_some() {
             episodes += 1;
-            if let Some(every) = check_every
-                && steps - last_check >= every
-            {
-                last_check = steps;
-                stopped_solved = session.check_solved() == Some(true);
-            }
             let metrics = session.metrics();
             let record = metrics.last().expect("an episode just ended");
             let average = metrics.moving_average(WINDOW).unwrap_or(record.ret);
@@ -238,15 +263,13 @@ fn train(
         {
             bar.set_position(steps);
         }
-        if stopped_solved {
-            break;
-        }
     }
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
     Trained {
-        stopped_solved,
+        stopped_solved: session.stopped_solved(),
+        last: None,
         wall_s: start.elapsed().as_secs_f64(),
     }
 }
@@ -284,10 +307,27 @@ fn human_summary(
         metrics.total_steps,
         trained.wall_s
     );
-    if trained.stopped_solved {
-        text.push_str(
-            "Stopped early: a greedy check on seeds of its own reached the threshold (--no-early-stop trains the whole budget).\n",
-        );
+    let check = session.solved_check();
+    match (check.solved(), check.best()) {
+        (Some(solved), _) if trained.stopped_solved => text.push_str(&format!(
+            "Stopped solved at episode {} ({} steps): greedy checks on fresh episodes reached the threshold {} times in a row (--no-early-stop trains the whole budget).\n",
+            solved.episode,
+            solved.env_steps,
+            crate::train::solved::PASSES_IN_ROW
+        )),
+        (_, Some(best)) => text.push_str(&format!(
+            "Kept the best network, from episode {} (greedy check mean {:.3} over {} episodes).\n",
+            best.check.episode,
+            best.check.mean(),
+            CheckAt::from(&best.check).check_episodes
+        )),
+        _ => {}
+    }
+    if let Some((episode, Some(e))) = &trained.last {
+        text.push_str(&format!(
+            "The last network (episode {episode}) evaluates {:.3} ± {:.3}.\n",
+            e.mean_return, e.std_return
+        ));
     }
     if let Some(avg) = metrics.mean_return_100() {
         text.push_str(&format!(

@@ -97,6 +97,38 @@ impl From<&EvalResult> for EvalSummary {
     }
 }
 
+/// A check of the solved rule: where it ran and what it measured.
+#[derive(Serialize)]
+pub struct CheckAt {
+    pub episode: usize,
+    pub env_steps: u64,
+    /// The check's greedy mean return (100 fresh episodes; 10 when the quick look fell short).
+    pub check_mean: f64,
+    pub check_episodes: usize,
+}
+
+impl From<&crate::train::CheckResult> for CheckAt {
+    fn from(c: &crate::train::CheckResult) -> Self {
+        Self {
+            episode: c.episode,
+            env_steps: c.env_steps,
+            check_mean: c.mean(),
+            check_episodes: if c.full_mean.is_some() {
+                crate::train::solved::FULL_EPISODES
+            } else {
+                crate::train::solved::QUICK_EPISODES
+            },
+        }
+    }
+}
+
+/// The network training ended with, when it is not the one kept.
+#[derive(Serialize)]
+pub struct LastNetwork {
+    pub episode: usize,
+    pub eval: Option<EvalSummary>,
+}
+
 /// The last `--json` line.
 #[derive(Serialize)]
 pub struct SummaryLine<'a> {
@@ -115,6 +147,15 @@ pub struct SummaryLine<'a> {
     /// Only for agents that check for "solved" while training.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stopped_when_solved: Option<bool>,
+    /// Where training stopped solved (`null` when it did not stop); only with checks.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped_at: Option<Option<CheckAt>>,
+    /// The best greedy network the checks found: the one evaluated and saved.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub best: Option<CheckAt>,
+    /// The last network's evaluation, when the best one kept is another.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub last: Option<LastNetwork>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub diverged: Option<String>,
 }

@@ -12,12 +12,11 @@
 //! policy from collapsing too early. A terminated step bootstraps from 0, a truncated one
 //! (time limit) from V(s′): the pole had not fallen, the clock ran out.
 //!
-//! Early stopping (`stop_return`): once the mean return of the last `stop_window` training
-//! episodes reaches it, learning stops and the policy is kept — the cure for the forgetting
-//! that plain actor-critic shows on CartPole after it has solved it.
+//! Plain actor-critic can forget CartPole after it has solved it; the training session's
+//! solved check (`train::solved`) stops learning then and keeps the best policy.
 
 use super::actor_critic::{AcCore, NetSettings, SOLVED_CHECK_EVERY};
-use super::common::{apply_saved_params, check_header, normalize, solved_return};
+use super::common::{apply_saved_params, check_header, normalize};
 use super::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
 };
@@ -32,7 +31,7 @@ use crate::rl::seeding::Rng;
 use serde_json::{Value, json};
 
 hyperparams! {
-    /// A2C's hyperparameters; `stop_return` defaults to the environment's solved line.
+    /// A2C's hyperparameters.
     pub struct A2cConfig;
     defaults: fn for_env(env);
     specs: d;
@@ -49,9 +48,6 @@ hyperparams! {
     max_grad_norm: f64 = 0.5, float(0.0, 1e6), true, "clip each network's gradient norm to this (0: no clipping)";
     normalize_advantage: bool = false, ParamKind::Bool, true,
         "scale each update's advantages to mean 0, standard deviation 1";
-    stop_return: f64 = solved_return(env), float(0.0, 1e9), true,
-        "stop learning once the mean return of the last stop_window episodes reaches this (0: never)";
-    stop_window: usize = 10, int(1, 10_000), true, "training episodes averaged for stop_return";
     train_steps: u64 = 300_000, int(1, 1_000_000_000), true,
         "environment steps `rltutor run` trains for when given no --episodes/--steps";
 }
@@ -88,6 +84,7 @@ struct A2cTrace {
     entropy: f64,
 }
 
+#[derive(Clone)]
 pub struct A2cAgent {
     cfg: A2cConfig,
     core: AcCore,
@@ -132,10 +129,6 @@ impl A2cAgent {
 
     pub fn config(&self) -> &A2cConfig {
         &self.cfg
-    }
-
-    pub fn learning_stopped(&self) -> bool {
-        self.core.early_stop.stopped
     }
 
     pub fn updates_done(&self) -> u64 {
@@ -284,12 +277,7 @@ impl Agent for A2cAgent {
     }
 
     fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
-        if !self
-            .core
-            .still_learning(e, self.cfg.stop_return, self.cfg.stop_window)
-        {
-            return Ok(Learned::default());
-        }
+        self.core.env_steps += 1;
         self.core.encoder.push(&e.obs, &mut self.seg_obs);
         self.seg_actions.push(e.action);
         self.seg_rewards.push(e.reward);
@@ -432,8 +420,7 @@ impl Agent for A2cAgent {
         Some(TrainingBudget::Steps(self.cfg.train_steps))
     }
 
-    /// `rltutor run` also ends the run once a greedy check says solved (every 2000 steps,
-    /// at an episode's end); `stop_return` freezes the policy between checks.
+    /// The session's solved check runs every 2000 steps (at an episode's end).
     fn solved_check_every(&self) -> Option<u64> {
         Some(SOLVED_CHECK_EVERY)
     }
@@ -443,7 +430,7 @@ impl Agent for A2cAgent {
         if let Some([h, v, p]) = self.last_report {
             report.extend([("entropy", h), ("value_loss", v), ("policy_loss", p)]);
         }
-        self.core.episode_report(report)
+        report
     }
 
     fn save(&self) -> Value {

@@ -1,66 +1,18 @@
 //! What A2C and PPO share: a softmax actor and a value critic over one encoded
-//! observation, acting by sampling π(·|s), early stopping on the recent training returns,
-//! the divergence checks of an update, and the parts of the tutor's view and the save file
-//! that do not depend on the loss. Each algorithm keeps only its rollout and its update.
+//! observation, acting by sampling π(·|s), the divergence checks of an update, and the
+//! parts of the tutor's view and the save file that do not depend on the loss. Each algorithm keeps only its rollout and its update.
 
 use super::common::{ObsEncoder, argmax, clip_norm, diverged};
-use super::{AgentView, Diverged, EnvInfo, Experience};
+use super::{AgentView, Diverged, EnvInfo};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::Activation;
 use crate::rl::nn::actor_critic::{AcOptim, ActorCritic, entropy, policy_of, sample};
 use crate::rl::seeding::{self, Rng};
 use crate::rl::seeding::{rng_from_json, rng_to_json};
 use serde_json::{Value, json};
-use std::collections::VecDeque;
 
 /// Env steps between `rltutor run`'s greedy "solved?" checks, for A2C and PPO.
 pub(crate) const SOLVED_CHECK_EVERY: u64 = 2000;
-
-/// Early stopping on the recent training returns.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub(crate) struct EarlyStop {
-    pub(crate) recent: VecDeque<f64>,
-    pub(crate) episode_return: f64,
-    pub(crate) stopped: bool,
-}
-
-impl EarlyStop {
-    /// Adds a reward; at an episode's end, checks the window. Returns whether learning
-    /// has stopped.
-    pub(crate) fn record(&mut self, reward: f64, done: bool, stop_return: f64, window: usize) -> bool {
-        self.episode_return += reward;
-        if done {
-            self.recent.push_back(self.episode_return);
-            self.episode_return = 0.0;
-            while self.recent.len() > window {
-                self.recent.pop_front();
-            }
-            let mean = self.recent.iter().sum::<f64>() / self.recent.len() as f64;
-            if stop_return > 0.0 && self.recent.len() == window && mean >= stop_return {
-                self.stopped = true;
-            }
-        }
-        self.stopped
-    }
-
-    pub(crate) fn to_json(&self) -> Value {
-        json!({"recent": self.recent, "episode_return": self.episode_return, "stopped": self.stopped})
-    }
-
-    pub(crate) fn from_json(v: &Value) -> Result<Self, String> {
-        let recent: VecDeque<f64> =
-            serde_json::from_value(v["recent"].clone()).map_err(|e| format!("early stop `recent`: {e}"))?;
-        Ok(Self {
-            recent,
-            episode_return: v["episode_return"]
-                .as_f64()
-                .ok_or("early stop `episode_return` must be a number")?,
-            stopped: v["stopped"]
-                .as_bool()
-                .ok_or("early stop `stopped` must be true or false")?,
-        })
-    }
-}
 
 /// The shape and optimiser settings of the two networks.
 pub(crate) struct NetSettings<'a> {
@@ -81,6 +33,7 @@ impl NetSettings<'_> {
 }
 
 /// The actor, the critic and the bookkeeping around them.
+#[derive(Clone)]
 pub(crate) struct AcCore {
     pub(crate) seed: u64,
     pub(crate) n_actions: usize,
@@ -97,7 +50,6 @@ pub(crate) struct AcCore {
     pub(crate) grad_logits: Vec<f32>,
     pub(crate) grad_values: Vec<f32>,
 
-    pub(crate) early_stop: EarlyStop,
     pub(crate) env_steps: u64,
     pub(crate) updates: u64,
 }
@@ -126,7 +78,6 @@ impl AcCore {
             log_probs: vec![0.0; env.n_actions],
             grad_logits: Vec::new(),
             grad_values: Vec::new(),
-            early_stop: EarlyStop::default(),
             env_steps: 0,
             updates: 0,
             encoder,
@@ -172,16 +123,6 @@ impl AcCore {
         argmax(&self.probs, Some(rng))
     }
 
-    /// Counts the step towards early stopping; returns whether the agent still learns from
-    /// it (a step that ends the window still counts as learned from).
-    pub(crate) fn still_learning(&mut self, e: &Experience, stop_return: f64, stop_window: usize) -> bool {
-        self.env_steps += 1;
-        let was_stopped = self.early_stop.stopped;
-        self.early_stop
-            .record(e.reward, e.done(), stop_return, stop_window);
-        !was_stopped
-    }
-
     /// Zeroed gradient buffers for a batch of `batch` forward passes.
     pub(crate) fn clear_grads(&mut self, batch: usize) {
         self.grad_logits.clear();
@@ -223,21 +164,12 @@ impl AcCore {
         ];
         scalars.extend_from_slice(extra);
         scalars.push(("updates", self.updates as f64));
-        if self.early_stop.stopped {
-            scalars.push(("learning_stopped", 1.0));
-        }
         AgentView {
             q_values: None,
             probabilities: Some(self.probs.iter().map(|&p| f64::from(p)).collect()),
             q_table: None,
             scalars,
         }
-    }
-
-    /// The per-episode report: the algorithm's numbers, then whether it still learns.
-    pub(crate) fn episode_report(&self, mut report: Vec<(&'static str, f64)>) -> Vec<(&'static str, f64)> {
-        report.push(("learning", if self.early_stop.stopped { 0.0 } else { 1.0 }));
-        report
     }
 
     /// The save file's fields common to both algorithms; `rngs` are the algorithm's own
@@ -251,7 +183,6 @@ impl AcCore {
         json["seed"] = json!(self.seed);
         json["networks"] = self.net.to_json();
         json["rng"] = Value::Object(rng);
-        json["early_stop"] = self.early_stop.to_json();
         json["counters"] = json!({"env_steps": self.env_steps, "updates": self.updates});
     }
 
@@ -259,7 +190,6 @@ impl AcCore {
     pub(crate) fn restore(&mut self, json: &Value) -> Result<(), String> {
         self.net.restore_json(&json["networks"])?;
         self.explore_rng = rng_from_json(&json["rng"]["explore"])?;
-        self.early_stop = EarlyStop::from_json(&json["early_stop"])?;
         let counters = &json["counters"];
         self.env_steps = counters["env_steps"]
             .as_u64()

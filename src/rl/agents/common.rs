@@ -2,7 +2,7 @@
 //! choices, the checks and parameter replay of a save file, and the environment's solved
 //! line.
 
-use super::{Agent, Diverged, EnvInfo};
+use super::{Agent, Diverged};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::seeding::Rng;
 use rand::RngExt;
@@ -98,18 +98,6 @@ pub(crate) fn layer_sizes(inputs: usize, hidden: &[usize], outputs: usize) -> Ve
 /// The gradient-norm clip of a `max_grad_norm` setting (0 turns clipping off).
 pub(crate) fn clip_norm(max_grad_norm: f64) -> Option<f32> {
     (max_grad_norm > 0.0).then_some(max_grad_norm as f32)
-}
-
-/// The environment's solved line (CartPole-v1: 475), if it has one.
-pub(crate) fn reward_threshold(env_id: &str) -> Option<f64> {
-    crate::rl::envs::make(env_id, &[])
-        .ok()
-        .and_then(|e| e.reward_threshold())
-}
-
-/// The environment's solved line, or 0 when it has none.
-pub(crate) fn solved_return(env: &EnvInfo) -> f64 {
-    reward_threshold(&env.id).unwrap_or(0.0)
 }
 
 /// Training stopped by a number that is no longer finite; lowering the learning rate helps.

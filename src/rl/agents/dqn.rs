@@ -9,9 +9,7 @@
 //! zoo's 8000 (16% of 50k): over 21 seeds this solved CartPole-v1 on all of them, the zoo's
 //! schedule on 20.
 
-use super::common::{
-    ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, layer_sizes, reward_threshold,
-};
+use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, layer_sizes};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_from_json, mlp_to_json};
@@ -25,7 +23,6 @@ use crate::rl::seeding::{self, Rng};
 use crate::rl::seeding::{rng_from_json, rng_to_json};
 use rand::RngExt;
 use serde_json::{Value, json};
-use std::collections::VecDeque;
 
 /// How ε falls from `epsilon` to `epsilon_min`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -91,10 +88,6 @@ hyperparams! {
     max_grad_norm: f64 = 10.0, float(0.0, 1e6), true, "clip the gradient's global norm to this (0: no clipping)";
     scale_obs: bool = false, ParamKind::Bool, false,
         "divide each observation component by its finite bound (changing it restarts)";
-    early_stop: bool = true, ParamKind::Bool, true,
-        "stop learning once the mean return of the last early_stop_window episodes reaches the env's solved threshold (against catastrophic forgetting)";
-    early_stop_window: usize = 100, int(1, 1000), true,
-        "training episodes early_stop averages over (Gymnasium's solved measure: 100)";
 }
 
 /// The numbers of one sampled transition in the last gradient step, for the explanation.
@@ -110,6 +103,7 @@ struct SampleTrace {
 }
 
 /// A DQN agent.
+#[derive(Clone)]
 pub struct DqnAgent {
     cfg: DqnConfig,
     seed: u64,
@@ -118,8 +112,6 @@ pub struct DqnAgent {
     encoder: ObsEncoder,
     /// The largest |reward| the env can give (from its description, raised by what is seen).
     max_abs_reward: f64,
-    /// The env's "solved" mean return, for `early_stop`.
-    reward_threshold: Option<f64>,
 
     q: Mlp<f32>,
     q_target: Mlp<f32>,
@@ -144,11 +136,8 @@ pub struct DqnAgent {
     env_steps: u64,
     gradient_steps_done: u64,
     epsilon_now: f64,
-    learning_stopped: bool,
     last_loss: Option<f64>,
     last_trace: Option<SampleTrace>,
-    recent_returns: VecDeque<f64>,
-    episode_return: f64,
     episode_loss: (f64, usize),
     episode_max_q: (f64, usize),
     last_episode_loss: Option<f64>,
@@ -162,7 +151,6 @@ impl DqnAgent {
 
     pub fn with_config(env: &EnvInfo, cfg: DqnConfig, seed: u64) -> Self {
         let encoder = ObsEncoder::new(&env.observation_space, cfg.scale_obs);
-        let reward_threshold = reward_threshold(&env.id);
         let sizes = layer_sizes(encoder.dim(), &cfg.hidden, env.n_actions);
         let q = Mlp::new(&sizes, cfg.activation, &mut seeding::stream(seed, "init"));
         let q_target = q.clone();
@@ -189,16 +177,12 @@ impl DqnAgent {
             observation_space: env.observation_space.clone(),
             encoder,
             max_abs_reward: env.max_abs_reward.unwrap_or(1.0).max(1e-9),
-            reward_threshold,
             seed,
             env_steps: 0,
             gradient_steps_done: 0,
             epsilon_now: cfg.epsilon,
-            learning_stopped: false,
             last_loss: None,
             last_trace: None,
-            recent_returns: VecDeque::with_capacity(1000),
-            episode_return: 0.0,
             episode_loss: (0.0, 0),
             episode_max_q: (0.0, 0),
             last_episode_loss: None,
@@ -219,11 +203,6 @@ impl DqnAgent {
     /// The current exploration rate.
     pub fn epsilon(&self) -> f64 {
         self.epsilon_now
-    }
-
-    /// Whether `early_stop` has frozen the network.
-    pub fn learning_stopped(&self) -> bool {
-        self.learning_stopped
     }
 
     pub fn gradient_steps_done(&self) -> u64 {
@@ -421,9 +400,7 @@ impl DqnAgent {
     }
 
     fn rebuild(&mut self) {
-        let threshold = self.reward_threshold;
         *self = Self::with_config(&self.env_info(), self.cfg.clone(), self.seed);
-        self.reward_threshold = threshold;
     }
 
     /// Puts the live hyperparameters that other parts hold a copy of into effect.
@@ -463,9 +440,6 @@ impl DqnAgent {
         };
         agent.env_steps = count("env_steps")?;
         agent.gradient_steps_done = count("gradient_steps")?;
-        agent.learning_stopped = counters["learning_stopped"].as_bool().unwrap_or(false);
-        agent.recent_returns = serde_json::from_value(counters["recent_returns"].clone())
-            .map_err(|e| format!("counter `recent_returns`: {e}"))?;
         agent.max_abs_reward = counters["max_abs_reward"]
             .as_f64()
             .unwrap_or(agent.max_abs_reward);
@@ -520,26 +494,6 @@ impl Agent for DqnAgent {
         self.max_abs_reward = self.max_abs_reward.max(e.reward.abs());
         self.env_steps += 1;
         self.epsilon_now = self.epsilon_at(self.env_steps);
-
-        self.episode_return += e.reward;
-        if e.done() {
-            if self.recent_returns.len() == 1000 {
-                self.recent_returns.pop_front();
-            }
-            self.recent_returns.push_back(self.episode_return);
-            self.episode_return = 0.0;
-            let window = self.cfg.early_stop_window;
-            if self.cfg.early_stop
-                && let Some(threshold) = self.reward_threshold
-                && self.recent_returns.len() >= window
-                && self.recent_returns.iter().rev().take(window).sum::<f64>() / window as f64 >= threshold
-            {
-                self.learning_stopped = true;
-            }
-        }
-        if self.learning_stopped {
-            return Ok(Learned::default());
-        }
 
         if self.env_steps.is_multiple_of(self.cfg.target_update) {
             self.update_target();
@@ -609,7 +563,6 @@ impl Agent for DqnAgent {
             scalars.push(("loss", loss));
         }
         scalars.push(("gradient_steps", self.gradient_steps_done as f64));
-        scalars.push(("learning_stopped", f64::from(u8::from(self.learning_stopped))));
         scalars.push(("replay_size", self.replay.len() as f64));
         AgentView {
             q_values: Some(q),
@@ -714,8 +667,6 @@ impl Agent for DqnAgent {
             "counters": {
                 "env_steps": self.env_steps,
                 "gradient_steps": self.gradient_steps_done,
-                "learning_stopped": self.learning_stopped,
-                "recent_returns": self.recent_returns,
                 "max_abs_reward": self.max_abs_reward,
                 "last_loss": self.last_loss,
             },

@@ -59,6 +59,7 @@ struct TrainReport {
     train_accuracy: f64,
 }
 
+#[derive(Clone)]
 pub struct ImitationAgent {
     cfg: ImitationConfig,
     seed: u64,

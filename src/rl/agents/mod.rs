@@ -99,8 +99,26 @@ pub enum TrainingBudget {
     Steps(u64),
 }
 
+/// A copy of a boxed agent: what lets a training session keep its best network so far
+/// (a checkpoint) while training goes on. Every `Clone` agent has it.
+pub trait AgentClone {
+    fn clone_agent(&self) -> Box<dyn Agent>;
+}
+
+impl<T: Agent + Clone + 'static> AgentClone for T {
+    fn clone_agent(&self) -> Box<dyn Agent> {
+        Box::new(self.clone())
+    }
+}
+
+impl Clone for Box<dyn Agent> {
+    fn clone(&self) -> Self {
+        self.clone_agent()
+    }
+}
+
 /// An agent that acts and learns.
-pub trait Agent: Send {
+pub trait Agent: Send + AgentClone {
     /// The agent's id on the command line (`q-learning`, `dqn`).
     fn kind(&self) -> &'static str;
 

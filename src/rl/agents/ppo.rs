@@ -14,11 +14,11 @@
 //! 4. Optionally stop the epochs early when the approximate KL divergence between the old
 //!    and the new policy exceeds `1.5·target_kl`.
 //!
-//! Early stopping of learning (`stop_return`), as in A2C: once the mean return of the last
-//! `stop_window` training episodes reaches it, the policy is kept as it is.
+//! Stopping once solved, and keeping the best policy, is the training session's
+//! (`train::solved`), as for every agent.
 
 use super::actor_critic::{AcCore, NetSettings, SOLVED_CHECK_EVERY};
-use super::common::{apply_saved_params, check_header, normalize, solved_return};
+use super::common::{apply_saved_params, check_header, normalize};
 use super::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
 };
@@ -36,8 +36,7 @@ use serde_json::{Value, json};
 
 hyperparams! {
     /// PPO's hyperparameters: close to the RL Zoo's CartPole-v1 settings (γ 0.98, λ 0.8,
-    /// learning rate 1e-3), with 256-step rollouts from one environment instead of 8×32;
-    /// `stop_return` defaults to the environment's solved line.
+    /// learning rate 1e-3), with 256-step rollouts from one environment instead of 8×32.
     pub struct PpoConfig;
     defaults: fn for_env(env);
     specs: d;
@@ -61,9 +60,6 @@ hyperparams! {
     max_grad_norm: f64 = 0.5, float(0.0, 1e6), true, "clip each network's gradient norm to this (0: no clipping)";
     normalize_advantage: bool = true, ParamKind::Bool, true,
         "scale each minibatch's advantages to mean 0, standard deviation 1";
-    stop_return: f64 = solved_return(env), float(0.0, 1e9), true,
-        "stop learning once the mean return of the last stop_window episodes reaches this (0: never)";
-    stop_window: usize = 10, int(1, 10_000), true, "training episodes averaged for stop_return";
     train_steps: u64 = 200_000, int(1, 1_000_000_000), true,
         "environment steps `rltutor run` trains for when given no --episodes/--steps";
 }
@@ -109,6 +105,7 @@ struct MinibatchSums {
     clipped: usize,
 }
 
+#[derive(Clone)]
 pub struct PpoAgent {
     cfg: PpoConfig,
     core: AcCore,
@@ -171,10 +168,6 @@ impl PpoAgent {
 
     pub fn config(&self) -> &PpoConfig {
         &self.cfg
-    }
-
-    pub fn learning_stopped(&self) -> bool {
-        self.core.early_stop.stopped
     }
 
     pub fn updates_done(&self) -> u64 {
@@ -463,12 +456,7 @@ impl Agent for PpoAgent {
     }
 
     fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
-        if !self
-            .core
-            .still_learning(e, self.cfg.stop_return, self.cfg.stop_window)
-        {
-            return Ok(Learned::default());
-        }
+        self.core.env_steps += 1;
         let encoder = &self.core.encoder;
         encoder.push(&e.obs, &mut self.obs);
         self.actions.push(e.action);
@@ -604,8 +592,7 @@ impl Agent for PpoAgent {
         Some(TrainingBudget::Steps(self.cfg.train_steps))
     }
 
-    /// `rltutor run` also ends the run once a greedy check says solved (every 2000 steps,
-    /// at an episode's end); `stop_return` freezes the policy between checks.
+    /// The session's solved check runs every 2000 steps (at an episode's end).
     fn solved_check_every(&self) -> Option<u64> {
         Some(SOLVED_CHECK_EVERY)
     }
@@ -621,7 +608,7 @@ impl Agent for PpoAgent {
                 ("clip_fraction", cf),
             ]);
         }
-        self.core.episode_report(report)
+        report
     }
 
     fn save(&self) -> Value {

@@ -186,6 +186,7 @@ struct LastUpdate {
 }
 
 /// Q-learning or SARSA on a table.
+#[derive(Clone)]
 pub struct TabularQ {
     rule: Rule,
     env_id: String,

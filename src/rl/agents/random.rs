@@ -6,6 +6,7 @@ use crate::rl::params::{self, ParamError, ParamSpec, ParamValue};
 use crate::rl::seeding::{self, Rng};
 use rand::RngExt;
 
+#[derive(Clone)]
 pub struct RandomAgent {
     n_actions: usize,
     rng: Rng,

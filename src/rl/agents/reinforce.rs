@@ -50,6 +50,7 @@ struct StepTrace {
     loss: f64,
 }
 
+#[derive(Clone)]
 pub struct ReinforceAgent {
     cfg: ReinforceConfig,
     seed: u64,

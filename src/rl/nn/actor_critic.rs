@@ -24,6 +24,7 @@ pub struct AcOptim {
     pub max_grad_norm: Option<f32>,
 }
 
+#[derive(Clone)]
 pub struct ActorCritic {
     n_actions: usize,
     /// The policy network; with `shared`, the two-headed network (`n_actions + 1` outputs).

@@ -1,0 +1,144 @@
+//! Measures stopping rules for "solved" on one training run per seed: how often each would
+//! stop training on a network that then fails the final evaluation (a false stop).
+//!
+//! ```text
+//! cargo run --release --example stop_rules -- dqn --seeds 20 --first-seed 0
+//! cargo run --release --example stop_rules -- ppo --seeds 20 --first-seed 100
+//! ```
+//!
+//! Each seed trains CartPole-v1 for the agent's default budget with stopping off, so the
+//! session's own checks (`train::solved`: 10 then 100 greedy episodes on fresh seeds every
+//! `solved_check_every` steps) run at the same points for every rule. At each check the
+//! rules are decided side by side on the same network; when a rule would first stop, that
+//! network is graded as `rltutor run` grades: 100 greedy episodes on the evaluation seeds,
+//! solved when the mean is ≥ 475. Evaluations do not disturb training, so one run per seed
+//! answers every rule. The rules:
+//!
+//! - `same_seeds` (the rule before issue 12): 10, then 100 episodes on the SAME first check
+//!   seeds every time, mean ≥ 475;
+//! - `fresh_once`: the session's check (fresh seeds each time) passes once;
+//! - `fresh_margin`: a fresh full check with mean ≥ 490;
+//! - `fresh_twice_same`: a fresh pass, then 100 more fresh episodes of the same network pass;
+//! - `fresh_in_row`: two consecutive checks pass (the session's rule, `PASSES_IN_ROW` = 2).
+//!
+//! It also grades the checkpoint: the best network the checks kept, against the last one.
+
+use rltutor::train::solved::{FULL_EPISODES, QUICK_EPISODES};
+use rltutor::train::{Session, SessionConfig, evaluate_from, evaluate_on};
+
+const RULES: [&str; 5] = [
+    "same_seeds",
+    "fresh_once",
+    "fresh_margin",
+    "fresh_twice_same",
+    "fresh_in_row",
+];
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let kind = args.next().unwrap_or_else(|| "dqn".to_string());
+    let (mut seeds, mut first_seed) = (10u64, 0u64);
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--seeds" => seeds = args.next().and_then(|s| s.parse().ok()).expect("--seeds N"),
+            "--first-seed" => first_seed = args.next().and_then(|s| s.parse().ok()).expect("--first-seed N"),
+            other => panic!("unknown argument {other}"),
+        }
+    }
+    let threshold = 475.0;
+    // Per rule: stops, false stops, and the evaluation means at the stops.
+    let mut stops = [0u32; RULES.len()];
+    let mut false_stops = [0u32; RULES.len()];
+    let (mut best_solved, mut last_solved) = (0u32, 0u32);
+    for seed in first_seed..first_seed + seeds {
+        let mut session = Session::new(SessionConfig {
+            env_id: "CartPole-v1".to_string(),
+            env_args: Vec::new(),
+            agent: kind.clone(),
+            settings: vec![("stop_when_solved".to_string(), "false".to_string())],
+            seed,
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+        let budget = match session.default_budget() {
+            rltutor::rl::agents::TrainingBudget::Steps(n) => n,
+            rltutor::rl::agents::TrainingBudget::Episodes(_) => panic!("{kind} has an episode budget"),
+        };
+        let mut first_stop: [Option<(usize, f64)>; RULES.len()] = [None; RULES.len()];
+        let mut passes_in_row = 0;
+        let mut extra = 0u64;
+        while session.metrics().total_steps < budget {
+            let Ok(event) = session.step() else { break };
+            let Some(check) = event.check else { continue };
+            passes_in_row = if check.passed { passes_in_row + 1 } else { 0 };
+            let env = session.env().clone_box();
+            let agent = session.agent_mut();
+            let old_quick = evaluate_on(env.as_ref(), agent, seed, "check", QUICK_EPISODES).mean_return;
+            let old = old_quick >= threshold
+                && evaluate_on(env.as_ref(), agent, seed, "check", FULL_EPISODES).mean_return >= threshold;
+            let twice = check.passed && {
+                extra += 1;
+                evaluate_from(
+                    env.as_ref(),
+                    agent,
+                    seed,
+                    "check-again",
+                    extra * 1000,
+                    FULL_EPISODES,
+                )
+                .mean_return
+                    >= threshold
+            };
+            let verdicts = [
+                old,
+                check.passed,
+                check.full_mean.is_some_and(|m| m >= 490.0),
+                twice,
+                passes_in_row >= 2,
+            ];
+            for (i, &stop) in verdicts.iter().enumerate() {
+                if stop && first_stop[i].is_none() {
+                    first_stop[i] = Some((check.episode, session.evaluate(100).mean_return));
+                }
+            }
+        }
+        let last_eval = session.evaluate(100).mean_return;
+        let best = session.solved_check().best().map(|b| b.check);
+        session.restore_best();
+        let best_eval = session.evaluate(100).mean_return;
+        best_solved += u32::from(best_eval >= threshold);
+        last_solved += u32::from(last_eval >= threshold);
+        let mut line = format!("{{\"agent\":\"{kind}\",\"seed\":{seed}");
+        for (i, rule) in RULES.iter().enumerate() {
+            match first_stop[i] {
+                Some((episode, eval)) => {
+                    stops[i] += 1;
+                    false_stops[i] += u32::from(eval < threshold);
+                    line.push_str(&format!(
+                        ",\"{rule}\":{{\"episode\":{episode},\"eval\":{eval:.1}}}"
+                    ));
+                }
+                None => line.push_str(&format!(",\"{rule}\":null")),
+            }
+        }
+        line.push_str(&format!(
+            ",\"best\":{{\"episode\":{},\"check_mean\":{:.1},\"eval\":{best_eval:.1}}},\"last_eval\":{last_eval:.1}}}",
+            best.map_or(0, |b| b.episode),
+            best.map_or(f64::NAN, |b| b.mean()),
+        ));
+        println!("{line}");
+    }
+    let mut summary = format!(
+        "{{\"summary\":true,\"agent\":\"{kind}\",\"seeds\":\"{first_seed}..{}\"",
+        first_seed + seeds
+    );
+    for (i, rule) in RULES.iter().enumerate() {
+        summary.push_str(&format!(
+            ",\"{rule}\":{{\"stops\":{},\"false_stops\":{}}}",
+            stops[i], false_stops[i]
+        ));
+    }
+    summary.push_str(&format!(
+        ",\"best_kept_solved\":{best_solved},\"last_solved\":{last_solved}}}"
+    ));
+    println!("{summary}");
+}
