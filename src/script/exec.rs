@@ -22,6 +22,9 @@ pub const METRICS: &[&str] = &[
     "sweeps",
     "delta",
     "challenge_passed",
+    "solved_at",
+    "best_check_episode",
+    "best_check_mean",
 ];
 
 /// A number as JSON: whole numbers without a fraction (`500`, not `500.0`), `null` when

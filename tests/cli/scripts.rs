@@ -273,16 +273,21 @@ fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
             &episodes.to_string(),
             "--eval-episodes",
             &eval.to_string(),
-            // The script trains exactly what it is told; so must run.
-            "--no-early-stop",
             "--json",
         ]);
+        // Both stop the same way; at the end of its budget `run` grades the best network the
+        // checks kept, and reports the last one (the one the tutor still holds) beside it.
+        let eval = if run["last"].is_object() {
+            &run["last"]["eval"]
+        } else {
+            &run["eval"]
+        };
         for (ours, theirs) in [
             ("episodes", &run["episodes"]),
             ("steps", &run["env_steps"]),
             ("mean_return_100", &run["mean_return_100"]),
-            ("eval_mean_return", &run["eval"]["mean_return"]),
-            ("eval_success_rate", &run["eval"]["success_rate"]),
+            ("eval_mean_return", &eval["mean_return"]),
+            ("eval_success_rate", &eval["success_rate"]),
         ] {
             assert_same(&script[ours], theirs, &format!("{id}: {ours}"));
         }
@@ -292,6 +297,41 @@ fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
         compared.iter().any(|id| id == "taxi") && compared.iter().any(|id| id == "frozen-lake"),
         "{compared:?}"
     );
+}
+
+/// The tutor (through a script) and `rltutor run` train with the one solved check: on the
+/// cartpole-dqn challenge page (DQN, seed 1) both stop at the same episode and step, keep
+/// the same network (the same check mean), and that network evaluates the same.
+#[test]
+fn the_tutor_and_run_stop_at_the_same_episode_with_the_same_kept_network() {
+    let id = "cartpole-dqn";
+    let lesson = rltutor::lesson::builtin()
+        .into_iter()
+        .find(|l| l.id == id)
+        .unwrap();
+    let pages = lesson.pages.len();
+    let mut text = format!("lesson {id}\n");
+    text.push_str(&"key pagedown\n".repeat(pages - 1));
+    text.push_str(&format!(
+        "expect screen \"Page {pages}/{pages}\"\ntrain 2000 episodes\nexpect screen \"solved at episode\"\nexpect screen \"learning paused\"\neval 100\nprint metrics\n"
+    ));
+    let (_, out) = run_script_text(id, &text, &[]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let script = &metrics_lines(&out)[0];
+    assert_eq!(script["status"], "solved", "{script}");
+    let run = run_summary(&["run", "--lesson", id, "--json"]);
+    assert_eq!(run["stopped_when_solved"], true, "{run}");
+    for (ours, theirs) in [
+        ("solved_at", &run["stopped_at"]["episode"]),
+        ("episodes", &run["episodes"]),
+        ("steps", &run["env_steps"]),
+        ("best_check_episode", &run["best"]["episode"]),
+        ("best_check_mean", &run["best"]["check_mean"]),
+        ("eval_mean_return", &run["eval"]["mean_return"]),
+    ] {
+        assert_same(&script[ours], theirs, ours);
+    }
+    assert!(run["eval"]["mean_return"].as_f64().unwrap() >= 475.0, "{run}");
 }
 
 #[test]

@@ -21,4 +21,5 @@ mod ppo_cartpole;
 mod ppo_lesson;
 mod reinforce_agent;
 mod saved_agents;
+mod solved_check;
 mod tabular_learning;
