@@ -3,7 +3,9 @@
 //! Both drivers ([`super::drivers`]) run one, so a script sees exactly what the tutor shows.
 
 use super::planner_run::{PlanError, PlannerConfig, PlannerRun};
-use super::snapshot::{DemoEpisode, EvalReport, HISTORY, ParamMark, ParamRow, Snapshot, Speed, Status};
+use super::snapshot::{
+    DemoEpisode, EvalReport, HISTORY, ParamMark, ParamRow, QBound, Snapshot, Speed, Status,
+};
 use crate::rl::agents::{AgentView, ParamEffect};
 use crate::train::{Session, SessionConfig, SessionError};
 use std::time::{Duration, Instant};
@@ -446,6 +448,11 @@ fn fill_from_session(snap: &mut Snapshot, session: &Session) {
         .zip(session.param_values())
         .map(|(spec, (_, value))| ParamRow { spec, value })
         .collect();
+    let gamma = snap.param("gamma").and_then(|v| v.as_f64());
+    snap.q_bound = gamma
+        .filter(|g| *g < 1.0)
+        .zip(crate::rl::agents::EnvInfo::of(env).max_abs_reward)
+        .map(|(gamma, r_max)| QBound { r_max, gamma });
     let check = session.solved_check();
     snap.solved_at = check.solved().map(|c| c.episode);
     snap.best_check = check.best().map(|b| (b.check.episode, b.check.mean()));

@@ -87,6 +87,21 @@ impl Status {
     }
 }
 
+/// The bound on |Q| a Q-value view shows beside the values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QBound {
+    /// The largest |reward| the environment gives.
+    pub r_max: f64,
+    pub gamma: f64,
+}
+
+impl QBound {
+    /// r_max/(1−γ).
+    pub fn bound(&self) -> f64 {
+        self.r_max / (1.0 - self.gamma)
+    }
+}
+
 /// One hyperparameter with its current value.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamRow {
@@ -160,6 +175,10 @@ pub struct Snapshot {
     pub reward_threshold: Option<f64>,
     pub max_episode_steps: Option<usize>,
     pub view: AgentView,
+    /// The most any Q-value can be worth: every reward is at most r_max in size, so
+    /// |Q| ≤ r_max·(1 + γ + γ² + …) = r_max/(1−γ) (Sutton & Barto 2nd ed. §3.3). `None`
+    /// without a γ < 1 or a known r_max.
+    pub q_bound: Option<QBound>,
     pub explanation: Option<Explanation>,
     pub planner: Option<PlannerView>,
     /// Finished episodes.

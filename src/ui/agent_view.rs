@@ -77,6 +77,9 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             }
         }
     }
+    if let Some(line) = bound_line(snap, th) {
+        out.push(line);
+    }
     if !view.scalars.is_empty() {
         // The numbers a student reads first; counters and flags only where there is room.
         const MAIN: &[&str] = &["epsilon", "loss", "entropy", "alpha", "gamma"];
@@ -280,6 +283,47 @@ fn q_state_lines(
         out.extend(bars(names, &q, view.probabilities.as_deref(), th, width));
     }
     out
+}
+
+/// Beside any Q-values: the most a Q-value can be worth, r_max/(1−γ), and a warning when
+/// a value shown is beyond it (an estimate that has run away: overestimation, or a
+/// learning rate too large).
+fn bound_line(snap: &Snapshot, th: &Theme) -> Option<Line<'static>> {
+    let view = &snap.view;
+    let qb = snap.q_bound?;
+    let values: Vec<f64> = view
+        .q_values
+        .iter()
+        .chain(view.q_table.iter())
+        .flatten()
+        .copied()
+        .collect();
+    if values.is_empty() {
+        return None;
+    }
+    let bound = qb.bound();
+    let f = crate::app::format_number;
+    let worst = values.iter().copied().map(f64::abs).fold(0.0, f64::max);
+    Some(if worst > bound * (1.0 + 1e-9) {
+        Line::styled(
+            th.text(&format!(
+                "! |Q| {} > bound r_max/(1−γ) = {}: beyond any return",
+                f(worst),
+                f(bound)
+            )),
+            th.bad(),
+        )
+    } else {
+        Line::styled(
+            th.text(&format!(
+                "|Q| ≤ r_max/(1−γ) = {}/(1−{}) = {}",
+                f(qb.r_max),
+                f(qb.gamma),
+                f(bound)
+            )),
+            th.dim(),
+        )
+    })
 }
 
 fn symbol(name: &str) -> String {

@@ -63,6 +63,24 @@ fn without(json: &serde_json::Value, fields: &[&str]) -> serde_json::Value {
     json
 }
 
+/// `json` without the agents' own early stops, which the session's one solved check
+/// replaced (issue 12): a re-save leaves their settings and state out.
+fn without_early_stops(json: &serde_json::Value) -> serde_json::Value {
+    let mut json = without(json, &["early_stop"]);
+    for (section, fields) in [
+        (
+            "params",
+            &["early_stop", "early_stop_window", "stop_return", "stop_window"][..],
+        ),
+        ("counters", &["learning_stopped", "recent_returns"][..]),
+    ] {
+        if json.get(section).is_some_and(|v| v.is_object()) {
+            json[section] = without(&json[section], fields);
+        }
+    }
+    json
+}
+
 #[test]
 fn every_old_save_file_loads_saves_back_the_same_and_continues() {
     for &(name, env_id) in FIXTURES {
@@ -77,7 +95,7 @@ fn every_old_save_file_loads_saves_back_the_same_and_continues() {
         // the agent; the random-stream states changed form with the version.
         assert_eq!(
             without(&resaved, &["version", "rng"]),
-            without(&saved, &["version", "rng", "run"]),
+            without(&without_early_stops(&saved), &["version", "rng", "run"]),
             "{name}: saving the loaded agent changed its state"
         );
         let mut from_new_file = agents::load(&resaved, &info).unwrap();
