@@ -6,17 +6,16 @@
 //! cargo run --release --example ac_solve_time -- ppo                 # seeds 0..5
 //! cargo run --release --example ac_solve_time -- a2c --seeds 10 --first-seed 100
 //! cargo run --release --example ac_solve_time -- ppo --set n_epochs=5
-//! cargo run --release --example ac_solve_time -- ppo --full --set train_steps=100000 --set stop_return=0
+//! cargo run --release --example ac_solve_time -- ppo --full --set train_steps=100000
 //! ```
 //!
 //! `--full` trains the whole budget with no greedy check (the same work as a fixed-budget
 //! peer such as `sb3_ppo.py`, which learns for 100k steps).
 //!
-//! A run trains, as `rltutor run` does, until its greedy check (every 2000 env steps, at an
-//! episode's end: 10 then 100 episodes on the `check` seeds) says solved, or until its
-//! default budget is spent. Between checks the agent may freeze its own policy
-//! (`stop_return`: the recent training mean reached 475), after which nothing changes, so
-//! the example stops there too. The greedy evaluation over 100 episodes on the session's
+//! A run trains, as `rltutor run` does, until the session's solved check (every 2000 env
+//! steps, at an episode's end: 10 then 100 greedy episodes on fresh `check` seeds, two
+//! passes in a row) stops it, or until its default budget is spent (then the best network
+//! a check kept is graded). The greedy evaluation over 100 episodes on the session's
 //! evaluation seeds (as `rltutor run` grades) then decides whether it solved CartPole
 //! (mean ≥ 475). `train_s` is the wall time up to the stop, checks included — the time to
 //! solved when solved. Prints one JSON line per seed, then a summary with the median.

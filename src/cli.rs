@@ -208,9 +208,10 @@ pub struct RunArgs {
     /// Save the trained agent to this file.
     #[arg(long, value_name = "FILE")]
     pub save: Option<PathBuf>,
-    /// Train the whole budget even when the agent stops once solved by default (DQN,
-    /// REINFORCE, A2C, PPO check every few thousand steps with a greedy evaluation on seeds
-    /// of their own and stop training when it reaches the environment's threshold).
+    /// Train the whole budget (the same as --set stop_when_solved=false). By default DQN,
+    /// REINFORCE, A2C and PPO are checked every few thousand steps with greedy episodes on
+    /// fresh seeds and stop once two checks in a row reach the environment's threshold;
+    /// either way the best network a check saw is the one evaluated and saved.
     #[arg(long)]
     pub no_early_stop: bool,
     /// Load an agent saved with --save and continue from it.

@@ -306,23 +306,11 @@ fn bound_line(snap: &Snapshot, th: &Theme) -> Option<Line<'static>> {
     let worst = values.iter().copied().map(f64::abs).fold(0.0, f64::max);
     Some(if worst > bound * (1.0 + 1e-9) {
         Line::styled(
-            th.text(&format!(
-                "! |Q| {} > bound r_max/(1−γ) = {}: beyond any return",
-                f(worst),
-                f(bound)
-            )),
+            th.text(&format!("! |Q| {} beyond r_max/(1−γ) = {}", f(worst), f(bound))),
             th.bad(),
         )
     } else {
-        Line::styled(
-            th.text(&format!(
-                "|Q| ≤ r_max/(1−γ) = {}/(1−{}) = {}",
-                f(qb.r_max),
-                f(qb.gamma),
-                f(bound)
-            )),
-            th.dim(),
-        )
+        Line::styled(th.text(&format!("|Q| ≤ r_max/(1−γ) = {}", f(bound))), th.dim())
     })
 }
 

@@ -478,7 +478,9 @@ fn size_and_out_shape_the_snapshots() {
     assert!(text.starts_with("--- snapshot menu ---\n"), "{text}");
     assert!(text.contains("--- end snapshot menu ---\n"), "{text}");
     assert!(
-        text.ends_with("\"sweeps\":null,\"delta\":null,\"challenge_passed\":null}\n"),
+        text.ends_with(
+            "\"challenge_passed\":null,\"solved_at\":null,\"best_check_episode\":null,\"best_check_mean\":null}\n"
+        ),
         "{text}"
     );
 }

@@ -5,7 +5,11 @@
 //! `{"type":"episode","episode":n,"return":…,"length":…,"success":…,"mean_abs_td_error":…,
 //! "moving_average_100":…, …what the agent reports (epsilon, alpha, loss…)}` and a final
 //! `{"type":"summary","episodes":…,"env_steps":…,"wall_s":…,"eval":{"episodes":…,
-//! "mean_return":…,"std_return":…,"success_rate":…},"solved":…}`. `solved` is whether the
+//! "mean_return":…,"std_return":…,"success_rate":…},"solved":…, "stopped_at":{"episode":…,
+//! "env_steps":…,"check_mean":…,"check_episodes":…}|null, "best":{…the same fields},
+//! "last":{"episode":…,"eval":{…}}}` (`stopped_at`, `best` only for agents the session
+//! checks; `last` when the budget ran out and the best network kept is an earlier one).
+//! `eval` is always of the kept network. `solved` is whether the
 //! greedy evaluation's mean return reached the environment's reward threshold (`null`
 //! without a threshold or an evaluation). Without `--json`: a progress bar on a terminal
 //! and a short summary.
