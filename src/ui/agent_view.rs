@@ -77,9 +77,6 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             }
         }
     }
-    if let Some(line) = bound_line(snap, th) {
-        out.push(line);
-    }
     if !view.scalars.is_empty() {
         // The numbers a student reads first; counters and flags only where there is room.
         const MAIN: &[&str] = &["epsilon", "loss", "entropy", "alpha", "gamma"];
@@ -90,6 +87,10 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             .map(|(k, v)| format!("{} {}", th.text(&symbol(k)), crate::app::format_number(*v)))
             .collect();
         out.push(Line::styled(text.join(" · "), th.dim()));
+    }
+    // After the scalars, so that a short panel keeps ε, α and γ first.
+    if let Some(line) = bound_line(snap, th) {
+        out.push(line);
     }
     if out.is_empty() {
         out.push(Line::styled("nothing to show yet", th.dim()));
