@@ -189,11 +189,12 @@ pub fn stop_when_solved_spec() -> ParamSpec {
     }
 }
 
+/// `name=value` settings.
+pub type Settings = Vec<(String, String)>;
+
 /// Splits the session's own setting from the agent's: `(agent settings, stop_when_solved)`,
 /// the last `stop_when_solved` given winning. A bad value is an error naming it.
-pub fn split_settings(
-    settings: &[(String, String)],
-) -> Result<(Vec<(String, String)>, Option<bool>), ParamError> {
+pub fn split_settings(settings: &[(String, String)]) -> Result<(Settings, Option<bool>), ParamError> {
     let mut stop = None;
     let mut rest = Vec::new();
     for (name, value) in settings {
