@@ -3,7 +3,9 @@
 //! Both drivers ([`super::drivers`]) run one, so a script sees exactly what the tutor shows.
 
 use super::planner_run::{PlanError, PlannerConfig, PlannerRun};
-use super::snapshot::{DemoEpisode, EvalReport, HISTORY, ParamMark, ParamRow, Snapshot, Speed, Status};
+use super::snapshot::{
+    DemoEpisode, EvalReport, HISTORY, ParamMark, ParamRow, QBound, Snapshot, Speed, Status,
+};
 use crate::rl::agents::{AgentView, ParamEffect};
 use crate::train::{Session, SessionConfig, SessionError};
 use std::time::{Duration, Instant};
@@ -181,8 +183,15 @@ impl Runner {
         match command {
             Command::Run if self.at_cap() => self.say_cap(),
             Command::Run => {
-                if matches!(self.status, Status::Paused | Status::Converged)
-                    && !matches!(self.work, Work::Nothing)
+                if let Some(episode) = self.session().filter(|s| s.stopped_solved()).map(solved_episode) {
+                    self.status = Status::Solved(episode);
+                    self.message = Some(format!(
+                        "solved at episode {episode}: learning paused (set stop_when_solved = false to train on)"
+                    ));
+                } else if matches!(
+                    self.status,
+                    Status::Paused | Status::Converged | Status::Solved(_)
+                ) && !matches!(self.work, Work::Nothing)
                 {
                     self.status = Status::Running;
                 }
@@ -351,6 +360,8 @@ impl Runner {
             Work::Agent(session) => {
                 if let Err(d) = session.run_steps(n) {
                     self.status = Status::Diverged(d.to_string());
+                } else if session.stopped_solved() {
+                    self.status = Status::Solved(solved_episode(session));
                 }
             }
             Work::Planner(planner) => {
@@ -374,6 +385,8 @@ impl Runner {
                 let n = self.cap.map_or(n, |cap| n.min(cap.saturating_sub(done)));
                 if let Err(d) = session.run_episodes(n) {
                     self.status = Status::Diverged(d.to_string());
+                } else if session.stopped_solved() {
+                    self.status = Status::Solved(solved_episode(session));
                 }
             }
             (Budget::Episodes(_), _) => {}
@@ -457,6 +470,14 @@ fn demo_episode(session: &mut Session, reset_seed: u64) -> DemoEpisode {
     }
 }
 
+/// The episode at which a stopped session was found solved.
+fn solved_episode(session: &Session) -> usize {
+    session
+        .solved_check()
+        .solved()
+        .map_or(session.metrics().episode_count(), |c| c.episode)
+}
+
 fn build(spec: &RunSpec) -> Result<Work, BuildError> {
     Ok(match spec {
         RunSpec::Agent(config) => Work::Agent(Box::new(Session::new(config.clone())?)),
@@ -491,12 +512,20 @@ fn fill_from_session(snap: &mut Snapshot, session: &Session) {
     let last100 = &metrics.recent()[metrics.recent().len().saturating_sub(100)..];
     snap.success_rate_100 = (!last100.is_empty())
         .then(|| last100.iter().filter(|e| e.success).count() as f64 / last100.len() as f64);
-    snap.params = agent
+    snap.params = session
         .param_specs()
         .into_iter()
-        .zip(agent.param_values())
+        .zip(session.param_values())
         .map(|(spec, (_, value))| ParamRow { spec, value })
         .collect();
+    let gamma = snap.param("gamma").and_then(|v| v.as_f64());
+    snap.q_bound = gamma
+        .filter(|g| *g < 1.0)
+        .zip(crate::rl::agents::EnvInfo::of(env).max_abs_reward)
+        .map(|(gamma, r_max)| QBound { r_max, gamma });
+    let check = session.solved_check();
+    snap.solved_at = check.solved().map(|c| c.episode);
+    snap.best_check = check.best().map(|b| (b.check.episode, b.check.mean()));
     snap.epsilon = metrics
         .last()
         .and_then(|e| e.report.iter().find(|(k, _)| *k == "epsilon").map(|(_, v)| *v))

@@ -67,6 +67,9 @@ pub enum Status {
     Converged,
     /// The numbers blew up; the message says what to lower.
     Diverged(String),
+    /// The solved check found the agent solved at this episode: learning is paused and
+    /// the best network kept is the agent now (`stop_when_solved = false` trains on).
+    Solved(usize),
     /// The setup could not be built; the message says why.
     Failed(String),
 }
@@ -78,8 +81,24 @@ impl Status {
             Status::Running => "running",
             Status::Converged => "converged",
             Status::Diverged(_) => "diverged",
+            Status::Solved(_) => "solved",
             Status::Failed(_) => "error",
         }
+    }
+}
+
+/// The bound on |Q| a Q-value view shows beside the values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QBound {
+    /// The largest |reward| the environment gives.
+    pub r_max: f64,
+    pub gamma: f64,
+}
+
+impl QBound {
+    /// r_max/(1−γ).
+    pub fn bound(&self) -> f64 {
+        self.r_max / (1.0 - self.gamma)
     }
 }
 
@@ -156,6 +175,10 @@ pub struct Snapshot {
     pub reward_threshold: Option<f64>,
     pub max_episode_steps: Option<usize>,
     pub view: AgentView,
+    /// The most any Q-value can be worth: every reward is at most r_max in size, so
+    /// |Q| ≤ r_max·(1 + γ + γ² + …) = r_max/(1−γ) (Sutton & Barto 2nd ed. §3.3). `None`
+    /// without a γ < 1 or a known r_max.
+    pub q_bound: Option<QBound>,
     pub explanation: Option<Explanation>,
     pub planner: Option<PlannerView>,
     /// Finished episodes.
@@ -176,6 +199,10 @@ pub struct Snapshot {
     pub epsilon: Option<f64>,
     pub params: Vec<ParamRow>,
     pub marks: Vec<ParamMark>,
+    /// The episode at which the solved check found the agent solved (the chart marks it).
+    pub solved_at: Option<usize>,
+    /// The best greedy network the checks kept: the episode and its check's mean return.
+    pub best_check: Option<(usize, f64)>,
     pub status: Status,
     pub speed: Option<Speed>,
     /// The outcome of the last command worth telling (a restart, a refused value).
@@ -216,6 +243,9 @@ impl Snapshot {
             "theta" if planner.is_some() => planner.map(|p| p.theta),
             "eval_mean_return" => self.eval.as_ref().map(|e| e.result.mean_return),
             "eval_success_rate" => self.eval.as_ref().map(|e| e.result.success_rate),
+            "solved_at" => self.solved_at.map(|e| e as f64),
+            "best_check_episode" => self.best_check.map(|(e, _)| e as f64),
+            "best_check_mean" => self.best_check.map(|(_, m)| m),
             _ => {
                 if let Some(v) = self.param(name).and_then(|v| v.as_f64()) {
                     return Some(v);

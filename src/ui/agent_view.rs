@@ -88,6 +88,10 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             .collect();
         out.push(Line::styled(text.join(" · "), th.dim()));
     }
+    // After the scalars, so that a short panel keeps ε, α and γ first.
+    if let Some(line) = bound_line(snap, th) {
+        out.push(line);
+    }
     if out.is_empty() {
         out.push(Line::styled("nothing to show yet", th.dim()));
     }
@@ -280,6 +284,35 @@ fn q_state_lines(
         out.extend(bars(names, &q, view.probabilities.as_deref(), th, width));
     }
     out
+}
+
+/// Beside any Q-values: the most a Q-value can be worth, r_max/(1−γ), and a warning when
+/// a value shown is beyond it (an estimate that has run away: overestimation, or a
+/// learning rate too large).
+fn bound_line(snap: &Snapshot, th: &Theme) -> Option<Line<'static>> {
+    let view = &snap.view;
+    let qb = snap.q_bound?;
+    let values: Vec<f64> = view
+        .q_values
+        .iter()
+        .chain(view.q_table.iter())
+        .flatten()
+        .copied()
+        .collect();
+    if values.is_empty() {
+        return None;
+    }
+    let bound = qb.bound();
+    let f = crate::app::format_number;
+    let worst = values.iter().copied().map(f64::abs).fold(0.0, f64::max);
+    Some(if worst > bound * (1.0 + 1e-9) {
+        Line::styled(
+            th.text(&format!("! |Q| {} beyond r_max/(1−γ) = {}", f(worst), f(bound))),
+            th.bad(),
+        )
+    } else {
+        Line::styled(th.text(&format!("|Q| ≤ r_max/(1−γ) = {}", f(bound))), th.dim())
+    })
 }
 
 fn symbol(name: &str) -> String {

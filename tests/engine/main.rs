@@ -23,4 +23,5 @@ mod ppo_cartpole;
 mod ppo_lesson;
 mod reinforce_agent;
 mod saved_agents;
+mod solved_check;
 mod tabular_learning;
