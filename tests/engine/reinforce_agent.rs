@@ -44,6 +44,7 @@ fn term(e: &rltutor::rl::agents::Explanation, symbol: &str) -> f64 {
 fn learning_waits_for_the_episode_end_and_explains_its_numbers() {
     let mut agent = ReinforceAgent::new(&line_info(), 0);
     agent.set_param("normalize_returns", "false").unwrap();
+    agent.set_param("baseline", "false").unwrap();
     agent.set_param("gamma", "0.5").unwrap();
     let obs = Obs::vector(&[0.3]);
     let before = agent.inspect(&obs).probabilities.unwrap();
@@ -74,6 +75,66 @@ fn learning_waits_for_the_episode_end_and_explains_its_numbers() {
     let after = agent.inspect(&obs).probabilities.unwrap();
     assert!(after[1] > before[1], "{before:?} → {after:?}");
     assert!((after.iter().sum::<f64>() - 1.0).abs() < 1e-6);
+}
+
+fn truncated(obs: f64, action: usize, reward: f64, last: bool) -> Experience {
+    Experience {
+        truncated: last,
+        ..step(obs, action, reward, false)
+    }
+}
+
+/// A time limit is not a failure: without a bootstrap, the steps within ⌈1/(1−γ)⌉ of a
+/// truncated end get no weight; with a baseline on raw returns, V(s_T) stands in for the
+/// cut-off rewards.
+#[test]
+fn a_time_limit_is_not_scored_as_a_failure() {
+    // γ = 0.5: horizon 2, so of 3 steps only the first is weighted, by its raw return.
+    let mut agent = ReinforceAgent::new(&line_info(), 0);
+    for (k, v) in [
+        ("normalize_returns", "false"),
+        ("baseline", "false"),
+        ("gamma", "0.5"),
+    ] {
+        agent.set_param(k, v).unwrap();
+    }
+    for t in 0..3 {
+        agent.observe(&truncated(0.1 * t as f64, 0, 1.0, t == 2)).unwrap();
+    }
+    let e = agent.explain_last_update().unwrap();
+    assert!((term(&e, "Ĝ_t") - 1.75).abs() < 1e-12, "{e:?}");
+    assert!(e.notes.iter().any(|n| n.contains("time limit")), "{:?}", e.notes);
+    // The same episode ended by failure: every step counts, G_0 the same 1.75.
+    let mut failed = ReinforceAgent::new(&line_info(), 0);
+    for (k, v) in [
+        ("normalize_returns", "false"),
+        ("baseline", "false"),
+        ("gamma", "0.5"),
+    ] {
+        failed.set_param(k, v).unwrap();
+    }
+    for t in 0..3 {
+        failed.observe(&step(0.1 * t as f64, 0, 1.0, t == 2)).unwrap();
+    }
+    let f = failed.explain_last_update().unwrap();
+    assert!(!f.notes.iter().any(|n| n.contains("time limit")), "{:?}", f.notes);
+    assert_ne!(
+        agent.inspect(&Obs::vector(&[0.2])).probabilities,
+        failed.inspect(&Obs::vector(&[0.2])).probabilities,
+        "the truncated episode's last steps were not learned from"
+    );
+
+    // With the baseline on raw returns the bootstrap is V(s_T): G_0 = 1 + .5 + .25 + .125·V.
+    let mut boot = ReinforceAgent::new(&line_info(), 0);
+    for (k, v) in [("normalize_returns", "false"), ("gamma", "0.5")] {
+        boot.set_param(k, v).unwrap();
+    }
+    for t in 0..3 {
+        boot.observe(&truncated(0.1 * t as f64, 0, 1.0, t == 2)).unwrap();
+    }
+    let b = boot.explain_last_update().unwrap();
+    let v_end = term(&b, "V(s_T)");
+    assert!((term(&b, "Ĝ_t") - (1.75 + 0.125 * v_end)).abs() < 1e-6, "{b:?}");
 }
 
 #[test]

@@ -138,6 +138,16 @@ fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Trains `session` as `rltutor run` does without `--json` or a terminal: for `budget`
+/// (the agent's default when `None`), stopping early when the agent asks for solved checks
+/// and one passes. Returns whether it stopped solved. (For `examples/seeds.rs`, which
+/// measures the defaults on many seeds through this same path.)
+pub fn train_headless(session: &mut Session, budget: Option<TrainingBudget>) -> bool {
+    let budget = budget.unwrap_or_else(|| session.default_budget());
+    let check_every = session.agent().solved_check_every();
+    train(session, budget, check_every, None, Instant::now()).stopped_solved
+}
+
 /// How training went, before the evaluation.
 struct Trained {
     /// The greedy check on the agent's own seeds reached the threshold, so training stopped.

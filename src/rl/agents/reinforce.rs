@@ -4,7 +4,7 @@
 //! and standard deviation 1, the episode's losses summed, one Adam step. An optional
 //! learned baseline (a value network) subtracts `V(s_t)` from the return.
 
-use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, layer_sizes};
+use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, diverged, layer_sizes};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_from_json, mlp_to_json};
@@ -32,7 +32,7 @@ hyperparams! {
     activation: Activation = Activation::Relu, ParamKind::Choice(Activation::NAMES), false,
         "non-linearity of the hidden layers (changing it restarts)";
     normalize_returns: bool = true, ParamKind::Bool, true, "scale each episode's returns to mean 0, standard deviation 1";
-    baseline: bool = false, ParamKind::Bool, true, "subtract a learned value V(s_t) from the return (less variance)";
+    baseline: bool = true, ParamKind::Bool, true, "subtract a learned value V(s_t) from the return (less variance)";
     value_learning_rate: f64 = 1e-2, log_float(1e-6, 10.0), true, "Adam's step size for the baseline's value network";
     max_grad_norm: f64 = 0.0, float(0.0, 1e6), true, "clip the gradient's global norm to this (0: no clipping)";
 }
@@ -48,6 +48,12 @@ struct StepTrace {
     baseline: Option<f64>,
     log_prob: f64,
     loss: f64,
+    /// The episode ended by its time limit, not by failing.
+    truncated: bool,
+    /// V(s_T), the stand-in for the rewards the time limit cut off, if used.
+    bootstrap: Option<f64>,
+    /// Steps whose returns were weighted (the rest were cut short by the time limit).
+    counted: usize,
 }
 
 pub struct ReinforceAgent {
@@ -73,6 +79,10 @@ pub struct ReinforceAgent {
     episode_actions: Vec<usize>,
     episode_rewards: Vec<f64>,
     episode_entropy: f64,
+    /// The episode under way ended by its time limit; its last state, encoded.
+    episode_truncated: bool,
+    final_obs: Vec<f32>,
+    ws_value_act: Workspace<f32>,
     returns: Vec<f64>,
     weights: Vec<f64>,
 
@@ -99,6 +109,9 @@ impl ReinforceAgent {
             optimizer: Adam::new(&policy, cfg.learning_rate as f32, clip),
             value_optimizer: Adam::new(&value, cfg.value_learning_rate as f32, clip),
             ws_act: policy.workspace(1),
+            ws_value_act: value.workspace(1),
+            final_obs: vec![0.0; encoder.dim()],
+            episode_truncated: false,
             ws_episode: BTreeMap::new(),
             probs: vec![0.0; env.n_actions],
             grad_logits: vec![0.0; env.n_actions],
@@ -147,62 +160,129 @@ impl ReinforceAgent {
             .sum::<f64>()
     }
 
-    /// The update at an episode's end: returns, weights, one policy step (and one value step).
+    /// The update at an episode's end: returns, weights, one value step (with the
+    /// baseline) and one policy step.
     fn learn_from_episode(&mut self) -> Result<f64, Diverged> {
         let n = self.episode_actions.len();
-        let dim = self.encoder.dim();
-        // G_t = r_t + γ·G_{t+1}, from the end backwards.
+        let bootstrap = self.bootstrap_value();
+        let counted = self.compute_returns(bootstrap);
+        let batch = n.next_power_of_two().max(16);
+        // Taken out of the map for the update, so the steps below can borrow `self`.
+        let (mut ws_p, mut ws_v) = self
+            .ws_episode
+            .remove(&batch)
+            .unwrap_or_else(|| (self.policy.workspace(batch), self.value.workspace(batch)));
+        ws_p.input_mut().fill(0.0);
+        ws_p.input_mut().as_mut_slice()[..n * self.encoder.dim()].copy_from_slice(&self.episode_obs);
+        self.weights.clear();
+        self.weights.extend_from_slice(&self.returns);
+        self.weights[counted..].fill(0.0);
+        let baseline_of_first = if self.cfg.baseline {
+            Some(self.baseline_step(&ws_p, &mut ws_v, counted))
+        } else {
+            None
+        };
+        let loss = self.policy_step(&mut ws_p, baseline_of_first);
+        if let Some(trace) = &mut self.last_trace {
+            trace.bootstrap = bootstrap;
+            trace.counted = counted;
+        }
+        self.ws_episode.insert(batch, (ws_p, ws_v));
+        if !loss.is_finite() {
+            let what = format!("loss is {}", if loss.is_nan() { "NaN" } else { "infinite" });
+            return Err(diverged(self.env_steps, &what));
+        }
+        if !self.policy.is_finite() {
+            return Err(diverged(
+                self.env_steps,
+                "a policy weight is no longer a finite number",
+            ));
+        }
+        self.episodes_learned += 1;
+        Ok(loss)
+    }
+
+    /// V(s_T) of the state a time limit cut the episode at, when the baseline learns
+    /// returns in their own units (not normalised per episode) and so can stand in for the
+    /// rewards the limit cut off (Pardo et al. 2018, "Time Limits in Reinforcement
+    /// Learning"; SB3 and CleanRL bootstrap the same way).
+    fn bootstrap_value(&mut self) -> Option<f64> {
+        if !(self.episode_truncated && self.cfg.baseline && !self.cfg.normalize_returns) {
+            return None;
+        }
+        self.ws_value_act
+            .input_mut()
+            .as_mut_slice()
+            .copy_from_slice(&self.final_obs);
+        self.value.forward(&mut self.ws_value_act);
+        Some(f64::from(self.ws_value_act.output()[(0, 0)]))
+    }
+
+    /// The returns `G_t = r_t + γ·G_{t+1}` into `self.returns`, from `G_T = bootstrap`
+    /// (0 when the episode terminated or nothing stands in for the cut-off rewards), then
+    /// normalised if asked. Returns how many leading steps count: all of them, except in an
+    /// episode a time limit cut with no bootstrap, where the last ⌈1/(1−γ)⌉ steps' returns
+    /// are mostly cut off, not low, so they get no weight (scoring them as a failure would
+    /// punish the best episodes' endings).
+    fn compute_returns(&mut self, bootstrap: Option<f64>) -> usize {
+        let n = self.episode_actions.len();
         self.returns.clear();
         self.returns.resize(n, 0.0);
-        let mut g = 0.0;
+        let mut g = bootstrap.unwrap_or(0.0);
         for t in (0..n).rev() {
             g = self.episode_rewards[t] + self.cfg.gamma * g;
             self.returns[t] = g;
         }
-        if self.cfg.normalize_returns {
+        let counted = if self.episode_truncated && bootstrap.is_none() {
+            let horizon = if self.cfg.gamma < 1.0 {
+                (1.0 / (1.0 - self.cfg.gamma)).ceil() as usize
+            } else {
+                n
+            };
+            n.saturating_sub(horizon)
+        } else {
+            n
+        };
+        if self.cfg.normalize_returns && counted > 0 {
             // As the PyTorch example: (G − mean) / (std + ε), std with Bessel's correction.
-            let mean = self.returns.iter().sum::<f64>() / n as f64;
-            let var = if n > 1 {
-                self.returns.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+            let returns = &mut self.returns[..counted];
+            let mean = returns.iter().sum::<f64>() / counted as f64;
+            let var = if counted > 1 {
+                returns.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (counted - 1) as f64
             } else {
                 0.0
             };
             let std = var.sqrt() + f64::from(f32::EPSILON);
-            for r in &mut self.returns {
+            for r in returns {
                 *r = (*r - mean) / std;
             }
         }
+        counted
+    }
 
-        let batch = n.next_power_of_two().max(16);
-        let (policy, value) = (&self.policy, &self.value);
-        let (ws_p, ws_v) = self
-            .ws_episode
-            .entry(batch)
-            .or_insert_with(|| (policy.workspace(batch), value.workspace(batch)));
-        ws_p.input_mut().fill(0.0);
-        ws_p.input_mut().as_mut_slice()[..n * dim].copy_from_slice(&self.episode_obs);
-
-        // The baseline: V(s_t), trained towards the same returns by mean squared error.
-        self.weights.clear();
-        self.weights.extend_from_slice(&self.returns);
-        let mut baseline_of_first = None;
-        if self.cfg.baseline {
-            ws_v.input_mut().copy_from(ws_p.input());
-            self.value.forward(ws_v);
-            ws_v.grad_output.fill(0.0);
-            for t in 0..n {
-                let v = f64::from(ws_v.output()[(0, t)]);
-                if t == 0 {
-                    baseline_of_first = Some(v);
-                }
-                self.weights[t] -= v;
-                ws_v.grad_output[(0, t)] = Loss::Mse.derivative((v - self.returns[t]) as f32) / n as f32;
-            }
+    /// The baseline: subtracts V(s_t) from the first `counted` weights, then one step of
+    /// V towards those returns by mean squared error. Returns V(s_0), for the explanation.
+    fn baseline_step(&mut self, ws_p: &Workspace<f32>, ws_v: &mut Workspace<f32>, counted: usize) -> f64 {
+        ws_v.input_mut().copy_from(ws_p.input());
+        self.value.forward(ws_v);
+        ws_v.grad_output.fill(0.0);
+        let first = f64::from(ws_v.output()[(0, 0)]);
+        for t in 0..counted {
+            let v = f64::from(ws_v.output()[(0, t)]);
+            self.weights[t] -= v;
+            ws_v.grad_output[(0, t)] = Loss::Mse.derivative((v - self.returns[t]) as f32) / counted as f32;
+        }
+        if counted > 0 {
             self.value.backward(ws_v);
             self.value_optimizer.step(&mut self.value);
         }
+        first
+    }
 
-        // The policy loss L = −Σ_t w_t·log π(a_t|s_t); ∂L/∂logits_t = −w_t·(onehot(a_t) − π_t).
+    /// The policy step: loss `L = −Σ_t w_t·log π(a_t|s_t)`, whose gradient
+    /// `∂L/∂logits_t = −w_t·(onehot(a_t) − π_t)`, then one Adam step. Returns `L`.
+    fn policy_step(&mut self, ws_p: &mut Workspace<f32>, baseline_of_first: Option<f64>) -> f64 {
+        let n = self.episode_actions.len();
         self.policy.forward(ws_p);
         ws_p.grad_output.fill(0.0);
         let mut loss = 0.0;
@@ -230,29 +310,19 @@ impl ReinforceAgent {
                         f64::NAN
                     },
                     loss: f64::from(step_loss),
+                    truncated: self.episode_truncated,
+                    bootstrap: None,
+                    counted: n,
                 });
             }
             loss += f64::from(step_loss);
             ws_p.grad_output.column_mut(t).copy_from_slice(&self.grad_logits);
         }
-        if !loss.is_finite() {
-            return Err(Diverged {
-                step: self.env_steps,
-                what: format!("loss is {}", if loss.is_nan() { "NaN" } else { "infinite" }),
-                advice: "learning_rate".to_string(),
-            });
+        if loss.is_finite() {
+            self.policy.backward(ws_p);
+            self.optimizer.step(&mut self.policy);
         }
-        self.policy.backward(ws_p);
-        self.optimizer.step(&mut self.policy);
-        if !self.policy.is_finite() {
-            return Err(Diverged {
-                step: self.env_steps,
-                what: "a policy weight is no longer a finite number".to_string(),
-                advice: "learning_rate".to_string(),
-            });
-        }
-        self.episodes_learned += 1;
-        Ok(loss)
+        loss
     }
 
     /// What the agent knows of its environment, to rebuild itself.
@@ -355,6 +425,10 @@ impl Agent for ReinforceAgent {
         if !e.done() {
             return Ok(Learned::default());
         }
+        self.episode_truncated = e.truncated && !e.terminated;
+        if self.episode_truncated {
+            self.encoder.encode(&e.next_obs, &mut self.final_obs);
+        }
         // Monte Carlo: learning waits for the episode's end, when every return is known.
         let steps = self.episode_actions.len();
         let result = self.learn_from_episode();
@@ -433,6 +507,13 @@ impl Agent for ReinforceAgent {
         if let Some(b) = t.baseline {
             terms.push(term("V(s_t)", "the baseline's value of s_t", b));
         }
+        if let Some(v) = t.bootstrap {
+            terms.push(term(
+                "V(s_T)",
+                "the value of the state the time limit cut the episode at",
+                v,
+            ));
+        }
         terms.extend([
             term("log π(a|s)", "log-probability of the action taken", t.log_prob),
             term(
@@ -454,6 +535,17 @@ impl Agent for ReinforceAgent {
         ];
         if self.cfg.normalize_returns {
             notes.push("returns are normalised per episode to mean 0, standard deviation 1".to_string());
+        }
+        if t.truncated {
+            notes.push(match t.bootstrap {
+                Some(v) => format!(
+                    "the episode ended by its time limit, not by failing: V(s_T) = {v:.4} stands in for the rewards it cut off"
+                ),
+                None => format!(
+                    "the episode ended by its time limit, not by failing: its last {} steps, whose returns it cut short, get no weight",
+                    t.episode_length - t.counted
+                ),
+            });
         }
         Some(Explanation {
             formula: format!("θ ← θ + α·Σ_t ({weight_symbol})·∇_θ log π(a_t|s_t)"),

@@ -1,0 +1,218 @@
+//! Measures an agent's defaults on many seeds, through `rltutor run`'s own training path.
+//!
+//! ```text
+//! cargo run --release --example seeds -- --agent reinforce --env CartPole-v1 --first-seed 5000 --seeds 100
+//! cargo run --release --example seeds -- --agent q-learning --env Taxi-v3 --seeds 100 --eval 1000 --target 7.7
+//! cargo run --release --example seeds -- --agent dqn --env CartPole-v1 --seeds 20 --set hidden=128,128
+//! ```
+//!
+//! Each seed is one `rltutor run --env E --agent A --seed S [--set ...]` without
+//! `--episodes`/`--steps`: the agent's default budget, with its early stop when it has one
+//! (`commands::run::train_headless`), then the greedy evaluation `run` reports (`--eval`
+//! episodes, 100 unless told). Solved: that evaluation's mean return reaches `--target`
+//! (the environment's reward threshold unless told). Seeds run one after another on
+//! `--threads` threads (2 unless told); each seed's numbers do not depend on the threads.
+//! Prints a line per seed and then: solved k/N, median and max wall, median and max env
+//! steps and episodes, and the seeds that failed.
+
+use rltutor::train::{Session, SessionConfig};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+struct Args {
+    agent: String,
+    env: String,
+    env_args: Vec<(String, String)>,
+    settings: Vec<(String, String)>,
+    first_seed: u64,
+    seeds: u64,
+    threads: usize,
+    eval: usize,
+    target: Option<f64>,
+}
+
+fn pair(text: &str, flag: &str) -> (String, String) {
+    let (k, v) = text
+        .split_once('=')
+        .unwrap_or_else(|| fail(&format!("{flag} takes NAME=VALUE, got `{text}`")));
+    (k.to_string(), v.to_string())
+}
+
+fn fail(why: &str) -> ! {
+    eprintln!("seeds: {why}");
+    std::process::exit(2)
+}
+
+fn parse() -> Args {
+    let mut args = Args {
+        agent: String::new(),
+        env: String::new(),
+        env_args: Vec::new(),
+        settings: Vec::new(),
+        first_seed: 0,
+        seeds: 10,
+        threads: 2,
+        eval: 100,
+        target: None,
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let mut value = || {
+            it.next()
+                .unwrap_or_else(|| fail(&format!("{flag} needs a value")))
+        };
+        let number = |text: String| -> u64 {
+            text.parse()
+                .unwrap_or_else(|_| fail(&format!("{flag} takes a whole number, got `{text}`")))
+        };
+        match flag.as_str() {
+            "--agent" => args.agent = value(),
+            "--env" => args.env = value(),
+            "--env-arg" => args.env_args.push(pair(&value(), "--env-arg")),
+            "--set" => args.settings.push(pair(&value(), "--set")),
+            "--first-seed" => args.first_seed = number(value()),
+            "--seeds" => args.seeds = number(value()),
+            "--threads" => args.threads = number(value()).max(1) as usize,
+            "--eval" => args.eval = number(value()).max(1) as usize,
+            "--target" => {
+                let text = value();
+                args.target = Some(
+                    text.parse()
+                        .unwrap_or_else(|_| fail(&format!("--target takes a number, got `{text}`"))),
+                );
+            }
+            other => fail(&format!(
+                "unknown argument `{other}`; accepted: --agent --env --env-arg --set --first-seed --seeds --threads --eval --target"
+            )),
+        }
+    }
+    if args.agent.is_empty() || args.env.is_empty() {
+        fail("--agent A and --env E are needed");
+    }
+    args
+}
+
+/// One seed's run.
+struct Outcome {
+    seed: u64,
+    mean: f64,
+    solved: bool,
+    stopped_early: bool,
+    env_steps: u64,
+    episodes: usize,
+    wall_s: f64,
+    diverged: bool,
+}
+
+fn run_seed(args: &Args, seed: u64) -> Outcome {
+    let start = Instant::now();
+    let config = SessionConfig {
+        env_id: args.env.clone(),
+        env_args: args.env_args.clone(),
+        agent: args.agent.clone(),
+        settings: args.settings.clone(),
+        seed,
+    };
+    let mut session = Session::new(config).unwrap_or_else(|e| fail(&e.to_string()));
+    let stopped_early = rltutor::commands::run::train_headless(&mut session, None);
+    let diverged = session.diverged().is_some();
+    let eval = session.evaluate(args.eval);
+    let target = args
+        .target
+        .or(session.env().reward_threshold())
+        .unwrap_or_else(|| fail("the environment has no reward threshold: give --target"));
+    Outcome {
+        seed,
+        mean: eval.mean_return,
+        solved: !diverged && eval.mean_return >= target,
+        stopped_early,
+        env_steps: session.metrics().total_steps,
+        episodes: session.metrics().episode_count(),
+        wall_s: start.elapsed().as_secs_f64(),
+        diverged,
+    }
+}
+
+fn median(mut x: Vec<f64>) -> f64 {
+    x.sort_by(f64::total_cmp);
+    let n = x.len();
+    if n % 2 == 1 {
+        x[n / 2]
+    } else {
+        (x[n / 2 - 1] + x[n / 2]) / 2.0
+    }
+}
+
+fn main() {
+    let args = parse();
+    let next = AtomicU64::new(args.first_seed);
+    let end = args.first_seed + args.seeds;
+    let results = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..args.threads {
+            scope.spawn(|| {
+                loop {
+                    let seed = next.fetch_add(1, Ordering::SeqCst);
+                    if seed >= end {
+                        break;
+                    }
+                    let o = run_seed(&args, seed);
+                    println!(
+                        "seed {:>6}  mean {:>9.3}  {}  steps {:>7}  episodes {:>6}  wall {:.2} s{}{}",
+                        o.seed,
+                        o.mean,
+                        if o.solved { "solved" } else { "FAILED" },
+                        o.env_steps,
+                        o.episodes,
+                        o.wall_s,
+                        if o.stopped_early { "  (stopped early)" } else { "" },
+                        if o.diverged { "  DIVERGED" } else { "" },
+                    );
+                    results.lock().expect("no thread panics holding it").push(o);
+                }
+            });
+        }
+    });
+    let mut results = results.into_inner().expect("no thread panicked holding it");
+    results.sort_by_key(|o| o.seed);
+    let n = results.len();
+    let solved = results.iter().filter(|o| o.solved).count();
+    let walls: Vec<f64> = results.iter().map(|o| o.wall_s).collect();
+    let steps: Vec<f64> = results.iter().map(|o| o.env_steps as f64).collect();
+    let episodes: Vec<f64> = results.iter().map(|o| o.episodes as f64).collect();
+    let max = |x: &[f64]| x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let failed: Vec<String> = results
+        .iter()
+        .filter(|o| !o.solved)
+        .map(|o| format!("{} ({:.1})", o.seed, o.mean))
+        .collect();
+    println!(
+        "{} on {}, seeds {}..={}{}: solved {solved}/{n}; wall median {:.2} s, max {:.2} s; env steps median {:.0}, max {:.0}; episodes median {:.0}, max {:.0}",
+        args.agent,
+        args.env,
+        args.first_seed,
+        end.saturating_sub(1),
+        if args.settings.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " ({})",
+                args.settings
+                    .iter()
+                    .map(|(k, v)| format!("{k}={v}"))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            )
+        },
+        median(walls.clone()),
+        max(&walls),
+        median(steps.clone()),
+        max(&steps),
+        median(episodes.clone()),
+        max(&episodes),
+    );
+    if !failed.is_empty() {
+        println!("failed: {}", failed.join(", "));
+    }
+}
