@@ -285,6 +285,15 @@ pub trait Env: Send {
     /// The episode counts as started afresh from there (no last action).
     fn set_state(&mut self, state: Obs) -> Result<(), EnvError>;
 
+    /// The environment's random stream (`None`: it draws nothing), so a saved run can
+    /// continue it where it was.
+    fn rng(&self) -> Option<&crate::rl::seeding::Rng> {
+        None
+    }
+
+    /// Replaces the random stream with one [`Env::rng`] gave (from a save file).
+    fn set_rng(&mut self, _rng: crate::rl::seeding::Rng) {}
+
     /// Sets the action shown as the last one (`env render --last-action`), without
     /// stepping. [`Env::set_state`] clears it. Out-of-range actions are ignored.
     fn set_last_action(&mut self, _action: Option<usize>) {}
@@ -440,6 +449,14 @@ impl<E: Env + Clone + 'static> Env for TimeLimit<E> {
 
     fn set_last_action(&mut self, action: Option<usize>) {
         self.inner.set_last_action(action);
+    }
+
+    fn rng(&self) -> Option<&crate::rl::seeding::Rng> {
+        self.inner.rng()
+    }
+
+    fn set_rng(&mut self, rng: crate::rl::seeding::Rng) {
+        self.inner.set_rng(rng);
     }
 
     fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {

@@ -3,6 +3,7 @@
 
 use crate::rl::seeding::Rng;
 use rand::RngExt;
+use serde::Deserialize;
 
 /// Transitions stored column by column; observations as `f32` rows of `obs_dim`.
 #[derive(Clone, Debug, PartialEq)]
@@ -17,6 +18,21 @@ pub struct ReplayBuffer {
     /// Where the next transition goes.
     next: usize,
     len: usize,
+}
+
+/// A buffer as a save file holds it: the filled slots only (slots `0..len`, since the ring
+/// fills from 0), so a half-empty 100k buffer does not write 100k zeros.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedReplay {
+    capacity: usize,
+    obs_dim: usize,
+    next: usize,
+    len: usize,
+    obs: Vec<f32>,
+    next_obs: Vec<f32>,
+    actions: Vec<usize>,
+    rewards: Vec<f32>,
+    terminated: Vec<bool>,
 }
 
 /// One stored transition, borrowed from the buffer.
@@ -47,12 +63,60 @@ impl ReplayBuffer {
         }
     }
 
+    /// The buffer's contents and ring position as JSON, for a save file.
+    pub fn to_json(&self) -> serde_json::Value {
+        let (n, d) = (self.len, self.obs_dim);
+        let saved = SavedReplay {
+            capacity: self.capacity,
+            obs_dim: d,
+            next: self.next,
+            len: n,
+            obs: self.obs[..n * d].to_vec(),
+            next_obs: self.next_obs[..n * d].to_vec(),
+            actions: self.actions[..n].to_vec(),
+            rewards: self.rewards[..n].to_vec(),
+            terminated: self.terminated[..n].to_vec(),
+        };
+        serde_json::to_value(saved).expect("a replay buffer is plain numbers")
+    }
+
+    /// The inverse of [`ReplayBuffer::to_json`]; the error names the field that is wrong.
+    pub fn from_json(json: &serde_json::Value) -> Result<Self, String> {
+        let s = SavedReplay::deserialize(json).map_err(|e| format!("`replay`: {e}"))?;
+        let (n, d) = (s.len, s.obs_dim);
+        let lengths_fit = s.obs.len() == n * d
+            && s.next_obs.len() == n * d
+            && s.actions.len() == n
+            && s.rewards.len() == n
+            && s.terminated.len() == n;
+        if s.capacity == 0 || n > s.capacity || s.next >= s.capacity || !lengths_fit {
+            return Err(format!(
+                "`replay` is damaged: capacity {}, len {n}, next {} and its lists' lengths do not fit together",
+                s.capacity, s.next
+            ));
+        }
+        let mut buffer = Self::new(s.capacity, d);
+        buffer.obs[..n * d].copy_from_slice(&s.obs);
+        buffer.next_obs[..n * d].copy_from_slice(&s.next_obs);
+        buffer.actions[..n].copy_from_slice(&s.actions);
+        buffer.rewards[..n].copy_from_slice(&s.rewards);
+        buffer.terminated[..n].copy_from_slice(&s.terminated);
+        buffer.next = s.next;
+        buffer.len = n;
+        Ok(buffer)
+    }
+
     pub fn len(&self) -> usize {
         self.len
     }
 
     pub fn is_empty(&self) -> bool {
         self.len == 0
+    }
+
+    /// Floats per stored observation.
+    pub fn obs_dim(&self) -> usize {
+        self.obs_dim
     }
 
     pub fn capacity(&self) -> usize {

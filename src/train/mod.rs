@@ -5,6 +5,7 @@
 pub mod drivers;
 pub mod metrics;
 pub mod planner_run;
+pub mod resume;
 pub mod runner;
 pub mod snapshot;
 

@@ -20,5 +20,6 @@ mod planning_reference;
 mod ppo_cartpole;
 mod ppo_lesson;
 mod reinforce_agent;
+mod resume_exactly;
 mod saved_agents;
 mod tabular_learning;

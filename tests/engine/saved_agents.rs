@@ -74,9 +74,10 @@ fn every_old_save_file_loads_saves_back_the_same_and_continues() {
         let resaved = agent.save();
         assert_eq!(resaved["version"], agents::SAVE_VERSION, "{name}");
         // `run` (what the command line trained it with) is written by `rltutor run`, not
-        // the agent; the random-stream states changed form with the version.
+        // the agent; the random-stream states changed form with the version; DQN's replay
+        // buffer was not saved then (the loaded agent's is empty).
         assert_eq!(
-            without(&resaved, &["version", "rng"]),
+            without(&resaved, &["version", "rng", "replay"]),
             without(&saved, &["version", "rng", "run"]),
             "{name}: saving the loaded agent changed its state"
         );

@@ -91,6 +91,14 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         seed: args.seed,
     };
     let mut session = Session::with_agent(config, agent)?;
+    if let Some(saved) = &saved {
+        let note = session
+            .resume(&saved.json["run"])
+            .map_err(|why| Failure::bad(format!("cannot continue `{}`: {why}", saved.path)))?;
+        if let Some(note) = note {
+            eprintln!("note: {note}");
+        }
+    }
     if args.csv.is_some() {
         session.keep_all_episodes();
     }
@@ -132,6 +140,11 @@ fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
             "episodes": session.metrics().episode_count(),
             "env_steps": session.metrics().total_steps,
         });
+        if let (Some(run), serde_json::Value::Object(state)) =
+            (saved["run"].as_object_mut(), session.run_state())
+        {
+            run.extend(state);
+        }
         let text = serde_json::to_string_pretty(&saved).expect("agent state is plain JSON") + "\n";
         write(path, "--save", &text)?;
     }

@@ -7,7 +7,9 @@
 //! every 256 env steps, ε from 1 to 0.04) with a smaller 64,64 network, which learns as well
 //! and trains several times faster, and ε falling over the first 5000 steps instead of the
 //! zoo's 8000 (16% of 50k): over 21 seeds this solved CartPole-v1 on all of them, the zoo's
-//! schedule on 20.
+//! schedule on 20. Over 100 seeds (1000–1099) these defaults solve 96; Double DQN
+//! (van Hasselt et al. 2016) solved those 4 but failed 3 others, so it stays off (and the
+//! lesson's page on it compares): BENCHMARKS.md, "Defaults over seeds".
 
 use super::common::{
     ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, layer_sizes, reward_threshold,
@@ -455,6 +457,20 @@ impl DqnAgent {
         adam_from_json(&mut agent.optimizer, &json["optimizer"])?;
         agent.explore_rng = rng_from_json(&json["rng"]["explore"])?;
         agent.replay_rng = rng_from_json(&json["rng"]["replay"])?;
+        // Files before the buffer was saved continue with an empty one (and so not exactly).
+        if !json["replay"].is_null() {
+            let replay = ReplayBuffer::from_json(&json["replay"])?;
+            if replay.capacity() != agent.cfg.buffer_size || replay.obs_dim() != agent.encoder.dim() {
+                return Err(format!(
+                    "`replay` holds {} slots of {} numbers, but `buffer_size` is {} and the environment's observations need {}",
+                    replay.capacity(),
+                    replay.obs_dim(),
+                    agent.cfg.buffer_size,
+                    agent.encoder.dim()
+                ));
+            }
+            agent.replay = replay;
+        }
         let counters = &json["counters"];
         let count = |name: &str| {
             counters[name]
@@ -707,6 +723,7 @@ impl Agent for DqnAgent {
             "q": mlp_to_json(&self.q),
             "q_target": mlp_to_json(&self.q_target),
             "optimizer": adam_to_json(&self.optimizer),
+            "replay": self.replay.to_json(),
             "rng": {
                 "explore": rng_to_json(&self.explore_rng),
                 "replay": rng_to_json(&self.replay_rng),

@@ -172,6 +172,14 @@ impl Env for CartPole {
         })
     }
 
+    fn rng(&self) -> Option<&Rng> {
+        Some(&self.rng)
+    }
+
+    fn set_rng(&mut self, rng: Rng) {
+        self.rng = rng;
+    }
+
     fn n_actions(&self) -> usize {
         2
     }

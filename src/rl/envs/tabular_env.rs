@@ -122,6 +122,14 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
         })
     }
 
+    fn rng(&self) -> Option<&Rng> {
+        Some(&self.rng)
+    }
+
+    fn set_rng(&mut self, rng: Rng) {
+        self.rng = rng;
+    }
+
     fn n_actions(&self) -> usize {
         W::ACTION_NAMES.len()
     }
