@@ -344,7 +344,10 @@ pub enum SuccessRule {
     /// GridWorld-4x3's +1 exit (so never on GridWorld-4x4, and on every DiceGame ending).
     #[default]
     EndsWithAReward,
-    /// It was cut off by the time limit without terminating: CartPole's pole stayed up.
+    /// It lasted to the time limit: CartPole's pole stayed up for every step the limit
+    /// allows. The pole may fall on that very last step (Gymnasium then reports both
+    /// terminated and truncated); the episode still earned the full return, so it counts,
+    /// and success agrees with the return (success ⇔ return = the limit).
     LastsToTheLimit,
 }
 
@@ -352,7 +355,7 @@ impl SuccessRule {
     pub fn is_met(self, last: &Step) -> bool {
         match self {
             SuccessRule::EndsWithAReward => last.terminated && last.reward > 0.0,
-            SuccessRule::LastsToTheLimit => last.truncated && !last.terminated,
+            SuccessRule::LastsToTheLimit => last.truncated,
         }
     }
 }

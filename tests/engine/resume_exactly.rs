@@ -101,3 +101,27 @@ fn a_file_without_the_environment_stream_says_so() {
     let bad = session.resume(&serde_json::json!({"env_rng": {"seed": 3}, "obs": 4, "episode_length": 0}));
     assert!(bad.unwrap_err().contains("run.env_rng"));
 }
+
+/// Success agrees with the return: on CartPole an episode succeeds when it lasts to the
+/// time limit, also when the pole falls on that last step (terminated and truncated).
+#[test]
+fn cartpole_success_is_lasting_to_the_limit() {
+    use rltutor::rl::env::{Obs, Step};
+    let env = rltutor::rl::envs::make("CartPole-v1", &[]).unwrap();
+    let last = |terminated, truncated| Step {
+        obs: Obs::vector(&[0.0; 4]),
+        reward: 1.0,
+        terminated,
+        truncated,
+    };
+    assert!(env.is_success(&last(false, true)));
+    assert!(
+        env.is_success(&last(true, true)),
+        "fell on the 500th step: full return"
+    );
+    assert!(!env.is_success(&last(true, false)));
+    let mut session = crate::support::session("CartPole-v1", "random", &[], 2);
+    let eval = session.evaluate(50);
+    let full = eval.returns.iter().filter(|&&r| r >= 500.0).count();
+    assert_eq!(eval.success_rate, full as f64 / 50.0);
+}
