@@ -199,11 +199,11 @@ fn a_saved_agent_loads_and_evaluates_exactly_like_the_original() {
     let (before, after) = (session.agent_mut().inspect(&obs), loaded.inspect(&obs));
     assert_eq!(before.q_values, after.q_values);
     assert_eq!(before.probabilities, after.probabilities);
-    // The replay buffer is not saved: a loaded agent refills it before it trains again.
-    assert_eq!(
-        after.scalars.iter().find(|(n, _)| *n == "replay_size").unwrap().1,
-        0.0
-    );
+    // The replay buffer is saved with it, so training continues from the same buffer.
+    let size =
+        |v: &rltutor::rl::agents::AgentView| v.scalars.iter().find(|(n, _)| *n == "replay_size").unwrap().1;
+    assert_eq!(size(&after), size(&before));
+    assert!(size(&after) > 0.0);
 }
 
 #[test]

@@ -113,7 +113,7 @@ fn cartpole_dqn_passes_where_the_hint_says() {
 #[test]
 fn policy_gradient_passes_where_the_hint_says() {
     let l = lesson("policy-gradient");
-    let (result, metric, threshold) = train_and_grade(&l, 550);
+    let (result, metric, threshold) = train_and_grade(&l, 200);
     let got = score(&result, &metric);
     assert!(got >= threshold, "{metric} {got} < {threshold}");
 }
