@@ -402,6 +402,15 @@ pub trait Env: Send {
     /// The episode counts as started afresh from there (no last action).
     fn set_state(&mut self, state: Obs) -> Result<(), EnvError>;
 
+    /// The environment's random stream (`None`: it draws nothing), so a saved run can
+    /// continue it where it was.
+    fn rng(&self) -> Option<&crate::rl::seeding::Rng> {
+        None
+    }
+
+    /// Replaces the random stream with one [`Env::rng`] gave (from a save file).
+    fn set_rng(&mut self, _rng: crate::rl::seeding::Rng) {}
+
     /// Sets the action shown as the last one (`env render --last-action`), without
     /// stepping. [`Env::set_state`] clears it. Out-of-range actions are ignored.
     fn set_last_action(&mut self, _action: Option<usize>) {}
@@ -452,7 +461,10 @@ pub enum SuccessRule {
     /// GridWorld-4x3's +1 exit (so never on GridWorld-4x4, and on every DiceGame ending).
     #[default]
     EndsWithAReward,
-    /// It was cut off by the time limit without terminating: CartPole's pole stayed up.
+    /// It lasted to the time limit: CartPole's pole stayed up for every step the limit
+    /// allows. The pole may fall on that very last step (Gymnasium then reports both
+    /// terminated and truncated); the episode still earned the full return, so it counts,
+    /// and success agrees with the return (success ⇔ return = the limit).
     LastsToTheLimit,
 }
 
@@ -460,7 +472,7 @@ impl SuccessRule {
     pub fn is_met(self, last: &Step) -> bool {
         match self {
             SuccessRule::EndsWithAReward => last.terminated && last.reward > 0.0,
-            SuccessRule::LastsToTheLimit => last.truncated && !last.terminated,
+            SuccessRule::LastsToTheLimit => last.truncated,
         }
     }
 }
@@ -557,6 +569,14 @@ impl<E: Env + Clone + 'static> Env for TimeLimit<E> {
 
     fn set_last_action(&mut self, action: Option<usize>) {
         self.inner.set_last_action(action);
+    }
+
+    fn rng(&self) -> Option<&crate::rl::seeding::Rng> {
+        self.inner.rng()
+    }
+
+    fn set_rng(&mut self, rng: crate::rl::seeding::Rng) {
+        self.inner.set_rng(rng);
     }
 
     fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {

@@ -22,6 +22,7 @@ mod planning_reference;
 mod ppo_cartpole;
 mod ppo_lesson;
 mod reinforce_agent;
+mod resume_exactly;
 mod saved_agents;
 mod solved_check;
 mod tabular_learning;

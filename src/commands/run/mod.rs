@@ -107,6 +107,14 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
     if args.no_early_stop {
         session.set_stop_when_solved(false);
     }
+    if let Some(saved) = &saved {
+        let note = session
+            .resume(&saved.json["run"])
+            .map_err(|why| Failure::bad(format!("cannot continue `{}`: {why}", saved.path)))?;
+        if let Some(note) = note {
+            eprintln!("note: {note}");
+        }
+    }
     if args.csv.is_some() {
         session.keep_all_episodes();
     }
@@ -145,10 +153,24 @@ fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
             "episodes": session.metrics().episode_count(),
             "env_steps": session.metrics().total_steps,
         });
+        if let (Some(run), serde_json::Value::Object(state)) =
+            (saved["run"].as_object_mut(), session.run_state())
+        {
+            run.extend(state);
+        }
         let text = serde_json::to_string_pretty(&saved).expect("agent state is plain JSON") + "\n";
         write(path, "--save", &text)?;
     }
     Ok(())
+}
+
+/// Trains `session` as `rltutor run` does without `--json` or a terminal: for `budget`
+/// (the agent's default when `None`), stopping when the session's solved check passes
+/// (unless `stop_when_solved` is off). Returns whether it stopped solved. (For `examples/seeds.rs`, which
+/// measures the defaults on many seeds through this same path.)
+pub fn train_headless(session: &mut Session, budget: Option<TrainingBudget>) -> bool {
+    let budget = budget.unwrap_or_else(|| session.default_budget());
+    train(session, budget, None, Instant::now()).stopped_solved
 }
 
 /// How training went, before the evaluation.
