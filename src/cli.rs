@@ -100,6 +100,18 @@ pub enum LessonsCommand {
         /// A folder of lesson files, or one lesson file.
         dir: Option<PathBuf>,
     },
+    /// Run every claim the lessons' pages make about an outcome and report those that do
+    /// not hold as FILE:LINE: claim: expected …, measured … (exit 1 if any fails).
+    Verify {
+        /// Only this lesson (an id, as `rltutor lessons` lists them).
+        id: Option<String>,
+        /// Skip the claims marked `slow = true` (neural training).
+        #[arg(long)]
+        quick: bool,
+        /// Threads to run claims on (default: the machine's cores).
+        #[arg(long)]
+        jobs: Option<usize>,
+    },
 }
 
 #[derive(Debug, Subcommand)]

@@ -22,9 +22,7 @@ pub use update::update;
 use crate::lesson::{Lesson, Setup};
 use crate::rl::agents::MakeAgentError;
 use crate::rl::env::EnvError;
-use crate::train::SessionConfig;
 use crate::train::drivers::{InlineTrainer, ThreadTrainer, Trainer};
-use crate::train::planner_run::PlannerConfig;
 use crate::train::runner::{Command, RunSpec};
 use crate::train::snapshot::{Snapshot, Speed, Status};
 use params::PanelRow;
@@ -184,27 +182,9 @@ pub struct App {
     driver: Driver,
 }
 
-/// What a lesson setup runs.
+/// What a lesson setup runs (the lesson model owns the conversion; `lessons verify` uses it too).
 pub fn run_spec(setup: &Setup) -> RunSpec {
-    let env_args = setup.env_arg_pairs();
-    match (&setup.planner, &setup.agent) {
-        (Some(planner), _) => RunSpec::Planner(PlannerConfig {
-            env_id: setup.env.clone(),
-            env_args,
-            method: planner.method.clone(),
-            gamma: planner.gamma,
-            theta: planner.theta.unwrap_or(1e-10),
-            policy: planner.policy.clone(),
-            seed: setup.seed,
-        }),
-        (None, agent) => RunSpec::Agent(SessionConfig {
-            env_id: setup.env.clone(),
-            env_args,
-            agent: agent.as_ref().map_or("random".to_string(), |a| a.kind.clone()),
-            settings: agent.as_ref().map(|a| a.setting_pairs()).unwrap_or_default(),
-            seed: setup.seed,
-        }),
-    }
+    setup.run_spec()
 }
 
 impl LessonState {

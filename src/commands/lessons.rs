@@ -1,15 +1,17 @@
 //! `rltutor lessons [--json]` lists the lessons with their progress;
-//! `rltutor lessons check [DIR|FILE]` validates lesson files.
+//! `rltutor lessons check [DIR|FILE]` validates lesson files;
+//! `rltutor lessons verify [ID]` runs the claims their pages make.
 
 use crate::cli::{LessonsArgs, LessonsCommand};
 use crate::error::Failure;
 use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
-use crate::lesson::{self, Lesson, LessonError, Problem};
+use crate::lesson::{self, Lesson, LessonError, Problem, claims};
 use std::path::Path;
 
 pub fn run(args: &LessonsArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
     match &args.command {
         Some(LessonsCommand::Check { dir }) => check(dir.as_deref().or(lessons_dir)),
+        Some(LessonsCommand::Verify { id, quick, jobs }) => verify(lessons_dir, id.as_deref(), *quick, *jobs),
         None => list(lessons_dir, args.json),
     }
 }
@@ -184,4 +186,108 @@ fn check_builtin() -> (usize, Vec<Problem>) {
         }
     }
     (ids.len(), problems)
+}
+
+/// Every lesson file in play, as (file name, text, lesson): the built-in ones, then those of
+/// `lessons_dir`, a lesson there replacing the built-in one with its id.
+fn lesson_sources(lessons_dir: Option<&Path>) -> Result<Vec<(String, String, Lesson)>, Failure> {
+    let mut out: Vec<(String, String, Lesson)> = Vec::new();
+    for (name, text) in lesson::builtin_files() {
+        let lesson = lesson::parse(name, text).map_err(LessonError::Invalid)?;
+        out.push((name.to_string(), text.to_string(), lesson));
+    }
+    if let Some(dir) = lessons_dir {
+        let (_, problems) = lesson::check_path(dir)?;
+        if !problems.is_empty() {
+            return Err(LessonError::Invalid(problems).into());
+        }
+        for file in lesson::lesson_files(dir)? {
+            let name = file.display().to_string();
+            let text = std::fs::read_to_string(&file).map_err(|source| LessonError::Io {
+                path: file.clone(),
+                source,
+            })?;
+            let lesson = lesson::parse(&name, &text).map_err(LessonError::Invalid)?;
+            out.retain(|(_, _, l)| l.id != lesson.id);
+            out.push((name, text, lesson));
+        }
+    }
+    out.sort_by(|a, b| a.2.order.cmp(&b.2.order).then_with(|| a.2.id.cmp(&b.2.id)));
+    Ok(out)
+}
+
+/// Runs every claim (of one lesson, with `id`) and prints each that does not hold, then a
+/// count per lesson and a summary line. Exit 1 when any claim fails.
+fn verify(
+    lessons_dir: Option<&Path>,
+    id: Option<&str>,
+    quick: bool,
+    jobs: Option<usize>,
+) -> Result<(), Failure> {
+    let sources = lesson_sources(lessons_dir)?;
+    if let Some(id) = id {
+        let lessons: Vec<Lesson> = sources.iter().map(|(_, _, l)| l.clone()).collect();
+        lesson::find(&lessons, id)?;
+    }
+    let (mut tasks, mut ids) = (Vec::new(), Vec::new());
+    let mut skipped = 0;
+    for (file, text, l) in sources.iter().filter(|(_, _, l)| id.is_none_or(|id| l.id == id)) {
+        let locator = lesson::locate::Locator::new(text);
+        for (p, c, claim) in claims::of(l) {
+            if quick && claim.slow {
+                skipped += 1;
+                continue;
+            }
+            let field = lesson::FieldPath::root()
+                .key("page")
+                .index(p)
+                .key("claim")
+                .index(c)
+                .key("says");
+            ids.push(l.id.clone());
+            tasks.push(claims::Task {
+                file: file.clone(),
+                line: locator.line(&field),
+                setup: l.setup_at(p),
+                claim,
+            });
+        }
+    }
+    let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let verdicts = claims::verify(&tasks, threads);
+    let mut per_lesson: Vec<(String, usize, usize)> = Vec::new();
+    for (lesson_id, verdict) in ids.iter().zip(&verdicts) {
+        if !verdict.passed {
+            println!("{verdict}");
+        }
+        match per_lesson.iter_mut().find(|(l, _, _)| l == lesson_id) {
+            Some(entry) => {
+                entry.1 += 1;
+                entry.2 += usize::from(verdict.passed);
+            }
+            None => per_lesson.push((lesson_id.clone(), 1, usize::from(verdict.passed))),
+        }
+    }
+    for (lesson_id, n, ok) in &per_lesson {
+        println!("{lesson_id:<16} {ok}/{n} claims hold");
+    }
+    let failed = verdicts.iter().filter(|v| !v.passed).count();
+    let skipped_note = if skipped > 0 {
+        format!(
+            " ({skipped} slow claim{} skipped: run without --quick)",
+            if skipped == 1 { "" } else { "s" }
+        )
+    } else {
+        String::new()
+    };
+    let summary = format!(
+        "{} of {} claims hold{skipped_note}",
+        verdicts.len() - failed,
+        verdicts.len()
+    );
+    if failed > 0 {
+        return Err(Failure::Failed(format!("{summary}; {failed} failed")));
+    }
+    println!("{summary}");
+    Ok(())
 }

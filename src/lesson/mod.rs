@@ -5,6 +5,7 @@
 //! refused with every problem reported as `FILE:LINE: field: what is wrong`.
 
 mod check;
+pub mod claims;
 pub mod locate;
 pub mod model;
 pub mod progress;
@@ -12,9 +13,14 @@ pub mod text;
 
 pub use check::validate;
 pub use locate::FieldPath;
-pub use model::{AgentSetup, Challenge, Editable, Goal, Lesson, Page, PlannerSetup, PolicyPart, Setup};
+pub use model::{
+    AgentSetup, Challenge, Claim, Editable, Goal, Lesson, Page, PlannerSetup, PolicyPart, Setup,
+};
 pub use text::{PLACEHOLDERS, placeholders, render};
 
+use crate::train::SessionConfig;
+use crate::train::planner_run::PlannerConfig;
+use crate::train::runner::RunSpec;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
@@ -346,6 +352,29 @@ impl Setup {
     /// The environment arguments as `K=V` pairs for [`crate::rl::envs::make`].
     pub fn env_arg_pairs(&self) -> Vec<(String, String)> {
         pairs(&self.env_args)
+    }
+
+    /// What this setup runs: its planner, else its agent (`random` when it names none).
+    pub fn run_spec(&self) -> RunSpec {
+        let env_args = self.env_arg_pairs();
+        match (&self.planner, &self.agent) {
+            (Some(planner), _) => RunSpec::Planner(PlannerConfig {
+                env_id: self.env.clone(),
+                env_args,
+                method: planner.method.clone(),
+                gamma: planner.gamma,
+                theta: planner.theta.unwrap_or(1e-10),
+                policy: planner.policy.clone(),
+                seed: self.seed,
+            }),
+            (None, agent) => RunSpec::Agent(SessionConfig {
+                env_id: self.env.clone(),
+                env_args,
+                agent: agent.as_ref().map_or("random".to_string(), |a| a.kind.clone()),
+                settings: agent.as_ref().map(|a| a.setting_pairs()).unwrap_or_default(),
+                seed: self.seed,
+            }),
+        }
     }
 }
 

@@ -86,6 +86,55 @@ pub struct Page {
     pub text: String,
     /// Switches what is on screen from this page on.
     pub setup: Option<Setup>,
+    /// What the text states about an outcome, each checked by `rltutor lessons verify`
+    /// (written `[[page.claim]]` beside the page).
+    #[serde(default, rename = "claim", skip_serializing_if = "Vec::is_empty")]
+    pub claims: Vec<Claim>,
+}
+
+/// One statement a page makes about an outcome, and how to check it: run the page's setup
+/// (with `set` applied, or a planner instead of its agent) on `seeds` seeds from `seed`,
+/// for a budget, measure one number, and compare it with `min`/`max` or `equals`±`tolerance`.
+/// At least `at_least` of the seeds (default all) must pass. With `across`, the claim is
+/// checked at both ends of that setting's editable range on the page. The grammar is in
+/// docs/lessons.md; [`super::claims`] checks and runs it.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Claim {
+    /// The words on the page this claim backs, quoted in reports.
+    pub says: String,
+    /// Settings that differ from the page's setup: agent hyperparameters by name,
+    /// `gamma`/`theta` for a planner, `env.NAME` for environment arguments.
+    #[serde(default)]
+    pub set: BTreeMap<String, toml::Value>,
+    /// Run this planner on the page's environment instead of its agent or planner.
+    pub planner: Option<PlannerSetup>,
+    /// The first seed (default: the setup's seed).
+    pub seed: Option<u64>,
+    /// How many consecutive seeds from `seed` (default 1).
+    pub seeds: Option<u64>,
+    /// How many of them must pass (default all).
+    pub at_least: Option<u64>,
+    /// Training budget in episodes (agents).
+    pub episodes: Option<usize>,
+    /// Training budget in environment steps (agents).
+    pub steps: Option<u64>,
+    /// Planner sweeps to run (default: until converged).
+    pub sweeps: Option<usize>,
+    /// What to measure (see [`super::claims::MEASURES`]).
+    pub measure: String,
+    /// Greedy evaluation episodes for `eval_*` measures (default 100).
+    pub eval_episodes: Option<usize>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub equals: Option<f64>,
+    /// With `equals` (default 0).
+    pub tolerance: Option<f64>,
+    /// An editable setting of the page: the claim must hold at both ends of its range.
+    pub across: Option<String>,
+    /// Expensive (neural training): `lessons verify --quick` and `cargo test` skip it.
+    #[serde(default)]
+    pub slow: bool,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

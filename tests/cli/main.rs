@@ -8,6 +8,7 @@ mod env_errors;
 mod imitation_cli;
 mod lesson_docs;
 mod lesson_files;
+mod lesson_verify;
 mod planning_cli;
 mod ppo_cli;
 mod progress_commands;

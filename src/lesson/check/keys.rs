@@ -4,7 +4,7 @@
 use super::super::Problem;
 use super::super::locate::{FieldPath, Seg};
 use super::super::model::{
-    AgentSetup, Challenge, Editable, Goal, Lesson, Page, PlannerSetup, PolicyPart, Setup,
+    AgentSetup, Challenge, Claim, Editable, Goal, Lesson, Page, PlannerSetup, PolicyPart, Setup,
 };
 use crate::rl::params;
 use serde::de::DeserializeOwned;
@@ -28,6 +28,7 @@ fn allowed_keys(path: &[Seg]) -> Option<Vec<String>> {
         [.., "planner"] => fields_of::<PlannerSetup>(None),
         [.., "editable"] => fields_of::<Editable>(None),
         ["page"] => fields_of::<Page>(None),
+        ["page", "claim"] => fields_of::<Claim>(None),
         ["challenge"] => fields_of::<Challenge>(None),
         ["challenge", "goal"] => goal_keys(),
         ["challenge", "goal", "parts"] => fields_of::<PolicyPart>(None),
@@ -250,6 +251,25 @@ mod tests {
                     title: "p".into(),
                     text: "t".into(),
                     setup: Some(setup.clone()),
+                    claims: vec![Claim {
+                        says: "s".into(),
+                        set: [("alpha".to_string(), toml::Value::Float(0.5))].into(),
+                        planner: setup.planner.clone(),
+                        seed: Some(1),
+                        seeds: Some(2),
+                        at_least: Some(1),
+                        episodes: Some(3),
+                        steps: Some(4),
+                        sweeps: Some(5),
+                        measure: "sweeps".into(),
+                        eval_episodes: Some(6),
+                        min: Some(0.0),
+                        max: Some(1.0),
+                        equals: Some(0.5),
+                        tolerance: Some(0.1),
+                        across: Some("alpha".into()),
+                        slow: true,
+                    }],
                 }],
                 challenge: Some(Challenge {
                     description: "d".into(),

@@ -34,6 +34,10 @@ pub fn validate(lesson: &Lesson) -> Vec<Problem> {
     }
 
     check_placeholders(lesson, &facts, &mut problems);
+    for (p, c, claim) in super::claims::of(lesson) {
+        let path = root.key("page").index(p).key("claim").index(c);
+        super::claims::check(lesson.setup_at(p), claim, &path, &mut problems);
+    }
     if let Some(challenge) = &lesson.challenge {
         let setup_facts = check_setup(lesson.challenge_setup(), &FieldPath::root(), &mut Vec::new());
         check_challenge(lesson, challenge, setup_facts.as_ref(), &mut problems);
