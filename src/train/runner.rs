@@ -238,15 +238,21 @@ impl Runner {
         };
         match result {
             Ok(ParamEffect::Live) => {
-                // A planner starts again from V = 0 with the new setting: not converged.
-                if matches!(self.work, Work::Planner(_)) && self.status == Status::Converged {
+                // A planner starts again from V = 0 with the new setting (not live: the
+                // sweeps so far are gone), so it is not converged any more.
+                let planner = matches!(self.work, Work::Planner(_));
+                if planner && self.status == Status::Converged {
                     self.status = Status::Paused;
                 }
                 self.marks.push(ParamMark {
                     episode,
                     label: format!("{name}={value}"),
                 });
-                self.message = Some(format!("{name} = {value}: applied live"));
+                self.message = Some(if planner {
+                    format!("{name} = {value}: the planner starts again from V = 0")
+                } else {
+                    format!("{name} = {value}: applied live")
+                });
             }
             Ok(ParamEffect::Restart) => {
                 self.marks.clear();

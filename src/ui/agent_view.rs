@@ -84,7 +84,11 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
             .scalars
             .iter()
             .filter(|(k, _)| width >= 40 || MAIN.contains(k))
-            .map(|(k, v)| format!("{} {}", th.text(&symbol(k)), crate::app::format_number(*v)))
+            .map(|(k, v)| match *k {
+                // A flag reads as words, not as 0 or 1.
+                "learning_stopped" => if *v > 0.0 { "learning stopped" } else { "learning" }.to_string(),
+                _ => format!("{} {}", th.text(&symbol(k)), crate::app::format_number(*v)),
+            })
             .collect();
         out.push(Line::styled(text.join(" · "), th.dim()));
     }
@@ -120,7 +124,7 @@ fn planner_lines(
         );
         out.push(Line::styled(
             format!(
-                "Δ {} · changed {} · γ {}",
+                "Δ {} · policy changed in {} · γ {}",
                 planner.delta.map_or("–".into(), crate::app::format_number),
                 planner.changed.len(),
                 crate::app::format_number(planner.gamma)
@@ -287,7 +291,11 @@ fn symbol(name: &str) -> String {
         "epsilon" => "ε".to_string(),
         "alpha" => "α".to_string(),
         "gamma" => "γ".to_string(),
-        other => other.to_string(),
+        // The agents' counters, in words a student can read without the source.
+        "gradient_steps" => "gradient steps".to_string(),
+        "replay_size" => "in buffer".to_string(),
+        "episodes_learned" => "episodes learned".to_string(),
+        other => other.replace('_', " "),
     }
 }
 

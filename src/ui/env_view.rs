@@ -89,8 +89,18 @@ pub(super) fn grid_lines(g: &GridFrame, th: &Theme, width: u16) -> Vec<Line<'sta
     if has(|c| matches!(c, Cell::Wall)) {
         legend.push((Span::raw("#"), " wall"));
     }
-    if has(|c| matches!(c, Cell::Terminal(_))) {
-        legend.push((Span::raw("±1"), " end"));
+    // The ends as they are drawn (+1 and −1 on the 4x3 world, 0 on the 4x4 one).
+    let mut ends: Vec<String> = Vec::new();
+    for cell in &g.cells {
+        if let Cell::Terminal(_) = cell {
+            let (glyph, _) = cell_glyph(*cell, th);
+            if !ends.contains(&glyph) {
+                ends.push(glyph);
+            }
+        }
+    }
+    if !ends.is_empty() {
+        legend.push((Span::raw(ends.join("/")), " end"));
     }
     // Pack the legend's items into lines that fit.
     let mut line: Vec<Span<'static>> = Vec::new();
@@ -184,7 +194,16 @@ pub(super) fn taxi_lines(t: &TaxiFrame, th: &Theme) -> Vec<Line<'static>> {
         names[t.destination.min(3)]
     )));
     lines.push(Line::styled("T taxi  (T) carrying", th.dim()));
-    lines.push(Line::styled("(R) waiting  [B] goal", th.dim()));
+    // The letters of this episode's stands, so the legend matches the map.
+    let goal = format!("[{}] goal", names[t.destination.min(3)]);
+    lines.push(Line::styled(
+        if t.passenger == 4 {
+            goal
+        } else {
+            format!("({}) waiting  {goal}", names[t.passenger.min(3)])
+        },
+        th.dim(),
+    ));
     lines
 }
 

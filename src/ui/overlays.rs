@@ -131,15 +131,18 @@ pub(super) fn render_microscope(frame: &mut Frame, area: Rect, app: &App, th: &T
     };
     let snap = &lesson.snapshot;
     let (title, body) = if let Some(p) = &snap.planner {
+        // The state whose backup the body explains, so title and body name the same one.
+        let state = p.backup.as_ref().map_or(lesson.cursor, |b| b.state);
         let title = format!(
-            " Update microscope · sweep {} · state {} (arrows choose) ",
-            p.sweeps, lesson.cursor
+            " Update microscope · sweep {} · state {state} (arrows choose) ",
+            p.sweeps
         );
         let mut body = vec![Line::styled(
             format!(
-                "Δ of the last sweep: {} · {} states changed",
+                "Δ of the last sweep: {} · greedy action changed in {} state{}",
                 p.delta.map_or("–".to_string(), format_number),
-                p.changed.len()
+                p.changed.len(),
+                if p.changed.len() == 1 { "" } else { "s" }
             ),
             th.dim(),
         )];
