@@ -63,6 +63,7 @@ enum Measure {
     EvalMeanReturn,
     EvalSuccessRate,
     MeanReturn100,
+    MeanReturn,
     EpisodesToSolve,
     Report(&'static str),
     Reward(usize, usize),
@@ -81,6 +82,7 @@ impl Measure {
             "eval_mean_return" => Measure::EvalMeanReturn,
             "eval_success_rate" => Measure::EvalSuccessRate,
             "mean_return_100" => Measure::MeanReturn100,
+            "mean_return" => Measure::MeanReturn,
             "episodes_to_solve" => Measure::EpisodesToSolve,
             "epsilon" => Measure::Report("epsilon"),
             "alpha" => Measure::Report("alpha"),
@@ -99,7 +101,9 @@ impl Measure {
             Measure::Sweeps | Measure::Delta | Measure::Changed | Measure::Value(_) | Measure::Action(_) => {
                 Some(true)
             }
-            Measure::MeanReturn100 | Measure::EpisodesToSolve | Measure::Report(_) => Some(false),
+            Measure::MeanReturn100 | Measure::MeanReturn | Measure::EpisodesToSolve | Measure::Report(_) => {
+                Some(false)
+            }
             Measure::EvalMeanReturn | Measure::EvalSuccessRate | Measure::Reward(..) => None,
         }
     }
@@ -357,6 +361,7 @@ fn measure_one(spec: &RunSpec, claim: &Claim, measure: Measure) -> Result<Option
     let eval_episodes = claim.eval_episodes.unwrap_or(100);
     match build(spec)? {
         Built::Agent(mut session) => {
+            session.keep_all_episodes();
             if let Measure::Reward(s, a) = measure {
                 return expected_reward(session.env(), s, a).map(Some);
             }
@@ -383,6 +388,10 @@ fn measure_one(spec: &RunSpec, claim: &Claim, measure: Measure) -> Result<Option
                 Measure::EvalMeanReturn => Some(session.evaluate(eval_episodes).mean_return),
                 Measure::EvalSuccessRate => Some(session.evaluate(eval_episodes).success_rate),
                 Measure::MeanReturn100 => session.metrics().mean_return_100(),
+                Measure::MeanReturn => {
+                    let all = session.metrics().recent();
+                    (!all.is_empty()).then(|| all.iter().map(|e| e.ret).sum::<f64>() / all.len() as f64)
+                }
                 Measure::Report(name) => session
                     .metrics()
                     .last()
@@ -542,6 +551,7 @@ fn shown(x: Option<f64>) -> String {
     match x {
         None => "never".into(),
         Some(x) if x.fract() == 0.0 && x.abs() < 1e15 => format!("{x:.0}"),
+        Some(x) if x.abs() < 1e-3 => format!("{x:.3e}"),
         Some(x) => format!("{}", (x * 1e4).round() / 1e4),
     }
 }
