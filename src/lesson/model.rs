@@ -109,6 +109,8 @@ pub struct Claim {
     pub set: BTreeMap<String, toml::Value>,
     /// Run this planner on the page's environment instead of its agent or planner.
     pub planner: Option<PlannerSetup>,
+    /// Run this agent (its defaults, then `set`) instead of the page's agent or planner.
+    pub agent: Option<String>,
     /// The first seed (default: the setup's seed).
     pub seed: Option<u64>,
     /// How many consecutive seeds from `seed` (default 1).

@@ -255,6 +255,7 @@ mod tests {
                         says: "s".into(),
                         set: [("alpha".to_string(), toml::Value::Float(0.5))].into(),
                         planner: setup.planner.clone(),
+                        agent: Some("q-learning".into()),
                         seed: Some(1),
                         seeds: Some(2),
                         at_least: Some(1),
