@@ -230,12 +230,14 @@ fn verify(
         lesson::find(&lessons, id)?;
     }
     let (mut tasks, mut ids) = (Vec::new(), Vec::new());
-    let mut skipped = 0;
+    // Per lesson: its id, claims run, claims that hold, slow claims skipped.
+    let mut per_lesson: Vec<(String, usize, usize, usize)> = Vec::new();
     for (file, text, l) in sources.iter().filter(|(_, _, l)| id.is_none_or(|id| l.id == id)) {
         let locator = lesson::locate::Locator::new(text);
+        per_lesson.push((l.id.clone(), 0, 0, 0));
         for (p, c, claim) in claims::of(l) {
             if quick && claim.slow {
-                skipped += 1;
+                per_lesson.last_mut().expect("pushed above").3 += 1;
                 continue;
             }
             let field = lesson::FieldPath::root()
@@ -255,21 +257,23 @@ fn verify(
     }
     let threads = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let verdicts = claims::verify(&tasks, threads);
-    let mut per_lesson: Vec<(String, usize, usize)> = Vec::new();
     for (lesson_id, verdict) in ids.iter().zip(&verdicts) {
         if !verdict.passed {
             println!("{verdict}");
         }
-        match per_lesson.iter_mut().find(|(l, _, _)| l == lesson_id) {
-            Some(entry) => {
-                entry.1 += 1;
-                entry.2 += usize::from(verdict.passed);
-            }
-            None => per_lesson.push((lesson_id.clone(), 1, usize::from(verdict.passed))),
+        if let Some(entry) = per_lesson.iter_mut().find(|(l, ..)| l == lesson_id) {
+            entry.1 += 1;
+            entry.2 += usize::from(verdict.passed);
         }
     }
-    for (lesson_id, n, ok) in &per_lesson {
-        println!("{lesson_id:<16} {ok}/{n} claims hold");
+    let skipped: usize = per_lesson.iter().map(|(.., s)| s).sum();
+    for (lesson_id, n, ok, slow) in &per_lesson {
+        let note = if *slow > 0 {
+            format!(" ({slow} slow skipped)")
+        } else {
+            String::new()
+        };
+        println!("{lesson_id:<16} {ok}/{n} claims hold{note}");
     }
     let failed = verdicts.iter().filter(|v| !v.passed).count();
     let skipped_note = if skipped > 0 {

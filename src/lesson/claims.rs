@@ -20,20 +20,41 @@ use crate::train::runner::RunSpec;
 /// What a claim can measure. `V(S)` and `action(S)` name a state; `reward(S,A)` is the
 /// environment's expected reward for action A in state S, read from its table (no run).
 pub const MEASURES: &[(&str, &str)] = &[
-    ("sweeps", "planner: sweeps run (until converged unless `sweeps` is given)"),
+    (
+        "sweeps",
+        "planner: sweeps run (until converged unless `sweeps` is given)",
+    ),
     ("delta", "planner: the largest change of the last sweep"),
-    ("changed", "planner: how many states' greedy actions the last sweep changed"),
+    (
+        "changed",
+        "planner: how many states' greedy actions the last sweep changed",
+    ),
     ("V(S)", "planner: the value of state S"),
     ("action(S)", "planner: the greedy action in state S (its index)"),
-    ("eval_mean_return", "greedy evaluation's mean return (the agent after training, or the planner's policy)"),
+    (
+        "eval_mean_return",
+        "greedy evaluation's mean return (the agent after training, or the planner's policy)",
+    ),
     ("eval_success_rate", "greedy evaluation's success rate"),
-    ("mean_return_100", "agent: mean return of the last 100 training episodes"),
+    (
+        "mean_return_100",
+        "agent: mean return of the last 100 training episodes",
+    ),
     ("mean_return", "agent: mean return of all the training episodes"),
-    ("mean_return_over(T)", "agent: mean return of the training episodes that returned at least T"),
-    ("episodes_to_solve", "agent: the first episode after which the greedy check says solved (`never` if not within `episodes`)"),
+    (
+        "mean_return_over(T)",
+        "agent: mean return of the training episodes that returned at least T",
+    ),
+    (
+        "episodes_to_solve",
+        "agent: the first episode after which the greedy check says solved (`never` if not within `episodes`)",
+    ),
     ("epsilon", "agent: ε at the end of the budget"),
     ("alpha", "agent: α at the end of the budget"),
-    ("reward(S,A)", "the expected reward of action A in state S, from the environment's table"),
+    (
+        "reward(S,A)",
+        "the expected reward of action A in state S, from the environment's table",
+    ),
 ];
 
 /// A measure, parsed.
@@ -71,9 +92,12 @@ impl Measure {
             "episodes_to_solve" => Measure::EpisodesToSolve,
             "epsilon" => Measure::Report("epsilon"),
             "alpha" => Measure::Report("alpha"),
-            _ if name.starts_with("mean_return_over(") && name.ends_with(')') => {
-                Measure::MeanReturnOver(name["mean_return_over(".len()..name.len() - 1].trim().parse().ok()?)
-            }
+            _ if name.starts_with("mean_return_over(") && name.ends_with(')') => Measure::MeanReturnOver(
+                name["mean_return_over(".len()..name.len() - 1]
+                    .trim()
+                    .parse()
+                    .ok()?,
+            ),
             _ => match (arg("V"), arg("action"), arg("reward")) {
                 (Some(v), _, _) if v.len() == 1 => Measure::Value(v[0]),
                 (_, Some(v), _) if v.len() == 1 => Measure::Action(v[0]),
@@ -93,9 +117,7 @@ impl Measure {
             | Measure::MeanReturn
             | Measure::MeanReturnOver(_)
             | Measure::EpisodesToSolve
-            | Measure::Report(_) => {
-                Some(false)
-            }
+            | Measure::Report(_) => Some(false),
             Measure::EvalMeanReturn | Measure::EvalSuccessRate | Measure::Reward(..) => None,
         }
     }
@@ -395,8 +417,13 @@ fn measure_one(spec: &RunSpec, claim: &Claim, measure: Measure) -> Result<Option
                         Measure::MeanReturnOver(t) => t,
                         _ => f64::NEG_INFINITY,
                     };
-                    let kept: Vec<f64> =
-                        session.metrics().recent().iter().map(|e| e.ret).filter(|r| *r >= floor).collect();
+                    let kept: Vec<f64> = session
+                        .metrics()
+                        .recent()
+                        .iter()
+                        .map(|e| e.ret)
+                        .filter(|r| *r >= floor)
+                        .collect();
                     (!kept.is_empty()).then(|| kept.iter().sum::<f64>() / kept.len() as f64)
                 }
                 Measure::Report(name) => session
