@@ -52,6 +52,10 @@ pub const MEASURES: &[(&str, &str)] = &[
     ("epsilon", "agent: ε at the end of the budget"),
     ("alpha", "agent: α at the end of the budget"),
     (
+        "kept_games",
+        "imitation: how many random games passed the score filter",
+    ),
+    (
         "reward(S,A)",
         "the expected reward of action A in state S, from the environment's table",
     ),
@@ -92,6 +96,7 @@ impl Measure {
             "episodes_to_solve" => Measure::EpisodesToSolve,
             "epsilon" => Measure::Report("epsilon"),
             "alpha" => Measure::Report("alpha"),
+            "kept_games" => Measure::Report("kept_games"),
             _ if name.starts_with("mean_return_over(") && name.ends_with(')') => Measure::MeanReturnOver(
                 name["mean_return_over(".len()..name.len() - 1]
                     .trim()
