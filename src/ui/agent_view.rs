@@ -124,7 +124,7 @@ fn planner_lines(
         );
         out.push(Line::styled(
             format!(
-                "Δ {} · policy changed in {} · γ {}",
+                "Δ {} · changed {} · γ {}",
                 planner.delta.map_or("–".into(), crate::app::format_number),
                 planner.changed.len(),
                 crate::app::format_number(planner.gamma)
