@@ -281,7 +281,7 @@ pub fn check(setup: &Setup, claim: &Claim, path: &FieldPath, problems: &mut Vec<
         (None, Some(lo), Some(hi)) if lo > hi => push("min", format!("min ({lo}) is above max ({hi})")),
         _ => {}
     }
-    if claim.tolerance.is_some_and(|t| !(t >= 0.0)) {
+    if claim.tolerance.is_some_and(|t| t.is_nan() || t < 0.0) {
         push("tolerance", "must be a number ≥ 0".into());
     }
     if claim.tolerance.is_some() && claim.equals.is_none() {
@@ -385,8 +385,11 @@ fn build(spec: &RunSpec) -> Result<Built, String> {
 /// Sweeps a planner runs at most when a claim says "until converged".
 const MAX_SWEEPS: usize = 100_000;
 
-/// Runs one job and measures. `Ok(None)` is "never" (e.g. not solved within the budget).
-fn measure_one(spec: &RunSpec, claim: &Claim, measure: Measure) -> Result<Option<f64>, String> {
+/// What one run measured: `Ok(None)` is "never" (e.g. not solved within the budget).
+type Measured = Result<Option<f64>, String>;
+
+/// Runs one job and measures.
+fn measure_one(spec: &RunSpec, claim: &Claim, measure: Measure) -> Measured {
     let eval_episodes = claim.eval_episodes.unwrap_or(100);
     match build(spec)? {
         Built::Agent(mut session) => {
@@ -614,7 +617,7 @@ pub fn verify(tasks: &[Task<'_>], threads: usize) -> Vec<Verdict> {
             Err(e) => failed[i] = Some(e),
         }
     }
-    let results: Vec<std::sync::Mutex<Option<Result<Option<f64>, String>>>> =
+    let results: Vec<std::sync::Mutex<Option<Measured>>> =
         units.iter().map(|_| std::sync::Mutex::new(None)).collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
     std::thread::scope(|scope| {
@@ -636,7 +639,7 @@ pub fn verify(tasks: &[Task<'_>], threads: usize) -> Vec<Verdict> {
         .enumerate()
         .map(|(i, task)| {
             let claim = task.claim;
-            let mine: Vec<(&Job, Result<Option<f64>, String>)> = units
+            let mine: Vec<(&Job, Measured)> = units
                 .iter()
                 .zip(&results)
                 .filter(|((t, _), _)| *t == i)

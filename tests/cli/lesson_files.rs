@@ -34,7 +34,7 @@ fn every_builtin_lesson_parses_and_validates() {
     }
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
-    let out = rltutor(&data, &["lessons", "check"]);
+    let out = rltutor(data, &["lessons", "check"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let n = lesson::builtin_files().len();
     assert_eq!(text(&out.stdout).trim(), format!("{n} lessons OK"));
@@ -82,7 +82,7 @@ fn builtin_lessons_follow_the_course_conventions() {
 fn lessons_check_reports_file_line_and_field_of_every_mistake() {
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
-    let out = rltutor(&data, &["lessons", "check", fixtures("bad").to_str().unwrap()]);
+    let out = rltutor(data, &["lessons", "check", fixtures("bad").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stdout));
     let err = text(&out.stderr);
     let dir = fixtures("bad").display().to_string();
@@ -112,12 +112,12 @@ fn a_teachers_lesson_appears_in_the_list_and_can_override_a_builtin() {
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
     let good = fixtures("good");
-    let out = rltutor(&data, &["lessons", "check", good.to_str().unwrap()]);
+    let out = rltutor(data, &["lessons", "check", good.to_str().unwrap()]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(text(&out.stdout).trim(), "1 lesson OK");
 
     let out = rltutor(
-        &data,
+        data,
         &["--lessons-dir", good.to_str().unwrap(), "lessons", "--json"],
     );
     assert!(out.status.success(), "{}", text(&out.stderr));
@@ -149,7 +149,7 @@ fn a_teachers_lesson_appears_in_the_list_and_can_override_a_builtin() {
 
     let over = fixtures("override");
     let out = rltutor(
-        &data,
+        data,
         &["--lessons-dir", over.to_str().unwrap(), "lessons", "--json"],
     );
     let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
@@ -168,14 +168,14 @@ fn a_bad_lessons_dir_is_refused_with_exit_2() {
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
     let bad = fixtures("bad");
-    let out = rltutor(&data, &["--lessons-dir", bad.to_str().unwrap(), "lessons"]);
+    let out = rltutor(data, &["--lessons-dir", bad.to_str().unwrap(), "lessons"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
         text(&out.stderr).contains("typo.toml:8: setup.sed"),
         "{}",
         text(&out.stderr)
     );
-    let out = rltutor(&data, &["--lessons-dir", "/no/such/folder", "lessons"]);
+    let out = rltutor(data, &["--lessons-dir", "/no/such/folder", "lessons"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
         text(&out.stderr).contains("/no/such/folder"),

@@ -46,12 +46,12 @@ fn some_progress() -> Progress {
 fn a_damaged_file_is_moved_aside_reported_and_the_commands_start_fresh() {
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
-    let file = progress_file(&data);
+    let file = progress_file(data);
     std::fs::create_dir_all(file.parent().unwrap()).unwrap();
     let damaged = "{\"version\": 1, \"lessons\": {\"taxi\": {\"done\": tru";
     std::fs::write(&file, damaged).unwrap();
 
-    let out = rltutor(&data, &["progress"]);
+    let out = rltutor(data, &["progress"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let err = text(&out.stderr);
     assert!(
@@ -75,7 +75,7 @@ fn a_damaged_file_is_moved_aside_reported_and_the_commands_start_fresh() {
     );
 
     // The next run finds nothing wrong.
-    let out = rltutor(&data, &["lessons"]);
+    let out = rltutor(data, &["lessons"]);
     assert!(out.status.success());
     assert!(text(&out.stderr).is_empty(), "{}", text(&out.stderr));
 }
@@ -84,13 +84,13 @@ fn a_damaged_file_is_moved_aside_reported_and_the_commands_start_fresh() {
 fn progress_survives_save_and_reopen_and_is_shown() {
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
-    let store = ProgressStore::at(progress_file(&data));
+    let store = ProgressStore::at(progress_file(data));
     store.save(&some_progress()).unwrap();
-    let (reopened, notice) = ProgressStore::at(progress_file(&data)).load().unwrap();
+    let (reopened, notice) = ProgressStore::at(progress_file(data)).load().unwrap();
     assert_eq!(reopened, some_progress());
     assert_eq!(notice, None);
 
-    let out = rltutor(&data, &["progress"]);
+    let out = rltutor(data, &["progress"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let shown = text(&out.stdout);
     assert!(shown.contains("frozen-lake      done, passed"), "{shown}");
@@ -100,7 +100,7 @@ fn progress_survives_save_and_reopen_and_is_shown() {
     );
     assert!(shown.contains("taxi             page 5/"), "{shown}");
 
-    let out = rltutor(&data, &["lessons", "--json"]);
+    let out = rltutor(data, &["lessons", "--json"]);
     let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let lake = list
         .as_array()
@@ -116,22 +116,22 @@ fn progress_survives_save_and_reopen_and_is_shown() {
 fn export_then_import_round_trips_and_leaves_no_temp_files() {
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
-    ProgressStore::at(progress_file(&data))
+    ProgressStore::at(progress_file(data))
         .save(&some_progress())
         .unwrap();
-    let saved = std::fs::read_to_string(progress_file(&data)).unwrap();
+    let saved = std::fs::read_to_string(progress_file(data)).unwrap();
     let exported = data.join("exported.json");
 
-    let out = rltutor(&data, &["progress", "export", exported.to_str().unwrap()]);
+    let out = rltutor(data, &["progress", "export", exported.to_str().unwrap()]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    let out = rltutor(&data, &["progress", "reset", "--yes"]);
+    let out = rltutor(data, &["progress", "reset", "--yes"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    let (after_reset, _) = ProgressStore::at(progress_file(&data)).load().unwrap();
+    let (after_reset, _) = ProgressStore::at(progress_file(data)).load().unwrap();
     assert_eq!(after_reset, Progress::default());
 
-    let out = rltutor(&data, &["progress", "import", exported.to_str().unwrap()]);
+    let out = rltutor(data, &["progress", "import", exported.to_str().unwrap()]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    assert_eq!(std::fs::read_to_string(progress_file(&data)).unwrap(), saved);
+    assert_eq!(std::fs::read_to_string(progress_file(data)).unwrap(), saved);
     assert_eq!(files_in(&data.join("rltutor")), vec!["progress.json".to_string()]);
 }
 
@@ -139,10 +139,10 @@ fn export_then_import_round_trips_and_leaves_no_temp_files() {
 fn a_damaged_import_is_refused_and_changes_nothing() {
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
-    ProgressStore::at(progress_file(&data))
+    ProgressStore::at(progress_file(data))
         .save(&some_progress())
         .unwrap();
-    let saved = std::fs::read_to_string(progress_file(&data)).unwrap();
+    let saved = std::fs::read_to_string(progress_file(data)).unwrap();
     for (name, content) in [
         ("truncated.json", "{\"version\": 1, \"lessons\": {"),
         (
@@ -153,17 +153,17 @@ fn a_damaged_import_is_refused_and_changes_nothing() {
     ] {
         let bad = data.join(name);
         std::fs::write(&bad, content).unwrap();
-        let out = rltutor(&data, &["progress", "import", bad.to_str().unwrap()]);
+        let out = rltutor(data, &["progress", "import", bad.to_str().unwrap()]);
         assert_eq!(out.status.code(), Some(2), "{name}");
         let err = text(&out.stderr);
         assert!(err.contains("refusing to import") && err.contains(name), "{err}");
         assert_eq!(
-            std::fs::read_to_string(progress_file(&data)).unwrap(),
+            std::fs::read_to_string(progress_file(data)).unwrap(),
             saved,
             "{name}"
         );
     }
-    let out = rltutor(&data, &["progress", "import", "/no/such/file.json"]);
+    let out = rltutor(data, &["progress", "import", "/no/such/file.json"]);
     assert_eq!(out.status.code(), Some(2));
 }
 
@@ -171,17 +171,17 @@ fn a_damaged_import_is_refused_and_changes_nothing() {
 fn reset_without_a_terminal_needs_yes_and_checks_the_id() {
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
-    ProgressStore::at(progress_file(&data))
+    ProgressStore::at(progress_file(data))
         .save(&some_progress())
         .unwrap();
-    let saved = std::fs::read_to_string(progress_file(&data)).unwrap();
+    let saved = std::fs::read_to_string(progress_file(data)).unwrap();
 
-    let out = rltutor(&data, &["progress", "reset"]);
+    let out = rltutor(data, &["progress", "reset"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(text(&out.stderr).contains("--yes"), "{}", text(&out.stderr));
-    assert_eq!(std::fs::read_to_string(progress_file(&data)).unwrap(), saved);
+    assert_eq!(std::fs::read_to_string(progress_file(data)).unwrap(), saved);
 
-    let out = rltutor(&data, &["progress", "reset", "taxy", "--yes"]);
+    let out = rltutor(data, &["progress", "reset", "taxy", "--yes"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(
         text(&out.stderr).contains("did you mean `taxi`?"),
@@ -189,9 +189,9 @@ fn reset_without_a_terminal_needs_yes_and_checks_the_id() {
         text(&out.stderr)
     );
 
-    let out = rltutor(&data, &["progress", "reset", "taxi", "--yes"]);
+    let out = rltutor(data, &["progress", "reset", "taxi", "--yes"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    let (left, _) = ProgressStore::at(progress_file(&data)).load().unwrap();
+    let (left, _) = ProgressStore::at(progress_file(data)).load().unwrap();
     assert_eq!(left.get("taxi").furthest_page, None);
     assert!(left.get("frozen-lake").challenge_passed);
 }
