@@ -9,6 +9,7 @@ mod faults;
 mod imitation_cli;
 mod lesson_docs;
 mod lesson_files;
+mod lesson_verify;
 mod planning_cli;
 mod ppo_cli;
 mod progress_commands;
