@@ -351,6 +351,8 @@ pub fn check(setup: &Setup, claim: &Claim, path: &FieldPath, problems: &mut Vec<
 }
 
 /// What a run is made of, built (so that a claim's mistakes show before it runs).
+// Built once per claim and consumed at once: the size difference costs nothing.
+#[allow(clippy::large_enum_variant)]
 enum Built {
     Agent(Session),
     Planner(Box<dyn Env>, Planner, PlannerConfig),
