@@ -2,28 +2,17 @@
 //! learning test on CartPole-v1.
 
 use crate::driver;
+use crate::support::line_info;
 
 use rltutor::rl::agents::dqn::DqnAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
-use rltutor::rl::env::{Obs, ObservationSpace};
+use rltutor::rl::env::Obs;
 use rltutor::rl::envs;
 use rltutor::rl::params::ParamError;
 use rltutor::train::{Session, SessionConfig, evaluate};
 
 fn cartpole_session(agent: &str, settings: &[(&str, &str)], seed: u64) -> Session {
     crate::support::session("CartPole-v1", agent, settings, seed)
-}
-
-fn line_info() -> EnvInfo {
-    EnvInfo {
-        id: "test-line".to_string(),
-        observation_space: ObservationSpace::Box {
-            low: vec![-1.0],
-            high: vec![1.0],
-        },
-        n_actions: 2,
-        max_abs_reward: Some(1.0),
-    }
 }
 
 /// An agent that trains on its single stored transition at every step, with the target

@@ -2,27 +2,16 @@
 //! save/load, and learning tests on CartPole-v1.
 
 use crate::driver;
+use crate::support::line_info;
 
 use rltutor::rl::agents::reinforce::ReinforceAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
-use rltutor::rl::env::{Obs, ObservationSpace};
+use rltutor::rl::env::Obs;
 use rltutor::rl::envs;
 use rltutor::train::{Session, SessionConfig, evaluate};
 
 fn session(settings: &[(&str, &str)], seed: u64) -> Session {
     crate::support::session("CartPole-v1", "reinforce", settings, seed)
-}
-
-fn line_info() -> EnvInfo {
-    EnvInfo {
-        id: "test-line".to_string(),
-        observation_space: ObservationSpace::Box {
-            low: vec![-1.0],
-            high: vec![1.0],
-        },
-        n_actions: 2,
-        max_abs_reward: Some(1.0),
-    }
 }
 
 fn step(obs: f64, action: usize, reward: f64, done: bool) -> Experience {

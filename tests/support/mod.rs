@@ -73,3 +73,17 @@ pub fn temp_dir() -> tempfile::TempDir {
         .tempdir()
         .expect("a temporary folder")
 }
+
+/// The info of a one-dimensional test environment ("a line"): observations in [−1, 1],
+/// two actions, rewards of at most 1.
+pub fn line_info() -> rltutor::rl::agents::EnvInfo {
+    rltutor::rl::agents::EnvInfo {
+        id: "test-line".to_string(),
+        observation_space: rltutor::rl::env::ObservationSpace::Box {
+            low: vec![-1.0],
+            high: vec![1.0],
+        },
+        n_actions: 2,
+        max_abs_reward: Some(1.0),
+    }
+}
