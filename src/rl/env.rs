@@ -376,7 +376,7 @@ impl MinAtarFrame {
 ///
 /// Environments made by [`crate::rl::envs::make`] are wrapped in [`TimeLimit`], which also
 /// refuses to step an episode that is over.
-pub trait Env: Send {
+pub trait Env: Send + CloneEnv {
     /// The id it was made with, as Gymnasium names it (`Taxi-v3`).
     fn id(&self) -> &str;
 
@@ -388,7 +388,10 @@ pub trait Env: Send {
     /// the episode is over.
     fn step(&mut self, action: usize) -> Result<Step, EnvError>;
 
-    fn n_actions(&self) -> usize;
+    /// How many actions there are: one per name.
+    fn n_actions(&self) -> usize {
+        self.action_names().len()
+    }
 
     /// One name per action, in action order (`Left`, `Down`, `Right`, `Up`).
     fn action_names(&self) -> &'static [&'static str];
@@ -448,10 +451,20 @@ pub trait Env: Send {
     fn is_success(&self, last: &Step) -> bool {
         SuccessRule::default().is_met(last)
     }
+}
 
+/// Copying an environment behind `dyn Env`; every `Clone` environment has it, so no
+/// environment writes it out.
+pub trait CloneEnv {
     /// A fresh copy of this environment in its current state (used to evaluate on seeds of
     /// its own without disturbing training).
     fn clone_box(&self) -> Box<dyn Env>;
+}
+
+impl<E: Env + Clone + 'static> CloneEnv for E {
+    fn clone_box(&self) -> Box<dyn Env> {
+        Box::new(self.clone())
+    }
 }
 
 /// When an episode counts as a success, one of the facts an environment is registered with.
@@ -544,10 +557,6 @@ impl<E: Env + Clone + 'static> Env for TimeLimit<E> {
         Ok(step)
     }
 
-    fn n_actions(&self) -> usize {
-        self.inner.n_actions()
-    }
-
     fn action_names(&self) -> &'static [&'static str] {
         self.inner.action_names()
     }
@@ -605,10 +614,6 @@ impl<E: Env + Clone + 'static> Env for TimeLimit<E> {
 
     fn is_success(&self, last: &Step) -> bool {
         self.success.is_met(last)
-    }
-
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
     }
 }
 

@@ -1,14 +1,9 @@
 //! Bad input to `rltutor env ...`: exit code 2, a message naming the bad value and what is
 //! accepted, nothing on stdout, and never a panic.
 
-use std::process::Command;
-
 /// Runs the binary and expects a bad-input failure whose message contains every `needle`.
 fn refused(args: &[&str], needles: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .output()
-        .unwrap();
+    let out = crate::support::command().args(args).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "rltutor {args:?}: {stderr}");
     assert!(

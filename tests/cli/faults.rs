@@ -5,22 +5,9 @@
 //! any training; `progress import` confirms and keeps what it replaces. Bad input is exit 2
 //! with a message naming the value and what is accepted, never a panic (101).
 
+use crate::support::{rltutor_in, text};
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-fn rltutor_in(data: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .env("XDG_DATA_HOME", data)
-        .env("HOME", data)
-        .stdin(Stdio::null())
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use std::process::{Output, Stdio};
 
 /// Exit 2 and a message containing every one of `names`.
 fn refused(out: &Output, names: &[&str]) {
@@ -77,9 +64,8 @@ fn a_closed_stdout_ends_every_command_quietly() {
     for args in commands {
         let (reader, writer) = std::io::pipe().expect("a pipe");
         drop(reader);
-        let out = Command::new(env!("CARGO_BIN_EXE_rltutor"))
+        let out = crate::support::command_in(data_dir.path())
             .args(*args)
-            .env("XDG_DATA_HOME", data_dir.path())
             .stdin(Stdio::null())
             .stdout(writer)
             .stderr(Stdio::piped())

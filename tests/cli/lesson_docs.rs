@@ -80,7 +80,7 @@ fn every_goal_kind_in_the_docs_is_checked_and_passes() {
         );
         let dir = tempfile::tempdir().expect("a temporary folder");
         std::fs::write(dir.path().join("firm-ice.toml"), &text).expect("write the lesson");
-        let check = std::process::Command::new(env!("CARGO_BIN_EXE_rltutor"))
+        let check = crate::support::command()
             .args(["lessons", "check"])
             .arg(dir.path())
             .output()
@@ -92,7 +92,7 @@ fn every_goal_kind_in_the_docs_is_checked_and_passes() {
         );
         let path = dir.path().join("goal.script");
         std::fs::write(&path, &script).expect("write the script");
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_rltutor"))
+        let out = crate::support::command()
             .arg("--lessons-dir")
             .arg(dir.path())
             .arg("script")

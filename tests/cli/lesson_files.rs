@@ -1,27 +1,12 @@
 //! Lesson files: the built-in ones are valid and fit the screen; `rltutor lessons check`
 //! reports every mistake as FILE:LINE: field; `--lessons-dir` adds and overrides lessons.
 
+use crate::support::{rltutor_in as rltutor, text};
 use rltutor::lesson;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
 
 fn fixtures(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures/lessons")
-        .join(name)
-}
-
-fn rltutor(data: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .env("XDG_DATA_HOME", data)
-        .env("HOME", data)
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
+    crate::support::fixtures::path("lessons").join(name)
 }
 
 #[test]

@@ -1,23 +1,15 @@
 //! `rltutor lessons verify`: every claim of the built-in lessons holds (the quick ones here;
 //! the slow, neural ones with `--ignored`), and a false claim fails naming its line.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 fn fixtures(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures/lessons")
-        .join(name)
+    crate::support::fixtures::path("lessons").join(name)
 }
 
 fn verify(args: &[&str]) -> std::process::Output {
     let data = crate::support::temp_dir();
-    crate::support::command()
-        .args(["lessons", "verify"])
-        .args(args)
-        .env("XDG_DATA_HOME", data.path())
-        .env("HOME", data.path())
-        .output()
-        .expect("the binary runs")
+    crate::support::rltutor_in(data.path(), &[&["lessons", "verify"], args].concat())
 }
 
 #[test]

@@ -1,14 +1,7 @@
 //! `rltutor solve` end to end: textbook answers and Gymnasium's tables.
 
+use crate::support::rltutor;
 use serde_json::Value;
-use std::process::Command;
-
-fn rltutor(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 fn solve_json(args: &[&str]) -> (Vec<f64>, Vec<usize>, u64) {
     let mut all = vec!["solve"];

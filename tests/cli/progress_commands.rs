@@ -2,26 +2,12 @@
 //! and import round-trip, a damaged import is refused without touching the saved file,
 //! reset asks (or refuses without a terminal). Each test has its own XDG_DATA_HOME.
 
+use crate::support::{rltutor_in as rltutor, text};
 use rltutor::lesson::progress::{Progress, ProgressStore};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
 
 fn progress_file(data: &Path) -> PathBuf {
     data.join("rltutor").join("progress.json")
-}
-
-fn rltutor(data: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .env("XDG_DATA_HOME", data)
-        .env("HOME", data)
-        .stdin(Stdio::null())
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
 }
 
 fn files_in(dir: &Path) -> Vec<String> {

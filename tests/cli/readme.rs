@@ -1,12 +1,10 @@
 //! The README's screenshot is what `rltutor script assets/screenshot.script` prints, so it
 //! never shows a screen (or a number) the tutor does not draw.
 
-use std::process::Command;
-
 #[test]
 fn the_readme_screenshot_is_what_its_script_prints() {
     let root = env!("CARGO_MANIFEST_DIR");
-    let out = Command::new(env!("CARGO_BIN_EXE_rltutor"))
+    let out = crate::support::command()
         .args(["script", "assets/screenshot.script", "--size", "100x30"])
         .current_dir(root)
         .output()

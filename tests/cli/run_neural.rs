@@ -1,10 +1,8 @@
 //! `rltutor run` with the neural agents' defaults solves CartPole: it stops once a greedy
 //! check on seeds of its own says solved, and the final evaluation (on other seeds) agrees.
 
-use std::process::Command;
-
 fn summary(args: &[&str]) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_rltutor"))
+    let out = crate::support::command()
         .args(args)
         .arg("--json")
         .output()

@@ -4,7 +4,7 @@
 //! `rltutor run`, exit 2 naming FILE:LINE for a bad line, exit 1 for a failed `expect`.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 fn scripts_dir() -> PathBuf {
@@ -25,10 +25,8 @@ fn scratch(name: &str) -> PathBuf {
 /// `rltutor ARGS` with a data directory (and home) of its own.
 fn rltutor(args: &[&str]) -> Output {
     let home = scratch("home");
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
+    crate::support::command_in(&home)
         .args(args)
-        .env("XDG_DATA_HOME", home.join("data"))
-        .env("HOME", &home)
         .env_remove("NO_COLOR")
         .output()
         .expect("run rltutor")

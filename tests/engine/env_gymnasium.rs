@@ -2,17 +2,12 @@
 //! gymnasium 1.4.0): transition tables entry for entry, ansi renderings byte for byte, and
 //! CartPole trajectories bit for bit, through the real binary and through the library.
 
+use crate::support::fixtures::gymnasium as fixture;
 use crate::support::stdout_of as rltutor;
 
 use rltutor::rl::env::{Env, Obs};
 use rltutor::rl::envs::cartpole::CartPole;
 use serde_json::Value;
-
-fn fixture(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/gymnasium/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    serde_json::from_str(&text).unwrap()
-}
 
 fn f64_of(v: &Value) -> f64 {
     v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))

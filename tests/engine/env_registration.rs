@@ -2,38 +2,23 @@
 //! public API, registered by an `EnvEntry` exactly like the rows of `registry::ENTRIES`
 //! (which is where a real one goes, so that `find`, `make` and `env list` see it).
 
-use rltutor::rl::env::{Cell, EnvError, Frame, Obs, SuccessRule};
-use rltutor::rl::envs::{Args, EnvArg, EnvEntry, TabularEnv, TabularWorld, grid, last_action_line};
+use crate::support::pairs;
+use rltutor::rl::env::{Cell, EnvError, Obs, SuccessRule};
+use rltutor::rl::envs::grid::{self, GridMap};
+use rltutor::rl::envs::{Args, EnvArg, EnvEntry, TabularEnv};
 use rltutor::rl::tabular::{TabularModel, Transition};
 
-/// "The file": a corridor `S . G` whose goal pays `goal_reward`.
-#[derive(Clone, Debug)]
-struct Corridor {
-    cells: Vec<Cell>,
-}
-
-impl TabularWorld for Corridor {
-    const ACTION_NAMES: &'static [&'static str] = grid::ACTION_NAMES;
-
-    fn id(&self) -> &'static str {
-        "Corridor-v0"
-    }
-
-    fn frame(&self, state: usize, last_action: Option<usize>) -> Frame {
-        grid::frame(1, 3, &self.cells, state, last_action)
-    }
-
-    fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
-        let map = grid::draw(3, &self.cells, state, |cell| match cell {
-            Cell::Start => 'S',
-            Cell::Goal => 'G',
-            _ => '.',
-        });
-        last_action_line(Self::ACTION_NAMES, last_action) + &map
+/// "The file": a corridor `S . G` whose goal pays `goal_reward`, drawn by the grid worlds'
+/// `GridMap` (its frame, its text and its states come with it).
+fn glyph(cell: Cell) -> char {
+    match cell {
+        Cell::Start => 'S',
+        Cell::Goal => 'G',
+        _ => '.',
     }
 }
 
-fn corridor(args: &Args) -> Result<TabularEnv<Corridor>, EnvError> {
+fn corridor(args: &Args) -> Result<TabularEnv<GridMap>, EnvError> {
     let goal_reward = args.float("goal_reward", 0.0.., "a number >= 0")?;
     let cells = vec![Cell::Start, Cell::Free, Cell::Goal];
     let p = (0..3)
@@ -54,10 +39,15 @@ fn corridor(args: &Args) -> Result<TabularEnv<Corridor>, EnvError> {
                 .collect()
         })
         .collect();
-    Ok(TabularEnv::from_table(
-        Corridor { cells },
-        TabularModel::new(p, vec![(0, 1.0)]),
-    ))
+    let map = GridMap {
+        id: "Corridor-v0",
+        nrow: 1,
+        ncol: 3,
+        cells,
+        glyph,
+        says_position: false,
+    };
+    Ok(TabularEnv::from_table(map, TabularModel::new(p, vec![(0, 1.0)])))
 }
 
 /// "The row".
@@ -71,13 +61,6 @@ static CORRIDOR: EnvEntry = EnvEntry {
     success: SuccessRule::EndsWithAReward,
     make: |args| args.limited(corridor(args)?),
 };
-
-fn pairs(items: &[(&str, &str)]) -> Vec<(String, String)> {
-    items
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect()
-}
 
 #[test]
 fn a_toy_grid_registers_in_one_row() {

@@ -2,48 +2,9 @@
 //! `planning_optimal.json`: the two solved problems to 1e-9 with the same sweep count, and
 //! the four problems its README only describes (sweep counts and E[V*] from its table).
 
+use crate::support::fixtures::{frozenlake, gymnasium as fixture, model_from_p};
 use rltutor::rl::planning::{Method, Planner, Policy};
-use rltutor::rl::tabular::{TabularModel, Transition};
-use serde_json::Value;
-
-fn fixture(name: &str) -> Value {
-    let path = format!("{}/tests/fixtures/gymnasium/{name}", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap()
-}
-
-fn model_from_p(p: &Value, initial: Vec<(usize, f64)>) -> TabularModel {
-    let table = p
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|actions| {
-            actions
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|entries| {
-                    entries
-                        .as_array()
-                        .unwrap()
-                        .iter()
-                        .map(|e| Transition {
-                            prob: e[0].as_f64().unwrap(),
-                            next: e[1].as_u64().unwrap() as usize,
-                            reward: e[2].as_f64().unwrap(),
-                            terminated: e[3].as_bool().unwrap(),
-                        })
-                        .collect()
-                })
-                .collect()
-        })
-        .collect();
-    TabularModel::new(table, initial)
-}
-
-fn frozenlake(table: &str) -> TabularModel {
-    let data = fixture("frozenlake_P.json");
-    model_from_p(&data["tables"][table]["P"], vec![(0, 1.0)])
-}
+use rltutor::rl::tabular::TabularModel;
 
 fn taxi() -> TabularModel {
     let data = fixture("taxi_v3_P.json");

@@ -3,12 +3,31 @@
 //! are removed when the test ends.
 #![allow(dead_code)] // each binary uses a different subset
 
+pub mod fixtures;
+
 use rltutor::train::{Session, SessionConfig};
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// A `Command` for the `rltutor` binary under test.
 pub fn command() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rltutor"))
+}
+
+/// A `Command` for the binary with `data` as its data folder and home, so that nothing it
+/// saves or reads touches the user's.
+pub fn command_in(data: &Path) -> Command {
+    let mut command = command();
+    command.env("XDG_DATA_HOME", data).env("HOME", data);
+    command
+}
+
+/// Runs `rltutor ARGS` with `data` as its data folder and home.
+pub fn rltutor_in(data: &Path, args: &[&str]) -> Output {
+    command_in(data)
+        .args(args)
+        .output()
+        .expect("the rltutor binary runs")
 }
 
 /// Runs `rltutor ARGS` and returns what it printed and its exit status.

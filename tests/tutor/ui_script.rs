@@ -2,11 +2,9 @@
 //! passes (exit 0) and prints its snapshot, a failed expectation exits 1 naming the line
 //! and the numbers, a malformed line exits 2 naming the line and the commands.
 
-use std::process::Command;
-
 fn script(name: &str, extra: &[&str]) -> std::process::Output {
     let path = format!("{}/tests/fixtures/scripts/{name}", env!("CARGO_MANIFEST_DIR"));
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
+    crate::support::command()
         .arg("script")
         .arg(&path)
         .args(extra)

@@ -180,10 +180,6 @@ impl Env for CartPole {
         self.rng = rng;
     }
 
-    fn n_actions(&self) -> usize {
-        2
-    }
-
     fn action_names(&self) -> &'static [&'static str] {
         ACTION_NAMES
     }
@@ -313,10 +309,6 @@ impl Env for CartPole {
             out.push_str("the pole has fallen (or the cart left the track)\n");
         }
         out
-    }
-
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
     }
 }
 

@@ -32,10 +32,10 @@
 //! 1/3, and the three sum to exactly 1). Entries that land on the same cell are kept apart,
 //! as Gymnasium lists them. Not slippery: one entry with probability 1.
 
+use super::grid::{self, GridMap};
 use super::registry::Args;
-use super::tabular_env::{TabularEnv, TabularWorld};
-use super::{grid, last_action_line};
-use crate::rl::env::{Cell, EnvError, Frame};
+use super::tabular_env::TabularEnv;
+use crate::rl::env::{Cell, EnvError};
 use crate::rl::tabular::{TabularModel, Transition};
 
 /// Gymnasium's `MAPS`.
@@ -117,15 +117,16 @@ pub fn eight_by_eight_from_args(args: &Args) -> Result<FrozenLake, EnvError> {
 }
 
 /// FrozenLake; see the module documentation.
-pub type FrozenLake = TabularEnv<Lake>;
+pub type FrozenLake = TabularEnv<GridMap>;
 
-/// A lake's map: `S`, `F`, `H` and `G` as [`Cell`]s, row-major.
-#[derive(Clone, Debug)]
-pub struct Lake {
-    id: &'static str,
-    nrow: usize,
-    ncol: usize,
-    cells: Vec<Cell>,
+/// Gymnasium's letters: `S`, `F`, `H` and `G`.
+fn glyph(cell: Cell) -> char {
+    match cell {
+        Cell::Start => 'S',
+        Cell::Hole => 'H',
+        Cell::Goal => 'G',
+        _ => 'F',
+    }
 }
 
 impl FrozenLake {
@@ -141,11 +142,13 @@ impl FrozenLake {
                 _ => Cell::Free,
             })
             .collect();
-        let lake = Lake {
+        let lake = GridMap {
             id,
             nrow: rows.len(),
             ncol: rows[0].len(),
             cells,
+            glyph,
+            says_position: false,
         };
         let model = build_table(&lake, is_slippery);
         TabularEnv::from_table(lake, model)
@@ -153,7 +156,7 @@ impl FrozenLake {
 }
 
 /// Gymnasium's `P` for a map, entry for entry.
-fn build_table(lake: &Lake, is_slippery: bool) -> TabularModel {
+fn build_table(lake: &GridMap, is_slippery: bool) -> TabularModel {
     let (nrow, ncol) = (lake.nrow, lake.ncol);
     let ends = |cell: Cell| matches!(cell, Cell::Goal | Cell::Hole);
     let success_rate = 1.0 / 3.0;
@@ -200,30 +203,6 @@ fn build_table(lake: &Lake, is_slippery: bool) -> TabularModel {
         .collect();
     let initial = starts.iter().map(|&s| (s, 1.0 / starts.len() as f64)).collect();
     TabularModel::new(p, initial)
-}
-
-impl TabularWorld for Lake {
-    const ACTION_NAMES: &'static [&'static str] = grid::ACTION_NAMES;
-
-    fn id(&self) -> &'static str {
-        self.id
-    }
-
-    fn frame(&self, state: usize, last_action: Option<usize>) -> Frame {
-        grid::frame(self.nrow, self.ncol, &self.cells, state, last_action)
-    }
-
-    /// Gymnasium's `_render_text`: the last action line (or an empty line), then the map
-    /// with the agent's cell on a red background.
-    fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
-        let map = grid::draw(self.ncol, &self.cells, state, |cell| match cell {
-            Cell::Start => 'S',
-            Cell::Hole => 'H',
-            Cell::Goal => 'G',
-            _ => 'F',
-        });
-        last_action_line(Self::ACTION_NAMES, last_action) + &map
-    }
 }
 
 #[cfg(test)]

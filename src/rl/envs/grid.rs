@@ -1,8 +1,10 @@
-//! What the grid worlds share: their actions, how a move lands, their frame and the
-//! drawing of their cells. A new grid world brings its cells, its table and its glyphs.
+//! What the grid worlds share: their actions, how a move lands, and [`GridMap`], the one
+//! [`TabularWorld`] of every grid world (its frame, its text, which states it accepts). A
+//! new grid world brings its cells, its glyphs and its table.
 
-use super::colorize;
-use crate::rl::env::{Cell, Frame, GridFrame};
+use super::tabular_env::{TabularWorld, parse_state_index};
+use super::{colorize, last_action_line};
+use crate::rl::env::{Cell, EnvError, Frame, GridFrame};
 
 /// FrozenLake's order, kept by every grid world.
 pub const ACTION_NAMES: &[&str] = &["Left", "Down", "Right", "Up"];
@@ -17,31 +19,86 @@ pub fn aim(nrow: usize, ncol: usize, row: usize, col: usize, action: usize) -> (
     }
 }
 
-/// The frame of a grid with the agent in cell `agent` (`row * ncol + col`).
-pub fn frame(nrow: usize, ncol: usize, cells: &[Cell], agent: usize, last_action: Option<usize>) -> Frame {
-    Frame::Grid(GridFrame {
-        nrow,
-        ncol,
-        cells: cells.to_vec(),
-        agent,
-        last_action,
-    })
+/// A grid world's map and how its text draws it. States are cells, `row * ncol + col`.
+#[derive(Clone, Debug)]
+pub struct GridMap {
+    /// The id it was made with (`FrozenLake-v1`, `GridWorld-4x3`).
+    pub id: &'static str,
+    pub nrow: usize,
+    pub ncol: usize,
+    /// Row-major.
+    pub cells: Vec<Cell>,
+    /// The character the text draws for a cell.
+    pub glyph: fn(Cell) -> char,
+    /// Whether the text ends with the agent's position in words, so that `--plain` (which
+    /// drops the colour marking the agent's cell) still shows where it is.
+    pub says_position: bool,
 }
 
-/// One line of glyphs per row, the agent's cell on a red background (Gymnasium's
-/// FrozenLake drawing).
-pub fn draw(ncol: usize, cells: &[Cell], agent: usize, glyph: impl Fn(Cell) -> char) -> String {
-    let mut out = String::new();
-    for (row, line) in cells.chunks(ncol).enumerate() {
-        for (col, &cell) in line.iter().enumerate() {
-            let shown = glyph(cell).to_string();
-            if row * ncol + col == agent {
-                out.push_str(&colorize(&shown, "41"));
-            } else {
-                out.push_str(&shown);
-            }
-        }
-        out.push('\n');
+impl TabularWorld for GridMap {
+    const ACTION_NAMES: &'static [&'static str] = ACTION_NAMES;
+
+    fn id(&self) -> &'static str {
+        self.id
     }
-    out
+
+    fn frame(&self, state: usize, last_action: Option<usize>) -> Frame {
+        Frame::Grid(GridFrame {
+            nrow: self.nrow,
+            ncol: self.ncol,
+            cells: self.cells.clone(),
+            agent: state,
+            last_action,
+        })
+    }
+
+    /// Gymnasium's FrozenLake `_render_text`: the last action line (or an empty line), then
+    /// one glyph per cell with the agent's cell on a red background; then, if the map says
+    /// so, the agent's position in words.
+    fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
+        let mut out = last_action_line(ACTION_NAMES, last_action);
+        for (row, line) in self.cells.chunks(self.ncol).enumerate() {
+            for (col, &cell) in line.iter().enumerate() {
+                let shown = (self.glyph)(cell).to_string();
+                if row * self.ncol + col == state {
+                    out.push_str(&colorize(&shown, "41"));
+                } else {
+                    out.push_str(&shown);
+                }
+            }
+            out.push('\n');
+        }
+        if self.says_position {
+            out.push_str(&format!(
+                "agent at row {}, col {} (state {state})\n",
+                state / self.ncol,
+                state % self.ncol
+            ));
+        }
+        out
+    }
+
+    /// A state index, but not a wall's.
+    fn parse_state(&self, text: &str, n_states: usize) -> Result<usize, EnvError> {
+        let state = parse_state_index(self.id, text, n_states)?;
+        if self.cells[state] == Cell::Wall {
+            return Err(EnvError::BadState {
+                env: self.id.to_string(),
+                state: text.to_string(),
+                expected: format!("a state index in 0..{n_states} other than the wall"),
+            });
+        }
+        Ok(state)
+    }
+
+    fn check_state(&self, state: usize) -> Result<(), EnvError> {
+        if self.cells[state] == Cell::Wall {
+            return Err(EnvError::BadState {
+                env: self.id.to_string(),
+                state: state.to_string(),
+                expected: "a cell that is not the wall".into(),
+            });
+        }
+        Ok(())
+    }
 }

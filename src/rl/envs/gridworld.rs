@@ -44,22 +44,38 @@
 //! With noise, the entries of action `a` are the directions `[(a−1) mod 4, a, (a+1) mod 4]`
 //! in that order (as FrozenLake), duplicates kept; without noise one entry with probability 1.
 
+use super::grid::{self, GridMap};
 use super::registry::Args;
-use super::tabular_env::{TabularEnv, TabularWorld, parse_state_index};
-use super::{grid, last_action_line};
-use crate::rl::env::{Cell, EnvError, Frame};
+use super::tabular_env::TabularEnv;
+use crate::rl::env::{Cell, EnvError};
 use crate::rl::tabular::{TabularModel, Transition};
 
 /// A grid world; see the module documentation.
-pub type GridWorld = TabularEnv<Grid>;
+pub type GridWorld = TabularEnv<GridMap>;
 
-/// A grid world's cells, row-major.
-#[derive(Clone, Debug)]
-pub struct Grid {
-    id: &'static str,
-    nrow: usize,
-    ncol: usize,
-    cells: Vec<Cell>,
+/// FrozenLake's layout with the grid worlds' cells: `S` start, `.` free, `#` wall, `+`/`-`
+/// the exits, `T` a terminal corner.
+fn glyph(cell: Cell) -> char {
+    match cell {
+        Cell::Start => 'S',
+        Cell::Wall => '#',
+        Cell::Terminal(r) if r > 0.0 => '+',
+        Cell::Terminal(r) if r < 0.0 => '-',
+        Cell::Terminal(_) => 'T',
+        _ => '.',
+    }
+}
+
+/// The text also says where the agent is, in words.
+fn map(id: &'static str, nrow: usize, ncol: usize, cells: Vec<Cell>) -> GridMap {
+    GridMap {
+        id,
+        nrow,
+        ncol,
+        cells,
+        glyph,
+        says_position: true,
+    }
 }
 
 /// `GridWorld-4x3`'s arguments: `living_reward` and `noise`.
@@ -83,12 +99,7 @@ impl GridWorld {
         } else {
             vec![(0, 1.0)]
         };
-        let grid = Grid {
-            id: "GridWorld-4x3",
-            nrow,
-            ncol,
-            cells,
-        };
+        let grid = map("GridWorld-4x3", nrow, ncol, cells);
         let model = build_table(&grid, &directions, living_reward, vec![(2 * ncol, 1.0)]);
         TabularEnv::from_table(grid, model)
     }
@@ -101,12 +112,7 @@ impl GridWorld {
         cells[nrow * ncol - 1] = Cell::Terminal(0.0);
         let starts: Vec<usize> = (1..nrow * ncol - 1).collect();
         let initial = starts.iter().map(|&s| (s, 1.0 / starts.len() as f64)).collect();
-        let grid = Grid {
-            id: "GridWorld-4x4",
-            nrow,
-            ncol,
-            cells,
-        };
+        let grid = map("GridWorld-4x4", nrow, ncol, cells);
         let model = build_table(&grid, &[(0, 1.0)], -1.0, initial);
         TabularEnv::from_table(grid, model)
     }
@@ -119,12 +125,12 @@ fn is_absorbing(cell: Cell) -> bool {
 /// `P[s][a]`: `directions` are `(turn, probability)` with turn −1, 0, +1 relative to the
 /// intended action.
 fn build_table(
-    grid: &Grid,
+    grid: &GridMap,
     directions: &[(isize, f64)],
     step_reward: f64,
     initial: Vec<(usize, f64)>,
 ) -> TabularModel {
-    let Grid { nrow, ncol, .. } = *grid;
+    let (nrow, ncol) = (grid.nrow, grid.ncol);
     let cells = &grid.cells;
     let target = |row: usize, col: usize, action: usize| {
         let (r, c) = grid::aim(nrow, ncol, row, col, action);
@@ -169,62 +175,6 @@ fn build_table(
         })
         .collect();
     TabularModel::new(p, initial)
-}
-
-impl TabularWorld for Grid {
-    const ACTION_NAMES: &'static [&'static str] = grid::ACTION_NAMES;
-
-    fn id(&self) -> &'static str {
-        self.id
-    }
-
-    fn frame(&self, state: usize, last_action: Option<usize>) -> Frame {
-        grid::frame(self.nrow, self.ncol, &self.cells, state, last_action)
-    }
-
-    /// FrozenLake's layout: the last action line, then one character per cell (`S` start,
-    /// `.` free, `#` wall, `+`/`-` the exits, `T` a terminal corner) with the agent's cell on
-    /// a red background, then the agent's position in words (so `--plain` shows it too).
-    fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
-        let map = grid::draw(self.ncol, &self.cells, state, |cell| match cell {
-            Cell::Start => 'S',
-            Cell::Wall => '#',
-            Cell::Terminal(r) if r > 0.0 => '+',
-            Cell::Terminal(r) if r < 0.0 => '-',
-            Cell::Terminal(_) => 'T',
-            _ => '.',
-        });
-        let position = format!(
-            "agent at row {}, col {} (state {state})\n",
-            state / self.ncol,
-            state % self.ncol
-        );
-        last_action_line(Self::ACTION_NAMES, last_action) + &map + &position
-    }
-
-    /// A state index, but not the wall's.
-    fn parse_state(&self, text: &str, n_states: usize) -> Result<usize, EnvError> {
-        let state = parse_state_index(self.id, text, n_states)?;
-        if self.cells[state] == Cell::Wall {
-            return Err(EnvError::BadState {
-                env: self.id.to_string(),
-                state: text.to_string(),
-                expected: format!("a state index in 0..{n_states} other than the wall"),
-            });
-        }
-        Ok(state)
-    }
-
-    fn check_state(&self, state: usize) -> Result<(), EnvError> {
-        if self.cells[state] == Cell::Wall {
-            return Err(EnvError::BadState {
-                env: self.id.to_string(),
-                state: state.to_string(),
-                expected: "a cell that is not the wall".into(),
-            });
-        }
-        Ok(())
-    }
 }
 
 #[cfg(test)]

@@ -349,10 +349,6 @@ impl Env for Breakout {
         })
     }
 
-    fn n_actions(&self) -> usize {
-        self.action_names().len()
-    }
-
     fn action_names(&self) -> &'static [&'static str] {
         if self.full_action_set {
             FULL_ACTIONS
@@ -516,10 +512,6 @@ impl Env for Breakout {
             out.push_str("the ball went past the paddle: the episode is over\n");
         }
         out
-    }
-
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
     }
 }
 

@@ -130,10 +130,6 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
         self.rng = rng;
     }
 
-    fn n_actions(&self) -> usize {
-        W::ACTION_NAMES.len()
-    }
-
     fn action_names(&self) -> &'static [&'static str] {
         W::ACTION_NAMES
     }
@@ -189,10 +185,6 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
 
     fn tabular(&self) -> Option<&TabularModel> {
         Some(&self.model)
-    }
-
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
     }
 }
 

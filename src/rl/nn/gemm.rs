@@ -51,15 +51,21 @@ pub fn matmul<T: Real>(
     // `c` (dense column-major nalgebra matrices); `c` is borrowed mutably, so it cannot
     // alias `a` or `b`.
     unsafe {
-        T::gemm_raw(
+        (T::GEMM)(
             m,
             k,
             n,
             T::one(),
-            (a.as_ptr(), rsa, csa),
-            (b.as_ptr(), rsb, csb),
+            a.as_ptr(),
+            rsa,
+            csa,
+            b.as_ptr(),
+            rsb,
+            csb,
             beta,
-            (c.as_mut_ptr(), rsc, csc),
+            c.as_mut_ptr(),
+            rsc,
+            csc,
         );
     }
 }

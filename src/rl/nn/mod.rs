@@ -39,69 +39,49 @@ pub trait Real: nalgebra::RealField + Copy + 'static {
     const TINY_MOMENT: Self;
 
     /// `C ← α·A·B + β·C` on raw strided storage: matrixmultiply's `sgemm`/`dgemm`.
-    ///
-    /// # Safety
-    /// The pointers and strides must describe valid `m×k`, `k×n` and `m×n` matrices, `c`
-    /// must not alias `a` or `b`.
-    #[allow(clippy::too_many_arguments)]
-    unsafe fn gemm_raw(
-        m: usize,
-        k: usize,
-        n: usize,
-        alpha: Self,
-        a: (*const Self, isize, isize),
-        b: (*const Self, isize, isize),
-        beta: Self,
-        c: (*mut Self, isize, isize),
-    );
+    const GEMM: Gemm<Self>;
 }
 
-impl Real for f32 {
-    unsafe fn gemm_raw(
-        m: usize,
-        k: usize,
-        n: usize,
-        alpha: Self,
-        a: (*const Self, isize, isize),
-        b: (*const Self, isize, isize),
-        beta: Self,
-        c: (*mut Self, isize, isize),
-    ) {
-        // SAFETY: forwarded from the caller's contract.
-        unsafe { matrixmultiply::sgemm(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
-    }
+/// matrixmultiply's kernel: `(m, k, n, α, a, rsa, csa, b, rsb, csb, β, c, rsc, csc)`.
+///
+/// # Safety
+/// The pointers and strides must describe valid `m×k`, `k×n` and `m×n` matrices, `c`
+/// must not alias `a` or `b`.
+pub type Gemm<T> = unsafe fn(
+    usize,
+    usize,
+    usize,
+    T,
+    *const T,
+    isize,
+    isize,
+    *const T,
+    isize,
+    isize,
+    T,
+    *mut T,
+    isize,
+    isize,
+);
 
-    fn of_f64(x: f64) -> Self {
-        x as f32
-    }
-    fn as_f64(self) -> f64 {
-        f64::from(self)
-    }
-    const TINY_GRAD: Self = 1e-15;
-    const TINY_MOMENT: Self = 1e-30;
+/// The two impls differ only in the kernel and the conversions.
+macro_rules! impl_real {
+    ($t:ty, $gemm:path, of_f64: |$x:ident| $of_f64:expr, as_f64: $as_f64:path) => {
+        impl Real for $t {
+            const GEMM: Gemm<Self> = $gemm;
+            const TINY_GRAD: Self = 1e-15;
+            const TINY_MOMENT: Self = 1e-30;
+
+            fn of_f64($x: f64) -> Self {
+                $of_f64
+            }
+
+            fn as_f64(self) -> f64 {
+                $as_f64(self)
+            }
+        }
+    };
 }
 
-impl Real for f64 {
-    unsafe fn gemm_raw(
-        m: usize,
-        k: usize,
-        n: usize,
-        alpha: Self,
-        a: (*const Self, isize, isize),
-        b: (*const Self, isize, isize),
-        beta: Self,
-        c: (*mut Self, isize, isize),
-    ) {
-        // SAFETY: forwarded from the caller's contract.
-        unsafe { matrixmultiply::dgemm(m, k, n, alpha, a.0, a.1, a.2, b.0, b.1, b.2, beta, c.0, c.1, c.2) }
-    }
-
-    fn of_f64(x: f64) -> Self {
-        x
-    }
-    fn as_f64(self) -> f64 {
-        self
-    }
-    const TINY_GRAD: Self = 1e-15;
-    const TINY_MOMENT: Self = 1e-30;
-}
+impl_real!(f32, matrixmultiply::sgemm, of_f64: |x| x as f32, as_f64: f64::from);
+impl_real!(f64, matrixmultiply::dgemm, of_f64: |x| x, as_f64: std::convert::identity);
