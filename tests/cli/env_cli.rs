@@ -2,6 +2,7 @@
 //! shape, and that a seeded trace repeats across runs.
 
 use crate::support::stdout_of as rltutor;
+use crate::support::words;
 
 use serde_json::Value;
 
@@ -37,16 +38,7 @@ fn list_shows_every_environment_with_its_arguments() {
 
 #[test]
 fn trace_json_has_the_contract_shape() {
-    let out = rltutor(&[
-        "env",
-        "trace",
-        "taxi",
-        "--seed",
-        "7",
-        "--actions",
-        "0,1,Pickup",
-        "--json",
-    ]);
+    let out = rltutor(&words("env trace taxi --seed 7 --actions 0,1,Pickup --json"));
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 4);
     assert!(lines[0].starts_with("{\"t\":0,\"obs\":"), "{}", lines[0]);
@@ -61,16 +53,7 @@ fn trace_json_has_the_contract_shape() {
     // A seeded trace repeats exactly, and another seed starts elsewhere at least once.
     assert_eq!(
         out,
-        rltutor(&[
-            "env",
-            "trace",
-            "taxi",
-            "--seed",
-            "7",
-            "--actions",
-            "0,1,Pickup",
-            "--json"
-        ])
+        rltutor(&words("env trace taxi --seed 7 --actions 0,1,Pickup --json"))
     );
     let starts: std::collections::HashSet<String> = (0..5)
         .map(|seed| {
@@ -99,16 +82,9 @@ fn trace_stops_at_the_end_of_the_episode() {
         (step["reward"].as_f64(), step["terminated"].as_bool()),
         (Some(5.0), Some(true))
     );
-    let limited = rltutor(&[
-        "env",
-        "trace",
-        "FrozenLake-v1",
-        "--env-arg",
-        "max_episode_steps=2",
-        "--actions",
-        "0,0,0",
-        "--json",
-    ]);
+    let limited = rltutor(&words(
+        "env trace FrozenLake-v1 --env-arg max_episode_steps=2 --actions 0,0,0 --json",
+    ));
     let last: Value = serde_json::from_str(limited.lines().last().unwrap()).unwrap();
     assert_eq!(
         (last["t"].as_u64(), last["truncated"].as_bool()),
@@ -118,15 +94,9 @@ fn trace_stops_at_the_end_of_the_episode() {
 
 #[test]
 fn trace_without_json_is_a_table() {
-    let out = rltutor(&[
-        "env",
-        "trace",
-        "FrozenLake-v1",
-        "--env-arg",
-        "is_slippery=false",
-        "--actions",
-        "2,2,1",
-    ]);
+    let out = rltutor(&words(
+        "env trace FrozenLake-v1 --env-arg is_slippery=false --actions 2,2,1",
+    ));
     let lines: Vec<&str> = out.lines().collect();
     assert!(lines[0].contains("action") && lines[0].contains("reward") && lines[0].contains("obs"));
     assert!(lines[1].trim_end().ends_with('0'));
@@ -142,15 +112,9 @@ fn trace_without_json_is_a_table() {
 
 #[test]
 fn render_draws_the_other_environments() {
-    let cart = rltutor(&[
-        "env",
-        "render",
-        "CartPole-v1",
-        "--state",
-        "-1.2,0,0.15,0",
-        "--last-action",
-        "0",
-    ]);
+    let cart = rltutor(&words(
+        "env render CartPole-v1 --state -1.2,0,0.15,0 --last-action 0",
+    ));
     assert!(cart.starts_with("  (Left)\n"), "{cart}");
     assert!(
         cart.contains("x -1.2000") && cart.contains("theta +0.1500") && cart.contains('/'),
@@ -158,14 +122,6 @@ fn render_draws_the_other_environments() {
     );
     let grid = rltutor(&["env", "render", "GridWorld-4x3", "--state", "8", "--plain"]);
     assert_eq!(grid, "\n...+\n.#.-\nS...\nagent at row 2, col 0 (state 8)\n");
-    let dice = rltutor(&[
-        "env",
-        "render",
-        "DiceGame",
-        "--state",
-        "end",
-        "--last-action",
-        "quit",
-    ]);
+    let dice = rltutor(&words("env render DiceGame --state end --last-action quit"));
     assert_eq!(dice, "  (quit)\nthe game has ended\n");
 }

@@ -5,6 +5,7 @@
 //! any training; `progress import` confirms and keeps what it replaces. Bad input is exit 2
 //! with a message naming the value and what is accepted, never a panic (101).
 
+use crate::support::words;
 use crate::support::{rltutor_in, text};
 use std::path::Path;
 use std::process::{Output, Stdio};
@@ -32,34 +33,10 @@ fn a_closed_stdout_ends_every_command_quietly() {
         &["lessons", "check"],
         &["progress"],
         &["env", "list"],
-        &[
-            "solve",
-            "GridWorld-4x4",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "0.9",
-        ],
+        &words("solve GridWorld-4x4 --method value-iteration --gamma 0.9"),
         &["run", "--env", "Taxi-v3", "--agent", "random", "--episodes", "2"],
-        &[
-            "run",
-            "--env",
-            "Taxi-v3",
-            "--agent",
-            "random",
-            "--episodes",
-            "2",
-            "--json",
-        ],
-        &[
-            "run",
-            "--env",
-            "Taxi-v3",
-            "--agent",
-            "q-learning",
-            "--set",
-            "help",
-        ],
+        &words("run --env Taxi-v3 --agent random --episodes 2 --json"),
+        &words("run --env Taxi-v3 --agent q-learning --set help"),
     ];
     for args in commands {
         let (reader, writer) = std::io::pipe().expect("a pipe");
@@ -88,14 +65,7 @@ fn counts_are_capped_and_signed_numbers_name_their_flag() {
     refused(&out, &["--seed", "-1", "18446744073709551615"]);
     let out = rltutor_in(
         data.path(),
-        &[
-            "solve",
-            "DiceGame",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "-1",
-        ],
+        &words("solve DiceGame --method value-iteration --gamma -1"),
     );
     refused(&out, &["-1"]);
     assert!(

@@ -1,7 +1,7 @@
 //! Lesson files: the built-in ones are valid and fit the screen; `rltutor lessons check`
 //! reports every mistake as FILE:LINE: field; `--lessons-dir` adds and overrides lessons.
 
-use crate::support::{rltutor_in as rltutor, text};
+use crate::support::{listed, rltutor_in as rltutor, text};
 use rltutor::lesson;
 use std::path::PathBuf;
 
@@ -114,12 +114,7 @@ fn a_teachers_lesson_appears_in_the_list_and_can_override_a_builtin() {
         .map(|l| l["id"].as_str().unwrap())
         .collect();
     assert!(ids.contains(&"my-walk") && ids.contains(&"taxi"), "{ids:?}");
-    let mine = list
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|l| l["id"] == "my-walk")
-        .unwrap();
+    let mine = listed(&list, "my-walk");
     assert_eq!(mine["env"], "FrozenLake-v1");
     assert_eq!(mine["agent"], "q-learning");
     assert_eq!(mine["progress"]["done"], false);

@@ -1,6 +1,7 @@
 //! `rltutor solve` end to end: textbook answers and Gymnasium's tables.
 
 use crate::support::rltutor;
+use crate::support::words;
 use serde_json::Value;
 
 fn solve_json(args: &[&str]) -> (Vec<f64>, Vec<usize>, u64) {
@@ -76,15 +77,9 @@ fn policy_iteration_gives_the_same_utilities() {
 
 #[test]
 fn uniform_policy_evaluation_gives_sutton_barto_figure_4_1() {
-    let (values, _, sweeps) = solve_json(&[
-        "GridWorld-4x4",
-        "--method",
-        "policy-evaluation",
-        "--policy",
-        "uniform",
-        "--gamma",
-        "1",
-    ]);
+    let (values, _, sweeps) = solve_json(&words(
+        "GridWorld-4x4 --method policy-evaluation --policy uniform --gamma 1",
+    ));
     let want = [
         0.0, -14.0, -20.0, -22.0, //
         -14.0, -18.0, -20.0, -20.0, //
@@ -156,39 +151,20 @@ fn taxi_matches_the_gymnasium_reference() {
 
 #[test]
 fn frozenlake_8x8_sweep_count_matches_the_readme() {
-    let (_, _, sweeps) = solve_json(&[
-        "FrozenLake-v1",
-        "--env-arg",
-        "map_name=8x8",
-        "--method",
-        "value-iteration",
-        "--gamma",
-        "0.99",
-    ]);
+    let (_, _, sweeps) = solve_json(&words(
+        "FrozenLake-v1 --env-arg map_name=8x8 --method value-iteration --gamma 0.99",
+    ));
     assert_eq!(sweeps, 662);
-    let (values, _, sweeps) = solve_json(&[
-        "FrozenLake-v1",
-        "--env-arg",
-        "is_slippery=false",
-        "--method",
-        "vi",
-        "--gamma",
-        "0.9",
-    ]);
+    let (values, _, sweeps) = solve_json(&words(
+        "FrozenLake-v1 --env-arg is_slippery=false --method vi --gamma 0.9",
+    ));
     assert_eq!(sweeps, 7);
     assert!((values[0] - 0.9f64.powi(5)).abs() < 1e-12);
 }
 
 #[test]
 fn human_output_draws_the_grid() {
-    let out = rltutor(&[
-        "solve",
-        "GridWorld-4x3",
-        "--method",
-        "value-iteration",
-        "--gamma",
-        "1",
-    ]);
+    let out = rltutor(&words("solve GridWorld-4x3 --method value-iteration --gamma 1"));
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
@@ -208,14 +184,7 @@ fn assert_bad_input(args: &[&str], needle: &str) {
 #[test]
 fn bad_input_is_refused_with_exit_code_2() {
     assert_bad_input(
-        &[
-            "solve",
-            "CartPole-v1",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "0.9",
-        ],
+        &words("solve CartPole-v1 --method value-iteration --gamma 0.9"),
         "no transition table",
     );
     assert_bad_input(
@@ -223,51 +192,19 @@ fn bad_input_is_refused_with_exit_code_2() {
         "did you mean `value-iteration`",
     );
     assert_bad_input(
-        &[
-            "solve",
-            "Taxi-v3",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "1.5",
-        ],
+        &words("solve Taxi-v3 --method value-iteration --gamma 1.5"),
         "gamma must be a number in [0, 1], got `1.5`",
     );
     assert_bad_input(
-        &[
-            "solve",
-            "Taxi-v3",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "0.9",
-            "--theta",
-            "0",
-        ],
+        &words("solve Taxi-v3 --method value-iteration --gamma 0.9 --theta 0"),
         "theta must be",
     );
     assert_bad_input(
-        &[
-            "solve",
-            "Taxi-v3",
-            "--method",
-            "policy-evaluation",
-            "--policy",
-            "greedy",
-            "--gamma",
-            "0.9",
-        ],
+        &words("solve Taxi-v3 --method policy-evaluation --policy greedy --gamma 0.9"),
         "unknown policy `greedy`",
     );
     assert_bad_input(
-        &[
-            "solve",
-            "Taxy-v3",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "0.9",
-        ],
+        &words("solve Taxy-v3 --method value-iteration --gamma 0.9"),
         "Taxy-v3",
     );
 }

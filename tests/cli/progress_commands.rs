@@ -2,7 +2,7 @@
 //! and import round-trip, a damaged import is refused without touching the saved file,
 //! reset asks (or refuses without a terminal). Each test has its own XDG_DATA_HOME.
 
-use crate::support::{rltutor_in as rltutor, text};
+use crate::support::{listed, rltutor_in as rltutor, text};
 use rltutor::lesson::progress::{Progress, ProgressStore};
 use std::path::{Path, PathBuf};
 
@@ -26,6 +26,15 @@ fn some_progress() -> Progress {
     p.mark_challenge_passed("frozen-lake", 0.74);
     p.reveal_hints("frozen-lake", 2);
     p
+}
+
+/// A data folder holding [`some_progress`], and the saved file's text.
+fn saved_progress() -> (tempfile::TempDir, String) {
+    let data_dir = crate::support::temp_dir();
+    let file = progress_file(data_dir.path());
+    ProgressStore::at(file.clone()).save(&some_progress()).unwrap();
+    let saved = std::fs::read_to_string(file).unwrap();
+    (data_dir, saved)
 }
 
 #[test]
@@ -88,24 +97,15 @@ fn progress_survives_save_and_reopen_and_is_shown() {
 
     let out = rltutor(data, &["lessons", "--json"]);
     let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let lake = list
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|l| l["id"] == "frozen-lake")
-        .unwrap();
+    let lake = listed(&list, "frozen-lake");
     assert_eq!(lake["progress"]["challenge_passed"], true);
     assert_eq!(lake["progress"]["best_score"], 0.74);
 }
 
 #[test]
 fn export_then_import_round_trips_and_leaves_no_temp_files() {
-    let data_dir = crate::support::temp_dir();
+    let (data_dir, saved) = saved_progress();
     let data = data_dir.path();
-    ProgressStore::at(progress_file(data))
-        .save(&some_progress())
-        .unwrap();
-    let saved = std::fs::read_to_string(progress_file(data)).unwrap();
     let exported = data.join("exported.json");
 
     let out = rltutor(data, &["progress", "export", exported.to_str().unwrap()]);
@@ -123,12 +123,8 @@ fn export_then_import_round_trips_and_leaves_no_temp_files() {
 
 #[test]
 fn a_damaged_import_is_refused_and_changes_nothing() {
-    let data_dir = crate::support::temp_dir();
+    let (data_dir, saved) = saved_progress();
     let data = data_dir.path();
-    ProgressStore::at(progress_file(data))
-        .save(&some_progress())
-        .unwrap();
-    let saved = std::fs::read_to_string(progress_file(data)).unwrap();
     for (name, content) in [
         ("truncated.json", "{\"version\": 1, \"lessons\": {"),
         (
@@ -155,12 +151,8 @@ fn a_damaged_import_is_refused_and_changes_nothing() {
 
 #[test]
 fn reset_without_a_terminal_needs_yes_and_checks_the_id() {
-    let data_dir = crate::support::temp_dir();
+    let (data_dir, saved) = saved_progress();
     let data = data_dir.path();
-    ProgressStore::at(progress_file(data))
-        .save(&some_progress())
-        .unwrap();
-    let saved = std::fs::read_to_string(progress_file(data)).unwrap();
 
     let out = rltutor(data, &["progress", "reset"]);
     assert_eq!(out.status.code(), Some(2));

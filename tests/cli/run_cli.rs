@@ -1,5 +1,6 @@
 //! `rltutor run` end to end: JSON lines, determinism, save/load, bad input.
 
+use crate::support::words;
 use crate::support::{lines, rltutor};
 
 use serde_json::Value;
@@ -15,20 +16,9 @@ fn without_wall(out: &std::process::Output) -> String {
 
 #[test]
 fn json_lines_have_the_contracted_shape() {
-    let out = rltutor(&[
-        "run",
-        "--env",
-        "Taxi-v3",
-        "--agent",
-        "q-learning",
-        "--episodes",
-        "30",
-        "--seed",
-        "3",
-        "--json",
-        "--eval-episodes",
-        "10",
-    ]);
+    let out = rltutor(&words(
+        "run --env Taxi-v3 --agent q-learning --episodes 30 --seed 3 --json --eval-episodes 10",
+    ));
     let lines = lines(&out);
     assert_eq!(lines.len(), 31);
     for (i, line) in lines[..30].iter().enumerate() {
@@ -78,99 +68,46 @@ fn same_seed_same_bytes_different_seed_different_numbers() {
 
 #[test]
 fn steps_budget_counts_environment_steps() {
-    let out = rltutor(&[
-        "run",
-        "--env",
-        "CartPole-v1",
-        "--agent",
-        "q-learning",
-        "--steps",
-        "1000",
-        "--json",
-        "--eval-episodes",
-        "0",
-    ]);
+    let out = rltutor(&words(
+        "run --env CartPole-v1 --agent q-learning --steps 1000 --json --eval-episodes 0",
+    ));
     let lines = lines(&out);
     let summary = lines.last().unwrap();
     assert_eq!(summary["env_steps"], 1000);
     assert!(summary["eval"].is_null());
 }
 
+/// Trains with `train --save FILE`, then runs `load --load FILE`: the trained run's final
+/// evaluation and the loaded run's lines.
+fn train_then_load(train: &str, load: &str) -> (Value, Vec<Value>) {
+    let dir = crate::support::temp_dir();
+    let file = dir.path().join("agent.json");
+    let file = file.to_str().unwrap();
+    let trained = lines(&rltutor(&[&words(train)[..], &["--save", file]].concat()));
+    let loaded = lines(&rltutor(&[&words(load)[..], &["--load", file]].concat()));
+    (trained.last().unwrap()["eval"].clone(), loaded)
+}
+
 #[test]
 fn saved_agents_evaluate_identically_after_loading() {
-    let file_dir = crate::support::temp_dir();
-    let file = file_dir.path().join("taxi.json");
-    let file_s = file.to_str().unwrap();
-    let trained = lines(&rltutor(&[
-        "run",
-        "--env",
-        "Taxi-v3",
-        "--agent",
-        "q-learning",
-        "--episodes",
-        "400",
-        "--seed",
-        "11",
-        "--json",
-        "--save",
-        file_s,
-    ]));
-    let loaded = lines(&rltutor(&[
-        "run",
-        "--load",
-        file_s,
-        "--episodes",
-        "0",
-        "--seed",
-        "11",
-        "--json",
-    ]));
+    let (trained, loaded) = train_then_load(
+        "run --env Taxi-v3 --agent q-learning --episodes 400 --seed 11 --json",
+        "run --episodes 0 --seed 11 --json",
+    );
     assert_eq!(loaded.len(), 1);
-    let (a, b) = (&trained.last().unwrap()["eval"], &loaded[0]["eval"]);
-    assert_eq!(a, b);
+    assert_eq!(trained, loaded[0]["eval"]);
     assert_eq!(loaded[0]["episodes"], 0);
     // The same for SARSA on the bucketed CartPole.
-    let file_dir = crate::support::temp_dir();
-    let file = file_dir.path().join("cartpole.json");
-    let file_s = file.to_str().unwrap();
-    let trained = lines(&rltutor(&[
-        "run",
-        "--env",
-        "CartPole-v0",
-        "--agent",
-        "sarsa",
-        "--episodes",
-        "50",
-        "--json",
-        "--save",
-        file_s,
-        "--set",
-        "buckets=1,2,6,12",
-    ]));
-    let loaded = lines(&rltutor(&[
-        "run",
-        "--env",
-        "CartPole-v0",
-        "--load",
-        file_s,
-        "--episodes",
-        "0",
-        "--json",
-    ]));
-    assert_eq!(trained.last().unwrap()["eval"], loaded[0]["eval"]);
+    let (trained, loaded) = train_then_load(
+        "run --env CartPole-v0 --agent sarsa --episodes 50 --json --set buckets=1,2,6,12",
+        "run --env CartPole-v0 --episodes 0 --json",
+    );
+    assert_eq!(trained, loaded[0]["eval"]);
 }
 
 #[test]
 fn set_help_lists_the_hyperparameters() {
-    let out = rltutor(&[
-        "run",
-        "--env",
-        "Taxi-v3",
-        "--agent",
-        "q-learning",
-        "--set",
-        "help",
-    ]);
+    let out = rltutor(&words("run --env Taxi-v3 --agent q-learning --set help"));
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     for name in [
@@ -184,29 +121,13 @@ fn set_help_lists_the_hyperparameters() {
         assert!(text.contains(name), "{name} missing: {text}");
     }
     assert!(text.contains("a number in [0, 1]"));
-    let out = rltutor(&[
-        "run",
-        "--env",
-        "CartPole-v0",
-        "--agent",
-        "q-learning",
-        "--set",
-        "help",
-    ]);
+    let out = rltutor(&words("run --env CartPole-v0 --agent q-learning --set help"));
     assert!(String::from_utf8_lossy(&out.stdout).contains("buckets"));
 }
 
 #[test]
 fn human_summary_without_json() {
-    let out = rltutor(&[
-        "run",
-        "--env",
-        "Taxi-v3",
-        "--agent",
-        "q-learning",
-        "--episodes",
-        "20",
-    ]);
+    let out = rltutor(&words("run --env Taxi-v3 --agent q-learning --episodes 20"));
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("Greedy evaluation over 100 episodes"), "{text}");
@@ -214,16 +135,7 @@ fn human_summary_without_json() {
 
 #[test]
 fn lessons_train_their_challenge_setup() {
-    let out = rltutor(&[
-        "run",
-        "--lesson",
-        "taxi",
-        "--episodes",
-        "50",
-        "--json",
-        "--eval-episodes",
-        "5",
-    ]);
+    let out = rltutor(&words("run --lesson taxi --episodes 50 --json --eval-episodes 5"));
     let lines = lines(&out);
     let summary = lines.last().unwrap();
     assert_eq!(summary["env"], "Taxi-v3");
@@ -261,16 +173,9 @@ fn csv_has_a_row_per_episode() {
 
 #[test]
 fn divergence_prints_the_report_and_exits_1() {
-    let out = rltutor(&[
-        "run",
-        "--env",
-        "FrozenLake-v1",
-        "--agent",
-        "q-learning",
-        "--set",
-        "initial_q=1000000",
-        "--json",
-    ]);
+    let out = rltutor(&words(
+        "run --env FrozenLake-v1 --agent q-learning --set initial_q=1000000 --json",
+    ));
     assert_eq!(out.status.code(), Some(1));
     let stdout = String::from_utf8_lossy(&out.stdout);
     let summary: Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();

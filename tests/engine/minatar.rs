@@ -3,6 +3,7 @@
 //! flag of every recorded trajectory, through the library and through `env trace`; the
 //! minimal action set, sticky actions, the start side and reading states back.
 
+use crate::support::words;
 use crate::support::{pairs, stdout_of};
 use rand::RngExt;
 use rltutor::rl::env::{BinaryObs, Env, Obs};
@@ -168,15 +169,7 @@ fn env_trace_prints_minatars_states() {
         }
     }
     // The text form: one line per row, each cell its four channel bits.
-    let text = stdout_of(&[
-        "env",
-        "trace",
-        "breakout",
-        "--env-arg",
-        "ball_start=1",
-        "--actions",
-        "Left",
-    ]);
+    let text = stdout_of(&words("env trace breakout --env-arg ball_start=1 --actions Left"));
     assert!(
         text.contains("10 rows × 10 columns × 4 channels (paddle, ball, trail, brick)"),
         "{text}"

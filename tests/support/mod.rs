@@ -55,6 +55,15 @@ pub fn lines(out: &Output) -> Vec<serde_json::Value> {
         .collect()
 }
 
+/// The element of a JSON list whose `id` is `id` (`lessons --json`, `env list --json`).
+pub fn listed<'a>(list: &'a serde_json::Value, id: &str) -> &'a serde_json::Value {
+    let items = list.as_array().expect("a JSON list");
+    items
+        .iter()
+        .find(|item| item["id"] == id)
+        .unwrap_or_else(|| panic!("no `{id}` in {list}"))
+}
+
 /// Standard output or error as text.
 pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
@@ -105,4 +114,10 @@ pub fn line_info() -> rltutor::rl::agents::EnvInfo {
         n_actions: 2,
         max_abs_reward: Some(1.0),
     }
+}
+
+/// The words of a command line, split at white space: `rltutor(&words("env list --json"))`
+/// keeps a command on one line (for arguments that contain no spaces).
+pub fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
 }

@@ -3,10 +3,13 @@
 //! changes — run on every lesson at several sizes without a panic. (Random keys alone are
 //! covered by `tests/ui_random_keys.rs`; this adds what only scripts do.)
 
+use crate::support::words;
 use proptest::prelude::*;
 use rand::RngExt;
+use rltutor::app::key::KEY_NAMES;
 use rltutor::script::parse::{self, ScriptCommand};
 use rltutor::script::{Executor, Stop};
+use std::sync::LazyLock;
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
@@ -53,44 +56,17 @@ proptest! {
     }
 }
 
-const KEYS: &[&str] = &[
-    "space",
-    "enter",
-    "esc",
-    "tab",
-    "backtab",
-    "backspace",
-    "up",
-    "down",
-    "left",
-    "right",
-    "pageup",
-    "pagedown",
-    "home",
-    "end",
-    "n",
-    "f",
-    "g",
-    "c",
-    "H",
-    "p",
-    "r",
-    "?",
-    "+",
-    "-",
-    "h",
-    "j",
-    "k",
-    "l",
-    "d",
-    "s",
-    "x",
-    "0",
-    "1",
-    "5",
-    "e",
-    "q",
-];
+/// The key names scripts accept (`ctrl-X` is a pattern, and `delete` was not in the list
+/// this test's seed was chosen with), then the letters and digits the lessons bind.
+static KEYS: LazyLock<Vec<&str>> = LazyLock::new(|| {
+    let names = KEY_NAMES
+        .iter()
+        .copied()
+        .filter(|n| !matches!(*n, "delete" | "ctrl-X"));
+    names
+        .chain(words("n f g c H p r ? + - h j k l d s x 0 1 5 e q"))
+        .collect()
+});
 const PARAMS: &[&str] = &[
     "alpha",
     "gamma",
@@ -116,7 +92,7 @@ fn pick<'a>(rng: &mut rltutor::rl::seeding::Rng, items: &[&'a str]) -> &'a str {
 /// One random script line (small amounts, so that every lesson stays quick).
 fn random_line(rng: &mut rltutor::rl::seeding::Rng, lesson_ids: &[&str]) -> String {
     match rng.random_range(0..20) {
-        0..=8 => format!("key {}", pick(rng, KEYS)),
+        0..=8 => format!("key {}", pick(rng, &KEYS)),
         9 => format!("type {}", pick(rng, VALUES)),
         10 => format!("set {} {}", pick(rng, PARAMS), pick(rng, VALUES)),
         11 => format!("train {} steps", rng.random_range(1..200)),

@@ -3,7 +3,7 @@
 //! back to the shell and `fg` redraws it and takes keys again; a SIGSTOP from outside,
 //! then `fg`, does the same. Skipped without tmux exactly as `tui_tmux` is.
 
-use crate::tui_tmux::{Tmux, bin, check_terminal_is_clean, tmux_available};
+use crate::tui_tmux::{Tmux, bin, check_screen_given_back, check_terminal_is_clean, tmux_available};
 use std::process::Command;
 
 /// The tutor's process id: the one child of the pane's shell.
@@ -34,9 +34,7 @@ fn signal(pid: &str, name: &str) {
 }
 
 fn open_menu(tmux: &Tmux) -> String {
-    tmux.keys(&["clear", "Enter"]);
-    tmux.type_text(&format!("{}; echo \"exit=$?\"", bin()));
-    tmux.keys(&["Enter"]);
+    tmux.shell(&format!("{}; echo \"exit=$?\"", bin()));
     tmux.wait_for("the menu", |s| s.contains("About this lesson"));
     tutor_pid(tmux)
 }
@@ -59,16 +57,9 @@ fn suspended_and_back(tmux: &Tmux, suspend: impl Fn(&Tmux, &str), restores: bool
     suspend(tmux, &pid);
     tmux.wait_for("the shell's notice", |s| s.contains("Stopped"));
     if restores {
-        assert_eq!(
-            tmux.display("#{alternate_on}"),
-            "0",
-            "the alternate screen was left"
-        );
-        assert_eq!(tmux.display("#{cursor_flag}"), "1", "the cursor is shown");
+        check_screen_given_back(tmux);
     }
-    tmux.keys(&["clear", "Enter"]);
-    tmux.type_text("fg");
-    tmux.keys(&["Enter"]);
+    tmux.shell("fg");
     tmux.wait_for("the menu redrawn", |s| s.contains("About this lesson"));
     tmux.keys(&["Enter"]);
     tmux.wait_for("a lesson opened by a key", |s| s.contains("Page 1/"));
@@ -82,9 +73,7 @@ fn suspended_and_back(tmux: &Tmux, suspend: impl Fn(&Tmux, &str), restores: bool
 /// the menu) is all read: Ctrl-C right after it ends the tutor at once.
 fn a_burst_of_input_is_all_read(tmux: &Tmux) {
     for (opening, keys) in [("learn bellman", vec!["Tab", "Enter"]), ("", vec![])] {
-        tmux.keys(&["clear", "Enter"]);
-        tmux.type_text(&format!("{} {opening}; echo \"exit=$?\"", bin()));
-        tmux.keys(&["Enter"]);
+        tmux.shell(&format!("{} {opening}; echo \"exit=$?\"", bin()));
         tmux.wait_for("the tutor", |s| s.contains("rltutor"));
         tutor_pid(tmux);
         tmux.keys(&keys);

@@ -70,6 +70,13 @@ impl Tmux {
         std::thread::sleep(Duration::from_millis(60));
     }
 
+    /// Clears the shell's screen and runs `line` in it.
+    pub(crate) fn shell(&self, line: &str) {
+        self.keys(&["clear", "Enter"]);
+        self.type_text(line);
+        self.keys(&["Enter"]);
+    }
+
     pub(crate) fn screen(&self) -> String {
         String::from_utf8_lossy(&self.run(&["capture-pane", "-p", "-t", "t"]).stdout).to_string()
     }
@@ -138,17 +145,20 @@ fn number_before(screen: &str, label: &str) -> Option<u64> {
     digits.chars().rev().collect::<String>().parse().ok()
 }
 
-pub(crate) fn check_terminal_is_clean(tmux: &Tmux) {
-    tmux.wait_for("the shell back", |s| !s.contains("rltutor ·"));
+/// The tutor gave the screen back: the alternate screen was left, the cursor is shown.
+pub(crate) fn check_screen_given_back(tmux: &Tmux) {
     assert_eq!(
         tmux.display("#{alternate_on}"),
         "0",
         "the alternate screen was left"
     );
     assert_eq!(tmux.display("#{cursor_flag}"), "1", "the cursor is shown");
-    tmux.keys(&["clear", "Enter"]);
-    tmux.type_text("stty -a | tr ' ' '\\n' | grep -E '^-?(icanon|echo)$'");
-    tmux.keys(&["Enter"]);
+}
+
+pub(crate) fn check_terminal_is_clean(tmux: &Tmux) {
+    tmux.wait_for("the shell back", |s| !s.contains("rltutor ·"));
+    check_screen_given_back(tmux);
+    tmux.shell("stty -a | tr ' ' '\\n' | grep -E '^-?(icanon|echo)$'");
     let screen = tmux.wait_for("stty's answer", |s| {
         s.lines().any(|l| l.trim() == "icanon" || l.trim() == "-icanon")
     });
@@ -176,9 +186,7 @@ fn walk_through(w: u16, h: u16) {
     check_terminal_is_clean(&tmux);
 
     // `rltutor learn taxi`: train the random driver at full speed.
-    tmux.keys(&["clear", "Enter"]);
-    tmux.type_text(&format!("{} learn taxi", bin()));
-    tmux.keys(&["Enter"]);
+    tmux.shell(&format!("{} learn taxi", bin()));
     tmux.wait_for("the taxi lesson", |s| {
         s.contains("Page 1/") && s.contains("Taxi-v3")
     });
@@ -288,18 +296,14 @@ fn every_lesson_opens() {
     ];
     let tmux = Tmux::start("lessons", 80, 24);
     for (n, (id, env)) in LESSONS.iter().enumerate() {
-        tmux.keys(&["clear", "Enter"]);
-        tmux.type_text(&format!("{} learn {id}", bin()));
-        tmux.keys(&["Enter"]);
+        tmux.shell(&format!("{} learn {id}", bin()));
         tmux.wait_for(&format!("`learn {id}`"), |s| {
             s.contains("Page 1/") && s.contains(env)
         });
         tmux.keys(&["C-c"]);
         check_terminal_is_clean(&tmux);
 
-        tmux.keys(&["clear", "Enter"]);
-        tmux.type_text(bin());
-        tmux.keys(&["Enter"]);
+        tmux.shell(bin());
         tmux.wait_for("the menu", |s| s.contains("About this lesson"));
         for _ in 0..n {
             tmux.keys(&["Down"]);

@@ -3,6 +3,7 @@
 //! (virtual-time) trainer, and drawn into a TestBackend at 80x24 and 120x40. No clock or
 //! frame rate is on screen, so the same inputs give the same text.
 
+use crate::support::words;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use rltutor::app::{App, Driver, Key, ProgressLink};
@@ -112,15 +113,7 @@ fn frozen_lake_q_table_and_params() {
     // A value outside the lesson's range is refused in place, with the reason.
     press(
         &mut app,
-        &[
-            "enter",
-            "backspace",
-            "backspace",
-            "backspace",
-            "backspace",
-            "5",
-            "enter",
-        ],
+        &words("enter backspace backspace backspace backspace 5 enter"),
     );
     let text = screen(&app, 120, 40);
     assert!(text.contains("`5`"), "{text}");
