@@ -1,6 +1,8 @@
 //! The example lesson in docs/lessons.md is a valid lesson file, and the doc lists the
 //! six built-in lessons.
 
+use crate::support::text;
+
 const DOC: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/lessons.md"));
 
 fn toml_blocks(markdown: &str) -> Vec<&str> {
@@ -51,8 +53,8 @@ fn every_goal_kind_in_the_docs_is_checked_and_passes() {
         .collect();
     let mut kinds = Vec::new();
     for goal in goals {
-        let text = format!("{base}\n{goal}");
-        let parsed = match rltutor::lesson::parse("docs/lessons.md", &text) {
+        let lesson = format!("{base}\n{goal}");
+        let parsed = match rltutor::lesson::parse("docs/lessons.md", &lesson) {
             Ok(l) => l,
             Err(problems) => {
                 let shown: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
@@ -73,38 +75,22 @@ fn every_goal_kind_in_the_docs_is_checked_and_passes() {
             _ => "key enter\n",
         };
         let pages = parsed.pages.len();
-        let script = format!(
-            "lesson firm-ice\n{}expect screen \"Page {pages}/{pages}\"\nkey c\n{}{typed}expect screen \"passed!\"\n",
-            "key pagedown\n".repeat(pages - 1),
-            if kind == "predict" { "key enter\n" } else { "" },
-        );
+        let script = crate::support::script_to_last_page("firm-ice", pages)
+            + &format!(
+                "key c\n{}{typed}expect screen \"passed!\"\n",
+                if kind == "predict" { "key enter\n" } else { "" },
+            );
         let dir = tempfile::tempdir().expect("a temporary folder");
-        std::fs::write(dir.path().join("firm-ice.toml"), &text).expect("write the lesson");
-        let check = crate::support::command()
-            .args(["lessons", "check"])
-            .arg(dir.path())
-            .output()
-            .expect("run rltutor");
-        assert!(
-            check.status.success(),
-            "{kind}: {}",
-            String::from_utf8_lossy(&check.stdout)
-        );
+        std::fs::write(dir.path().join("firm-ice.toml"), &lesson).expect("write the lesson");
+        let folder = dir.path().to_str().expect("a UTF-8 path");
+        let check = crate::support::rltutor(&["lessons", "check", folder]);
+        assert!(check.status.success(), "{kind}: {}", text(&check.stdout));
         let path = dir.path().join("goal.script");
         std::fs::write(&path, &script).expect("write the script");
-        let out = crate::support::command()
-            .arg("--lessons-dir")
-            .arg(dir.path())
-            .arg("script")
-            .arg(&path)
-            .env("XDG_DATA_HOME", dir.path().join("data"))
-            .output()
-            .expect("run rltutor");
-        assert!(
-            out.status.success(),
-            "{kind}: {}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let path = path.to_str().expect("a UTF-8 path");
+        let args = ["--lessons-dir", folder, "script", path];
+        let out = crate::support::rltutor_in(&dir.path().join("data"), &args);
+        assert!(out.status.success(), "{kind}: {}", text(&out.stderr));
     }
     for kind in ["evaluate", "fix", "predict", "choose", "answer"] {
         assert!(

@@ -1,7 +1,7 @@
 //! `rltutor solve` end to end: textbook answers and Gymnasium's tables.
 
-use crate::support::rltutor;
 use crate::support::words;
+use crate::support::{of_json, rltutor};
 use serde_json::Value;
 
 fn solve_json(args: &[&str]) -> (Vec<f64>, Vec<usize>, u64) {
@@ -11,18 +11,8 @@ fn solve_json(args: &[&str]) -> (Vec<f64>, Vec<usize>, u64) {
     let out = rltutor(&all);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    let values = v["values"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
-    let policy = v["policy"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_u64().unwrap() as usize)
-        .collect();
+    let values = of_json(&v["values"]);
+    let policy = of_json(&v["policy"]);
     (values, policy, v["sweeps"].as_u64().unwrap())
 }
 
@@ -111,31 +101,16 @@ fn dice_game_stays_at_gamma_one_and_quits_below_three_fifths() {
 }
 
 fn reference(problem: &str) -> Value {
-    let path = format!(
-        "{}/tests/fixtures/gymnasium/planning_optimal.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let all: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    all["problems"][problem].clone()
+    crate::support::fixtures::gymnasium("planning_optimal.json")["problems"][problem].clone()
 }
 
 fn check_against_reference(env: &str, problem: &str) {
     let r = reference(problem);
     let (values, policy, sweeps) = solve_json(&[env, "--method", "value-iteration", "--gamma", "0.99"]);
-    let want: Vec<f64> = r["V"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let want: Vec<f64> = of_json(&r["V"]);
     assert_close(&values, &want, 1e-9);
     assert_eq!(sweeps, r["sweeps_to_max_delta_lt_theta"].as_u64().unwrap());
-    let want_policy: Vec<usize> = r["greedy_policy"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_u64().unwrap() as usize)
-        .collect();
+    let want_policy: Vec<usize> = of_json(&r["greedy_policy"]);
     assert_eq!(policy, want_policy);
 }
 

@@ -3,6 +3,7 @@
 //! the script mode's contract: byte-identical output run to run, the same numbers as
 //! `rltutor run`, exit 2 naming FILE:LINE for a bad line, exit 1 for a failed `expect`.
 
+use crate::support::script_to_last_page;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -268,11 +269,8 @@ fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
             _ => (80, 10),
         };
         let pages = lesson.pages.len();
-        let mut text = format!("lesson {id}\n");
-        text.push_str(&"key pagedown\n".repeat(pages - 1));
-        text.push_str(&format!(
-            "expect screen \"Page {pages}/{pages}\"\ntrain {episodes} episodes\neval {eval}\nprint metrics\n"
-        ));
+        let text = script_to_last_page(id, pages)
+            + &format!("train {episodes} episodes\neval {eval}\nprint metrics\n");
         let (_, out) = run_script_text(id, &text, &[]);
         assert!(out.status.success(), "{id}: {}", stderr(&out));
         let script = &metrics_lines(&out)[0];
@@ -321,11 +319,8 @@ fn the_tutor_and_run_stop_at_the_same_episode_with_the_same_kept_network() {
         .find(|l| l.id == id)
         .unwrap();
     let pages = lesson.pages.len();
-    let mut text = format!("lesson {id}\n");
-    text.push_str(&"key pagedown\n".repeat(pages - 1));
-    text.push_str(&format!(
-        "expect screen \"Page {pages}/{pages}\"\ntrain 2000 episodes\nexpect screen \"solved at episode\"\nexpect screen \"learning paused\"\neval 100\nprint metrics\n"
-    ));
+    let text = script_to_last_page(id, pages)
+        + "train 2000 episodes\nexpect screen \"solved at episode\"\nexpect screen \"learning paused\"\neval 100\nprint metrics\n";
     let (_, out) = run_script_text(id, &text, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     let script = &metrics_lines(&out)[0];

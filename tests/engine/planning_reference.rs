@@ -3,6 +3,7 @@
 //! the four problems its README only describes (sweep counts and E[V*] from its table).
 
 use crate::support::fixtures::{frozenlake, gymnasium as fixture, model_from_p};
+use crate::support::of_json;
 use rltutor::rl::planning::{Method, Planner, Policy};
 use rltutor::rl::tabular::TabularModel;
 
@@ -55,24 +56,14 @@ fn check_full(problem: &str, model: &TabularModel) {
         sweeps_1e8 as u64,
         r["sweeps_to_max_delta_lt_1e-8"].as_u64().unwrap()
     );
-    let values: Vec<f64> = r["V"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let values: Vec<f64> = of_json(&r["V"]);
     for (s, (got, want)) in report.values.iter().zip(&values).enumerate() {
         assert!(
             (got - want).abs() < 1e-9,
             "{problem}: V({s}) = {got}, reference {want}"
         );
     }
-    let policy: Vec<usize> = r["greedy_policy"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|a| a.as_u64().unwrap() as usize)
-        .collect();
+    let policy: Vec<usize> = of_json(&r["greedy_policy"]);
     assert_eq!(report.policy, policy, "{problem}: greedy policy");
     let e = r["expected_return_from_initial_distribution"].as_f64().unwrap();
     assert!((expected_return(model, &report.values) - e).abs() < 1e-9);
@@ -117,12 +108,7 @@ fn taxi_gamma_09_matches_the_readme_and_keeps_the_policy() {
     check_described(&model, 0.9, (19, 19), -1.2633230990396564);
     // "same policy as γ=0.99"
     let reference = fixture("planning_optimal.json");
-    let policy: Vec<usize> = reference["problems"]["taxi_gamma0.99"]["greedy_policy"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|a| a.as_u64().unwrap() as usize)
-        .collect();
+    let policy: Vec<usize> = of_json(&reference["problems"]["taxi_gamma0.99"]["greedy_policy"]);
     let (_, report) = value_iteration(&model, 0.9);
     assert_eq!(report.policy, policy);
 }

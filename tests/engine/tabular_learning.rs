@@ -2,17 +2,10 @@
 //! default budgets (through the library, for speed).
 
 use rltutor::rl::agents::TrainingBudget;
-use rltutor::train::{EvalResult, Session, SessionConfig};
+use rltutor::train::EvalResult;
 
 fn train(env: &str, agent: &str, seed: u64, eval_episodes: usize) -> (TrainingBudget, EvalResult) {
-    let mut session = Session::new(SessionConfig {
-        env_id: env.to_string(),
-        env_args: Vec::new(),
-        agent: agent.to_string(),
-        settings: Vec::new(),
-        seed,
-    })
-    .unwrap();
+    let mut session = crate::support::session(env, agent, &[], seed);
     let budget = session.default_budget();
     match budget {
         TrainingBudget::Episodes(n) => session.run_episodes(n).unwrap(),
@@ -24,12 +17,8 @@ fn train(env: &str, agent: &str, seed: u64, eval_episodes: usize) -> (TrainingBu
 #[test]
 fn q_learning_solves_taxi_for_every_seed() {
     for seed in 0..5 {
-        let (_, eval) = train("Taxi-v3", "q-learning", seed, 1000);
-        assert!(
-            eval.mean_return >= 7.7,
-            "seed {seed}: greedy mean {}",
-            eval.mean_return
-        );
+        let mean = train("Taxi-v3", "q-learning", seed, 1000).1.mean_return;
+        assert!(mean >= 7.7, "seed {seed}: greedy mean {mean}");
     }
 }
 
@@ -59,11 +48,7 @@ fn bucketed_q_learning_balances_cartpole_v0_within_300_episodes() {
 #[test]
 fn sarsa_learns_taxi_too() {
     for seed in 0..3 {
-        let (_, eval) = train("Taxi-v3", "sarsa", seed, 300);
-        assert!(
-            eval.mean_return >= 7.0,
-            "seed {seed}: greedy mean {}",
-            eval.mean_return
-        );
+        let mean = train("Taxi-v3", "sarsa", seed, 300).1.mean_return;
+        assert!(mean >= 7.0, "seed {seed}: greedy mean {mean}");
     }
 }

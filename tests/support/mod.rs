@@ -64,6 +64,11 @@ pub fn listed<'a>(list: &'a serde_json::Value, id: &str) -> &'a serde_json::Valu
         .unwrap_or_else(|| panic!("no `{id}` in {list}"))
 }
 
+/// A JSON value as a Rust one (`Vec<f64>` of a list of numbers), or a panic naming it.
+pub fn of_json<T: serde::de::DeserializeOwned>(value: &serde_json::Value) -> T {
+    serde_json::from_value(value.clone()).unwrap_or_else(|e| panic!("{e}: {value}"))
+}
+
 /// Standard output or error as text.
 pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
@@ -114,6 +119,15 @@ pub fn line_info() -> rltutor::rl::agents::EnvInfo {
         n_actions: 2,
         max_abs_reward: Some(1.0),
     }
+}
+
+/// The start of a script that opens lesson `id` and turns to its last page (where the
+/// challenge is), `pages` pages in all.
+pub fn script_to_last_page(id: &str, pages: usize) -> String {
+    format!(
+        "lesson {id}\n{}expect screen \"Page {pages}/{pages}\"\n",
+        "key pagedown\n".repeat(pages - 1)
+    )
 }
 
 /// The words of a command line, split at white space: `rltutor(&words("env list --json"))`

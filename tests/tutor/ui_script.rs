@@ -31,25 +31,41 @@ fn the_taxi_walk_passes_and_prints_its_snapshot() {
     assert_eq!(out.stdout, again.stdout);
 }
 
+/// Runs script `name`: it exits with `code`, and its error output names every `needle`.
+fn exits_with(name: &str, code: i32, needles: &[&str]) {
+    let out = script(name, &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{name}: {stderr}");
+    for needle in needles {
+        assert!(stderr.contains(needle), "{name}: no {needle:?} in {stderr}");
+    }
+}
+
+/// Runs script `name`, which passes.
+fn passes(name: &str) {
+    let out = script(name, &[]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(out.status.success(), "{name}: {stdout}{stderr}");
+}
+
 #[test]
 fn a_failed_expectation_exits_1_with_the_line_and_numbers() {
-    let out = script("failing.script", &[]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(
-        stderr.contains("failing.script:3") && stderr.contains("episodes >= 1000") && stderr.contains("is 5"),
-        "{stderr}"
+    exits_with(
+        "failing.script",
+        1,
+        &["failing.script:3", "episodes >= 1000", "is 5"],
     );
 }
 
 #[test]
 fn a_malformed_line_exits_2_listing_the_commands() {
-    let out = script("malformed.script", &[]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(
-        stderr.contains("malformed.script:2") && stderr.contains("laps") && stderr.contains("expect metric"),
-        "{stderr}"
+    exits_with(
+        "malformed.script",
+        2,
+        &["malformed.script:2", "laps", "expect metric"],
     );
     let out = script("taxi.script", &["--size", "80by24"]);
     assert_eq!(out.status.code(), Some(2));
@@ -57,22 +73,10 @@ fn a_malformed_line_exits_2_listing_the_commands() {
 
 #[test]
 fn a_panel_edit_survives_turning_to_a_page_with_the_same_setup() {
-    let out = script("edits_survive_page_turns.script", &[]);
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    passes("edits_survive_page_turns.script");
 }
 
 #[test]
 fn a_planner_edit_starts_the_planner_again() {
-    let out = script("planner_edit_restarts.script", &[]);
-    assert!(
-        out.status.success(),
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
+    passes("planner_edit_restarts.script");
 }

@@ -41,6 +41,13 @@ fn screen(app: &App, w: u16, h: u16) -> String {
     out
 }
 
+/// The app with lesson `id` open.
+fn opened(id: &str) -> App {
+    let mut app = app();
+    app.open_lesson_id(id).unwrap();
+    app
+}
+
 fn press(app: &mut App, keys: &[&str]) {
     for k in keys {
         app.handle_key(Key::parse(k).unwrap());
@@ -72,8 +79,7 @@ fn menu_ascii_with_a_notice() {
 
 #[test]
 fn help_overlay() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
+    let mut app = opened("taxi");
     press(&mut app, &["?"]);
     snap_both("help", &app);
     press(&mut app, &["pagedown"]);
@@ -82,16 +88,14 @@ fn help_overlay() {
 
 #[test]
 fn taxi_random_driver() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
+    let mut app = opened("taxi");
     app.command(Command::Train(Budget::Steps(137)));
     snap_both("taxi_random", &app);
 }
 
 #[test]
 fn taxi_q_learning_with_microscope() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
+    let mut app = opened("taxi");
     press(&mut app, &["right", "right", "right", "right"]);
     app.command(Command::Train(Budget::Episodes(200)));
     snap_both("taxi_q_learning", &app);
@@ -101,8 +105,7 @@ fn taxi_q_learning_with_microscope() {
 
 #[test]
 fn frozen_lake_q_table_and_params() {
-    let mut app = app();
-    app.open_lesson_id("frozen-lake").unwrap();
+    let mut app = opened("frozen-lake");
     app.command(Command::Train(Budget::Episodes(300)));
     insta::assert_snapshot!("frozen_lake_four_q_values_160x48", screen(&app, 160, 48));
     press(&mut app, &["tab", "right"]);
@@ -121,8 +124,7 @@ fn frozen_lake_q_table_and_params() {
 
 #[test]
 fn frozen_lake_planner_page() {
-    let mut app = app();
-    app.open_lesson_id("frozen-lake").unwrap();
+    let mut app = opened("frozen-lake");
     let page = app
         .lesson
         .as_ref()
@@ -143,8 +145,7 @@ fn frozen_lake_planner_page() {
 
 #[test]
 fn cartpole_random() {
-    let mut app = app();
-    app.open_lesson_id("test-cartpole").unwrap();
+    let mut app = opened("test-cartpole");
     app.command(Command::Train(Budget::Steps(205)));
     snap_both("cartpole_random", &app);
     app.ascii = true;
@@ -153,8 +154,7 @@ fn cartpole_random() {
 
 #[test]
 fn dice_planner_and_answer_challenge() {
-    let mut app = app();
-    app.open_lesson_id("test-dice").unwrap();
+    let mut app = opened("test-dice");
     app.command(Command::Train(Budget::Sweeps(3)));
     snap_both("dice_planner", &app);
     press(&mut app, &["c", "0", ".", "6", "enter"]);
@@ -164,16 +164,14 @@ fn dice_planner_and_answer_challenge() {
 
 #[test]
 fn grid_world_planner() {
-    let mut app = app();
-    app.open_lesson_id("test-grid").unwrap();
+    let mut app = opened("test-grid");
     app.command(Command::Train(Budget::Sweeps(30)));
     snap_both("gridworld_planner", &app);
 }
 
 #[test]
 fn taxi_play_mode_and_compare() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
+    let mut app = opened("taxi");
     press(&mut app, &["right", "right", "right", "right"]);
     app.command(Command::Train(Budget::Episodes(2000)));
     press(&mut app, &["p", "down", "down", "left", "p", "c"]);
@@ -191,8 +189,7 @@ fn too_small_asks_to_enlarge() {
 
 #[test]
 fn cartpole_dqn_with_microscope() {
-    let mut app = app();
-    app.open_lesson_id("test-dqn").unwrap();
+    let mut app = opened("test-dqn");
     app.command(Command::Train(Budget::Steps(1500)));
     snap_both("cartpole_dqn", &app);
     press(&mut app, &["n"]);
@@ -205,8 +202,7 @@ fn cartpole_dqn_with_microscope() {
 
 #[test]
 fn cartpole_reinforce() {
-    let mut app = app();
-    app.open_lesson_id("test-reinforce").unwrap();
+    let mut app = opened("test-reinforce");
     app.command(Command::Train(Budget::Episodes(20)));
     snap_both("cartpole_reinforce", &app);
 }
