@@ -110,24 +110,24 @@ fn envs_bench<M: Measurement>(c: &mut Criterion<M>) {
         TimeLimit::new(Taxi::new(), Some(200)),
         envs::make("Taxi-v3", &[]).unwrap(),
     );
-    let map_8x8 = frozen_lake::named_map("8x8").unwrap();
+    // Gymnasium's FrozenLake-v1 registration: slippery, 100 steps.
+    let lake = |map: &str| {
+        let rows = frozen_lake::named_map(map).unwrap();
+        TimeLimit::new(
+            frozen_lake::FrozenLake::new("FrozenLake-v1", &rows, true),
+            Some(100),
+        )
+    };
     bench_env(
         c,
         "FrozenLake-v1-8x8",
-        TimeLimit::new(
-            frozen_lake::FrozenLake::new("FrozenLake-v1", &map_8x8, true),
-            Some(100),
-        ),
+        lake("8x8"),
         envs::make("FrozenLake-v1", &[("map_name".into(), "8x8".into())]).unwrap(),
     );
-    let map_4x4 = frozen_lake::named_map("4x4").unwrap();
     bench_env(
         c,
         "FrozenLake-v1",
-        TimeLimit::new(
-            frozen_lake::FrozenLake::new("FrozenLake-v1", &map_4x4, true),
-            Some(100),
-        ),
+        lake("4x4"),
         envs::make("FrozenLake-v1", &[]).unwrap(),
     );
 }

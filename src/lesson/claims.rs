@@ -497,11 +497,7 @@ fn expected_reward(env: &dyn Env, state: usize, action: usize) -> Result<f64, St
             model.n_actions()
         ));
     }
-    Ok(model
-        .outcomes(state, action)
-        .iter()
-        .map(|t| t.prob * t.reward)
-        .sum())
+    Ok(model.expected_reward(state, action))
 }
 
 /// Plays a planner's greedy policy for `n` episodes on the evaluation seeds (as a session's

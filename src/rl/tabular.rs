@@ -106,6 +106,14 @@ impl TabularModel {
             .sum()
     }
 
+    /// The expected immediate reward of `action` in `state`: `Σ p · r`.
+    pub fn expected_reward(&self, state: usize, action: usize) -> f64 {
+        self.outcomes(state, action)
+            .iter()
+            .map(|t| t.prob * t.reward)
+            .sum()
+    }
+
     /// The table as Gymnasium's nested lists, as JSON: `[[[[prob, next, reward, terminated], ...]]]`.
     /// Rewards that are whole numbers are written as integers, as Gymnasium stores them.
     pub fn to_json(&self) -> serde_json::Value {

@@ -3,15 +3,12 @@
 //! gradient checks in f64 of the layer (weights, biases and input) and of the whole
 //! network (with the f32 pass against the f64 reference), and MinAtar's network's size.
 
+use crate::support::{assert_gradients, central_differences, close};
 use nalgebra::DMatrix;
 use rand::RngExt;
 use rltutor::rl::nn::Loss;
 use rltutor::rl::nn::conv::{Conv2d, ConvNet, flatten};
 use rltutor::rl::seeding;
-
-fn close(a: f64, b: f64, tol: f64) -> bool {
-    (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
-}
 
 fn random(rng: &mut seeding::Rng, rows: usize, cols: usize) -> DMatrix<f64> {
     DMatrix::from_fn(rows, cols, |_, _| rng.random_range(-1.0..1.0))
@@ -113,35 +110,22 @@ fn finite_difference_check_of_the_conv_layer() {
     conv.backward(&cols, &mut dy, Some((&mut dcols, &mut dx)));
     assert_eq!(dy, c, "backward restores dy's shape and values");
 
-    for i in 0..conv.weight.len() {
-        let (mut up, mut down) = (conv.clone(), conv.clone());
-        up.weight.as_mut_slice()[i] += h;
-        down.weight.as_mut_slice()[i] -= h;
-        let numeric = (loss(&up, &x) - loss(&down, &x)) / (2.0 * h);
-        let analytic = conv.grad_weight.as_slice()[i];
-        assert!(
-            close(analytic, numeric, 1e-7),
-            "weight {i}: {analytic} vs {numeric}"
-        );
-    }
-    for i in 0..conv.filters() {
-        let (mut up, mut down) = (conv.clone(), conv.clone());
-        up.bias[i] += h;
-        down.bias[i] -= h;
-        let numeric = (loss(&up, &x) - loss(&down, &x)) / (2.0 * h);
-        assert!(close(conv.grad_bias[i], numeric, 1e-7), "bias {i}");
-    }
-    for i in 0..x.len() {
-        let (mut up, mut down) = (x.clone(), x.clone());
-        up.as_mut_slice()[i] += h;
-        down.as_mut_slice()[i] -= h;
-        let numeric = (loss(&conv, &up) - loss(&conv, &down)) / (2.0 * h);
-        assert!(
-            close(dx.as_slice()[i], numeric, 1e-7),
-            "input {i}: {} vs {numeric}",
-            dx.as_slice()[i]
-        );
-    }
+    let numeric = central_differences(conv.weight.as_slice(), h, |w| {
+        let mut probe = conv.clone();
+        probe.weight.as_mut_slice().copy_from_slice(w);
+        loss(&probe, &x)
+    });
+    assert_gradients("weight", conv.grad_weight.as_slice(), &numeric, 1e-7);
+    let numeric = central_differences(conv.bias.as_slice(), h, |b| {
+        let mut probe = conv.clone();
+        probe.bias.as_mut_slice().copy_from_slice(b);
+        loss(&probe, &x)
+    });
+    assert_gradients("bias", conv.grad_bias.as_slice(), &numeric, 1e-7);
+    let numeric = central_differences(x.as_slice(), h, |v| {
+        loss(&conv, &DMatrix::from_column_slice(x.nrows(), x.ncols(), v))
+    });
+    assert_gradients("input", dx.as_slice(), &numeric, 1e-7);
 }
 
 fn net_loss(net: &ConvNet<f64>, x: &DMatrix<f64>, y: &[f64]) -> f64 {
@@ -182,27 +166,13 @@ fn finite_difference_check_of_the_conv_network() {
     });
     let y: Vec<f64> = (0..3 * batch).map(|_| rng.random_range(-3.0..3.0)).collect();
     let analytic = net_grads(&mut net, &x, &y);
-    let base = net.flat_params();
-    assert_eq!(analytic.len(), base.len());
     let mut probe = net.clone();
-    let mut nonzero = 0;
-    for (i, a) in analytic.iter().enumerate() {
-        let mut p = base.clone();
-        p[i] = base[i] + h;
-        probe.set_flat_params(&p).unwrap();
-        let up = net_loss(&probe, &x, &y);
-        p[i] = base[i] - h;
-        probe.set_flat_params(&p).unwrap();
-        let down = net_loss(&probe, &x, &y);
-        let numeric = (up - down) / (2.0 * h);
-        assert!(
-            close(*a, numeric, 1e-6),
-            "parameter {i}: analytic {a}, numeric {numeric}"
-        );
-        if a.abs() > 1e-9 {
-            nonzero += 1;
-        }
-    }
+    let numeric = central_differences(&net.flat_params(), h, |p| {
+        probe.set_flat_params(p).unwrap();
+        net_loss(&probe, &x, &y)
+    });
+    assert_gradients("parameter", &analytic, &numeric, 1e-6);
+    let nonzero = analytic.iter().filter(|a| a.abs() > 1e-9).count();
     // More than half the gradients are alive (ReLU silences some): the check would pass
     // trivially on a dead network.
     assert!(nonzero * 2 > analytic.len(), "{nonzero} of {}", analytic.len());

@@ -2,6 +2,7 @@
 //! values, finite-difference gradient checks in f64 (and the f32 passes against the f64
 //! reference), one Adam step by hand, and a small regression learnt to a low loss.
 
+use crate::support::{assert_gradients, central_differences, close};
 use nalgebra::DMatrix;
 use rand::RngExt;
 use rltutor::rl::nn::softmax::{
@@ -9,10 +10,6 @@ use rltutor::rl::nn::softmax::{
 };
 use rltutor::rl::nn::{Activation, Adam, Linear, Loss, Mlp, Optimizer, Sgd, Workspace, init};
 use rltutor::rl::seeding;
-
-fn close(a: f64, b: f64, tol: f64) -> bool {
-    (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
-}
 
 #[test]
 fn linear_forward_and_backward_known_values() {
@@ -84,21 +81,11 @@ fn analytic_grads<T: rltutor::rl::nn::Real>(
 
 /// Central differences of the loss with respect to every parameter.
 fn numeric_grads(net: &Mlp<f64>, x: &DMatrix<f64>, y: &[f64], loss: Loss) -> Vec<f64> {
-    let h = 1e-6;
-    let base = net.flat_params();
     let mut probe = net.clone();
-    (0..base.len())
-        .map(|i| {
-            let mut p = base.clone();
-            p[i] = base[i] + h;
-            probe.set_flat_params(&p).unwrap();
-            let up = loss_of(&probe, x, y, loss);
-            p[i] = base[i] - h;
-            probe.set_flat_params(&p).unwrap();
-            let down = loss_of(&probe, x, y, loss);
-            (up - down) / (2.0 * h)
-        })
-        .collect()
+    central_differences(&net.flat_params(), 1e-6, |p| {
+        probe.set_flat_params(p).unwrap();
+        loss_of(&probe, x, y, loss)
+    })
 }
 
 fn random_batch(rng: &mut seeding::Rng, rows: usize, cols: usize, scale: f64) -> DMatrix<f64> {
@@ -123,12 +110,8 @@ fn finite_difference_check_of_every_layer_and_loss() {
                 ws.input_mut().copy_from(&x);
                 let analytic = analytic_grads(&mut net, &mut ws, &y, loss);
                 let numeric = numeric_grads(&net, &x, &y, loss);
-                for (i, (a, n)) in analytic.iter().zip(&numeric).enumerate() {
-                    assert!(
-                        close(*a, *n, 1e-6),
-                        "{sizes:?} {activation:?} {loss:?}: parameter {i}: analytic {a}, numeric {n}"
-                    );
-                }
+                let what = format!("{sizes:?} {activation:?} {loss:?}: parameter");
+                assert_gradients(&what, &analytic, &numeric, 1e-6);
 
                 // The f32 pass against the f64 reference.
                 let mut net32 = net.cast::<f32>();
@@ -196,17 +179,8 @@ fn softmax_known_values_and_gradients() {
         } else {
             softmax_backward(&probs, &c, &mut grad);
         }
-        for i in 0..4 {
-            let (mut up, mut down) = (z, z);
-            up[i] += h;
-            down[i] -= h;
-            let numeric = (eval(&up, log) - eval(&down, log)) / (2.0 * h);
-            assert!(
-                close(grad[i], numeric, 1e-7),
-                "log={log} i={i}: {} vs {numeric}",
-                grad[i]
-            );
-        }
+        let numeric = central_differences(&z, h, |z| eval(z, log));
+        assert_gradients(&format!("log={log} logit"), &grad, &numeric, 1e-7);
     }
 }
 
@@ -249,24 +223,12 @@ fn policy_gradient_matches_finite_differences_through_a_network() {
     net.backward(&mut ws);
     let mut analytic = Vec::new();
     net.for_each_param(|_, _, g| analytic.extend_from_slice(g));
-    let base = net.flat_params();
-    let h = 1e-6;
     let mut probe = net.clone();
-    for i in 0..base.len() {
-        let mut p = base.clone();
-        p[i] += h;
-        probe.set_flat_params(&p).unwrap();
-        let up = total_loss(&probe);
-        p[i] -= 2.0 * h;
-        probe.set_flat_params(&p).unwrap();
-        let down = total_loss(&probe);
-        let numeric = (up - down) / (2.0 * h);
-        assert!(
-            close(analytic[i], numeric, 1e-6),
-            "parameter {i}: {} vs {numeric}",
-            analytic[i]
-        );
-    }
+    let numeric = central_differences(&net.flat_params(), 1e-6, |p| {
+        probe.set_flat_params(p).unwrap();
+        total_loss(&probe)
+    });
+    assert_gradients("parameter", &analytic, &numeric, 1e-6);
 }
 
 #[test]

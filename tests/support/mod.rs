@@ -135,3 +135,35 @@ pub fn script_to_last_page(id: &str, pages: usize) -> String {
 pub fn words(line: &str) -> Vec<&str> {
     line.split_whitespace().collect()
 }
+
+/// Whether `a` and `b` agree to `tol`, relative to their size (absolute near zero).
+pub fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
+}
+
+/// Central differences with step `h`: `(f(p + h·e_i) − f(p − h·e_i)) / 2h` for every `i`.
+pub fn central_differences(p: &[f64], h: f64, mut f: impl FnMut(&[f64]) -> f64) -> Vec<f64> {
+    let mut probe = p.to_vec();
+    (0..p.len())
+        .map(|i| {
+            probe[i] = p[i] + h;
+            let up = f(&probe);
+            probe[i] = p[i] - h;
+            let down = f(&probe);
+            probe[i] = p[i];
+            (up - down) / (2.0 * h)
+        })
+        .collect()
+}
+
+/// Every analytic gradient [`close`] to its numeric one; `what` names them in a failure.
+pub fn assert_gradients(what: &str, analytic: &[f64], numeric: &[f64], tol: f64) {
+    assert_eq!(
+        analytic.len(),
+        numeric.len(),
+        "{what}: as many gradients as parameters"
+    );
+    for (i, (a, n)) in analytic.iter().zip(numeric).enumerate() {
+        assert!(close(*a, *n, tol), "{what} {i}: analytic {a}, numeric {n}");
+    }
+}
