@@ -437,11 +437,16 @@ mod tests {
         assert!(err.contains("frozen-lake"), "{err}");
     }
 
+    /// The problems `parse` reports for `x.toml` holding `text`, as printed.
+    fn problems_of(text: &str) -> Vec<String> {
+        let problems = parse("x.toml", text).unwrap_err();
+        problems.iter().map(|p| p.to_string()).collect()
+    }
+
     #[test]
     fn a_typo_is_reported_with_line_and_field() {
         let text = "id = \"x\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n\n[setup]\nenv = \"Taxi-v3\"\nsed = 3\n\n[[page]]\ntitle = \"p\"\ntext = \"t\"\n";
-        let problems = parse("x.toml", text).unwrap_err();
-        let shown: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+        let shown = problems_of(text);
         assert!(
             shown
                 .iter()
@@ -454,8 +459,7 @@ mod tests {
     #[test]
     fn a_wrong_type_is_reported_with_line_and_field() {
         let text = "id = \"x\"\ntitle = \"t\"\nsummary = \"s\"\norder = \"first\"\n\n[setup]\nenv = \"Taxi-v3\"\n\n[[page]]\ntitle = \"p\"\ntext = \"t\"\n";
-        let problems = parse("x.toml", text).unwrap_err();
-        let shown: Vec<String> = problems.iter().map(|p| p.to_string()).collect();
+        let shown = problems_of(text);
         assert!(
             shown.iter().any(|s| s.starts_with("x.toml:4: order:")),
             "{shown:?}"

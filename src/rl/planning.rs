@@ -441,12 +441,7 @@ mod tests {
     use crate::rl::tabular::Transition;
 
     fn t(prob: f64, next: usize, reward: f64, terminated: bool) -> Transition {
-        Transition {
-            prob,
-            next,
-            reward,
-            terminated,
-        }
+        Transition::new(prob, next, reward, terminated)
     }
 
     /// A corridor 0 - 1 - 2 where stepping right from 2 ends with +1; left stays/moves back.

@@ -13,6 +13,18 @@ pub struct Transition {
     pub terminated: bool,
 }
 
+impl Transition {
+    /// In Gymnasium's order: `(prob, next, reward, terminated)`.
+    pub const fn new(prob: f64, next: usize, reward: f64, terminated: bool) -> Self {
+        Self {
+            prob,
+            next,
+            reward,
+            terminated,
+        }
+    }
+}
+
 /// `P[s][a]` stored flat, in Gymnasium's entry order (duplicates kept).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TabularModel {
@@ -152,12 +164,7 @@ mod tests {
     use super::*;
 
     fn coin() -> TabularModel {
-        let t = |prob, next, reward, terminated| Transition {
-            prob,
-            next,
-            reward,
-            terminated,
-        };
+        let t = Transition::new;
         TabularModel::new(
             vec![
                 vec![vec![t(0.5, 0, 0.0, false), t(0.5, 1, 1.0, true)]],

@@ -340,6 +340,18 @@ fn the_tutor_and_run_stop_at_the_same_episode_with_the_same_kept_network() {
     assert!(run["eval"]["mean_return"].as_f64().unwrap() >= 475.0, "{run}");
 }
 
+/// Runs the script `text`, which exits 2 naming `FILE:LINE:` and `needle`; its error output.
+fn refused_at(name: &str, text: &str, line: usize, needle: &str) -> String {
+    let (path, out) = run_script_text(name, text, &[]);
+    assert_eq!(out.status.code(), Some(2), "{text}");
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!("{}:{line}:", path.display())) && err.contains(needle),
+        "{text}: {err}"
+    );
+    err
+}
+
 #[test]
 fn a_malformed_line_exits_2_naming_the_line_and_the_commands() {
     let (path, out) = run_script_text("bad", "# fine\nlesson taxi\n\ntrian 5 episodes\n", &[]);
@@ -365,13 +377,7 @@ fn a_malformed_line_exits_2_naming_the_line_and_the_commands() {
         ("set alpha\n", "set PARAM VALUE"),
         ("size 10by10\n", "bad size `10by10`"),
     ] {
-        let (path, out) = run_script_text("bad", text, &[]);
-        assert_eq!(out.status.code(), Some(2), "{text}");
-        let err = stderr(&out);
-        assert!(
-            err.contains(&format!("{}:1:", path.display())) && err.contains(needle),
-            "{text}: {err}"
-        );
+        refused_at("bad", text, 1, needle);
     }
 }
 
@@ -392,13 +398,7 @@ fn a_line_that_cannot_run_exits_2_naming_the_line() {
         ("train 3 steps\n", 1, "needs an open lesson"),
         ("key q\nmenu\n", 2, "the tutor quit at line 1"),
     ] {
-        let (path, out) = run_script_text("cannot", text, &[]);
-        assert_eq!(out.status.code(), Some(2), "{text}");
-        let err = stderr(&out);
-        assert!(
-            err.contains(&format!("{}:{line}:", path.display())) && err.contains(needle),
-            "{text}: {err}"
-        );
+        let err = refused_at("cannot", text, line, needle);
         assert!(!err.contains("panicked"), "{err}");
     }
 }

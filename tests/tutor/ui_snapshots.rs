@@ -48,6 +48,14 @@ fn opened(id: &str) -> App {
     app
 }
 
+/// The taxi lesson on its Q-learning page (the fifth), trained for `episodes` episodes.
+fn taxi_q_learning(episodes: usize) -> App {
+    let mut app = opened("taxi");
+    press(&mut app, &["right", "right", "right", "right"]);
+    app.command(Command::Train(Budget::Episodes(episodes)));
+    app
+}
+
 fn press(app: &mut App, keys: &[&str]) {
     for k in keys {
         app.handle_key(Key::parse(k).unwrap());
@@ -95,9 +103,7 @@ fn taxi_random_driver() {
 
 #[test]
 fn taxi_q_learning_with_microscope() {
-    let mut app = opened("taxi");
-    press(&mut app, &["right", "right", "right", "right"]);
-    app.command(Command::Train(Budget::Episodes(200)));
+    let mut app = taxi_q_learning(200);
     snap_both("taxi_q_learning", &app);
     press(&mut app, &["n"]);
     snap_both("taxi_microscope", &app);
@@ -171,9 +177,7 @@ fn grid_world_planner() {
 
 #[test]
 fn taxi_play_mode_and_compare() {
-    let mut app = opened("taxi");
-    press(&mut app, &["right", "right", "right", "right"]);
-    app.command(Command::Train(Budget::Episodes(2000)));
+    let mut app = taxi_q_learning(2000);
     press(&mut app, &["p", "down", "down", "left", "p", "c"]);
     snap_both("taxi_play", &app);
 }

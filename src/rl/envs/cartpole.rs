@@ -134,9 +134,7 @@ impl Env for CartPole {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        if let Some(seed) = seed {
-            self.rng = Rng::seed_from_u64(seed);
-        }
+        super::reseed(&mut self.rng, seed);
         for v in &mut self.state {
             // Uniform on [-0.05, 0.05), as numpy's `uniform(low, high)`: low + (high - low) * u.
             *v = -0.05 + 0.1 * self.rng.random::<f64>();

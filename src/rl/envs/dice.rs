@@ -42,12 +42,7 @@ pub const STAY: usize = 0;
 pub const QUIT: usize = 1;
 
 fn build_table() -> TabularModel {
-    let t = |prob, next, reward, terminated| Transition {
-        prob,
-        next,
-        reward,
-        terminated,
-    };
+    let t = Transition::new;
     let stay: Vec<Transition> = (1..=6)
         .map(|face| {
             if face <= 2 {

@@ -303,9 +303,7 @@ impl Env for Breakout {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        if let Some(seed) = seed {
-            self.rng = Rng::seed_from_u64(seed);
-        }
+        super::reseed(&mut self.rng, seed);
         // Drawn even when the side is fixed, so that fixing it leaves the sticky draws of
         // the episode unchanged.
         let drawn = self.rng.random_range(0..2usize);

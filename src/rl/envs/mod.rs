@@ -20,6 +20,8 @@ pub use registry::{Args, EnvArg, EnvEntry, entries, find, make, tabular_ids};
 pub use tabular_env::{TabularEnv, TabularWorld};
 
 use crate::rl::env::{Env, EnvError};
+use crate::rl::seeding::Rng;
+use rand::SeedableRng;
 
 /// The error for an action out of range, kept out of line so that the step functions
 /// stay small enough to inline into the caller's loop.
@@ -29,6 +31,14 @@ fn refuse_action(env: &dyn Env, action: usize) -> EnvError {
     match crate::rl::env::check_action(env, action) {
         Err(e) => e,
         Ok(()) => unreachable!("refuse_action is only called for an action out of range"),
+    }
+}
+
+/// Gymnasium's `reset(seed=...)`: a seed starts the environment's stream afresh; without
+/// one the stream continues.
+fn reseed(rng: &mut Rng, seed: Option<u64>) {
+    if let Some(seed) = seed {
+        *rng = Rng::seed_from_u64(seed);
     }
 }
 

@@ -87,13 +87,19 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
 
     /// Reseeds (with a seed) and draws a start state from the table's initial distribution.
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        if let Some(seed) = seed {
-            self.rng = Rng::seed_from_u64(seed);
-        }
+        super::reseed(&mut self.rng, seed);
         self.world.on_new_episode();
         self.state = self.model.sample_initial(self.rng.random::<f64>());
         self.last_action = None;
         Obs::Discrete(self.state)
+    }
+
+    fn rng(&self) -> Option<&Rng> {
+        Some(&self.rng)
+    }
+
+    fn set_rng(&mut self, rng: Rng) {
+        self.rng = rng;
     }
 
     /// Samples an outcome of `action` in the current state and moves there.
@@ -120,14 +126,6 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
             terminated: outcome.terminated,
             truncated: false,
         })
-    }
-
-    fn rng(&self) -> Option<&Rng> {
-        Some(&self.rng)
-    }
-
-    fn set_rng(&mut self, rng: Rng) {
-        self.rng = rng;
     }
 
     fn action_names(&self) -> &'static [&'static str] {
