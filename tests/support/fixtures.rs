@@ -25,9 +25,12 @@ pub fn gymnasium(name: &str) -> Value {
     json(&format!("gymnasium/{name}"))
 }
 
+/// One entry of Gymnasium's `P[s][a]`: `(prob, next, reward, terminated)`.
+type Entry = (f64, usize, f64, bool);
+
 /// A model from Gymnasium's `P` as JSON: `P[s][a] = [[prob, next, reward, terminated], ...]`.
 pub fn model_from_p(p: &Value, initial: Vec<(usize, f64)>) -> TabularModel {
-    let p: Vec<Vec<Vec<(f64, usize, f64, bool)>>> =
+    let p: Vec<Vec<Vec<Entry>>> =
         serde_json::from_value(p.clone()).expect("P as [[[prob, next, reward, terminated]]]");
     let table = p
         .into_iter()
@@ -37,11 +40,8 @@ pub fn model_from_p(p: &Value, initial: Vec<(usize, f64)>) -> TabularModel {
                 .map(|entries| {
                     entries
                         .into_iter()
-                        .map(|(prob, next, reward, terminated)| Transition {
-                            prob,
-                            next,
-                            reward,
-                            terminated,
+                        .map(|(prob, next, reward, terminated)| {
+                            Transition::new(prob, next, reward, terminated)
                         })
                         .collect()
                 })
