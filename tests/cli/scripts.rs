@@ -6,41 +6,32 @@
 use crate::support::script_to_last_page;
 use std::path::{Path, PathBuf};
 use std::process::Output;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 fn scripts_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scripts")
 }
 
-/// A fresh folder under the target directory's test scratch space.
-fn scratch(name: &str) -> PathBuf {
-    static NEXT: AtomicUsize = AtomicUsize::new(0);
-    let n = NEXT.fetch_add(1, Ordering::Relaxed);
-    let dir =
-        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("scripts-{}-{name}-{n}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch folder");
-    dir
-}
-
-/// `rltutor ARGS` with a data directory (and home) of its own.
+/// `rltutor ARGS` with a data directory (and home) of its own, removed afterwards.
 fn rltutor(args: &[&str]) -> Output {
-    let home = scratch("home");
-    crate::support::command_in(&home)
+    let home = crate::support::temp_dir();
+    crate::support::command_in(home.path())
         .args(args)
         .env_remove("NO_COLOR")
         .output()
         .expect("run rltutor")
 }
 
-fn script_file(name: &str, text: &str) -> PathBuf {
-    let path = scratch("script").join(format!("{name}.script"));
+/// The script `text` as `NAME.script` in a folder that lives as long as the guard.
+fn script_file(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = crate::support::temp_dir();
+    let path = dir.path().join(format!("{name}.script"));
     std::fs::write(&path, text).expect("write a script");
-    path
+    (dir, path)
 }
 
+/// Runs the script `text` (with `extra` arguments): where it was, and what it printed.
 fn run_script_text(name: &str, text: &str, extra: &[&str]) -> (PathBuf, Output) {
-    let path = script_file(name, text);
+    let (_dir, path) = script_file(name, text);
     let mut args = vec!["script", path.to_str().expect("utf-8 path")];
     args.extend_from_slice(extra);
     let out = rltutor(&args);
@@ -461,7 +452,8 @@ fn bad_arguments_exit_2() {
 
 #[test]
 fn size_and_out_shape_the_snapshots() {
-    let dir = scratch("out");
+    let out_dir = crate::support::temp_dir();
+    let dir = out_dir.path();
     let (_, out) = run_script_text(
         "sizes",
         "snapshot big\nsize 60x20\nsnapshot small\n",
@@ -506,7 +498,7 @@ fn the_example_in_the_docs_runs() {
 
 #[test]
 fn ascii_applies_to_the_scripted_screen() {
-    let path = script_file(
+    let (_dir, path) = script_file(
         "ascii",
         "lesson taxi\nkey pagedown pagedown pagedown pagedown\ntrain 30 episodes\nkey n\nsnapshot s\n",
     );
