@@ -95,13 +95,6 @@ fn help_overlay() {
 }
 
 #[test]
-fn taxi_random_driver() {
-    let mut app = opened("taxi");
-    app.command(Command::Train(Budget::Steps(137)));
-    snap_both("taxi_random", &app);
-}
-
-#[test]
 fn taxi_q_learning_with_microscope() {
     let mut app = taxi_q_learning(200);
     snap_both("taxi_q_learning", &app);
@@ -169,13 +162,6 @@ fn dice_planner_and_answer_challenge() {
 }
 
 #[test]
-fn grid_world_planner() {
-    let mut app = opened("test-grid");
-    app.command(Command::Train(Budget::Sweeps(30)));
-    snap_both("gridworld_planner", &app);
-}
-
-#[test]
 fn taxi_play_mode_and_compare() {
     let mut app = taxi_q_learning(2000);
     press(&mut app, &["p", "down", "down", "left", "p", "c"]);
@@ -204,9 +190,17 @@ fn cartpole_dqn_with_microscope() {
     assert!(text.contains("hidden") && text.contains("restarts"), "{text}");
 }
 
+/// Screens after training alone: the random driver on Taxi, value iteration on the 4x3
+/// grid, REINFORCE on CartPole.
 #[test]
-fn cartpole_reinforce() {
-    let mut app = opened("test-reinforce");
-    app.command(Command::Train(Budget::Episodes(20)));
-    snap_both("cartpole_reinforce", &app);
+fn trained_screens() {
+    for (name, id, budget) in [
+        ("taxi_random", "taxi", Budget::Steps(137)),
+        ("gridworld_planner", "test-grid", Budget::Sweeps(30)),
+        ("cartpole_reinforce", "test-reinforce", Budget::Episodes(20)),
+    ] {
+        let mut app = opened(id);
+        app.command(Command::Train(budget));
+        snap_both(name, &app);
+    }
 }
