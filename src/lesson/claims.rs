@@ -7,6 +7,7 @@
 //! once per seed and, with `across`, once at each end of an editable range. Runs are
 //! independent and deterministic, so they are spread over the machine's cores.
 
+use super::calc;
 use super::locate::FieldPath;
 use super::model::{Claim, Lesson, Setup};
 use super::{Problem, value_text};
@@ -59,6 +60,33 @@ pub const MEASURES: &[(&str, &str)] = &[
         "reward(S,A)",
         "the expected reward of action A in state S, from the environment's table",
     ),
+    (
+        "prob(S,A,S2)",
+        "the probability that action A in state S leads to state S2, from the environment's table",
+    ),
+    ("n_states", "the environment's number of states (tabular)"),
+    ("n_actions", "the environment's number of actions"),
+    (
+        "time_limit",
+        "the step at which the environment cuts an episode off",
+    ),
+    (
+        "reward_threshold",
+        "the mean return at which the environment counts as solved",
+    ),
+    ("check_every", "agent: env steps between the greedy solved checks"),
+    (
+        "clip_fraction",
+        "PPO: the share of ratios outside [1 − ε, 1 + ε] in the last update",
+    ),
+    (
+        "approx_kl",
+        "PPO: the approximate KL between old and new policy in the last update",
+    ),
+    (
+        "calc(EXPR)",
+        "arithmetic the page works out: numbers, + - * / ^, sqrt ln log10 exp abs min max, and the page's settings by name",
+    ),
 ];
 
 /// A measure, parsed.
@@ -77,6 +105,20 @@ enum Measure {
     EpisodesToSolve,
     Report(&'static str),
     Reward(usize, usize),
+    Prob(usize, usize, usize),
+    /// A fact of the environment (or the session) read without a run.
+    Fact(Fact),
+    /// `calc(EXPR)`: the expression is the claim's measure text, evaluated by [`calc`].
+    Calc,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Fact {
+    States,
+    Actions,
+    TimeLimit,
+    RewardThreshold,
+    CheckEvery,
 }
 
 impl Measure {
@@ -97,16 +139,25 @@ impl Measure {
             "epsilon" => Measure::Report("epsilon"),
             "alpha" => Measure::Report("alpha"),
             "kept_games" => Measure::Report("kept_games"),
+            "clip_fraction" => Measure::Report("clip_fraction"),
+            "approx_kl" => Measure::Report("approx_kl"),
+            "n_states" => Measure::Fact(Fact::States),
+            "n_actions" => Measure::Fact(Fact::Actions),
+            "time_limit" => Measure::Fact(Fact::TimeLimit),
+            "reward_threshold" => Measure::Fact(Fact::RewardThreshold),
+            "check_every" => Measure::Fact(Fact::CheckEvery),
+            _ if calc_expr(name).is_some() => Measure::Calc,
             _ if name.starts_with("mean_return_over(") && name.ends_with(')') => Measure::MeanReturnOver(
                 name["mean_return_over(".len()..name.len() - 1]
                     .trim()
                     .parse()
                     .ok()?,
             ),
-            _ => match (arg("V"), arg("action"), arg("reward")) {
-                (Some(v), _, _) if v.len() == 1 => Measure::Value(v[0]),
-                (_, Some(v), _) if v.len() == 1 => Measure::Action(v[0]),
-                (_, _, Some(v)) if v.len() == 2 => Measure::Reward(v[0], v[1]),
+            _ => match (arg("V"), arg("action"), arg("reward"), arg("prob")) {
+                (Some(v), ..) if v.len() == 1 => Measure::Value(v[0]),
+                (_, Some(v), ..) if v.len() == 1 => Measure::Action(v[0]),
+                (_, _, Some(v), _) if v.len() == 2 => Measure::Reward(v[0], v[1]),
+                (.., Some(v)) if v.len() == 3 => Measure::Prob(v[0], v[1], v[2]),
                 _ => return None,
             },
         })
@@ -122,10 +173,21 @@ impl Measure {
             | Measure::MeanReturn
             | Measure::MeanReturnOver(_)
             | Measure::EpisodesToSolve
-            | Measure::Report(_) => Some(false),
-            Measure::EvalMeanReturn | Measure::EvalSuccessRate | Measure::Reward(..) => None,
+            | Measure::Report(_)
+            | Measure::Fact(Fact::CheckEvery) => Some(false),
+            Measure::EvalMeanReturn
+            | Measure::EvalSuccessRate
+            | Measure::Reward(..)
+            | Measure::Prob(..)
+            | Measure::Fact(_)
+            | Measure::Calc => None,
         }
     }
+}
+
+/// The expression of a `calc(EXPR)` measure.
+fn calc_expr(measure: &str) -> Option<&str> {
+    measure.strip_prefix("calc(")?.strip_suffix(')')
 }
 
 /// One run of a claim: the spec to run, the seed, and the end of the `across` range it is
@@ -345,8 +407,14 @@ pub fn check(setup: &Setup, claim: &Claim, path: &FieldPath, problems: &mut Vec<
             "an agent trains for `episodes` or `steps`, not sweeps".into(),
         );
     }
-    if let Err(e) = build(&spec) {
-        push("set", e);
+    match build(&spec) {
+        Err(e) => push("set", e),
+        // What needs no run is measured now: a bad state, name or expression shows here.
+        Ok(built) => {
+            if let Some(Err(e)) = without_run(&built, claim, measure) {
+                push("measure", e);
+            }
+        }
     }
 }
 
@@ -393,12 +461,13 @@ type Measured = Result<Option<f64>, String>;
 /// Runs one job and measures.
 fn measure_one(spec: &RunSpec, claim: &Claim, measure: Measure) -> Measured {
     let eval_episodes = claim.eval_episodes.unwrap_or(100);
-    match build(spec)? {
+    let built = build(spec)?;
+    if let Some(measured) = without_run(&built, claim, measure) {
+        return measured;
+    }
+    match built {
         Built::Agent(mut session) => {
             session.keep_all_episodes();
-            if let Measure::Reward(s, a) = measure {
-                return expected_reward(session.env(), s, a).map(Some);
-            }
             let mut solved_at = None;
             let budget_done = |s: &Session, steps: u64| match (claim.episodes, claim.steps) {
                 (Some(n), _) => s.metrics().episode_count() >= n,
@@ -445,9 +514,6 @@ fn measure_one(spec: &RunSpec, claim: &Claim, measure: Measure) -> Measured {
         }
         Built::Planner(env, mut planner, config) => {
             let model = env.tabular().expect("checked in build");
-            if let Measure::Reward(s, a) = measure {
-                return expected_reward(env.as_ref(), s, a).map(Some);
-            }
             let report = match claim.sweeps {
                 Some(n) => {
                     let mut last = None;
@@ -485,23 +551,101 @@ fn measure_one(spec: &RunSpec, claim: &Claim, measure: Measure) -> Measured {
     }
 }
 
-/// The expected reward of `action` in `state`, from the environment's table.
-fn expected_reward(env: &dyn Env, state: usize, action: usize) -> Result<f64, String> {
-    let model = env
-        .tabular()
-        .ok_or_else(|| format!("`{}` has no table to read rewards from", env.id()))?;
+/// The measures read from the environment's table, its registration, the session or the
+/// page's settings, with no training: `None` for the ones that need a run.
+fn without_run(built: &Built, claim: &Claim, measure: Measure) -> Option<Measured> {
+    let env = match built {
+        Built::Agent(session) => session.env(),
+        Built::Planner(env, ..) => env.as_ref(),
+    };
+    let table = |name: &str| {
+        env.tabular()
+            .ok_or_else(|| format!("`{}` has no table to read {name} from", env.id()))
+    };
+    let count = |n: usize| Ok(Some(n as f64));
+    Some(match measure {
+        Measure::Reward(s, a) => table("rewards").and_then(|m| {
+            let outcomes = outcomes(m, s, a, "reward")?;
+            Ok(Some(outcomes.iter().map(|t| t.prob * t.reward).sum()))
+        }),
+        Measure::Prob(s, a, next) => table("probabilities").and_then(|m| {
+            if next >= m.n_states() {
+                return Err(format!(
+                    "state {next} is out of range: states 0..{}",
+                    m.n_states()
+                ));
+            }
+            let outcomes = outcomes(m, s, a, "prob")?;
+            Ok(Some(
+                outcomes.iter().filter(|t| t.next == next).map(|t| t.prob).sum(),
+            ))
+        }),
+        Measure::Fact(Fact::States) => table("states").and_then(|m| count(m.n_states())),
+        Measure::Fact(Fact::Actions) => count(env.n_actions()),
+        // `never` for an environment without a limit or a threshold.
+        Measure::Fact(Fact::TimeLimit) => Ok(env.max_episode_steps().map(|n| n as f64)),
+        Measure::Fact(Fact::RewardThreshold) => Ok(env.reward_threshold()),
+        Measure::Fact(Fact::CheckEvery) => match built {
+            Built::Agent(session) => Ok(session.solved_check().every().map(|n| n as f64)),
+            Built::Planner(..) => Err("a planner runs no solved checks".into()),
+        },
+        Measure::Calc => {
+            let expr = calc_expr(&claim.measure).expect("parsed as calc");
+            calc::eval(expr, &|name| setting(built, name)).map(Some)
+        }
+        _ => return None,
+    })
+}
+
+/// The outcomes of `action` in `state`, or why that pair is out of the table's range.
+fn outcomes<'m>(
+    model: &'m crate::rl::tabular::TabularModel,
+    state: usize,
+    action: usize,
+    what: &str,
+) -> Result<&'m [crate::rl::tabular::Transition], String> {
     if state >= model.n_states() || action >= model.n_actions() {
         return Err(format!(
-            "reward({state},{action}) is out of range: states 0..{}, actions 0..{}",
+            "{what}({state},{action}) is out of range: states 0..{}, actions 0..{}",
             model.n_states(),
             model.n_actions()
         ));
     }
-    Ok(model
-        .outcomes(state, action)
-        .iter()
-        .map(|t| t.prob * t.reward)
-        .sum())
+    Ok(model.outcomes(state, action))
+}
+
+/// The value of one of the run's settings, for `calc`: an agent's hyperparameter (its
+/// default unless the page or the claim sets it), a planner's `gamma` or `theta`, or
+/// `env.NAME` (the page's argument, else the registration's default).
+fn setting(built: &Built, name: &str) -> Option<f64> {
+    let (env_id, env_args) = match built {
+        Built::Agent(session) => (&session.config().env_id, &session.config().env_args),
+        Built::Planner(_, _, config) => (&config.env_id, &config.env_args),
+    };
+    if let Some(arg) = name.strip_prefix("env.") {
+        let given = env_args.iter().find(|(k, _)| k == arg).map(|(_, v)| v.clone());
+        let default = || {
+            crate::rl::envs::find(env_id)
+                .ok()?
+                .args()
+                .into_iter()
+                .find(|a| a.name == arg)
+                .map(|a| a.default.into_owned())
+        };
+        return given.or_else(default)?.parse().ok();
+    }
+    match built {
+        Built::Agent(session) => session
+            .param_values()
+            .into_iter()
+            .find(|(n, _)| *n == name)
+            .and_then(|(_, v)| v.as_f64()),
+        Built::Planner(_, _, config) => match name {
+            "gamma" => Some(config.gamma),
+            "theta" => Some(config.theta),
+            _ => None,
+        },
+    }
 }
 
 /// Plays a planner's greedy policy for `n` episodes on the evaluation seeds (as a session's

@@ -4,6 +4,7 @@
 //! adds a teacher's own (the same id replaces a built-in one). A file with a mistake is
 //! refused with every problem reported as `FILE:LINE: field: what is wrong`.
 
+pub mod calc;
 mod check;
 pub mod claims;
 pub mod locate;

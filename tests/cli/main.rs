@@ -3,6 +3,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod claim_measures;
 mod env_cli;
 mod env_errors;
 mod faults;

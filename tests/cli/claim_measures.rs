@@ -1,0 +1,110 @@
+//! Claims beyond a training run: `across` (a claim must hold at both ends of an editable
+//! range), the measures read from the environment, and `calc`, the page's own arithmetic.
+
+use rltutor::lesson::calc;
+use std::path::Path;
+
+fn verify(id: &str) -> (Option<i32>, String, String) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons/across");
+    let data = crate::support::temp_dir();
+    let out = crate::support::command()
+        .args(["lessons", "verify", "--lessons-dir", dir.to_str().unwrap(), id])
+        .env("XDG_DATA_HOME", data.path())
+        .env("HOME", data.path())
+        .output()
+        .expect("the binary runs");
+    (
+        out.status.code(),
+        crate::support::text(&out.stdout),
+        crate::support::text(&out.stderr),
+    )
+}
+
+#[test]
+fn a_claim_false_at_one_end_of_its_range_fails_naming_that_end() {
+    let (code, stdout, stderr) = verify("across");
+    assert_eq!(code, Some(1), "{stdout}\n{stderr}");
+    let line = stdout
+        .lines()
+        .find(|l| l.contains("across.toml:"))
+        .unwrap_or_else(|| panic!("no failure line in {stdout}"));
+    // Both ends ran: γ = 0.5 fails (the start is worth little when the +1 is far), γ = 1
+    // holds (0.7053, Russell & Norvig's value of the start).
+    assert!(
+        line.contains("across.toml:31: claim \"the start is worth more than 0.5\": expected V(8) ≥ 0.5 at both ends of gamma's range, measured "),
+        "{line}"
+    );
+    assert!(
+        line.contains("(gamma=0.5)") && line.contains("0.7053 (gamma=1)"),
+        "{line}"
+    );
+    assert!(line.ends_with("1 of 2 runs hold"), "{line}");
+    // The formula claim holds at both ends and is not reported.
+    assert!(!stdout.contains("at most 1\""), "{stdout}");
+    assert!(stdout.contains("across           1/2 claims hold"), "{stdout}");
+}
+
+#[test]
+fn facts_and_arithmetic_are_measured_without_training() {
+    let (code, stdout, stderr) = verify("facts");
+    assert_eq!(code, Some(0), "{stdout}\n{stderr}");
+    assert!(stdout.contains("facts            6/6 claims hold"), "{stdout}");
+}
+
+#[test]
+fn calc_reads_like_the_page() {
+    let none = |_: &str| None;
+    let gamma = |n: &str| (n == "gamma").then_some(0.99);
+    let cases: &[(&str, f64)] = &[
+        ("25 · 5 · 4", 500.0),
+        ("((3*5 + 1)*5 + 2)*4 + 0", 328.0),
+        ("1 − 2^2", -3.0),
+        ("-2^2", -4.0),
+        ("2^3^2", 512.0),
+        ("1e-3 * 2", 0.002),
+        ("max(0.1, 1 - log10((200 + 1)/25))", 0.1),
+        ("2 * sqrt(0.74 * 0.26 / 1000)", 0.027_741_67),
+    ];
+    for (expr, want) in cases {
+        let got = calc::eval(expr, &none).unwrap_or_else(|e| panic!("{expr}: {e}"));
+        assert!((got - want).abs() < 1e-6, "{expr} = {got}, expected {want}");
+    }
+    let v = calc::eval("(1 - gamma^300)/(1 - gamma)", &gamma).unwrap();
+    assert!((v - 95.096).abs() < 1e-3, "{v}");
+    for (expr, message) in [
+        ("gamma + 1", "`gamma` is not a numeric setting of this page"),
+        ("(1 + 2", "a `(` is not closed"),
+        ("2 $ 3", "`$` cannot appear in `2 $ 3`"),
+        ("root(4)", "unknown function `root`"),
+        ("1 2", "unexpected `2` in `1 2`"),
+    ] {
+        let err = calc::eval(expr, &none).expect_err(expr);
+        assert!(err.contains(message), "{expr}: {err}");
+    }
+}
+
+#[test]
+fn check_refuses_a_calc_that_names_no_setting() {
+    let dir = crate::support::temp_dir();
+    let file = dir.path().join("bad-calc.toml");
+    std::fs::write(
+        &file,
+        "id = \"bad-calc\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n\n[setup]\nenv = \"DiceGame\"\n\n\
+         [setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n\n[[page]]\ntitle = \"p\"\n\
+         text = \"t\"\n\n[[page.claim]]\nsays = \"x\"\nmeasure = \"calc(1 - gama)\"\nequals = 0\n",
+    )
+    .unwrap();
+    let out = crate::support::command()
+        .args(["lessons", "check", dir.path().to_str().unwrap()])
+        .env("HOME", dir.path())
+        .output()
+        .expect("runs");
+    let stderr = crate::support::text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains(
+            "bad-calc.toml:19: page[1].claim[1].measure: `gama` is not a numeric setting of this page"
+        ),
+        "{stderr}"
+    );
+}
