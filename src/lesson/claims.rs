@@ -321,6 +321,22 @@ pub fn check(setup: &Setup, claim: &Claim, path: &FieldPath, problems: &mut Vec<
     if claim.says.trim().is_empty() {
         push("says", "must quote the words on the page this claim backs".into());
     }
+    // Words that quote a value the student may edit must hold wherever it is set.
+    for name in super::placeholders(&claim.says) {
+        let ranged = setup
+            .editable
+            .iter()
+            .any(|e| e.name == name && e.min.is_some() && e.max.is_some());
+        if ranged && claim.across.as_deref() != Some(name) && !claim.set.contains_key(name) {
+            push(
+                "says",
+                format!(
+                    "quotes {{{name}}}, which the student may edit: add `across = \"{name}\"` \
+                     (checked at both ends of its range) or fix it in `set`"
+                ),
+            );
+        }
+    }
     let Some(measure) = Measure::parse(&claim.measure) else {
         let names: Vec<&str> = MEASURES.iter().map(|(n, _)| *n).collect();
         push(

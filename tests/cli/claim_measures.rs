@@ -84,14 +84,37 @@ fn calc_reads_like_the_page() {
 }
 
 #[test]
-fn check_refuses_a_calc_that_names_no_setting() {
+fn check_refuses_a_bad_calc_and_words_that_quote_an_editable_value_unchecked() {
     let dir = crate::support::temp_dir();
-    let file = dir.path().join("bad-calc.toml");
     std::fs::write(
-        &file,
-        "id = \"bad-calc\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n\n[setup]\nenv = \"DiceGame\"\n\n\
-         [setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n\n[[page]]\ntitle = \"p\"\n\
-         text = \"t\"\n\n[[page.claim]]\nsays = \"x\"\nmeasure = \"calc(1 - gama)\"\nequals = 0\n",
+        dir.path().join("bad-calc.toml"),
+        r#"id = "bad-calc"
+title = "t"
+summary = "s"
+order = 1
+
+[setup]
+env = "DiceGame"
+editable = [{ name = "gamma", min = 0.0, max = 1.0 }]
+
+[setup.planner]
+method = "value-iteration"
+gamma = 1.0
+
+[[page]]
+title = "p"
+text = "At γ = {gamma} the game is worth 9."
+
+[[page.claim]]
+says = "x"
+measure = "calc(1 - gama)"
+equals = 0
+
+[[page.claim]]
+says = "At γ = {gamma} the game is worth 9"
+measure = "V(0)"
+equals = 9
+"#,
     )
     .unwrap();
     let out = crate::support::command()
@@ -101,10 +124,10 @@ fn check_refuses_a_calc_that_names_no_setting() {
         .expect("runs");
     let stderr = crate::support::text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(
-        stderr.contains(
-            "bad-calc.toml:19: page[1].claim[1].measure: `gama` is not a numeric setting of this page"
-        ),
-        "{stderr}"
-    );
+    for expected in [
+        "bad-calc.toml:20: page[1].claim[1].measure: `gama` is not a numeric setting of this page",
+        "bad-calc.toml:24: page[1].claim[2].says: quotes {gamma}, which the student may edit: add `across = \"gamma\"`",
+    ] {
+        assert!(stderr.contains(expected), "expected {expected:?} in\n{stderr}");
+    }
 }
