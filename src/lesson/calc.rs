@@ -3,18 +3,37 @@
 //! that a slip in a worked example fails `lessons verify` like any other claim.
 //!
 //! EXPR has numbers, `+ - * / ^` (`^` binds tightest and groups to the right, as on
-//! paper), parentheses, the functions `sqrt ln log10 exp abs min max`, and names: the
-//! page's settings (`gamma`, `epsilon_decay`, `env.noise`), looked up by the caller — so a
-//! claim with `across` evaluates the formula at each end of the range. `·`, `×` and `−`
+//! paper), parentheses, the functions `sqrt ln log10 exp abs min max`, and what the
+//! caller's [`Scope`] knows: the page's settings by name (`gamma`, `epsilon_decay`,
+//! `env.noise`) and table look-ups such as `prob(8,3,4)` — so a claim with `across`
+//! evaluates the formula at each end of the range, and can compare the environment with
+//! the page's formula ("the intended way with probability 1 − noise"). `·`, `×` and `−`
 //! are accepted for `*`, `*` and `-`, so an expression can be copied from the page.
 
-/// Evaluates `expr`, asking `name` for the value of each setting it mentions.
-pub fn eval(expr: &str, name: &dyn Fn(&str) -> Option<f64>) -> Result<f64, String> {
+/// What an expression's names and non-mathematical functions mean.
+pub trait Scope {
+    /// The value of a setting.
+    fn value(&self, name: &str) -> Option<f64>;
+    /// A function of the caller's (`None`: there is none of that name).
+    fn call(&self, _function: &str, _args: &[f64]) -> Option<Result<f64, String>> {
+        None
+    }
+}
+
+/// Settings only, from a closure.
+impl<F: Fn(&str) -> Option<f64>> Scope for F {
+    fn value(&self, name: &str) -> Option<f64> {
+        self(name)
+    }
+}
+
+/// Evaluates `expr` in `scope`.
+pub fn eval(expr: &str, scope: &dyn Scope) -> Result<f64, String> {
     let tokens = tokens(expr)?;
     let mut parser = Parser {
         tokens: &tokens,
         at: 0,
-        name,
+        scope,
     };
     let value = parser.sum()?;
     match parser.tokens.get(parser.at) {
@@ -96,7 +115,7 @@ fn tokens(expr: &str) -> Result<Vec<Token>, String> {
 struct Parser<'a> {
     tokens: &'a [Token],
     at: usize,
-    name: &'a dyn Fn(&str) -> Option<f64>,
+    scope: &'a dyn Scope,
 }
 
 impl Parser<'_> {
@@ -168,11 +187,15 @@ impl Parser<'_> {
                 if !self.eat(&Token::Close) {
                     return Err(format!("`{n}(` is not closed"));
                 }
-                call(&n, &args)
+                match self.scope.call(&n, &args) {
+                    Some(result) => result,
+                    None => call(&n, &args),
+                }
             }
-            Token::Name(n) => {
-                (self.name)(&n).ok_or_else(|| format!("`{n}` is not a numeric setting of this page"))
-            }
+            Token::Name(n) => self
+                .scope
+                .value(&n)
+                .ok_or_else(|| format!("`{n}` is not a numeric setting of this page")),
             other => Err(format!("unexpected `{}`", other.text())),
         }
     }

@@ -14,6 +14,7 @@ use super::{Problem, value_text};
 use crate::rl::env::{Env, Step};
 use crate::rl::planning::{Method, Planner, Policy};
 use crate::rl::seeding;
+use crate::rl::tabular::TabularModel;
 use crate::train::Session;
 use crate::train::planner_run::PlannerConfig;
 use crate::train::runner::RunSpec;
@@ -580,22 +581,10 @@ fn without_run(built: &Built, claim: &Claim, measure: Measure) -> Option<Measure
     };
     let count = |n: usize| Ok(Some(n as f64));
     Some(match measure {
-        Measure::Reward(s, a) => table("rewards").and_then(|m| {
-            let outcomes = outcomes(m, s, a, "reward")?;
-            Ok(Some(outcomes.iter().map(|t| t.prob * t.reward).sum()))
-        }),
-        Measure::Prob(s, a, next) => table("probabilities").and_then(|m| {
-            if next >= m.n_states() {
-                return Err(format!(
-                    "state {next} is out of range: states 0..{}",
-                    m.n_states()
-                ));
-            }
-            let outcomes = outcomes(m, s, a, "prob")?;
-            Ok(Some(
-                outcomes.iter().filter(|t| t.next == next).map(|t| t.prob).sum(),
-            ))
-        }),
+        Measure::Reward(s, a) => table("rewards").and_then(|m| expected_reward(m, s, a)).map(Some),
+        Measure::Prob(s, a, next) => table("probabilities")
+            .and_then(|m| probability(m, s, a, next))
+            .map(Some),
         Measure::Fact(Fact::States) => table("states").and_then(|m| count(m.n_states())),
         Measure::Fact(Fact::Actions) => count(env.n_actions()),
         // `never` for an environment without a limit or a threshold.
@@ -607,15 +596,66 @@ fn without_run(built: &Built, claim: &Claim, measure: Measure) -> Option<Measure
         },
         Measure::Calc => {
             let expr = calc_expr(&claim.measure).expect("parsed as calc");
-            calc::eval(expr, &|name| setting(built, name)).map(Some)
+            calc::eval(expr, &CalcScope(built)).map(Some)
         }
         _ => return None,
     })
 }
 
+/// What a `calc` expression can name: the run's settings, and the environment's table as
+/// `reward(S,A)` and `prob(S,A,S2)`.
+struct CalcScope<'b>(&'b Built);
+
+impl calc::Scope for CalcScope<'_> {
+    fn value(&self, name: &str) -> Option<f64> {
+        setting(self.0, name)
+    }
+
+    fn call(&self, function: &str, args: &[f64]) -> Option<Result<f64, String>> {
+        if !matches!(function, "reward" | "prob") {
+            return None;
+        }
+        let env = match self.0 {
+            Built::Agent(session) => session.env(),
+            Built::Planner(env, ..) => env.as_ref(),
+        };
+        let index = |x: &f64| (*x >= 0.0 && x.fract() == 0.0).then_some(*x as usize);
+        let ix: Option<Vec<usize>> = args.iter().map(index).collect();
+        let model = match env.tabular() {
+            Some(m) => m,
+            None => return Some(Err(format!("`{}` has no table for `{function}`", env.id()))),
+        };
+        Some(match (function, ix.as_deref()) {
+            ("reward", Some(&[s, a])) => expected_reward(model, s, a),
+            ("prob", Some(&[s, a, next])) => probability(model, s, a, next),
+            _ => Err(format!(
+                "`{function}` takes whole-number states and actions: reward(S,A), prob(S,A,S2)"
+            )),
+        })
+    }
+}
+
+/// The expected reward of `action` in `state`, from the table.
+fn expected_reward(model: &TabularModel, state: usize, action: usize) -> Result<f64, String> {
+    let outcomes = outcomes(model, state, action, "reward")?;
+    Ok(outcomes.iter().map(|t| t.prob * t.reward).sum())
+}
+
+/// The probability that `action` in `state` leads to `next`, from the table.
+fn probability(model: &TabularModel, state: usize, action: usize, next: usize) -> Result<f64, String> {
+    if next >= model.n_states() {
+        return Err(format!(
+            "state {next} is out of range: states 0..{}",
+            model.n_states()
+        ));
+    }
+    let outcomes = outcomes(model, state, action, "prob")?;
+    Ok(outcomes.iter().filter(|t| t.next == next).map(|t| t.prob).sum())
+}
+
 /// The outcomes of `action` in `state`, or why that pair is out of the table's range.
 fn outcomes<'m>(
-    model: &'m crate::rl::tabular::TabularModel,
+    model: &'m TabularModel,
     state: usize,
     action: usize,
     what: &str,

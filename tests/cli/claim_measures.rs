@@ -48,7 +48,7 @@ fn a_claim_false_at_one_end_of_its_range_fails_naming_that_end() {
 fn facts_and_arithmetic_are_measured_without_training() {
     let (code, stdout, stderr) = verify("facts");
     assert_eq!(code, Some(0), "{stdout}\n{stderr}");
-    assert!(stdout.contains("facts            6/6 claims hold"), "{stdout}");
+    assert!(stdout.contains("facts            7/7 claims hold"), "{stdout}");
 }
 
 #[test]
