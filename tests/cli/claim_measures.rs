@@ -1,18 +1,13 @@
 //! Claims beyond a training run: `across` (a claim must hold at both ends of an editable
 //! range), the measures read from the environment, and `calc`, the page's own arithmetic.
 
+use crate::lesson_verify::{failure_line, fixtures};
 use rltutor::lesson::calc;
-use std::path::Path;
 
+/// `lessons verify ID` on the fixtures in `tests/fixtures/lessons/across`.
 fn verify(id: &str) -> (Option<i32>, String, String) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons/across");
-    let data = crate::support::temp_dir();
-    let out = crate::support::command()
-        .args(["lessons", "verify", "--lessons-dir", dir.to_str().unwrap(), id])
-        .env("XDG_DATA_HOME", data.path())
-        .env("HOME", data.path())
-        .output()
-        .expect("the binary runs");
+    let dir = fixtures("across");
+    let out = crate::lesson_verify::verify(&["--lessons-dir", dir.to_str().unwrap(), id]);
     (
         out.status.code(),
         crate::support::text(&out.stdout),
@@ -24,10 +19,7 @@ fn verify(id: &str) -> (Option<i32>, String, String) {
 fn a_claim_false_at_one_end_of_its_range_fails_naming_that_end() {
     let (code, stdout, stderr) = verify("across");
     assert_eq!(code, Some(1), "{stdout}\n{stderr}");
-    let line = stdout
-        .lines()
-        .find(|l| l.contains("across.toml:"))
-        .unwrap_or_else(|| panic!("no failure line in {stdout}"));
+    let line = failure_line(&stdout, "across.toml:");
     // Both ends ran: γ = 0.5 fails (the start is worth little when the +1 is far), γ = 1
     // holds (0.7053, Russell & Norvig's value of the start).
     assert!(

@@ -3,13 +3,13 @@
 
 use std::path::{Path, PathBuf};
 
-fn fixtures(name: &str) -> PathBuf {
+pub(crate) fn fixtures(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures/lessons")
         .join(name)
 }
 
-fn verify(args: &[&str]) -> std::process::Output {
+pub(crate) fn verify(args: &[&str]) -> std::process::Output {
     let data = crate::support::temp_dir();
     crate::support::command()
         .args(["lessons", "verify"])
@@ -20,6 +20,14 @@ fn verify(args: &[&str]) -> std::process::Output {
         .expect("the binary runs")
 }
 
+/// The one line of `stdout` that reports a failed claim of `file`.
+pub(crate) fn failure_line<'s>(stdout: &'s str, file: &str) -> &'s str {
+    stdout
+        .lines()
+        .find(|l| l.contains(file))
+        .unwrap_or_else(|| panic!("no failure line for {file} in {stdout}"))
+}
+
 #[test]
 fn a_false_claim_fails_naming_its_line() {
     let dir = fixtures("claims");
@@ -27,10 +35,7 @@ fn a_false_claim_fails_naming_its_line() {
     let stdout = crate::support::text(&out.stdout);
     let stderr = crate::support::text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stdout}\n{stderr}");
-    let line = stdout
-        .lines()
-        .find(|l| l.contains("false-claim.toml:"))
-        .unwrap_or_else(|| panic!("no failure line in {stdout}"));
+    let line = failure_line(&stdout, "false-claim.toml:");
     assert!(
         line.ends_with("false-claim.toml:28: claim \"the far corner is worth −10\": expected V(3) -10 ± 0.5, measured -22"),
         "{line}"
