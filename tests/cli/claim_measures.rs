@@ -109,17 +109,11 @@ equals = 9
 "#,
     )
     .unwrap();
-    let out = crate::support::command()
-        .args(["lessons", "check", dir.path().to_str().unwrap()])
-        .env("HOME", dir.path())
-        .output()
-        .expect("runs");
-    let stderr = crate::support::text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
-    for expected in [
-        "bad-calc.toml:20: page[1].claim[1].measure: `gama` is not a numeric setting of this page",
-        "bad-calc.toml:24: page[1].claim[2].says: quotes {gamma}, which the student may edit: add `across = \"gamma\"`",
-    ] {
-        assert!(stderr.contains(expected), "expected {expected:?} in\n{stderr}");
-    }
+    crate::lesson_verify::check_refuses(
+        dir.path(),
+        &[
+            "bad-calc.toml:20: page[1].claim[1].measure: `gama` is not a numeric setting of this page",
+            "bad-calc.toml:24: page[1].claim[2].says: quotes {gamma}, which the student may edit: add `across = \"gamma\"`",
+        ],
+    );
 }

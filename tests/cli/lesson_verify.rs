@@ -48,7 +48,19 @@ fn a_false_claim_fails_naming_its_line() {
 
 #[test]
 fn a_claim_with_a_mistake_is_refused_by_check() {
-    let dir = fixtures("bad-claims");
+    check_refuses(
+        &fixtures("bad-claims"),
+        &[
+            "bad-claim.toml:21: page[1].claim[1].measure: unknown measure `sweep` (did you mean `sweeps`?)",
+            "bad-claim.toml:27: page[1].claim[2].min: min (5) is above max (1)",
+            "bad-claim.toml:32: page[1].claim[3].measure: `mean_return_100` is an agent's measure; this claim runs a planner",
+            "bad-claim.toml:37: page[1].claim[4].across: `across = \"alpha\"` is not an editable setting of this page",
+        ],
+    );
+}
+
+/// `lessons check DIR` exits 2 and reports every one of `expected`.
+pub(crate) fn check_refuses(dir: &Path, expected: &[&str]) {
     let data = crate::support::temp_dir();
     let out = crate::support::command()
         .args(["lessons", "check", dir.to_str().unwrap()])
@@ -57,12 +69,7 @@ fn a_claim_with_a_mistake_is_refused_by_check() {
         .expect("runs");
     let stderr = crate::support::text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    for expected in [
-        "bad-claim.toml:21: page[1].claim[1].measure: unknown measure `sweep` (did you mean `sweeps`?)",
-        "bad-claim.toml:27: page[1].claim[2].min: min (5) is above max (1)",
-        "bad-claim.toml:32: page[1].claim[3].measure: `mean_return_100` is an agent's measure; this claim runs a planner",
-        "bad-claim.toml:37: page[1].claim[4].across: `across = \"alpha\"` is not an editable setting of this page",
-    ] {
+    for expected in expected {
         assert!(stderr.contains(expected), "expected {expected:?} in\n{stderr}");
     }
 }
