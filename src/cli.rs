@@ -147,7 +147,12 @@ pub enum EnvCommand {
         /// The last action taken, as Gymnasium shows it.
         #[arg(long)]
         last_action: Option<String>,
-        /// Strip the colour escape codes.
+        /// When to colour: `auto` (only on a terminal, and never when NO_COLOR is set),
+        /// `always` or `never`. Without colour, what colour marks (the agent, the taxi, the
+        /// passenger, the destination) is also said in words on a last line.
+        #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
+        color: ColorChoice,
+        /// The same as --color never.
         #[arg(long)]
         plain: bool,
     },
@@ -160,6 +165,14 @@ pub enum EnvCommand {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// `env render --color`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ColorChoice {
+    Auto,
+    Always,
+    Never,
 }
 
 #[derive(Debug, Args)]

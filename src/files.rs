@@ -135,22 +135,77 @@ fn temp_builder() -> tempfile::Builder<'static, 'static> {
 /// Writes `bytes` to `path` atomically (through symlinks; devices directly). The folder
 /// must exist.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> io::Result<()> {
-    let path = &through_links(path)?;
-    if let Ok(meta) = std::fs::metadata(path)
-        && !meta.is_file()
-        && !meta.is_dir()
-    {
-        // A device or a pipe: renaming over it would replace it with a regular file.
-        let mut device = std::fs::OpenOptions::new().write(true).open(path)?;
-        device.write_all(bytes)?;
-        return device.flush();
+    let mut file = AtomicFile::create(path)?;
+    file.write_all(bytes)?;
+    file.commit()
+}
+
+/// A file written piece by piece (a `--csv` of millions of rows, streamed rather than held
+/// in memory) that appears at its path only on [`AtomicFile::commit`]: until then it is a
+/// temporary file with a unique name in the same folder, removed if the writer is dropped.
+/// A device or pipe is written to directly.
+pub struct AtomicFile {
+    target: PathBuf,
+    sink: Sink,
+}
+
+enum Sink {
+    Temp(io::BufWriter<tempfile::NamedTempFile>),
+    Device(std::fs::File),
+}
+
+impl AtomicFile {
+    /// Starts writing `path` (through symlinks). The folder must exist.
+    pub fn create(path: &Path) -> io::Result<Self> {
+        let target = through_links(path)?;
+        if let Ok(meta) = std::fs::metadata(&target)
+            && !meta.is_file()
+            && !meta.is_dir()
+        {
+            // A device or a pipe: renaming over it would replace it with a regular file.
+            let device = std::fs::OpenOptions::new().write(true).open(&target)?;
+            return Ok(Self {
+                target,
+                sink: Sink::Device(device),
+            });
+        }
+        let temp = temp_builder()
+            .tempfile_in(folder_of(&target))
+            .map_err(without_temp_name)?;
+        Ok(Self {
+            target,
+            sink: Sink::Temp(io::BufWriter::new(temp)),
+        })
     }
-    let dir = folder_of(path);
-    let mut temp = temp_builder().tempfile_in(dir).map_err(without_temp_name)?;
-    temp.write_all(bytes)?;
-    temp.as_file().sync_all()?;
-    temp.persist(path).map_err(|e| e.error)?;
-    Ok(())
+
+    /// Flushes to disk and puts the file in place of the old one.
+    pub fn commit(self) -> io::Result<()> {
+        match self.sink {
+            Sink::Device(mut device) => device.flush(),
+            Sink::Temp(buffered) => {
+                let temp = buffered.into_inner().map_err(io::IntoInnerError::into_error)?;
+                temp.as_file().sync_all()?;
+                temp.persist(&self.target).map_err(|e| e.error)?;
+                Ok(())
+            }
+        }
+    }
+}
+
+impl Write for AtomicFile {
+    fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+        match &mut self.sink {
+            Sink::Temp(w) => w.write(bytes),
+            Sink::Device(w) => w.write(bytes),
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        match &mut self.sink {
+            Sink::Temp(w) => w.flush(),
+            Sink::Device(w) => w.flush(),
+        }
+    }
 }
 
 /// tempfile's errors end with the random name of its temporary file; the user asked for
@@ -230,6 +285,25 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("out.json")]);
+    }
+
+    #[test]
+    fn a_streamed_file_appears_only_when_committed() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("rows.csv");
+        std::fs::write(&path, "old").unwrap();
+        let mut file = AtomicFile::create(&path).unwrap();
+        file.write_all(b"a,b\n1,2\n").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "old");
+        file.commit().unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "a,b\n1,2\n");
+        let dropped = AtomicFile::create(&path).unwrap();
+        drop(dropped);
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "a dropped writer leaves no temporary file"
+        );
     }
 
     #[test]

@@ -28,9 +28,46 @@ pub fn printable(text: &str) -> Cow<'_, str> {
     Cow::Owned(out)
 }
 
+/// `n` and a noun, singular for one: "1 episode", "2 episodes", "0 sweeps".
+pub fn count(n: impl std::fmt::Display, noun: &str) -> String {
+    let n = n.to_string();
+    if n == "1" {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+/// How many terminal columns `text` takes (wide characters count two, combining marks none).
+pub fn width(text: &str) -> usize {
+    ratatui::text::Span::raw(text).width()
+}
+
+/// `text` followed by spaces up to `columns` display columns (nothing added past them).
+pub fn pad(text: &str, columns: usize) -> String {
+    format!("{text}{}", " ".repeat(columns.saturating_sub(width(text))))
+}
+
+/// Whether colour may be written to stdout: it is a terminal, and `NO_COLOR` is not set to
+/// a non-empty value (https://no-color.org).
+pub fn colour_on_stdout() -> bool {
+    use std::io::IsTerminal;
+    std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn counts_and_columns() {
+        assert_eq!(count(1, "episode"), "1 episode");
+        assert_eq!(count(0usize, "sweep"), "0 sweeps");
+        assert_eq!(count(12u64, "step"), "12 steps");
+        assert_eq!(pad("γ", 3), "γ  ");
+        assert_eq!(pad("日本", 5), "日本 ");
+        assert_eq!(pad("toolong", 3), "toolong");
+    }
 
     #[test]
     fn escape_sequences_are_shown_not_obeyed() {

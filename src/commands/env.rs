@@ -1,10 +1,11 @@
 //! `rltutor env list|trace|render|table`: the environments, headless. The JSON forms are the
 //! contract DESIGN.md describes; tests compare them with Gymnasium's own output.
 
-use crate::cli::{EnvArgs, EnvCommand};
+use crate::cli::{ColorChoice, EnvArgs, EnvCommand};
 use crate::error::Failure;
 use crate::rl::env::{Env, Frame, Obs, check_action, strip_ansi};
 use crate::rl::envs;
+use crate::rl::envs::taxi::LOC_NAMES;
 use std::io::Write;
 
 pub fn run(command: EnvCommand) -> Result<(), Failure> {
@@ -23,8 +24,17 @@ pub fn run(command: EnvCommand) -> Result<(), Failure> {
             env_args,
             state,
             last_action,
+            color,
             plain,
-        } => render(&env, &env_args, &state, last_action.as_deref(), plain),
+        } => {
+            let colour = !plain
+                && match color {
+                    ColorChoice::Always => true,
+                    ColorChoice::Never => false,
+                    ColorChoice::Auto => crate::plain::colour_on_stdout(),
+                };
+            render(&env, &env_args, &state, last_action.as_deref(), colour)
+        }
         EnvCommand::Table { env, env_args, .. } => table(&env, &env_args),
     }
 }
@@ -242,7 +252,7 @@ fn render(
     env_args: &EnvArgs,
     state: &str,
     last_action: Option<&str>,
-    plain: bool,
+    colour: bool,
 ) -> Result<(), Failure> {
     let mut env = make(id, env_args)?;
     let last_action = last_action.map(|a| parse_action(env.as_ref(), a)).transpose()?;
@@ -250,7 +260,36 @@ fn render(
     env.set_state(state)?;
     env.set_last_action(last_action);
     let text = env.ansi();
-    emit(&if plain { strip_ansi(&text) } else { text })
+    if colour {
+        return emit(&text);
+    }
+    emit(&(strip_ansi(&text) + &colour_in_words(&env.frame())))
+}
+
+/// What Gymnasium's colours alone mark, as a last line for the uncoloured text: the
+/// agent's cell of a grid (a red background), the taxi (yellow, green when it carries the
+/// passenger), the waiting passenger (blue) and the destination (magenta). Empty for the
+/// drawings whose characters already say everything.
+fn colour_in_words(frame: &Frame) -> String {
+    match frame {
+        Frame::Grid(g) => format!(
+            "agent at row {}, col {} (state {})\n",
+            g.agent / g.ncol,
+            g.agent % g.ncol,
+            g.agent
+        ),
+        Frame::Taxi(t) => {
+            let passenger = match LOC_NAMES.get(t.passenger) {
+                Some(at) => format!("empty; passenger waiting at {at}"),
+                None => "carrying the passenger".to_string(),
+            };
+            format!(
+                "taxi at row {}, col {}, {passenger}; destination {}\n",
+                t.taxi_row, t.taxi_col, LOC_NAMES[t.destination]
+            )
+        }
+        Frame::CartPole(_) | Frame::Dice(_) | Frame::MinAtar(_) => String::new(),
+    }
 }
 
 fn table(id: &str, env_args: &EnvArgs) -> Result<(), Failure> {

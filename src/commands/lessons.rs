@@ -6,7 +6,7 @@ use crate::cli::{LessonsArgs, LessonsCommand};
 use crate::error::Failure;
 use crate::lesson::progress::{LessonProgress, Progress, ProgressStore};
 use crate::lesson::{self, Lesson, LessonError, Problem, claims};
-use crate::plain::printable;
+use crate::plain::{pad, printable, width};
 use std::path::Path;
 
 pub fn run(args: &LessonsArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
@@ -114,15 +114,33 @@ fn list(lessons_dir: Option<&Path>, json: bool) -> Result<(), Failure> {
         println!("{}", serde_json::Value::Array(items));
         return Ok(());
     }
+    // Columns as wide as their longest entry (in display columns, after escaping), so a
+    // long id or title does not push the rest of its line out of line.
+    let id_width = lessons
+        .iter()
+        .map(|l| width(&printable(&l.id)))
+        .max()
+        .unwrap_or(0)
+        .max(16);
+    let title_width = lessons
+        .iter()
+        .map(|l| width(&printable(&l.title)))
+        .max()
+        .unwrap_or(0);
+    let indent = " ".repeat(id_width);
     for l in &lessons {
         let mark = progress_mark(l, &progress.get(&l.id));
-        println!("{}", printable(&format!("{:<16} {:<48} {mark}", l.id, l.title)));
+        println!(
+            "{} {} {mark}",
+            pad(&printable(&l.id), id_width),
+            pad(&printable(&l.title), title_width)
+        );
         let what = format!("{} · {}", envs_of(l).join(", "), agents_of(l).join(", "));
         for line in wrap(&what, 62) {
-            println!("{:<16} {}", "", printable(&line));
+            println!("{indent} {}", printable(&line));
         }
         for line in wrap(&l.summary, 60) {
-            println!("{:<16} {}", "", printable(&line));
+            println!("{indent} {}", printable(&line));
         }
         println!();
     }
@@ -268,13 +286,21 @@ fn verify(
         }
     }
     let skipped: usize = per_lesson.iter().map(|(.., s)| s).sum();
+    let id_width = per_lesson
+        .iter()
+        .map(|(l, ..)| width(&printable(l)))
+        .max()
+        .unwrap_or(0);
     for (lesson_id, n, ok, slow) in &per_lesson {
         let note = if *slow > 0 {
             format!(" ({slow} slow skipped)")
         } else {
             String::new()
         };
-        println!("{lesson_id:<16} {ok}/{n} claims hold{note}");
+        println!(
+            "{} {ok}/{n} claims hold{note}",
+            pad(&printable(lesson_id), id_width)
+        );
     }
     let failed = verdicts.iter().filter(|v| !v.passed).count();
     let skipped_note = if skipped > 0 {

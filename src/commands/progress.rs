@@ -6,7 +6,7 @@ use crate::cli::{ProgressArgs, ProgressCommand};
 use crate::error::Failure;
 use crate::lesson::progress::{Progress, ProgressStore};
 use crate::lesson::{self, Lesson};
-use crate::plain::printable;
+use crate::plain::{pad, printable, width};
 use std::io::{BufRead, IsTerminal, Write};
 use std::path::Path;
 
@@ -37,9 +37,26 @@ pub fn run(args: &ProgressArgs, lessons_dir: Option<&Path>) -> Result<(), Failur
 
 fn show(store: &ProgressStore, progress: &Progress, lessons: &[Lesson]) {
     println!("Progress saved in {}", store.path().display());
-    for l in lessons {
+    let unloaded = progress
+        .lessons
+        .keys()
+        .filter(|id| !lessons.iter().any(|l| &&l.id == id));
+    let id_width = lessons
+        .iter()
+        .map(|l| &l.id)
+        .chain(unloaded)
+        .map(|id| width(&printable(id)))
+        .max()
+        .unwrap_or(0)
+        .max(16);
+    let marks: Vec<String> = lessons
+        .iter()
+        .map(|l| progress_mark(l, &progress.get(&l.id)))
+        .collect();
+    let mark_width = marks.iter().map(|m| width(m)).max().unwrap_or(0);
+    for (l, mark) in lessons.iter().zip(&marks) {
         let p = progress.get(&l.id);
-        let mut line = format!("{:<16} {:<18}", l.id, progress_mark(l, &p));
+        let mut line = format!("{} {}", pad(&printable(&l.id), id_width), pad(mark, mark_width));
         if let Some(challenge) = &l.challenge {
             if let Some(best) = p.best_score {
                 line.push_str(&format!(" best {best}"));
@@ -52,7 +69,7 @@ fn show(store: &ProgressStore, progress: &Progress, lessons: &[Lesson]) {
     }
     for id in progress.lessons.keys() {
         if !lessons.iter().any(|l| &l.id == id) {
-            println!("{:<16} (no such lesson loaded; kept)", printable(id));
+            println!("{} (no such lesson loaded; kept)", pad(&printable(id), id_width));
         }
     }
 }

@@ -200,9 +200,9 @@ fn arrow(action: usize, names: &[&str], ascii: bool) -> String {
 /// A readable result: the value grid with arrows for grid worlds, a table otherwise.
 pub fn human(env: &dyn Env, method: Method, gamma: f64, report: &SweepReport, ascii: bool) -> String {
     let mut out = format!(
-        "{method} on {} with γ = {gamma}: converged after {} sweeps (last change {:.1e})\n\n",
+        "{method} on {} with γ = {gamma}: converged after {} (last change {:.1e})\n\n",
         env.id(),
-        report.sweep,
+        crate::plain::count(report.sweep, "sweep"),
         report.delta
     );
     let names = env.action_names();

@@ -207,7 +207,12 @@ pub fn find<'a>(agent: &str, specs: &'a [ParamSpec], name: &str) -> Result<&'a P
             agent: agent.to_string(),
             name: name.to_string(),
             suggestion: did_you_mean(name, &names),
-            accepted: names.join(", "),
+            accepted: if names.is_empty() {
+                // "its hyperparameters are: " followed by nothing reads as a cut message.
+                format!("none (`{agent}` takes no hyperparameters)")
+            } else {
+                names.join(", ")
+            },
         }
     })
 }

@@ -9,6 +9,7 @@
 //! does not hold (naming `FILE:LINE`, the expected and actual values, and the screen).
 
 pub mod exec;
+mod metrics;
 pub mod parse;
 pub mod screen;
 
@@ -54,7 +55,7 @@ pub fn run_text(
     })
 }
 
-/// Parses a script and checks what can be checked before it runs (lesson ids).
+/// Parses a script and checks what can be checked before it runs (lesson ids, metric names).
 pub fn check(name: &str, text: &str, lessons: &[Lesson]) -> Result<Vec<parse::Line>, Failure> {
     let lines = parse::parse(text).map_err(|e| {
         Failure::bad(format!(
@@ -65,6 +66,11 @@ pub fn check(name: &str, text: &str, lessons: &[Lesson]) -> Result<Vec<parse::Li
         ))
     })?;
     for line in &lines {
+        if let parse::ScriptCommand::ExpectMetric { name: metric, .. } = &line.command
+            && let Some(why) = metrics::unknown(metric)
+        {
+            return Err(Failure::bad(format!("{name}:{}: {why}", line.number)));
+        }
         if let parse::ScriptCommand::Lesson(id) = &line.command
             && !lessons.iter().any(|l| &l.id == id)
         {

@@ -400,6 +400,9 @@ pub fn evaluate_on(env: &dyn Env, agent: &mut dyn Agent, seed: u64, stream: &str
     evaluate_from(env, agent, seed, stream, 0, n)
 }
 
+/// The longest greedy episode an evaluation runs when the environment has no time limit.
+pub const EVAL_STEP_CAP: usize = 10_000;
+
 /// [`evaluate_on`] from the stream's `first` seed on: episode `i` resets with
 /// `derive(seed, stream) + first + i` (the solved checks take fresh seeds this way).
 pub fn evaluate_from(
@@ -429,8 +432,15 @@ pub fn evaluate_from(
                 successes += usize::from(env.is_success(&step));
                 break;
             }
-            // Without a time limit a greedy policy can loop for ever; stop it.
-            if env.max_episode_steps().is_none() && len >= 10_000 {
+            // Without a time limit a greedy policy can loop for ever; stop it. The cut is a
+            // time limit like Gymnasium's TimeLimit (truncated), so success is judged the
+            // same way: a CartPole episode that outlasts the cap succeeded, as its return says.
+            if env.max_episode_steps().is_none() && len >= EVAL_STEP_CAP {
+                let cut = Step {
+                    truncated: true,
+                    ..step
+                };
+                successes += usize::from(env.is_success(&cut));
                 break;
             }
         }

@@ -8,7 +8,7 @@
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn rltutor_in(data: &Path, args: &[&str]) -> Output {
+pub(crate) fn rltutor_in(data: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_rltutor"))
         .args(args)
         .env("XDG_DATA_HOME", data)
@@ -18,12 +18,12 @@ fn rltutor_in(data: &Path, args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
-fn text(bytes: &[u8]) -> String {
+pub(crate) fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
 /// Exit 2 and a message containing every one of `names`.
-fn refused(out: &Output, names: &[&str]) {
+pub(crate) fn refused(out: &Output, names: &[&str]) {
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "exit 2 expected: {err}");
     assert!(!err.contains("panicked"), "{err}");

@@ -6,6 +6,7 @@ mod support;
 mod env_cli;
 mod env_errors;
 mod faults;
+mod faults_more;
 mod imitation_cli;
 mod lesson_docs;
 mod lesson_files;

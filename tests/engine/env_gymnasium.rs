@@ -99,17 +99,22 @@ fn assert_renders(env_args: &[&str], entry: &Value, what: &str) {
     if let Some(a) = &last {
         args.extend_from_slice(&["--last-action", a]);
     }
+    let coloured = [&args[..], &["--color", "always"]].concat();
     assert_eq!(
-        rltutor(&args),
+        rltutor(&coloured),
         entry["ansi"].as_str().unwrap(),
         "{what}, entry {}",
         entry["index"]
     );
+    // Without colour: Gymnasium's stripped text, then one line saying what colour marked.
     args.push("--plain");
-    assert_eq!(
-        rltutor(&args),
-        entry["plain"].as_str().unwrap(),
-        "{what} plain, entry {}",
+    let plain = rltutor(&args);
+    let words = plain
+        .strip_prefix(entry["plain"].as_str().unwrap())
+        .unwrap_or_else(|| panic!("{what} plain, entry {}: {plain}", entry["index"]));
+    assert!(
+        (words.starts_with("taxi at row") || words.starts_with("agent at row")) && words.lines().count() == 1,
+        "{what} plain, entry {}: {words:?}",
         entry["index"]
     );
 }

@@ -23,6 +23,7 @@ mod setup;
 
 use crate::cli::{RunArgs, parse_pairs};
 use crate::error::Failure;
+use crate::plain::count;
 use crate::rl::agents::{EnvInfo, TrainingBudget};
 use crate::rl::envs;
 use crate::train::solved::split_settings;
@@ -115,11 +116,23 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
             eprintln!("note: {note}");
         }
     }
-    if args.csv.is_some() {
-        session.keep_all_episodes();
-    }
+    let mut csv = args
+        .csv
+        .as_deref()
+        .map(|path| output::CsvStream::create(path).map_err(|e| cannot_write(path, "--csv", &e)))
+        .transpose()?;
     let budget = budget.unwrap_or_else(|| session.default_budget());
-    let report = train_and_evaluate(&mut session, budget, args.json, args.eval_episodes);
+    let report = train_and_evaluate(&mut session, budget, args.json, csv.as_mut(), args.eval_episodes);
+    if let Some(signal) = csv.as_ref().and_then(output::CsvStream::interrupted) {
+        // Dropping the stream removes its temporary file.
+        drop(csv);
+        return Err(Failure::Failed(format!(
+            "stopped by {signal}: nothing was written (the --csv file appears only when training ends)"
+        )));
+    }
+    if let (Some(csv), Some(path)) = (csv, &args.csv) {
+        csv.finish().map_err(|e| cannot_write(path, "--csv", &e))?;
+    }
     write_files(&args, &session)?;
     match session.diverged() {
         Some(d) => Err(Failure::Failed(format!("training {d}"))),
@@ -132,15 +145,12 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
     }
 }
 
-/// `--csv` always; `--save` unless training diverged.
+fn cannot_write(path: &Path, flag: &str, e: &std::io::Error) -> Failure {
+    Failure::bad(format!("cannot write {flag} file `{}`: {e}", path.display()))
+}
+
+/// `--save`, unless training diverged (the `--csv` rows are written as training goes).
 fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
-    let write = |path: &Path, what: &str, text: &str| {
-        crate::files::write_atomically(path, text.as_bytes())
-            .map_err(|e| Failure::bad(format!("cannot write {what} file `{}`: {e}", path.display())))
-    };
-    if let Some(path) = &args.csv {
-        write(path, "--csv", &output::csv(session.metrics()))?;
-    }
     if let Some(path) = &args.save
         && session.diverged().is_none()
     {
@@ -159,7 +169,8 @@ fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
             run.extend(state);
         }
         let text = serde_json::to_string_pretty(&saved).expect("agent state is plain JSON") + "\n";
-        write(path, "--save", &text)?;
+        crate::files::write_atomically(path, text.as_bytes())
+            .map_err(|e| cannot_write(path, "--save", &e))?;
     }
     Ok(())
 }
@@ -170,7 +181,7 @@ fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
 /// measures the defaults on many seeds through this same path.)
 pub fn train_headless(session: &mut Session, budget: Option<TrainingBudget>) -> bool {
     let budget = budget.unwrap_or_else(|| session.default_budget());
-    train(session, budget, None, Instant::now()).stopped_solved
+    train(session, budget, None, None, Instant::now()).stopped_solved
 }
 
 /// How training went, before the evaluation.
@@ -191,11 +202,22 @@ fn train_and_evaluate(
     session: &mut Session,
     budget: TrainingBudget,
     json: bool,
+    csv: Option<&mut output::CsvStream>,
     eval_episodes: usize,
 ) -> Option<String> {
     let start = Instant::now();
     let mut out = Out::new();
-    let mut trained = train(session, budget, json.then_some(&mut out), start);
+    let mut csv = csv;
+    let mut trained = train(
+        session,
+        budget,
+        json.then_some(&mut out),
+        csv.as_deref_mut(),
+        start,
+    );
+    if interrupted(&csv) {
+        return None;
+    }
     let evaluating = session.diverged().is_none() && eval_episodes > 0;
     if !trained.stopped_solved && session.diverged().is_none() && session.solved_check().best().is_some() {
         // Graded on the best network found, not on whatever the last update left; the last
@@ -250,12 +272,18 @@ fn train_and_evaluate(
     Some(text)
 }
 
+/// A signal asked the run to stop (only a run with an open `--csv` stream listens).
+fn interrupted(csv: &Option<&mut output::CsvStream>) -> bool {
+    csv.as_ref().is_some_and(|c| c.interrupted().is_some())
+}
+
 /// Steps the session until the budget is spent, training diverges, or the session's solved
 /// check stops it (the same check the tutor and scripts run: [`crate::train::solved`]).
 fn train(
     session: &mut Session,
     budget: TrainingBudget,
     mut json: Option<&mut Out>,
+    mut csv: Option<&mut output::CsvStream>,
     start: Instant,
 ) -> Trained {
     let bar = progress_bar(budget, json.is_none());
@@ -264,7 +292,7 @@ fn train(
         TrainingBudget::Episodes(n) => episodes >= n as u64,
         TrainingBudget::Steps(n) => steps >= n,
     };
-    while !finished(steps, episodes) && !session.stopped_solved() {
+    while !finished(steps, episodes) && !session.stopped_solved() && !interrupted(&csv) {
         let Ok(event) = session.step() else { break };
         steps += 1;
         if event.episode_end.is_some() {
@@ -274,6 +302,9 @@ fn train(
             let average = metrics.moving_average(WINDOW).unwrap_or(record.ret);
             if let Some(out) = json.as_deref_mut() {
                 out.line(&json_line(&EpisodeLine::new(record, average)));
+            }
+            if let Some(csv) = csv.as_deref_mut() {
+                csv.row(record, average);
             }
             if let Some(bar) = &bar {
                 if matches!(budget, TrainingBudget::Episodes(_)) {
@@ -326,26 +357,26 @@ fn human_summary(
 ) -> String {
     let metrics = session.metrics();
     let mut text = format!(
-        "Trained {} on {} for {} episodes ({} steps) in {:.2} s.\n",
+        "Trained {} on {} for {} ({}) in {:.2} s.\n",
         session.agent().kind(),
         session.env().id(),
-        metrics.episode_count(),
-        metrics.total_steps,
+        count(metrics.episode_count(), "episode"),
+        count(metrics.total_steps, "step"),
         trained.wall_s
     );
     let check = session.solved_check();
     match (check.solved(), check.best()) {
         (Some(solved), _) if trained.stopped_solved => text.push_str(&format!(
-            "Stopped solved at episode {} ({} steps): greedy checks on fresh episodes reached the threshold {} times in a row (--no-early-stop trains the whole budget).\n",
+            "Stopped solved at episode {} ({}): greedy checks on fresh episodes reached the threshold {} times in a row (--no-early-stop trains the whole budget).\n",
             solved.episode,
-            solved.env_steps,
+            count(solved.env_steps, "step"),
             crate::train::solved::PASSES_IN_ROW
         )),
         (_, Some(best)) => text.push_str(&format!(
-            "Kept the best network, from episode {} (greedy check mean {:.3} over {} episodes).\n",
+            "Kept the best network, from episode {} (greedy check mean {:.3} over {}).\n",
             best.check.episode,
             best.check.mean(),
-            CheckAt::from(&best.check).check_episodes
+            count(CheckAt::from(&best.check).check_episodes, "episode")
         )),
         _ => {}
     }
@@ -357,14 +388,14 @@ fn human_summary(
     }
     if let Some(avg) = metrics.mean_return_100() {
         text.push_str(&format!(
-            "Mean return of the last {} training episodes: {avg:.3}\n",
-            metrics.episode_count().min(WINDOW)
+            "Mean return of the last {}: {avg:.3}\n",
+            count(metrics.episode_count().min(WINDOW), "training episode")
         ));
     }
     if let Some(e) = eval {
         text.push_str(&format!(
-            "Greedy evaluation over {} episodes: mean return {:.3} ± {:.3}, success {:.1}%\n",
-            e.episodes,
+            "Greedy evaluation over {}: mean return {:.3} ± {:.3}, success {:.1}%\n",
+            count(e.episodes, "episode"),
             e.mean_return,
             e.std_return,
             100.0 * e.success_rate

@@ -1,8 +1,9 @@
 //! What `rltutor run` prints and writes: the `--json` lines (serde structs, so a field is
 //! named once), the human summary, the `--csv` table, `--set help`.
 
+use crate::plain::{pad, width};
 use crate::rl::params::ParamSpec;
-use crate::train::{EpisodeRecord, EvalResult, Metrics};
+use crate::train::{EpisodeRecord, EvalResult};
 use serde::Serialize;
 use serde::ser::SerializeMap;
 use std::io::Write;
@@ -165,23 +166,78 @@ pub fn json_line(line: &impl Serialize) -> String {
     serde_json::to_string(line).expect("output lines are plain numbers and strings")
 }
 
-/// The per-episode metrics as CSV.
-pub fn csv(metrics: &Metrics) -> String {
-    let keys: Vec<&str> = metrics
-        .recent()
-        .first()
-        .map(|r| r.report.iter().map(|(k, _)| *k).collect())
-        .unwrap_or_default();
-    let mut out =
-        String::from("episode,return,length,success,mean_abs_td_error,mean_loss,moving_average_100");
-    for k in &keys {
-        out.push(',');
-        out.push_str(k);
+/// The per-episode metrics as CSV, one row written as each episode ends (a run of 10^12
+/// steps has more rows than memory holds), into a file that appears when training is over.
+/// The header names the agent's own numbers, so it is written with the first row.
+pub struct CsvStream {
+    file: crate::files::AtomicFile,
+    /// The agent's report keys, once the header is written.
+    keys: Option<Vec<&'static str>>,
+    /// The first write error; later rows are skipped and [`CsvStream::finish`] reports it.
+    failed: Option<std::io::Error>,
+    /// Raised by Ctrl-C, SIGTERM or SIGHUP while the stream is open: training stops and
+    /// the stream is dropped, so no temporary file is left behind (a second signal ends
+    /// the program at once, as usual).
+    signals: Vec<(std::sync::Arc<std::sync::atomic::AtomicBool>, &'static str)>,
+}
+
+#[cfg(unix)]
+fn stop_signals() -> std::io::Result<Vec<(std::sync::Arc<std::sync::atomic::AtomicBool>, &'static str)>> {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let mut raised = Vec::new();
+    for (signal, name) in [(SIGINT, "SIGINT"), (SIGTERM, "SIGTERM"), (SIGHUP, "SIGHUP")] {
+        let flag = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        signal_hook::flag::register_conditional_default(signal, std::sync::Arc::clone(&flag))?;
+        signal_hook::flag::register(signal, std::sync::Arc::clone(&flag))?;
+        raised.push((flag, name));
     }
-    out.push('\n');
-    let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
-    for r in metrics.recent() {
-        out.push_str(&format!(
+    Ok(raised)
+}
+
+#[cfg(not(unix))]
+fn stop_signals() -> std::io::Result<Vec<(std::sync::Arc<std::sync::atomic::AtomicBool>, &'static str)>> {
+    Ok(Vec::new())
+}
+
+const CSV_COLUMNS: &str = "episode,return,length,success,mean_abs_td_error,mean_loss,moving_average_100";
+
+impl CsvStream {
+    pub fn create(path: &std::path::Path) -> std::io::Result<Self> {
+        Ok(Self {
+            file: crate::files::AtomicFile::create(path)?,
+            keys: None,
+            failed: None,
+            signals: stop_signals()?,
+        })
+    }
+
+    /// The signal that asked the run to stop, if one did.
+    pub fn interrupted(&self) -> Option<&'static str> {
+        self.signals
+            .iter()
+            .find(|(raised, _)| raised.load(std::sync::atomic::Ordering::Relaxed))
+            .map(|(_, name)| *name)
+    }
+
+    fn header(&mut self, keys: Vec<&'static str>) -> String {
+        let mut header = String::from(CSV_COLUMNS);
+        for k in &keys {
+            header.push(',');
+            header.push_str(k);
+        }
+        header.push('\n');
+        self.keys = Some(keys);
+        header
+    }
+
+    /// The row of the episode that just ended, with the moving average up to it.
+    pub fn row(&mut self, r: &EpisodeRecord, moving_average: f64) {
+        let mut text = match self.keys {
+            Some(_) => String::new(),
+            None => self.header(r.report.iter().map(|(k, _)| *k).collect()),
+        };
+        let opt = |x: Option<f64>| x.map(|v| v.to_string()).unwrap_or_default();
+        text.push_str(&format!(
             "{},{},{},{},{},{},{}",
             r.episode,
             r.ret,
@@ -189,15 +245,35 @@ pub fn csv(metrics: &Metrics) -> String {
             r.success,
             opt(r.mean_abs_td_error),
             opt(r.mean_loss),
-            opt(metrics.moving_average_at(r.episode, WINDOW))
+            moving_average
         ));
-        for k in &keys {
-            out.push(',');
-            out.push_str(&opt(r.report.iter().find(|(key, _)| key == k).map(|(_, v)| *v)));
+        for k in self.keys.iter().flatten() {
+            text.push(',');
+            text.push_str(&opt(r.report.iter().find(|(key, _)| key == k).map(|(_, v)| *v)));
         }
-        out.push('\n');
+        text.push('\n');
+        self.write(&text);
     }
-    out
+
+    fn write(&mut self, text: &str) {
+        if self.failed.is_none()
+            && let Err(e) = self.file.write_all(text.as_bytes())
+        {
+            self.failed = Some(e);
+        }
+    }
+
+    /// Puts the file in place (the header alone when no episode ended).
+    pub fn finish(mut self) -> std::io::Result<()> {
+        if self.keys.is_none() {
+            let header = self.header(Vec::new());
+            self.write(&header);
+        }
+        match self.failed.take() {
+            Some(e) => Err(e),
+            None => self.file.commit(),
+        }
+    }
 }
 
 /// `--set help`: the agent's hyperparameters with defaults, ranges and meaning.
@@ -211,11 +287,18 @@ pub fn params_help(kind: &str, env_id: Option<&str>, specs: &[ParamSpec]) -> Str
     if specs.is_empty() {
         out.push_str("  (none)\n");
     }
+    // The columns are as wide as their longest entry, so no name or default shifts the next.
+    let name_width = specs.iter().map(|s| width(s.name)).max().unwrap_or(0);
+    let default_width = specs
+        .iter()
+        .map(|s| width(&s.default.to_string()))
+        .max()
+        .unwrap_or(0);
     for spec in specs {
         out.push_str(&format!(
-            "  {:<17} default {:<12} {}{}\n      {}\n",
-            spec.name,
-            spec.default.to_string(),
+            "  {} default {} {}{}\n      {}\n",
+            pad(spec.name, name_width),
+            pad(&spec.default.to_string(), default_width),
             spec.accepted(),
             if spec.live { "" } else { " (restarts the agent)" },
             spec.doc

@@ -61,6 +61,10 @@ pub fn apply_lesson(args: &mut RunArgs, id: &str, lessons_dir: Option<&Path>) ->
     })
 }
 
+/// The largest counter a save file may hold: 2^53, the largest whole number every JSON
+/// reader keeps exactly, and more steps than a run could take in centuries.
+pub const MAX_COUNT: u64 = 1 << 53;
+
 /// A file written by `--save`, read for `--load`.
 pub struct Saved {
     pub json: serde_json::Value,
@@ -69,7 +73,7 @@ pub struct Saved {
 
 impl Saved {
     pub fn read(path: &Path) -> Result<Self, Failure> {
-        let text = std::fs::read_to_string(path)
+        let text = crate::files::read_text_limited(path, crate::files::MAX_SAVE_BYTES)
             .map_err(|e| Failure::bad(format!("cannot read --load file `{}`: {e}", path.display())))?;
         let json = serde_json::from_str(&text).map_err(|e| {
             Failure::bad(format!(
@@ -77,10 +81,40 @@ impl Saved {
                 path.display()
             ))
         })?;
-        Ok(Self {
+        let saved = Self {
             json,
             path: path.display().to_string(),
-        })
+        };
+        saved.check_counters()?;
+        Ok(saved)
+    }
+
+    /// A run's counters (episodes, steps, updates) only ever grow by one: a value near the
+    /// 64-bit maximum is an edited file, and continuing would wrap it to 0 (or stop the
+    /// program). Every whole-number counter must stay within [`MAX_COUNT`].
+    fn check_counters(&self) -> Result<(), Failure> {
+        let json = &self.json;
+        let top = ["episode", "steps"].map(|k| (k.to_string(), &json[k]));
+        let nested = ["counters", "run"].into_iter().flat_map(|group| {
+            json[group]
+                .as_object()
+                .into_iter()
+                .flatten()
+                // A seed is any 64-bit number, not a count.
+                .filter(|(k, v)| v.is_u64() && k.as_str() != "seed")
+                .map(move |(k, v)| (format!("{group}.{k}"), v))
+        });
+        for (name, value) in top.into_iter().chain(nested) {
+            if let Some(n) = value.as_u64()
+                && n > MAX_COUNT
+            {
+                return Err(Failure::bad(format!(
+                    "--load file `{}` is damaged: `{name}` is {n}, beyond any run (at most {MAX_COUNT}); load a file written by `rltutor run --save`",
+                    self.path
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// The environment the agent was trained on, and its arguments.
@@ -172,12 +206,39 @@ pub fn agent(
             agent.kind()
         )));
     }
+    refuse_restarting(agent.as_ref(), settings, &saved.path)?;
     for (name, value) in settings {
         agent
             .set_param(name, value)
             .map_err(|e| Failure::bad(e.to_string()))?;
     }
     Ok(agent)
+}
+
+/// Settings that rebuild the agent (its network's sizes, its buffer) would silently throw the
+/// loaded one away, and `--save` would then overwrite the trained file with a fresh agent:
+/// they are refused by name. Unknown names are left to `set_param`'s message.
+fn refuse_restarting(agent: &dyn Agent, settings: &[(String, String)], path: &str) -> Result<(), Failure> {
+    let specs = agent.param_specs();
+    let restarting: Vec<&str> = settings
+        .iter()
+        .filter_map(|(name, _)| specs.iter().find(|s| s.name == name.as_str() && !s.live))
+        .map(|s| s.name)
+        .collect();
+    if restarting.is_empty() {
+        return Ok(());
+    }
+    let live: Vec<&str> = specs.iter().filter(|s| s.live).map(|s| s.name).collect();
+    Err(Failure::bad(format!(
+        "--set {} restarts the agent, which would throw away the one loaded from `{path}`; with --load only the settings that apply live can be changed ({}); to train a fresh agent with {}, leave out --load",
+        restarting.join(", "),
+        if live.is_empty() {
+            "none".to_string()
+        } else {
+            live.join(", ")
+        },
+        if restarting.len() == 1 { "it" } else { "them" }
+    )))
 }
 
 /// `--set help` without an environment: the agent's hyperparameters with their

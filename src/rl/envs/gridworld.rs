@@ -184,7 +184,7 @@ impl TabularWorld for Grid {
 
     /// FrozenLake's layout: the last action line, then one character per cell (`S` start,
     /// `.` free, `#` wall, `+`/`-` the exits, `T` a terminal corner) with the agent's cell on
-    /// a red background, then the agent's position in words (so `--plain` shows it too).
+    /// a red background (`env render` says the position in words when it draws without colour).
     fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
         let map = grid::draw(self.ncol, &self.cells, state, |cell| match cell {
             Cell::Start => 'S',
@@ -194,12 +194,7 @@ impl TabularWorld for Grid {
             Cell::Terminal(_) => 'T',
             _ => '.',
         });
-        let position = format!(
-            "agent at row {}, col {} (state {state})\n",
-            state / self.ncol,
-            state % self.ncol
-        );
-        last_action_line(Self::ACTION_NAMES, last_action) + &map + &position
+        last_action_line(Self::ACTION_NAMES, last_action) + &map
     }
 
     /// A state index, but not the wall's.

@@ -1,0 +1,107 @@
+//! The names `expect metric NAME` accepts, known before a script runs: a misspelt metric is
+//! a mistake in the script (exit 2 at once), not a failed expectation after minutes of
+//! training.
+
+use super::exec::METRICS;
+use crate::rl::agents::{self, EnvInfo};
+use crate::rl::envs;
+use std::collections::BTreeSet;
+
+/// What the training snapshot answers besides [`METRICS`] (`Snapshot::metric`), and the
+/// script's own `page`.
+const MORE: &[&str] = &[
+    "page",
+    "total_steps",
+    "episode_step",
+    "episode_return",
+    "mean_return",
+    "success_rate",
+    "last_return",
+    "last_length",
+    "loss",
+    "seed",
+    "gamma",
+    "theta",
+    crate::train::solved::STOP_WHEN_SOLVED,
+];
+
+/// Every name an agent answers to on some environment: its hyperparameters and the numbers
+/// it shows of itself (`replay_size`, `entropy`, ...), found by making each agent on each
+/// environment it accepts.
+fn agent_names() -> BTreeSet<&'static str> {
+    let mut names = BTreeSet::new();
+    for entry in envs::entries() {
+        let Ok(mut env) = entry.make(&[]) else { continue };
+        let info = EnvInfo::of(env.as_ref());
+        let obs = env.reset(Some(0));
+        for kind in agents::AGENT_KINDS {
+            if let Ok(mut agent) = agents::make(kind, &info, &[], 0) {
+                names.extend(agent.param_specs().iter().map(|s| s.name));
+                names.extend(agent.inspect(&obs).scalars.iter().map(|(k, _)| *k));
+            }
+        }
+    }
+    names
+}
+
+/// `V(s)` with a state number: a planner page's value of state `s`.
+fn is_state_value(name: &str) -> bool {
+    name.strip_prefix("V(")
+        .and_then(|r| r.strip_suffix(')'))
+        .is_some_and(|s| s.trim().parse::<usize>().is_ok())
+}
+
+/// `None` when `expect metric NAME` can ever have a value, else the message naming what is
+/// accepted.
+pub fn unknown(name: &str) -> Option<String> {
+    if METRICS.contains(&name) || MORE.contains(&name) || is_state_value(name) {
+        return None;
+    }
+    let from_agents = agent_names();
+    if from_agents.contains(name) {
+        return None;
+    }
+    let candidates: Vec<&str> = METRICS
+        .iter()
+        .chain(MORE)
+        .copied()
+        .chain(from_agents.iter().copied())
+        .collect();
+    Some(format!(
+        "unknown metric `{name}`{}; the metrics are: {}, {}, V(s) on planner pages, and the agents' hyperparameters and numbers by name: {}",
+        crate::rl::params::did_you_mean(name, &candidates),
+        METRICS.join(", "),
+        MORE.join(", "),
+        from_agents.into_iter().collect::<Vec<_>>().join(", ")
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn known_names_pass_and_others_are_named() {
+        for name in [
+            "episodes",
+            "page",
+            "V(3)",
+            "alpha",
+            "replay_size",
+            "stop_when_solved",
+        ] {
+            assert_eq!(unknown(name), None, "{name}");
+        }
+        let why = unknown("happiness").expect("unknown");
+        assert!(
+            why.contains("`happiness`") && why.contains("mean_return_100"),
+            "{why}"
+        );
+        assert!(
+            unknown("mean_retrun_100")
+                .unwrap()
+                .contains("did you mean `mean_return_100`")
+        );
+        assert!(unknown("V(x)").is_some());
+    }
+}

@@ -1,0 +1,268 @@
+//! More faults from the fault hunt (issue 17), through the real binary: colour only where
+//! it is wanted and its meaning kept in words (bug 11), `--csv` streamed (fault 4), a loaded
+//! agent never silently replaced (15), saves never beside a clobbered temp file (17),
+//! script metrics checked before anything runs (18), save counters that cannot wrap (20),
+//! and the unclear messages (22, 24).
+
+use crate::faults::{refused, rltutor_in, text};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+fn fixture_save(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/saves")
+        .join(name)
+}
+
+/// `env render` with stdout a pipe: no escape code, and the taxi, passenger and
+/// destination (which Gymnasium marks only by colour) said in words.
+#[test]
+fn render_without_a_terminal_has_no_colour_and_says_what_colour_marked() {
+    let data = crate::support::temp_dir();
+    let render = |extra: &[&str]| {
+        let out = rltutor_in(data.path(), &[&["env", "render"][..], extra].concat());
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        text(&out.stdout)
+    };
+    let taxi = render(&["Taxi-v3", "--state", "328"]);
+    assert!(!taxi.contains('\u{1b}'), "{taxi:?}");
+    assert!(
+        taxi.ends_with("taxi at row 3, col 1, empty; passenger waiting at Y; destination R\n"),
+        "{taxi}"
+    );
+    for letter in ['R', 'G', 'Y', 'B'] {
+        assert!(taxi.contains(letter), "{letter} kept: {taxi}");
+    }
+    assert_eq!(taxi, render(&["Taxi-v3", "--state", "328", "--plain"]));
+    assert_eq!(taxi, render(&["Taxi-v3", "--state", "328", "--color", "never"]));
+    let carrying = render(&["Taxi-v3", "--state", "17"]);
+    assert!(
+        carrying.ends_with("taxi at row 0, col 0, carrying the passenger; destination G\n"),
+        "{carrying}"
+    );
+    let lake = render(&["FrozenLake-v1", "--state", "5"]);
+    assert!(lake.ends_with("agent at row 1, col 1 (state 5)\n"), "{lake}");
+    let coloured = render(&["Taxi-v3", "--state", "328", "--color", "always"]);
+    assert!(coloured.contains("\u{1b}[43m"), "{coloured:?}");
+    assert!(!coloured.contains("taxi at row"), "{coloured}");
+}
+
+/// On a terminal (a pty from `script(1)`), colour unless NO_COLOR is set and non-empty.
+#[cfg(unix)]
+#[test]
+fn on_a_terminal_no_color_turns_colour_off() {
+    if Command::new("script").arg("--version").output().is_err() {
+        eprintln!("skipped: script(1) is not installed");
+        return;
+    }
+    let on_a_tty = |no_color: Option<&str>| {
+        let command = format!("{} env render Taxi-v3 --state 328", env!("CARGO_BIN_EXE_rltutor"));
+        let mut script = Command::new("script");
+        script.args(["-q", "-e", "-c", &command, "/dev/null"]);
+        script.env_remove("NO_COLOR").stdin(Stdio::null());
+        if let Some(value) = no_color {
+            script.env("NO_COLOR", value);
+        }
+        let out = script.output().expect("script runs");
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        text(&out.stdout)
+    };
+    assert!(on_a_tty(None).contains("\u{1b}[43m"), "colour on a terminal");
+    assert!(
+        on_a_tty(Some("")).contains("\u{1b}[43m"),
+        "an empty NO_COLOR is unset"
+    );
+    let plain = on_a_tty(Some("1"));
+    assert!(!plain.contains('\u{1b}'), "{plain:?}");
+    assert!(plain.contains("taxi at row 3, col 1"), "{plain}");
+}
+
+/// A run of 10^12 steps with `--csv`: the rows go to a temporary file as episodes end (not
+/// into memory until the end); the file appears only when training is over, and a signal
+/// stops the run without leaving the temporary file behind.
+#[cfg(unix)]
+#[test]
+fn csv_rows_are_streamed_and_a_signal_leaves_nothing_behind() {
+    let data = crate::support::temp_dir();
+    let dir = data.path().join("out");
+    std::fs::create_dir(&dir).unwrap();
+    let csv = dir.join("rows.csv");
+    let child = Command::new(env!("CARGO_BIN_EXE_rltutor"))
+        .args([
+            "run",
+            "--env",
+            "CartPole-v1",
+            "--agent",
+            "random",
+            "--steps",
+            "1000000000000",
+        ])
+        .arg("--csv")
+        .arg(&csv)
+        .env("XDG_DATA_HOME", data.path())
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    let temp_size = || {
+        std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap())
+            .filter(|e| e.file_name().to_string_lossy().starts_with(".rltutor-"))
+            .map(|e| e.metadata().unwrap().len())
+            .max()
+    };
+    let start = std::time::Instant::now();
+    while temp_size().unwrap_or(0) < 200_000 {
+        assert!(
+            start.elapsed().as_secs() < 120,
+            "rows reach the file while training runs"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    assert!(!csv.exists(), "the file appears only when training ends");
+    let status = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("stopped by SIGTERM"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "nothing left behind");
+}
+
+/// `--load` with a setting that rebuilds the agent is refused by name; a live one applies.
+#[test]
+fn a_loaded_agent_is_never_silently_replaced() {
+    let data = crate::support::temp_dir();
+    let save = fixture_save("save_cp_dqn.json");
+    let load = [
+        "run",
+        "--load",
+        save.to_str().unwrap(),
+        "--episodes",
+        "0",
+        "--eval-episodes",
+        "1",
+    ];
+    let out = rltutor_in(data.path(), &[&load[..], &["--set", "hidden=32"]].concat());
+    refused(
+        &out,
+        &[
+            "hidden",
+            "restarts the agent",
+            "save_cp_dqn.json",
+            "learning_rate",
+        ],
+    );
+    let out = rltutor_in(
+        data.path(),
+        &[&load[..], &["--set", "learning_rate=0.001"]].concat(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
+
+/// `--save dir/agent.json` uses a fresh temporary name: a file called like the old fixed
+/// one is neither overwritten nor removed, and nothing else is left.
+#[test]
+fn a_save_never_touches_a_file_named_like_a_temporary_one() {
+    let data = crate::support::temp_dir();
+    let dir = data.path().join("out");
+    std::fs::create_dir(&dir).unwrap();
+    let bystander = dir.join("agent.tmp-rltutor");
+    std::fs::write(&bystander, "mine").unwrap();
+    let target = dir.join("agent.json");
+    let run = ["run", "--env", "Taxi-v3", "--agent", "random", "--episodes", "1"];
+    let out = rltutor_in(
+        data.path(),
+        &[&run[..], &["--save", target.to_str().unwrap()]].concat(),
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(std::fs::read_to_string(&bystander).unwrap(), "mine");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
+}
+
+/// An unknown metric in a script is a mistake in the script: exit 2 before any line runs
+/// (nothing printed, no training), naming the line and the metrics.
+#[test]
+fn an_unknown_metric_is_refused_before_the_script_runs() {
+    let data = crate::support::temp_dir();
+    let script = data.path().join("happy.script");
+    std::fs::write(
+        &script,
+        "lesson taxi\nprint metrics\ntrain 100000 episodes\nexpect metric happiness >= 1\n",
+    )
+    .unwrap();
+    let start = std::time::Instant::now();
+    let out = rltutor_in(data.path(), &["script", script.to_str().unwrap()]);
+    refused(
+        &out,
+        &[
+            "happy.script:4:",
+            "`happiness`",
+            "mean_return_100",
+            "eval_mean_return",
+        ],
+    );
+    assert_eq!(text(&out.stdout), "", "no line ran");
+    assert!(start.elapsed().as_secs() < 60);
+}
+
+/// A save whose counters were edited near the 64-bit maximum would wrap (or stop the
+/// program) as training continues: refused, naming the field.
+#[test]
+fn save_counters_that_would_wrap_are_refused() {
+    let data = crate::support::temp_dir();
+    let edit = |name: &str, path: &[&str]| {
+        let mut json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(fixture_save(name)).unwrap()).unwrap();
+        let mut at = &mut json;
+        for key in path {
+            at = &mut at[*key];
+        }
+        *at = serde_json::json!(u64::MAX);
+        let file = data.path().join(name);
+        std::fs::write(&file, json.to_string()).unwrap();
+        file
+    };
+    for (name, path, field) in [
+        ("save_taxi_q-learning.json", &["episode"][..], "`episode`"),
+        (
+            "save_cp_dqn.json",
+            &["counters", "env_steps"][..],
+            "`counters.env_steps`",
+        ),
+    ] {
+        let file = edit(name, path);
+        let out = rltutor_in(
+            data.path(),
+            &["run", "--load", file.to_str().unwrap(), "--episodes", "1"],
+        );
+        refused(&out, &[field, "18446744073709551615", "damaged"]);
+    }
+}
+
+/// An agent without hyperparameters says so, instead of an empty list.
+#[test]
+fn setting_a_hyperparameter_of_the_random_agent_says_it_has_none() {
+    let data = crate::support::temp_dir();
+    let out = rltutor_in(
+        data.path(),
+        &[
+            "run",
+            "--env",
+            "Taxi-v3",
+            "--agent",
+            "random",
+            "--set",
+            "alpha=0.2",
+        ],
+    );
+    refused(&out, &["`alpha`", "takes no hyperparameters"]);
+}
