@@ -18,6 +18,7 @@
 //! (q-learning/sarsa: Taxi 3,000 episodes, FrozenLake 4x4 30,000, FrozenLake 8x8 60,000,
 //! CartPole 300, others 1,000), else 500 episodes.
 
+mod memory;
 mod output;
 mod setup;
 
@@ -79,8 +80,15 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
             ));
         }
     };
-    let info = EnvInfo::of(envs::make(&env.id, &env.args)?.as_ref());
+    let made = envs::make(&env.id, &env.args)?;
+    let info = EnvInfo::of(made.as_ref());
     let (agent_settings, _) = split_settings(&settings).map_err(|e| Failure::bad(e.to_string()))?;
+    if saved.is_none()
+        && let Some(kind) = args.agent.as_deref()
+        && let Some(note) = memory::check(kind, &info, &agent_settings, made.max_episode_steps())?
+    {
+        eprintln!("note: {note}");
+    }
     let agent = setup::agent(
         saved.as_ref(),
         args.agent.as_deref(),

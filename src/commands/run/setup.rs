@@ -196,8 +196,14 @@ pub fn agent(
         })?;
         return agents::make(kind, info, settings, seed).map_err(|e| Failure::bad(e.to_string()));
     };
-    let mut agent = agents::load(&saved.json, info)
-        .map_err(|why| Failure::bad(format!("cannot load `{}` for `{}`: {why}", saved.path, info.id)))?;
+    let mut agent = agents::load(&saved.json, info).map_err(|why| {
+        Failure::bad(format!(
+            "cannot load `{}` for `{}`: {why}{}",
+            saved.path,
+            info.id,
+            kind_mismatch(&saved.json, info)
+        ))
+    })?;
     if let Some(kind) = kind
         && !kind.eq_ignore_ascii_case(agent.kind())
     {
@@ -213,6 +219,25 @@ pub fn agent(
             .map_err(|e| Failure::bad(e.to_string()))?;
     }
     Ok(agent)
+}
+
+/// When a file that does not load as the agent its `kind` names loads as another, its `kind`
+/// was edited: say so (the loader's own complaint, about some field of the other format,
+/// does not tell). Empty otherwise.
+fn kind_mismatch(json: &serde_json::Value, info: &EnvInfo) -> String {
+    let Some(stated) = json["kind"].as_str() else {
+        return String::new();
+    };
+    for kind in agents::AGENT_KINDS.iter().filter(|k| **k != stated) {
+        let mut other = json.clone();
+        other["kind"] = serde_json::json!(kind);
+        if agents::load(&other, info).is_ok() {
+            return format!(
+                "; its contents are those of a `{kind}` agent, not a `{stated}` one: was its `kind` changed? (set it back to \"{kind}\")"
+            );
+        }
+    }
+    String::new()
 }
 
 /// Settings that rebuild the agent (its network's sizes, its buffer) would silently throw the

@@ -74,12 +74,14 @@ pub fn parse_desc(text: &str) -> Result<Vec<String>, EnvError> {
     if rows.iter().any(|r| r.is_empty()) {
         return Err(bad("found an empty row"));
     }
+    // Tiles first: a non-ASCII letter is several bytes, and would otherwise be reported as
+    // rows of different lengths.
+    if let Some(c) = rows.iter().flat_map(|r| r.chars()).find(|c| !"SFHG".contains(*c)) {
+        return Err(bad(&format!("`{c}` is not a tile")));
+    }
     let ncol = rows[0].len();
     if rows.iter().any(|r| r.len() != ncol) {
         return Err(bad("the rows differ in length"));
-    }
-    if let Some(c) = rows.iter().flat_map(|r| r.chars()).find(|c| !"SFHG".contains(*c)) {
-        return Err(bad(&format!("`{c}` is not a tile")));
     }
     let count = |tile: char| rows.iter().flat_map(|r| r.chars()).filter(|c| *c == tile).count();
     if count('S') != 1 {
