@@ -266,3 +266,166 @@ fn setting_a_hyperparameter_of_the_random_agent_says_it_has_none() {
     );
     refused(&out, &["`alpha`", "takes no hyperparameters"]);
 }
+
+/// Settings inside the documented ranges that need gigabytes are refused at once with the
+/// figure, before anything is allocated.
+#[test]
+fn settings_that_need_gigabytes_are_refused_with_the_figure() {
+    let data = crate::support::temp_dir();
+    let start = std::time::Instant::now();
+    let out = rltutor_in(
+        data.path(),
+        &[
+            "run",
+            "--env",
+            "CartPole-v1",
+            "--agent",
+            "dqn",
+            "--set",
+            "hidden=4096,4096,4096,4096,4096,4096,4096,4096",
+            "--set",
+            "batch_size=4096",
+        ],
+    );
+    refused(&out, &["about 7.0 GB", "hidden", "batch_size"]);
+    assert!(start.elapsed().as_secs() < 30, "refused before allocating");
+    let out = rltutor_in(
+        data.path(),
+        &[
+            "run",
+            "--env",
+            "CartPole-v1",
+            "--agent",
+            "imitation",
+            "--set",
+            "games=10000000",
+            "--episodes",
+            "0",
+            "--eval-episodes",
+            "1",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("up to 120.0 GB"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+/// A save whose `kind` was edited says which agent it holds; a non-ASCII tile is named.
+#[test]
+fn unclear_messages_name_the_real_mistake() {
+    let data = crate::support::temp_dir();
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture_save("save_taxi_q-learning.json")).unwrap())
+            .unwrap();
+    json["kind"] = serde_json::json!("dqn");
+    let file = data.path().join("edited.json");
+    std::fs::write(&file, json.to_string()).unwrap();
+    let out = rltutor_in(
+        data.path(),
+        &["run", "--load", file.to_str().unwrap(), "--episodes", "0"],
+    );
+    refused(&out, &["a `q-learning` agent, not a `dqn` one", "`kind`"]);
+
+    let out = rltutor_in(
+        data.path(),
+        &[
+            "env",
+            "render",
+            "FrozenLake-v1",
+            "--env-arg",
+            "desc=SFFF,FHFH,FFFH,HFFÄ",
+            "--state",
+            "0",
+        ],
+    );
+    refused(&out, &["`Ä` is not a tile"]);
+}
+
+/// One of a thing is singular in the summaries.
+#[test]
+fn one_episode_is_singular() {
+    let data = crate::support::temp_dir();
+    let out = rltutor_in(
+        data.path(),
+        &[
+            "run",
+            "--env",
+            "Taxi-v3",
+            "--agent",
+            "random",
+            "--episodes",
+            "1",
+            "--eval-episodes",
+            "1",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let summary = text(&out.stdout);
+    assert!(summary.contains("for 1 episode ("), "{summary}");
+    assert!(summary.contains("over 1 episode:"), "{summary}");
+    assert!(summary.contains("the last 1 training episode:"), "{summary}");
+    assert!(!summary.contains(" 1 episodes"), "{summary}");
+}
+
+/// `--set help` and `lessons` line their columns up however long a name is: each
+/// column starts at the same display column on every line.
+#[test]
+fn columns_line_up_for_long_names() {
+    let data = crate::support::temp_dir();
+    let help = text(
+        &rltutor_in(
+            data.path(),
+            &["run", "--env", "CartPole-v1", "--agent", "ppo", "--set", "help"],
+        )
+        .stdout,
+    );
+    let rows: Vec<&str> = help
+        .lines()
+        .filter(|l| l.starts_with("  ") && !l.starts_with("   "))
+        .collect();
+    assert!(
+        rows.iter().any(|r| r.starts_with("  normalize_advantage ")),
+        "{help}"
+    );
+    let column = |row: &str, word: &str| row.find(word).map(|i| row[..i].chars().count());
+    let at = column(rows[0], " default ");
+    assert!(rows.iter().all(|r| column(r, " default ") == at), "{help}");
+
+    let dir = data.path().join("lessons");
+    std::fs::create_dir(&dir).unwrap();
+    let good =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/01-mdp.toml")).unwrap();
+    let long = good
+        .replacen("id = \"mdp\"", "id = \"a-lesson-with-a-very-long-identifier\"", 1)
+        .replacen(
+            "title = \"Markov decision processes\"",
+            "title = \"Markov decision processes, explained at great length for γ-lovers\"",
+            1,
+        )
+        .replacen("order = 1", "order = 99", 1);
+    std::fs::write(dir.join("long.toml"), long).unwrap();
+    let out = rltutor_in(data.path(), &["--lessons-dir", dir.to_str().unwrap(), "lessons"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let list = text(&out.stdout);
+    // The first line of each lesson: its id at column 0; the mark after the padded title.
+    let firsts: Vec<&str> = list
+        .split("\n\n")
+        .filter_map(|block| block.lines().next())
+        .filter(|l| !l.starts_with(' ') && !l.starts_with("Open one"))
+        .collect();
+    assert!(firsts.len() >= 2, "{list}");
+    let title_at = |line: &str, title_start: &str| column(line, title_start);
+    let long_line = firsts.iter().find(|l| l.starts_with("a-lesson-with")).unwrap();
+    let mdp_line = firsts.iter().find(|l| l.starts_with("mdp ")).unwrap();
+    assert_eq!(
+        title_at(long_line, " Markov"),
+        title_at(mdp_line, " Markov"),
+        "{list}"
+    );
+    let width =
+        |l: &str| l.trim_end().chars().count() - l.trim_end().rsplit(' ').next().unwrap().chars().count();
+    assert_eq!(width(long_line), width(mdp_line), "the marks line up: {list}");
+}

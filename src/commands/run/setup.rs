@@ -228,7 +228,11 @@ fn kind_mismatch(json: &serde_json::Value, info: &EnvInfo) -> String {
     let Some(stated) = json["kind"].as_str() else {
         return String::new();
     };
-    for kind in agents::AGENT_KINDS.iter().filter(|k| **k != stated) {
+    // The random agent loads from any file (it keeps nothing), so it proves nothing.
+    for kind in agents::AGENT_KINDS
+        .iter()
+        .filter(|k| **k != stated && **k != "random")
+    {
         let mut other = json.clone();
         other["kind"] = serde_json::json!(kind);
         if agents::load(&other, info).is_ok() {
