@@ -9,7 +9,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(failure) => {
             // Messages quote what the user gave (ids, file names, values) as it was given.
-            eprintln!("rltutor: {}", rltutor::plain::printable(&failure.to_string()));
+            eprintln!("rltutor: {}", rltutor::plain::message(&failure.to_string()));
             failure.exit_code()
         }
     }

@@ -28,6 +28,30 @@ pub fn printable(text: &str) -> Cow<'_, str> {
     Cow::Owned(out)
 }
 
+/// An error message as printed: [`printable`], with every number longer than 24 digits
+/// (serde writes the float `1e300` with all of its 301) in scientific notation, `1e300`.
+pub fn message(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        out.push_str(&rest[..start]);
+        let digits = &rest[start..];
+        let end = digits
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(digits.len());
+        let number = &digits[..end];
+        match number.parse::<f64>() {
+            Ok(x) if number.chars().filter(char::is_ascii_digit).count() > 24 => {
+                out.push_str(&format!("{x:e}"));
+            }
+            _ => out.push_str(number),
+        }
+        rest = &digits[end..];
+    }
+    out.push_str(rest);
+    printable(&out).into_owned()
+}
+
 /// `n` and a noun, singular for one: "1 episode", "2 episodes", "0 sweeps".
 pub fn count(n: impl std::fmt::Display, noun: &str) -> String {
     let n = n.to_string();
@@ -58,6 +82,15 @@ pub fn colour_on_stdout() -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_numbers_in_messages_are_shortened() {
+        let huge = format!("floating point `1{}.0`, expected", "0".repeat(300));
+        assert_eq!(message(&huge), "floating point `1e300`, expected");
+        let kept = "seed 18446744073709551615 at 1.5, line 3.";
+        assert_eq!(message(kept), kept);
+        assert_eq!(message("a\u{1b}b"), "a\\u{1b}b");
+    }
 
     #[test]
     fn counts_and_columns() {

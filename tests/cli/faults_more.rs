@@ -429,3 +429,21 @@ fn columns_line_up_for_long_names() {
         |l: &str| l.trim_end().chars().count() - l.trim_end().rsplit(' ').next().unwrap().chars().count();
     assert_eq!(width(long_line), width(mdp_line), "the marks line up: {list}");
 }
+
+/// A huge number in a lesson file is quoted as written in science, not with 301 digits.
+#[test]
+fn a_huge_number_is_quoted_short() {
+    let data = crate::support::temp_dir();
+    let dir = data.path().join("lessons");
+    std::fs::create_dir(&dir).unwrap();
+    let good =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/01-mdp.toml")).unwrap();
+    std::fs::write(
+        dir.join("huge.toml"),
+        good.replacen("order = 1\n", "order = 1e300\n", 1),
+    )
+    .unwrap();
+    let out = rltutor_in(data.path(), &["lessons", "check", dir.to_str().unwrap()]);
+    refused(&out, &["huge.toml:", "order", "1e300"]);
+    assert!(!text(&out.stderr).contains("0000000000"), "{}", text(&out.stderr));
+}
