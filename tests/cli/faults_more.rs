@@ -447,3 +447,50 @@ fn a_huge_number_is_quoted_short() {
     refused(&out, &["huge.toml:", "order", "1e300"]);
     assert!(!text(&out.stderr).contains("0000000000"), "{}", text(&out.stderr));
 }
+
+/// A long solve (a 300x300 lake) shows that it is working on a terminal, and stays silent
+/// when stderr is not one.
+#[cfg(unix)]
+#[test]
+fn a_long_solve_shows_its_progress_on_a_terminal() {
+    if Command::new("script").arg("--version").output().is_err() {
+        eprintln!("skipped: script(1) is not installed");
+        return;
+    }
+    let mut rows = vec!["F".repeat(300); 300];
+    rows[0].replace_range(0..1, "S");
+    rows[299].replace_range(299..300, "G");
+    let desc = format!("desc={}", rows.join(","));
+    let args = [
+        "solve",
+        "FrozenLake-v1",
+        "--env-arg",
+        &desc,
+        "--env-arg",
+        "is_slippery=false",
+        "--method",
+        "value-iteration",
+        "--gamma",
+        "0.99",
+        "--json",
+    ];
+    let command = format!("{} {}", env!("CARGO_BIN_EXE_rltutor"), args.join(" "));
+    let out = Command::new("script")
+        .args(["-q", "-e", "-c", &command, "/dev/null"])
+        .stdin(Stdio::null())
+        .output()
+        .expect("script runs");
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let shown = text(&out.stdout);
+    assert!(
+        shown.contains("solving: sweep"),
+        "{}",
+        &shown[..shown.len().min(300)]
+    );
+    assert!(shown.contains("\"sweeps\""), "the result follows");
+
+    let data = crate::support::temp_dir();
+    let out = rltutor_in(data.path(), &args);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_eq!(text(&out.stderr), "", "no progress without a terminal");
+}
