@@ -214,8 +214,9 @@ pub struct RunArgs {
     /// Train for this many environment steps.
     #[arg(long, allow_hyphen_values = true)]
     pub steps: Option<String>,
-    #[arg(long, default_value_t = 0, value_parser = seed, allow_hyphen_values = true)]
-    pub seed: u64,
+    /// The seed of every random stream (default 0; with --lesson, the lesson's own).
+    #[arg(long, value_parser = seed, allow_hyphen_values = true)]
+    pub seed: Option<u64>,
     /// A hyperparameter `K=V` (repeatable); `--set help` lists them.
     #[arg(long = "set", value_name = "K=V")]
     pub settings: Vec<String>,

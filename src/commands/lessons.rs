@@ -290,7 +290,8 @@ fn verify(
         .iter()
         .map(|(l, ..)| width(&printable(l)))
         .max()
-        .unwrap_or(0);
+        .unwrap_or(0)
+        .max(16);
     for (lesson_id, n, ok, slow) in &per_lesson {
         let note = if *slow > 0 {
             format!(" ({slow} slow skipped)")

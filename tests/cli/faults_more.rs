@@ -494,3 +494,44 @@ fn a_long_solve_shows_its_progress_on_a_terminal() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(text(&out.stderr), "", "no progress without a terminal");
 }
+
+/// `run --lesson` takes the lesson's seed only when `--seed` is missing: `--seed 0` is a
+/// seed like any other (bug 12), and the summary says which seed ran.
+#[test]
+fn an_explicit_seed_zero_is_kept_with_a_lesson() {
+    let data = crate::support::temp_dir();
+    let dir = data.path().join("lessons");
+    std::fs::create_dir(&dir).unwrap();
+    let taxi =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/04-taxi.toml")).unwrap();
+    let seeded = taxi.replace("\nseed = 0\n", "\nseed = 7\n");
+    assert_ne!(seeded, taxi, "the setup's seed line is found");
+    std::fs::write(dir.join("taxi.toml"), seeded).unwrap();
+    let base = [
+        "--lessons-dir",
+        dir.to_str().unwrap(),
+        "run",
+        "--lesson",
+        "taxi",
+        "--episodes",
+        "1",
+        "--eval-episodes",
+        "1",
+    ];
+    let run = |extra: &[&str]| {
+        let out = rltutor_in(data.path(), &[&base[..], &["--json"], extra].concat());
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        crate::support::lines(&out).last().unwrap()["seed"]
+            .as_u64()
+            .unwrap()
+    };
+    assert_eq!(run(&[]), 7, "the lesson's seed");
+    assert_eq!(run(&["--seed", "0"]), 0);
+    assert_eq!(run(&["--seed", "3"]), 3);
+    let out = rltutor_in(data.path(), &base);
+    assert!(
+        text(&out.stdout).contains("with seed 7 "),
+        "{}",
+        text(&out.stdout)
+    );
+}

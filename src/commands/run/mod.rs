@@ -48,7 +48,7 @@ fn is_help(setting: &str) -> bool {
 /// `rltutor run`. With `--lesson`, the lesson's challenge setup is trained (its env, env
 /// args, agent and settings; `--env-arg`/`--set` add to them), for the challenge's
 /// training budget unless `--episodes`/`--steps` say otherwise, with the lesson's seed
-/// unless `--seed` gives a nonzero one.
+/// unless `--seed` gives one (0 included).
 pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
     let from_lesson = match args.lesson.clone() {
         Some(id) => setup::apply_lesson(&mut args, &id, lessons_dir)?,
@@ -64,6 +64,7 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         (None, Some(n)) => Some(TrainingBudget::Steps(parse_count("--steps", n)?)),
         (None, None) => from_lesson.budget,
     };
+    let seed = args.seed.unwrap_or(0);
     let saved = args.load.as_deref().map(setup::Saved::read).transpose()?;
     let env = match setup::chosen_env(args.env.as_deref(), env_args, saved.as_ref())? {
         Some(chosen) => chosen,
@@ -94,7 +95,7 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         args.agent.as_deref(),
         &info,
         &agent_settings,
-        args.seed,
+        seed,
     )?;
 
     let config = SessionConfig {
@@ -102,7 +103,7 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         env_args: env.args,
         agent: agent.kind().to_string(),
         settings,
-        seed: args.seed,
+        seed,
     };
     let mut session = Session::with_agent(config, agent)?;
     if wants_help {
@@ -365,9 +366,10 @@ fn human_summary(
 ) -> String {
     let metrics = session.metrics();
     let mut text = format!(
-        "Trained {} on {} for {} ({}) in {:.2} s.\n",
+        "Trained {} on {} with seed {} for {} ({}) in {:.2} s.\n",
         session.agent().kind(),
         session.env().id(),
+        session.config().seed,
         count(metrics.episode_count(), "episode"),
         count(metrics.total_steps, "step"),
         trained.wall_s

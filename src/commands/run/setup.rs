@@ -15,7 +15,7 @@ pub struct FromLesson {
 }
 
 /// Fills `args` with lesson `id`'s challenge setup (its env, env args, agent, and seed unless
-/// `--seed` gives a nonzero one); `--env-arg`s given on the command line come after the
+/// `--seed` gives one); `--env-arg`s given on the command line come after the
 /// lesson's, so they win.
 pub fn apply_lesson(args: &mut RunArgs, id: &str, lessons_dir: Option<&Path>) -> Result<FromLesson, Failure> {
     use crate::lesson;
@@ -47,9 +47,8 @@ pub fn apply_lesson(args: &mut RunArgs, id: &str, lessons_dir: Option<&Path>) ->
         .map(|(k, v)| format!("{k}={v}"))
         .chain(given)
         .collect();
-    if args.seed == 0 {
-        args.seed = setup.seed;
-    }
+    // `--seed 0` is a seed like any other: only a missing `--seed` takes the lesson's.
+    args.seed.get_or_insert(setup.seed);
     let budget = found
         .challenge
         .as_ref()
