@@ -8,6 +8,9 @@ use crate::faults::{refused, rltutor_in, text};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
+/// The quickest run there is.
+const RANDOM_TAXI: [&str; 5] = ["run", "--env", "Taxi-v3", "--agent", "random"];
+
 fn fixture_save(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures/saves")
@@ -178,11 +181,8 @@ fn a_save_never_touches_a_file_named_like_a_temporary_one() {
     let bystander = dir.join("agent.tmp-rltutor");
     std::fs::write(&bystander, "mine").unwrap();
     let target = dir.join("agent.json");
-    let run = ["run", "--env", "Taxi-v3", "--agent", "random", "--episodes", "1"];
-    let out = rltutor_in(
-        data.path(),
-        &[&run[..], &["--save", target.to_str().unwrap()]].concat(),
-    );
+    let save = ["--episodes", "1", "--save", target.to_str().unwrap()];
+    let out = rltutor_in(data.path(), &[&RANDOM_TAXI[..], &save].concat());
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert_eq!(std::fs::read_to_string(&bystander).unwrap(), "mine");
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
@@ -252,18 +252,7 @@ fn save_counters_that_would_wrap_are_refused() {
 #[test]
 fn setting_a_hyperparameter_of_the_random_agent_says_it_has_none() {
     let data = crate::support::temp_dir();
-    let out = rltutor_in(
-        data.path(),
-        &[
-            "run",
-            "--env",
-            "Taxi-v3",
-            "--agent",
-            "random",
-            "--set",
-            "alpha=0.2",
-        ],
-    );
+    let out = rltutor_in(data.path(), &[&RANDOM_TAXI[..], &["--set", "alpha=0.2"]].concat());
     refused(&out, &["`alpha`", "takes no hyperparameters"]);
 }
 
@@ -272,39 +261,21 @@ fn setting_a_hyperparameter_of_the_random_agent_says_it_has_none() {
 #[test]
 fn settings_that_need_gigabytes_are_refused_with_the_figure() {
     let data = crate::support::temp_dir();
+    let cartpole = |agent: &str, settings: &[&str]| {
+        let run = ["run", "--env", "CartPole-v1", "--agent", agent, "--episodes", "0"];
+        rltutor_in(data.path(), &[&run[..], settings].concat())
+    };
     let start = std::time::Instant::now();
-    let out = rltutor_in(
-        data.path(),
-        &[
-            "run",
-            "--env",
-            "CartPole-v1",
-            "--agent",
-            "dqn",
-            "--set",
-            "hidden=4096,4096,4096,4096,4096,4096,4096,4096",
-            "--set",
-            "batch_size=4096",
-        ],
-    );
+    let giant = [
+        "--set",
+        "hidden=4096,4096,4096,4096,4096,4096,4096,4096",
+        "--set",
+        "batch_size=4096",
+    ];
+    let out = cartpole("dqn", &giant);
     refused(&out, &["about 7.0 GB", "hidden", "batch_size"]);
     assert!(start.elapsed().as_secs() < 30, "refused before allocating");
-    let out = rltutor_in(
-        data.path(),
-        &[
-            "run",
-            "--env",
-            "CartPole-v1",
-            "--agent",
-            "imitation",
-            "--set",
-            "games=10000000",
-            "--episodes",
-            "0",
-            "--eval-episodes",
-            "1",
-        ],
-    );
+    let out = cartpole("imitation", &["--set", "games=10000000", "--eval-episodes", "1"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(
         text(&out.stderr).contains("up to 120.0 GB"),
@@ -350,17 +321,7 @@ fn one_episode_is_singular() {
     let data = crate::support::temp_dir();
     let out = rltutor_in(
         data.path(),
-        &[
-            "run",
-            "--env",
-            "Taxi-v3",
-            "--agent",
-            "random",
-            "--episodes",
-            "1",
-            "--eval-episodes",
-            "1",
-        ],
+        &[&RANDOM_TAXI[..], &["--episodes", "1", "--eval-episodes", "1"]].concat(),
     );
     assert!(out.status.success(), "{}", text(&out.stderr));
     let summary = text(&out.stdout);
