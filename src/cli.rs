@@ -19,7 +19,7 @@ pub struct Cli {
     pub command: Option<CliCommand>,
 
     /// Load lessons from this folder too (they add to or override the built-in ones).
-    #[arg(long, global = true, value_name = "DIR")]
+    #[arg(long, global = true, value_name = "DIR", allow_hyphen_values = true)]
     pub lessons_dir: Option<PathBuf>,
 
     /// Draw with ASCII characters only.
@@ -60,7 +60,7 @@ pub enum CliCommand {
 #[derive(Debug, Default, Args)]
 pub struct EnvArgs {
     /// An environment argument `K=V` (repeatable).
-    #[arg(long = "env-arg", value_name = "K=V")]
+    #[arg(long = "env-arg", value_name = "K=V", allow_hyphen_values = true)]
     pub env_arg: Vec<String>,
 }
 
@@ -109,7 +109,7 @@ pub enum LessonsCommand {
         #[arg(long)]
         quick: bool,
         /// Threads to run claims on (default: the machine's cores).
-        #[arg(long)]
+        #[arg(long, value_parser = jobs, allow_hyphen_values = true)]
         jobs: Option<usize>,
     },
 }
@@ -124,7 +124,7 @@ pub enum EnvCommand {
         #[command(flatten)]
         env_args: EnvArgs,
         /// Seed for the reset.
-        #[arg(long)]
+        #[arg(long, value_parser = seed, allow_hyphen_values = true)]
         seed: Option<u64>,
         /// Start from this state instead of a reset (a state index; CartPole: x,x_dot,theta,theta_dot).
         #[arg(long, allow_hyphen_values = true)]
@@ -145,12 +145,12 @@ pub enum EnvCommand {
         #[arg(long, allow_hyphen_values = true)]
         state: String,
         /// The last action taken, as Gymnasium shows it.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         last_action: Option<String>,
         /// When to colour: `auto` (only on a terminal, and never when NO_COLOR is set),
         /// `always` or `never`. Without colour, what colour marks (the agent, the taxi, the
         /// passenger, the destination) is also said in words on a last line.
-        #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
+        #[arg(long, value_enum, default_value_t = ColorChoice::Auto, allow_hyphen_values = true)]
         color: ColorChoice,
         /// The same as --color never.
         #[arg(long)]
@@ -179,10 +179,10 @@ pub enum ColorChoice {
 pub struct SolveArgs {
     pub env: String,
     /// value-iteration, policy-iteration or policy-evaluation.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub method: String,
     /// The policy to evaluate with policy-evaluation (`uniform`).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub policy: Option<String>,
     /// The discount factor, in [0, 1].
     #[arg(long, allow_hyphen_values = true)]
@@ -199,11 +199,11 @@ pub struct SolveArgs {
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Train a lesson's environment and agent with its settings.
-    #[arg(long, conflicts_with_all = ["env", "agent"])]
+    #[arg(long, conflicts_with_all = ["env", "agent"], allow_hyphen_values = true)]
     pub lesson: Option<String>,
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub env: Option<String>,
-    #[arg(long, help = agent_kinds_help())]
+    #[arg(long, help = agent_kinds_help(), allow_hyphen_values = true)]
     pub agent: Option<String>,
     /// Train for this many episodes. Without --episodes or --steps the agent's default
     /// budget for the environment is used: q-learning/sarsa train Taxi-v3 3000 episodes,
@@ -218,7 +218,7 @@ pub struct RunArgs {
     #[arg(long, value_parser = seed, allow_hyphen_values = true)]
     pub seed: Option<u64>,
     /// A hyperparameter `K=V` (repeatable); `--set help` lists them.
-    #[arg(long = "set", value_name = "K=V")]
+    #[arg(long = "set", value_name = "K=V", allow_hyphen_values = true)]
     pub settings: Vec<String>,
     #[command(flatten)]
     pub env_args: EnvArgs,
@@ -229,10 +229,10 @@ pub struct RunArgs {
     #[arg(long)]
     pub json: bool,
     /// Also write the per-episode metrics to this CSV file.
-    #[arg(long, value_name = "FILE", value_parser = output_file)]
+    #[arg(long, value_name = "FILE", value_parser = output_file, allow_hyphen_values = true)]
     pub csv: Option<PathBuf>,
     /// Save the trained agent to this file.
-    #[arg(long, value_name = "FILE", value_parser = output_file)]
+    #[arg(long, value_name = "FILE", value_parser = output_file, allow_hyphen_values = true)]
     pub save: Option<PathBuf>,
     /// Train the whole budget (the same as --set stop_when_solved=false). By default DQN,
     /// REINFORCE, A2C and PPO are checked every few thousand steps with greedy episodes on
@@ -241,7 +241,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_early_stop: bool,
     /// Load an agent saved with --save and continue from it.
-    #[arg(long, value_name = "FILE", value_parser = saved_agent_file)]
+    #[arg(long, value_name = "FILE", value_parser = saved_agent_file, allow_hyphen_values = true)]
     pub load: Option<PathBuf>,
 }
 
@@ -251,6 +251,14 @@ fn seed(text: &str) -> Result<u64, String> {
     text.trim()
         .parse::<u64>()
         .map_err(|_| format!("expected a whole number from 0 to {}", u64::MAX))
+}
+
+/// `lessons verify --jobs`: at least one thread, and not absurdly many.
+fn jobs(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=1024).contains(&n) => Ok(n),
+        _ => Err("expected a whole number of threads from 1 to 1024".to_string()),
+    }
 }
 
 /// `--eval-episodes`: capped as a script's `eval` is, since the evaluation keeps every
@@ -304,10 +312,10 @@ fn agent_kinds_help() -> String {
 pub struct ScriptArgs {
     pub file: PathBuf,
     /// The screen size, e.g. 100x30.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub size: Option<String>,
     /// Write snapshots to DIR/NAME.txt instead of printing them.
-    #[arg(long, value_name = "DIR")]
+    #[arg(long, value_name = "DIR", allow_hyphen_values = true)]
     pub out: Option<PathBuf>,
 }
 
@@ -347,6 +355,38 @@ mod tests {
     #[test]
     fn cli_is_well_formed() {
         Cli::command().debug_assert();
+    }
+
+    /// `--flag -1` is always taken as the flag's value, so its own message (naming the flag
+    /// and what it accepts) answers, never clap's "unexpected argument '-1'".
+    #[test]
+    fn every_flag_takes_a_negative_value_to_its_own_check() {
+        fn visit(command: &clap::Command, path: &mut Vec<String>, checked: &mut usize) {
+            for arg in command.get_arguments() {
+                let Some(long) = arg.get_long() else { continue };
+                if !arg.get_action().takes_values() || arg.is_global_set() && path.len() > 1 {
+                    continue;
+                }
+                let mut words: Vec<String> = path.clone();
+                words.extend([format!("--{long}"), "-1".to_string()]);
+                if let Err(e) = Cli::try_parse_from(&words) {
+                    assert_ne!(
+                        e.kind(),
+                        clap::error::ErrorKind::UnknownArgument,
+                        "{words:?}: {e}"
+                    );
+                }
+                *checked += 1;
+            }
+            for sub in command.get_subcommands() {
+                path.push(sub.get_name().to_string());
+                visit(sub, path, checked);
+                path.pop();
+            }
+        }
+        let mut checked = 0;
+        visit(&Cli::command(), &mut vec!["rltutor".to_string()], &mut checked);
+        assert!(checked > 20, "{checked} flags checked");
     }
 
     #[test]
