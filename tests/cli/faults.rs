@@ -11,7 +11,7 @@ use std::path::Path;
 use std::process::{Output, Stdio};
 
 /// Exit 2 and a message containing every one of `names`.
-fn refused(out: &Output, names: &[&str]) {
+pub(crate) fn refused(out: &Output, names: &[&str]) {
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "exit 2 expected: {err}");
     assert!(!err.contains("panicked"), "{err}");

@@ -7,6 +7,7 @@ mod claim_measures;
 mod env_cli;
 mod env_errors;
 mod faults;
+mod faults_more;
 mod imitation_cli;
 mod lesson_docs;
 mod lesson_files;

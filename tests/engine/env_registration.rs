@@ -45,7 +45,6 @@ fn corridor(args: &Args) -> Result<TabularEnv<GridMap>, EnvError> {
         ncol: 3,
         cells,
         glyph,
-        says_position: false,
     };
     Ok(TabularEnv::from_table(map, TabularModel::new(p, vec![(0, 1.0)])))
 }

@@ -30,9 +30,6 @@ pub struct GridMap {
     pub cells: Vec<Cell>,
     /// The character the text draws for a cell.
     pub glyph: fn(Cell) -> char,
-    /// Whether the text ends with the agent's position in words, so that `--plain` (which
-    /// drops the colour marking the agent's cell) still shows where it is.
-    pub says_position: bool,
 }
 
 impl TabularWorld for GridMap {
@@ -53,8 +50,8 @@ impl TabularWorld for GridMap {
     }
 
     /// Gymnasium's FrozenLake `_render_text`: the last action line (or an empty line), then
-    /// one glyph per cell with the agent's cell on a red background; then, if the map says
-    /// so, the agent's position in words.
+    /// one glyph per cell with the agent's cell on a red background (`env render` says the
+    /// position in words when it draws without colour).
     fn ansi(&self, state: usize, last_action: Option<usize>) -> String {
         let mut out = last_action_line(ACTION_NAMES, last_action);
         for (row, line) in self.cells.chunks(self.ncol).enumerate() {
@@ -67,13 +64,6 @@ impl TabularWorld for GridMap {
                 }
             }
             out.push('\n');
-        }
-        if self.says_position {
-            out.push_str(&format!(
-                "agent at row {}, col {} (state {state})\n",
-                state / self.ncol,
-                state % self.ncol
-            ));
         }
         out
     }

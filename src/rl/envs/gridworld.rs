@@ -74,7 +74,6 @@ fn map(id: &'static str, nrow: usize, ncol: usize, cells: Vec<Cell>) -> GridMap 
         ncol,
         cells,
         glyph,
-        says_position: true,
     }
 }
 
