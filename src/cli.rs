@@ -54,6 +54,10 @@ pub enum CliCommand {
     Script(ScriptArgs),
     /// Show, reset, export or import your saved progress.
     Progress(ProgressArgs),
+    /// Train two to four settings (or agents) over many seeds and compare them.
+    Compare(CompareArgs),
+    /// Train a grid of two hyperparameters over many seeds: rows × columns of solved k/n.
+    Sweep(SweepArgs),
 }
 
 /// `--env-arg K=V`, shared by every command that makes an environment.
@@ -284,6 +288,90 @@ fn agent_kinds_help() -> String {
         Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
         _ => crate::rl::agents::AGENT_KINDS.join(""),
     }
+}
+
+/// What `compare` and `sweep` both take: the environment and agent, the seeds and how
+/// each run trains (each run is `rltutor run` with one seed).
+#[derive(Debug, Args)]
+pub struct ManyRunsArgs {
+    #[arg(long)]
+    pub env: Option<String>,
+    #[arg(long, help = agent_kinds_help())]
+    pub agent: Option<String>,
+    /// Seeds per arm, 1 to 1000 (every arm trains on the same seeds).
+    #[arg(long, default_value = "10", allow_hyphen_values = true)]
+    pub seeds: String,
+    /// The first seed; the seeds are S, S+1, …
+    #[arg(long, default_value_t = 0, value_parser = seed, allow_hyphen_values = true)]
+    pub first_seed: u64,
+    /// A hyperparameter `K=V` for every arm (repeatable).
+    #[arg(long = "set", value_name = "K=V")]
+    pub settings: Vec<String>,
+    #[command(flatten)]
+    pub env_args: EnvArgs,
+    /// Train each run this many episodes (default: the agent's budget, as `run`).
+    #[arg(long, conflicts_with = "steps", allow_hyphen_values = true)]
+    pub episodes: Option<String>,
+    /// Train each run this many environment steps.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steps: Option<String>,
+    /// Greedy evaluation episodes after each run (at most 100000).
+    #[arg(long, default_value_t = 100, value_parser = eval_episodes, allow_hyphen_values = true)]
+    pub eval_episodes: usize,
+    /// Threads to train on (default: the machine's cores). The numbers do not depend on it.
+    #[arg(long, allow_hyphen_values = true)]
+    pub threads: Option<String>,
+    /// Train only shard I of N (e.g. 2/4) and print its runs as JSON lines, for
+    /// `compare --merge`.
+    #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
+    pub shard: Option<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub runs: ManyRunsArgs,
+    /// The hyperparameter to vary and its 2 to 4 values, NAME=V1,V2[,V3,V4]; values that
+    /// are lists themselves are separated by `;` (hidden=64;128,128).
+    #[arg(long, value_name = "NAME=V1,V2")]
+    pub vary: Option<String>,
+    /// Compare --agent with these agents (1 to 3 more, comma-separated).
+    #[arg(long, value_name = "A2,A3", conflicts_with = "vary")]
+    pub vary_agent: Option<String>,
+    /// Combine the JSON lines of `--shard` runs into the table (and plot) of the whole.
+    #[arg(long, num_args = 1.., value_name = "FILES", conflicts_with_all = ["vary", "vary_agent", "env", "agent", "shard"])]
+    pub merge: Vec<PathBuf>,
+    #[command(flatten)]
+    pub out: CompareOutput,
+}
+
+/// How `compare` and `sweep` report.
+#[derive(Debug, Args)]
+pub struct CompareOutput {
+    /// Print the summary as one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write a CSV file: compare, one row per run; sweep, one row per cell.
+    #[arg(long, value_name = "FILE", value_parser = output_file)]
+    pub csv: Option<PathBuf>,
+    /// Also draw the mean curves with their bands to this SVG file.
+    #[arg(long, value_name = "FILE.svg", value_parser = output_file)]
+    pub plot: Option<PathBuf>,
+    /// The plot's band: iqr (inter-quartile range, the default) or range (min to max).
+    #[arg(long, default_value = "iqr")]
+    pub band: String,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub runs: ManyRunsArgs,
+    /// A hyperparameter and its values, NAME=V1,V2,…: give it twice, the first for the
+    /// rows, the second for the columns (2 to 4 values each).
+    #[arg(long, value_name = "NAME=V1,V2")]
+    pub grid: Vec<String>,
+    #[command(flatten)]
+    pub out: CompareOutput,
 }
 
 #[derive(Debug, Args)]

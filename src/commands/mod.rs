@@ -1,6 +1,7 @@
 //! The subcommands' implementations. Each returns `Err(Failure)` for a user's mistake
 //! (exit 2) or a failed check (exit 1); `main` prints the message and exits.
 
+pub mod compare;
 pub mod env;
 pub mod lessons;
 pub mod progress;
@@ -53,5 +54,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Some(CliCommand::Progress(args)) => progress::run(&args, cli.lessons_dir.as_deref()),
         Some(CliCommand::Solve(args)) => solve::run(args, ascii),
         Some(CliCommand::Run(args)) => run::run(args, cli.lessons_dir.as_deref()),
+        Some(CliCommand::Compare(args)) => compare::compare(args),
+        Some(CliCommand::Sweep(args)) => compare::sweep(args),
     }
 }

@@ -2,6 +2,7 @@
 //! deterministically, with per-episode metrics and greedy evaluation on seeds of its own.
 //! The tutor's worker thread, the script mode and `rltutor run` all drive this one type.
 
+pub mod compare;
 pub mod drivers;
 pub mod metrics;
 pub mod planner_run;
@@ -298,6 +299,13 @@ impl Session {
     /// continue).
     pub fn set_stop_when_solved(&mut self, on: bool) {
         self.solved.stop_when_solved = on;
+    }
+
+    /// Whether a run that has ended is graded on the best network the checks kept rather
+    /// than on the last one: it spent its budget (did not stop solved), did not diverge,
+    /// and a check ran. `rltutor run` and `rltutor compare` both grade this way.
+    pub fn graded_on_best(&self) -> bool {
+        !self.stopped_solved() && self.diverged.is_none() && self.solved.best().is_some()
     }
 
     /// Puts the best network the checks found in the agent's place (nothing happens

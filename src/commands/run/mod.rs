@@ -38,6 +38,16 @@ fn parse_count(flag: &str, text: &str) -> Result<u64, Failure> {
         .map_err(|_| Failure::bad(format!("{flag} must be a whole number ≥ 0, got `{text}`")))
 }
 
+/// `--episodes N` or `--steps N` (clap keeps them apart); `None` when neither is given.
+/// `rltutor compare` and `sweep` read their budget with this too.
+pub fn parse_budget(episodes: Option<&str>, steps: Option<&str>) -> Result<Option<TrainingBudget>, Failure> {
+    Ok(match (episodes, steps) {
+        (Some(n), _) => Some(TrainingBudget::Episodes(parse_count("--episodes", n)? as usize)),
+        (None, Some(n)) => Some(TrainingBudget::Steps(parse_count("--steps", n)?)),
+        (None, None) => None,
+    })
+}
+
 /// `--set help` among the settings.
 fn is_help(setting: &str) -> bool {
     setting.trim().eq_ignore_ascii_case("help")
@@ -57,11 +67,7 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
     let mut settings = from_lesson.settings;
     settings.extend(parse_pairs("--set", &given)?);
     let env_args = args.env_args.pairs()?;
-    let budget = match (&args.episodes, &args.steps) {
-        (Some(n), _) => Some(TrainingBudget::Episodes(parse_count("--episodes", n)? as usize)),
-        (None, Some(n)) => Some(TrainingBudget::Steps(parse_count("--steps", n)?)),
-        (None, None) => from_lesson.budget,
-    };
+    let budget = parse_budget(args.episodes.as_deref(), args.steps.as_deref())?.or(from_lesson.budget);
     let saved = args.load.as_deref().map(setup::Saved::read).transpose()?;
     let env = match setup::chosen_env(args.env.as_deref(), env_args, saved.as_ref())? {
         Some(chosen) => chosen,
@@ -197,7 +203,7 @@ fn train_and_evaluate(
     let mut out = Out::new();
     let mut trained = train(session, budget, json.then_some(&mut out), start);
     let evaluating = session.diverged().is_none() && eval_episodes > 0;
-    if !trained.stopped_solved && session.diverged().is_none() && session.solved_check().best().is_some() {
+    if session.graded_on_best() {
         // Graded on the best network found, not on whatever the last update left; the last
         // one is evaluated too, so the two can be compared.
         let last_eval = evaluating.then(|| session.evaluate(eval_episodes));

@@ -1,0 +1,229 @@
+//! `--plot FILE.svg`: each arm's mean learning curve over seeds with a shaded band, for a
+//! slide. Drawn with plotters' SVG backend, which writes text as SVG `<text>` for the
+//! viewer to set, so no font stack is built in; PNG would need one (and an image encoder),
+//! so it is refused with a way to convert instead.
+//!
+//! Arms differ by colour (the Okabe–Ito palette, safe for colour-blind readers) and also by
+//! line pattern and marker shape, so the legend reads in grey print too.
+
+use super::table;
+use crate::error::Failure;
+use crate::train::compare::Plan;
+use crate::train::compare::summary::{Band, Summary};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// Which band is shaded around each mean.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BandKind {
+    /// The inter-quartile range: the middle half of the seeds.
+    Iqr,
+    /// Min to max: every seed.
+    Range,
+}
+
+impl BandKind {
+    pub fn parse(text: &str) -> Result<Self, Failure> {
+        match text.trim().to_ascii_lowercase().as_str() {
+            "iqr" => Ok(Self::Iqr),
+            "range" | "minmax" | "min-max" => Ok(Self::Range),
+            _ => Err(Failure::bad(format!(
+                "--band must be iqr (inter-quartile range) or range (min to max), got `{text}`"
+            ))),
+        }
+    }
+
+    fn words(self) -> &'static str {
+        match self {
+            Self::Iqr => "inter-quartile range over seeds",
+            Self::Range => "min to max over seeds",
+        }
+    }
+
+    fn edges(self, band: &Band) -> (&[f64], &[f64]) {
+        match self {
+            Self::Iqr => (&band.q1, &band.q3),
+            Self::Range => (&band.min, &band.max),
+        }
+    }
+}
+
+/// `--plot` must name an `.svg` file.
+pub fn check_path(path: &Path) -> Result<(), Failure> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("svg") => Ok(()),
+        Some("png") => Err(Failure::bad(format!(
+            "--plot `{}`: PNG is not built in (it would need a font stack); write an .svg and convert it, e.g. `rsvg-convert -o plot.png plot.svg`",
+            path.display()
+        ))),
+        _ => Err(Failure::bad(format!(
+            "--plot `{}`: the file must end in .svg",
+            path.display()
+        ))),
+    }
+}
+
+/// Okabe & Ito's colour-blind-safe palette (black last).
+const COLOURS: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(213, 94, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(240, 228, 66),
+    RGBColor(0, 0, 0),
+];
+
+/// Dash and gap lengths in pixels; a zero gap is a solid line.
+const PATTERNS: [(i32, i32); 4] = [(1, 0), (10, 5), (3, 4), (16, 4)];
+
+/// Marker outlines around (0, 0), in pixels: circle (an octagon), triangle, square, diamond.
+fn marker(i: usize) -> Vec<(i32, i32)> {
+    match i % 4 {
+        0 => vec![(2, -5), (5, -2), (5, 2), (2, 5), (-2, 5), (-5, 2), (-5, -2), (-2, -5)],
+        1 => vec![(0, -6), (6, 4), (-6, 4)],
+        2 => vec![(-4, -4), (4, -4), (4, 4), (-4, 4)],
+        _ => vec![(0, -6), (6, 0), (0, 6), (-6, 0)],
+    }
+}
+
+/// How many markers each curve carries.
+const MARKERS: usize = 8;
+
+fn draw_err(e: impl std::fmt::Display) -> Failure {
+    Failure::Failed(format!("could not draw the plot: {e}"))
+}
+
+/// The figure as SVG text.
+pub fn svg(plan: &Plan, summary: &Summary, band: BandKind) -> Result<String, Failure> {
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, (960, 600)).into_drawing_area();
+        draw(&root, plan, summary, band)?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(text)
+}
+
+fn draw(root: &DrawingArea<SVGBackend, Shift>, plan: &Plan, summary: &Summary, band: BandKind) -> Result<(), Failure> {
+    root.fill(&WHITE).map_err(draw_err)?;
+    let threshold = crate::rl::envs::make(&plan.env, &plan.env_args)
+        .ok()
+        .and_then(|e| e.reward_threshold());
+    let Some(curves) = &summary.curves else {
+        return Err(Failure::Failed(
+            "nothing to plot: no run finished a training episode".to_string(),
+        ));
+    };
+    let xs: Vec<f64> = curves.x.iter().map(|&x| x as f64).collect();
+    let mut low = threshold.unwrap_or(f64::INFINITY);
+    let mut high = threshold.unwrap_or(f64::NEG_INFINITY);
+    for arm in &curves.arms {
+        let (lo, hi) = band.edges(arm);
+        low = lo.iter().chain(&arm.mean).copied().fold(low, f64::min);
+        high = hi.iter().chain(&arm.mean).copied().fold(high, f64::max);
+    }
+    if !(low.is_finite() && high.is_finite()) {
+        return Err(Failure::Failed("nothing to plot: the curves are empty".to_string()));
+    }
+    let pad = if high > low { (high - low) * 0.05 } else { 1.0 };
+    let x_max = xs.last().copied().unwrap_or(1.0).max(1.0);
+    let title = format!("{} · {} per arm", table::title(plan), table::seeds(plan));
+    let (body, foot) = root.split_vertically(560);
+    let mut chart = ChartBuilder::on(&body)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0.0..x_max, (low - pad)..(high + pad))
+        .map_err(draw_err)?;
+    chart
+        .configure_mesh()
+        .x_desc("training episode")
+        .y_desc(format!("return (mean of the last {} episodes)", curves.window))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(draw_err)?;
+    for (i, (arm, label)) in curves.arms.iter().zip(plan.arms.iter().map(|a| &a.label)).enumerate() {
+        let colour = COLOURS[i % COLOURS.len()];
+        let (lo, hi) = band.edges(arm);
+        let outline: Vec<(f64, f64)> = xs
+            .iter()
+            .zip(hi)
+            .map(|(x, y)| (*x, *y))
+            .chain(xs.iter().zip(lo).rev().map(|(x, y)| (*x, *y)))
+            .collect();
+        chart
+            .draw_series(std::iter::once(Polygon::new(outline, colour.mix(0.18).filled())))
+            .map_err(draw_err)?;
+        let mean: Vec<(f64, f64)> = xs.iter().zip(&arm.mean).map(|(x, y)| (*x, *y)).collect();
+        let style = colour.stroke_width(2);
+        let (dash, gap) = PATTERNS[i % PATTERNS.len()];
+        let series = if gap == 0 {
+            chart.draw_series(LineSeries::new(mean.clone(), style))
+        } else {
+            chart.draw_series(DashedLineSeries::new(mean.clone(), dash, gap, style))
+        }
+        .map_err(draw_err)?;
+        let shape = marker(i);
+        let legend_shape = shape.clone();
+        series.label(label.as_str()).legend(move |(x, y)| {
+            // The line's own pattern over 24 pixels (its first three dashes), with its
+            // marker in the middle.
+            let period = if gap == 0 { 8 } else { dash + gap };
+            let piece = |k: i32| {
+                let from = (-12 + k * period).min(12);
+                let to = if gap == 0 { from + period } else { from + dash };
+                PathElement::new(vec![(from, 0), (to.min(12), 0)], style)
+            };
+            EmptyElement::at((x + 12, y))
+                + Polygon::new(legend_shape.clone(), colour.filled())
+                + piece(0)
+                + piece(1)
+                + piece(2)
+        });
+        let step = (mean.len() / MARKERS).max(1);
+        chart
+            .draw_series(
+                mean.iter()
+                    .skip(step / 2 + i * step / (2 * plan.arms.len().max(1)))
+                    .step_by(step)
+                    .map(|&p| EmptyElement::at(p) + Polygon::new(shape.clone(), colour.filled())),
+            )
+            .map_err(draw_err)?;
+    }
+    if let Some(t) = threshold {
+        let grey = RGBColor(110, 110, 110);
+        chart
+            .draw_series(DashedLineSeries::new(vec![(0.0, t), (x_max, t)], 4, 4, grey.stroke_width(1)))
+            .map_err(draw_err)?
+            .label(format!("threshold {t}"))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1)));
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerRight)
+        .legend_area_size(36)
+        .draw()
+        .map_err(draw_err)?;
+    let note = format!(
+        "Lines: mean over seeds (the same seeds in every arm); shaded: {}.{}",
+        band.words(),
+        if curves.carried {
+            " A run that ended early (stopped solved) keeps its last value."
+        } else {
+            ""
+        }
+    );
+    foot.draw(&Text::new(note, (16, 8), ("sans-serif", 14)))
+        .map_err(draw_err)?;
+    Ok(())
+}
