@@ -41,7 +41,7 @@ pub fn compare(args: CompareArgs) -> Result<(), Failure> {
         (None, Some(others)) => {
             let mut agents = vec![base.agent.clone()];
             agents.extend(others.split(',').map(|a| a.trim().to_string()));
-            count_ok("--agent with --vary-agent", agents.len(), "agents")?;
+            count_ok("--agent with --vary-agent", agents.len(), "agent")?;
             if let Some(twice) = repeated(&agents) {
                 return Err(Failure::bad(format!(
                     "--vary-agent: agent `{twice}` is given twice; compare different agents"
@@ -212,16 +212,18 @@ fn values_of(flag: &str, text: &str) -> Result<(String, Vec<String>), Failure> {
             "{flag} `{text}`: a value is empty; give NAME=V1,V2 with 2 to {MAX_ARMS} values"
         )));
     }
-    count_ok(&format!("{flag} {name}"), values.len(), "values")?;
+    count_ok(&format!("{flag} {name}"), values.len(), "value")?;
     Ok((name, values))
 }
 
+/// 2 to [`MAX_ARMS`] values (`of`: "value" or "agent").
 fn count_ok(what: &str, n: usize, of: &str) -> Result<(), Failure> {
     if (2..=MAX_ARMS).contains(&n) {
         Ok(())
     } else {
+        let s = if n == 1 { "" } else { "s" };
         Err(Failure::bad(format!(
-            "{what}: {n} {of} given; compare 2 to {MAX_ARMS}"
+            "{what}: {n} {of}{s} given; compare 2 to {MAX_ARMS}"
         )))
     }
 }

@@ -135,9 +135,9 @@ fn draw(root: &DrawingArea<SVGBackend, Shift>, plan: &Plan, summary: &Summary, b
     let pad = if high > low { (high - low) * 0.05 } else { 1.0 };
     let x_max = xs.last().copied().unwrap_or(1.0).max(1.0);
     let title = format!("{} · {} per arm", table::title(plan), table::seeds(plan));
-    let (body, foot) = root.split_vertically(560);
+    let (body, foot) = root.split_vertically(555);
     let mut chart = ChartBuilder::on(&body)
-        .caption(title, ("sans-serif", 20))
+        .caption(title, ("sans-serif", 24))
         .margin(12)
         .x_label_area_size(44)
         .y_label_area_size(64)
@@ -148,6 +148,10 @@ fn draw(root: &DrawingArea<SVGBackend, Shift>, plan: &Plan, summary: &Summary, b
         .x_desc("training episode")
         .y_desc(format!("return (mean of the last {} episodes)", curves.window))
         .light_line_style(WHITE.mix(0.0))
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_label_formatter(&|y| if high - low >= 20.0 { format!("{y:.0}") } else { format!("{y:.2}") })
+        .axis_desc_style(("sans-serif", 18))
+        .label_style(("sans-serif", 15))
         .draw()
         .map_err(draw_err)?;
     for (i, (arm, label)) in curves.arms.iter().zip(plan.arms.iter().map(|a| &a.label)).enumerate() {
@@ -212,18 +216,19 @@ fn draw(root: &DrawingArea<SVGBackend, Shift>, plan: &Plan, summary: &Summary, b
         .border_style(BLACK)
         .position(SeriesLabelPosition::LowerRight)
         .legend_area_size(36)
+        .label_font(("sans-serif", 16))
         .draw()
         .map_err(draw_err)?;
-    let note = format!(
-        "Lines: mean over seeds (the same seeds in every arm); shaded: {}.{}",
-        band.words(),
-        if curves.carried {
-            " A run that ended early (stopped solved) keeps its last value."
-        } else {
-            ""
-        }
-    );
-    foot.draw(&Text::new(note, (16, 8), ("sans-serif", 14)))
-        .map_err(draw_err)?;
+    let mut notes = vec![format!(
+        "Lines: mean over seeds (the same seeds in every arm); shaded: {}.",
+        band.words()
+    )];
+    if curves.carried {
+        notes.push("A run that ended early (stopped solved) keeps its last value.".to_string());
+    }
+    for (i, note) in notes.into_iter().enumerate() {
+        foot.draw(&Text::new(note, (16, 2 + 18 * i as i32), ("sans-serif", 16)))
+            .map_err(draw_err)?;
+    }
     Ok(())
 }

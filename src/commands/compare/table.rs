@@ -9,11 +9,17 @@ fn num(x: f64) -> String {
     if x.fract() == 0.0 { format!("{x:.0}") } else { format!("{x:.1}") }
 }
 
-fn spread(s: Option<Spread>) -> String {
+/// `median [q1–q3]`, each through `show`.
+fn spread(s: Option<Spread>, show: fn(f64) -> String) -> String {
     s.map_or_else(
         || "—".to_string(),
-        |s| format!("{} [{}–{}]", num(s.median), num(s.q1), num(s.q3)),
+        |s| format!("{} [{}–{}]", show(s.median), show(s.q1), show(s.q3)),
     )
+}
+
+/// Steps are many: to the nearest whole step.
+fn whole(x: f64) -> String {
+    format!("{x:.0}")
 }
 
 fn of_runs(k: Option<usize>, n: usize) -> String {
@@ -137,8 +143,8 @@ pub fn text(plan: &Plan, summary: &Summary) -> String {
                     a.label.clone(),
                     of_runs(a.solved, a.runs),
                     of_runs(checked.then_some(a.stopped), a.runs),
-                    spread(a.episodes_to_stop),
-                    spread(a.steps_to_stop),
+                    spread(a.episodes_to_stop, num),
+                    spread(a.steps_to_stop, whole),
                     greedy(a),
                 ]);
             }
