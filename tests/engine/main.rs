@@ -9,6 +9,7 @@ mod support;
 mod driver;
 
 mod a2c_cartpole;
+mod compare_runs;
 mod conv;
 mod dqn_agent;
 mod env_gymnasium;

@@ -1,0 +1,161 @@
+//! The comparison engine (`train::compare`): common seeds, shards that cover every run
+//! once, the per-arm summary and the banded curves on one grid.
+
+use rltutor::train::compare::summary::{CURVE_POINTS, MIN_WINDOW, Summary};
+use rltutor::train::compare::{
+    Arm, Budget, Control, Graded, Plan, RunResult, StopAt, Varied, merge, shard, train_run, train_runs,
+};
+
+fn plan(arms: usize, seeds: u64) -> Plan {
+    let values: Vec<String> = (0..arms).map(|i| format!("0.{}", i + 1)).collect();
+    Plan {
+        env: "Taxi-v3".to_string(),
+        env_args: Vec::new(),
+        arms: values
+            .iter()
+            .map(|v| Arm {
+                label: format!("alpha={v}"),
+                agent: "q-learning".to_string(),
+                settings: vec![("alpha".to_string(), v.clone())],
+            })
+            .collect(),
+        varied: Varied::Param {
+            name: "alpha".to_string(),
+            values,
+        },
+        seeds: (100..100 + seeds).collect(),
+        budget: Some(Budget::Episodes(30)),
+        eval_episodes: 5,
+    }
+}
+
+/// A made-up run of `arm` with these training returns.
+fn run(plan: &Plan, index: usize, returns: Vec<f64>, stopped: Option<usize>, greedy: f64) -> RunResult {
+    let (arm, seed) = plan.run_at(index);
+    RunResult {
+        index,
+        arm,
+        seed,
+        episodes: returns.len(),
+        env_steps: 10 * returns.len() as u64,
+        stopped_at: stopped.map(|e| StopAt {
+            episode: e,
+            env_steps: 10 * e as u64,
+        }),
+        eval: Some(Graded {
+            mean_return: greedy,
+            std_return: 0.0,
+            success_rate: 1.0,
+        }),
+        solved: Some(greedy >= 7.5),
+        diverged: None,
+        returns,
+    }
+}
+
+#[test]
+fn every_arm_trains_on_the_same_seeds() {
+    let p = plan(3, 4);
+    for seed_i in 0..4 {
+        let seeds: Vec<u64> = (0..3).map(|a| p.run_at(seed_i * 3 + a).1).collect();
+        assert_eq!(seeds, vec![100 + seed_i as u64; 3]);
+        let arms: Vec<usize> = (0..3).map(|a| p.run_at(seed_i * 3 + a).0).collect();
+        assert_eq!(arms, vec![0, 1, 2]);
+    }
+}
+
+#[test]
+fn shards_cover_every_run_once() {
+    for total in [1, 7, 20] {
+        for n in 1..=total.min(6) {
+            let mut all: Vec<usize> = (1..=n).flat_map(|i| shard(total, i, n)).collect();
+            all.sort_unstable();
+            assert_eq!(all, (0..total).collect::<Vec<_>>(), "{total} runs in {n} shards");
+        }
+    }
+}
+
+#[test]
+fn runs_do_not_depend_on_threads_or_order() {
+    let p = plan(2, 3);
+    let all: Vec<usize> = (0..p.total_runs()).collect();
+    let one = train_runs(&p, &all, 1, &Control::default()).expect("valid").expect("not cancelled");
+    let three = train_runs(&p, &all, 3, &Control::default()).expect("valid").expect("not cancelled");
+    assert_eq!(one, three);
+    let alone = train_run(&p, 4, &Control::default()).expect("valid").expect("not cancelled");
+    assert_eq!(alone, one[4]);
+    assert_eq!(merge(&p, three.into_iter().rev().collect()), Ok(one));
+}
+
+#[test]
+fn a_cancelled_comparison_stops() {
+    let p = plan(2, 3);
+    let control = Control::default();
+    control.cancel.store(true, std::sync::atomic::Ordering::SeqCst);
+    let all: Vec<usize> = (0..p.total_runs()).collect();
+    assert_eq!(train_runs(&p, &all, 2, &control), Ok(None));
+}
+
+#[test]
+fn the_summary_counts_solved_and_the_stops_spread() {
+    let p = plan(2, 4);
+    let runs: Vec<RunResult> = (0..8)
+        .map(|i| {
+            let stop = (i % 2 == 0).then_some(10 + 10 * i);
+            run(&p, i, vec![1.0; 10 + 10 * i], stop, if i == 6 { 0.0 } else { 8.0 })
+        })
+        .collect();
+    let s = Summary::of(&p, &runs);
+    let a = &s.arms[0];
+    // Arm 0 is runs 0, 2, 4, 6: stopped at 10, 30, 50, 70; run 6 not solved.
+    assert_eq!((a.runs, a.solved, a.stopped), (4, Some(3), 4));
+    let e = a.episodes_to_stop.expect("stops");
+    assert_eq!((e.median, e.q1, e.q3), (40.0, 25.0, 55.0));
+    let g = a.greedy.expect("evaluated");
+    assert_eq!((g.mean, g.n), (6.0, 4));
+    let b = &s.arms[1];
+    assert_eq!((b.stopped, b.episodes_to_stop), (0, None));
+    assert_eq!(b.solved, Some(4));
+}
+
+#[test]
+fn curves_share_one_grid_and_carry_a_finished_run_on() {
+    let p = plan(2, 2);
+    // Arm 0: a short run that ends at 20 episodes on 5.0, a long one on 1.0 for 1000.
+    // Arm 1: two runs of 1000 episodes, rising from 0 to 999.
+    let rising: Vec<f64> = (0..1000).map(f64::from).collect();
+    let runs = vec![
+        run(&p, 0, vec![5.0; 20], Some(20), 8.0),
+        run(&p, 1, rising.clone(), None, 8.0),
+        run(&p, 2, vec![1.0; 1000], None, 8.0),
+        run(&p, 3, rising, None, 8.0),
+    ];
+    let curves = Summary::of(&p, &runs).curves.expect("episodes were trained");
+    assert_eq!(curves.x.len(), CURVE_POINTS);
+    assert_eq!(curves.x.last(), Some(&1000));
+    assert!(curves.x.windows(2).all(|w| w[0] < w[1]));
+    assert_eq!(curves.window, (1000usize.div_ceil(CURVE_POINTS)).max(MIN_WINDOW));
+    assert!(curves.carried);
+    let arm0 = &curves.arms[0];
+    // At the end: the short run still counts, with its last value 5.0; the other is 1.0.
+    let end = curves.x.len() - 1;
+    assert_eq!((arm0.min[end], arm0.max[end], arm0.mean[end]), (1.0, 5.0, 3.0));
+    assert_eq!((arm0.q1[end], arm0.q3[end]), (2.0, 4.0));
+    // Arm 1 at episode 1000: the mean of the last `window` returns, 1000 − window ..= 999.
+    let w = curves.window;
+    assert_eq!(curves.arms[1].mean[end], ((1000 - w) + 999) as f64 / 2.0);
+}
+
+#[test]
+fn merge_names_what_is_missing_or_repeated() {
+    let p = plan(2, 2);
+    let runs: Vec<RunResult> = (0..4).map(|i| run(&p, i, vec![1.0], None, 8.0)).collect();
+    let missing = merge(&p, runs[..3].to_vec()).unwrap_err();
+    assert!(missing.contains("1 of the plan's 4 runs are missing (runs 3)"), "{missing}");
+    let mut twice = runs.clone();
+    twice.push(runs[1].clone());
+    assert!(merge(&p, twice).unwrap_err().contains("more than once: 1"));
+    let mut wrong = runs;
+    wrong[2].seed = 7;
+    assert!(merge(&p, wrong).unwrap_err().contains("seed 7"));
+}
