@@ -60,20 +60,48 @@ fn each_run_is_the_run_of_its_seed() {
     let mut stopped = 0;
     for r in runs {
         let seed = r["seed"].as_u64().expect("a seed").to_string();
-        let value = if r["arm"] == 0 { "baseline=true" } else { "baseline=false" };
+        let value = if r["arm"] == 0 {
+            "baseline=true"
+        } else {
+            "baseline=false"
+        };
         let out = rltutor(&[
-            "run", "--env", "CartPole-v1", "--agent", "reinforce", "--seed", &seed, "--set", value, "--json",
+            "run",
+            "--env",
+            "CartPole-v1",
+            "--agent",
+            "reinforce",
+            "--seed",
+            &seed,
+            "--set",
+            value,
+            "--json",
         ]);
         let run = lines(&out);
         let summary = run.last().expect("a summary line");
-        let returns: Vec<f64> = run[..run.len() - 1].iter().map(|l| l["return"].as_f64().expect("a return")).collect();
+        let returns: Vec<f64> = run[..run.len() - 1]
+            .iter()
+            .map(|l| l["return"].as_f64().expect("a return"))
+            .collect();
         assert_eq!(r["episodes"], summary["episodes"], "seed {seed} {value}");
         assert_eq!(r["env_steps"], summary["env_steps"], "seed {seed} {value}");
-        assert_eq!(r["eval"]["mean_return"], summary["eval"]["mean_return"], "seed {seed} {value}");
-        assert_eq!(r["eval"]["std_return"], summary["eval"]["std_return"], "seed {seed} {value}");
+        assert_eq!(
+            r["eval"]["mean_return"], summary["eval"]["mean_return"],
+            "seed {seed} {value}"
+        );
+        assert_eq!(
+            r["eval"]["std_return"], summary["eval"]["std_return"],
+            "seed {seed} {value}"
+        );
         assert_eq!(r["solved"], summary["solved"], "seed {seed} {value}");
-        assert_eq!(r["stopped_at"]["episode"], summary["stopped_at"]["episode"], "seed {seed} {value}");
-        assert_eq!(r["stopped_at"]["env_steps"], summary["stopped_at"]["env_steps"], "seed {seed} {value}");
+        assert_eq!(
+            r["stopped_at"]["episode"], summary["stopped_at"]["episode"],
+            "seed {seed} {value}"
+        );
+        assert_eq!(
+            r["stopped_at"]["env_steps"], summary["stopped_at"]["env_steps"],
+            "seed {seed} {value}"
+        );
         let compared: Vec<f64> = r["returns"]
             .as_array()
             .expect("returns")
@@ -121,7 +149,10 @@ fn one_shard_and_three_merged_shards_give_the_same_output() {
     assert_eq!(merge(&shuffled, &[]), whole);
     assert_eq!(merge(&files, &["--json"]), whole_json);
     assert_eq!(merge(&[single.display().to_string()], &[]), whole);
-    assert!(whole.contains("alpha=0.1") && whole.contains("alpha=0.5"), "{whole}");
+    assert!(
+        whole.contains("alpha=0.1") && whole.contains("alpha=0.5"),
+        "{whole}"
+    );
     assert!(whole.contains("3 seeds (40–42)"), "{whole}");
 
     // A missing shard, a shard twice, and two different comparisons are refused.
@@ -144,12 +175,24 @@ fn one_shard_and_three_merged_shards_give_the_same_output() {
 #[test]
 fn the_table_reports_solved_stops_and_greedy_scores() {
     let out = stdout_of(REINFORCE);
-    assert!(out.contains("reinforce on CartPole-v1, baseline = true | false: 2 seeds (0–1) per arm"), "{out}");
+    assert!(
+        out.contains("reinforce on CartPole-v1, baseline = true | false: 2 seeds (0–1) per arm"),
+        "{out}"
+    );
     let header = out.lines().find(|l| l.starts_with("arm")).expect("a header row");
-    for column in ["solved", "stopped", "episodes to stop", "steps to stop", "greedy return"] {
+    for column in [
+        "solved",
+        "stopped",
+        "episodes to stop",
+        "steps to stop",
+        "greedy return",
+    ] {
         assert!(header.contains(column), "{header}");
     }
-    let row = out.lines().find(|l| l.starts_with("baseline=true")).expect("a row per arm");
+    let row = out
+        .lines()
+        .find(|l| l.starts_with("baseline=true"))
+        .expect("a row per arm");
     assert!(row.contains("/2"), "{row}");
     assert!(out.contains("threshold 475"), "{out}");
 }
@@ -159,22 +202,43 @@ fn bad_input_exits_2_naming_it() {
     let base = ["compare", "--env", "Taxi-v3", "--agent", "q-learning"];
     let cases: &[(&[&str], &str)] = &[
         (&["--vary", "alpah=0.1,0.2"], "alpha"),
-        (&["--vary", "alpha=0.1,7"], "alpha must be a number in [0, 1], got `7`"),
+        (
+            &["--vary", "alpha=0.1,7"],
+            "alpha must be a number in [0, 1], got `7`",
+        ),
         (&["--vary", "alpha=0.1"], "1 value given; compare 2 to 4"),
         (&["--vary", "alpha=0.1,0.2,0.3,0.4,0.5"], "5 values given"),
         (&["--vary", "alpha=0.1,0.10"], "same value"),
         (&["--vary", "alpha=0.1,"], "empty"),
         (&["--vary", "alpha"], "KEY=VALUE"),
-        (&["--vary", "alpha=0.1,0.2", "--seeds", "0"], "--seeds must be a whole number from 1 to 1000, got `0`"),
+        (
+            &["--vary", "alpha=0.1,0.2", "--seeds", "0"],
+            "--seeds must be a whole number from 1 to 1000, got `0`",
+        ),
         (&["--vary", "alpha=0.1,0.2", "--seeds", "1001"], "1001"),
-        (&["--vary", "alpha=0.1,0.2,0.3,0.4", "--seeds", "600"], "2400 runs"),
-        (&["--vary", "alpha=0.1,0.2", "--shard", "0/3"], "--shard must be I/N"),
-        (&["--vary", "alpha=0.1,0.2", "--shard", "4/3"], "--shard must be I/N"),
+        (
+            &["--vary", "alpha=0.1,0.2,0.3,0.4", "--seeds", "600"],
+            "2400 runs",
+        ),
+        (
+            &["--vary", "alpha=0.1,0.2", "--shard", "0/3"],
+            "--shard must be I/N",
+        ),
+        (
+            &["--vary", "alpha=0.1,0.2", "--shard", "4/3"],
+            "--shard must be I/N",
+        ),
         (&["--vary", "alpha=0.1,0.2", "--threads", "0"], "--threads"),
-        (&["--vary", "alpha=0.1,0.2", "--band", "wide"], "--band must be iqr"),
+        (
+            &["--vary", "alpha=0.1,0.2", "--band", "wide"],
+            "--band must be iqr",
+        ),
         (&["--vary", "alpha=0.1,0.2", "--plot", "x.png"], "PNG"),
         (&["--vary", "alpha=0.1,0.2", "--plot", "x.pdf"], ".svg"),
-        (&["--vary", "alpha=0.1,0.2", "--episodes", "-3"], "--episodes must be a whole number"),
+        (
+            &["--vary", "alpha=0.1,0.2", "--episodes", "-3"],
+            "--episodes must be a whole number",
+        ),
         (&["--vary-agent", "sarsa,sarsa"], "twice"),
         (&["--vary-agent", "dqn,a2c,ppo,reinforce"], "5 agents given"),
         (&["--vary-agent", "nope"], "unknown agent `nope`"),
@@ -184,14 +248,38 @@ fn bad_input_exits_2_naming_it() {
         let err = refused(&with(&base, more));
         assert!(err.contains(expected), "{more:?}: {err}");
     }
-    let err = refused(&["compare", "--env", "Nope-v0", "--agent", "dqn", "--vary", "lr=0.001,0.01"]);
+    let err = refused(&[
+        "compare",
+        "--env",
+        "Nope-v0",
+        "--agent",
+        "dqn",
+        "--vary",
+        "lr=0.001,0.01",
+    ]);
     assert!(err.contains("Nope-v0"), "{err}");
     let err = refused(&["compare", "--vary", "alpha=0.1,0.2"]);
     assert!(err.contains("--env"), "{err}");
-    let err = refused(&["sweep", "--env", "Taxi-v3", "--agent", "q-learning", "--grid", "alpha=0.1,0.2"]);
+    let err = refused(&[
+        "sweep",
+        "--env",
+        "Taxi-v3",
+        "--agent",
+        "q-learning",
+        "--grid",
+        "alpha=0.1,0.2",
+    ]);
     assert!(err.contains("give --grid twice"), "{err}");
     let err = refused(&[
-        "sweep", "--env", "Taxi-v3", "--agent", "q-learning", "--grid", "alpha=0.1,0.2", "--grid", "alpha=0.3,0.4",
+        "sweep",
+        "--env",
+        "Taxi-v3",
+        "--agent",
+        "q-learning",
+        "--grid",
+        "alpha=0.1,0.2",
+        "--grid",
+        "alpha=0.3,0.4",
     ]);
     assert!(err.contains("twice"), "{err}");
 }
@@ -212,8 +300,14 @@ fn the_plot_is_an_svg_with_a_band_and_a_line_per_arm() {
         .map(|n| n.text().unwrap_or("").trim().to_string())
         .collect();
     let has = |want: &str| texts.iter().any(|t| t.contains(want));
-    assert!(has("q-learning on Taxi-v3, alpha = 0.1 | 0.5 · 3 seeds (40–42) per arm"), "{texts:?}");
-    assert!(has("training episode") && has("return (mean of the last"), "{texts:?}");
+    assert!(
+        has("q-learning on Taxi-v3, alpha = 0.1 | 0.5 · 3 seeds (40–42) per arm"),
+        "{texts:?}"
+    );
+    assert!(
+        has("training episode") && has("return (mean of the last"),
+        "{texts:?}"
+    );
     assert!(has("alpha=0.1") && has("alpha=0.5"), "legend: {texts:?}");
     assert!(has("inter-quartile range"), "{texts:?}");
     assert!(has("threshold 7.5"), "{texts:?}");
@@ -223,10 +317,16 @@ fn the_plot_is_an_svg_with_a_band_and_a_line_per_arm() {
         .filter(|n| n.has_tag_name("polygon") && n.attribute("opacity").is_some_and(|o| o != "1"))
         .count();
     assert_eq!(bands, 2, "{svg}");
-    assert!(root.descendants().any(|n| n.has_tag_name("polyline")), "no line series");
+    assert!(
+        root.descendants().any(|n| n.has_tag_name("polyline")),
+        "no line series"
+    );
 
     let range = dir.path().join("range.svg");
-    stdout_of(&with(TAXI, &["--plot", &range.display().to_string(), "--band", "range"]));
+    stdout_of(&with(
+        TAXI,
+        &["--plot", &range.display().to_string(), "--band", "range"],
+    ));
     let svg = std::fs::read_to_string(&range).expect("written");
     assert!(svg.contains("min to max over seeds"));
 }
@@ -256,11 +356,17 @@ fn sweep_prints_rows_by_columns_and_a_csv_of_the_cells() {
     ];
     let out = stdout_of(&args);
     assert!(out.contains("alpha (rows) × epsilon (columns)"), "{out}");
-    let header = out.lines().find(|l| l.starts_with("alpha \\ epsilon")).expect("the grid's header");
+    let header = out
+        .lines()
+        .find(|l| l.starts_with("alpha \\ epsilon"))
+        .expect("the grid's header");
     for value in ["0.05", "0.2", "0.5"] {
         assert!(header.contains(value), "{header}");
     }
-    let rows: Vec<&str> = out.lines().filter(|l| l.starts_with("0.1 ") || l.starts_with("0.9 ")).collect();
+    let rows: Vec<&str> = out
+        .lines()
+        .filter(|l| l.starts_with("0.1 ") || l.starts_with("0.9 "))
+        .collect();
     assert_eq!(rows.len(), 4, "two tables of two rows: {out}");
     assert!(rows[0].matches("/2").count() == 3, "{}", rows[0]);
     let csv = std::fs::read_to_string(&csv).expect("the CSV was written");

@@ -79,10 +79,16 @@ fn shards_cover_every_run_once() {
 fn runs_do_not_depend_on_threads_or_order() {
     let p = plan(2, 3);
     let all: Vec<usize> = (0..p.total_runs()).collect();
-    let one = train_runs(&p, &all, 1, &Control::default()).expect("valid").expect("not cancelled");
-    let three = train_runs(&p, &all, 3, &Control::default()).expect("valid").expect("not cancelled");
+    let one = train_runs(&p, &all, 1, &Control::default())
+        .expect("valid")
+        .expect("not cancelled");
+    let three = train_runs(&p, &all, 3, &Control::default())
+        .expect("valid")
+        .expect("not cancelled");
     assert_eq!(one, three);
-    let alone = train_run(&p, 4, &Control::default()).expect("valid").expect("not cancelled");
+    let alone = train_run(&p, 4, &Control::default())
+        .expect("valid")
+        .expect("not cancelled");
     assert_eq!(alone, one[4]);
     assert_eq!(merge(&p, three.into_iter().rev().collect()), Ok(one));
 }
@@ -102,7 +108,13 @@ fn the_summary_counts_solved_and_the_stops_spread() {
     let runs: Vec<RunResult> = (0..8)
         .map(|i| {
             let stop = (i % 2 == 0).then_some(10 + 10 * i);
-            run(&p, i, vec![1.0; 10 + 10 * i], stop, if i == 6 { 0.0 } else { 8.0 })
+            run(
+                &p,
+                i,
+                vec![1.0; 10 + 10 * i],
+                stop,
+                if i == 6 { 0.0 } else { 8.0 },
+            )
         })
         .collect();
     let s = Summary::of(&p, &runs);
@@ -151,7 +163,10 @@ fn merge_names_what_is_missing_or_repeated() {
     let p = plan(2, 2);
     let runs: Vec<RunResult> = (0..4).map(|i| run(&p, i, vec![1.0], None, 8.0)).collect();
     let missing = merge(&p, runs[..3].to_vec()).unwrap_err();
-    assert!(missing.contains("1 of the plan's 4 runs are missing (runs 3)"), "{missing}");
+    assert!(
+        missing.contains("1 of the plan's 4 runs are missing (runs 3)"),
+        "{missing}"
+    );
     let mut twice = runs.clone();
     twice.push(runs[1].clone());
     assert!(merge(&p, twice).unwrap_err().contains("more than once: 1"));

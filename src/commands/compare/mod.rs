@@ -14,7 +14,9 @@ use crate::cli::{CompareArgs, CompareOutput, ManyRunsArgs, SweepArgs, parse_pair
 use crate::error::Failure;
 use crate::rl::params;
 use crate::train::compare::summary::Summary;
-use crate::train::compare::{self as engine, Arm, Control, MAX_ARMS, MAX_RUNS, MAX_SEEDS, Plan, RunResult, Varied};
+use crate::train::compare::{
+    self as engine, Arm, Control, MAX_ARMS, MAX_RUNS, MAX_SEEDS, Plan, RunResult, Varied,
+};
 use crate::train::{Session, SessionConfig};
 use std::io::IsTerminal;
 use std::path::Path;
@@ -133,7 +135,8 @@ impl Base {
             agent: agent.clone(),
             settings: parse_pairs("--set", &args.settings)?,
             seeds: (args.first_seed..=last).collect(),
-            budget: super::run::parse_budget(args.episodes.as_deref(), args.steps.as_deref())?.map(Into::into),
+            budget: super::run::parse_budget(args.episodes.as_deref(), args.steps.as_deref())?
+                .map(Into::into),
             eval_episodes: args.eval_episodes,
         })
     }
@@ -394,7 +397,8 @@ fn read_shards(files: &[std::path::PathBuf]) -> Result<(Plan, Vec<RunResult>), F
         if head["type"] != "plan" {
             return Err(not_shard(n, "the first line is not a plan line".to_string()));
         }
-        let this: Plan = serde_json::from_value(head["plan"].clone()).map_err(|e| not_shard(n, e.to_string()))?;
+        let this: Plan =
+            serde_json::from_value(head["plan"].clone()).map_err(|e| not_shard(n, e.to_string()))?;
         match &plan {
             None => plan = Some((this, name.clone())),
             Some((p, from)) if *p != this => {

@@ -86,7 +86,16 @@ const PATTERNS: [(i32, i32); 4] = [(1, 0), (10, 5), (3, 4), (16, 4)];
 /// Marker outlines around (0, 0), in pixels: circle (an octagon), triangle, square, diamond.
 fn marker(i: usize) -> Vec<(i32, i32)> {
     match i % 4 {
-        0 => vec![(2, -5), (5, -2), (5, 2), (2, 5), (-2, 5), (-5, 2), (-5, -2), (-2, -5)],
+        0 => vec![
+            (2, -5),
+            (5, -2),
+            (5, 2),
+            (2, 5),
+            (-2, 5),
+            (-5, 2),
+            (-5, -2),
+            (-2, -5),
+        ],
         1 => vec![(0, -6), (6, 4), (-6, 4)],
         2 => vec![(-4, -4), (4, -4), (4, 4), (-4, 4)],
         _ => vec![(0, -6), (6, 0), (0, 6), (-6, 0)],
@@ -111,7 +120,12 @@ pub fn svg(plan: &Plan, summary: &Summary, band: BandKind) -> Result<String, Fai
     Ok(text)
 }
 
-fn draw(root: &DrawingArea<SVGBackend, Shift>, plan: &Plan, summary: &Summary, band: BandKind) -> Result<(), Failure> {
+fn draw(
+    root: &DrawingArea<SVGBackend, Shift>,
+    plan: &Plan,
+    summary: &Summary,
+    band: BandKind,
+) -> Result<(), Failure> {
     root.fill(&WHITE).map_err(draw_err)?;
     let threshold = crate::rl::envs::make(&plan.env, &plan.env_args)
         .ok()
@@ -130,7 +144,9 @@ fn draw(root: &DrawingArea<SVGBackend, Shift>, plan: &Plan, summary: &Summary, b
         high = hi.iter().chain(&arm.mean).copied().fold(high, f64::max);
     }
     if !(low.is_finite() && high.is_finite()) {
-        return Err(Failure::Failed("nothing to plot: the curves are empty".to_string()));
+        return Err(Failure::Failed(
+            "nothing to plot: the curves are empty".to_string(),
+        ));
     }
     let pad = if high > low { (high - low) * 0.05 } else { 1.0 };
     let x_max = xs.last().copied().unwrap_or(1.0).max(1.0);
@@ -149,12 +165,23 @@ fn draw(root: &DrawingArea<SVGBackend, Shift>, plan: &Plan, summary: &Summary, b
         .y_desc(format!("return (mean of the last {} episodes)", curves.window))
         .light_line_style(WHITE.mix(0.0))
         .x_label_formatter(&|x| format!("{x:.0}"))
-        .y_label_formatter(&|y| if high - low >= 20.0 { format!("{y:.0}") } else { format!("{y:.2}") })
+        .y_label_formatter(&|y| {
+            if high - low >= 20.0 {
+                format!("{y:.0}")
+            } else {
+                format!("{y:.2}")
+            }
+        })
         .axis_desc_style(("sans-serif", 18))
         .label_style(("sans-serif", 15))
         .draw()
         .map_err(draw_err)?;
-    for (i, (arm, label)) in curves.arms.iter().zip(plan.arms.iter().map(|a| &a.label)).enumerate() {
+    for (i, (arm, label)) in curves
+        .arms
+        .iter()
+        .zip(plan.arms.iter().map(|a| &a.label))
+        .enumerate()
+    {
         let colour = COLOURS[i % COLOURS.len()];
         let (lo, hi) = band.edges(arm);
         let outline: Vec<(f64, f64)> = xs
@@ -205,7 +232,12 @@ fn draw(root: &DrawingArea<SVGBackend, Shift>, plan: &Plan, summary: &Summary, b
     if let Some(t) = threshold {
         let grey = RGBColor(110, 110, 110);
         chart
-            .draw_series(DashedLineSeries::new(vec![(0.0, t), (x_max, t)], 4, 4, grey.stroke_width(1)))
+            .draw_series(DashedLineSeries::new(
+                vec![(0.0, t), (x_max, t)],
+                4,
+                4,
+                grey.stroke_width(1),
+            ))
             .map_err(draw_err)?
             .label(format!("threshold {t}"))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], grey.stroke_width(1)));

@@ -6,7 +6,11 @@ use crate::train::{Session, solved};
 
 /// A whole count as such, anything else with one decimal (a median of an even count).
 fn num(x: f64) -> String {
-    if x.fract() == 0.0 { format!("{x:.0}") } else { format!("{x:.1}") }
+    if x.fract() == 0.0 {
+        format!("{x:.0}")
+    } else {
+        format!("{x:.1}")
+    }
 }
 
 /// `median [q1–q3]`, each through `show`.
@@ -69,7 +73,11 @@ fn columns(rows: &[Vec<String>]) -> String {
             .enumerate()
             .map(|(i, (cell, w))| {
                 let pad = " ".repeat(w - cell.chars().count());
-                if i == 0 { format!("{cell}{pad}") } else { format!("{pad}{cell}") }
+                if i == 0 {
+                    format!("{cell}{pad}")
+                } else {
+                    format!("{pad}{cell}")
+                }
             })
             .collect();
         out.push_str(cells.join("  ").trim_end());
@@ -118,7 +126,9 @@ pub fn text(plan: &Plan, summary: &Summary) -> String {
             if any_checks {
                 out.push_str("Solved k/n, median episodes when the solved check stopped:\n");
                 out.push_str(&grid(&|a| {
-                    let median = a.episodes_to_stop.map_or_else(|| "—".to_string(), |s| num(s.median));
+                    let median = a
+                        .episodes_to_stop
+                        .map_or_else(|| "—".to_string(), |s| num(s.median));
                     format!("{} {median}", of_runs(a.solved, a.runs))
                 }));
             } else {
@@ -172,7 +182,9 @@ pub fn text(plan: &Plan, summary: &Summary) -> String {
             plan.arms[0].agent
         ));
     }
-    out.push_str("greedy return: each run's evaluation mean; mean ± standard deviation over the arm's runs.\n");
+    out.push_str(
+        "greedy return: each run's evaluation mean; mean ± standard deviation over the arm's runs.\n",
+    );
     let diverged: usize = summary.arms.iter().map(|a| a.diverged).sum();
     if diverged > 0 {
         out.push_str(&format!(

@@ -277,10 +277,7 @@ pub fn train_runs(
     std::thread::scope(|scope| {
         for _ in 0..threads.clamp(1, indices.len().max(1)) {
             scope.spawn(|| {
-                loop {
-                    let Some(&index) = indices.get(next.fetch_add(1, Ordering::SeqCst)) else {
-                        break;
-                    };
+                while let Some(&index) = indices.get(next.fetch_add(1, Ordering::SeqCst)) {
                     if control.cancelled() {
                         break;
                     }

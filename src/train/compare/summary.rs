@@ -83,7 +83,10 @@ impl ArmSummary {
     fn of(label: &str, runs: &[&RunResult]) -> Self {
         let known: Vec<bool> = runs.iter().filter_map(|r| r.solved).collect();
         let stops: Vec<_> = runs.iter().filter_map(|r| r.stopped_at).collect();
-        let greedy: Vec<f64> = runs.iter().filter_map(|r| r.eval.map(|e| e.mean_return)).collect();
+        let greedy: Vec<f64> = runs
+            .iter()
+            .filter_map(|r| r.eval.map(|e| e.mean_return))
+            .collect();
         Self {
             label: label.to_string(),
             runs: runs.len(),
@@ -169,7 +172,9 @@ impl Curves {
             })
             .collect();
         Some(Self {
-            carried: runs.iter().any(|r| !r.returns.is_empty() && r.returns.len() < longest),
+            carried: runs
+                .iter()
+                .any(|r| !r.returns.is_empty() && r.returns.len() < longest),
             x,
             window,
             arms,
