@@ -230,6 +230,10 @@ fn bad_input_exits_2_naming_it() {
         ),
         (&["--vary", "alpha=0.1,0.2", "--threads", "0"], "--threads"),
         (
+            &["--vary", "alpha=0.1,0.2", "--shard", "1/2", "--json"],
+            "give --json, --csv and --plot to `compare --merge`",
+        ),
+        (
             &["--vary", "alpha=0.1,0.2", "--band", "wide"],
             "--band must be iqr",
         ),

@@ -279,9 +279,17 @@ fn execute(plan: Plan, args: &ManyRunsArgs, out: &CompareOutput) -> Result<(), F
         .as_deref()
         .map(|s| shard_of(s, plan.total_runs()))
         .transpose()?;
-    if shard.is_none() {
+    match shard {
         // Checked before hours of training, not after.
-        out_checked(out)?;
+        None => {
+            out_checked(out)?;
+        }
+        Some(_) if out.json || out.csv.is_some() || out.plot.is_some() => {
+            return Err(Failure::bad(
+                "--shard prints its runs as JSON lines for --merge; give --json, --csv and --plot to `compare --merge`",
+            ));
+        }
+        Some(_) => {}
     }
     let indices = match shard {
         Some((i, n)) => engine::shard(plan.total_runs(), i, n),
