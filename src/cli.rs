@@ -294,6 +294,7 @@ fn agent_kinds_help() -> String {
 /// each run trains (each run is `rltutor run` with one seed).
 #[derive(Debug, Args)]
 pub struct ManyRunsArgs {
+    /// The environment, as `rltutor env list` shows it.
     #[arg(long)]
     pub env: Option<String>,
     #[arg(long, help = agent_kinds_help())]
