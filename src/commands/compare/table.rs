@@ -176,10 +176,18 @@ pub fn text(plan: &Plan, summary: &Summary) -> String {
             "stopped: the solved check ended training (greedy checks on fresh episodes reached the threshold {} times in a row); episodes and steps: median [inter-quartile range] over the runs it stopped.\n",
             solved::PASSES_IN_ROW
         ));
-    } else {
+    }
+    let mut unchecked: Vec<&str> = (0..plan.arms.len())
+        .filter(|a| !checks(plan, *a))
+        .map(|a| plan.arms[a].agent.as_str())
+        .collect();
+    unchecked.dedup();
+    if !unchecked.is_empty() {
         out.push_str(&format!(
-            "{} has no solved check: every run trains its whole budget.\n",
-            plan.arms[0].agent
+            "{} {} no solved check here: {} runs train their whole budget.\n",
+            unchecked.join(", "),
+            if unchecked.len() == 1 { "has" } else { "have" },
+            if unchecked.len() == 1 { "its" } else { "their" }
         ));
     }
     out.push_str(
