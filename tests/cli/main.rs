@@ -4,6 +4,7 @@
 mod support;
 
 mod claim_measures;
+mod compare;
 mod env_cli;
 mod env_errors;
 mod faults;
