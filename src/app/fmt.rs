@@ -18,6 +18,16 @@ pub fn format_number(x: f64) -> String {
     }
 }
 
+/// A count with its noun: "1 episode", "2 episodes" (the noun's plural is `noun` + "s").
+pub fn count(n: impl Into<u64>, noun: &str) -> String {
+    let n = n.into();
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -29,5 +39,12 @@ mod tests {
         assert_eq!(format_number(1e-10), "1e-10");
         assert_eq!(format_number(-12.5), "-12.5");
         assert_eq!(format_number(1234.5678), "1235");
+    }
+
+    #[test]
+    fn counts_say_one_without_an_s() {
+        assert_eq!(count(1u64, "episode"), "1 episode");
+        assert_eq!(count(0u64, "sweep"), "0 sweeps");
+        assert_eq!(count(1_745_376u64, "sweep"), "1745376 sweeps");
     }
 }

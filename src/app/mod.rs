@@ -16,7 +16,7 @@ mod update;
 
 pub use crate::lesson::Goal;
 pub use challenge::ChallengeState;
-pub use fmt::format_number;
+pub use fmt::{count, format_number};
 pub use key::Key;
 pub use progress_link::ProgressLink;
 pub use update::update;
@@ -51,6 +51,25 @@ pub enum AppError {
     Env(#[from] EnvError),
     #[error(transparent)]
     Agent(#[from] MakeAgentError),
+}
+
+/// How far a scrolling text can go, as the screen last drew it: only the screen knows the
+/// width the text wraps to. Until it is drawn (scripts, tests that never draw) any scroll
+/// up to [`ScrollLimit::UNDRAWN`] is kept.
+#[derive(Debug, Default)]
+pub struct ScrollLimit(std::cell::Cell<Option<u16>>);
+
+impl ScrollLimit {
+    pub const UNDRAWN: u16 = 200;
+
+    pub fn set(&self, max: u16) {
+        self.0.set(Some(max));
+    }
+
+    /// `wanted`, no further than the text goes.
+    pub fn clamp(&self, wanted: u16) -> u16 {
+        wanted.min(self.0.get().unwrap_or(Self::UNDRAWN))
+    }
 }
 
 /// Which driver runs training.
@@ -138,6 +157,8 @@ pub enum Action {
     MoveCursor(i32, i32),
     /// Scroll the help overlay by this many lines.
     HelpScroll(i32),
+    /// Scroll the microscope, challenge or hints popup by this many lines.
+    OverlayScroll(i32),
 }
 
 pub struct LessonState {
@@ -181,6 +202,14 @@ pub struct App {
     pub progress: ProgressLink,
     /// How far the help overlay is scrolled.
     pub help_scroll: u16,
+    /// How far the open microscope, challenge or hints popup is scrolled.
+    pub overlay_scroll: u16,
+    /// How far the page text and the popup can scroll, as last drawn.
+    pub page_limit: ScrollLimit,
+    pub overlay_limit: ScrollLimit,
+    /// The terminal was smaller than the tutor draws on at the last frame: keys other than
+    /// quit and help wait (a key must not act on a screen nobody can see).
+    pub too_small: std::cell::Cell<bool>,
     driver: Driver,
 }
 
@@ -236,6 +265,10 @@ impl App {
             notice: None,
             progress,
             help_scroll: 0,
+            overlay_scroll: 0,
+            page_limit: ScrollLimit::default(),
+            overlay_limit: ScrollLimit::default(),
+            too_small: std::cell::Cell::new(false),
             driver,
         }
     }
@@ -367,8 +400,8 @@ impl App {
         {
             let r = &report.result;
             lesson.message = Some(format!(
-                "greedy evaluation, {} episodes: mean return {} ± {}, success {:.0}%",
-                r.episodes,
+                "greedy evaluation, {}: mean return {} ± {}, success {:.0}%",
+                count(r.episodes as u64, "episode"),
                 format_number(r.mean_return),
                 format_number(r.std_return),
                 r.success_rate * 100.0

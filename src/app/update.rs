@@ -6,6 +6,15 @@ use crate::train::snapshot::Speed;
 
 /// Applies an action to the app: the one place state changes.
 pub fn update(app: &mut App, action: Action) {
+    let overlay = app.overlay;
+    apply(app, action);
+    // A popup opens at its top.
+    if app.overlay != overlay {
+        app.overlay_scroll = 0;
+    }
+}
+
+fn apply(app: &mut App, action: Action) {
     match action {
         Action::Quit => app.quit = true,
         Action::Back => app.back(),
@@ -33,8 +42,12 @@ pub fn update(app: &mut App, action: Action) {
         }
         Action::ScrollDown => {
             if let Some(l) = app.lesson.as_mut() {
-                l.scroll = (l.scroll + 1).min(200);
+                l.scroll = app.page_limit.clamp(l.scroll.saturating_add(1));
             }
+        }
+        Action::OverlayScroll(by) => {
+            let wanted = (i32::from(app.overlay_scroll) + by).clamp(0, i32::from(u16::MAX));
+            app.overlay_scroll = app.overlay_limit.clamp(wanted as u16);
         }
         Action::ToggleRun => app.toggle_run(),
         Action::StepOnce => app.step_once(),

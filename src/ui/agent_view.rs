@@ -22,7 +22,8 @@ pub(super) fn argmax_all(q: &[f64]) -> Vec<usize> {
 /// The agent view's title for a snapshot.
 fn title(snap: &Snapshot) -> String {
     if let Some(p) = &snap.planner {
-        return format!(" Values V(s) · {} · sweep {} ", p.method, p.sweeps);
+        // The count first: a narrow title is cut from the end.
+        return format!(" V(s) · sweep {} · {} ", p.sweeps, p.method);
     }
     match (&snap.view.q_table, &snap.frame) {
         (Some(_), Some(EnvFrame::Grid(_))) => " Q-table: max Q and greedy arrows ".to_string(),
@@ -332,8 +333,19 @@ fn symbol(name: &str) -> String {
     }
 }
 
+/// The lines that fit in `height`; when some do not, the last row says how many are
+/// hidden, so nothing is cut without a word (the view has no keys of its own to scroll).
 fn fit(mut lines: Vec<Line<'static>>, height: u16) -> Vec<Line<'static>> {
-    lines.truncate(height as usize);
+    let height = usize::from(height);
+    if lines.len() > height && height > 0 {
+        let hidden = lines.len() - (height - 1);
+        lines.truncate(height - 1);
+        lines.push(Line::raw(format!(
+            "… {hidden} more line{}: a taller terminal shows {}",
+            if hidden == 1 { "" } else { "s" },
+            if hidden == 1 { "it" } else { "them" }
+        )));
+    }
     lines
 }
 
@@ -393,7 +405,7 @@ pub(super) fn value_grid(
             let cell = cells.and_then(|cs| cs.get(s).copied());
             let text = match cell {
                 Some(Cell::Wall) => "#".repeat(cell_w),
-                Some(Cell::Hole) => format!("{:^cell_w$}", "O"),
+                Some(Cell::Hole) => format!("{:^cell_w$}", "H"),
                 Some(Cell::Goal) => format!("{:^cell_w$}", "G"),
                 Some(Cell::Terminal(x)) => format!("{:^cell_w$}", crate::app::format_number(x)),
                 _ => {
@@ -489,7 +501,7 @@ fn four_value_grid(
             if blocked(s) {
                 let label = match cells.get(s) {
                     Some(Cell::Wall) => "#".to_string(),
-                    Some(Cell::Hole) => "O".to_string(),
+                    Some(Cell::Hole) => "H".to_string(),
                     Some(Cell::Goal) => "G".to_string(),
                     Some(Cell::Terminal(x)) => crate::app::format_number(*x),
                     _ => String::new(),

@@ -76,7 +76,10 @@ pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme)
             p.delta.map_or("–".into(), format_number)
         )
     } else {
-        format!(" Episode returns · {} episodes ", snap.episodes)
+        format!(
+            " Episode returns · {} ",
+            crate::app::count(snap.episodes as u64, "episode")
+        )
     };
     let b = block(th.text(&title), th);
     let inner = b.inner(area);
@@ -160,53 +163,84 @@ fn render_sparkline(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) 
     frame.render_widget(spark, area);
 }
 
-fn render_chart(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
-    let start = snap.history_start as f64;
-    let returns: Vec<(f64, f64)> = snap
-        .returns
-        .iter()
-        .enumerate()
-        .map(|(i, r)| (start + i as f64, *r))
-        .collect();
-    let avg: Vec<(f64, f64)> = moving_average(&snap.returns, WINDOW)
-        .into_iter()
-        .enumerate()
-        .map(|(i, r)| (start + i as f64, r))
-        .collect();
-    let x_lo = start;
-    let x_hi = (start + snap.returns.len() as f64 - 1.0).max(x_lo + 1.0);
+/// The returns chart's axes: episodes (whole numbers) across, returns and the goal up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Bounds {
+    x: [f64; 2],
+    y: [f64; 2],
+}
+
+fn bounds(snap: &Snapshot) -> Bounds {
+    let x_lo = snap.history_start as f64;
+    let x_hi = (x_lo + snap.returns.len() as f64 - 1.0).max(x_lo + 1.0);
     let mut y_lo = snap.returns.iter().copied().fold(f64::INFINITY, f64::min);
     let mut y_hi = snap.returns.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if let Some(t) = snap.reward_threshold {
         y_lo = y_lo.min(t);
         y_hi = y_hi.max(t);
     }
-    if y_hi - y_lo < 1e-9 {
-        y_hi = y_lo + 1.0;
+    // A flat run (every return 500) is drawn as a line in the middle, not on the frame's
+    // edge where the axis hides it; otherwise a margin keeps the extremes off the edges.
+    let span = y_hi - y_lo;
+    let pad = if span < 1e-9 {
+        1.0_f64.max(y_hi.abs() * 0.05)
+    } else {
+        span * 0.05
+    };
+    Bounds {
+        x: [x_lo, x_hi],
+        y: [y_lo - pad, y_hi + pad],
     }
-    let solved: Vec<(f64, f64)> = snap
-        .reward_threshold
-        .map(|t| vec![(x_lo, t), (x_hi, t)])
-        .unwrap_or_default();
-    let marks: Vec<Vec<(f64, f64)>> = snap
-        .marks
-        .iter()
-        .filter(|m| m.episode as f64 >= x_lo)
-        .map(|m| vec![(m.episode as f64, y_lo), (m.episode as f64, y_hi)])
-        .collect();
-    // The episode the solved check stopped at: a dotted upright (dots, so it reads apart
-    // from an edit's line without colour).
-    let solved_mark: Vec<(f64, f64)> = snap
-        .solved_at
-        .filter(|&e| e as f64 >= x_lo)
-        .map(|e| {
-            let steps = 12;
-            (0..=steps)
-                .step_by(2)
-                .map(|i| (e as f64, y_lo + (y_hi - y_lo) * i as f64 / steps as f64))
-                .collect()
-        })
-        .unwrap_or_default();
+}
+
+/// The chart's point sets: returns, their moving average, the goal line, the edits'
+/// uprights and the solved stop's dotted upright.
+struct Series {
+    returns: Vec<(f64, f64)>,
+    avg: Vec<(f64, f64)>,
+    goal: Vec<(f64, f64)>,
+    marks: Vec<Vec<(f64, f64)>>,
+    solved: Vec<(f64, f64)>,
+}
+
+fn series(snap: &Snapshot, b: Bounds) -> Series {
+    let start = snap.history_start as f64;
+    let at = |(i, r): (usize, f64)| (start + i as f64, r);
+    let [x_lo, x_hi] = b.x;
+    let [y_lo, y_hi] = b.y;
+    let upright = |x: f64| vec![(x, y_lo), (x, y_hi)];
+    Series {
+        returns: snap.returns.iter().copied().enumerate().map(at).collect(),
+        avg: moving_average(&snap.returns, WINDOW)
+            .into_iter()
+            .enumerate()
+            .map(at)
+            .collect(),
+        goal: snap
+            .reward_threshold
+            .map(|t| vec![(x_lo, t), (x_hi, t)])
+            .unwrap_or_default(),
+        marks: snap
+            .marks
+            .iter()
+            .filter(|m| m.episode as f64 >= x_lo)
+            .map(|m| upright(m.episode as f64))
+            .collect(),
+        // Dots, so that it reads apart from an edit's line without colour.
+        solved: snap
+            .solved_at
+            .filter(|&e| e as f64 >= x_lo)
+            .map(|e| {
+                (0..=12)
+                    .step_by(2)
+                    .map(|i| (e as f64, y_lo + (y_hi - y_lo) * f64::from(i) / 12.0))
+                    .collect()
+            })
+            .unwrap_or_default(),
+    }
+}
+
+fn datasets<'a>(s: &'a Series, th: &Theme) -> Vec<Dataset<'a>> {
     let style = |c: Color| {
         if th.color {
             Style::new().fg(c)
@@ -214,63 +248,68 @@ fn render_chart(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
             Style::new()
         }
     };
-    let mut datasets = vec![
+    let line = |name: Option<String>, data: &'a [(f64, f64)], c: Color| {
+        let d = Dataset::default()
+            .marker(Marker::Braille)
+            .graph_type(GraphType::Line)
+            .style(style(c))
+            .data(data);
+        match name {
+            Some(n) => d.name(n),
+            None => d,
+        }
+    };
+    let mut out = vec![
         Dataset::default()
             .name("return")
             .marker(Marker::Braille)
             .graph_type(GraphType::Scatter)
             .style(style(Color::Blue))
-            .data(&returns),
-        Dataset::default()
-            .name(format!("avg{WINDOW}"))
-            .marker(Marker::Braille)
-            .graph_type(GraphType::Line)
-            .style(style(Color::Green))
-            .data(&avg),
+            .data(&s.returns),
+        line(Some(format!("avg{WINDOW}")), &s.avg, Color::Green),
     ];
-    if !solved.is_empty() {
-        datasets.push(
-            Dataset::default()
-                .name("solved")
-                .marker(Marker::Braille)
-                .graph_type(GraphType::Line)
-                .style(style(Color::Magenta))
-                .data(&solved),
-        );
+    if !s.goal.is_empty() {
+        out.push(line(Some("solved".into()), &s.goal, Color::Magenta));
     }
-    for (i, m) in marks.iter().enumerate() {
-        let mut d = Dataset::default()
-            .marker(Marker::Braille)
-            .graph_type(GraphType::Line)
-            .style(style(Color::Red))
-            .data(m);
-        if i == 0 {
-            d = d.name("edit");
-        }
-        datasets.push(d);
+    for (i, m) in s.marks.iter().enumerate() {
+        out.push(line((i == 0).then(|| "edit".to_string()), m, Color::Red));
     }
-    if !solved_mark.is_empty() {
-        datasets.push(
+    if !s.solved.is_empty() {
+        out.push(
             Dataset::default()
                 .name("solved at")
                 .marker(Marker::Dot)
                 .graph_type(GraphType::Scatter)
                 .style(style(Color::Yellow))
-                .data(&solved_mark),
+                .data(&s.solved),
         );
     }
-    let label = |x: f64| Span::raw(format_number(x));
-    let chart = Chart::new(datasets)
-        .x_axis(
-            Axis::default()
-                .bounds([x_lo, x_hi])
-                .labels(vec![label(x_lo), label(x_hi)]),
-        )
-        .y_axis(
-            Axis::default()
-                .bounds([y_lo, y_hi])
-                .labels(vec![label(y_lo), label(y_hi)]),
-        )
+    out
+}
+
+/// An episode number on the x axis: whole, every digit (2719990 and 2720090 must not both
+/// read 2.72e6).
+fn episode_label(x: f64) -> String {
+    format!("{}", x.round() as i64)
+}
+
+fn render_chart(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
+    let b = bounds(snap);
+    let s = series(snap, b);
+    // The y labels are the data's extremes (the margin is not a value anyone reached).
+    let lo = snap.returns.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = snap.returns.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let y_labels = if (hi - lo).abs() < 1e-9 {
+        vec![Span::raw(""), Span::raw(format_number(lo)), Span::raw("")]
+    } else {
+        vec![Span::raw(format_number(lo)), Span::raw(format_number(hi))]
+    };
+    let chart = Chart::new(datasets(&s, th))
+        .x_axis(Axis::default().bounds(b.x).labels(vec![
+            Span::raw(episode_label(b.x[0])),
+            Span::raw(episode_label(b.x[1])),
+        ]))
+        .y_axis(Axis::default().bounds(b.y).labels(y_labels))
         .legend_position(None);
     frame.render_widget(chart, area);
 }
@@ -301,5 +340,45 @@ mod tests {
     #[test]
     fn moving_average_uses_the_window() {
         assert_eq!(moving_average(&[1.0, 3.0, 5.0], 2), vec![1.0, 2.0, 4.0]);
+    }
+
+    #[test]
+    fn episode_labels_keep_every_digit() {
+        assert_eq!(episode_label(2_719_990.0), "2719990");
+        assert_eq!(episode_label(2_720_090.0), "2720090");
+    }
+
+    #[test]
+    fn a_flat_run_is_a_line_inside_the_frame() {
+        let snap = Snapshot {
+            returns: vec![500.0; 300],
+            reward_threshold: Some(500.0),
+            ..Snapshot::default()
+        };
+        let b = bounds(&snap);
+        assert!(b.y[0] < 500.0 && 500.0 < b.y[1], "{b:?}");
+        // Drawn: the braille line's cells are on screen, away from the top and bottom rows.
+        let mut terminal = ratatui::Terminal::new(ratatui::backend::TestBackend::new(60, 12)).unwrap();
+        let th = Theme {
+            color: false,
+            ascii: false,
+        };
+        terminal.draw(|f| render_chart(f, f.area(), &snap, &th)).unwrap();
+        let buffer = terminal.backend().buffer();
+        let rows_with_dots: Vec<u16> = (0..12)
+            .filter(|&y| {
+                (0..60).any(|x| {
+                    buffer[(x, y)]
+                        .symbol()
+                        .chars()
+                        .any(|c| ('\u{2801}'..='\u{28ff}').contains(&c))
+                })
+            })
+            .collect();
+        assert!(!rows_with_dots.is_empty(), "no line drawn");
+        assert!(
+            rows_with_dots.iter().all(|&y| y > 0 && y < 10),
+            "{rows_with_dots:?}"
+        );
     }
 }

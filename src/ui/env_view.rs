@@ -14,27 +14,38 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 use ratatui::widgets::canvas::{Canvas, Line as CanvasLine, Rectangle};
 
-/// The size an environment view would like (width, height), borders included.
-pub(super) fn preferred_size(env: &EnvFrame) -> (u16, u16) {
+/// The size an environment view would like (width, height), borders included; `large`
+/// draws the maps with wider (and Taxi with taller) cells.
+pub(super) fn preferred_size(env: &EnvFrame, large: bool) -> (u16, u16) {
     match env {
-        EnvFrame::Grid(g) => ((g.ncol as u16) * 3 + 2, g.nrow as u16 + 3),
-        EnvFrame::Taxi(_) => (24, 12),
+        // Two legend lines below the map.
+        EnvFrame::Grid(g) => ((g.ncol as u16) * if large { 5 } else { 3 } + 2, g.nrow as u16 + 4),
+        EnvFrame::Taxi(_) if large => (36, 19),
+        EnvFrame::Taxi(_) => (24, 14),
+        EnvFrame::CartPole(_) if large => (60, 20),
         EnvFrame::CartPole(_) => (40, 12),
         EnvFrame::Dice(_) => (26, 8),
         EnvFrame::MinAtar(m) => ((m.ncol as u16) * 2 + 2, m.nrow as u16 + 3),
     }
 }
 
-pub(super) fn render(frame: &mut Frame, area: Rect, env: &EnvFrame, title: &str, th: &Theme) {
+/// Whether the large drawing fits in a column of `width` x `height` and leaves the agent's
+/// view, the charts and the hyperparameters their room.
+pub(super) fn fits_large(env: &EnvFrame, width: u16, height: u16) -> bool {
+    let (w, h) = preferred_size(env, true);
+    width >= w + 40 && height >= h + 18
+}
+
+pub(super) fn render(frame: &mut Frame, area: Rect, env: &EnvFrame, title: &str, large: bool, th: &Theme) {
     let b = block(format!(" {title} "), th);
     let inner = b.inner(area);
     frame.render_widget(b, area);
+    let wrap = ratatui::widgets::Wrap { trim: false };
     match env {
-        EnvFrame::Grid(g) => frame.render_widget(
-            Paragraph::new(grid_lines(g, th, inner.width)).wrap(ratatui::widgets::Wrap { trim: false }),
-            inner,
-        ),
-        EnvFrame::Taxi(t) => frame.render_widget(Paragraph::new(taxi_lines(t, th)), inner),
+        EnvFrame::Grid(g) => {
+            frame.render_widget(Paragraph::new(grid_lines(g, th, inner.width)).wrap(wrap), inner)
+        }
+        EnvFrame::Taxi(t) => frame.render_widget(Paragraph::new(taxi_lines(t, th, large)).wrap(wrap), inner),
         EnvFrame::CartPole(c) => render_cartpole(frame, inner, c, th),
         EnvFrame::Dice(d) => frame.render_widget(Paragraph::new(dice_lines(d, th)), inner),
         EnvFrame::MinAtar(m) => frame.render_widget(Paragraph::new(minatar_lines(m, th)), inner),
@@ -45,7 +56,8 @@ fn cell_glyph(cell: Cell, th: &Theme) -> (String, Style) {
     match cell {
         Cell::Start => ("S".into(), th.plain()),
         Cell::Free => (th.dot().into(), th.dim()),
-        Cell::Hole => ("O".into(), th.hole()),
+        // Gymnasium's letters (S F H G), as the pages write them.
+        Cell::Hole => ("H".into(), th.hole()),
         Cell::Goal => ("G".into(), th.good()),
         Cell::Wall => ("#".into(), th.plain()),
         Cell::Terminal(r) if r > 0.0 => (format!("+{}", crate::app::format_number(r)), th.good()),
@@ -85,7 +97,7 @@ pub(super) fn grid_lines(g: &GridFrame, th: &Theme, width: u16) -> Vec<Line<'sta
     let has = |f: fn(&Cell) -> bool| g.cells.iter().any(f);
     let mut legend: Vec<(Span<'static>, &str)> = vec![(Span::styled("@", th.agent()), " agent")];
     if has(|c| matches!(c, Cell::Hole)) {
-        legend.push((Span::raw("O"), " hole"));
+        legend.push((Span::raw("H"), " hole"));
     }
     if has(|c| matches!(c, Cell::Goal)) {
         legend.push((Span::raw("G"), " goal"));
@@ -141,7 +153,9 @@ const LANDMARKS: [(usize, usize, char); 4] = [(0, 0, 'R'), (0, 4, 'G'), (4, 0, '
 
 /// The Taxi map: `T` the empty taxi, `(T)` the taxi carrying the passenger, `(R)` the
 /// passenger waiting at R, `[B]` the destination; walls from Gymnasium's map.
-pub(super) fn taxi_lines(t: &TaxiFrame, th: &Theme) -> Vec<Line<'static>> {
+pub(super) fn taxi_lines(t: &TaxiFrame, th: &Theme, large: bool) -> Vec<Line<'static>> {
+    // Large: five-character cells, two rows each (the second shows only the walls).
+    let cw = if large { 5 } else { 3 };
     let map: Vec<Vec<char>> = t.map.iter().map(|row| row.chars().collect()).collect();
     let wall_right = |r: usize, c: usize| -> bool {
         map.get(r + 1)
@@ -153,7 +167,8 @@ pub(super) fn taxi_lines(t: &TaxiFrame, th: &Theme) -> Vec<Line<'static>> {
     } else {
         ("│", "─", "+")
     };
-    let mut lines = vec![Line::raw(format!("{corner}{}{corner}", h.repeat(19)))];
+    let rule = Line::raw(format!("{corner}{}{corner}", h.repeat(5 * cw + 4)));
+    let mut lines = vec![rule.clone()];
     for r in 0..5 {
         let mut spans = vec![Span::raw(v)];
         for c in 0..5 {
@@ -164,7 +179,7 @@ pub(super) fn taxi_lines(t: &TaxiFrame, th: &Theme) -> Vec<Line<'static>> {
                 if t.passenger == 4 {
                     ("(T)".to_string(), th.taxi_full())
                 } else {
-                    (" T ".to_string(), th.agent())
+                    ("T".to_string(), th.agent())
                 }
             } else if let Some(i) = landmark {
                 let letter = letter.expect("landmark");
@@ -173,20 +188,33 @@ pub(super) fn taxi_lines(t: &TaxiFrame, th: &Theme) -> Vec<Line<'static>> {
                 } else if t.destination == i {
                     (format!("[{letter}]"), th.destination())
                 } else {
-                    (format!(" {letter} "), th.plain())
+                    (letter.to_string(), th.plain())
                 }
             } else {
-                (format!(" {} ", th.dot()), th.dim())
+                (th.dot().to_string(), th.dim())
             };
-            spans.push(Span::styled(text, style));
+            spans.push(Span::styled(format!("{text:^cw$}"), style));
             if c < 4 {
                 spans.push(Span::raw(if wall_right(r, c) { v } else { " " }));
             }
         }
         spans.push(Span::raw(v));
         lines.push(Line::from(spans));
+        if large && r < 4 {
+            let mut walls = vec![Span::raw(v)];
+            for c in 0..5 {
+                walls.push(Span::raw(" ".repeat(cw)));
+                if c < 4 {
+                    // A wall runs through both rows of the cells beside it, if both have it.
+                    let through = wall_right(r, c) && wall_right(r + 1, c);
+                    walls.push(Span::raw(if through { v } else { " " }));
+                }
+            }
+            walls.push(Span::raw(v));
+            lines.push(Line::from(walls));
+        }
     }
-    lines.push(Line::raw(format!("{corner}{}{corner}", h.repeat(19))));
+    lines.push(rule);
     let names = ["R", "G", "Y", "B"];
     let passenger = if t.passenger == 4 {
         "in the taxi".to_string()

@@ -1,7 +1,7 @@
 //! The lesson screen: the page's text (live numbers filled in), the environment, the
 //! agent's view, the charts, the hyperparameter panel and a status line.
 
-use super::{Theme, agent_view, block, charts, env_view, keys_line};
+use super::{Theme, agent_view, block, charts, env_view, keys_line, scroll};
 use crate::app::keymap::{self, KeyBar};
 use crate::app::params::PanelRow;
 use crate::app::{App, Focus, LessonState};
@@ -32,7 +32,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let text_w = (body.width * 38 / 100).clamp(30, 64);
     let [text, right] = Layout::horizontal([Constraint::Length(text_w), Constraint::Min(40)]).areas(body);
     render_text(frame, text, app, lesson, th);
-    render_right(frame, right, app, lesson, th);
+    render_right(frame, right, lesson, th);
     render_status(frame, status, message_area, lesson, th);
     render_keys(frame, keys, lesson, th);
 }
@@ -72,64 +72,110 @@ fn render_text(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, t
         b = b.border_style(th.focused_border());
     }
     let text = th.text(&app.page_text());
-    let mut lines: Vec<Line> = reflow(&text).into_iter().map(Line::raw).collect();
+    let mut lines: Vec<Line<'static>> = reflow(&text).into_iter().map(Line::raw).collect();
     if lesson.page + 1 == n && lesson.lesson.challenge.is_some() {
         lines.push(Line::raw(""));
         lines.push(Line::styled("Press c for the challenge.", th.accent()));
     }
-    frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
-            .scroll((lesson.scroll, 0))
-            .block(b),
+    scroll::render(
+        frame,
         area,
+        b,
+        &lines,
+        lesson.scroll,
+        &app.page_limit,
+        &scroll::ARROWS,
+        th,
     );
 }
 
-fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, th: &Theme) {
-    let snap = &lesson.snapshot;
-    let rows = lesson.panel_rows();
+/// Where the right column's four panels go.
+struct RightLayout {
+    env: Rect,
+    agent: Rect,
+    chart: Rect,
+    params: Rect,
+    /// The environment drawn at twice its size (large screens).
+    env_large: bool,
+}
+
+/// The right column's layout: the environment and the agent's view take the height they
+/// need first (the environment's drawing grows on large screens), the hyperparameters get
+/// their rows where they fit (else they scroll, marked), and the charts take the rest. With
+/// the hyperparameters focused they get room before the charts.
+fn right_layout(
+    area: Rect,
+    snap: &crate::train::snapshot::Snapshot,
+    n_rows: usize,
+    focus: Focus,
+) -> RightLayout {
     let small = area.height < 30;
-    let params_h = (rows.len() as u16 + 3).clamp(4, if small { 7 } else { 12 });
-    let chart_h: u16 = if small { 5 } else { (area.height / 3).max(9) };
     let side_by_side = area.width >= 90;
-    let bottom_h = if side_by_side {
-        params_h.max(chart_h)
-    } else {
-        params_h + chart_h
-    };
-    // The environment beside the agent's view.
-    let env_w = snap
+    let env_large = snap
         .frame
         .as_ref()
-        .map_or(20, |f| env_view::preferred_size(f).0)
-        .clamp(16, area.width / 2);
-    // CartPole's drawing gains from width; its agent view (two bars) needs little.
-    let env_w = if matches!(snap.frame, Some(crate::train::snapshot::Frame::CartPole(_))) {
+        .is_some_and(|f| env_view::fits_large(f, area.width, area.height));
+    let (env_w, env_h) = snap
+        .frame
+        .as_ref()
+        .map_or((20, 8), |f| env_view::preferred_size(f, env_large));
+    let env_w = env_w.clamp(16, area.width / 2);
+    // CartPole's drawing gains from room; its agent view (two bars) needs little.
+    let cartpole = matches!(snap.frame, Some(crate::train::snapshot::Frame::CartPole(_)));
+    let env_w = if cartpole {
         (area.width * 3 / 5).max(env_w)
     } else {
         env_w
     };
-    // Large screens: the views take the height they need and the charts get the rest.
-    let wanted_top = snap
-        .frame
-        .as_ref()
-        .map_or(8, |f| env_view::preferred_size(f).1)
-        .max(agent_view::preferred_height(
-            snap,
-            area.width.saturating_sub(env_w + 2),
-        ));
-    let top_h = if small {
-        area.height.saturating_sub(bottom_h).max(6)
+    let agent_h = agent_view::preferred_height(snap, area.width.saturating_sub(env_w + 2));
+    let mut wanted_top = env_h.max(agent_h);
+    if cartpole && !small {
+        wanted_top = wanted_top.max(area.height / 2);
+    }
+    // The rows, their info line (two when focused: a refusal's reason wraps) and borders.
+    let info = if focus == Focus::Params { 3 } else { 1 };
+    let params_need = (n_rows as u16 + info + 2).max(4);
+    let chart_min: u16 = if small { 4 } else { 9 };
+    let params_min = if focus == Focus::Params {
+        params_need.min(area.height / 2)
     } else {
-        wanted_top.clamp(8, area.height / 2 + 4)
+        4
     };
+    let bottom_min = if side_by_side {
+        params_min.max(chart_min)
+    } else {
+        params_min + chart_min
+    };
+    let top_h = wanted_top.clamp(6, area.height.saturating_sub(bottom_min).max(6));
     let [top, bottom] = Layout::vertical([Constraint::Length(top_h), Constraint::Min(3)]).areas(area);
+    let [env, agent] = Layout::horizontal([Constraint::Length(env_w), Constraint::Min(20)]).areas(top);
+    let (chart, params) = if side_by_side {
+        let [chart, params] =
+            Layout::horizontal([Constraint::Percentage(58), Constraint::Percentage(42)]).areas(bottom);
+        (chart, params)
+    } else {
+        let params_h = params_need
+            .min(bottom.height.saturating_sub(chart_min.min(4)))
+            .max(4);
+        let [chart, params] =
+            Layout::vertical([Constraint::Min(3), Constraint::Length(params_h)]).areas(bottom);
+        (chart, params)
+    };
+    RightLayout {
+        env,
+        agent,
+        chart,
+        params,
+        env_large,
+    }
+}
 
-    let [env_area, agent_area] =
-        Layout::horizontal([Constraint::Length(env_w), Constraint::Min(20)]).areas(top);
+fn render_right(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) {
+    let snap = &lesson.snapshot;
+    let rows = lesson.panel_rows();
+    let layout = right_layout(area, snap, rows.len(), lesson.focus);
     match &snap.frame {
-        Some(env) => env_view::render(frame, env_area, env, &snap.env_id, th),
+        Some(env) => env_view::render(frame, layout.env, env, &snap.env_id, layout.env_large, th),
         None => {
             let why = match &snap.status {
                 Status::Failed(why) => why.clone(),
@@ -140,34 +186,17 @@ fn render_right(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, 
                     .style(th.bad())
                     .wrap(Wrap { trim: true })
                     .block(block(" Environment ", th)),
-                env_area,
+                layout.env,
             );
         }
     }
     let cursor = lesson.is_planner().then_some(lesson.cursor);
-    agent_view::render(frame, agent_area, snap, cursor, th);
-
-    if side_by_side {
-        let [chart, params] =
-            Layout::horizontal([Constraint::Percentage(58), Constraint::Percentage(42)]).areas(bottom);
-        charts::render(frame, chart, snap, th);
-        render_params(frame, params, app, lesson, &rows, th);
-    } else {
-        let [chart, params] =
-            Layout::vertical([Constraint::Length(chart_h), Constraint::Min(3)]).areas(bottom);
-        charts::render(frame, chart, snap, th);
-        render_params(frame, params, app, lesson, &rows, th);
-    }
+    agent_view::render(frame, layout.agent, snap, cursor, th);
+    charts::render(frame, layout.chart, snap, th);
+    render_params(frame, layout.params, lesson, &rows, th);
 }
 
-fn render_params(
-    frame: &mut Frame,
-    area: Rect,
-    _app: &App,
-    lesson: &LessonState,
-    rows: &[PanelRow],
-    th: &Theme,
-) {
+fn render_params(frame: &mut Frame, area: Rect, lesson: &LessonState, rows: &[PanelRow], th: &Theme) {
     let focused = lesson.focus == Focus::Params;
     let title = if focused {
         " Hyperparameters (↑↓ choose, ←→ nudge, Enter type) "
@@ -179,17 +208,30 @@ fn render_params(
         b = b.border_style(th.focused_border());
     }
     let inner = b.inner(area);
-    frame.render_widget(b, area);
     if rows.is_empty() {
+        frame.render_widget(b, area);
         frame.render_widget(
             Paragraph::new(Line::styled("nothing to tune here", th.dim())),
             inner,
         );
         return;
     }
-    // One line for the selected row's doc, error or edit box.
-    let list_h = inner.height.saturating_sub(1) as usize;
-    let first = lesson.selected_param.saturating_sub(list_h.saturating_sub(1));
+    // The selected row's doc, error or note, wrapped whole below the rows (one row of the
+    // list always stays).
+    let info = scroll::wrap(&[param_info(lesson, rows, th)], inner.width);
+    let info_h = info.len().min(usize::from(inner.height.saturating_sub(1)));
+    let list_h = usize::from(inner.height).saturating_sub(info_h).max(1);
+    // The rows scroll with the selection; the frame says how many are out of sight.
+    let first = lesson.selected_param.saturating_sub(list_h - 1);
+    let below = rows.len().saturating_sub(first + list_h);
+    let keys = scroll::Keys {
+        up: if focused { "↑" } else { "Tab" },
+        down: if focused { "↓" } else { "Tab" },
+    };
+    if let Some(mark) = scroll::more_mark(first, below, &keys, th) {
+        b = b.title_bottom(Line::styled(mark, th.accent()).right_aligned());
+    }
+    frame.render_widget(b, area);
     let name_w = rows.iter().map(|r| r.name.len()).max().unwrap_or(5).min(18);
     let mut lines = Vec::new();
     for (i, row) in rows.iter().enumerate().skip(first).take(list_h) {
@@ -209,7 +251,15 @@ fn render_params(
             ),
         ]));
     }
-    let info = if let Some(err) = &lesson.param_error {
+    lines.extend(info.into_iter().take(info_h));
+    frame.render_widget(Paragraph::new(lines), inner);
+}
+
+/// The line under the hyperparameter rows: a refused value's reason, what the last edit
+/// did, or the selected row's meaning and range.
+fn param_info(lesson: &LessonState, rows: &[PanelRow], th: &Theme) -> Line<'static> {
+    let focused = lesson.focus == Focus::Params;
+    if let Some(err) = &lesson.param_error {
         Line::styled(format!("! {}", th.text(err)), th.bad())
     } else if let Some(note) = lesson.param_note.as_ref().filter(|_| focused) {
         Line::styled(format!("{} {}", th.done_mark(), th.text(note)), th.good())
@@ -227,9 +277,7 @@ fn render_params(
         )
     } else {
         Line::styled("Tab to edit", th.dim())
-    };
-    lines.push(info);
-    frame.render_widget(Paragraph::new(lines).wrap(Wrap { trim: false }), inner);
+    }
 }
 
 /// The status line's text and the message to show with it.

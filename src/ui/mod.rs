@@ -9,6 +9,7 @@ mod lesson;
 mod menu;
 mod overlays;
 mod play;
+mod scroll;
 pub mod theme;
 
 use crate::app::{App, Overlay, Screen};
@@ -33,7 +34,9 @@ pub fn theme(app: &App) -> Theme {
 pub fn draw(app: &App, frame: &mut Frame) {
     let area = frame.area();
     let th = theme(app);
-    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+    let too_small = area.width < MIN_WIDTH || area.height < MIN_HEIGHT;
+    app.too_small.set(too_small);
+    if too_small {
         render_too_small(frame, area, &th);
         return;
     }
@@ -112,7 +115,7 @@ fn render_too_small(frame: &mut Frame, area: Rect, th: &Theme) {
         Line::styled("Please enlarge the terminal", th.warn()),
         Line::raw(format!("to at least {MIN_WIDTH}x{MIN_HEIGHT}")),
         Line::raw(format!("(now {}x{})", area.width, area.height)),
-        Line::raw("Ctrl-C quits"),
+        Line::raw("q quits · other keys wait"),
     ];
     let top = area.height.saturating_sub(text.len() as u16) / 2;
     let [_, middle] = Layout::vertical([Constraint::Length(top), Constraint::Min(0)]).areas(area);

@@ -1,6 +1,6 @@
 //! Popups over the screen: help, the update microscope, the challenge, the hints.
 
-use super::{Theme, block, centered, num, paragraphs, popup};
+use super::{Theme, block, centered, num, paragraphs, popup, scroll};
 use crate::app::App;
 use crate::app::Goal;
 use crate::app::format_number;
@@ -9,7 +9,7 @@ use crate::train::snapshot::{BackupExplanation, Explanation};
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Paragraph, Wrap};
+use ratatui::widgets::Paragraph;
 
 pub(super) fn render_help(frame: &mut Frame, area: Rect, scroll: u16, th: &Theme) {
     let two_columns = area.width >= 120;
@@ -175,14 +175,25 @@ pub(super) fn render_microscope(frame: &mut Frame, area: Rect, app: &App, th: &T
     let mut body = body;
     body.push(Line::raw(""));
     body.push(Line::styled("n another step · Esc close", th.dim()));
-    let height = (body.len() as u16 + 2).min(area.height.saturating_sub(2));
-    let rect = centered(area, area.width.saturating_sub(8).min(100), height);
+    let width = area.width.saturating_sub(8).min(100);
+    let height = scroll::popup_height(&body, width).min(area.height.saturating_sub(2));
+    let rect = centered(area, width, height);
     popup(frame, rect);
-    frame.render_widget(
-        Paragraph::new(body)
-            .wrap(Wrap { trim: false })
-            .block(block(th.text(&title), th).border_style(th.focused_border())),
+    // On planner pages the arrows choose the state, so PgUp/PgDn scroll.
+    let keys = if snap.planner.is_some() {
+        &scroll::PAGE_KEYS
+    } else {
+        &scroll::ARROWS
+    };
+    scroll::render(
+        frame,
         rect,
+        block(th.text(&title), th).border_style(th.focused_border()),
+        &body,
+        app.overlay_scroll,
+        &app.overlay_limit,
+        keys,
+        th,
     );
 }
 
@@ -233,7 +244,10 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
             ))));
             lines.push(Line::raw(match budget {
                 Some(b) => format!("Trained so far: episode {} / {b}.", lesson.snapshot.episodes),
-                None => format!("Trained so far: {} episodes.", lesson.snapshot.episodes),
+                None => format!(
+                    "Trained so far: {}.",
+                    crate::app::count(lesson.snapshot.episodes as u64, "episode")
+                ),
             }));
             // One wrapped line for all the seeds, so that ten of them fit 80x24.
             if !lesson.challenge.seed_lines.is_empty() {
@@ -305,13 +319,17 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
     } else {
         " Challenge ".to_string()
     };
-    let rect = centered(area, 76, (lines.len() as u16 + 4).min(area.height));
+    let rect = centered(area, 76, scroll::popup_height(&lines, 76).min(area.height));
     popup(frame, rect);
-    frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
-            .block(block(title, th).border_style(th.focused_border())),
+    scroll::render(
+        frame,
         rect,
+        block(title, th).border_style(th.focused_border()),
+        &lines,
+        app.overlay_scroll,
+        &app.overlay_limit,
+        &scroll::ARROWS,
+        th,
     );
 }
 
@@ -381,18 +399,22 @@ pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme)
     let more = hints.len().saturating_sub(lesson.challenge.hints_shown);
     lines.push(Line::styled(
         if more > 0 {
-            format!("H another hint ({more} more) · any key closes")
+            format!("H another hint ({more} more) · any other key closes")
         } else {
-            "any key closes".to_string()
+            "any other key closes".to_string()
         },
         th.dim(),
     ));
-    let rect = centered(area, 72, (lines.len() as u16 + 4).min(area.height));
+    let rect = centered(area, 72, scroll::popup_height(&lines, 72).min(area.height));
     popup(frame, rect);
-    frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
-            .block(block(" Hints ", th)),
+    scroll::render(
+        frame,
         rect,
+        block(" Hints ", th),
+        &lines,
+        app.overlay_scroll,
+        &app.overlay_limit,
+        &scroll::ARROWS,
+        th,
     );
 }

@@ -25,7 +25,8 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         header,
     );
     let env = play.frame();
-    let (pw, ph) = env_view::preferred_size(&env);
+    let large = env_view::fits_large(&env, body.width / 2 + 40, body.height + 18);
+    let (pw, ph) = env_view::preferred_size(&env, large);
     let env_w = pw.max(body.width / 2).min(body.width.saturating_sub(30));
     let [left, right] = Layout::horizontal([Constraint::Length(env_w), Constraint::Min(28)]).areas(body);
     let [env_area, _] = Layout::vertical([
@@ -33,7 +34,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         Constraint::Min(0),
     ])
     .areas(left);
-    env_view::render(frame, env_area, &env, &play.env_id, th);
+    env_view::render(frame, env_area, &env, &play.env_id, large, th);
 
     let mut lines = episode_lines(play, th);
     lines.extend(compare_lines(app, play, th));

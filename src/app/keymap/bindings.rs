@@ -49,6 +49,14 @@ use Context as C;
 use Key as K;
 use KeyBar as B;
 
+/// The keys that scroll a popup which is longer than the screen.
+const SCROLL_KEYS: &[(Key, Action)] = &[
+    (K::Up, A::OverlayScroll(-1)),
+    (K::Down, A::OverlayScroll(1)),
+    (K::PageUp, A::OverlayScroll(-5)),
+    (K::PageDown, A::OverlayScroll(5)),
+];
+
 /// Every binding. The `?` overlay lists the listed ones section by section, in this order.
 pub static BINDINGS: &[Binding] = &[
     bind(
@@ -239,6 +247,7 @@ pub static BINDINGS: &[Binding] = &[
         bar(B::Editing, 0, "Enter", "apply"),
         bar(B::Editing, 1, "Esc", "cancel"),
     ]),
+    unlisted(C::Answer, SCROLL_KEYS),
     unlisted(
         C::Answer,
         &[
@@ -277,6 +286,15 @@ pub static BINDINGS: &[Binding] = &[
         ],
         ("arrows", "planner: choose the cell to explain"),
     ),
+    bind(
+        C::Microscope,
+        &[
+            (K::PageUp, A::OverlayScroll(-5)),
+            (K::PageDown, A::OverlayScroll(5)),
+        ],
+        ("PgUp PgDn", "scroll the microscope (↑↓ too off planner pages)"),
+    ),
+    unlisted(C::Scrolling, SCROLL_KEYS),
     bind(C::Microscope, &[(K::Esc, A::CloseOverlay)], ("Esc", "close")),
     unlisted(C::Microscope, &[(K::Char(' '), A::ToggleRun)]),
     unlisted(
@@ -289,6 +307,16 @@ pub static BINDINGS: &[Binding] = &[
         ],
     ),
     unlisted(C::Hints, &[(K::Char('H'), A::Hint)]),
+    unlisted(C::Hints, SCROLL_KEYS),
+    unlisted(C::Challenge, SCROLL_KEYS),
+    unlisted(
+        C::TooSmall,
+        &[
+            (K::Char('q'), A::Quit),
+            (K::Esc, A::Quit),
+            (K::Char('?'), A::ToggleHelp),
+        ],
+    ),
     bind(
         C::Play,
         &[],

@@ -34,6 +34,10 @@ pub enum Context {
     Cursor,
     Challenge,
     Hints,
+    /// A popup that can scroll with the arrows (the microscope off planner pages).
+    Scrolling,
+    /// The terminal is too small to draw on: only quit and help act.
+    TooSmall,
     /// Play mode (the environment's own action keys come first, see [`play_keys`]).
     Play,
 }
@@ -51,6 +55,8 @@ impl Context {
             Context::HelpOverlay => "Help",
             Context::Answer | Context::Challenge => "Challenge",
             Context::Hints => "Hints",
+            Context::Scrolling => "Microscope",
+            Context::TooSmall => "Everywhere",
         }
     }
 
@@ -119,13 +125,14 @@ pub fn active_contexts(app: &App) -> (Vec<Context>, Option<Action>) {
         Some(Overlay::Microscope) if lesson.is_some_and(|l| l.is_planner()) => {
             Some(vec![C::Microscope, C::Cursor, C::Everywhere])
         }
-        Some(Overlay::Microscope) => Some(vec![C::Microscope, C::Everywhere]),
+        Some(Overlay::Microscope) => Some(vec![C::Microscope, C::Scrolling, C::Everywhere]),
         Some(Overlay::Challenge) => Some(vec![C::Challenge, C::Everywhere]),
         Some(Overlay::Hints) => Some(vec![C::Hints]),
         None if editing => Some(vec![C::Editing]),
         None => None,
     };
     let contexts = match overlay {
+        _ if app.too_small.get() => vec![C::TooSmall],
         Some(contexts) => contexts,
         None if app.play.is_some() => vec![C::Play, C::Everywhere],
         None => match app.screen {
@@ -316,6 +323,12 @@ mod tests {
             C::Challenge => press(lesson("frozen-lake"), &[K::Char('c')]),
             C::Hints => press(lesson("frozen-lake"), &[K::Char('H')]),
             C::Play => press(lesson("taxi"), &[K::Char('p')]),
+            C::Scrolling => press(lesson("taxi"), &[K::Char('n')]),
+            C::TooSmall => {
+                let app = lesson("taxi");
+                app.too_small.set(true);
+                app
+            }
         };
         assert!(
             active_contexts(&app).0.contains(&context),
