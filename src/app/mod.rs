@@ -124,6 +124,8 @@ pub enum Action {
     OpenSelected,
     NextPage,
     PrevPage,
+    /// Back to the lesson's first page (a reopened lesson resumes at the furthest one).
+    FirstPage,
     ScrollUp,
     ScrollDown,
     ToggleRun,
@@ -232,6 +234,39 @@ impl LessonState {
         params::rows(&self.snapshot, &self.setup().editable, self.spec.env_args())
     }
 
+    /// The settings that differ from the page's own, as ` (alpha = 0.5, …)`; empty when
+    /// there are none.
+    pub fn spec_edits(&self) -> String {
+        let page = run_spec(self.setup());
+        let edits: Vec<String> = match (&self.spec, &page) {
+            (RunSpec::Agent(now), RunSpec::Agent(was)) => now
+                .settings
+                .iter()
+                .filter(|kv| !was.settings.contains(kv))
+                .map(|(k, v)| format!("{k} = {v}"))
+                .chain(
+                    now.env_args
+                        .iter()
+                        .filter(|kv| !was.env_args.contains(kv))
+                        .map(|(k, v)| format!("env.{k} = {v}")),
+                )
+                .collect(),
+            (RunSpec::Planner(now), RunSpec::Planner(was)) => [
+                (now.gamma != was.gamma).then(|| format!("gamma = {}", format_number(now.gamma))),
+                (now.theta != was.theta).then(|| format!("theta = {}", format_number(now.theta))),
+            ]
+            .into_iter()
+            .flatten()
+            .collect(),
+            _ => Vec::new(),
+        };
+        if edits.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", edits.join(", "))
+        }
+    }
+
     /// Pulls the newest snapshot from the trainer, if there is one.
     fn poll(&mut self) -> bool {
         match self.trainer.latest() {
@@ -335,6 +370,18 @@ impl App {
         self.play = None;
         self.sync_budget();
         self.after_snapshot();
+        // Back where the student left off, and saying so.
+        if let Some(page) = saved.furthest_page.filter(|&p| p > 0) {
+            self.go_to_page(page);
+            if let Some(lesson) = self.lesson.as_mut()
+                && lesson.page > 0
+            {
+                lesson.message = Some(format!(
+                    "resumed at page {}, the furthest you read; Home goes back to page 1",
+                    lesson.page + 1
+                ));
+            }
+        }
     }
 
     /// `rltutor play ENV`: play mode on its own.
@@ -452,7 +499,21 @@ impl App {
         let before = run_spec(lesson.setup());
         lesson.page = page;
         lesson.scroll = 0;
+        // A message belongs to the page it was made on.
+        lesson.message = None;
+        lesson.param_error = None;
+        lesson.param_note = None;
         let spec = run_spec(lesson.setup());
+        // Said, not silent: a new setup leaves the trained run behind.
+        let sweeps = lesson.snapshot.planner.as_ref().map_or(0, |p| p.sweeps);
+        let left = (spec != before && (lesson.snapshot.total_steps > 0 || sweeps > 0)).then(|| {
+            let trained = if lesson.is_planner() {
+                count(sweeps as u64, "sweep")
+            } else {
+                count(lesson.snapshot.episodes as u64, "episode")
+            };
+            format!("this page runs a new setup from scratch; the run before ({trained}) was left")
+        });
         if spec != before {
             lesson.spec = spec.clone();
             lesson.selected_param = 0;
@@ -460,6 +521,7 @@ impl App {
             lesson.send(Command::Rebuild(spec));
             lesson.send(Command::SetSpeed(lesson.speed));
         }
+        lesson.message = left;
         let id = lesson.lesson.id.clone();
         self.sync_budget();
         self.progress.page_seen(&id, page);

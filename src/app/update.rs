@@ -35,6 +35,7 @@ fn apply(app: &mut App, action: Action) {
                 app.go_to_page(page);
             }
         }
+        Action::FirstPage => app.go_to_page(0),
         Action::ScrollUp => {
             if let Some(l) = app.lesson.as_mut() {
                 l.scroll = l.scroll.saturating_sub(1);
@@ -75,12 +76,7 @@ fn apply(app: &mut App, action: Action) {
                 l.challenge.typing = false;
             }
         }
-        Action::ResetAgent => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.send(Command::Reset);
-            }
-            app.after_snapshot();
-        }
+        Action::ResetAgent => app.reset_agent(),
         Action::EnterPlay => app.enter_play(),
         Action::PlayAction(a) => {
             if let Some(p) = app.play.as_mut() {
@@ -141,6 +137,34 @@ impl App {
             {
                 lesson.send(Command::Demo { reset_seed });
             }
+        }
+    }
+
+    /// `r`: a fresh agent (or V = 0 again) with the student's settings kept, and a status
+    /// message that says so.
+    fn reset_agent(&mut self) {
+        if let Some(l) = self.lesson.as_mut() {
+            if l.is_planner() {
+                l.send(Command::Reset);
+            } else {
+                // The spec holds the student's edits (the panel keeps it in step).
+                let spec = l.spec.clone();
+                let running = l.snapshot.is_running();
+                l.send(Command::Rebuild(spec));
+                l.send(Command::SetSpeed(l.speed));
+                if running {
+                    l.send(Command::Run);
+                }
+            }
+            self.after_snapshot();
+        }
+        if let Some(l) = self.lesson.as_mut() {
+            let edits = l.spec_edits();
+            l.message = Some(if l.is_planner() {
+                format!("reset: V = 0 again, sweeps from 0; settings kept{edits}")
+            } else {
+                format!("reset: a fresh agent, episodes and charts cleared; settings kept{edits}")
+            });
         }
     }
 

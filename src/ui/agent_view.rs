@@ -34,16 +34,13 @@ fn title(snap: &Snapshot) -> String {
     }
 }
 
-/// The height (borders included) the view would like at `width`.
+/// The height (borders included) the view would like at `width`: all its lines.
 pub(super) fn preferred_height(snap: &Snapshot, width: u16) -> u16 {
-    let n_actions = snap.action_names.len().max(1);
-    let body = match (&snap.frame, &snap.view.q_table, &snap.planner) {
-        (Some(EnvFrame::Grid(g)), Some(_), _) if width as usize >= g.ncol * 19 => g.nrow * 3 + 2,
-        (Some(EnvFrame::Grid(g)), _, Some(_)) | (Some(EnvFrame::Grid(g)), Some(_), _) => g.nrow + 2,
-        (Some(EnvFrame::Taxi(_)), _, _) => n_actions + 3,
-        _ => n_actions + 2,
+    let th = Theme {
+        color: false,
+        ascii: false,
     };
-    body as u16 + 2
+    u16::try_from(lines(snap, None, &th, width, 200).len() + 2).unwrap_or(u16::MAX)
 }
 
 pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, cursor: Option<usize>, th: &Theme) {

@@ -67,7 +67,7 @@ fn render_text(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, t
     } else {
         " ←/h prev · next l/→ "
     };
-    let mut b = block(Line::styled(title, th.title()), th).title_bottom(Line::styled(nav, th.dim()));
+    let mut b = block(Line::styled(title, th.title()), th);
     if lesson.focus == Focus::Text {
         b = b.border_style(th.focused_border());
     }
@@ -81,10 +81,13 @@ fn render_text(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, t
         frame,
         area,
         b,
-        &lines,
-        lesson.scroll,
-        &app.page_limit,
-        &scroll::ARROWS,
+        scroll::Scrolled {
+            lines: &lines,
+            scroll: lesson.scroll,
+            limit: &app.page_limit,
+            keys: &scroll::ARROWS,
+            footer: Some(Line::styled(nav, th.dim())),
+        },
         th,
     );
 }
@@ -241,18 +244,32 @@ fn render_params(frame: &mut Frame, area: Rect, lesson: &LessonState, rows: &[Pa
             (Some(text), true) => format!("{text}_"),
             _ => row.value.clone(),
         };
-        let effect = if row.live() { "live" } else { "restarts" };
+        let (effect, _) = effect(row, lesson.is_planner());
         let style = if selected { th.selected() } else { th.plain() };
         lines.push(Line::from(vec![
             Span::styled(format!("{pointer}{:<name_w$} {value:<12}", row.name), style),
             Span::styled(
                 format!(" {effect}"),
-                if row.live() { th.dim() } else { th.warn() },
+                if effect == "live" { th.dim() } else { th.warn() },
             ),
         ]));
     }
     lines.extend(info.into_iter().take(info_h));
     frame.render_widget(Paragraph::new(lines), inner);
+}
+
+/// What an edit of `row` does, short (the row) and in words (the line below): a planner's
+/// setting starts its sweeps again from V = 0, so it is never "live".
+fn effect(row: &PanelRow, planner: bool) -> (&'static str, &'static str) {
+    if row.name.starts_with("env.") {
+        ("restarts", "rebuilds the environment")
+    } else if planner {
+        ("re-sweeps", "starts the sweeps again from V = 0")
+    } else if row.live() {
+        ("live", "applies live")
+    } else {
+        ("restarts", "restarts the agent")
+    }
 }
 
 /// The line under the hyperparameter rows: a refused value's reason, what the last edit
@@ -264,13 +281,7 @@ fn param_info(lesson: &LessonState, rows: &[PanelRow], th: &Theme) -> Line<'stat
     } else if let Some(note) = lesson.param_note.as_ref().filter(|_| focused) {
         Line::styled(format!("{} {}", th.done_mark(), th.text(note)), th.good())
     } else if let Some(row) = rows.get(lesson.selected_param).filter(|_| focused) {
-        let effect = if row.live() {
-            "applies live"
-        } else if row.name.starts_with("env.") {
-            "rebuilds the environment"
-        } else {
-            "restarts the agent"
-        };
+        let (_, effect) = effect(row, lesson.is_planner());
         Line::styled(
             th.text(&format!("{}; {}; {effect}", row.doc(), row.accepted())),
             th.dim(),

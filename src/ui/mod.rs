@@ -38,8 +38,17 @@ pub fn draw(app: &App, frame: &mut Frame) {
     app.too_small.set(too_small);
     if too_small {
         render_too_small(frame, area, &th);
-        return;
+    } else {
+        draw_screen(app, frame, area, &th);
     }
+    if th.ascii {
+        asciify(frame.buffer_mut());
+    }
+}
+
+/// The screen and its overlay, on a terminal large enough for them.
+fn draw_screen(app: &App, frame: &mut Frame, area: Rect, th: &Theme) {
+    let th = *th;
     if app.play.is_some() {
         play::render(frame, area, app, &th);
     } else {
@@ -55,9 +64,6 @@ pub fn draw(app: &App, frame: &mut Frame) {
         Some(Overlay::Challenge) => overlays::render_challenge(frame, area, app, &th),
         Some(Overlay::Hints) => overlays::render_hints(frame, area, app, &th),
         None => {}
-    }
-    if th.ascii {
-        asciify(frame.buffer_mut());
     }
 }
 

@@ -189,10 +189,13 @@ pub(super) fn render_microscope(frame: &mut Frame, area: Rect, app: &App, th: &T
         frame,
         rect,
         block(th.text(&title), th).border_style(th.focused_border()),
-        &body,
-        app.overlay_scroll,
-        &app.overlay_limit,
-        keys,
+        scroll::Scrolled {
+            lines: &body,
+            scroll: app.overlay_scroll,
+            limit: &app.overlay_limit,
+            keys: keys,
+            footer: None,
+        },
         th,
     );
 }
@@ -325,10 +328,13 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
         frame,
         rect,
         block(title, th).border_style(th.focused_border()),
-        &lines,
-        app.overlay_scroll,
-        &app.overlay_limit,
-        &scroll::ARROWS,
+        scroll::Scrolled {
+            lines: &lines,
+            scroll: app.overlay_scroll,
+            limit: &app.overlay_limit,
+            keys: &scroll::ARROWS,
+            footer: None,
+        },
         th,
     );
 }
@@ -411,10 +417,13 @@ pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme)
         frame,
         rect,
         block(" Hints ", th),
-        &lines,
-        app.overlay_scroll,
-        &app.overlay_limit,
-        &scroll::ARROWS,
+        scroll::Scrolled {
+            lines: &lines,
+            scroll: app.overlay_scroll,
+            limit: &app.overlay_limit,
+            keys: &scroll::ARROWS,
+            footer: None,
+        },
         th,
     );
 }

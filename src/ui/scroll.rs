@@ -27,14 +27,15 @@ pub(super) fn wrap(lines: &[Line<'static>], width: u16) -> Vec<Line<'static>> {
                 let w = token.width();
                 let blank = token.trim().is_empty();
                 if used + w > width && used > 0 {
-                    if blank {
-                        // A break eats the space it falls on.
-                        out.push(Line::from(std::mem::take(&mut row)).alignment_of(line));
-                        used = 0;
-                        continue;
+                    // A break eats the spaces it falls on.
+                    while row.last().is_some_and(|s| s.content.trim().is_empty()) {
+                        row.pop();
                     }
                     out.push(Line::from(std::mem::take(&mut row)).alignment_of(line));
                     used = 0;
+                    if blank {
+                        continue;
+                    }
                 }
                 if w > width {
                     // A word wider than the row: cut it into row-sized pieces.
@@ -112,27 +113,36 @@ pub(super) fn popup_height(lines: &[Line<'static>], width: u16) -> u16 {
     u16::try_from(wrap(lines, width.saturating_sub(2)).len() + 2).unwrap_or(u16::MAX)
 }
 
-/// Draws `lines` in `block` at `area`, wrapped, from line `scroll` (clamped), with the
-/// "more" marks on the bottom border; records how far the text can scroll in `limit`.
-pub(super) fn render(
-    frame: &mut Frame,
-    area: Rect,
-    block: Block<'static>,
-    lines: &[Line<'static>],
-    scroll: u16,
-    limit: &ScrollLimit,
-    keys: &Keys,
-    th: &Theme,
-) {
+/// A text to draw scrolled: its lines, how far it is scrolled, where the limit goes, the
+/// keys the mark names, and a left-hand footer (the page's navigation) kept when it fits
+/// beside the mark.
+pub(super) struct Scrolled<'a> {
+    pub lines: &'a [Line<'static>],
+    pub scroll: u16,
+    pub limit: &'a ScrollLimit,
+    pub keys: &'a Keys,
+    pub footer: Option<Line<'static>>,
+}
+
+/// Draws the text in `block` at `area`, wrapped, from line `scroll` (clamped), with the
+/// "more" mark on the bottom border; records how far the text can scroll.
+pub(super) fn render(frame: &mut Frame, area: Rect, block: Block<'static>, text: Scrolled<'_>, th: &Theme) {
     let inner = block.inner(area);
-    let wrapped = wrap(lines, inner.width);
+    let wrapped = wrap(text.lines, inner.width);
     let height = usize::from(inner.height);
     let max = wrapped.len().saturating_sub(height);
-    limit.set(u16::try_from(max).unwrap_or(u16::MAX));
-    let first = usize::from(scroll).min(max);
+    text.limit.set(u16::try_from(max).unwrap_or(u16::MAX));
+    let first = usize::from(text.scroll).min(max);
     let below = wrapped.len().saturating_sub(first + height);
     let mut block = block;
-    if let Some(mark) = more_mark(first, below, keys, th) {
+    let mark = more_mark(first, below, text.keys, th);
+    let mark_w = mark.as_deref().map_or(0, UnicodeWidthStr::width);
+    if let Some(footer) = text.footer
+        && footer.width() + mark_w + 2 <= usize::from(area.width)
+    {
+        block = block.title_bottom(footer);
+    }
+    if let Some(mark) = mark {
         block = block.title_bottom(Line::styled(mark, th.accent()).right_aligned());
     }
     frame.render_widget(block, area);

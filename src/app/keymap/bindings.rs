@@ -124,6 +124,11 @@ pub static BINDINGS: &[Binding] = &[
     .shown(&[bar(B::Text, 4, "← →", "page")]),
     bind(
         C::Lesson,
+        &[(K::Home, A::FirstPage)],
+        ("Home", "back to page 1 (a lesson reopens at your furthest page)"),
+    ),
+    bind(
+        C::Lesson,
         &[
             (K::Up, A::ScrollUp),
             (K::Char('k'), A::ScrollUp),
