@@ -331,16 +331,17 @@ fn symbol(name: &str) -> String {
 }
 
 /// The lines that fit in `height`; when some do not, the last row says how many are
-/// hidden, so nothing is cut without a word (the view has no keys of its own to scroll).
+/// hidden, so nothing is cut without a word (the view has no keys of its own to scroll;
+/// a taller terminal shows them).
 fn fit(mut lines: Vec<Line<'static>>, height: u16) -> Vec<Line<'static>> {
     let height = usize::from(height);
     if lines.len() > height && height > 0 {
         let hidden = lines.len() - (height - 1);
         lines.truncate(height - 1);
+        // Short, so that it fits the narrowest view on one row.
         lines.push(Line::raw(format!(
-            "… {hidden} more line{}: a taller terminal shows {}",
-            if hidden == 1 { "" } else { "s" },
-            if hidden == 1 { "it" } else { "them" }
+            "… {hidden} more line{} hidden",
+            if hidden == 1 { "" } else { "s" }
         )));
     }
     lines
@@ -535,7 +536,10 @@ pub(super) fn bars(
     // Probabilities beside the values only where there is room for them and a bar.
     let probs = probs.filter(|_| width as usize >= name_w + 2 + 9 + 8 + 6);
     let prob_w = if probs.is_some() { 8 } else { 0 };
-    let bar_room = (width as usize).saturating_sub(name_w + 2 + 9 + prob_w).max(1);
+    // Bars longer than 40 cells only make the numbers harder to find.
+    let bar_room = (width as usize)
+        .saturating_sub(name_w + 2 + 9 + prob_w)
+        .clamp(1, 40);
     // Non-negative numbers (probabilities) scale from 0; others over their range, so the
     // best action has the longest bar even when every value is negative.
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);

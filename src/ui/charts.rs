@@ -28,27 +28,35 @@ fn moving_average(values: &[f64], window: usize) -> Vec<f64> {
     out
 }
 
-fn summary_line(snap: &Snapshot, th: &Theme) -> Line<'static> {
-    let mut parts = vec![
-        format!(
-            "last {}",
-            snap.returns.last().map_or("–".to_string(), |r| format_number(*r))
-        ),
-        format!(
-            "avg100 {}",
-            snap.mean_return_100.map_or("–".to_string(), format_number)
-        ),
-    ];
-    if let Some(rate) = snap.success_rate_100 {
-        parts.push(format!("{:.0}% success", rate * 100.0));
-    }
+/// The chart's numbers in words, as many as fit in `width`, whole: the average and the
+/// goal first, then the success rate, the last return and the loss (a part that does not
+/// fit is left out, never cut in the middle).
+fn summary_line(snap: &Snapshot, th: &Theme, width: u16) -> Line<'static> {
+    let mut parts = vec![format!(
+        "avg100 {}",
+        snap.mean_return_100.map_or("–".to_string(), format_number)
+    )];
     if let Some(t) = snap.reward_threshold {
         parts.push(format!("goal {}", format_number(t)));
     }
+    if let Some(rate) = snap.success_rate_100 {
+        parts.push(format!("{:.0}% success", rate * 100.0));
+    }
+    parts.push(format!(
+        "last {}",
+        snap.returns.last().map_or("–".to_string(), |r| format_number(*r))
+    ));
     if let Some(l) = snap.losses.last() {
         parts.push(format!("loss {}", format_number(*l)));
     }
-    Line::styled(th.text(&parts.join(" · ")), th.dim())
+    let mut shown: Vec<String> = Vec::new();
+    for part in parts {
+        let len: usize = shown.iter().map(|p| p.chars().count() + 3).sum::<usize>() + part.chars().count();
+        if len <= usize::from(width) || shown.is_empty() {
+            shown.push(part);
+        }
+    }
+    Line::styled(th.text(&shown.join(" · ")), th.dim())
 }
 
 /// What the chart's marks mean, in words (colour is only a second cue).
@@ -111,7 +119,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme)
         return;
     }
     let [plot, info] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(inner);
-    frame.render_widget(Paragraph::new(summary_line(snap, th)), info);
+    frame.render_widget(Paragraph::new(summary_line(snap, th, info.width)), info);
     if plot.height >= 6 && plot.width >= 30 && !th.ascii {
         let extra = if plot.height >= 12 { 3 } else { 0 };
         let legend = u16::from(plot.height >= 9);
@@ -168,6 +176,8 @@ fn render_sparkline(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) 
 struct Bounds {
     x: [f64; 2],
     y: [f64; 2],
+    /// The lowest and highest value drawn (returns and the goal), without the margin.
+    data: [f64; 2],
 }
 
 fn bounds(snap: &Snapshot) -> Bounds {
@@ -190,6 +200,7 @@ fn bounds(snap: &Snapshot) -> Bounds {
     Bounds {
         x: [x_lo, x_hi],
         y: [y_lo - pad, y_hi + pad],
+        data: [y_lo, y_hi],
     }
 }
 
@@ -296,13 +307,13 @@ fn episode_label(x: f64) -> String {
 fn render_chart(frame: &mut Frame, area: Rect, snap: &Snapshot, th: &Theme) {
     let b = bounds(snap);
     let s = series(snap, b);
-    // The y labels are the data's extremes (the margin is not a value anyone reached).
-    let lo = snap.returns.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = snap.returns.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    // The labels sit at the axis's ends, so they are its bounds; a flat run is labelled
+    // in the middle, where its line is.
+    let [lo, hi] = b.data;
     let y_labels = if (hi - lo).abs() < 1e-9 {
         vec![Span::raw(""), Span::raw(format_number(lo)), Span::raw("")]
     } else {
-        vec![Span::raw(format_number(lo)), Span::raw(format_number(hi))]
+        vec![Span::raw(format_number(b.y[0])), Span::raw(format_number(b.y[1]))]
     };
     let chart = Chart::new(datasets(&s, th))
         .x_axis(Axis::default().bounds(b.x).labels(vec![

@@ -31,7 +31,14 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     render_header(frame, header, lesson, th);
     let text_w = (body.width * 38 / 100).clamp(30, 64);
     let [text, right] = Layout::horizontal([Constraint::Length(text_w), Constraint::Min(40)]).areas(body);
-    render_text(frame, text, app, lesson, th);
+    if app.overlay == Some(crate::app::Overlay::Microscope) && super::microscope_docked(area) {
+        let [page, microscope] =
+            Layout::vertical([Constraint::Percentage(45), Constraint::Percentage(55)]).areas(text);
+        render_text(frame, page, app, lesson, th);
+        super::overlays::render_microscope_docked(frame, microscope, app, th);
+    } else {
+        render_text(frame, text, app, lesson, th);
+    }
     render_right(frame, right, lesson, th);
     render_status(frame, status, message_area, lesson, th);
     render_keys(frame, keys, lesson, th);

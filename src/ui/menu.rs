@@ -10,7 +10,22 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
 pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
-    let notice_h = if app.notice.is_some() { 3 } else { 0 };
+    // The notice whole (it names a file: the path must not be cut), at most half the screen.
+    let notice_lines: Vec<Line<'static>> = app
+        .notice
+        .as_ref()
+        .map(|text| {
+            super::scroll::wrap(
+                &[Line::styled(th.text(text), th.warn())],
+                area.width.saturating_sub(2),
+            )
+        })
+        .unwrap_or_default();
+    let notice_h = if notice_lines.is_empty() {
+        0
+    } else {
+        (notice_lines.len() as u16 + 2).min(area.height / 2)
+    };
     let [header, notice, body, keys] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Length(notice_h),
@@ -25,14 +40,8 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         ])),
         header,
     );
-    if let Some(text) = &app.notice {
-        frame.render_widget(
-            Paragraph::new(th.text(text))
-                .style(th.warn())
-                .wrap(Wrap { trim: true })
-                .block(block(" Notice ", th)),
-            notice,
-        );
+    if !notice_lines.is_empty() {
+        frame.render_widget(Paragraph::new(notice_lines).block(block(" Notice ", th)), notice);
     }
     let list_w = (body.width * 45 / 100).clamp(34, 60);
     let [list, desc] = Layout::horizontal([Constraint::Length(list_w), Constraint::Min(20)]).areas(body);
@@ -50,10 +59,14 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
 
 fn render_list(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let inner_h = area.height.saturating_sub(2) as usize;
+    let inner_w = area.width.saturating_sub(2) as usize;
+    // With room, each lesson shows its progress and its summary under its title.
+    let per = if inner_h > app.lessons.len() * 3 { 3 } else { 1 };
+    let shown = (inner_h / per).max(1);
     // Keep the selection in view.
-    let first = app.menu_selected.saturating_sub(inner_h.saturating_sub(1));
+    let first = app.menu_selected.saturating_sub(shown.saturating_sub(1));
     let mut lines = Vec::new();
-    for (i, lesson) in app.lessons.iter().enumerate().skip(first).take(inner_h) {
+    for (i, lesson) in app.lessons.iter().enumerate().skip(first).take(shown) {
         let marks = app.progress.get(&lesson.id);
         let done = if marks.done { th.done_mark() } else { " " };
         let star = if marks.challenge_passed {
@@ -69,6 +82,27 @@ fn render_list(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
             th.plain()
         };
         lines.push(Line::styled(text, style));
+        if per == 3 {
+            let pages = lesson.pages.len();
+            let read = match marks.furthest_page {
+                _ if marks.done => format!("done, {pages} pages"),
+                Some(p) => format!("read {} of {pages} pages", (p + 1).min(pages)),
+                None => format!("not started, {pages} pages"),
+            };
+            let challenge = match (&lesson.challenge, marks.challenge_passed) {
+                (None, _) => "no challenge",
+                (Some(_), true) => "challenge passed",
+                (Some(_), false) => "challenge open",
+            };
+            lines.push(Line::styled(format!("       {read} · {challenge}"), th.dim()));
+            lines.push(Line::styled(
+                format!(
+                    "       {}",
+                    first_words(&th.text(&lesson.summary), inner_w.saturating_sub(7))
+                ),
+                th.dim(),
+            ));
+        }
     }
     if app.lessons.is_empty() {
         lines.push(Line::raw("no lessons found"));
@@ -78,6 +112,28 @@ fn render_list(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         Paragraph::new(lines).block(block(" Lessons ", th).title_bottom(Line::styled(legend, th.dim()))),
         area,
     );
+}
+
+/// As many whole words of `text` as fit in `width` cells, with "…" when some are left out
+/// (the description pane beside the list has the whole summary).
+fn first_words(text: &str, width: usize) -> String {
+    use unicode_width::UnicodeWidthStr;
+    let text = text.split_whitespace().collect::<Vec<_>>().join(" ");
+    if text.width() <= width {
+        return text;
+    }
+    let mut out = String::new();
+    for word in text.split(' ') {
+        if out.width() + word.width() + 2 > width {
+            break;
+        }
+        if !out.is_empty() {
+            out.push(' ');
+        }
+        out.push_str(word);
+    }
+    out.push('…');
+    out
 }
 
 fn render_description(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {

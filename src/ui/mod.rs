@@ -46,6 +46,12 @@ pub fn draw(app: &App, frame: &mut Frame) {
     }
 }
 
+/// Whether the screen has room to show the microscope below the page text instead of over
+/// the views.
+fn microscope_docked(area: Rect) -> bool {
+    area.width >= 150 && area.height >= 40
+}
+
 /// The screen and its overlay, on a terminal large enough for them.
 fn draw_screen(app: &App, frame: &mut Frame, area: Rect, th: &Theme) {
     let th = *th;
@@ -60,6 +66,8 @@ fn draw_screen(app: &App, frame: &mut Frame, area: Rect, th: &Theme) {
     }
     match app.overlay {
         Some(Overlay::Help) => overlays::render_help(frame, area, app.help_scroll, &th),
+        // Docked beside the page on large screens (drawn by the lesson screen).
+        Some(Overlay::Microscope) if microscope_docked(area) && app.play.is_none() => {}
         Some(Overlay::Microscope) => overlays::render_microscope(frame, area, app, &th),
         Some(Overlay::Challenge) => overlays::render_challenge(frame, area, app, &th),
         Some(Overlay::Hints) => overlays::render_hints(frame, area, app, &th),

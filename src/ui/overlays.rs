@@ -126,9 +126,56 @@ fn backup_lines(b: &BackupExplanation, names: &[&str], th: &Theme) -> Vec<Line<'
 }
 
 pub(super) fn render_microscope(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
-    let Some(lesson) = app.lesson.as_ref() else {
+    let Some((title, body)) = microscope_text(app, th) else {
         return;
     };
+    let width = area.width.saturating_sub(8).min(100);
+    let height = scroll::popup_height(&body, width).min(area.height.saturating_sub(2));
+    let rect = centered(area, width, height);
+    popup(frame, rect);
+    draw_microscope(frame, rect, app, title, &body, th);
+}
+
+/// The microscope docked in `rect` beside the page (large screens), not over it.
+pub(super) fn render_microscope_docked(frame: &mut Frame, rect: Rect, app: &App, th: &Theme) {
+    if let Some((title, body)) = microscope_text(app, th) {
+        draw_microscope(frame, rect, app, title, &body, th);
+    }
+}
+
+fn draw_microscope(
+    frame: &mut Frame,
+    rect: Rect,
+    app: &App,
+    title: String,
+    body: &[Line<'static>],
+    th: &Theme,
+) {
+    let planner = app.lesson.as_ref().is_some_and(|l| l.snapshot.planner.is_some());
+    // On planner pages the arrows choose the state, so PgUp/PgDn scroll.
+    let keys = if planner {
+        &scroll::PAGE_KEYS
+    } else {
+        &scroll::ARROWS
+    };
+    scroll::render(
+        frame,
+        rect,
+        block(th.text(&title), th).border_style(th.focused_border()),
+        scroll::Scrolled {
+            lines: body,
+            scroll: app.overlay_scroll,
+            limit: &app.overlay_limit,
+            keys,
+            footer: None,
+        },
+        th,
+    );
+}
+
+/// The microscope's title and lines: the last update (or backup) with its numbers.
+fn microscope_text(app: &App, th: &Theme) -> Option<(String, Vec<Line<'static>>)> {
+    let lesson = app.lesson.as_ref()?;
     let snap = &lesson.snapshot;
     let (title, body) = if let Some(p) = &snap.planner {
         // The state whose backup the body explains, so title and body name the same one.
@@ -175,29 +222,7 @@ pub(super) fn render_microscope(frame: &mut Frame, area: Rect, app: &App, th: &T
     let mut body = body;
     body.push(Line::raw(""));
     body.push(Line::styled("n another step · Esc close", th.dim()));
-    let width = area.width.saturating_sub(8).min(100);
-    let height = scroll::popup_height(&body, width).min(area.height.saturating_sub(2));
-    let rect = centered(area, width, height);
-    popup(frame, rect);
-    // On planner pages the arrows choose the state, so PgUp/PgDn scroll.
-    let keys = if snap.planner.is_some() {
-        &scroll::PAGE_KEYS
-    } else {
-        &scroll::ARROWS
-    };
-    scroll::render(
-        frame,
-        rect,
-        block(th.text(&title), th).border_style(th.focused_border()),
-        scroll::Scrolled {
-            lines: &body,
-            scroll: app.overlay_scroll,
-            limit: &app.overlay_limit,
-            keys: keys,
-            footer: None,
-        },
-        th,
-    );
+    Some((title, body))
 }
 
 pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {

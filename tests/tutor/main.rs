@@ -10,5 +10,6 @@ mod tui_tmux;
 mod ui_app;
 mod ui_challenges;
 mod ui_random_keys;
+mod ui_screen;
 mod ui_script;
 mod ui_snapshots;
