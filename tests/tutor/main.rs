@@ -6,6 +6,7 @@ mod support;
 
 mod script_random;
 mod tui_signals;
+mod tui_sizes;
 mod tui_tmux;
 mod ui_app;
 mod ui_challenges;
