@@ -48,6 +48,9 @@ impl PanelRow {
     /// The accepted values in words, with the lesson's range where it narrows the spec's.
     pub fn accepted(&self) -> String {
         match (&self.kind, self.min, self.max) {
+            (RowKind::Param(spec), _, _) if matches!(spec.kind, ParamKind::Bool) => {
+                "true or false".to_string()
+            }
             (RowKind::Param(spec), None, None) => spec.accepted(),
             (RowKind::Param(spec), lo, hi) => {
                 let (smin, smax) = spec_range(spec).unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
@@ -62,19 +65,26 @@ impl PanelRow {
     }
 
     /// Validates a typed value; the error names the value and what is accepted.
+    /// One rule for every refusal: the message names the value and the range in force (the
+    /// lesson's where it narrows the spec's). An accepted value comes back as the tutor
+    /// writes it (`+0.5` is `0.5`, `HUBER` is `huber`); a switch is `true` or `false`.
     pub fn validate(&self, text: &str) -> Result<String, String> {
         let text = text.trim();
+        let refuse = || format!("{} must be {}, got `{text}`", self.name, self.accepted());
         match &self.kind {
             RowKind::Param(spec) => {
-                let value = spec.parse(text).map_err(|e| e.to_string())?;
+                if matches!(spec.kind, ParamKind::Bool) && text != "true" && text != "false" {
+                    return Err(refuse());
+                }
+                let value = spec.parse(text).map_err(|_| refuse())?;
                 if let Some(x) = value.as_f64() {
                     let out_low = self.min.is_some_and(|m| x < m);
                     let out_high = self.max.is_some_and(|m| x > m);
                     if out_low || out_high {
-                        return Err(format!("{} must be {}, got `{text}`", self.name, self.accepted()));
+                        return Err(refuse());
                     }
                 }
-                Ok(text.to_string())
+                Ok(value_text(&value))
             }
             RowKind::EnvArg => {
                 if text.is_empty() {
@@ -230,6 +240,37 @@ fn value_text(value: &ParamValue) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn one_range_rule_and_the_parsed_value() {
+        let row = alpha_row("0.1", Some(0.01), None, false);
+        for bad in ["-5", "nan", "0", "2"] {
+            let why = row.validate(bad).unwrap_err();
+            assert!(
+                why.contains("[0.01, 1] in this lesson") && why.contains(&format!("`{bad}`")),
+                "{why}"
+            );
+        }
+        assert_eq!(row.validate("+0.5"), Ok("0.5".to_string()));
+        let switch = PanelRow {
+            name: "double".into(),
+            value: "false".into(),
+            kind: RowKind::Param(ParamSpec {
+                name: "double",
+                doc: "a switch",
+                kind: ParamKind::Bool,
+                default: ParamValue::Bool(false),
+                live: false,
+            }),
+            min: None,
+            max: None,
+        };
+        assert_eq!(switch.validate("true"), Ok("true".to_string()));
+        for bad in ["yes", "1", "TRUE"] {
+            let why = switch.validate(bad).unwrap_err();
+            assert!(why.contains("true or false"), "{why}");
+        }
+    }
 
     fn alpha_row(value: &str, min: Option<f64>, max: Option<f64>, log_scale: bool) -> PanelRow {
         PanelRow {

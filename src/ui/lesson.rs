@@ -253,16 +253,59 @@ fn render_params(frame: &mut Frame, area: Rect, lesson: &LessonState, rows: &[Pa
         };
         let (effect, _) = effect(row, lesson.is_planner());
         let style = if selected { th.selected() } else { th.plain() };
-        lines.push(Line::from(vec![
+        let mut spans = vec![
             Span::styled(format!("{pointer}{:<name_w$} {value:<12}", row.name), style),
             Span::styled(
                 format!(" {effect}"),
                 if effect == "live" { th.dim() } else { th.warn() },
             ),
-        ]));
+        ];
+        if let Some(note) = schedule_note(&row.name, &lesson.snapshot) {
+            spans.push(Span::styled(format!(" · {}", th.text(&note.short)), th.dim()));
+        }
+        lines.push(Line::from(spans));
     }
     lines.extend(info.into_iter().take(info_h));
     frame.render_widget(Paragraph::new(lines), inner);
+}
+
+/// What a schedule row means right now: α and ε are start values when their schedule
+/// decays (and the panel shows the value in force), a decay setting does nothing while its
+/// schedule is constant.
+struct ScheduleNote {
+    short: String,
+    long: String,
+}
+
+fn schedule_note(name: &str, snap: &crate::train::snapshot::Snapshot) -> Option<ScheduleNote> {
+    let schedule = |of: &str| snap.param(&format!("{of}_schedule")).map(|v| v.to_string());
+    let now = |of: &str| {
+        snap.view
+            .scalars
+            .iter()
+            .find(|(k, _)| *k == of)
+            .map(|(_, v)| crate::app::format_number(*v))
+    };
+    match name {
+        "alpha" | "epsilon" => {
+            let kind = schedule(name).filter(|k| k != "constant")?;
+            let now = now(name)?;
+            Some(ScheduleNote {
+                short: format!("now {now}"),
+                long: format!("the start value: {name}_schedule = {kind}, in force now {now}"),
+            })
+        }
+        _ => {
+            let of = ["alpha", "epsilon"]
+                .into_iter()
+                .find(|of| name.starts_with(&format!("{of}_")) && !name.ends_with("_schedule"))?;
+            let kind = schedule(of).filter(|k| k == "constant")?;
+            Some(ScheduleNote {
+                short: "unused".to_string(),
+                long: format!("not used while {of}_schedule = {kind}"),
+            })
+        }
+    }
 }
 
 /// What an edit of `row` does, short (the row) and in words (the line below): a planner's
@@ -289,8 +332,10 @@ fn param_info(lesson: &LessonState, rows: &[PanelRow], th: &Theme) -> Line<'stat
         Line::styled(format!("{} {}", th.done_mark(), th.text(note)), th.good())
     } else if let Some(row) = rows.get(lesson.selected_param).filter(|_| focused) {
         let (_, effect) = effect(row, lesson.is_planner());
+        let schedule =
+            schedule_note(&row.name, &lesson.snapshot).map_or(String::new(), |n| format!("; {}", n.long));
         Line::styled(
-            th.text(&format!("{}; {}; {effect}", row.doc(), row.accepted())),
+            th.text(&format!("{}; {}; {effect}{schedule}", row.doc(), row.accepted())),
             th.dim(),
         )
     } else {

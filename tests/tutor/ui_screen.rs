@@ -429,3 +429,43 @@ fn main_screens_at_160x48_and_200x60() {
     app.command(Command::Train(Budget::Steps(600)));
     snap("cartpole_dqn", &app);
 }
+
+/// The panel shows the schedule in force: a decay setting is "unused" while its schedule is
+/// constant, and a decaying α or ε shows the value in force beside its start value.
+#[test]
+fn the_panel_shows_the_schedule_in_force() {
+    let mut app = app();
+    app.open_lesson_id("frozen-lake").unwrap();
+    let n = app.lesson.as_ref().unwrap().lesson.pages.len();
+    let mut checked = 0;
+    for page in 0..n {
+        press(&mut app, &["home"]);
+        for _ in 0..page {
+            press(&mut app, &["right"]);
+        }
+        app.command(Command::Train(Budget::Episodes(20)));
+        let lesson = app.lesson.as_ref().unwrap();
+        let rows = lesson.panel_rows();
+        let schedule = lesson.snapshot.param("epsilon_schedule").map(|v| v.to_string());
+        let text = screen(&app, 160, 48);
+        let row_line = |name: &str| {
+            text.lines()
+                .find(|l| l.contains(&format!(" {name} ")) && l.contains("live"))
+                .unwrap_or("")
+                .to_string()
+        };
+        if rows.iter().any(|r| r.name == "epsilon_decay") && schedule.as_deref() == Some("constant") {
+            assert!(
+                row_line("epsilon_decay").contains("unused"),
+                "page {}:\n{text}",
+                page + 1
+            );
+            checked += 1;
+        }
+        if rows.iter().any(|r| r.name == "epsilon") && schedule.as_deref().is_some_and(|s| s != "constant") {
+            assert!(row_line("epsilon").contains("now "), "page {}:\n{text}", page + 1);
+            checked += 1;
+        }
+    }
+    assert!(checked > 0, "no frozen-lake page has a schedule to show");
+}
