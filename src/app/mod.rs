@@ -187,6 +187,8 @@ pub struct LessonState {
     /// The state the microscope explains in planner pages.
     pub cursor: usize,
     pub message: Option<String>,
+    /// The planner was stopped at the sweep cap (said once, until the run restarts).
+    said_unbounded: bool,
 }
 
 pub struct App {
@@ -364,6 +366,7 @@ impl App {
             pending_eval: None,
             cursor: 0,
             message: None,
+            said_unbounded: false,
         });
         self.screen = Screen::Lesson;
         self.overlay = None;
@@ -441,6 +444,20 @@ impl App {
                 }
                 lesson.message = Some(text);
             }
+        }
+        // A planner that never converges (γ = 1 with a positive reward cycle: the values
+        // grow without bound) stops where `rltutor solve` stops, and says why.
+        let sweeps = lesson.snapshot.planner.as_ref().map_or(0, |p| p.sweeps);
+        if sweeps < crate::commands::solve::MAX_SWEEPS {
+            lesson.said_unbounded = false;
+        } else if !matches!(lesson.snapshot.status, Status::Converged | Status::Failed(_))
+            && !lesson.said_unbounded
+        {
+            lesson.send(Command::Pause);
+            lesson.said_unbounded = true;
+            lesson.message = Some(format!(
+                "stopped after {sweeps} sweeps without converging (as `rltutor solve` does): with γ = 1 and a reward that can be collected forever the values grow without bound; try γ < 1"
+            ));
         }
         if let (Some(wanted), Some(report)) = (lesson.pending_eval, lesson.snapshot.eval.as_ref())
             && report.number == wanted

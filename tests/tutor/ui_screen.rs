@@ -469,3 +469,33 @@ fn the_panel_shows_the_schedule_in_force() {
     }
     assert!(checked > 0, "no frozen-lake page has a schedule to show");
 }
+
+/// GridWorld-4x3 with γ = 1 and a living reward of +1 never converges: the tutor stops at
+/// `rltutor solve`'s cap and says why, with the full sweep count. A million sweeps take
+/// about 30 s in a debug build: run with `cargo test --test tutor -- --ignored`.
+#[test]
+#[ignore = "a million sweeps, about 30 s"]
+fn an_unbounded_planner_stops_and_says_so() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons");
+    let mut lessons = rltutor::lesson::load_all(Some(&dir)).expect("test lessons load");
+    let grid = lessons
+        .iter_mut()
+        .find(|l| l.id == "test-grid")
+        .expect("the grid lesson");
+    grid.setup
+        .env_args
+        .insert("living_reward".into(), toml::Value::Float(1.0));
+    grid.setup.planner.as_mut().unwrap().gamma = 1.0;
+    let mut app = App::new(lessons, Driver::Inline, ProgressLink::in_memory());
+    app.open_lesson_id("test-grid").unwrap();
+    let cap = rltutor::commands::solve::MAX_SWEEPS;
+    app.command(Command::Train(Budget::Sweeps(cap)));
+    let lesson = app.lesson.as_ref().unwrap();
+    let message = lesson.message.clone().unwrap_or_default();
+    assert!(
+        message.contains(&format!("{cap} sweeps")) && message.contains("without bound"),
+        "{message}"
+    );
+    let text = screen(&app, 80, 24);
+    assert!(text.contains(&format!("sweep {cap}")), "the full count:\n{text}");
+}
