@@ -466,6 +466,59 @@ pub(super) fn minatar_lines(m: &MinAtarFrame, th: &Theme) -> Vec<Line<'static>> 
 mod tests {
     use super::*;
 
+    fn text(lines: &[Line]) -> String {
+        lines.iter().map(|l| l.to_string()).collect::<Vec<_>>().join("\n")
+    }
+
+    #[test]
+    fn the_taxi_legend_names_this_episodes_stands() {
+        let th = Theme {
+            color: false,
+            ascii: false,
+        };
+        let map = [
+            "+---------+",
+            "|R: | : :G|",
+            "| : | : : |",
+            "| : : : : |",
+            "| | : | : |",
+            "|Y| : |B: |",
+            "+---------+",
+        ];
+        for (destination, letter) in [(0, "R"), (1, "G"), (2, "Y"), (3, "B")] {
+            let frame = TaxiFrame {
+                taxi_row: 2,
+                taxi_col: 2,
+                passenger: (destination + 1) % 4,
+                destination,
+                last_action: None,
+                map: map.iter().map(|r| r.to_string()).collect(),
+            };
+            for large in [false, true] {
+                let drawn = text(&taxi_lines(&frame, &th, large));
+                assert!(drawn.contains(&format!("[{letter}] goal")), "{drawn}");
+                assert!(drawn.contains(&format!("[{letter}]")), "{drawn}");
+            }
+        }
+    }
+
+    #[test]
+    fn holes_use_gymnasiums_letter() {
+        let th = Theme {
+            color: false,
+            ascii: false,
+        };
+        let frame = GridFrame {
+            nrow: 1,
+            ncol: 3,
+            cells: vec![Cell::Start, Cell::Hole, Cell::Goal],
+            agent: 0,
+            last_action: None,
+        };
+        let drawn = text(&grid_lines(&frame, &th, 40));
+        assert!(drawn.contains('H') && drawn.contains("H hole") && !drawn.contains('O'), "{drawn}");
+    }
+
     #[test]
     fn ascii_cartpole_leans_with_the_pole() {
         let frame = |theta: f64| CartPoleFrame {
