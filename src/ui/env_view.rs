@@ -516,7 +516,10 @@ mod tests {
             last_action: None,
         };
         let drawn = text(&grid_lines(&frame, &th, 40));
-        assert!(drawn.contains('H') && drawn.contains("H hole") && !drawn.contains('O'), "{drawn}");
+        assert!(
+            drawn.contains('H') && drawn.contains("H hole") && !drawn.contains('O'),
+            "{drawn}"
+        );
     }
 
     #[test]

@@ -16,9 +16,18 @@ use unicode_width::UnicodeWidthStr;
 /// the row is cut; each span keeps its style. A line's leading spaces (an indented
 /// formula) stay on its first row only.
 pub(super) fn wrap(lines: &[Line<'static>], width: u16) -> Vec<Line<'static>> {
+    wrap_at_most(lines, width, usize::MAX)
+}
+
+/// [`wrap`], stopping once `rows` rows are made: a long text (a 20 MB page) costs what is
+/// on screen, not its whole length, every frame.
+fn wrap_at_most(lines: &[Line<'static>], width: u16, rows: usize) -> Vec<Line<'static>> {
     let width = usize::from(width.max(1));
     let mut out = Vec::new();
     for line in lines {
+        if out.len() >= rows {
+            break;
+        }
         let mut row: Vec<Span<'static>> = Vec::new();
         let mut used = 0usize;
         for span in &line.spans {
@@ -28,8 +37,14 @@ pub(super) fn wrap(lines: &[Line<'static>], width: u16) -> Vec<Line<'static>> {
                 let blank = token.trim().is_empty();
                 if used + w > width && used > 0 {
                     // A break eats the spaces it falls on.
-                    while row.last().is_some_and(|s| s.content.trim().is_empty()) {
-                        row.pop();
+                    while let Some(last) = row.last_mut() {
+                        let kept = last.content.trim_end_matches(' ').len();
+                        if kept == 0 {
+                            row.pop();
+                        } else {
+                            last.content.to_mut().truncate(kept);
+                            break;
+                        }
                     }
                     out.push(Line::from(std::mem::take(&mut row)).alignment_of(line));
                     used = 0;
@@ -54,11 +69,16 @@ pub(super) fn wrap(lines: &[Line<'static>], width: u16) -> Vec<Line<'static>> {
                     continue;
                 }
                 used += w;
-                row.push(Span::styled(token.to_string(), style));
+                // Words of one style share a span (a span per word costs memory on long pages).
+                match row.last_mut() {
+                    Some(last) if last.style == style => last.content.to_mut().push_str(token),
+                    _ => row.push(Span::styled(token.to_string(), style)),
+                }
             }
         }
         out.push(Line::from(row).alignment_of(line));
     }
+    out.truncate(rows);
     out
 }
 
@@ -128,12 +148,18 @@ pub(super) struct Scrolled<'a> {
 /// "more" mark on the bottom border; records how far the text can scroll.
 pub(super) fn render(frame: &mut Frame, area: Rect, block: Block<'static>, text: Scrolled<'_>, th: &Theme) {
     let inner = block.inner(area);
-    let wrapped = wrap(text.lines, inner.width);
     let height = usize::from(inner.height);
+    // Rows up to a screenful past the view: enough to scroll on, without wrapping a long
+    // text to its end every frame.
+    let wanted = usize::from(text.scroll) + 2 * height + 1;
+    let wrapped = wrap_at_most(text.lines, inner.width, wanted);
+    let ended = wrapped.len() < wanted;
     let max = wrapped.len().saturating_sub(height);
     text.limit.set(u16::try_from(max).unwrap_or(u16::MAX));
     let first = usize::from(text.scroll).min(max);
     let below = wrapped.len().saturating_sub(first + height);
+    // Past the rows made, the count is not known: "more" without a number.
+    let below = if ended { below } else { usize::MAX };
     let mut block = block;
     let mark = more_mark(first, below, text.keys, th);
     let mark_w = mark.as_deref().map_or(0, UnicodeWidthStr::width);
@@ -150,13 +176,22 @@ pub(super) fn render(frame: &mut Frame, area: Rect, block: Block<'static>, text:
     frame.render_widget(Paragraph::new(visible), inner);
 }
 
-/// " ↓ 12 more (↓) " and the like; `None` when everything is in sight.
+/// " ↓ 12 more (↓) " and the like; `None` when everything is in sight. A `below` of
+/// `usize::MAX` means more rows than were counted.
 pub(super) fn more_mark(above: usize, below: usize, keys: &Keys, th: &Theme) -> Option<String> {
+    // `usize::MAX` below: more, how many not counted.
+    let down = |b: usize| {
+        if b == usize::MAX {
+            "↓".to_string()
+        } else {
+            format!("↓ {b}")
+        }
+    };
     let text = match (above, below) {
         (0, 0) => return None,
-        (0, b) => format!(" ↓ {b} more ({}) ", keys.down),
+        (0, b) => format!(" {} more ({}) ", down(b), keys.down),
         (a, 0) => format!(" ↑ {a} more ({}) ", keys.up),
-        (a, b) => format!(" ↑ {a} · ↓ {b} more ({}/{}) ", keys.up, keys.down),
+        (a, b) => format!(" ↑ {a} · {} more ({}/{}) ", down(b), keys.up, keys.down),
     };
     Some(th.text(&text))
 }
@@ -181,6 +216,22 @@ mod tests {
         let lines = wrap(&[Line::raw("🙂🙂 🙂")], 5);
         assert_eq!(text(&lines), vec!["🙂🙂", "🙂"]);
         assert!(lines.iter().all(|l| l.width() <= 5));
+    }
+
+    #[test]
+    fn a_long_text_is_wrapped_only_as_far_as_asked() {
+        let long: Vec<Line<'static>> = (0..100_000)
+            .map(|i| Line::raw(format!("line {i} of a very long page")))
+            .collect();
+        let rows = wrap_at_most(&long, 10, 7);
+        assert_eq!(rows.len(), 7);
+        assert_eq!(rows[0].to_string(), "line 0 of");
+    }
+
+    #[test]
+    fn words_of_one_style_share_a_span() {
+        let rows = wrap(&[Line::raw("one two three four")], 80);
+        assert_eq!(rows[0].spans.len(), 1);
     }
 
     #[test]
