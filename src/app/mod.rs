@@ -16,7 +16,7 @@ mod update;
 
 pub use crate::lesson::Goal;
 pub use challenge::ChallengeState;
-pub use fmt::format_number;
+pub use fmt::{count, format_number};
 pub use key::Key;
 pub use progress_link::ProgressLink;
 pub use update::update;
@@ -51,6 +51,25 @@ pub enum AppError {
     Env(#[from] EnvError),
     #[error(transparent)]
     Agent(#[from] MakeAgentError),
+}
+
+/// How far a scrolling text can go, as the screen last drew it: only the screen knows the
+/// width the text wraps to. Until it is drawn (scripts, tests that never draw) any scroll
+/// up to [`ScrollLimit::UNDRAWN`] is kept.
+#[derive(Debug, Default)]
+pub struct ScrollLimit(std::cell::Cell<Option<u16>>);
+
+impl ScrollLimit {
+    pub const UNDRAWN: u16 = 200;
+
+    pub fn set(&self, max: u16) {
+        self.0.set(Some(max));
+    }
+
+    /// `wanted`, no further than the text goes.
+    pub fn clamp(&self, wanted: u16) -> u16 {
+        wanted.min(self.0.get().unwrap_or(Self::UNDRAWN))
+    }
 }
 
 /// Which driver runs training.
@@ -105,6 +124,8 @@ pub enum Action {
     OpenSelected,
     NextPage,
     PrevPage,
+    /// Back to the lesson's first page (a reopened lesson resumes at the furthest one).
+    FirstPage,
     ScrollUp,
     ScrollDown,
     ToggleRun,
@@ -138,6 +159,8 @@ pub enum Action {
     MoveCursor(i32, i32),
     /// Scroll the help overlay by this many lines.
     HelpScroll(i32),
+    /// Scroll the microscope, challenge or hints popup by this many lines.
+    OverlayScroll(i32),
 }
 
 pub struct LessonState {
@@ -164,6 +187,8 @@ pub struct LessonState {
     /// The state the microscope explains in planner pages.
     pub cursor: usize,
     pub message: Option<String>,
+    /// The planner was stopped at the sweep cap (said once, until the run restarts).
+    said_unbounded: bool,
 }
 
 pub struct App {
@@ -181,6 +206,14 @@ pub struct App {
     pub progress: ProgressLink,
     /// How far the help overlay is scrolled.
     pub help_scroll: u16,
+    /// How far the open microscope, challenge or hints popup is scrolled.
+    pub overlay_scroll: u16,
+    /// How far the page text and the popup can scroll, as last drawn.
+    pub page_limit: ScrollLimit,
+    pub overlay_limit: ScrollLimit,
+    /// The terminal was smaller than the tutor draws on at the last frame: keys other than
+    /// quit and help wait (a key must not act on a screen nobody can see).
+    pub too_small: std::cell::Cell<bool>,
     driver: Driver,
 }
 
@@ -201,6 +234,39 @@ impl LessonState {
     /// The hyperparameter panel's rows.
     pub fn panel_rows(&self) -> Vec<PanelRow> {
         params::rows(&self.snapshot, &self.setup().editable, self.spec.env_args())
+    }
+
+    /// The settings that differ from the page's own, as ` (alpha = 0.5, …)`; empty when
+    /// there are none.
+    pub fn spec_edits(&self) -> String {
+        let page = run_spec(self.setup());
+        let edits: Vec<String> = match (&self.spec, &page) {
+            (RunSpec::Agent(now), RunSpec::Agent(was)) => now
+                .settings
+                .iter()
+                .filter(|kv| !was.settings.contains(kv))
+                .map(|(k, v)| format!("{k} = {v}"))
+                .chain(
+                    now.env_args
+                        .iter()
+                        .filter(|kv| !was.env_args.contains(kv))
+                        .map(|(k, v)| format!("env.{k} = {v}")),
+                )
+                .collect(),
+            (RunSpec::Planner(now), RunSpec::Planner(was)) => [
+                (now.gamma != was.gamma).then(|| format!("gamma = {}", format_number(now.gamma))),
+                (now.theta != was.theta).then(|| format!("theta = {}", format_number(now.theta))),
+            ]
+            .into_iter()
+            .flatten()
+            .collect(),
+            _ => Vec::new(),
+        };
+        if edits.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", edits.join(", "))
+        }
     }
 
     /// Pulls the newest snapshot from the trainer, if there is one.
@@ -236,6 +302,10 @@ impl App {
             notice: None,
             progress,
             help_scroll: 0,
+            overlay_scroll: 0,
+            page_limit: ScrollLimit::default(),
+            overlay_limit: ScrollLimit::default(),
+            too_small: std::cell::Cell::new(false),
             driver,
         }
     }
@@ -296,12 +366,25 @@ impl App {
             pending_eval: None,
             cursor: 0,
             message: None,
+            said_unbounded: false,
         });
         self.screen = Screen::Lesson;
         self.overlay = None;
         self.play = None;
         self.sync_budget();
         self.after_snapshot();
+        // Back where the student left off, and saying so.
+        if let Some(page) = saved.furthest_page.filter(|&p| p > 0) {
+            self.go_to_page(page);
+            if let Some(lesson) = self.lesson.as_mut()
+                && lesson.page > 0
+            {
+                lesson.message = Some(format!(
+                    "resumed at page {}, the furthest you read; Home goes back to page 1",
+                    lesson.page + 1
+                ));
+            }
+        }
     }
 
     /// `rltutor play ENV`: play mode on its own.
@@ -362,13 +445,27 @@ impl App {
                 lesson.message = Some(text);
             }
         }
+        // A planner that never converges (γ = 1 with a positive reward cycle: the values
+        // grow without bound) stops where `rltutor solve` stops, and says why.
+        let sweeps = lesson.snapshot.planner.as_ref().map_or(0, |p| p.sweeps);
+        if sweeps < crate::commands::solve::MAX_SWEEPS {
+            lesson.said_unbounded = false;
+        } else if !matches!(lesson.snapshot.status, Status::Converged | Status::Failed(_))
+            && !lesson.said_unbounded
+        {
+            lesson.send(Command::Pause);
+            lesson.said_unbounded = true;
+            lesson.message = Some(format!(
+                "stopped after {sweeps} sweeps without converging (as `rltutor solve` does): with γ = 1 and a reward that can be collected forever the values grow without bound; try γ < 1"
+            ));
+        }
         if let (Some(wanted), Some(report)) = (lesson.pending_eval, lesson.snapshot.eval.as_ref())
             && report.number == wanted
         {
             let r = &report.result;
             lesson.message = Some(format!(
-                "greedy evaluation, {} episodes: mean return {} ± {}, success {:.0}%",
-                r.episodes,
+                "greedy evaluation, {}: mean return {} ± {}, success {:.0}%",
+                count(r.episodes as u64, "episode"),
                 format_number(r.mean_return),
                 format_number(r.std_return),
                 r.success_rate * 100.0
@@ -419,7 +516,21 @@ impl App {
         let before = run_spec(lesson.setup());
         lesson.page = page;
         lesson.scroll = 0;
+        // A message belongs to the page it was made on.
+        lesson.message = None;
+        lesson.param_error = None;
+        lesson.param_note = None;
         let spec = run_spec(lesson.setup());
+        // Said, not silent: a new setup leaves the trained run behind.
+        let sweeps = lesson.snapshot.planner.as_ref().map_or(0, |p| p.sweeps);
+        let left = (spec != before && (lesson.snapshot.total_steps > 0 || sweeps > 0)).then(|| {
+            let trained = if lesson.is_planner() {
+                count(sweeps as u64, "sweep")
+            } else {
+                count(lesson.snapshot.episodes as u64, "episode")
+            };
+            format!("this page runs a new setup from scratch; the run before ({trained}) was left")
+        });
         if spec != before {
             lesson.spec = spec.clone();
             lesson.selected_param = 0;
@@ -427,6 +538,7 @@ impl App {
             lesson.send(Command::Rebuild(spec));
             lesson.send(Command::SetSpeed(lesson.speed));
         }
+        lesson.message = left;
         let id = lesson.lesson.id.clone();
         self.sync_budget();
         self.progress.page_seen(&id, page);
