@@ -1,7 +1,7 @@
 //! `rltutor lessons verify`: every claim of the built-in lessons holds (the quick ones here;
 //! the slow, neural ones with `--ignored`), and a false claim fails naming its line.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 pub(crate) fn fixtures(name: &str) -> PathBuf {
     crate::support::fixtures::path("lessons").join(name)
