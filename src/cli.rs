@@ -367,7 +367,7 @@ pub struct CompareArgs {
     )]
     pub vary_agent: Option<String>,
     /// Combine the JSON lines of `--shard` runs into the table (and plot) of the whole.
-    #[arg(long, num_args = 1.., value_name = "FILES", conflicts_with_all = ["vary", "vary_agent", "env", "agent", "shard"], allow_hyphen_values = true)]
+    #[arg(long, num_args = 1.., value_name = "FILES", conflicts_with_all = ["vary", "vary_agent", "env", "agent", "shard"])]
     pub merge: Vec<PathBuf>,
     #[command(flatten)]
     pub out: CompareOutput,
@@ -459,6 +459,11 @@ mod tests {
             for arg in command.get_arguments() {
                 let Some(long) = arg.get_long() else { continue };
                 if !arg.get_action().takes_values() || arg.is_global_set() && path.len() > 1 {
+                    continue;
+                }
+                // A list of files (`compare --merge A B …`): taking hyphen values would
+                // swallow the flags after it, so `-1` there is clap's to refuse.
+                if arg.get_num_args().is_some_and(|n| n.max_values() > 1) {
                     continue;
                 }
                 let mut words: Vec<String> = path.clone();
