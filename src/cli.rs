@@ -464,11 +464,6 @@ mod tests {
                 if !arg.get_action().takes_values() || many || arg.is_global_set() && path.len() > 1 {
                     continue;
                 }
-                // A list of files (`compare --merge A B …`): taking hyphen values would
-                // swallow the flags after it, so `-1` there is clap's to refuse.
-                if arg.get_num_args().is_some_and(|n| n.max_values() > 1) {
-                    continue;
-                }
                 let mut words: Vec<String> = path.clone();
                 words.extend([format!("--{long}"), "-1".to_string()]);
                 if let Err(e) = Cli::try_parse_from(&words) {
