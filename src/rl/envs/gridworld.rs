@@ -66,7 +66,7 @@ fn glyph(cell: Cell) -> char {
     }
 }
 
-/// The text also says where the agent is, in words.
+/// A grid world's map, drawn with [`glyph`].
 fn map(id: &'static str, nrow: usize, ncol: usize, cells: Vec<Cell>) -> GridMap {
     GridMap {
         id,
