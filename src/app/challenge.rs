@@ -1,15 +1,23 @@
-//! The lesson's challenge: its state, grading an evaluation or a policy as snapshots
-//! arrive, checking a typed answer, and the hints.
+//! The lesson's challenges: the current one's state, moving between them, grading an
+//! evaluation or a policy as snapshots arrive, checking a typed answer, and the hints.
+//!
+//! A lesson's challenges are graded one after another: the tutor opens at the first one
+//! not yet passed, Enter after a pass moves on to the next, and ←/→ in the challenge
+//! window go back to an earlier one (or skip ahead).
 
 use super::grading::{SeedGrader, score};
 use super::predict::Question;
 use super::{App, Goal, LessonState, Overlay, format_number};
+use crate::lesson::Challenge;
+use crate::lesson::progress::{ChallengeProgress, LessonProgress};
 use crate::rl::agents::Explanation;
 use crate::train::runner::Command;
 
-/// The challenge's state on the lesson screen.
+/// The current challenge's state on the lesson screen.
 #[derive(Debug, Default)]
 pub struct ChallengeState {
+    /// Which of the lesson's challenges this is (0-based).
+    pub index: usize,
     pub hints_shown: usize,
     pub answer: String,
     pub typing: bool,
@@ -30,28 +38,130 @@ pub struct ChallengeState {
     /// A many-seed grading under way, and the last one's lines per seed.
     pub grading: Option<SeedGrader>,
     pub seed_lines: Vec<String>,
+    /// How many lines the challenge window is scrolled up from its end.
+    pub scroll: u16,
+}
+
+impl ChallengeState {
+    /// A fresh state for challenge `index`, with what was saved for it.
+    pub fn new(index: usize, challenge: Option<&Challenge>, saved: ChallengeProgress) -> Self {
+        let parts = match challenge.map(|c| &c.goal) {
+            Some(Goal::Policy { parts }) => parts.len(),
+            _ => 0,
+        };
+        Self {
+            index,
+            parts_held: vec![false; parts],
+            passed: saved.passed,
+            hints_shown: saved.hints_revealed,
+            ..Self::default()
+        }
+    }
+
+    /// The challenge to start a lesson at: the first one not yet passed (the first if all are).
+    pub fn first_open(challenges: &[Challenge], saved: &LessonProgress) -> usize {
+        (0..challenges.len())
+            .find(|&i| !saved.challenge(i).passed)
+            .unwrap_or(0)
+    }
 }
 
 impl LessonState {
-    /// The challenge's training budget in episodes, on the challenge's page (the last).
+    /// The challenge on screen, if the lesson has any.
+    pub fn current_challenge(&self) -> Option<&Challenge> {
+        self.lesson.challenge(self.challenge.index)
+    }
+
+    /// "challenge 2 of 3" (empty for a lesson with one challenge).
+    pub fn challenge_position(&self) -> String {
+        match self.lesson.challenges.len() {
+            0 | 1 => String::new(),
+            n => format!("challenge {} of {n}", self.challenge.index + 1),
+        }
+    }
+
+    /// What a pass message adds: how to go on to the next challenge, if there is one.
+    pub(super) fn next_after_pass(&self) -> String {
+        let n = self.lesson.challenges.len();
+        let next = self.challenge.index + 1;
+        if next < n {
+            format!(" Enter: challenge {} of {n}.", next + 1)
+        } else {
+            String::new()
+        }
+    }
+
+    /// The current challenge's training budget in episodes, on the challenge's page (the last).
     pub fn challenge_budget(&self) -> Option<usize> {
         if self.page + 1 != self.lesson.pages.len() {
             return None;
         }
-        self.lesson.challenge.as_ref()?.goal.budget()
+        self.current_challenge()?.goal.budget()
     }
 }
 
 impl App {
+    /// Makes challenge `index` the current one, with its saved progress. A grading under way
+    /// for the one left is dropped (its thread stops when it next reports).
+    pub(super) fn select_challenge(&mut self, index: usize) {
+        let Some(lesson) = self.lesson.as_mut() else {
+            return;
+        };
+        let n = lesson.lesson.challenges.len();
+        if n == 0 || index >= n || index == lesson.challenge.index {
+            return;
+        }
+        let saved = self.progress.get(&lesson.lesson.id).challenge(index);
+        lesson.challenge = ChallengeState::new(index, lesson.lesson.challenge(index), saved);
+        lesson.message = Some(format!("now {}", lesson.challenge_position()));
+        self.sync_budget();
+    }
+
+    /// ←/→ in the challenge window: the previous or next challenge.
+    pub(super) fn step_challenge(&mut self, by: i32) {
+        let Some(lesson) = self.lesson.as_ref() else {
+            return;
+        };
+        let n = lesson.lesson.challenges.len() as i64;
+        let at = (lesson.challenge.index as i64 + i64::from(by)).clamp(0, (n - 1).max(0));
+        self.select_challenge(at as usize);
+    }
+
+    /// ↑/↓ in the challenge window: scroll it (the window clamps to what it holds).
+    pub(super) fn scroll_challenge(&mut self, by: i32) {
+        if let Some(lesson) = self.lesson.as_mut() {
+            let s = &mut lesson.challenge.scroll;
+            *s = (i32::from(*s) + by).clamp(0, 200) as u16;
+        }
+    }
+
+    /// Enter on a passed challenge moves on to the next one; returns whether it did.
+    fn move_on_if_passed(&mut self) -> bool {
+        let Some(lesson) = self.lesson.as_ref() else {
+            return false;
+        };
+        let next = lesson.challenge.index + 1;
+        if lesson.challenge.passed
+            && lesson.challenge.grading.is_none()
+            && next < lesson.lesson.challenges.len()
+        {
+            self.select_challenge(next);
+            return true;
+        }
+        false
+    }
+
     /// Grades the challenge against a snapshot that just arrived: an evaluation asked for
     /// by grading, or a converged planner's policy.
     pub(super) fn grade_from_snapshot(&mut self) {
         let Some(lesson) = self.lesson.as_mut() else {
             return;
         };
-        let Some(challenge) = lesson.lesson.challenge.clone() else {
+        let Some(challenge) = lesson.current_challenge().cloned() else {
             return;
         };
+        let index = lesson.challenge.index;
+        let next = lesson.next_after_pass();
         match &challenge.goal {
             Goal::Evaluate {
                 metric,
@@ -67,7 +177,7 @@ impl App {
                     let score = score(metric, &report.result);
                     let over_budget = max_train_episodes.is_some_and(|max| report.trained_episodes > max);
                     let shown = format_number(score);
-                    self.progress.score(&lesson.lesson.id, score);
+                    self.progress.score(&lesson.lesson.id, index, score);
                     if over_budget {
                         lesson.challenge.message = Some(format!(
                             "{metric} = {shown}, but the agent trained {} episodes, more than the budget of {}: press r and train again",
@@ -76,7 +186,7 @@ impl App {
                         ));
                     } else if score >= *threshold {
                         lesson.challenge.message = Some(format!(
-                            "passed! {metric} = {shown} ≥ {threshold}. {}",
+                            "passed! {metric} = {shown} ≥ {threshold}. {}{next}",
                             challenge.solution
                         ));
                         lesson.message = Some(format!(
@@ -84,7 +194,7 @@ impl App {
                         ));
                         if !lesson.challenge.passed {
                             lesson.challenge.passed = true;
-                            self.progress.challenge_passed(&lesson.lesson.id, score);
+                            self.progress.challenge_passed(&lesson.lesson.id, index, score);
                         }
                     } else {
                         lesson.challenge.message = Some(format!(
@@ -110,8 +220,8 @@ impl App {
                         && lesson.challenge.parts_held.iter().all(|h| *h)
                     {
                         lesson.challenge.passed = true;
-                        lesson.challenge.message = Some(format!("passed! {}", challenge.solution));
-                        self.progress.challenge_passed(&lesson.lesson.id, 1.0);
+                        lesson.challenge.message = Some(format!("passed! {}{next}", challenge.solution));
+                        self.progress.challenge_passed(&lesson.lesson.id, index, 1.0);
                     }
                 }
             }
@@ -124,21 +234,25 @@ impl App {
     }
 
     pub(super) fn submit_answer(&mut self) {
+        if self.move_on_if_passed() {
+            return;
+        }
         let Some(lesson) = self.lesson.as_mut() else {
             return;
         };
-        let Some(challenge) = lesson.lesson.challenge.clone() else {
+        let Some(challenge) = lesson.current_challenge().cloned() else {
             return;
         };
+        let (index, next) = (lesson.challenge.index, lesson.next_after_pass());
         match challenge.goal {
             Goal::Answer { answer, tolerance } => {
                 let typed = lesson.challenge.answer.trim().to_string();
                 match typed.parse::<f64>() {
                     Ok(x) if (x - answer).abs() <= tolerance => {
-                        lesson.challenge.message = Some(format!("passed! {}", challenge.solution));
+                        lesson.challenge.message = Some(format!("passed! {}{next}", challenge.solution));
                         if !lesson.challenge.passed {
                             lesson.challenge.passed = true;
-                            self.progress.challenge_passed(&lesson.lesson.id, x);
+                            self.progress.challenge_passed(&lesson.lesson.id, index, x);
                         }
                     }
                     Ok(x) => {
@@ -159,13 +273,17 @@ impl App {
     }
 
     pub(super) fn grade(&mut self) {
+        // Enter in the challenge window after a pass goes on; `g` on the page grades again.
+        if self.overlay == Some(Overlay::Challenge) && self.move_on_if_passed() {
+            return;
+        }
         let Some(lesson) = self.lesson.as_mut() else {
             return;
         };
         if lesson.challenge.grading.is_some() {
             return; // one grading at a time
         }
-        let goal = lesson.lesson.challenge.as_ref().map(|c| c.goal.clone());
+        let goal = lesson.current_challenge().map(|c| c.goal.clone());
         if let Some(g) = goal.as_ref().and_then(Goal::seed_grading) {
             // The challenge's setup is the last page's (a fix starts from it broken).
             if lesson.page + 1 != lesson.lesson.pages.len() {
@@ -191,7 +309,7 @@ impl App {
         // On the last page (the challenge's setup) with an evaluation goal, `g` grades it.
         let grades = self.lesson.as_ref().is_some_and(|l| {
             matches!(
-                l.lesson.challenge.as_ref().map(|c| &c.goal),
+                l.current_challenge().map(|c| &c.goal),
                 Some(Goal::Evaluate { .. } | Goal::Fix { .. })
             ) && l.page + 1 == l.lesson.pages.len()
         });
@@ -223,11 +341,11 @@ impl App {
 
     pub(super) fn hint(&mut self) {
         if let Some(lesson) = self.lesson.as_mut() {
-            let n = lesson.lesson.challenge.as_ref().map_or(0, |c| c.hints.len());
+            let n = lesson.current_challenge().map_or(0, |c| c.hints.len());
             if self.overlay == Some(Overlay::Hints) || lesson.challenge.hints_shown == 0 {
                 lesson.challenge.hints_shown = (lesson.challenge.hints_shown + 1).min(n);
                 let (id, shown) = (lesson.lesson.id.clone(), lesson.challenge.hints_shown);
-                self.progress.hints_revealed(&id, shown);
+                self.progress.hints_revealed(&id, lesson.challenge.index, shown);
             }
             self.overlay = Some(Overlay::Hints);
         }

@@ -196,9 +196,9 @@ impl App {
             grader.required,
             grader.seeds,
         );
-        let id = lesson.lesson.id.clone();
+        let (id, index) = (lesson.lesson.id.clone(), lesson.challenge.index);
         if best.is_finite() {
-            self.progress.score(&id, best);
+            self.progress.score(&id, index, best);
         }
         let Some(lesson) = self.lesson.as_mut() else {
             return;
@@ -210,16 +210,15 @@ impl App {
         lesson.challenge.seed_lines = scores;
         if passed >= required {
             let solution = lesson
-                .lesson
-                .challenge
-                .as_ref()
+                .current_challenge()
                 .map(|c| c.solution.clone())
                 .unwrap_or_default();
-            lesson.challenge.message = Some(format!("passed! {summary}. {solution}"));
+            let next = lesson.next_after_pass();
+            lesson.challenge.message = Some(format!("passed! {summary}. {solution}{next}"));
             lesson.message = Some(format!("challenge passed! {summary} (c shows the solution)"));
             if !lesson.challenge.passed {
                 lesson.challenge.passed = true;
-                self.progress.challenge_passed(&id, passed as f64);
+                self.progress.challenge_passed(&id, index, passed as f64);
             }
         } else {
             lesson.challenge.message = Some(format!(

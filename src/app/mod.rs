@@ -138,6 +138,10 @@ pub enum Action {
     MoveCursor(i32, i32),
     /// Scroll the help overlay by this many lines.
     HelpScroll(i32),
+    /// The challenge window: the previous (-1) or next (+1) of the lesson's challenges.
+    StepChallenge(i32),
+    /// Scroll the challenge window up (+) or down (−) by this many lines.
+    ChallengeScroll(i32),
 }
 
 pub struct LessonState {
@@ -267,11 +271,9 @@ impl App {
         let spec = run_spec(lesson.setup_at(0));
         let mut trainer = make_trainer(self.driver, spec.clone());
         let snapshot = trainer.latest().unwrap_or_default();
-        let parts = match lesson.challenge.as_ref().map(|c| &c.goal) {
-            Some(Goal::Policy { parts }) => parts.len(),
-            _ => 0,
-        };
         let saved = self.progress.get(&lesson.id);
+        let current = ChallengeState::first_open(&lesson.challenges, &saved);
+        let challenge = ChallengeState::new(current, lesson.challenge(current), saved.challenge(current));
         self.progress.page_seen(&lesson.id, 0);
         self.lesson = Some(LessonState {
             lesson,
@@ -287,12 +289,7 @@ impl App {
             trainer,
             snapshot,
             speed: Speed::PerSecond(30),
-            challenge: ChallengeState {
-                parts_held: vec![false; parts],
-                passed: saved.challenge_passed,
-                hints_shown: saved.hints_revealed,
-                ..ChallengeState::default()
-            },
+            challenge,
             pending_eval: None,
             cursor: 0,
             message: None,

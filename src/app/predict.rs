@@ -97,7 +97,7 @@ impl Question {
 impl App {
     /// The `predict` goal's term, count and tolerance, if the challenge is one.
     fn predict_goal(&self) -> Option<(String, usize, f64)> {
-        match self.lesson.as_ref()?.lesson.challenge.as_ref().map(|c| &c.goal)? {
+        match self.lesson.as_ref()?.current_challenge().map(|c| &c.goal)? {
             Goal::Predict {
                 term,
                 count,
@@ -204,21 +204,20 @@ impl App {
             lesson.challenge.streak = 0;
         }
         let streak = lesson.challenge.streak;
-        let id = lesson.lesson.id.clone();
+        let (id, index) = (lesson.lesson.id.clone(), lesson.challenge.index);
         if right && streak >= count {
             let solution = lesson
-                .lesson
-                .challenge
-                .as_ref()
+                .current_challenge()
                 .map(|c| c.solution.clone())
                 .unwrap_or_default();
-            lesson.challenge.message = Some(format!("passed! {count} right in a row. {solution}"));
+            let next = lesson.next_after_pass();
+            lesson.challenge.message = Some(format!("passed! {count} right in a row. {solution}{next}"));
             lesson.message = Some(format!(
                 "challenge passed! {count} predictions right (c shows them)"
             ));
             if !lesson.challenge.passed {
                 lesson.challenge.passed = true;
-                self.progress.challenge_passed(&id, streak as f64);
+                self.progress.challenge_passed(&id, index, streak as f64);
             }
         } else if right {
             lesson.challenge.message = Some(format!(
@@ -239,7 +238,7 @@ impl App {
         let Some(lesson) = self.lesson.as_mut() else {
             return;
         };
-        let Some(Goal::Choose { options }) = lesson.lesson.challenge.as_ref().map(|c| c.goal.clone()) else {
+        let Some(Goal::Choose { options }) = lesson.current_challenge().map(|c| c.goal.clone()) else {
             return;
         };
         let typed = lesson.challenge.answer.trim().to_string();
@@ -254,16 +253,15 @@ impl App {
         lesson.challenge.chosen = Some(i - 1);
         if option.correct {
             let solution = lesson
-                .lesson
-                .challenge
-                .as_ref()
+                .current_challenge()
                 .map(|c| c.solution.clone())
                 .unwrap_or_default();
-            lesson.challenge.message = Some(format!("passed! {} {solution}", option.why));
-            let id = lesson.lesson.id.clone();
+            let next = lesson.next_after_pass();
+            lesson.challenge.message = Some(format!("passed! {} {solution}{next}", option.why));
+            let (id, index) = (lesson.lesson.id.clone(), lesson.challenge.index);
             if !lesson.challenge.passed {
                 lesson.challenge.passed = true;
-                self.progress.challenge_passed(&id, 1.0);
+                self.progress.challenge_passed(&id, index, 1.0);
             }
         } else {
             lesson.challenge.message = Some(format!("not {i}: {} Try another.", option.why));

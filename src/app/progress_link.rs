@@ -58,15 +58,16 @@ impl ProgressLink {
         self.change(|p| p.mark_done(lesson));
     }
 
-    pub fn challenge_passed(&mut self, lesson: &str, score: f64) {
-        self.change(|p| p.mark_challenge_passed(lesson, score));
+    /// Challenge `index` (0-based) of `lesson` passed with `score`.
+    pub fn challenge_passed(&mut self, lesson: &str, index: usize, score: f64) {
+        self.change(|p| p.mark_challenge_passed(lesson, index, score));
     }
 
-    pub fn score(&mut self, lesson: &str, score: f64) {
-        self.change(|p| p.record_score(lesson, score));
+    pub fn score(&mut self, lesson: &str, index: usize, score: f64) {
+        self.change(|p| p.record_score(lesson, index, score));
     }
 
-    pub fn hints_revealed(&mut self, lesson: &str, count: usize) {
-        self.change(|p| p.reveal_hints(lesson, count));
+    pub fn hints_revealed(&mut self, lesson: &str, index: usize, count: usize) {
+        self.change(|p| p.reveal_hints(lesson, index, count));
     }
 }

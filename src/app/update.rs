@@ -86,6 +86,8 @@ pub fn update(app: &mut App, action: Action) {
         Action::Hint => app.hint(),
         Action::MoveCursor(dx, dy) => app.move_cursor(dx, dy),
         Action::HelpScroll(by) => app.scroll_help(by),
+        Action::StepChallenge(by) => app.step_challenge(by),
+        Action::ChallengeScroll(by) => app.scroll_challenge(by),
     }
 }
 
@@ -132,7 +134,11 @@ impl App {
     }
 
     fn open_challenge(&mut self) {
-        if self.lesson.as_ref().is_some_and(|l| l.lesson.challenge.is_some()) {
+        if self
+            .lesson
+            .as_ref()
+            .is_some_and(|l| !l.lesson.challenges.is_empty())
+        {
             self.overlay = Some(Overlay::Challenge);
         } else if let Some(l) = self.lesson.as_mut() {
             l.message = Some("this lesson has no challenge".to_string());

@@ -72,8 +72,11 @@ pub(crate) fn progress_mark(lesson: &Lesson, p: &LessonProgress) -> String {
             lesson.pages.len()
         ));
     }
-    if p.challenge_passed {
-        parts.push("passed".to_string());
+    match lesson.challenges.len() {
+        0 => {}
+        n if p.all_passed(n) => parts.push("passed".to_string()),
+        n if n > 1 && p.passed_count(n) > 0 => parts.push(format!("{} of {n} passed", p.passed_count(n))),
+        _ => {}
     }
     if parts.is_empty() {
         "new".to_string()
@@ -100,13 +103,20 @@ fn list(lessons_dir: Option<&Path>, json: bool) -> Result<(), Failure> {
                     "agent": l.challenge_setup().agent.as_ref().map(|a| a.kind.clone()),
                     "agents": agents_of(l),
                     "pages": l.pages.len(),
-                    "challenge": l.challenge.is_some(),
+                    "challenge": !l.challenges.is_empty(),
+                    "challenges": l.challenges.len(),
                     "progress": {
                         "furthest_page": p.furthest_page,
                         "done": p.done,
-                        "challenge_passed": p.challenge_passed,
-                        "best_score": p.best_score,
-                        "hints_revealed": p.hints_revealed,
+                        "challenge_passed": p.all_passed(l.challenges.len()),
+                        "challenges": (0..l.challenges.len()).map(|i| {
+                            let c = p.challenge(i);
+                            serde_json::json!({
+                                "passed": c.passed,
+                                "best_score": c.best_score,
+                                "hints_revealed": c.hints_revealed,
+                            })
+                        }).collect::<Vec<_>>(),
                     },
                 })
             })

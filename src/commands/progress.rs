@@ -40,12 +40,23 @@ fn show(store: &ProgressStore, progress: &Progress, lessons: &[Lesson]) {
     for l in lessons {
         let p = progress.get(&l.id);
         let mut line = format!("{:<16} {:<18}", l.id, progress_mark(l, &p));
-        if let Some(challenge) = &l.challenge {
-            if let Some(best) = p.best_score {
+        let several = l.challenges.len() > 1;
+        for (i, challenge) in l.challenges.iter().enumerate() {
+            let c = p.challenge(i);
+            // Several challenges: one indented line each, so each record is read on its own.
+            if several {
+                println!("{}", printable(line.trim_end()));
+                line = format!(
+                    "  challenge {}: {}",
+                    i + 1,
+                    if c.passed { "passed" } else { "not passed" }
+                );
+            }
+            if let Some(best) = c.best_score {
                 line.push_str(&format!(" best {best}"));
             }
-            if p.hints_revealed > 0 {
-                line.push_str(&format!(" hints {}/{}", p.hints_revealed, challenge.hints.len()));
+            if c.hints_revealed > 0 {
+                line.push_str(&format!(" hints {}/{}", c.hints_revealed, challenge.hints.len()));
             }
         }
         println!("{}", printable(line.trim_end()));

@@ -101,7 +101,11 @@ impl<'t> Locator<'t> {
                 Seg::Key(k) => {
                     let t = match (table, value) {
                         (Some(t), None) => Some(t),
-                        (_, Some(v)) => v.get_ref().as_table(),
+                        // A lone `[[challenge]]` is named like a `[challenge]` table.
+                        (_, Some(v)) => match v.get_ref().as_array() {
+                            Some(items) if items.len() == 1 => items[0].get_ref().as_table(),
+                            _ => v.get_ref().as_table(),
+                        },
                         _ => None,
                     };
                     t.and_then(|t| t.iter().find(|(key, _)| key.get_ref() == k))

@@ -398,6 +398,16 @@ impl Lesson {
             .unwrap_or(&self.setup)
     }
 
+    /// The challenge at `index` (0-based), if the lesson has that many.
+    pub fn challenge(&self, index: usize) -> Option<&Challenge> {
+        self.challenges.get(index)
+    }
+
+    /// The first training budget of its challenges (what `run --lesson` trains for).
+    pub fn challenge_budget(&self) -> Option<usize> {
+        self.challenges.iter().find_map(|c| c.goal.budget())
+    }
+
     /// The setup a challenge is graded in: that of the last page.
     pub fn challenge_setup(&self) -> &Setup {
         self.setup_at(self.pages.len().saturating_sub(1))

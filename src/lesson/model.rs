@@ -22,7 +22,36 @@ pub struct Lesson {
     pub setup: Setup,
     #[serde(rename = "page")]
     pub pages: Vec<Page>,
-    pub challenge: Option<Challenge>,
+    /// The challenges, graded one after another: `[[challenge]]` tables, or one
+    /// `[challenge]` table as lesson files had before there could be several.
+    #[serde(
+        rename = "challenge",
+        default,
+        deserialize_with = "one_or_many",
+        skip_serializing_if = "Vec::is_empty"
+    )]
+    pub challenges: Vec<Challenge>,
+}
+
+/// `[challenge]` (one table) or `[[challenge]]` (an array of them) as a list, so that a
+/// teacher's file written before lessons had several challenges still loads. A visitor
+/// rather than an untagged enum, so that a mistake inside keeps serde's own message.
+fn one_or_many<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<Challenge>, D::Error> {
+    use serde::de::value::{MapAccessDeserializer, SeqAccessDeserializer};
+    struct OneOrMany;
+    impl<'de> serde::de::Visitor<'de> for OneOrMany {
+        type Value = Vec<Challenge>;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a [challenge] table or [[challenge]] tables")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+            Challenge::deserialize(MapAccessDeserializer::new(map)).map(|c| vec![c])
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<Self::Value, A::Error> {
+            Vec::deserialize(SeqAccessDeserializer::new(seq))
+        }
+    }
+    d.deserialize_any(OneOrMany)
 }
 
 /// What is on screen and running: an environment plus an agent or a planner.

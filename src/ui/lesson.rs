@@ -73,7 +73,7 @@ fn render_text(frame: &mut Frame, area: Rect, app: &App, lesson: &LessonState, t
     }
     let text = th.text(&app.page_text());
     let mut lines: Vec<Line> = reflow(&text).into_iter().map(Line::raw).collect();
-    if lesson.page + 1 == n && lesson.lesson.challenge.is_some() {
+    if lesson.page + 1 == n && !lesson.lesson.challenges.is_empty() {
         lines.push(Line::raw(""));
         lines.push(Line::styled("Press c for the challenge.", th.accent()));
     }

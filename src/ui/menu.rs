@@ -56,7 +56,7 @@ fn render_list(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     for (i, lesson) in app.lessons.iter().enumerate().skip(first).take(inner_h) {
         let marks = app.progress.get(&lesson.id);
         let done = if marks.done { th.done_mark() } else { " " };
-        let star = if marks.challenge_passed {
+        let star = if marks.all_passed(lesson.challenges.len()) {
             th.star_mark()
         } else {
             " "
@@ -102,7 +102,8 @@ fn render_description(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         ]),
     ]);
     let marks = app.progress.get(&lesson.id);
-    if let Some(challenge) = &lesson.challenge {
+    let n = lesson.challenges.len();
+    for (i, challenge) in lesson.challenges.iter().enumerate() {
         let kind = match &challenge.goal {
             Goal::Evaluate { .. } => "train an agent that passes a greedy evaluation",
             Goal::Answer { .. } => "find a number",
@@ -113,11 +114,25 @@ fn render_description(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         };
         lines.push(Line::raw(""));
         lines.push(Line::from(vec![
-            Span::styled("Challenge: ", th.accent()),
+            Span::styled(
+                if n > 1 {
+                    format!("Challenge {} of {n}: ", i + 1)
+                } else {
+                    "Challenge: ".to_string()
+                },
+                th.accent(),
+            ),
             Span::raw(kind),
-            Span::raw(if marks.challenge_passed { " (passed)" } else { "" }),
+            Span::raw(if marks.challenge(i).passed {
+                " (passed)"
+            } else {
+                ""
+            }),
         ]));
-        lines.extend(paragraphs(&challenge.description, th));
+        // Several challenges: their kinds only, so that the menu fits.
+        if n == 1 {
+            lines.extend(paragraphs(&challenge.description, th));
+        }
     }
     if let Some(furthest) = marks.furthest_page {
         lines.push(Line::raw(""));

@@ -3,6 +3,7 @@
 //! message asks for a larger terminal.
 
 mod agent_view;
+mod challenge;
 mod charts;
 mod env_view;
 mod lesson;
@@ -49,8 +50,8 @@ pub fn draw(app: &App, frame: &mut Frame) {
     match app.overlay {
         Some(Overlay::Help) => overlays::render_help(frame, area, app.help_scroll, &th),
         Some(Overlay::Microscope) => overlays::render_microscope(frame, area, app, &th),
-        Some(Overlay::Challenge) => overlays::render_challenge(frame, area, app, &th),
-        Some(Overlay::Hints) => overlays::render_hints(frame, area, app, &th),
+        Some(Overlay::Challenge) => challenge::render_challenge(frame, area, app, &th),
+        Some(Overlay::Hints) => challenge::render_hints(frame, area, app, &th),
         None => {}
     }
     if th.ascii {

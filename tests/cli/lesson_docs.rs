@@ -17,7 +17,7 @@ fn the_example_lesson_parses_and_validates() {
     assert_eq!(blocks.len(), 1, "one complete example lesson");
     match rltutor::lesson::parse("docs/lessons.md", blocks[0]) {
         Ok(lesson) => {
-            assert!(lesson.challenge.is_some());
+            assert!(!lesson.challenges.is_empty());
             assert!(lesson.pages.len() >= 2);
         }
         Err(problems) => {

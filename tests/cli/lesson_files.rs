@@ -46,16 +46,15 @@ fn builtin_lessons_follow_the_course_conventions() {
     for l in &lessons {
         let last = l.pages.last().expect("a page");
         assert_eq!(last.title, "What you learned", "{}: the last page", l.id);
-        let challenge = l
-            .challenge
-            .as_ref()
-            .unwrap_or_else(|| panic!("{} has a challenge", l.id));
-        assert_eq!(
-            challenge.hints.len(),
-            3,
-            "{}: a nudge, a concrete hint, the answer",
-            l.id
-        );
+        assert!(!l.challenges.is_empty(), "{} has a challenge", l.id);
+        for challenge in &l.challenges {
+            assert_eq!(
+                challenge.hints.len(),
+                3,
+                "{}: a nudge, a concrete hint, the answer",
+                l.id
+            );
+        }
         for (i, page) in l.pages.iter().enumerate() {
             // A page must fit the text pane at 80x24: ~70 columns, about 10 lines.
             let lines: Vec<&str> = page.text.lines().collect();

@@ -37,8 +37,8 @@ fn some_progress() -> Progress {
     let mut p = Progress::default();
     p.mark_page_seen("taxi", 4);
     p.mark_done("frozen-lake");
-    p.mark_challenge_passed("frozen-lake", 0.74);
-    p.reveal_hints("frozen-lake", 2);
+    p.mark_challenge_passed("frozen-lake", 0, 0.74);
+    p.reveal_hints("frozen-lake", 0, 2);
     p
 }
 
@@ -193,5 +193,5 @@ fn reset_without_a_terminal_needs_yes_and_checks_the_id() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     let (left, _) = ProgressStore::at(progress_file(data)).load().unwrap();
     assert_eq!(left.get("taxi").furthest_page, None);
-    assert!(left.get("frozen-lake").challenge_passed);
+    assert!(left.get("frozen-lake").challenge(0).passed);
 }

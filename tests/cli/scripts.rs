@@ -256,8 +256,11 @@ fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
     use rltutor::lesson::Goal;
     let mut compared = Vec::new();
     for lesson in rltutor::lesson::builtin() {
-        let (Some(Goal::Evaluate { eval_episodes, .. }) | Some(Goal::Fix { eval_episodes, .. })) =
-            lesson.challenge.as_ref().map(|c| &c.goal)
+        let (Some(Goal::Evaluate { eval_episodes, .. }) | Some(Goal::Fix { eval_episodes, .. })) = lesson
+            .challenges
+            .iter()
+            .map(|c| &c.goal)
+            .find(|g| g.budget().is_some())
         else {
             continue;
         };

@@ -14,19 +14,37 @@ fn lesson(id: &str) -> Lesson {
     lesson::find(&lessons, id).unwrap().clone()
 }
 
+/// Every lesson has a predict or a fix among its challenges (a `choose` may follow one);
+/// at least four lessons have a predict and three a fix; every challenge has three hints.
 #[test]
-fn every_challenge_is_a_prediction_or_a_fix() {
+fn every_lesson_has_a_prediction_or_a_fix() {
     let (mut predict, mut fix) = (0, 0);
     for l in lesson::builtin() {
-        match l.challenge.as_ref().map(|c| &c.goal) {
-            Some(Goal::Predict { .. }) => predict += 1,
-            Some(Goal::Fix { .. }) => fix += 1,
-            other => panic!("{}: {other:?} is neither predict nor fix", l.id),
+        let has = |f: fn(&Goal) -> bool| l.challenges.iter().any(|c| f(&c.goal));
+        let (p, x) = (
+            has(|g| matches!(g, Goal::Predict { .. })),
+            has(|g| matches!(g, Goal::Fix { .. })),
+        );
+        assert!(p || x, "{}: no predict or fix challenge", l.id);
+        predict += usize::from(p);
+        fix += usize::from(x);
+        for c in &l.challenges {
+            assert!(
+                matches!(
+                    c.goal,
+                    Goal::Predict { .. } | Goal::Fix { .. } | Goal::Choose { .. }
+                ),
+                "{}: {:?} does not need understanding",
+                l.id,
+                c.goal
+            );
+            assert_eq!(c.hints.len(), 3, "{}: a nudge, the concept, the answer", l.id);
         }
-        let hints = &l.challenge.as_ref().unwrap().hints;
-        assert_eq!(hints.len(), 3, "{}: a nudge, the concept, the answer", l.id);
     }
-    assert!(predict >= 4 && fix >= 3, "{predict} predict, {fix} fix");
+    assert!(
+        predict >= 4 && fix >= 3,
+        "{predict} lessons with predict, {fix} with fix"
+    );
 }
 
 /// The backups of state `s` in the first sweeps of value iteration on a lesson's last page.
@@ -65,7 +83,7 @@ fn the_bellman_script_predicts_the_real_backups() {
 #[test]
 fn every_broken_setup_fails_on_every_grading_seed() {
     for l in lesson::builtin() {
-        let Some(g) = l.challenge.as_ref().and_then(|c| c.goal.seed_grading()) else {
+        let Some(g) = l.challenges.iter().find_map(|c| c.goal.seed_grading()) else {
             continue;
         };
         let setup = l.challenge_setup();

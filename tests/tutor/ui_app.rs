@@ -119,7 +119,7 @@ fn a_policy_goal_passes_once_the_planner_converges_to_it() {
         "{:?}",
         lesson.snapshot.planner.as_ref().map(|p| &p.greedy)
     );
-    assert!(app.progress.get("test-policy").challenge_passed);
+    assert!(app.progress.get("test-policy").challenge(0).passed);
 }
 
 #[test]

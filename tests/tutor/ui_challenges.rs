@@ -68,7 +68,7 @@ fn a_fix_is_graded_on_its_seeds_in_the_background() {
     let lesson = app.lesson.as_ref().unwrap();
     assert!(lesson.challenge.passed, "{:?}", lesson.challenge.message);
     assert_eq!(lesson.challenge.seed_lines.len(), 5);
-    assert!(app.progress.get("taxi").challenge_passed);
+    assert!(app.progress.get("taxi").challenge(0).passed);
 }
 
 #[test]
@@ -79,9 +79,7 @@ fn training_pauses_at_the_budget_and_f_does_not_pass_it() {
         .lesson
         .as_ref()
         .unwrap()
-        .lesson
-        .challenge
-        .as_ref()
+        .current_challenge()
         .unwrap()
         .goal
         .budget()
@@ -109,13 +107,7 @@ fn a_wrong_prediction_shows_the_real_update() {
     let mut app = live_app();
     last_page(&mut app, "cartpole-dqn");
     assert!(matches!(
-        app.lesson
-            .as_ref()
-            .unwrap()
-            .lesson
-            .challenge
-            .as_ref()
-            .map(|c| &c.goal),
+        app.lesson.as_ref().unwrap().current_challenge().map(|c| &c.goal),
         Some(Goal::Predict { .. })
     ));
     press(&mut app, &[Key::Char('c'), Key::Enter]);

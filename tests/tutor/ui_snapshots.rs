@@ -56,7 +56,7 @@ fn snap_both(name: &str, app: &App) {
 fn menu() {
     let mut app = app();
     app.progress.lesson_done("frozen-lake");
-    app.progress.challenge_passed("frozen-lake", 0.72);
+    app.progress.challenge_passed("frozen-lake", 0, 0.72);
     press(&mut app, &["down"]);
     snap_both("menu", &app);
 }
@@ -166,7 +166,7 @@ fn dice_planner_and_answer_challenge() {
     snap_both("dice_planner", &app);
     press(&mut app, &["c", "0", ".", "6", "enter"]);
     snap_both("dice_challenge_passed", &app);
-    assert!(app.progress.get("test-dice").challenge_passed);
+    assert!(app.progress.get("test-dice").challenge(0).passed);
 }
 
 #[test]

@@ -239,12 +239,38 @@ pub static BINDINGS: &[Binding] = &[
         bar(B::Editing, 0, "Enter", "apply"),
         bar(B::Editing, 1, "Esc", "cancel"),
     ]),
+    // `H` is never part of a number or an option, so it asks for a hint even while
+    // typing (the wrong-answer message says "Press H for a hint").
     unlisted(
         C::Answer,
         &[
             (K::Enter, A::Submit),
             (K::Backspace, A::InputBackspace),
             (K::Esc, A::CloseOverlay),
+            (K::Char('H'), A::Hint),
+        ],
+    ),
+    // Both challenge windows (typing or not): the lesson's other challenges, and scrolling.
+    unlisted(
+        C::Answer,
+        &[
+            (K::Left, A::StepChallenge(-1)),
+            (K::Right, A::StepChallenge(1)),
+            (K::Up, A::ChallengeScroll(1)),
+            (K::Down, A::ChallengeScroll(-1)),
+            (K::PageUp, A::ChallengeScroll(10)),
+            (K::PageDown, A::ChallengeScroll(-10)),
+        ],
+    ),
+    unlisted(
+        C::Challenge,
+        &[
+            (K::Left, A::StepChallenge(-1)),
+            (K::Right, A::StepChallenge(1)),
+            (K::Up, A::ChallengeScroll(1)),
+            (K::Down, A::ChallengeScroll(-1)),
+            (K::PageUp, A::ChallengeScroll(10)),
+            (K::PageDown, A::ChallengeScroll(-10)),
         ],
     ),
     unlisted(

@@ -109,7 +109,7 @@ pub fn active_contexts(app: &App) -> (Vec<Context>, Option<Action>) {
     let lesson = app.lesson.as_ref();
     let typing_answer = app.overlay == Some(Overlay::Challenge)
         && matches!(
-            lesson.and_then(|l| l.lesson.challenge.as_ref()).map(|c| &c.goal),
+            lesson.and_then(|l| l.current_challenge()).map(|c| &c.goal),
             Some(super::Goal::Answer { .. } | super::Goal::Predict { .. } | super::Goal::Choose { .. })
         );
     let editing = lesson.is_some_and(|l| l.editing.is_some()) && app.overlay.is_none() && app.play.is_none();

@@ -50,11 +50,7 @@ pub fn apply_lesson(args: &mut RunArgs, id: &str, lessons_dir: Option<&Path>) ->
     if args.seed == 0 {
         args.seed = setup.seed;
     }
-    let budget = found
-        .challenge
-        .as_ref()
-        .and_then(|c| c.goal.budget())
-        .map(TrainingBudget::Episodes);
+    let budget = found.challenge_budget().map(TrainingBudget::Episodes);
     Ok(FromLesson {
         settings: agent.setting_pairs(),
         budget,

@@ -2,21 +2,35 @@
 
 use super::super::Problem;
 use super::super::locate::FieldPath;
-use super::super::model::{Challenge, ChoiceOption, Goal, Lesson, PLANNER_TERM, PolicyPart};
+use super::super::model::{ChoiceOption, Goal, Lesson, PLANNER_TERM, PolicyPart};
 use super::setup::Facts;
 use crate::rl::params;
 
 /// The metrics an `evaluate` challenge can grade.
 pub const METRICS: &[&str] = &["mean_return", "success_rate", "mean_minus_std"];
 
+/// The field of challenge `index` (0-based): `challenge` when the lesson has one (as a
+/// `[challenge]` table or a single `[[challenge]]`), `challenge[2]` among several.
+pub(super) fn challenge_path(lesson: &Lesson, index: usize) -> FieldPath {
+    let path = FieldPath::root().key("challenge");
+    if lesson.challenges.len() == 1 {
+        path
+    } else {
+        path.index(index)
+    }
+}
+
 pub(super) fn check_challenge(
     lesson: &Lesson,
-    challenge: &Challenge,
+    index: usize,
     facts: Option<&Facts>,
     problems: &mut Vec<Problem>,
 ) {
-    let path = FieldPath::root().key("challenge");
-    let gpath = path.key("goal");
+    let Some(challenge) = lesson.challenge(index) else {
+        return;
+    };
+    let path = challenge_path(lesson, index);
+    let gpath = &path.key("goal");
     for (name, value) in [
         ("description", &challenge.description),
         ("solution", &challenge.solution),
@@ -41,6 +55,7 @@ pub(super) fn check_challenge(
         } => {
             check_evaluate(
                 lesson,
+                gpath,
                 metric,
                 *threshold,
                 *eval_episodes,
@@ -54,7 +69,7 @@ pub(super) fn check_challenge(
                     "grading on seeds trains each seed for the budget: set max_train_episodes too",
                 ));
             }
-            check_seeds(*seeds, *required, problems);
+            check_seeds(gpath, *seeds, *required, problems);
         }
         Goal::Fix {
             metric,
@@ -66,6 +81,7 @@ pub(super) fn check_challenge(
         } => {
             check_evaluate(
                 lesson,
+                gpath,
                 metric,
                 *threshold,
                 *eval_episodes,
@@ -73,14 +89,14 @@ pub(super) fn check_challenge(
                 facts,
                 problems,
             );
-            check_seeds(Some(*seeds), *required, problems);
+            check_seeds(gpath, Some(*seeds), *required, problems);
         }
         Goal::Predict {
             term,
             count,
             tolerance,
-        } => check_predict(lesson, term, *count, *tolerance, facts, problems),
-        Goal::Choose { options } => check_choose(options, problems),
+        } => check_predict(lesson, gpath, term, *count, *tolerance, facts, problems),
+        Goal::Choose { options } => check_choose(gpath, options, problems),
         Goal::Answer { answer, tolerance } => {
             if !answer.is_finite() {
                 problems.push(Problem::new(
@@ -95,7 +111,7 @@ pub(super) fn check_challenge(
                 ));
             }
         }
-        Goal::Policy { parts } => check_policy(lesson, parts, facts, problems),
+        Goal::Policy { parts } => check_policy(lesson, gpath, parts, facts, problems),
     }
 }
 
@@ -107,13 +123,11 @@ fn last_page_setup(lesson: &Lesson) -> FieldPath {
         .key("setup")
 }
 
-fn goal_path() -> FieldPath {
-    FieldPath::root().key("challenge").key("goal")
-}
-
 /// A metric that exists and a threshold it can reach, sane budgets, and an agent to grade.
+#[allow(clippy::too_many_arguments)]
 fn check_evaluate(
     lesson: &Lesson,
+    gpath: &FieldPath,
     metric: &str,
     threshold: f64,
     eval_episodes: Option<usize>,
@@ -121,7 +135,6 @@ fn check_evaluate(
     facts: Option<&Facts>,
     problems: &mut Vec<Problem>,
 ) {
-    let gpath = goal_path();
     if !METRICS.contains(&metric) {
         problems.push(Problem::new(
             gpath.key("metric"),
@@ -180,8 +193,13 @@ fn check_evaluate(
 }
 
 /// A planner to check, and states and actions the environment has.
-fn check_policy(lesson: &Lesson, parts: &[PolicyPart], facts: Option<&Facts>, problems: &mut Vec<Problem>) {
-    let gpath = goal_path();
+fn check_policy(
+    lesson: &Lesson,
+    gpath: &FieldPath,
+    parts: &[PolicyPart],
+    facts: Option<&Facts>,
+    problems: &mut Vec<Problem>,
+) {
     if parts.is_empty() {
         problems.push(Problem::new(
             gpath.key("parts"),
@@ -223,8 +241,12 @@ fn check_policy(lesson: &Lesson, parts: &[PolicyPart], facts: Option<&Facts>, pr
 }
 
 /// `seeds` in [1, 100] and `required` in [1, seeds].
-fn check_seeds(seeds: Option<usize>, required: Option<usize>, problems: &mut Vec<Problem>) {
-    let gpath = goal_path();
+fn check_seeds(
+    gpath: &FieldPath,
+    seeds: Option<usize>,
+    required: Option<usize>,
+    problems: &mut Vec<Problem>,
+) {
     if let Some(n) = seeds
         && !(1..=100).contains(&n)
     {
@@ -249,13 +271,13 @@ fn check_seeds(seeds: Option<usize>, required: Option<usize>, problems: &mut Vec
 /// A term the microscope of the challenge's setup really shows, a count ≥ 1, a tolerance ≥ 0.
 fn check_predict(
     lesson: &Lesson,
+    gpath: &FieldPath,
     term: &str,
     count: Option<usize>,
     tolerance: f64,
     facts: Option<&Facts>,
     problems: &mut Vec<Problem>,
 ) {
-    let gpath = goal_path();
     if !(tolerance.is_finite() && tolerance >= 0.0) {
         problems.push(Problem::new(
             gpath.key("tolerance"),
@@ -333,8 +355,7 @@ pub fn microscope_terms(lesson: &Lesson) -> Option<Vec<String>> {
 }
 
 /// At least two options, exactly one right, and no empty text.
-fn check_choose(options: &[ChoiceOption], problems: &mut Vec<Problem>) {
-    let gpath = goal_path();
+fn check_choose(gpath: &FieldPath, options: &[ChoiceOption], problems: &mut Vec<Problem>) {
     if options.len() < 2 {
         problems.push(Problem::new(
             gpath.key("options"),

@@ -300,12 +300,15 @@ mod tests {
                         slow: true,
                     }],
                 }],
-                challenge: Some(Challenge {
-                    description: "d".into(),
-                    goal,
-                    hints: vec!["h".into()],
-                    solution: "s".into(),
-                }),
+                challenges: vec![
+                    Challenge {
+                        description: "d".into(),
+                        goal,
+                        hints: vec!["h".into()],
+                        solution: "s".into(),
+                    };
+                    2
+                ],
             };
             let text = toml::to_string(&lesson).unwrap();
             assert_eq!(super::unknown_keys(&text), Vec::new(), "{text}");

@@ -38,9 +38,11 @@ pub fn validate(lesson: &Lesson) -> Vec<Problem> {
         let path = root.key("page").index(p).key("claim").index(c);
         super::claims::check(lesson.setup_at(p), claim, &path, &mut problems);
     }
-    if let Some(challenge) = &lesson.challenge {
+    if !lesson.challenges.is_empty() {
         let setup_facts = check_setup(lesson.challenge_setup(), &FieldPath::root(), &mut Vec::new());
-        check_challenge(lesson, challenge, setup_facts.as_ref(), &mut problems);
+        for i in 0..lesson.challenges.len() {
+            check_challenge(lesson, i, setup_facts.as_ref(), &mut problems);
+        }
     }
     problems
 }

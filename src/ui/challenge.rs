@@ -1,0 +1,360 @@
+//! The challenge window and the hints window.
+//!
+//! The challenge window never cuts a line: its text is wrapped to the window's width here
+//! (so its height is known exactly), the key line stays pinned at the bottom, and when the
+//! rest does not fit it scrolls, showing its end (the input and the latest message) with
+//! "↑ N more lines above" until ↑ scrolls back.
+
+use super::{Theme, block, centered, paragraphs, popup};
+use crate::app::format_number;
+use crate::app::{App, Goal, LessonState};
+use crate::lesson::Challenge;
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::style::Style;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Wrap};
+
+/// The challenge window's widest.
+const WIDTH: u16 = 76;
+
+pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let Some(lesson) = app.lesson.as_ref() else {
+        return;
+    };
+    let Some(challenge) = lesson.current_challenge() else {
+        return;
+    };
+    let mut body = Vec::new();
+    // While a prediction is on screen its numbers need the room: the description was
+    // read when the challenge opened.
+    if lesson.challenge.question.is_none() {
+        body.extend(paragraphs(&challenge.description, th));
+        body.push(Line::raw(""));
+    }
+    body.extend(goal_lines(lesson, challenge, th));
+    body.extend(message_lines(lesson, th));
+    render_scrolled(frame, area, lesson, challenge, body, th);
+}
+
+/// The window: the title, the body wrapped and scrolled to fit, the key line at the bottom.
+fn render_scrolled(
+    frame: &mut Frame,
+    area: Rect,
+    lesson: &LessonState,
+    challenge: &Challenge,
+    body: Vec<Line<'static>>,
+    th: &Theme,
+) {
+    let width = WIDTH.min(area.width);
+    let inner_width = width.saturating_sub(2).max(1) as usize;
+    let body = wrap_lines(body, inner_width);
+    // Borders, a blank line and the key line around the body.
+    let room = area.height.saturating_sub(4) as usize;
+    let hidden = body.len().saturating_sub(room);
+    let up = (lesson.challenge.scroll as usize).min(hidden);
+    let first = hidden - up;
+    let mut lines: Vec<Line<'static>> = body.into_iter().skip(first).take(room).collect();
+    lines.push(Line::raw(""));
+    lines.push(key_line(lesson, challenge, first, up, th));
+    let height = lines.len() as u16 + 2;
+    let rect = centered(area, width, height);
+    popup(frame, rect);
+    frame.render_widget(
+        Paragraph::new(lines).block(block(title(lesson, th), th).border_style(th.focused_border())),
+        rect,
+    );
+}
+
+/// " Challenge 2 of 3 ★ passed ".
+fn title(lesson: &LessonState, th: &Theme) -> String {
+    let n = lesson.lesson.challenges.len();
+    let which = if n > 1 {
+        format!(" {} of {n}", lesson.challenge.index + 1)
+    } else {
+        String::new()
+    };
+    if lesson.challenge.passed {
+        format!(" Challenge{which} {} passed ", th.star_mark())
+    } else {
+        format!(" Challenge{which} ")
+    }
+}
+
+/// The keys, and where the scrolled text is: "↑ 4 more lines above".
+fn key_line(
+    lesson: &LessonState,
+    challenge: &Challenge,
+    above: usize,
+    up: usize,
+    th: &Theme,
+) -> Line<'static> {
+    let mut parts = vec![format!(
+        "H hint ({} of {})",
+        lesson.challenge.hints_shown,
+        challenge.hints.len()
+    )];
+    if lesson.lesson.challenges.len() > 1 {
+        parts.push(th.text("← → other challenges"));
+    }
+    if above > 0 {
+        parts.push(th.text(&format!("↑ {above} more line{} above", plural(above))));
+    }
+    if up > 0 {
+        parts.push(th.text(&format!("↓ {up} below")));
+    }
+    parts.push("Esc close".to_string());
+    Line::styled(parts.join(" · "), th.dim())
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 { "" } else { "s" }
+}
+
+/// What the goal asks, and the box or the progress for it.
+fn goal_lines(lesson: &LessonState, challenge: &Challenge, th: &Theme) -> Vec<Line<'static>> {
+    match &challenge.goal {
+        Goal::Evaluate { .. } | Goal::Fix { .. } => evaluate_lines(lesson, &challenge.goal, th),
+        Goal::Predict { count, .. } => predict_lines(lesson, count.unwrap_or(1), th),
+        Goal::Choose { options } => {
+            let mut lines: Vec<Line<'static>> = options
+                .iter()
+                .enumerate()
+                .map(|(i, o)| {
+                    let style = if lesson.challenge.chosen == Some(i) {
+                        th.selected()
+                    } else {
+                        Style::default()
+                    };
+                    Line::styled(th.text(&format!("{}. {}", i + 1, o.text)), style)
+                })
+                .collect();
+            lines.push(input_line("Your choice: ", &lesson.challenge.answer, th));
+            lines.push(Line::styled("type the option's number, Enter checks", th.key()));
+            lines
+        }
+        Goal::Answer { .. } => vec![
+            input_line("Your answer: ", &lesson.challenge.answer, th),
+            Line::styled("type a number, Enter checks", th.key()),
+        ],
+        Goal::Policy { parts } => {
+            let mut lines: Vec<Line<'static>> = parts
+                .iter()
+                .enumerate()
+                .map(|(i, part)| {
+                    let held = lesson.challenge.parts_held.get(i).copied().unwrap_or(false);
+                    let mark = if held { th.done_mark() } else { " " };
+                    Line::raw(format!("[{mark}] {}", th.text(&part.description)))
+                })
+                .collect();
+            lines.push(Line::styled(
+                "Change the settings (Tab), then let the planner converge (Space).",
+                th.dim(),
+            ));
+            lines
+        }
+    }
+}
+
+fn input_line(label: &'static str, typed: &str, th: &Theme) -> Line<'static> {
+    Line::from(vec![
+        Span::raw(label),
+        Span::styled(format!("{typed}_"), th.selected()),
+    ])
+}
+
+/// An `evaluate` or `fix` goal: what passes, the budget used, the last grading's seeds.
+fn evaluate_lines(lesson: &LessonState, goal: &Goal, th: &Theme) -> Vec<Line<'static>> {
+    let (Goal::Evaluate {
+        metric,
+        threshold,
+        eval_episodes,
+        ..
+    }
+    | Goal::Fix {
+        metric,
+        threshold,
+        eval_episodes,
+        ..
+    }) = goal
+    else {
+        return Vec::new();
+    };
+    let budget = goal.budget();
+    let on = match goal.seed_grading() {
+        Some(g) => format!(
+            " on {} of {} fresh seeds, each trained {} episodes with your settings",
+            g.required, g.seeds, g.budget
+        ),
+        None => format!(
+            " (fixed seeds){}",
+            budget.map_or(String::new(), |m| format!(", within {m} training episodes"))
+        ),
+    };
+    let mut lines = vec![
+        Line::raw(th.text(&format!(
+            "Goal: greedy {metric} ≥ {threshold} over {} evaluation episodes{on}.",
+            eval_episodes.unwrap_or(100),
+        ))),
+        Line::raw(match budget {
+            Some(b) => format!("Trained so far: episode {} / {b}.", lesson.snapshot.episodes),
+            None => format!("Trained so far: {} episodes.", lesson.snapshot.episodes),
+        }),
+    ];
+    // One wrapped line for all the seeds, so that ten of them fit 80x24.
+    if !lesson.challenge.seed_lines.is_empty() {
+        lines.push(Line::styled(
+            th.text(&lesson.challenge.seed_lines.join(" · ")),
+            th.dim(),
+        ));
+    }
+    lines.push(Line::raw(""));
+    lines.push(Line::styled("Enter: grade now", th.key()));
+    lines
+}
+
+/// A `predict` question: what is known, the box for the number, and once answered the
+/// worked computation with the student's number beside the real one.
+fn predict_lines(lesson: &LessonState, count: usize, th: &Theme) -> Vec<Line<'static>> {
+    let state = &lesson.challenge;
+    let mut lines = vec![Line::raw(format!("Right in a row: {} of {count}", state.streak))];
+    let Some(q) = &state.question else {
+        lines.push(Line::styled(
+            "Enter: let the agent make its next update, unseen",
+            th.key(),
+        ));
+        return lines;
+    };
+    lines.push(Line::styled(th.text(&q.formula), th.accent()));
+    match q.typed {
+        None => {
+            lines.extend(q.givens.iter().map(|g| Line::raw(th.text(g))));
+            lines.push(Line::from(vec![
+                Span::raw(th.text(&format!("{} = ", q.symbol))),
+                Span::styled(format!("{}_", state.answer), th.selected()),
+            ]));
+            lines.push(Line::styled("type your prediction, Enter checks", th.key()));
+        }
+        // Answered: the worked computation replaces the givens (it repeats them with
+        // their numbers).
+        Some((x, right)) => {
+            lines.extend(q.worked.iter().map(|w| Line::styled(th.text(w), th.dim())));
+            let mark = if right { "right" } else { "wrong" };
+            lines.push(Line::raw(th.text(&format!(
+                "you: {} = {}   the update: {}   ({mark})",
+                q.symbol,
+                format_number(x),
+                format_number(q.value)
+            ))));
+            lines.push(Line::styled("Enter: the next update", th.key()));
+        }
+    }
+    lines
+}
+
+/// The last grade's message, green once passed.
+fn message_lines(lesson: &LessonState, th: &Theme) -> Vec<Line<'static>> {
+    let Some(m) = &lesson.challenge.message else {
+        return Vec::new();
+    };
+    let style = if lesson.challenge.passed {
+        th.good()
+    } else {
+        th.warn()
+    };
+    let mut lines = vec![Line::raw("")];
+    lines.extend(paragraphs(m, th).into_iter().map(|l| l.style(style)));
+    lines
+}
+
+/// Each line broken at spaces into rows of at most `width` characters (a word longer than
+/// that is cut), so that the number of rows on screen is the number of lines. A line that
+/// fits keeps its spans; a broken one keeps its first span's style.
+pub(super) fn wrap_lines(lines: Vec<Line<'static>>, width: usize) -> Vec<Line<'static>> {
+    let mut out = Vec::new();
+    for line in lines {
+        if line.width() <= width {
+            out.push(line);
+            continue;
+        }
+        let style = line
+            .spans
+            .first()
+            .map_or(line.style, |s| line.style.patch(s.style));
+        let text: String = line.spans.iter().map(|s| s.content.as_ref()).collect();
+        out.extend(
+            wrap_text(&text, width)
+                .into_iter()
+                .map(|row| Line::styled(row, style)),
+        );
+    }
+    out
+}
+
+/// Greedy word wrap by characters.
+fn wrap_text(text: &str, width: usize) -> Vec<String> {
+    let mut rows = Vec::new();
+    let mut row = String::new();
+    for word in text.split(' ') {
+        let (row_len, word_len) = (row.chars().count(), word.chars().count());
+        if row_len > 0 && row_len + 1 + word_len > width {
+            rows.push(std::mem::take(&mut row));
+        }
+        if !row.is_empty() {
+            row.push(' ');
+        }
+        row.push_str(word);
+        while row.chars().count() > width {
+            let rest: String = row.chars().skip(width).collect();
+            rows.push(row.chars().take(width).collect());
+            row = rest;
+        }
+    }
+    rows.push(row);
+    rows
+}
+
+pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
+    let Some(lesson) = app.lesson.as_ref() else {
+        return;
+    };
+    let hints = lesson.current_challenge().map_or(&[][..], |c| c.hints.as_slice());
+    let mut lines = Vec::new();
+    if hints.is_empty() {
+        lines.push(Line::raw("This challenge has no hints."));
+    }
+    for (i, h) in hints.iter().take(lesson.challenge.hints_shown).enumerate() {
+        lines.push(Line::styled(format!("Hint {}", i + 1), th.title()));
+        lines.extend(paragraphs(h, th));
+        lines.push(Line::raw(""));
+    }
+    let more = hints.len().saturating_sub(lesson.challenge.hints_shown);
+    lines.push(Line::styled(
+        if more > 0 {
+            format!("H another hint ({more} more) · any key closes")
+        } else {
+            "any key closes".to_string()
+        },
+        th.dim(),
+    ));
+    let rect = centered(area, 72, (lines.len() as u16 + 4).min(area.height));
+    popup(frame, rect);
+    frame.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .block(block(" Hints ", th)),
+        rect,
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap_text;
+
+    #[test]
+    fn wraps_at_spaces_and_cuts_long_words() {
+        assert_eq!(wrap_text("aa bb cc", 5), ["aa bb", "cc"]);
+        assert_eq!(wrap_text("abcdefgh", 3), ["abc", "def", "gh"]);
+        assert_eq!(wrap_text("", 3), [""]);
+    }
+}
