@@ -136,45 +136,74 @@ pub fn parse(file_name: &str, text: &str) -> Result<Lesson, Vec<Problem>> {
     }
 }
 
-/// Deserializes a lesson file without the semantic checks. Unknown keys are all reported
-/// (serde would stop at the first); the lesson with them left out is returned too when it
-/// is otherwise well-formed, so that the semantic checks can still run on it.
+/// Deserializes a lesson file without the semantic checks, reporting every mistake at
+/// once: serde stops at the first unknown key or wrong type, so each unknown key is found
+/// by walking the file, and each wrong type by removing the field it names and trying
+/// again. The lesson without those fields is returned too when what is left is
+/// well-formed, so that the semantic checks can still run on it.
 fn deserialize(file_name: &str, text: &str) -> (Option<Lesson>, Vec<Problem>) {
+    /// A file cannot hold more wrong types than this many tries find; each try re-parses.
+    const MAX_TYPE_ERRORS: usize = 50;
     let locator = locate::Locator::new(text);
     let unknown = check::keys::unknown_keys(text);
     let mut problems: Vec<Problem> = unknown
         .iter()
         .map(|p| p.clone().at_file(file_name, &locator))
         .collect();
-    // Without the unknown keys, what else is wrong? Spans then refer to the stripped text,
-    // so a field found there is looked up again in the original.
-    let stripped = (!unknown.is_empty())
-        .then(|| check::keys::without_keys(text, unknown.iter().map(|p| &p.field)))
-        .flatten();
-    let source = stripped.as_deref().unwrap_or(text);
-    match toml::from_str::<Lesson>(source) {
-        Ok(lesson) => (Some(lesson), problems),
-        Err(e) => {
-            let offset = e.span().map(|s| s.start);
-            let field = offset
-                .map(|o| locate::Locator::new(source).path_at(o))
-                .unwrap_or_default();
-            let line = if stripped.is_some() {
-                locator.line(&field)
-            } else {
-                offset.map(|o| locate::line_of(text, o))
-            };
-            if !problems.iter().any(|p| p.field == field) {
-                problems.push(Problem {
-                    file: file_name.to_string(),
-                    line,
-                    field,
-                    message: check::keys::explain_toml_error(e.message()),
-                });
-            }
-            (None, problems)
+    let mut removed: Vec<FieldPath> = unknown.iter().map(|p| p.field.clone()).collect();
+    // Spans refer to the text with fields removed, so a field found there is looked up
+    // again in the original for its line.
+    let mut source = if removed.is_empty() {
+        None
+    } else {
+        check::keys::without_keys(text, removed.iter())
+    };
+    for _ in 0..MAX_TYPE_ERRORS {
+        let current = source.as_deref().unwrap_or(text);
+        let e = match toml::from_str::<Lesson>(current) {
+            Ok(lesson) => return (Some(lesson), problems),
+            Err(e) => e,
+        };
+        let offset = e.span().map(|s| s.start);
+        let field = offset
+            .map(|o| locate::Locator::new(current).path_at(o))
+            .unwrap_or_default();
+        let line = if source.is_some() {
+            locator.line(&field)
+        } else {
+            offset.map(|o| locate::line_of(text, o))
+        };
+        let message = check::keys::explain_toml_error(e.message());
+        // "missing field `x`" after removing a wrong `x` repeats that mistake.
+        let repeats = removed.iter().any(|r| {
+            r.0.split_last().is_some_and(|(last, parent)| {
+                parent == field.0.as_slice()
+                    && matches!(last, locate::Seg::Key(k) if message.contains(&format!("`{k}`")))
+            })
+        });
+        if !repeats && !problems.iter().any(|p| p.field == field) {
+            problems.push(Problem {
+                file: file_name.to_string(),
+                line,
+                field: field.clone(),
+                message: message.clone(),
+            });
+        }
+        // Remove the field and look for the next mistake; a missing field, a mistake
+        // without a field, or a file that is not TOML at all ends the search.
+        let removable = matches!(field.0.last(), Some(locate::Seg::Key(_)))
+            && !message.starts_with("missing field")
+            && !removed.contains(&field);
+        if !removable {
+            break;
+        }
+        removed.push(field);
+        match check::keys::without_keys(text, removed.iter()) {
+            Some(next) => source = Some(next),
+            None => break,
         }
     }
+    (None, problems)
 }
 
 fn with_lines(file_name: &str, text: &str, problems: Vec<Problem>) -> Vec<Problem> {

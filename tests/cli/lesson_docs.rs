@@ -38,6 +38,12 @@ fn the_doc_lists_every_builtin_lesson() {
     }
 }
 
+/// A goal's `kind` as a lesson file writes it (serde's tag, so that no list is copied).
+fn goal_kind(goal: &rltutor::lesson::Goal) -> String {
+    let value = toml::Value::try_from(goal).expect("a goal serializes");
+    value["kind"].as_str().expect("a kind").to_string()
+}
+
 /// The goal blocks (```` ```toml goal ````) in docs/lessons.md: each, in place of the
 /// example lesson's challenge, is accepted by `lessons check` and passed by a script.
 #[test]
@@ -59,24 +65,33 @@ fn every_goal_kind_in_the_docs_is_checked_and_passes() {
                 panic!("a goal example is invalid:\n{goal}\n{}", shown.join("\n"));
             }
         };
-        let kind = goal
-            .lines()
-            .find_map(|l| l.strip_prefix("kind = \""))
-            .and_then(|k| k.split('"').next())
-            .expect("a kind");
-        kinds.push(kind.to_string());
-        // The answers the examples' solutions give.
-        let typed = match kind {
-            "predict" => "type 0\nkey enter\n",
-            "choose" => "type 1\nkey enter\nexpect screen \"not 1:\"\ntype 2\nkey enter\n",
-            "answer" => "type 0.45\nkey enter\n",
-            _ => "key enter\n",
-        };
+        // The answers the examples' solutions give, challenge after challenge; Enter after
+        // a pass moves on to the next.
+        let mut typed = String::new();
+        for (i, challenge) in parsed.challenges.iter().enumerate() {
+            let kind = goal_kind(&challenge.goal);
+            typed.push_str(match kind.as_str() {
+                "predict" => "key enter\ntype 0\nkey enter\n",
+                "choose" => "type 1\nkey enter\nexpect screen \"not 1:\"\ntype 2\nkey enter\n",
+                "answer" => "type 0.45\nkey enter\n",
+                // The planner converges, and its policy is checked as it does.
+                "policy" => "key esc\nkey space\nwait 120 frames\nkey c\n",
+                _ => "key enter\n",
+            });
+            kinds.push(kind);
+            typed.push_str("expect screen \"passed!\"\nexpect metric challenge_passed == 1\n");
+            if i + 1 < parsed.challenges.len() {
+                typed.push_str(&format!(
+                    "key enter\nexpect screen \"Challenge {} of {}\"\n",
+                    i + 2,
+                    parsed.challenges.len()
+                ));
+            }
+        }
         let pages = parsed.pages.len();
         let script = format!(
-            "lesson firm-ice\n{}expect screen \"Page {pages}/{pages}\"\nkey c\n{}{typed}expect screen \"passed!\"\n",
+            "lesson firm-ice\n{}expect screen \"Page {pages}/{pages}\"\nkey c\n{typed}",
             "key pagedown\n".repeat(pages - 1),
-            if kind == "predict" { "key enter\n" } else { "" },
         );
         let dir = tempfile::tempdir().expect("a temporary folder");
         std::fs::write(dir.path().join("firm-ice.toml"), &text).expect("write the lesson");
@@ -87,7 +102,7 @@ fn every_goal_kind_in_the_docs_is_checked_and_passes() {
             .expect("run rltutor");
         assert!(
             check.status.success(),
-            "{kind}: {}",
+            "{goal}: {}",
             String::from_utf8_lossy(&check.stdout)
         );
         let path = dir.path().join("goal.script");
@@ -102,14 +117,21 @@ fn every_goal_kind_in_the_docs_is_checked_and_passes() {
             .expect("run rltutor");
         assert!(
             out.status.success(),
-            "{kind}: {}",
+            "{goal}: {}",
             String::from_utf8_lossy(&out.stderr)
         );
     }
-    for kind in ["evaluate", "fix", "predict", "choose", "answer"] {
+    for kind in ["evaluate", "fix", "predict", "choose", "answer", "policy"] {
         assert!(
             kinds.iter().any(|k| k == kind),
             "docs/lessons.md has no `{kind}` example"
         );
     }
+}
+
+/// README's "Write your own lesson" example is the docs' (so the tests above cover it).
+#[test]
+fn the_readme_example_is_the_docs_example() {
+    let readme = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"));
+    assert_eq!(toml_blocks(readme), toml_blocks(DOC)[..1]);
 }

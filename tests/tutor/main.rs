@@ -4,6 +4,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod challenge_list;
 mod script_random;
 mod tui_signals;
 mod tui_tmux;

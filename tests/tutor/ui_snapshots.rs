@@ -57,6 +57,7 @@ fn menu() {
     let mut app = app();
     app.progress.lesson_done("frozen-lake");
     app.progress.challenge_passed("frozen-lake", 0, 0.72);
+    app.progress.challenge_passed("frozen-lake", 1, 1.0);
     press(&mut app, &["down"]);
     snap_both("menu", &app);
 }

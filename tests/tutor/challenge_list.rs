@@ -1,0 +1,217 @@
+//! A lesson's several challenges: graded one after another, "Challenge 2 of 2" on screen,
+//! Enter after a pass moves on, ← goes back, progress kept per challenge, and reopening
+//! starts at the first one not passed. Also: `H` while typing an answer asks for a hint
+//! (issue 17, bug 1), and the challenge window never cuts its last line at 80x24.
+
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use rltutor::app::{App, Driver, Key, Overlay, ProgressLink};
+
+/// A lesson with two cheap challenges: a choice, then a number.
+const TWO: &str = r#"
+id = "two"
+title = "Two challenges"
+summary = "s"
+order = 1
+
+[setup]
+env = "DiceGame"
+
+[setup.planner]
+method = "value-iteration"
+gamma = 0.9
+
+[[page]]
+title = "The only page"
+text = "t"
+
+[[challenge]]
+description = "Which is a number?"
+hints = ["Count."]
+solution = "Two is."
+
+[challenge.goal]
+kind = "choose"
+options = [
+    { text = "blue", why = "A colour." },
+    { text = "two", correct = true, why = "A number." },
+]
+
+[[challenge]]
+description = "Type 0.5."
+hints = ["Half.", "One over two."]
+solution = "0.5 it is."
+
+[challenge.goal]
+kind = "answer"
+answer = 0.5
+tolerance = 0.001
+"#;
+
+fn app_with(lessons: Vec<rltutor::lesson::Lesson>) -> App {
+    let mut app = App::new(lessons, Driver::Inline, ProgressLink::in_memory());
+    app.color = false;
+    app
+}
+
+fn two() -> App {
+    app_with(vec![
+        rltutor::lesson::parse("two.toml", TWO).expect("the test lesson is valid"),
+    ])
+}
+
+fn keys(app: &mut App, keys: &[&str]) {
+    for k in keys {
+        app.handle_key(Key::parse(k).unwrap());
+    }
+}
+
+fn typed(app: &mut App, text: &str) {
+    for c in text.chars() {
+        app.handle_key(Key::Char(c));
+    }
+}
+
+fn screen(app: &App, w: u16, h: u16) -> String {
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    terminal.draw(|f| rltutor::ui::draw(app, f)).unwrap();
+    let buffer = terminal.backend().buffer().clone();
+    (0..h)
+        .map(|y| (0..w).map(|x| buffer[(x, y)].symbol()).collect::<String>() + "\n")
+        .collect()
+}
+
+fn current(app: &App) -> (usize, bool) {
+    let c = &app.lesson.as_ref().unwrap().challenge;
+    (c.index, c.passed)
+}
+
+#[test]
+fn challenges_are_graded_one_after_another_and_kept_apart() {
+    let mut app = two();
+    app.open_lesson_id("two").unwrap();
+    keys(&mut app, &["c"]);
+    assert!(screen(&app, 80, 24).contains("Challenge 1 of 2"));
+    typed(&mut app, "2");
+    keys(&mut app, &["enter"]);
+    assert_eq!(current(&app), (0, true));
+    assert!(screen(&app, 80, 24).contains("Enter: challenge 2 of 2."));
+    // Enter after the pass moves on.
+    keys(&mut app, &["enter"]);
+    assert_eq!(current(&app), (1, false));
+    assert!(screen(&app, 80, 24).contains("Challenge 2 of 2"));
+    // The hints are the second challenge's own.
+    keys(&mut app, &["H"]);
+    assert_eq!(app.overlay, Some(Overlay::Hints));
+    assert!(screen(&app, 80, 24).contains("Half."));
+    keys(&mut app, &["esc", "c"]);
+    // ← goes back to the first, still passed; → returns.
+    keys(&mut app, &["left"]);
+    assert_eq!(current(&app), (0, true));
+    keys(&mut app, &["right"]);
+    assert_eq!(current(&app), (1, false));
+    let p = app.progress.get("two");
+    assert!(p.challenge(0).passed && !p.challenge(1).passed);
+    assert_eq!(
+        (p.challenge(0).hints_revealed, p.challenge(1).hints_revealed),
+        (0, 1)
+    );
+    // Reopened, the lesson starts at the first challenge not passed.
+    keys(&mut app, &["esc", "esc"]);
+    app.open_lesson_id("two").unwrap();
+    assert_eq!(current(&app), (1, false));
+    keys(&mut app, &["c"]);
+    typed(&mut app, "0.5");
+    keys(&mut app, &["enter"]);
+    assert_eq!(current(&app), (1, true));
+    assert!(app.progress.get("two").all_passed(2));
+    // The last one passed: Enter stays (there is no next).
+    keys(&mut app, &["enter"]);
+    assert_eq!(current(&app), (1, true));
+}
+
+#[test]
+fn h_while_typing_an_answer_asks_for_a_hint() {
+    let mut app = two();
+    app.open_lesson_id("two").unwrap();
+    keys(&mut app, &["c", "right"]);
+    typed(&mut app, "0.4");
+    keys(&mut app, &["enter"]);
+    let shown = screen(&app, 80, 24);
+    assert!(shown.contains("Press H for a hint"), "{shown}");
+    keys(&mut app, &["backspace", "backspace", "backspace"]);
+    typed(&mut app, "0.");
+    keys(&mut app, &["H"]);
+    let lesson = app.lesson.as_ref().unwrap();
+    assert_eq!(lesson.challenge.answer, "0.", "H is not typed");
+    assert_eq!(lesson.challenge.hints_shown, 1);
+    assert_eq!(app.overlay, Some(Overlay::Hints));
+}
+
+/// At 80x24 the challenge window of every built-in challenge keeps its key line, and the
+/// frozen-lake fix after grading shows the end of its verdict with "more lines above"; ↑
+/// scrolls back to the description.
+#[test]
+fn the_challenge_window_scrolls_instead_of_cutting() {
+    let mut app = app_with(rltutor::lesson::builtin());
+    for id in app.lessons.iter().map(|l| l.id.clone()).collect::<Vec<_>>() {
+        app.open_lesson_id(&id).unwrap();
+        let pages = app.lesson.as_ref().unwrap().lesson.pages.len();
+        for _ in 1..pages {
+            keys(&mut app, &["pagedown"]);
+        }
+        keys(&mut app, &["c"]);
+        let n = app.lesson.as_ref().unwrap().lesson.challenges.len();
+        for i in 0..n {
+            let shown = screen(&app, 80, 24);
+            assert!(shown.contains("Esc close"), "{id} challenge {}:\n{shown}", i + 1);
+            keys(&mut app, &["right"]);
+        }
+        keys(&mut app, &["esc", "esc"]);
+    }
+    app.open_lesson_id("frozen-lake").unwrap();
+    for _ in 1..9 {
+        keys(&mut app, &["pagedown"]);
+    }
+    keys(&mut app, &["c", "enter"]);
+    let shown = screen(&app, 80, 24);
+    assert!(
+        shown.contains("grade again.") && shown.contains("Esc close"),
+        "{shown}"
+    );
+    // Passed, the verdict and the solution do not fit: the end shows, and says so.
+    keys(&mut app, &["esc"]);
+    app.set_param_by_name("epsilon", "0.1").unwrap();
+    app.set_param_by_name("epsilon_decay", "1").unwrap();
+    keys(&mut app, &["c", "enter"]);
+    let shown = screen(&app, 80, 24);
+    assert!(
+        shown.contains("Enter: challenge 2 of 2.") && shown.contains("Esc close"),
+        "{shown}"
+    );
+
+    // A description longer than the screen: the end (the options and the box) shows,
+    // with how much is above; ↑ scrolls back to the start.
+    let long = TWO.replace(
+        "description = \"Which is a number?\"",
+        &format!(
+            "description = \"\"\"\nFirst line.\n{}Which is a number?\"\"\"",
+            "More words.\n\n".repeat(15)
+        ),
+    );
+    let mut app = app_with(vec![rltutor::lesson::parse("two.toml", &long).unwrap()]);
+    app.open_lesson_id("two").unwrap();
+    keys(&mut app, &["c"]);
+    let shown = screen(&app, 80, 24);
+    assert!(
+        shown.contains("Your choice: _") && shown.contains("more lines above"),
+        "{shown}"
+    );
+    assert!(!shown.contains("First line."), "{shown}");
+    for _ in 0..40 {
+        keys(&mut app, &["up"]);
+    }
+    let shown = screen(&app, 80, 24);
+    assert!(shown.contains("First line."), "{shown}");
+    assert!(shown.contains("below") && shown.contains("Esc close"), "{shown}");
+}
