@@ -123,9 +123,14 @@ fn invalid_message(problems: &[Problem]) -> String {
 /// Reads a lesson file's text: deserializes it and checks it, reporting every problem with
 /// its line. `file_name` is only used in the messages.
 pub fn parse(file_name: &str, text: &str) -> Result<Lesson, Vec<Problem>> {
-    let (lesson, mut problems) = deserialize(file_name, text);
+    let (lesson, mut problems, stand_ins) = deserialize(file_name, text);
     if let Some(lesson) = &lesson {
-        problems.extend(with_lines(file_name, text, validate(lesson)));
+        // A wrong value was checked as a stand-in ("", 0, false) or removed: what the
+        // checks say about the stand-in or the gap is not news.
+        let checked = validate(lesson)
+            .into_iter()
+            .filter(|p| !stand_ins.iter().any(|s| p.field.0.starts_with(&s.0)));
+        problems.extend(with_lines(file_name, text, checked.collect()));
     }
     match lesson {
         Some(lesson) if problems.is_empty() => Ok(lesson),
@@ -138,10 +143,11 @@ pub fn parse(file_name: &str, text: &str) -> Result<Lesson, Vec<Problem>> {
 
 /// Deserializes a lesson file without the semantic checks, reporting every mistake at
 /// once: serde stops at the first unknown key or wrong type, so each unknown key is found
-/// by walking the file, and each wrong type by removing the field it names and trying
-/// again. The lesson without those fields is returned too when what is left is
-/// well-formed, so that the semantic checks can still run on it.
-fn deserialize(file_name: &str, text: &str) -> (Option<Lesson>, Vec<Problem>) {
+/// by walking the file, and each wrong type by putting a stand-in of the expected type in
+/// its place (or, when the type is not a plain one, removing the field) and trying again.
+/// The lesson with those changes is returned too when what is left is well-formed, so
+/// that the semantic checks can still run on it, with the fields given stand-ins.
+fn deserialize(file_name: &str, text: &str) -> (Option<Lesson>, Vec<Problem>, Vec<FieldPath>) {
     /// A file cannot hold more wrong types than this many tries find; each try re-parses.
     const MAX_TYPE_ERRORS: usize = 50;
     let locator = locate::Locator::new(text);
@@ -158,10 +164,11 @@ fn deserialize(file_name: &str, text: &str) -> (Option<Lesson>, Vec<Problem>) {
     } else {
         check::keys::without_keys(text, removed.iter())
     };
+    let mut stand_ins: Vec<FieldPath> = Vec::new();
     for _ in 0..MAX_TYPE_ERRORS {
         let current = source.as_deref().unwrap_or(text);
         let e = match toml::from_str::<Lesson>(current) {
-            Ok(lesson) => return (Some(lesson), problems),
+            Ok(lesson) => return (Some(lesson), problems, stand_ins),
             Err(e) => e,
         };
         let offset = e.span().map(|s| s.start);
@@ -189,21 +196,39 @@ fn deserialize(file_name: &str, text: &str) -> (Option<Lesson>, Vec<Problem>) {
                 message: message.clone(),
             });
         }
-        // Remove the field and look for the next mistake; a missing field, a mistake
-        // without a field, or a file that is not TOML at all ends the search.
-        let removable = matches!(field.0.last(), Some(locate::Seg::Key(_)))
-            && !message.starts_with("missing field")
-            && !removed.contains(&field);
+        // A value of the wrong plain type: a stand-in of the right one, in place (so the
+        // file keeps its order and its lines), and on to the next mistake.
+        if let (Some(span), Some(stand_in)) = (e.span(), check::keys::stand_in(e.message()))
+            && !stand_ins.contains(&field)
+            && current.get(span.clone()).is_some_and(|v| !v.contains('\n'))
+        {
+            let mut next = current.to_string();
+            next.replace_range(span, stand_in);
+            if toml::from_str::<toml::Table>(&next).is_ok() {
+                source = Some(next);
+                stand_ins.push(field);
+                continue;
+            }
+        }
+        // Otherwise remove the field. A field missing because it was removed: remove the
+        // table that needs it too. No field to remove, or a file that is not TOML, ends
+        // the search.
+        // (A missing field is reported at the table that misses it.)
+        let target = field;
+        let removable = matches!(target.0.last(), Some(locate::Seg::Key(_)))
+            && (repeats || !message.starts_with("missing field"))
+            && !removed.contains(&target);
         if !removable {
             break;
         }
-        removed.push(field);
-        match check::keys::without_keys(text, removed.iter()) {
+        removed.push(target.clone());
+        stand_ins.push(target);
+        match check::keys::without_keys(current, removed.last().into_iter()) {
             Some(next) => source = Some(next),
             None => break,
         }
     }
-    (None, problems)
+    (None, problems, stand_ins)
 }
 
 fn with_lines(file_name: &str, text: &str, problems: Vec<Problem>) -> Vec<Problem> {
@@ -236,8 +261,8 @@ pub fn builtin() -> Vec<Lesson> {
     let mut lessons: Vec<Lesson> = BUILTIN
         .iter()
         .map(|(name, text)| match deserialize(name, text) {
-            (Some(lesson), problems) if problems.is_empty() => lesson,
-            (_, problems) => panic!(
+            (Some(lesson), problems, _) if problems.is_empty() => lesson,
+            (_, problems, _) => panic!(
                 "built-in lesson {name} is invalid: {}",
                 invalid_message(&problems)
             ),

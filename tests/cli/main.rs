@@ -12,6 +12,7 @@ mod lesson_files;
 mod lesson_verify;
 mod planning_cli;
 mod ppo_cli;
+mod progress_challenges;
 mod progress_commands;
 mod readme;
 mod run_cli;

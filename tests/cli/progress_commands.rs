@@ -93,7 +93,7 @@ fn progress_survives_save_and_reopen_and_is_shown() {
     let out = rltutor(data, &["progress"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let shown = text(&out.stdout);
-    assert!(shown.contains("frozen-lake      done, passed"), "{shown}");
+    assert!(shown.contains("frozen-lake      done, 1 of 2 passed"), "{shown}");
     assert!(
         shown.contains("best 0.74") && shown.contains("hints 2/3"),
         "{shown}"
@@ -108,8 +108,10 @@ fn progress_survives_save_and_reopen_and_is_shown() {
         .iter()
         .find(|l| l["id"] == "frozen-lake")
         .unwrap();
-    assert_eq!(lake["progress"]["challenge_passed"], true);
-    assert_eq!(lake["progress"]["best_score"], 0.74);
+    // One of its two challenges passed: not all of them.
+    assert_eq!(lake["progress"]["challenge_passed"], false);
+    assert_eq!(lake["progress"]["challenges"][0]["passed"], true);
+    assert_eq!(lake["progress"]["challenges"][0]["best_score"], 0.74);
 }
 
 #[test]

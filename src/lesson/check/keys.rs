@@ -148,6 +148,21 @@ pub fn explain_toml_error(message: &str) -> String {
     message
 }
 
+/// A TOML value of the type serde expected, from its refusal ("invalid type: string
+/// \"x\", expected f64"), to stand in for a wrong value so that checking can go on.
+/// `None` when the expected type is not a plain one.
+pub fn stand_in(refusal: &str) -> Option<&'static str> {
+    let expected = refusal.split("expected ").last()?.trim();
+    Some(match expected {
+        "f64" | "f32" | "a number" => "0.0",
+        "u8" | "u16" | "u32" | "u64" | "usize" | "i64" | "an integer" => "0",
+        "a string" => "\"\"",
+        "a boolean" => "false",
+        "a sequence" => "[]",
+        _ => return None,
+    })
+}
+
 /// The file's text with the keys at `paths` removed (re-serialized), or `None` if it does
 /// not parse as TOML at all.
 pub fn without_keys<'a>(text: &str, paths: impl Iterator<Item = &'a FieldPath>) -> Option<String> {

@@ -102,13 +102,21 @@ fn check_placeholders(lesson: &Lesson, facts: &[Option<Facts>], problems: &mut V
             settings.extend(f.env_args.iter().map(|a| format!("env.{a}")));
         }
         settings.retain(|s| !text::PLACEHOLDERS.contains(&s.as_str()));
+        let path = root.key("page").index(i).key("text");
         for name in text::placeholders(&page.text) {
+            if let Some(why) = page_facts.and_then(|f| not_shown_here(name, f)) {
+                problems.push(Problem::new(
+                    path.clone(),
+                    format!("unknown placeholder `{{{name}}}`: {why}"),
+                ));
+                continue;
+            }
             let known = text::PLACEHOLDERS.contains(&name) || settings.iter().any(|k| k == name);
             if !known && !text::is_state_value(name) {
                 let mut refs: Vec<&str> = text::PLACEHOLDERS.to_vec();
                 refs.extend(settings.iter().map(String::as_str));
                 problems.push(Problem::new(
-                    root.key("page").index(i).key("text"),
+                    path.clone(),
                     format!(
                         "unknown placeholder `{{{name}}}`{}; a page can show {}, V(STATE){}{} (write `{{{{` for a literal brace)",
                         params::did_you_mean(name, &refs),
@@ -120,6 +128,28 @@ fn check_placeholders(lesson: &Lesson, facts: &[Option<Facts>], problems: &mut V
             }
         }
     }
+}
+
+/// Why a known placeholder has no value on a page with these facts: a planner's numbers
+/// without a planner, a state the environment does not have.
+fn not_shown_here(name: &str, facts: &Facts) -> Option<String> {
+    /// The numbers only a planner has (`gamma` is also an agent's hyperparameter).
+    const PLANNER_ONLY: &[&str] = &["delta", "sweeps", "theta"];
+    if PLANNER_ONLY.contains(&name) && !facts.has_planner {
+        return Some("only a page whose setup has a planner shows it".to_string());
+    }
+    if text::is_state_value(name) {
+        if !facts.has_planner {
+            return Some("a state's value V(S) is shown on a page whose setup has a planner".to_string());
+        }
+        let state: usize = name[2..name.len() - 1].parse().unwrap_or(usize::MAX);
+        if let Some(n) = facts.n_states
+            && state >= n
+        {
+            return Some(format!("the environment has states 0..{n}"));
+        }
+    }
+    None
 }
 
 #[cfg(test)]
@@ -302,10 +332,93 @@ mod tests {
             .iter()
             .map(|p| p.to_string())
             .collect();
-        assert_eq!(found.len(), 1, "{found:?}");
+        assert_eq!(found.len(), 2, "{found:?}");
         assert!(
-            found[0].starts_with("t.toml:14: page[1].text: unknown placeholder `{batch_size}`"),
+            found[0].starts_with("t.toml:13: page[1].text: unknown placeholder `{V(3)}`: a state's value V(S) is shown on a page whose setup has a planner"),
             "{found:?}"
         );
+        assert!(
+            found[1].starts_with("t.toml:14: page[1].text: unknown placeholder `{batch_size}`"),
+            "{found:?}"
+        );
+    }
+
+    /// Issue 17, fault 19: a planner's numbers on a page without one, and a state the
+    /// environment does not have, are refused.
+    #[test]
+    fn planner_numbers_need_a_planner_and_a_real_state() {
+        assert_one(
+            "[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-learning\"\n[[page]]\ntitle = \"q\"\ntext = \"delta {delta}\"\n",
+            "page[1].text: unknown placeholder `{delta}`: only a page whose setup has a planner shows it",
+        );
+        assert_one(
+            "[setup]\nenv = \"FrozenLake-v1\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\n[[page]]\ntitle = \"q\"\ntext = \"{V(15)} {V(99)}\"\n",
+            "page[1].text: unknown placeholder `{V(99)}`: the environment has states 0..16",
+        );
+        let ok = problems(
+            "[setup]\nenv = \"FrozenLake-v1\"\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 0.9\n[[page]]\ntitle = \"q\"\ntext = \"{V(15)} {delta} {sweeps}\"\n",
+        );
+        assert!(ok.is_empty(), "{ok:?}");
+    }
+
+    /// Issue 17, fault 19: thresholds above the most an episode can return are refused,
+    /// with the bound taken from the environment's rewards (FrozenLake's is 1, not 100).
+    #[test]
+    fn thresholds_are_bounded_by_the_rewards() {
+        let head = "[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"evaluate\"\nmetric = \"mean_return\"\n";
+        let lake = "[setup]\nenv = \"FrozenLake-v1\"\n[setup.agent]\nkind = \"q-learning\"\n";
+        for threshold in ["1.5", "50", "100"] {
+            assert_one(
+                &format!("{lake}{head}threshold = {threshold}\n"),
+                &format!(
+                    "threshold {threshold} cannot be reached: an episode of `FrozenLake-v1` returns at most 1"
+                ),
+            );
+        }
+        assert!(problems(&format!("{lake}{head}threshold = 0.7\n")).is_empty());
+        let taxi = "[setup]\nenv = \"Taxi-v3\"\n[setup.agent]\nkind = \"q-learning\"\n";
+        assert_one(
+            &format!("{taxi}{head}threshold = 19\n"),
+            "threshold 19 cannot be reached",
+        );
+        assert!(problems(&format!("{taxi}{head}threshold = 8\n")).is_empty());
+    }
+
+    /// Issue 17, fault 7: γ = 1 with a positive living reward never converges.
+    #[test]
+    fn a_planner_that_never_converges_is_refused() {
+        let grid = |reward: &str| {
+            format!(
+                "[setup]\nenv = \"GridWorld-4x3\"\nenv_args = {{ living_reward = {reward} }}\n[setup.planner]\nmethod = \"value-iteration\"\ngamma = 1.0\n"
+            )
+        };
+        assert_one(
+            &grid("1.0"),
+            "setup.planner.gamma: with gamma = 1 the states of `GridWorld-4x3` can collect positive reward forever",
+        );
+        assert!(problems(&grid("-0.04")).is_empty());
+        let discounted = grid("1.0").replace("gamma = 1.0", "gamma = 0.9");
+        assert!(problems(&discounted).is_empty());
+    }
+
+    /// Issue 17, bug 13: every mistake of a file at once: unknown keys, wrong types (each
+    /// found by removing the one before) and the checks that need the whole lesson.
+    #[test]
+    fn every_mistake_of_a_file_is_reported_at_once() {
+        let found = problems(
+            "[setup]\nenv = \"FrozenLak-v1\"\nseed = \"zero\"\nsed = 3\n[[page]]\ntitle = 5\ntext = \"x\"\n[challenge]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"answer\"\nanswer = 1\ntolerance = \"small\"\n",
+        );
+        for expected in [
+            "setup.sed: unknown key",
+            "setup.seed:",
+            "page[1].title:",
+            "challenge.goal: invalid type: string \"small\"",
+            "setup.env: unknown environment `FrozenLak-v1`",
+        ] {
+            assert!(
+                found.iter().any(|p| p.contains(expected)),
+                "{expected:?} in {found:#?}"
+            );
+        }
     }
 }

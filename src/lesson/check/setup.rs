@@ -25,7 +25,7 @@ pub(super) struct Facts {
     /// The agent could not be made (already reported): its settings are unknown, so names
     /// that might be its hyperparameters are not reported again.
     pub(super) agent_failed: bool,
-    /// The most an episode can return: step limit × the largest |reward| (when both are known).
+    /// The most an episode can return (see [`max_return`]), when it is bounded.
     pub(super) max_return: Option<f64>,
 }
 
@@ -68,10 +68,7 @@ pub(super) fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Pr
         has_agent: setup.agent.is_some(),
         has_planner: setup.planner.is_some(),
         agent_failed: false,
-        max_return: env
-            .max_episode_steps()
-            .zip(info.max_abs_reward)
-            .map(|(steps, r)| steps as f64 * r),
+        max_return: max_return(env.as_ref(), info.max_abs_reward),
     };
 
     if setup.agent.is_some() && setup.planner.is_some() {
@@ -86,6 +83,17 @@ pub(super) fn check_setup(setup: &Setup, path: &FieldPath, problems: &mut Vec<Pr
     }
     if let Some(planner) = &setup.planner {
         check_planner(planner, setup, env.tabular().is_some(), path, problems);
+        if let Some(model) = env.tabular()
+            && never_converges(model, planner)
+        {
+            problems.push(Problem::new(
+                path.key("planner").key("gamma"),
+                format!(
+                    "with gamma = 1 the states of `{}` can collect positive reward forever (a positive living reward, say), so the values grow without bound and the planner never converges: use gamma < 1 or rewards that are ≤ 0 until the episode ends",
+                    setup.env
+                ),
+            ));
+        }
     }
     check_editable(setup, path, &facts, problems);
     Some(facts)
@@ -205,6 +213,79 @@ fn check_planner(
             ),
         ));
     }
+}
+
+/// The most one episode can return. For a transition table, the best return the luckiest
+/// outcomes allow within the step limit (so FrozenLake's is 1, not 100 × 1); without a step
+/// limit, the same if it stops growing (a reward that can repeat forever has no bound).
+/// For other environments, the step limit × the largest |reward|.
+fn max_return(env: &dyn crate::rl::env::Env, max_abs_reward: Option<f64>) -> Option<f64> {
+    let steps = env.max_episode_steps();
+    let Some(model) = env.tabular() else {
+        return steps.zip(max_abs_reward).map(|(n, r)| n as f64 * r);
+    };
+    let n = model.n_states();
+    // best[s]: the largest return from s in k steps, over actions and possible outcomes.
+    let mut best = vec![0.0_f64; n];
+    let rounds = steps.unwrap_or(n + 1);
+    for round in 0..rounds {
+        let next: Vec<f64> = (0..n)
+            .map(|s| {
+                (0..model.n_actions())
+                    .flat_map(|a| model.outcomes(s, a))
+                    .filter(|t| t.prob > 0.0)
+                    .map(|t| t.reward + if t.terminated { 0.0 } else { best[t.next] })
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+        let settled = next == best;
+        best = next;
+        if settled {
+            break;
+        }
+        if steps.is_none() && round + 1 == rounds {
+            return None; // still growing after every state could have been visited
+        }
+    }
+    model
+        .initial_distribution()
+        .iter()
+        .map(|&(s, _)| best[s])
+        .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.max(v))))
+}
+
+/// Whether a planner with gamma = 1 on this table never converges: some states keep
+/// positive reward coming forever, so the values grow about linearly with the sweeps.
+/// Detected by sweeping: after `SWEEPS` sweeps the values still change and exceed a
+/// quarter of what `SWEEPS` steps of the largest reward could add.
+fn never_converges(model: &crate::rl::tabular::TabularModel, planner: &PlannerSetup) -> bool {
+    const SWEEPS: usize = 4000;
+    let (Some(method), true) = (planning::Method::parse(&planner.method), planner.gamma >= 1.0) else {
+        return false;
+    };
+    let policy = planner
+        .policy
+        .as_deref()
+        .and_then(planning::Policy::parse)
+        .unwrap_or(planning::Policy::Uniform);
+    let largest = (0..model.n_states())
+        .flat_map(|s| (0..model.n_actions()).flat_map(move |a| model.outcomes(s, a)))
+        .map(|t| t.reward.abs())
+        .fold(0.0_f64, f64::max);
+    let theta = planner.theta.unwrap_or(1e-10);
+    let mut p = planning::Planner::new(method, 1.0, theta, policy);
+    let mut report = None;
+    for _ in 0..SWEEPS {
+        let r = p.sweep(model);
+        if r.delta < theta {
+            return false;
+        }
+        report = Some(r);
+    }
+    report.is_some_and(|r| {
+        let top = r.values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        top > SWEEPS as f64 / 4.0 * largest
+    })
 }
 
 fn check_editable(setup: &Setup, path: &FieldPath, facts: &Facts, problems: &mut Vec<Problem>) {
