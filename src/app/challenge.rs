@@ -342,6 +342,8 @@ impl App {
     pub(super) fn hint(&mut self) {
         if let Some(lesson) = self.lesson.as_mut() {
             let n = lesson.current_challenge().map_or(0, |c| c.hints.len());
+            // The newest hint is at the end, where the window shows.
+            lesson.challenge.scroll = 0;
             if self.overlay == Some(Overlay::Hints) || lesson.challenge.hints_shown == 0 {
                 lesson.challenge.hints_shown = (lesson.challenge.hints_shown + 1).min(n);
                 let (id, shown) = (lesson.lesson.id.clone(), lesson.challenge.hints_shown);

@@ -13,7 +13,7 @@ use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Paragraph, Wrap};
+use ratatui::widgets::Paragraph;
 
 /// The challenge window's widest.
 const WIDTH: u16 = 76;
@@ -37,7 +37,7 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
     render_scrolled(frame, area, lesson, challenge, body, th);
 }
 
-/// The window: the title, the body wrapped and scrolled to fit, the key line at the bottom.
+/// The challenge window: its body wrapped and scrolled to fit, its key line at the bottom.
 fn render_scrolled(
     frame: &mut Frame,
     area: Rect,
@@ -46,24 +46,59 @@ fn render_scrolled(
     body: Vec<Line<'static>>,
     th: &Theme,
 ) {
-    let width = WIDTH.min(area.width);
-    let inner_width = width.saturating_sub(2).max(1) as usize;
-    let body = wrap_lines(body, inner_width);
-    // Borders, a blank line and the key line around the body.
+    let footer = |above, up| key_line(lesson, challenge, above, up, th);
+    let title = title(lesson, th);
+    render_window(
+        frame,
+        area,
+        (WIDTH, title),
+        body,
+        lesson.challenge.scroll,
+        footer,
+        th,
+    );
+}
+
+/// A window of at most `width` columns: `body` wrapped to it and, when it does not fit,
+/// scrolled `scroll` lines up from its end; a blank line and `footer(lines above, lines
+/// below)` pinned at the bottom.
+fn render_window(
+    frame: &mut Frame,
+    area: Rect,
+    (width, title): (u16, String),
+    body: Vec<Line<'static>>,
+    scroll: u16,
+    footer: impl Fn(usize, usize) -> Line<'static>,
+    th: &Theme,
+) {
+    let width = width.min(area.width);
+    let body = wrap_lines(body, width.saturating_sub(2).max(1) as usize);
+    // Borders, a blank line and the footer around the body.
     let room = area.height.saturating_sub(4) as usize;
     let hidden = body.len().saturating_sub(room);
-    let up = (lesson.challenge.scroll as usize).min(hidden);
+    let up = (scroll as usize).min(hidden);
     let first = hidden - up;
     let mut lines: Vec<Line<'static>> = body.into_iter().skip(first).take(room).collect();
     lines.push(Line::raw(""));
-    lines.push(key_line(lesson, challenge, first, up, th));
-    let height = lines.len() as u16 + 2;
-    let rect = centered(area, width, height);
+    lines.push(footer(first, up));
+    let rect = centered(area, width, lines.len() as u16 + 2);
     popup(frame, rect);
     frame.render_widget(
-        Paragraph::new(lines).block(block(title(lesson, th), th).border_style(th.focused_border())),
+        Paragraph::new(lines).block(block(title, th).border_style(th.focused_border())),
         rect,
     );
+}
+
+/// "↑ 4 more lines above", "↓ 2 below": where the scrolled text is.
+fn scroll_marks(above: usize, up: usize, th: &Theme) -> Vec<String> {
+    let mut marks = Vec::new();
+    if above > 0 {
+        marks.push(th.text(&format!("↑ {above} more line{} above", plural(above))));
+    }
+    if up > 0 {
+        marks.push(th.text(&format!("↓ {up} below")));
+    }
+    marks
 }
 
 /// " Challenge 2 of 3 ★ passed ".
@@ -97,12 +132,7 @@ fn key_line(
     if lesson.lesson.challenges.len() > 1 {
         parts.push(th.text("← → other challenges"));
     }
-    if above > 0 {
-        parts.push(th.text(&format!("↑ {above} more line{} above", plural(above))));
-    }
-    if up > 0 {
-        parts.push(th.text(&format!("↓ {up} below")));
-    }
+    parts.extend(scroll_marks(above, up, th));
     parts.push("Esc close".to_string());
     Line::styled(parts.join(" · "), th.dim())
 }
@@ -324,26 +354,31 @@ pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme)
         lines.push(Line::raw("This challenge has no hints."));
     }
     for (i, h) in hints.iter().take(lesson.challenge.hints_shown).enumerate() {
+        if i > 0 {
+            lines.push(Line::raw(""));
+        }
         lines.push(Line::styled(format!("Hint {}", i + 1), th.title()));
         lines.extend(paragraphs(h, th));
-        lines.push(Line::raw(""));
     }
     let more = hints.len().saturating_sub(lesson.challenge.hints_shown);
-    lines.push(Line::styled(
+    let footer = |above, up| {
+        let mut parts = Vec::new();
         if more > 0 {
-            format!("H another hint ({more} more) · any key closes")
-        } else {
-            "any key closes".to_string()
-        },
-        th.dim(),
-    ));
-    let rect = centered(area, 72, (lines.len() as u16 + 4).min(area.height));
-    popup(frame, rect);
-    frame.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
-            .block(block(" Hints ", th)),
-        rect,
+            parts.push(format!("H another hint ({more} more)"));
+        }
+        parts.extend(scroll_marks(above, up, th));
+        parts.push("any other key closes".to_string());
+        Line::styled(parts.join(" · "), th.dim())
+    };
+    let title = " Hints ".to_string();
+    render_window(
+        frame,
+        area,
+        (72, title),
+        lines,
+        lesson.challenge.scroll,
+        footer,
+        th,
     );
 }
 

@@ -49,6 +49,18 @@ use Context as C;
 use Key as K;
 use KeyBar as B;
 
+/// The challenge window's own keys, whether or not it takes typing: the lesson's other
+/// challenges.
+const CHALLENGE_STEPS: &[(Key, Action)] = &[(K::Left, A::StepChallenge(-1)), (K::Right, A::StepChallenge(1))];
+
+/// Scrolling the challenge and hints windows (they share one position).
+const WINDOW_SCROLL: &[(Key, Action)] = &[
+    (K::Up, A::ChallengeScroll(1)),
+    (K::Down, A::ChallengeScroll(-1)),
+    (K::PageUp, A::ChallengeScroll(10)),
+    (K::PageDown, A::ChallengeScroll(-10)),
+];
+
 /// Every binding. The `?` overlay lists the listed ones section by section, in this order.
 pub static BINDINGS: &[Binding] = &[
     bind(
@@ -251,28 +263,10 @@ pub static BINDINGS: &[Binding] = &[
         ],
     ),
     // Both challenge windows (typing or not): the lesson's other challenges, and scrolling.
-    unlisted(
-        C::Answer,
-        &[
-            (K::Left, A::StepChallenge(-1)),
-            (K::Right, A::StepChallenge(1)),
-            (K::Up, A::ChallengeScroll(1)),
-            (K::Down, A::ChallengeScroll(-1)),
-            (K::PageUp, A::ChallengeScroll(10)),
-            (K::PageDown, A::ChallengeScroll(-10)),
-        ],
-    ),
-    unlisted(
-        C::Challenge,
-        &[
-            (K::Left, A::StepChallenge(-1)),
-            (K::Right, A::StepChallenge(1)),
-            (K::Up, A::ChallengeScroll(1)),
-            (K::Down, A::ChallengeScroll(-1)),
-            (K::PageUp, A::ChallengeScroll(10)),
-            (K::PageDown, A::ChallengeScroll(-10)),
-        ],
-    ),
+    unlisted(C::Answer, CHALLENGE_STEPS),
+    unlisted(C::Answer, WINDOW_SCROLL),
+    unlisted(C::Challenge, CHALLENGE_STEPS),
+    unlisted(C::Challenge, WINDOW_SCROLL),
     unlisted(
         C::HelpOverlay,
         &[
@@ -315,6 +309,7 @@ pub static BINDINGS: &[Binding] = &[
         ],
     ),
     unlisted(C::Hints, &[(K::Char('H'), A::Hint)]),
+    unlisted(C::Hints, WINDOW_SCROLL),
     bind(
         C::Play,
         &[],

@@ -402,7 +402,7 @@ mod tests {
     }
 
     /// Issue 17, bug 13: every mistake of a file at once: unknown keys, wrong types (each
-    /// found by removing the one before) and the checks that need the whole lesson.
+    /// found after a stand-in for the one before) and the checks that need the whole lesson.
     #[test]
     fn every_mistake_of_a_file_is_reported_at_once() {
         let found = problems(
