@@ -38,8 +38,6 @@ pub struct ChallengeState {
     /// A many-seed grading under way, and the last one's lines per seed.
     pub grading: Option<SeedGrader>,
     pub seed_lines: Vec<String>,
-    /// How many lines the challenge window is scrolled up from its end.
-    pub scroll: u16,
 }
 
 impl ChallengeState {
@@ -125,14 +123,6 @@ impl App {
         let n = lesson.lesson.challenges.len() as i64;
         let at = (lesson.challenge.index as i64 + i64::from(by)).clamp(0, (n - 1).max(0));
         self.select_challenge(at as usize);
-    }
-
-    /// ↑/↓ in the challenge window: scroll it (the window clamps to what it holds).
-    pub(super) fn scroll_challenge(&mut self, by: i32) {
-        if let Some(lesson) = self.lesson.as_mut() {
-            let s = &mut lesson.challenge.scroll;
-            *s = (i32::from(*s) + by).clamp(0, 200) as u16;
-        }
     }
 
     /// Enter on a passed challenge moves on to the next one; returns whether it did.
@@ -342,8 +332,6 @@ impl App {
     pub(super) fn hint(&mut self) {
         if let Some(lesson) = self.lesson.as_mut() {
             let n = lesson.current_challenge().map_or(0, |c| c.hints.len());
-            // The newest hint is at the end, where the window shows.
-            lesson.challenge.scroll = 0;
             if self.overlay == Some(Overlay::Hints) || lesson.challenge.hints_shown == 0 {
                 lesson.challenge.hints_shown = (lesson.challenge.hints_shown + 1).min(n);
                 let (id, shown) = (lesson.lesson.id.clone(), lesson.challenge.hints_shown);

@@ -6,6 +6,15 @@ use crate::train::snapshot::Speed;
 
 /// Applies an action to the app: the one place state changes.
 pub fn update(app: &mut App, action: Action) {
+    let overlay = app.overlay;
+    apply(app, action);
+    // A popup opens at its top.
+    if app.overlay != overlay {
+        app.overlay_scroll = 0;
+    }
+}
+
+fn apply(app: &mut App, action: Action) {
     match action {
         Action::Quit => app.quit = true,
         Action::Back => app.back(),
@@ -26,6 +35,7 @@ pub fn update(app: &mut App, action: Action) {
                 app.go_to_page(page);
             }
         }
+        Action::FirstPage => app.go_to_page(0),
         Action::ScrollUp => {
             if let Some(l) = app.lesson.as_mut() {
                 l.scroll = l.scroll.saturating_sub(1);
@@ -33,8 +43,12 @@ pub fn update(app: &mut App, action: Action) {
         }
         Action::ScrollDown => {
             if let Some(l) = app.lesson.as_mut() {
-                l.scroll = (l.scroll + 1).min(200);
+                l.scroll = app.page_limit.clamp(l.scroll.saturating_add(1));
             }
+        }
+        Action::OverlayScroll(by) => {
+            let wanted = (i32::from(app.overlay_scroll) + by).clamp(0, i32::from(u16::MAX));
+            app.overlay_scroll = app.overlay_limit.clamp(wanted as u16);
         }
         Action::ToggleRun => app.toggle_run(),
         Action::StepOnce => app.step_once(),
@@ -62,12 +76,7 @@ pub fn update(app: &mut App, action: Action) {
                 l.challenge.typing = false;
             }
         }
-        Action::ResetAgent => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.send(Command::Reset);
-            }
-            app.after_snapshot();
-        }
+        Action::ResetAgent => app.reset_agent(),
         Action::EnterPlay => app.enter_play(),
         Action::PlayAction(a) => {
             if let Some(p) = app.play.as_mut() {
@@ -86,8 +95,10 @@ pub fn update(app: &mut App, action: Action) {
         Action::Hint => app.hint(),
         Action::MoveCursor(dx, dy) => app.move_cursor(dx, dy),
         Action::HelpScroll(by) => app.scroll_help(by),
-        Action::StepChallenge(by) => app.step_challenge(by),
-        Action::ChallengeScroll(by) => app.scroll_challenge(by),
+        Action::StepChallenge(by) => {
+            app.overlay_scroll = 0;
+            app.step_challenge(by);
+        }
     }
 }
 
@@ -130,6 +141,34 @@ impl App {
             {
                 lesson.send(Command::Demo { reset_seed });
             }
+        }
+    }
+
+    /// `r`: a fresh agent (or V = 0 again) with the student's settings kept, and a status
+    /// message that says so.
+    fn reset_agent(&mut self) {
+        if let Some(l) = self.lesson.as_mut() {
+            if l.is_planner() {
+                l.send(Command::Reset);
+            } else {
+                // The spec holds the student's edits (the panel keeps it in step).
+                let spec = l.spec.clone();
+                let running = l.snapshot.is_running();
+                l.send(Command::Rebuild(spec));
+                l.send(Command::SetSpeed(l.speed));
+                if running {
+                    l.send(Command::Run);
+                }
+            }
+            self.after_snapshot();
+        }
+        if let Some(l) = self.lesson.as_mut() {
+            let edits = l.spec_edits();
+            l.message = Some(if l.is_planner() {
+                format!("reset: V = 0 again, sweeps from 0; settings kept{edits}")
+            } else {
+                format!("reset: a fresh agent, episodes and charts cleared; settings kept{edits}")
+            });
         }
     }
 

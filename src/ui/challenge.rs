@@ -1,11 +1,8 @@
-//! The challenge window and the hints window.
-//!
-//! The challenge window never cuts a line: its text is wrapped to the window's width here
-//! (so its height is known exactly), the key line stays pinned at the bottom, and when the
-//! rest does not fit it scrolls, showing its end (the input and the latest message) with
-//! "↑ N more lines above" until ↑ scrolls back.
+//! The challenge window and the hints window. Neither cuts a line: they are drawn with
+//! the one scrolled text ([`super::scroll`]), so what does not fit scrolls (↑↓, PgUp PgDn)
+//! with "↓ N more" on the border, and their keys stay on the bottom border.
 
-use super::{Theme, block, centered, paragraphs, popup};
+use super::{Theme, block, centered, paragraphs, popup, scroll};
 use crate::app::format_number;
 use crate::app::{App, Goal, LessonState};
 use crate::lesson::Challenge;
@@ -13,7 +10,6 @@ use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::Paragraph;
 
 /// The challenge window's widest.
 const WIDTH: u16 = 76;
@@ -34,71 +30,49 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
     }
     body.extend(goal_lines(lesson, challenge, th));
     body.extend(message_lines(lesson, th));
-    render_scrolled(frame, area, lesson, challenge, body, th);
+    render_scrolled(frame, area, app, lesson, challenge, body, th);
 }
 
-/// The challenge window: its body wrapped and scrolled to fit, its key line at the bottom.
+/// The challenge window: its body scrolled to fit, its key line on the bottom border.
 fn render_scrolled(
     frame: &mut Frame,
     area: Rect,
+    app: &App,
     lesson: &LessonState,
     challenge: &Challenge,
     body: Vec<Line<'static>>,
     th: &Theme,
 ) {
-    let footer = |above, up| key_line(lesson, challenge, above, up, th);
-    let title = title(lesson, th);
-    render_window(
-        frame,
-        area,
-        (WIDTH, title),
-        body,
-        lesson.challenge.scroll,
-        footer,
-        th,
-    );
+    let footer = key_line(lesson, challenge, th);
+    render_window(frame, area, app, (WIDTH, title(lesson, th)), body, footer, th);
 }
 
-/// A window of at most `width` columns: `body` wrapped to it and, when it does not fit,
-/// scrolled `scroll` lines up from its end; a blank line and `footer(lines above, lines
-/// below)` pinned at the bottom.
+/// A popup at most `width` columns wide and as tall as `body` needs (or the screen), the
+/// body scrolled by the overlay's position, `footer` on the bottom border.
 fn render_window(
     frame: &mut Frame,
     area: Rect,
+    app: &App,
     (width, title): (u16, String),
     body: Vec<Line<'static>>,
-    scroll: u16,
-    footer: impl Fn(usize, usize) -> Line<'static>,
+    footer: Line<'static>,
     th: &Theme,
 ) {
-    let width = width.min(area.width);
-    let body = wrap_lines(body, width.saturating_sub(2).max(1) as usize);
-    // Borders, a blank line and the footer around the body.
-    let room = area.height.saturating_sub(4) as usize;
-    let hidden = body.len().saturating_sub(room);
-    let up = (scroll as usize).min(hidden);
-    let first = hidden - up;
-    let mut lines: Vec<Line<'static>> = body.into_iter().skip(first).take(room).collect();
-    lines.push(Line::raw(""));
-    lines.push(footer(first, up));
-    let rect = centered(area, width, lines.len() as u16 + 2);
+    let rect = centered(area, width, scroll::popup_height(&body, width).min(area.height));
     popup(frame, rect);
-    frame.render_widget(
-        Paragraph::new(lines).block(block(title, th).border_style(th.focused_border())),
+    scroll::render(
+        frame,
         rect,
+        block(title, th).border_style(th.focused_border()),
+        scroll::Scrolled {
+            lines: &body,
+            scroll: app.overlay_scroll,
+            limit: &app.overlay_limit,
+            keys: &scroll::ARROWS,
+            footer: Some(footer),
+        },
+        th,
     );
-}
-
-/// "↑ 4 more lines above", "↓ 2 below": where the scrolled text is.
-fn scroll_marks(above: usize, up: usize, th: &Theme) -> Vec<String> {
-    let mut marks = Vec::new();
-    if above > 0 {
-        marks.push(th.text(&format!("↑ {above} more line{} above", plural(above))));
-    }
-    if up > 0 {
-        marks.push(th.text(&format!("↓ {up} below")));
-    }
-    marks
 }
 
 /// " Challenge 2 of 3 ★ passed ".
@@ -116,29 +90,19 @@ fn title(lesson: &LessonState, th: &Theme) -> String {
     }
 }
 
-/// The keys, and where the scrolled text is: "↑ 4 more lines above".
-fn key_line(
-    lesson: &LessonState,
-    challenge: &Challenge,
-    above: usize,
-    up: usize,
-    th: &Theme,
-) -> Line<'static> {
+/// The keys, short enough to share the border with the scroll mark: "H hint 1/3 · ← →
+/// challenges · Esc close".
+fn key_line(lesson: &LessonState, challenge: &Challenge, th: &Theme) -> Line<'static> {
     let mut parts = vec![format!(
-        "H hint ({} of {})",
+        " H hint {}/{}",
         lesson.challenge.hints_shown,
         challenge.hints.len()
     )];
     if lesson.lesson.challenges.len() > 1 {
-        parts.push(th.text("← → other challenges"));
+        parts.push(th.text("← → challenges"));
     }
-    parts.extend(scroll_marks(above, up, th));
-    parts.push("Esc close".to_string());
+    parts.push("Esc close ".to_string());
     Line::styled(parts.join(" · "), th.dim())
-}
-
-fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
 }
 
 /// What the goal asks, and the box or the progress for it.
@@ -228,7 +192,10 @@ fn evaluate_lines(lesson: &LessonState, goal: &Goal, th: &Theme) -> Vec<Line<'st
         ))),
         Line::raw(match budget {
             Some(b) => format!("Trained so far: episode {} / {b}.", lesson.snapshot.episodes),
-            None => format!("Trained so far: {} episodes.", lesson.snapshot.episodes),
+            None => format!(
+                "Trained so far: {}.",
+                crate::app::count(lesson.snapshot.episodes as u64, "episode")
+            ),
         }),
     ];
     // One wrapped line for all the seeds, so that ten of them fit 80x24.
@@ -297,53 +264,6 @@ fn message_lines(lesson: &LessonState, th: &Theme) -> Vec<Line<'static>> {
     lines
 }
 
-/// Each line broken at spaces into rows of at most `width` characters (a word longer than
-/// that is cut), so that the number of rows on screen is the number of lines. A line that
-/// fits keeps its spans; a broken one keeps its first span's style.
-pub(super) fn wrap_lines(lines: Vec<Line<'static>>, width: usize) -> Vec<Line<'static>> {
-    let mut out = Vec::new();
-    for line in lines {
-        if line.width() <= width {
-            out.push(line);
-            continue;
-        }
-        let style = line
-            .spans
-            .first()
-            .map_or(line.style, |s| line.style.patch(s.style));
-        let text: String = line.spans.iter().map(|s| s.content.as_ref()).collect();
-        out.extend(
-            wrap_text(&text, width)
-                .into_iter()
-                .map(|row| Line::styled(row, style)),
-        );
-    }
-    out
-}
-
-/// Greedy word wrap by characters.
-fn wrap_text(text: &str, width: usize) -> Vec<String> {
-    let mut rows = Vec::new();
-    let mut row = String::new();
-    for word in text.split(' ') {
-        let (row_len, word_len) = (row.chars().count(), word.chars().count());
-        if row_len > 0 && row_len + 1 + word_len > width {
-            rows.push(std::mem::take(&mut row));
-        }
-        if !row.is_empty() {
-            row.push(' ');
-        }
-        row.push_str(word);
-        while row.chars().count() > width {
-            let rest: String = row.chars().skip(width).collect();
-            rows.push(row.chars().take(width).collect());
-            row = rest;
-        }
-    }
-    rows.push(row);
-    rows
-}
-
 pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let Some(lesson) = app.lesson.as_ref() else {
         return;
@@ -361,35 +281,13 @@ pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme)
         lines.extend(paragraphs(h, th));
     }
     let more = hints.len().saturating_sub(lesson.challenge.hints_shown);
-    let footer = |above, up| {
-        let mut parts = Vec::new();
+    let footer = Line::styled(
         if more > 0 {
-            parts.push(format!("H another hint ({more} more)"));
-        }
-        parts.extend(scroll_marks(above, up, th));
-        parts.push("any other key closes".to_string());
-        Line::styled(parts.join(" · "), th.dim())
-    };
-    let title = " Hints ".to_string();
-    render_window(
-        frame,
-        area,
-        (72, title),
-        lines,
-        lesson.challenge.scroll,
-        footer,
-        th,
+            format!(" H another hint ({more} more) · any other key closes ")
+        } else {
+            " any other key closes ".to_string()
+        },
+        th.dim(),
     );
-}
-
-#[cfg(test)]
-mod tests {
-    use super::wrap_text;
-
-    #[test]
-    fn wraps_at_spaces_and_cuts_long_words() {
-        assert_eq!(wrap_text("aa bb cc", 5), ["aa bb", "cc"]);
-        assert_eq!(wrap_text("abcdefgh", 3), ["abc", "def", "gh"]);
-        assert_eq!(wrap_text("", 3), [""]);
-    }
+    render_window(frame, area, app, (72, " Hints ".to_string()), lines, footer, th);
 }

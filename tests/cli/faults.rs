@@ -5,25 +5,13 @@
 //! any training; `progress import` confirms and keeps what it replaces. Bad input is exit 2
 //! with a message naming the value and what is accepted, never a panic (101).
 
+use crate::support::words;
+use crate::support::{rltutor_in, text};
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
-
-fn rltutor_in(data: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .env("XDG_DATA_HOME", data)
-        .env("HOME", data)
-        .stdin(Stdio::null())
-        .output()
-        .expect("the binary runs")
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
+use std::process::{Output, Stdio};
 
 /// Exit 2 and a message containing every one of `names`.
-fn refused(out: &Output, names: &[&str]) {
+pub(crate) fn refused(out: &Output, names: &[&str]) {
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "exit 2 expected: {err}");
     assert!(!err.contains("panicked"), "{err}");
@@ -45,41 +33,16 @@ fn a_closed_stdout_ends_every_command_quietly() {
         &["lessons", "check"],
         &["progress"],
         &["env", "list"],
-        &[
-            "solve",
-            "GridWorld-4x4",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "0.9",
-        ],
+        &words("solve GridWorld-4x4 --method value-iteration --gamma 0.9"),
         &["run", "--env", "Taxi-v3", "--agent", "random", "--episodes", "2"],
-        &[
-            "run",
-            "--env",
-            "Taxi-v3",
-            "--agent",
-            "random",
-            "--episodes",
-            "2",
-            "--json",
-        ],
-        &[
-            "run",
-            "--env",
-            "Taxi-v3",
-            "--agent",
-            "q-learning",
-            "--set",
-            "help",
-        ],
+        &words("run --env Taxi-v3 --agent random --episodes 2 --json"),
+        &words("run --env Taxi-v3 --agent q-learning --set help"),
     ];
     for args in commands {
         let (reader, writer) = std::io::pipe().expect("a pipe");
         drop(reader);
-        let out = Command::new(env!("CARGO_BIN_EXE_rltutor"))
+        let out = crate::support::command_in(data_dir.path())
             .args(*args)
-            .env("XDG_DATA_HOME", data_dir.path())
             .stdin(Stdio::null())
             .stdout(writer)
             .stderr(Stdio::piped())
@@ -102,14 +65,7 @@ fn counts_are_capped_and_signed_numbers_name_their_flag() {
     refused(&out, &["--seed", "-1", "18446744073709551615"]);
     let out = rltutor_in(
         data.path(),
-        &[
-            "solve",
-            "DiceGame",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "-1",
-        ],
+        &words("solve DiceGame --method value-iteration --gamma -1"),
     );
     refused(&out, &["-1"]);
     assert!(

@@ -9,11 +9,13 @@ mod support;
 mod driver;
 
 mod a2c_cartpole;
+mod compare_runs;
 mod conv;
 mod dqn_agent;
 mod env_gymnasium;
 mod env_props;
 mod env_registration;
+mod eval_cap;
 mod imitation_cartpole;
 mod lesson_challenges;
 mod minatar;

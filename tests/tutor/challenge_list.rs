@@ -148,9 +148,8 @@ fn h_while_typing_an_answer_asks_for_a_hint() {
     assert_eq!(app.overlay, Some(Overlay::Hints));
 }
 
-/// At 80x24 the challenge window of every built-in challenge keeps its key line, and the
-/// frozen-lake fix after grading shows the end of its verdict with "more lines above"; ↑
-/// scrolls back to the description.
+/// At 80x24 the challenge window of every built-in challenge keeps its key line, the
+/// frozen-lake fix's verdicts fit, and a longer text scrolls with a mark.
 #[test]
 fn the_challenge_window_scrolls_instead_of_cutting() {
     let mut app = app_with(rltutor::lesson::builtin());
@@ -190,8 +189,8 @@ fn the_challenge_window_scrolls_instead_of_cutting() {
         "{shown}"
     );
 
-    // A description longer than the screen: the end (the options and the box) shows,
-    // with how much is above; ↑ scrolls back to the start.
+    // A description longer than the screen: the window shows its start with how much is
+    // below; ↓ scrolls to the options and the box, the keys stay on the border.
     let long = TWO.replace(
         "description = \"Which is a number?\"",
         &format!(
@@ -204,14 +203,23 @@ fn the_challenge_window_scrolls_instead_of_cutting() {
     keys(&mut app, &["c"]);
     let shown = screen(&app, 80, 24);
     assert!(
-        shown.contains("Your choice: _") && shown.contains("more lines above"),
+        shown.contains("First line.") && shown.contains("more (↓)"),
         "{shown}"
     );
-    assert!(!shown.contains("First line."), "{shown}");
+    assert!(
+        !shown.contains("Your choice: _") && shown.contains("Esc close"),
+        "{shown}"
+    );
     for _ in 0..40 {
-        keys(&mut app, &["up"]);
+        keys(&mut app, &["down"]);
     }
     let shown = screen(&app, 80, 24);
-    assert!(shown.contains("First line."), "{shown}");
-    assert!(shown.contains("below") && shown.contains("Esc close"), "{shown}");
+    assert!(
+        shown.contains("Your choice: _") && shown.contains("more (↑)"),
+        "{shown}"
+    );
+    assert!(
+        !shown.contains("First line.") && shown.contains("Esc close"),
+        "{shown}"
+    );
 }

@@ -53,12 +53,12 @@ use KeyBar as B;
 /// challenges.
 const CHALLENGE_STEPS: &[(Key, Action)] = &[(K::Left, A::StepChallenge(-1)), (K::Right, A::StepChallenge(1))];
 
-/// Scrolling the challenge and hints windows (they share one position).
-const WINDOW_SCROLL: &[(Key, Action)] = &[
-    (K::Up, A::ChallengeScroll(1)),
-    (K::Down, A::ChallengeScroll(-1)),
-    (K::PageUp, A::ChallengeScroll(10)),
-    (K::PageDown, A::ChallengeScroll(-10)),
+/// The keys that scroll a popup which is longer than the screen.
+const SCROLL_KEYS: &[(Key, Action)] = &[
+    (K::Up, A::OverlayScroll(-1)),
+    (K::Down, A::OverlayScroll(1)),
+    (K::PageUp, A::OverlayScroll(-5)),
+    (K::PageDown, A::OverlayScroll(5)),
 ];
 
 /// Every binding. The `?` overlay lists the listed ones section by section, in this order.
@@ -126,6 +126,11 @@ pub static BINDINGS: &[Binding] = &[
         ("← → / h l", "previous / next page (also PgUp PgDn)"),
     )
     .shown(&[bar(B::Text, 4, "← →", "page")]),
+    bind(
+        C::Lesson,
+        &[(K::Home, A::FirstPage)],
+        ("Home", "back to page 1 (a lesson reopens at your furthest page)"),
+    ),
     bind(
         C::Lesson,
         &[
@@ -251,6 +256,7 @@ pub static BINDINGS: &[Binding] = &[
         bar(B::Editing, 0, "Enter", "apply"),
         bar(B::Editing, 1, "Esc", "cancel"),
     ]),
+    unlisted(C::Answer, SCROLL_KEYS),
     // `H` is never part of a number or an option, so it asks for a hint even while
     // typing (the wrong-answer message says "Press H for a hint").
     unlisted(
@@ -262,11 +268,9 @@ pub static BINDINGS: &[Binding] = &[
             (K::Char('H'), A::Hint),
         ],
     ),
-    // Both challenge windows (typing or not): the lesson's other challenges, and scrolling.
+    // Both challenge windows (typing or not): the lesson's other challenges.
     unlisted(C::Answer, CHALLENGE_STEPS),
-    unlisted(C::Answer, WINDOW_SCROLL),
     unlisted(C::Challenge, CHALLENGE_STEPS),
-    unlisted(C::Challenge, WINDOW_SCROLL),
     unlisted(
         C::HelpOverlay,
         &[
@@ -297,6 +301,15 @@ pub static BINDINGS: &[Binding] = &[
         ],
         ("arrows", "planner: choose the cell to explain"),
     ),
+    bind(
+        C::Microscope,
+        &[
+            (K::PageUp, A::OverlayScroll(-5)),
+            (K::PageDown, A::OverlayScroll(5)),
+        ],
+        ("PgUp PgDn", "scroll the microscope (↑↓ too off planner pages)"),
+    ),
+    unlisted(C::Scrolling, SCROLL_KEYS),
     bind(C::Microscope, &[(K::Esc, A::CloseOverlay)], ("Esc", "close")),
     unlisted(C::Microscope, &[(K::Char(' '), A::ToggleRun)]),
     unlisted(
@@ -309,7 +322,16 @@ pub static BINDINGS: &[Binding] = &[
         ],
     ),
     unlisted(C::Hints, &[(K::Char('H'), A::Hint)]),
-    unlisted(C::Hints, WINDOW_SCROLL),
+    unlisted(C::Hints, SCROLL_KEYS),
+    unlisted(C::Challenge, SCROLL_KEYS),
+    unlisted(
+        C::TooSmall,
+        &[
+            (K::Char('q'), A::Quit),
+            (K::Esc, A::Quit),
+            (K::Char('?'), A::ToggleHelp),
+        ],
+    ),
     bind(
         C::Play,
         &[],

@@ -303,9 +303,7 @@ impl Env for Breakout {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        if let Some(seed) = seed {
-            self.rng = Rng::seed_from_u64(seed);
-        }
+        super::reseed(&mut self.rng, seed);
         // Drawn even when the side is fixed, so that fixing it leaves the sticky draws of
         // the episode unchanged.
         let drawn = self.rng.random_range(0..2usize);
@@ -347,10 +345,6 @@ impl Env for Breakout {
             terminated,
             truncated: false,
         })
-    }
-
-    fn n_actions(&self) -> usize {
-        self.action_names().len()
     }
 
     fn action_names(&self) -> &'static [&'static str] {
@@ -516,10 +510,6 @@ impl Env for Breakout {
             out.push_str("the ball went past the paddle: the episode is over\n");
         }
         out
-    }
-
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
     }
 }
 
