@@ -91,7 +91,7 @@ fn at_80x24_every_last_page_scrolls_to_its_last_words() {
         }
         let text = app.page_text();
         // The page ends with the challenge prompt when there is one.
-        let end = if app.lesson.as_ref().unwrap().lesson.challenge.is_some() {
+        let end = if !app.lesson.as_ref().unwrap().lesson.challenges.is_empty() {
             "Press c for the challenge.".to_string()
         } else {
             tail_words(&text, 3)
@@ -114,7 +114,7 @@ fn at_80x24_every_solution_and_every_hint_can_be_read_to_the_end() {
     for id in lesson_ids() {
         let mut app = app();
         app.open_lesson_id(&id).unwrap();
-        let Some(challenge) = app.lesson.as_ref().unwrap().lesson.challenge.clone() else {
+        let Some(challenge) = app.lesson.as_ref().unwrap().current_challenge().cloned() else {
             continue;
         };
         // The solution as the popup shows it once the challenge is passed.
@@ -396,7 +396,8 @@ fn main_screens_at_160x48_and_200x60() {
     };
     let mut app = app();
     app.progress.lesson_done("frozen-lake");
-    app.progress.challenge_passed("frozen-lake", 0.72);
+    app.progress.challenge_passed("frozen-lake", 0, 0.72);
+    app.progress.challenge_passed("frozen-lake", 1, 1.0);
     press(&mut app, &["down", "down"]);
     snap("menu", &app);
 

@@ -72,7 +72,8 @@ fn snap_both(name: &str, app: &App) {
 fn menu() {
     let mut app = app();
     app.progress.lesson_done("frozen-lake");
-    app.progress.challenge_passed("frozen-lake", 0.72);
+    app.progress.challenge_passed("frozen-lake", 0, 0.72);
+    app.progress.challenge_passed("frozen-lake", 1, 1.0);
     press(&mut app, &["down"]);
     snap_both("menu", &app);
 }
@@ -158,7 +159,7 @@ fn dice_planner_and_answer_challenge() {
     snap_both("dice_planner", &app);
     press(&mut app, &["c", "0", ".", "6", "enter"]);
     snap_both("dice_challenge_passed", &app);
-    assert!(app.progress.get("test-dice").challenge_passed);
+    assert!(app.progress.get("test-dice").challenge(0).passed);
 }
 
 #[test]
