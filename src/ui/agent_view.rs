@@ -324,7 +324,7 @@ fn symbol(name: &str) -> String {
         "gamma" => "γ".to_string(),
         // The agents' counters, in words a student can read without the source.
         "gradient_steps" => "gradient steps".to_string(),
-        "replay_size" => "in buffer".to_string(),
+        "replay_size" => "transitions stored".to_string(),
         "episodes_learned" => "episodes learned".to_string(),
         other => other.replace('_', " "),
     }

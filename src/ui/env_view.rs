@@ -476,15 +476,6 @@ mod tests {
             color: false,
             ascii: false,
         };
-        let map = [
-            "+---------+",
-            "|R: | : :G|",
-            "| : | : : |",
-            "| : : : : |",
-            "| | : | : |",
-            "|Y| : |B: |",
-            "+---------+",
-        ];
         for (destination, letter) in [(0, "R"), (1, "G"), (2, "Y"), (3, "B")] {
             let frame = TaxiFrame {
                 taxi_row: 2,
@@ -492,7 +483,7 @@ mod tests {
                 passenger: (destination + 1) % 4,
                 destination,
                 last_action: None,
-                map: map.iter().map(|r| r.to_string()).collect(),
+                map: crate::rl::envs::taxi::MAP.iter().map(|r| r.to_string()).collect(),
             };
             for large in [false, true] {
                 let drawn = text(&taxi_lines(&frame, &th, large));

@@ -173,6 +173,30 @@ fn draw_microscope(
     );
 }
 
+/// A popup's lines in `rect`, scrolled by the arrows as far as the app has scrolled it.
+fn scrolled_popup(
+    frame: &mut Frame,
+    rect: Rect,
+    b: ratatui::widgets::Block<'static>,
+    lines: &[Line<'static>],
+    app: &App,
+    th: &Theme,
+) {
+    scroll::render(
+        frame,
+        rect,
+        b,
+        scroll::Scrolled {
+            lines,
+            scroll: app.overlay_scroll,
+            limit: &app.overlay_limit,
+            keys: &scroll::ARROWS,
+            footer: None,
+        },
+        th,
+    );
+}
+
 /// The microscope's title and lines: the last update (or backup) with its numbers.
 fn microscope_text(app: &App, th: &Theme) -> Option<(String, Vec<Line<'static>>)> {
     let lesson = app.lesson.as_ref()?;
@@ -349,17 +373,12 @@ pub(super) fn render_challenge(frame: &mut Frame, area: Rect, app: &App, th: &Th
     };
     let rect = centered(area, 76, scroll::popup_height(&lines, 76).min(area.height));
     popup(frame, rect);
-    scroll::render(
+    scrolled_popup(
         frame,
         rect,
         block(title, th).border_style(th.focused_border()),
-        scroll::Scrolled {
-            lines: &lines,
-            scroll: app.overlay_scroll,
-            limit: &app.overlay_limit,
-            keys: &scroll::ARROWS,
-            footer: None,
-        },
+        &lines,
+        app,
         th,
     );
 }
@@ -438,17 +457,5 @@ pub(super) fn render_hints(frame: &mut Frame, area: Rect, app: &App, th: &Theme)
     ));
     let rect = centered(area, 72, scroll::popup_height(&lines, 72).min(area.height));
     popup(frame, rect);
-    scroll::render(
-        frame,
-        rect,
-        block(" Hints ", th),
-        scroll::Scrolled {
-            lines: &lines,
-            scroll: app.overlay_scroll,
-            limit: &app.overlay_limit,
-            keys: &scroll::ARROWS,
-            footer: None,
-        },
-        th,
-    );
+    scrolled_popup(frame, rect, block(" Hints ", th), &lines, app, th);
 }

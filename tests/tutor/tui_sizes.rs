@@ -4,7 +4,7 @@
 //!
 //! Like `tui_tmux`, skipped with a notice only when tmux is missing outside CI.
 
-use crate::tui_tmux::{Tmux, bin, check_terminal_is_clean, tmux_available};
+use crate::tui_tmux::{Tmux, bin, check_terminal_is_clean, skip_without_tmux};
 
 const LESSONS: &[(&str, &str)] = &[
     ("mdp", "DiceGame"),
@@ -120,12 +120,7 @@ fn the_environment_grows_at_200x60() {
 
 #[test]
 fn every_text_reaches_its_end_at_80x24_and_the_room_is_used_at_200x60() {
-    if !tmux_available() {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "tmux is not installed, and CI must run the end-to-end terminal test"
-        );
-        println!("tmux is not installed: skipping the screen-size terminal test (CI installs it)");
+    if skip_without_tmux("screen-size terminal test") {
         return;
     }
     last_pages_popups_and_microscopes_at_80x24();

@@ -315,15 +315,23 @@ fn every_lesson_opens() {
     }
 }
 
+/// Whether a tmux test must be skipped: tmux is missing and this is not CI. CI installs
+/// tmux (.ci/run), so there a missing tmux fails the test instead.
+pub(crate) fn skip_without_tmux(test: &str) -> bool {
+    if tmux_available() {
+        return false;
+    }
+    assert!(
+        std::env::var_os("CI").is_none(),
+        "tmux is not installed, and CI must run the {test}"
+    );
+    println!("tmux is not installed: skipping the {test} (CI installs it)");
+    true
+}
+
 #[test]
 fn the_tutor_in_a_real_terminal() {
-    if !tmux_available() {
-        // CI installs tmux (.ci/run), so there a missing tmux is a failure, not a skip.
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "tmux is not installed, and CI must run the end-to-end terminal test"
-        );
-        println!("tmux is not installed: skipping the end-to-end terminal test (CI installs it)");
+    if skip_without_tmux("end-to-end terminal test") {
         return;
     }
     walk_through(80, 24);

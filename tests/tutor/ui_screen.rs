@@ -76,6 +76,15 @@ fn shows_in_order(screen: &str, words: &str) -> bool {
     true
 }
 
+/// Turns the open lesson's pages to the first one `wanted` picks (it must have one).
+pub(crate) fn turn_to_page(app: &mut App, wanted: impl Fn(&rltutor::lesson::Page) -> bool) {
+    let lesson = &app.lesson.as_ref().expect("a lesson is open").lesson;
+    let page = lesson.pages.iter().position(wanted).expect("a page that matches");
+    for _ in 0..page {
+        app.handle_key(Key::Right);
+    }
+}
+
 fn lesson_ids() -> Vec<String> {
     rltutor::lesson::builtin().into_iter().map(|l| l.id).collect()
 }
@@ -304,17 +313,7 @@ fn hyperparameter_rows_below_the_panel_are_marked_and_follow_the_selection() {
     let mut app = app();
     app.open_lesson_id("cartpole-dqn").unwrap();
     // The page that says "Try loss = mse", whose `loss` row is below the panel's fold.
-    let page = app
-        .lesson
-        .as_ref()
-        .unwrap()
-        .lesson
-        .pages
-        .iter()
-        .position(|p| p.text.contains("loss = mse"));
-    for _ in 0..page.expect("the loss page") {
-        press(&mut app, &["right"]);
-    }
+    turn_to_page(&mut app, |p| p.text.contains("loss = mse"));
     let n = app.lesson.as_ref().unwrap().panel_rows().len();
     assert!(n > 2, "{n} rows");
     let first = screen(&app, 80, 24);
@@ -415,17 +414,7 @@ fn main_screens_at_160x48_and_200x60() {
 
     let mut app = self::app();
     app.open_lesson_id("cartpole-dqn").unwrap();
-    let page = app
-        .lesson
-        .as_ref()
-        .unwrap()
-        .lesson
-        .pages
-        .iter()
-        .position(|p| p.text.contains("loss = mse"));
-    for _ in 0..page.expect("the loss page") {
-        press(&mut app, &["right"]);
-    }
+    turn_to_page(&mut app, |p| p.text.contains("loss = mse"));
     app.command(Command::Train(Budget::Steps(600)));
     snap("cartpole_dqn", &app);
 }

@@ -130,18 +130,7 @@ fn frozen_lake_q_table_and_params() {
 fn frozen_lake_planner_page() {
     let mut app = app();
     app.open_lesson_id("frozen-lake").unwrap();
-    let page = app
-        .lesson
-        .as_ref()
-        .unwrap()
-        .lesson
-        .pages
-        .iter()
-        .position(|p| p.title == "Against the planner")
-        .unwrap();
-    for _ in 0..page {
-        press(&mut app, &["right"]);
-    }
+    crate::ui_screen::turn_to_page(&mut app, |p| p.title == "Against the planner");
     app.command(Command::Train(Budget::Sweeps(5)));
     snap_both("frozen_lake_planner", &app);
     press(&mut app, &["n", "right", "right"]);
