@@ -19,7 +19,7 @@ pub struct Cli {
     pub command: Option<CliCommand>,
 
     /// Load lessons from this folder too (they add to or override the built-in ones).
-    #[arg(long, global = true, value_name = "DIR")]
+    #[arg(long, global = true, value_name = "DIR", allow_hyphen_values = true)]
     pub lessons_dir: Option<PathBuf>,
 
     /// Draw with ASCII characters only.
@@ -54,13 +54,17 @@ pub enum CliCommand {
     Script(ScriptArgs),
     /// Show, reset, export or import your saved progress.
     Progress(ProgressArgs),
+    /// Train two to four settings (or agents) over many seeds and compare them.
+    Compare(CompareArgs),
+    /// Train a grid of two hyperparameters over many seeds: rows × columns of solved k/n.
+    Sweep(SweepArgs),
 }
 
 /// `--env-arg K=V`, shared by every command that makes an environment.
 #[derive(Debug, Default, Args)]
 pub struct EnvArgs {
     /// An environment argument `K=V` (repeatable).
-    #[arg(long = "env-arg", value_name = "K=V")]
+    #[arg(long = "env-arg", value_name = "K=V", allow_hyphen_values = true)]
     pub env_arg: Vec<String>,
 }
 
@@ -109,7 +113,7 @@ pub enum LessonsCommand {
         #[arg(long)]
         quick: bool,
         /// Threads to run claims on (default: the machine's cores).
-        #[arg(long)]
+        #[arg(long, value_parser = jobs, allow_hyphen_values = true)]
         jobs: Option<usize>,
     },
 }
@@ -124,7 +128,7 @@ pub enum EnvCommand {
         #[command(flatten)]
         env_args: EnvArgs,
         /// Seed for the reset.
-        #[arg(long)]
+        #[arg(long, value_parser = seed, allow_hyphen_values = true)]
         seed: Option<u64>,
         /// Start from this state instead of a reset (a state index; CartPole: x,x_dot,theta,theta_dot).
         #[arg(long, allow_hyphen_values = true)]
@@ -145,9 +149,14 @@ pub enum EnvCommand {
         #[arg(long, allow_hyphen_values = true)]
         state: String,
         /// The last action taken, as Gymnasium shows it.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         last_action: Option<String>,
-        /// Strip the colour escape codes.
+        /// When to colour: `auto` (only on a terminal, and never when NO_COLOR is set),
+        /// `always` or `never`. Without colour, what colour marks (the agent, the taxi, the
+        /// passenger, the destination) is also said in words on a last line.
+        #[arg(long, value_enum, default_value_t = ColorChoice::Auto, allow_hyphen_values = true)]
+        color: ColorChoice,
+        /// The same as --color never.
         #[arg(long)]
         plain: bool,
     },
@@ -162,14 +171,22 @@ pub enum EnvCommand {
     },
 }
 
+/// `env render --color`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ColorChoice {
+    Auto,
+    Always,
+    Never,
+}
+
 #[derive(Debug, Args)]
 pub struct SolveArgs {
     pub env: String,
     /// value-iteration, policy-iteration or policy-evaluation.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub method: String,
     /// The policy to evaluate with policy-evaluation (`uniform`).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub policy: Option<String>,
     /// The discount factor, in [0, 1].
     #[arg(long, allow_hyphen_values = true)]
@@ -186,11 +203,11 @@ pub struct SolveArgs {
 #[derive(Debug, Args)]
 pub struct RunArgs {
     /// Train a lesson's environment and agent with its settings.
-    #[arg(long, conflicts_with_all = ["env", "agent"])]
+    #[arg(long, conflicts_with_all = ["env", "agent"], allow_hyphen_values = true)]
     pub lesson: Option<String>,
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub env: Option<String>,
-    #[arg(long, help = agent_kinds_help())]
+    #[arg(long, help = agent_kinds_help(), allow_hyphen_values = true)]
     pub agent: Option<String>,
     /// Train for this many episodes. Without --episodes or --steps the agent's default
     /// budget for the environment is used: q-learning/sarsa train Taxi-v3 3000 episodes,
@@ -201,10 +218,11 @@ pub struct RunArgs {
     /// Train for this many environment steps.
     #[arg(long, allow_hyphen_values = true)]
     pub steps: Option<String>,
-    #[arg(long, default_value_t = 0, value_parser = seed, allow_hyphen_values = true)]
-    pub seed: u64,
+    /// The seed of every random stream (default 0; with --lesson, the lesson's own).
+    #[arg(long, value_parser = seed, allow_hyphen_values = true)]
+    pub seed: Option<u64>,
     /// A hyperparameter `K=V` (repeatable); `--set help` lists them.
-    #[arg(long = "set", value_name = "K=V")]
+    #[arg(long = "set", value_name = "K=V", allow_hyphen_values = true)]
     pub settings: Vec<String>,
     #[command(flatten)]
     pub env_args: EnvArgs,
@@ -215,10 +233,10 @@ pub struct RunArgs {
     #[arg(long)]
     pub json: bool,
     /// Also write the per-episode metrics to this CSV file.
-    #[arg(long, value_name = "FILE", value_parser = output_file)]
+    #[arg(long, value_name = "FILE", value_parser = output_file, allow_hyphen_values = true)]
     pub csv: Option<PathBuf>,
     /// Save the trained agent to this file.
-    #[arg(long, value_name = "FILE", value_parser = output_file)]
+    #[arg(long, value_name = "FILE", value_parser = output_file, allow_hyphen_values = true)]
     pub save: Option<PathBuf>,
     /// Train the whole budget (the same as --set stop_when_solved=false). By default DQN,
     /// REINFORCE, A2C and PPO are checked every few thousand steps with greedy episodes on
@@ -227,7 +245,7 @@ pub struct RunArgs {
     #[arg(long)]
     pub no_early_stop: bool,
     /// Load an agent saved with --save and continue from it.
-    #[arg(long, value_name = "FILE", value_parser = saved_agent_file)]
+    #[arg(long, value_name = "FILE", value_parser = saved_agent_file, allow_hyphen_values = true)]
     pub load: Option<PathBuf>,
 }
 
@@ -237,6 +255,14 @@ fn seed(text: &str) -> Result<u64, String> {
     text.trim()
         .parse::<u64>()
         .map_err(|_| format!("expected a whole number from 0 to {}", u64::MAX))
+}
+
+/// `lessons verify --jobs`: at least one thread, and not absurdly many.
+fn jobs(text: &str) -> Result<usize, String> {
+    match text.trim().parse::<usize>() {
+        Ok(n) if (1..=1024).contains(&n) => Ok(n),
+        _ => Err("expected a whole number of threads from 1 to 1024".to_string()),
+    }
 }
 
 /// `--eval-episodes`: capped as a script's `eval` is, since the evaluation keeps every
@@ -286,14 +312,99 @@ fn agent_kinds_help() -> String {
     }
 }
 
+/// What `compare` and `sweep` both take: the environment and agent, the seeds and how
+/// each run trains (each run is `rltutor run` with one seed).
+#[derive(Debug, Args)]
+pub struct ManyRunsArgs {
+    /// The environment, as `rltutor env list` shows it.
+    #[arg(long)]
+    pub env: Option<String>,
+    #[arg(long, help = agent_kinds_help())]
+    pub agent: Option<String>,
+    /// Seeds per arm, 1 to 1000 (every arm trains on the same seeds).
+    #[arg(long, default_value = "10", allow_hyphen_values = true)]
+    pub seeds: String,
+    /// The first seed; the seeds are S, S+1, …
+    #[arg(long, default_value_t = 0, value_parser = seed, allow_hyphen_values = true)]
+    pub first_seed: u64,
+    /// A hyperparameter `K=V` for every arm (repeatable).
+    #[arg(long = "set", value_name = "K=V")]
+    pub settings: Vec<String>,
+    #[command(flatten)]
+    pub env_args: EnvArgs,
+    /// Train each run this many episodes (default: the agent's budget, as `run`).
+    #[arg(long, conflicts_with = "steps", allow_hyphen_values = true)]
+    pub episodes: Option<String>,
+    /// Train each run this many environment steps.
+    #[arg(long, allow_hyphen_values = true)]
+    pub steps: Option<String>,
+    /// Greedy evaluation episodes after each run (at most 100000).
+    #[arg(long, default_value_t = 100, value_parser = eval_episodes, allow_hyphen_values = true)]
+    pub eval_episodes: usize,
+    /// Threads to train on (default: the machine's cores). The numbers do not depend on it.
+    #[arg(long, allow_hyphen_values = true)]
+    pub threads: Option<String>,
+    /// Train only shard I of N (e.g. 2/4) and print its runs as JSON lines, for
+    /// `compare --merge`.
+    #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
+    pub shard: Option<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub runs: ManyRunsArgs,
+    /// The hyperparameter to vary and its 2 to 4 values, NAME=V1,V2[,V3,V4]; values that
+    /// are lists themselves are separated by `;` (hidden=64;128,128).
+    #[arg(long, value_name = "NAME=V1,V2")]
+    pub vary: Option<String>,
+    /// Compare --agent with these agents (1 to 3 more, comma-separated).
+    #[arg(long, value_name = "A2,A3", conflicts_with = "vary")]
+    pub vary_agent: Option<String>,
+    /// Combine the JSON lines of `--shard` runs into the table (and plot) of the whole.
+    #[arg(long, num_args = 1.., value_name = "FILES", conflicts_with_all = ["vary", "vary_agent", "env", "agent", "shard"])]
+    pub merge: Vec<PathBuf>,
+    #[command(flatten)]
+    pub out: CompareOutput,
+}
+
+/// How `compare` and `sweep` report.
+#[derive(Debug, Args)]
+pub struct CompareOutput {
+    /// Print the summary as one JSON object instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write a CSV file: compare, one row per run; sweep, one row per cell.
+    #[arg(long, value_name = "FILE", value_parser = output_file)]
+    pub csv: Option<PathBuf>,
+    /// Also draw the mean curves with their bands to this SVG file.
+    #[arg(long, value_name = "FILE.svg", value_parser = output_file)]
+    pub plot: Option<PathBuf>,
+    /// The plot's band: iqr (inter-quartile range, the default) or range (min to max).
+    #[arg(long, default_value = "iqr")]
+    pub band: String,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub runs: ManyRunsArgs,
+    /// A hyperparameter and its values, NAME=V1,V2,…: give it twice, the first for the
+    /// rows, the second for the columns (2 to 4 values each).
+    #[arg(long, value_name = "NAME=V1,V2")]
+    pub grid: Vec<String>,
+    #[command(flatten)]
+    pub out: CompareOutput,
+}
+
 #[derive(Debug, Args)]
 pub struct ScriptArgs {
     pub file: PathBuf,
     /// The screen size, e.g. 100x30.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub size: Option<String>,
     /// Write snapshots to DIR/NAME.txt instead of printing them.
-    #[arg(long, value_name = "DIR")]
+    #[arg(long, value_name = "DIR", allow_hyphen_values = true)]
     pub out: Option<PathBuf>,
 }
 
@@ -333,6 +444,38 @@ mod tests {
     #[test]
     fn cli_is_well_formed() {
         Cli::command().debug_assert();
+    }
+
+    /// `--flag -1` is always taken as the flag's value, so its own message (naming the flag
+    /// and what it accepts) answers, never clap's "unexpected argument '-1'".
+    #[test]
+    fn every_flag_takes_a_negative_value_to_its_own_check() {
+        fn visit(command: &clap::Command, path: &mut Vec<String>, checked: &mut usize) {
+            for arg in command.get_arguments() {
+                let Some(long) = arg.get_long() else { continue };
+                if !arg.get_action().takes_values() || arg.is_global_set() && path.len() > 1 {
+                    continue;
+                }
+                let mut words: Vec<String> = path.clone();
+                words.extend([format!("--{long}"), "-1".to_string()]);
+                if let Err(e) = Cli::try_parse_from(&words) {
+                    assert_ne!(
+                        e.kind(),
+                        clap::error::ErrorKind::UnknownArgument,
+                        "{words:?}: {e}"
+                    );
+                }
+                *checked += 1;
+            }
+            for sub in command.get_subcommands() {
+                path.push(sub.get_name().to_string());
+                visit(sub, path, checked);
+                path.pop();
+            }
+        }
+        let mut checked = 0;
+        visit(&Cli::command(), &mut vec!["rltutor".to_string()], &mut checked);
+        assert!(checked > 20, "{checked} flags checked");
     }
 
     #[test]

@@ -3,21 +3,21 @@
 
 use std::path::{Path, PathBuf};
 
-fn fixtures(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/fixtures/lessons")
-        .join(name)
+pub(crate) fn fixtures(name: &str) -> PathBuf {
+    crate::support::fixtures::path("lessons").join(name)
 }
 
-fn verify(args: &[&str]) -> std::process::Output {
+pub(crate) fn verify(args: &[&str]) -> std::process::Output {
     let data = crate::support::temp_dir();
-    crate::support::command()
-        .args(["lessons", "verify"])
-        .args(args)
-        .env("XDG_DATA_HOME", data.path())
-        .env("HOME", data.path())
-        .output()
-        .expect("the binary runs")
+    crate::support::rltutor_in(data.path(), &[&["lessons", "verify"], args].concat())
+}
+
+/// The one line of `stdout` that reports a failed claim of `file`.
+pub(crate) fn failure_line<'s>(stdout: &'s str, file: &str) -> &'s str {
+    stdout
+        .lines()
+        .find(|l| l.contains(file))
+        .unwrap_or_else(|| panic!("no failure line for {file} in {stdout}"))
 }
 
 #[test]
@@ -27,10 +27,7 @@ fn a_false_claim_fails_naming_its_line() {
     let stdout = crate::support::text(&out.stdout);
     let stderr = crate::support::text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stdout}\n{stderr}");
-    let line = stdout
-        .lines()
-        .find(|l| l.contains("false-claim.toml:"))
-        .unwrap_or_else(|| panic!("no failure line in {stdout}"));
+    let line = failure_line(&stdout, "false-claim.toml:");
     assert!(
         line.ends_with("false-claim.toml:28: claim \"the far corner is worth −10\": expected V(3) -10 ± 0.5, measured -22"),
         "{line}"
@@ -43,7 +40,19 @@ fn a_false_claim_fails_naming_its_line() {
 
 #[test]
 fn a_claim_with_a_mistake_is_refused_by_check() {
-    let dir = fixtures("bad-claims");
+    check_refuses(
+        &fixtures("bad-claims"),
+        &[
+            "bad-claim.toml:21: page[1].claim[1].measure: unknown measure `sweep` (did you mean `sweeps`?)",
+            "bad-claim.toml:27: page[1].claim[2].min: min (5) is above max (1)",
+            "bad-claim.toml:32: page[1].claim[3].measure: `mean_return_100` is an agent's measure; this claim runs a planner",
+            "bad-claim.toml:37: page[1].claim[4].across: `across = \"alpha\"` is not an editable setting of this page",
+        ],
+    );
+}
+
+/// `lessons check DIR` exits 2 and reports every one of `expected`.
+pub(crate) fn check_refuses(dir: &Path, expected: &[&str]) {
     let data = crate::support::temp_dir();
     let out = crate::support::command()
         .args(["lessons", "check", dir.to_str().unwrap()])
@@ -52,12 +61,7 @@ fn a_claim_with_a_mistake_is_refused_by_check() {
         .expect("runs");
     let stderr = crate::support::text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    for expected in [
-        "bad-claim.toml:21: page[1].claim[1].measure: unknown measure `sweep` (did you mean `sweeps`?)",
-        "bad-claim.toml:27: page[1].claim[2].min: min (5) is above max (1)",
-        "bad-claim.toml:32: page[1].claim[3].measure: `mean_return_100` is an agent's measure; this claim runs a planner",
-        "bad-claim.toml:37: page[1].claim[4].across: `across = \"alpha\"` is not an editable setting of this page",
-    ] {
+    for expected in expected {
         assert!(stderr.contains(expected), "expected {expected:?} in\n{stderr}");
     }
 }

@@ -1,14 +1,8 @@
 //! `rltutor solve` end to end: textbook answers and Gymnasium's tables.
 
+use crate::support::words;
+use crate::support::{of_json, rltutor};
 use serde_json::Value;
-use std::process::Command;
-
-fn rltutor(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
-        .args(args)
-        .output()
-        .unwrap()
-}
 
 fn solve_json(args: &[&str]) -> (Vec<f64>, Vec<usize>, u64) {
     let mut all = vec!["solve"];
@@ -17,18 +11,8 @@ fn solve_json(args: &[&str]) -> (Vec<f64>, Vec<usize>, u64) {
     let out = rltutor(&all);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    let values = v["values"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
-    let policy = v["policy"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_u64().unwrap() as usize)
-        .collect();
+    let values = of_json(&v["values"]);
+    let policy = of_json(&v["policy"]);
     (values, policy, v["sweeps"].as_u64().unwrap())
 }
 
@@ -83,15 +67,9 @@ fn policy_iteration_gives_the_same_utilities() {
 
 #[test]
 fn uniform_policy_evaluation_gives_sutton_barto_figure_4_1() {
-    let (values, _, sweeps) = solve_json(&[
-        "GridWorld-4x4",
-        "--method",
-        "policy-evaluation",
-        "--policy",
-        "uniform",
-        "--gamma",
-        "1",
-    ]);
+    let (values, _, sweeps) = solve_json(&words(
+        "GridWorld-4x4 --method policy-evaluation --policy uniform --gamma 1",
+    ));
     let want = [
         0.0, -14.0, -20.0, -22.0, //
         -14.0, -18.0, -20.0, -20.0, //
@@ -123,31 +101,16 @@ fn dice_game_stays_at_gamma_one_and_quits_below_three_fifths() {
 }
 
 fn reference(problem: &str) -> Value {
-    let path = format!(
-        "{}/tests/fixtures/gymnasium/planning_optimal.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let all: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
-    all["problems"][problem].clone()
+    crate::support::fixtures::gymnasium("planning_optimal.json")["problems"][problem].clone()
 }
 
 fn check_against_reference(env: &str, problem: &str) {
     let r = reference(problem);
     let (values, policy, sweeps) = solve_json(&[env, "--method", "value-iteration", "--gamma", "0.99"]);
-    let want: Vec<f64> = r["V"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
+    let want: Vec<f64> = of_json(&r["V"]);
     assert_close(&values, &want, 1e-9);
     assert_eq!(sweeps, r["sweeps_to_max_delta_lt_theta"].as_u64().unwrap());
-    let want_policy: Vec<usize> = r["greedy_policy"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_u64().unwrap() as usize)
-        .collect();
+    let want_policy: Vec<usize> = of_json(&r["greedy_policy"]);
     assert_eq!(policy, want_policy);
 }
 
@@ -163,39 +126,20 @@ fn taxi_matches_the_gymnasium_reference() {
 
 #[test]
 fn frozenlake_8x8_sweep_count_matches_the_readme() {
-    let (_, _, sweeps) = solve_json(&[
-        "FrozenLake-v1",
-        "--env-arg",
-        "map_name=8x8",
-        "--method",
-        "value-iteration",
-        "--gamma",
-        "0.99",
-    ]);
+    let (_, _, sweeps) = solve_json(&words(
+        "FrozenLake-v1 --env-arg map_name=8x8 --method value-iteration --gamma 0.99",
+    ));
     assert_eq!(sweeps, 662);
-    let (values, _, sweeps) = solve_json(&[
-        "FrozenLake-v1",
-        "--env-arg",
-        "is_slippery=false",
-        "--method",
-        "vi",
-        "--gamma",
-        "0.9",
-    ]);
+    let (values, _, sweeps) = solve_json(&words(
+        "FrozenLake-v1 --env-arg is_slippery=false --method vi --gamma 0.9",
+    ));
     assert_eq!(sweeps, 7);
     assert!((values[0] - 0.9f64.powi(5)).abs() < 1e-12);
 }
 
 #[test]
 fn human_output_draws_the_grid() {
-    let out = rltutor(&[
-        "solve",
-        "GridWorld-4x3",
-        "--method",
-        "value-iteration",
-        "--gamma",
-        "1",
-    ]);
+    let out = rltutor(&words("solve GridWorld-4x3 --method value-iteration --gamma 1"));
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(
@@ -215,14 +159,7 @@ fn assert_bad_input(args: &[&str], needle: &str) {
 #[test]
 fn bad_input_is_refused_with_exit_code_2() {
     assert_bad_input(
-        &[
-            "solve",
-            "CartPole-v1",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "0.9",
-        ],
+        &words("solve CartPole-v1 --method value-iteration --gamma 0.9"),
         "no transition table",
     );
     assert_bad_input(
@@ -230,51 +167,19 @@ fn bad_input_is_refused_with_exit_code_2() {
         "did you mean `value-iteration`",
     );
     assert_bad_input(
-        &[
-            "solve",
-            "Taxi-v3",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "1.5",
-        ],
+        &words("solve Taxi-v3 --method value-iteration --gamma 1.5"),
         "gamma must be a number in [0, 1], got `1.5`",
     );
     assert_bad_input(
-        &[
-            "solve",
-            "Taxi-v3",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "0.9",
-            "--theta",
-            "0",
-        ],
+        &words("solve Taxi-v3 --method value-iteration --gamma 0.9 --theta 0"),
         "theta must be",
     );
     assert_bad_input(
-        &[
-            "solve",
-            "Taxi-v3",
-            "--method",
-            "policy-evaluation",
-            "--policy",
-            "greedy",
-            "--gamma",
-            "0.9",
-        ],
+        &words("solve Taxi-v3 --method policy-evaluation --policy greedy --gamma 0.9"),
         "unknown policy `greedy`",
     );
     assert_bad_input(
-        &[
-            "solve",
-            "Taxy-v3",
-            "--method",
-            "value-iteration",
-            "--gamma",
-            "0.9",
-        ],
+        &words("solve Taxy-v3 --method value-iteration --gamma 0.9"),
         "Taxy-v3",
     );
 }

@@ -3,12 +3,31 @@
 //! are removed when the test ends.
 #![allow(dead_code)] // each binary uses a different subset
 
+pub mod fixtures;
+
 use rltutor::train::{Session, SessionConfig};
+use std::path::Path;
 use std::process::{Command, Output};
 
 /// A `Command` for the `rltutor` binary under test.
 pub fn command() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rltutor"))
+}
+
+/// A `Command` for the binary with `data` as its data folder and home, so that nothing it
+/// saves or reads touches the user's.
+pub fn command_in(data: &Path) -> Command {
+    let mut command = command();
+    command.env("XDG_DATA_HOME", data).env("HOME", data);
+    command
+}
+
+/// Runs `rltutor ARGS` with `data` as its data folder and home.
+pub fn rltutor_in(data: &Path, args: &[&str]) -> Output {
+    command_in(data)
+        .args(args)
+        .output()
+        .expect("the rltutor binary runs")
 }
 
 /// Runs `rltutor ARGS` and returns what it printed and its exit status.
@@ -34,6 +53,20 @@ pub fn lines(out: &Output) -> Vec<serde_json::Value> {
         .lines()
         .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
         .collect()
+}
+
+/// The element of a JSON list whose `id` is `id` (`lessons --json`, `env list --json`).
+pub fn listed<'a>(list: &'a serde_json::Value, id: &str) -> &'a serde_json::Value {
+    let items = list.as_array().expect("a JSON list");
+    items
+        .iter()
+        .find(|item| item["id"] == id)
+        .unwrap_or_else(|| panic!("no `{id}` in {list}"))
+}
+
+/// A JSON value as a Rust one (`Vec<f64>` of a list of numbers), or a panic naming it.
+pub fn of_json<T: serde::de::DeserializeOwned>(value: &serde_json::Value) -> T {
+    serde_json::from_value(value.clone()).unwrap_or_else(|e| panic!("{e}: {value}"))
 }
 
 /// Standard output or error as text.
@@ -85,5 +118,52 @@ pub fn line_info() -> rltutor::rl::agents::EnvInfo {
         },
         n_actions: 2,
         max_abs_reward: Some(1.0),
+    }
+}
+
+/// The start of a script that opens lesson `id` and turns to its last page (where the
+/// challenge is), `pages` pages in all.
+pub fn script_to_last_page(id: &str, pages: usize) -> String {
+    format!(
+        "lesson {id}\n{}expect screen \"Page {pages}/{pages}\"\n",
+        "key pagedown\n".repeat(pages - 1)
+    )
+}
+
+/// The words of a command line, split at white space: `rltutor(&words("env list --json"))`
+/// keeps a command on one line (for arguments that contain no spaces).
+pub fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
+}
+
+/// Whether `a` and `b` agree to `tol`, relative to their size (absolute near zero).
+pub fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * (1.0 + a.abs().max(b.abs()))
+}
+
+/// Central differences with step `h`: `(f(p + h·e_i) − f(p − h·e_i)) / 2h` for every `i`.
+pub fn central_differences(p: &[f64], h: f64, mut f: impl FnMut(&[f64]) -> f64) -> Vec<f64> {
+    let mut probe = p.to_vec();
+    (0..p.len())
+        .map(|i| {
+            probe[i] = p[i] + h;
+            let up = f(&probe);
+            probe[i] = p[i] - h;
+            let down = f(&probe);
+            probe[i] = p[i];
+            (up - down) / (2.0 * h)
+        })
+        .collect()
+}
+
+/// Every analytic gradient [`close`] to its numeric one; `what` names them in a failure.
+pub fn assert_gradients(what: &str, analytic: &[f64], numeric: &[f64], tol: f64) {
+    assert_eq!(
+        analytic.len(),
+        numeric.len(),
+        "{what}: as many gradients as parameters"
+    );
+    for (i, (a, n)) in analytic.iter().zip(numeric).enumerate() {
+        assert!(close(*a, *n, tol), "{what} {i}: analytic {a}, numeric {n}");
     }
 }

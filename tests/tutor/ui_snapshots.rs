@@ -3,6 +3,7 @@
 //! (virtual-time) trainer, and drawn into a TestBackend at 80x24 and 120x40. No clock or
 //! frame rate is on screen, so the same inputs give the same text.
 
+use crate::support::words;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use rltutor::app::{App, Driver, Key, ProgressLink};
@@ -40,6 +41,21 @@ fn screen(app: &App, w: u16, h: u16) -> String {
     out
 }
 
+/// The app with lesson `id` open.
+fn opened(id: &str) -> App {
+    let mut app = app();
+    app.open_lesson_id(id).unwrap();
+    app
+}
+
+/// The taxi lesson on its Q-learning page (the fifth), trained for `episodes` episodes.
+fn taxi_q_learning(episodes: usize) -> App {
+    let mut app = opened("taxi");
+    press(&mut app, &["right", "right", "right", "right"]);
+    app.command(Command::Train(Budget::Episodes(episodes)));
+    app
+}
+
 fn press(app: &mut App, keys: &[&str]) {
     for k in keys {
         app.handle_key(Key::parse(k).unwrap());
@@ -71,8 +87,7 @@ fn menu_ascii_with_a_notice() {
 
 #[test]
 fn help_overlay() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
+    let mut app = opened("taxi");
     press(&mut app, &["?"]);
     snap_both("help", &app);
     press(&mut app, &["pagedown"]);
@@ -80,19 +95,8 @@ fn help_overlay() {
 }
 
 #[test]
-fn taxi_random_driver() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
-    app.command(Command::Train(Budget::Steps(137)));
-    snap_both("taxi_random", &app);
-}
-
-#[test]
 fn taxi_q_learning_with_microscope() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
-    press(&mut app, &["right", "right", "right", "right"]);
-    app.command(Command::Train(Budget::Episodes(200)));
+    let mut app = taxi_q_learning(200);
     snap_both("taxi_q_learning", &app);
     press(&mut app, &["n"]);
     snap_both("taxi_microscope", &app);
@@ -100,8 +104,7 @@ fn taxi_q_learning_with_microscope() {
 
 #[test]
 fn frozen_lake_q_table_and_params() {
-    let mut app = app();
-    app.open_lesson_id("frozen-lake").unwrap();
+    let mut app = opened("frozen-lake");
     app.command(Command::Train(Budget::Episodes(300)));
     insta::assert_snapshot!("frozen_lake_four_q_values_160x48", screen(&app, 160, 48));
     press(&mut app, &["tab", "right"]);
@@ -112,15 +115,7 @@ fn frozen_lake_q_table_and_params() {
     // A value outside the lesson's range is refused in place, with the reason.
     press(
         &mut app,
-        &[
-            "enter",
-            "backspace",
-            "backspace",
-            "backspace",
-            "backspace",
-            "5",
-            "enter",
-        ],
+        &words("enter backspace backspace backspace backspace 5 enter"),
     );
     let text = screen(&app, 120, 40);
     assert!(text.contains("`5`"), "{text}");
@@ -128,8 +123,7 @@ fn frozen_lake_q_table_and_params() {
 
 #[test]
 fn frozen_lake_planner_page() {
-    let mut app = app();
-    app.open_lesson_id("frozen-lake").unwrap();
+    let mut app = opened("frozen-lake");
     crate::ui_screen::turn_to_page(&mut app, |p| p.title == "Against the planner");
     app.command(Command::Train(Budget::Sweeps(5)));
     snap_both("frozen_lake_planner", &app);
@@ -139,8 +133,7 @@ fn frozen_lake_planner_page() {
 
 #[test]
 fn cartpole_random() {
-    let mut app = app();
-    app.open_lesson_id("test-cartpole").unwrap();
+    let mut app = opened("test-cartpole");
     app.command(Command::Train(Budget::Steps(205)));
     snap_both("cartpole_random", &app);
     app.ascii = true;
@@ -149,8 +142,7 @@ fn cartpole_random() {
 
 #[test]
 fn dice_planner_and_answer_challenge() {
-    let mut app = app();
-    app.open_lesson_id("test-dice").unwrap();
+    let mut app = opened("test-dice");
     app.command(Command::Train(Budget::Sweeps(3)));
     snap_both("dice_planner", &app);
     press(&mut app, &["c", "0", ".", "6", "enter"]);
@@ -159,19 +151,8 @@ fn dice_planner_and_answer_challenge() {
 }
 
 #[test]
-fn grid_world_planner() {
-    let mut app = app();
-    app.open_lesson_id("test-grid").unwrap();
-    app.command(Command::Train(Budget::Sweeps(30)));
-    snap_both("gridworld_planner", &app);
-}
-
-#[test]
 fn taxi_play_mode_and_compare() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
-    press(&mut app, &["right", "right", "right", "right"]);
-    app.command(Command::Train(Budget::Episodes(2000)));
+    let mut app = taxi_q_learning(2000);
     press(&mut app, &["p", "down", "down", "left", "p", "c"]);
     snap_both("taxi_play", &app);
 }
@@ -187,8 +168,7 @@ fn too_small_asks_to_enlarge() {
 
 #[test]
 fn cartpole_dqn_with_microscope() {
-    let mut app = app();
-    app.open_lesson_id("test-dqn").unwrap();
+    let mut app = opened("test-dqn");
     app.command(Command::Train(Budget::Steps(1500)));
     snap_both("cartpole_dqn", &app);
     press(&mut app, &["n"]);
@@ -199,10 +179,17 @@ fn cartpole_dqn_with_microscope() {
     assert!(text.contains("hidden") && text.contains("restarts"), "{text}");
 }
 
+/// Screens after training alone: the random driver on Taxi, value iteration on the 4x3
+/// grid, REINFORCE on CartPole.
 #[test]
-fn cartpole_reinforce() {
-    let mut app = app();
-    app.open_lesson_id("test-reinforce").unwrap();
-    app.command(Command::Train(Budget::Episodes(20)));
-    snap_both("cartpole_reinforce", &app);
+fn trained_screens() {
+    for (name, id, budget) in [
+        ("taxi_random", "taxi", Budget::Steps(137)),
+        ("gridworld_planner", "test-grid", Budget::Sweeps(30)),
+        ("cartpole_reinforce", "test-reinforce", Budget::Episodes(20)),
+    ] {
+        let mut app = opened(id);
+        app.command(Command::Train(budget));
+        snap_both(name, &app);
+    }
 }

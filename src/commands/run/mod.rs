@@ -18,11 +18,13 @@
 //! (q-learning/sarsa: Taxi 3,000 episodes, FrozenLake 4x4 30,000, FrozenLake 8x8 60,000,
 //! CartPole 300, others 1,000), else 500 episodes.
 
+mod memory;
 mod output;
 mod setup;
 
 use crate::cli::{RunArgs, parse_pairs};
 use crate::error::Failure;
+use crate::plain::count;
 use crate::rl::agents::{EnvInfo, TrainingBudget};
 use crate::rl::envs;
 use crate::train::solved::split_settings;
@@ -38,6 +40,16 @@ fn parse_count(flag: &str, text: &str) -> Result<u64, Failure> {
         .map_err(|_| Failure::bad(format!("{flag} must be a whole number ≥ 0, got `{text}`")))
 }
 
+/// `--episodes N` or `--steps N` (clap keeps them apart); `None` when neither is given.
+/// `rltutor compare` and `sweep` read their budget with this too.
+pub fn parse_budget(episodes: Option<&str>, steps: Option<&str>) -> Result<Option<TrainingBudget>, Failure> {
+    Ok(match (episodes, steps) {
+        (Some(n), _) => Some(TrainingBudget::Episodes(parse_count("--episodes", n)? as usize)),
+        (None, Some(n)) => Some(TrainingBudget::Steps(parse_count("--steps", n)?)),
+        (None, None) => None,
+    })
+}
+
 /// `--set help` among the settings.
 fn is_help(setting: &str) -> bool {
     setting.trim().eq_ignore_ascii_case("help")
@@ -46,7 +58,7 @@ fn is_help(setting: &str) -> bool {
 /// `rltutor run`. With `--lesson`, the lesson's challenge setup is trained (its env, env
 /// args, agent and settings; `--env-arg`/`--set` add to them), for the challenge's
 /// training budget unless `--episodes`/`--steps` say otherwise, with the lesson's seed
-/// unless `--seed` gives a nonzero one.
+/// unless `--seed` gives one (0 included).
 pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure> {
     let from_lesson = match args.lesson.clone() {
         Some(id) => setup::apply_lesson(&mut args, &id, lessons_dir)?,
@@ -57,11 +69,8 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
     let mut settings = from_lesson.settings;
     settings.extend(parse_pairs("--set", &given)?);
     let env_args = args.env_args.pairs()?;
-    let budget = match (&args.episodes, &args.steps) {
-        (Some(n), _) => Some(TrainingBudget::Episodes(parse_count("--episodes", n)? as usize)),
-        (None, Some(n)) => Some(TrainingBudget::Steps(parse_count("--steps", n)?)),
-        (None, None) => from_lesson.budget,
-    };
+    let budget = parse_budget(args.episodes.as_deref(), args.steps.as_deref())?.or(from_lesson.budget);
+    let seed = args.seed.unwrap_or(0);
     let saved = args.load.as_deref().map(setup::Saved::read).transpose()?;
     let env = match setup::chosen_env(args.env.as_deref(), env_args, saved.as_ref())? {
         Some(chosen) => chosen,
@@ -78,14 +87,21 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
             ));
         }
     };
-    let info = EnvInfo::of(envs::make(&env.id, &env.args)?.as_ref());
+    let made = envs::make(&env.id, &env.args)?;
+    let info = EnvInfo::of(made.as_ref());
     let (agent_settings, _) = split_settings(&settings).map_err(|e| Failure::bad(e.to_string()))?;
+    if saved.is_none()
+        && let Some(kind) = args.agent.as_deref()
+        && let Some(note) = memory::check(kind, &info, &agent_settings, made.max_episode_steps())?
+    {
+        eprintln!("note: {note}");
+    }
     let agent = setup::agent(
         saved.as_ref(),
         args.agent.as_deref(),
         &info,
         &agent_settings,
-        args.seed,
+        seed,
     )?;
 
     let config = SessionConfig {
@@ -93,7 +109,7 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
         env_args: env.args,
         agent: agent.kind().to_string(),
         settings,
-        seed: args.seed,
+        seed,
     };
     let mut session = Session::with_agent(config, agent)?;
     if wants_help {
@@ -115,11 +131,23 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
             eprintln!("note: {note}");
         }
     }
-    if args.csv.is_some() {
-        session.keep_all_episodes();
-    }
+    let mut csv = args
+        .csv
+        .as_deref()
+        .map(|path| output::CsvStream::create(path).map_err(|e| cannot_write(path, "--csv", &e)))
+        .transpose()?;
     let budget = budget.unwrap_or_else(|| session.default_budget());
-    let report = train_and_evaluate(&mut session, budget, args.json, args.eval_episodes);
+    let report = train_and_evaluate(&mut session, budget, args.json, csv.as_mut(), args.eval_episodes);
+    if let Some(signal) = csv.as_ref().and_then(output::CsvStream::interrupted) {
+        // Dropping the stream removes its temporary file.
+        drop(csv);
+        return Err(Failure::Failed(format!(
+            "stopped by {signal}: nothing was written (the --csv file appears only when training ends)"
+        )));
+    }
+    if let (Some(csv), Some(path)) = (csv, &args.csv) {
+        csv.finish().map_err(|e| cannot_write(path, "--csv", &e))?;
+    }
     write_files(&args, &session)?;
     match session.diverged() {
         Some(d) => Err(Failure::Failed(format!("training {d}"))),
@@ -132,15 +160,12 @@ pub fn run(mut args: RunArgs, lessons_dir: Option<&Path>) -> Result<(), Failure>
     }
 }
 
-/// `--csv` always; `--save` unless training diverged.
+fn cannot_write(path: &Path, flag: &str, e: &std::io::Error) -> Failure {
+    Failure::bad(format!("cannot write {flag} file `{}`: {e}", path.display()))
+}
+
+/// `--save`, unless training diverged (the `--csv` rows are written as training goes).
 fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
-    let write = |path: &Path, what: &str, text: &str| {
-        crate::files::write_atomically(path, text.as_bytes())
-            .map_err(|e| Failure::bad(format!("cannot write {what} file `{}`: {e}", path.display())))
-    };
-    if let Some(path) = &args.csv {
-        write(path, "--csv", &output::csv(session.metrics()))?;
-    }
     if let Some(path) = &args.save
         && session.diverged().is_none()
     {
@@ -159,7 +184,8 @@ fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
             run.extend(state);
         }
         let text = serde_json::to_string_pretty(&saved).expect("agent state is plain JSON") + "\n";
-        write(path, "--save", &text)?;
+        crate::files::write_atomically(path, text.as_bytes())
+            .map_err(|e| cannot_write(path, "--save", &e))?;
     }
     Ok(())
 }
@@ -170,7 +196,7 @@ fn write_files(args: &RunArgs, session: &Session) -> Result<(), Failure> {
 /// measures the defaults on many seeds through this same path.)
 pub fn train_headless(session: &mut Session, budget: Option<TrainingBudget>) -> bool {
     let budget = budget.unwrap_or_else(|| session.default_budget());
-    train(session, budget, None, Instant::now()).stopped_solved
+    train(session, budget, None, None, Instant::now()).stopped_solved
 }
 
 /// How training went, before the evaluation.
@@ -191,13 +217,24 @@ fn train_and_evaluate(
     session: &mut Session,
     budget: TrainingBudget,
     json: bool,
+    csv: Option<&mut output::CsvStream>,
     eval_episodes: usize,
 ) -> Option<String> {
     let start = Instant::now();
     let mut out = Out::new();
-    let mut trained = train(session, budget, json.then_some(&mut out), start);
+    let mut csv = csv;
+    let mut trained = train(
+        session,
+        budget,
+        json.then_some(&mut out),
+        csv.as_deref_mut(),
+        start,
+    );
+    if interrupted(&csv) {
+        return None;
+    }
     let evaluating = session.diverged().is_none() && eval_episodes > 0;
-    if !trained.stopped_solved && session.diverged().is_none() && session.solved_check().best().is_some() {
+    if session.graded_on_best() {
         // Graded on the best network found, not on whatever the last update left; the last
         // one is evaluated too, so the two can be compared.
         let last_eval = evaluating.then(|| session.evaluate(eval_episodes));
@@ -250,12 +287,18 @@ fn train_and_evaluate(
     Some(text)
 }
 
+/// A signal asked the run to stop (only a run with an open `--csv` stream listens).
+fn interrupted(csv: &Option<&mut output::CsvStream>) -> bool {
+    csv.as_ref().is_some_and(|c| c.interrupted().is_some())
+}
+
 /// Steps the session until the budget is spent, training diverges, or the session's solved
 /// check stops it (the same check the tutor and scripts run: [`crate::train::solved`]).
 fn train(
     session: &mut Session,
     budget: TrainingBudget,
     mut json: Option<&mut Out>,
+    mut csv: Option<&mut output::CsvStream>,
     start: Instant,
 ) -> Trained {
     let bar = progress_bar(budget, json.is_none());
@@ -264,7 +307,7 @@ fn train(
         TrainingBudget::Episodes(n) => episodes >= n as u64,
         TrainingBudget::Steps(n) => steps >= n,
     };
-    while !finished(steps, episodes) && !session.stopped_solved() {
+    while !finished(steps, episodes) && !session.stopped_solved() && !interrupted(&csv) {
         let Ok(event) = session.step() else { break };
         steps += 1;
         if event.episode_end.is_some() {
@@ -274,6 +317,9 @@ fn train(
             let average = metrics.moving_average(WINDOW).unwrap_or(record.ret);
             if let Some(out) = json.as_deref_mut() {
                 out.line(&json_line(&EpisodeLine::new(record, average)));
+            }
+            if let Some(csv) = csv.as_deref_mut() {
+                csv.row(record, average);
             }
             if let Some(bar) = &bar {
                 if matches!(budget, TrainingBudget::Episodes(_)) {
@@ -326,26 +372,27 @@ fn human_summary(
 ) -> String {
     let metrics = session.metrics();
     let mut text = format!(
-        "Trained {} on {} for {} episodes ({} steps) in {:.2} s.\n",
+        "Trained {} on {} with seed {} for {} ({}) in {:.2} s.\n",
         session.agent().kind(),
         session.env().id(),
-        metrics.episode_count(),
-        metrics.total_steps,
+        session.config().seed,
+        count(metrics.episode_count(), "episode"),
+        count(metrics.total_steps, "step"),
         trained.wall_s
     );
     let check = session.solved_check();
     match (check.solved(), check.best()) {
         (Some(solved), _) if trained.stopped_solved => text.push_str(&format!(
-            "Stopped solved at episode {} ({} steps): greedy checks on fresh episodes reached the threshold {} times in a row (--no-early-stop trains the whole budget).\n",
+            "Stopped solved at episode {} ({}): greedy checks on fresh episodes reached the threshold {} times in a row (--no-early-stop trains the whole budget).\n",
             solved.episode,
-            solved.env_steps,
+            count(solved.env_steps, "step"),
             crate::train::solved::PASSES_IN_ROW
         )),
         (_, Some(best)) => text.push_str(&format!(
-            "Kept the best network, from episode {} (greedy check mean {:.3} over {} episodes).\n",
+            "Kept the best network, from episode {} (greedy check mean {:.3} over {}).\n",
             best.check.episode,
             best.check.mean(),
-            CheckAt::from(&best.check).check_episodes
+            count(CheckAt::from(&best.check).check_episodes, "episode")
         )),
         _ => {}
     }
@@ -357,14 +404,14 @@ fn human_summary(
     }
     if let Some(avg) = metrics.mean_return_100() {
         text.push_str(&format!(
-            "Mean return of the last {} training episodes: {avg:.3}\n",
-            metrics.episode_count().min(WINDOW)
+            "Mean return of the last {}: {avg:.3}\n",
+            count(metrics.episode_count().min(WINDOW), "training episode")
         ));
     }
     if let Some(e) = eval {
         text.push_str(&format!(
-            "Greedy evaluation over {} episodes: mean return {:.3} ± {:.3}, success {:.1}%\n",
-            e.episodes,
+            "Greedy evaluation over {}: mean return {:.3} ± {:.3}, success {:.1}%\n",
+            count(e.episodes, "episode"),
             e.mean_return,
             e.std_return,
             100.0 * e.success_rate

@@ -134,9 +134,7 @@ impl Env for CartPole {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        if let Some(seed) = seed {
-            self.rng = Rng::seed_from_u64(seed);
-        }
+        super::reseed(&mut self.rng, seed);
         for v in &mut self.state {
             // Uniform on [-0.05, 0.05), as numpy's `uniform(low, high)`: low + (high - low) * u.
             *v = -0.05 + 0.1 * self.rng.random::<f64>();
@@ -178,10 +176,6 @@ impl Env for CartPole {
 
     fn set_rng(&mut self, rng: Rng) {
         self.rng = rng;
-    }
-
-    fn n_actions(&self) -> usize {
-        2
     }
 
     fn action_names(&self) -> &'static [&'static str] {
@@ -313,10 +307,6 @@ impl Env for CartPole {
             out.push_str("the pole has fallen (or the cart left the track)\n");
         }
         out
-    }
-
-    fn clone_box(&self) -> Box<dyn Env> {
-        Box::new(self.clone())
     }
 }
 
