@@ -32,8 +32,9 @@ pub(super) fn preferred_size(env: &EnvFrame, large: bool) -> (u16, u16) {
 /// Whether the large drawing fits in a column of `width` x `height` and leaves the agent's
 /// view, the charts and the hyperparameters their room.
 pub(super) fn fits_large(env: &EnvFrame, width: u16, height: u16) -> bool {
+    // The agent's view beside it keeps 60 columns (a value grid with four numbers a cell).
     let (w, h) = preferred_size(env, true);
-    width >= w + 40 && height >= h + 18
+    width >= w + 60 && height >= h + 18
 }
 
 pub(super) fn render(frame: &mut Frame, area: Rect, env: &EnvFrame, title: &str, large: bool, th: &Theme) {

@@ -25,7 +25,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         header,
     );
     let env = play.frame();
-    let large = env_view::fits_large(&env, body.width / 2 + 40, body.height + 18);
+    let large = env_view::fits_large(&env, body.width / 2 + 60, body.height + 18);
     let (pw, ph) = env_view::preferred_size(&env, large);
     let env_w = pw.max(body.width / 2).min(body.width.saturating_sub(30));
     let [left, right] = Layout::horizontal([Constraint::Length(env_w), Constraint::Min(28)]).areas(body);
