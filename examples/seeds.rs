@@ -4,17 +4,21 @@
 //! cargo run --release --example seeds -- --agent reinforce --env CartPole-v1 --first-seed 5000 --seeds 100
 //! cargo run --release --example seeds -- --agent q-learning --env Taxi-v3 --seeds 100 --eval 1000 --target 7.7
 //! cargo run --release --example seeds -- --agent dqn --env CartPole-v1 --seeds 20 --set hidden=128,128
+//! cargo run --release --example seeds -- --agent sarsa --env Taxi-v3 --episodes 5000 --eval 1000 --target 7.7
 //! ```
 //!
 //! Each seed is one `rltutor run --env E --agent A --seed S [--set ...]` without
-//! `--episodes`/`--steps`: the agent's default budget, with its early stop when it has one
-//! (`commands::run::train_headless`), then the greedy evaluation `run` reports (`--eval`
+//! `--episodes`/`--steps`: the agent's default budget (unless `--episodes N`/`--steps N`
+//! are given, for trying settings), with its early stop when it has one
+//! (`commands::run::train_headless`), then — on the best network the checks kept when the
+//! budget ran out, as `run` does — the greedy evaluation `run` reports (`--eval`
 //! episodes, 100 unless told). Solved: that evaluation's mean return reaches `--target`
 //! (the environment's reward threshold unless told). Seeds run one after another on
 //! `--threads` threads (2 unless told); each seed's numbers do not depend on the threads.
 //! Prints a line per seed and then: solved k/N, median and max wall, median and max env
 //! steps and episodes, and the seeds that failed.
 
+use rltutor::rl::agents::TrainingBudget;
 use rltutor::train::{Session, SessionConfig};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -30,6 +34,8 @@ struct Args {
     threads: usize,
     eval: usize,
     target: Option<f64>,
+    /// A budget instead of the agent's default (for trying settings; the table uses none).
+    budget: Option<TrainingBudget>,
 }
 
 fn pair(text: &str, flag: &str) -> (String, String) {
@@ -55,6 +61,7 @@ fn parse() -> Args {
         threads: 2,
         eval: 100,
         target: None,
+        budget: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -75,6 +82,8 @@ fn parse() -> Args {
             "--seeds" => args.seeds = number(value()),
             "--threads" => args.threads = number(value()).max(1) as usize,
             "--eval" => args.eval = number(value()).max(1) as usize,
+            "--episodes" => args.budget = Some(TrainingBudget::Episodes(number(value()) as usize)),
+            "--steps" => args.budget = Some(TrainingBudget::Steps(number(value()))),
             "--target" => {
                 let text = value();
                 args.target = Some(
@@ -83,7 +92,7 @@ fn parse() -> Args {
                 );
             }
             other => fail(&format!(
-                "unknown argument `{other}`; accepted: --agent --env --env-arg --set --first-seed --seeds --threads --eval --target"
+                "unknown argument `{other}`; accepted: --agent --env --env-arg --set --first-seed --seeds --threads --eval --target --episodes --steps"
             )),
         }
     }
@@ -115,8 +124,13 @@ fn run_seed(args: &Args, seed: u64) -> Outcome {
         seed,
     };
     let mut session = Session::new(config).unwrap_or_else(|e| fail(&e.to_string()));
-    let stopped_early = rltutor::commands::run::train_headless(&mut session, None);
+    let stopped_early = rltutor::commands::run::train_headless(&mut session, args.budget);
     let diverged = session.diverged().is_some();
+    if !stopped_early && !diverged {
+        // As `rltutor run`: a run that spent its budget is graded on the best network its
+        // checks kept (agents without checks keep none, and stay as they are).
+        session.restore_best();
+    }
     let eval = session.evaluate(args.eval);
     let target = args
         .target

@@ -367,6 +367,9 @@ pub trait Hyperparams {
 /// environment, named in the header), and [`Hyperparams`]: the specs `--set help`, the
 /// tutor's panel and lesson files read, the values a save file keeps, and the setter.
 /// Kind expressions may read the defaults through the name given after `specs`.
+/// Exported (as `rltutor::hyperparams!`) so that an agent written outside the crate — a
+/// test's toy agent — declares its hyperparameters the same way.
+#[macro_export]
 macro_rules! hyperparams {
     (
         $(#[$meta:meta])*
@@ -420,7 +423,7 @@ macro_rules! hyperparams {
         }
     };
 }
-pub(crate) use hyperparams;
+pub use crate::hyperparams;
 
 /// Parses `text` for the hyperparameter `name` of `agent` (looked up in `specs`) and stores
 /// it in `config`. Returns whether the change is live (`false`: the agent must be rebuilt).

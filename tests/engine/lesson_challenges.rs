@@ -79,7 +79,10 @@ fn every_broken_setup_fails_on_every_grading_seed() {
                 seed,
             })
             .unwrap();
-            session.run_episodes(g.budget).unwrap();
+            // A run that diverges (or collapses) fails its seed, as the tutor grades it.
+            if session.run_episodes(g.budget).is_err() {
+                continue;
+            }
             let r = session.evaluate(g.eval_episodes);
             let score = rltutor::app::grading::score(g.metric, &r);
             assert!(

@@ -9,6 +9,7 @@ mod support;
 mod driver;
 
 mod a2c_cartpole;
+mod agent_faults;
 mod conv;
 mod dqn_agent;
 mod env_gymnasium;
@@ -26,3 +27,4 @@ mod resume_exactly;
 mod saved_agents;
 mod solved_check;
 mod tabular_learning;
+mod toy_agent;

@@ -94,8 +94,14 @@ fn every_old_save_file_loads_saves_back_the_same_and_continues() {
         // `run` (what the command line trained it with) is written by `rltutor run`, not
         // the agent; the random-stream states changed form with the version; DQN's replay
         // buffer was not saved then (the loaded agent's is empty).
+        // REINFORCE counts collapsed episodes since version 2 (none in an old file).
+        let mut resaved_old_fields = without(&resaved, &["version", "rng", "replay"]);
+        if resaved_old_fields["counters"].is_object() {
+            resaved_old_fields["counters"] =
+                without(&resaved_old_fields["counters"], &["collapsed_episodes"]);
+        }
         assert_eq!(
-            without(&resaved, &["version", "rng", "replay"]),
+            resaved_old_fields,
             without(&without_early_stops(&saved), &["version", "rng", "run"]),
             "{name}: saving the loaded agent changed its state"
         );

@@ -15,19 +15,13 @@
 //! Plain actor-critic can forget CartPole after it has solved it; the training session's
 //! solved check (`train::solved`) stops learning then and keeps the best policy.
 
-use super::actor_critic::{AcCore, NetSettings, SOLVED_CHECK_EVERY};
-use super::common::{apply_saved_params, check_header, normalize};
-use super::{
-    Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
-};
+use super::actor_critic::{AcCore, actor_critic_config, actor_critic_methods};
+use super::common::{load_fresh, normalize, save_header, saved_field};
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
 use crate::rl::env::Obs;
 use crate::rl::nn::Activation;
 use crate::rl::nn::actor_critic::{add_entropy_grad, add_log_prob_grad, entropy, policy_of};
-use crate::rl::params::{
-    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, int,
-    log_float,
-};
-use crate::rl::seeding::Rng;
+use crate::rl::params::{ParamKind, float, hidden_sizes, hyperparams, int, log_float};
 use serde_json::{Value, json};
 
 hyperparams! {
@@ -48,21 +42,11 @@ hyperparams! {
     max_grad_norm: f64 = 0.5, float(0.0, 1e6), true, "clip each network's gradient norm to this (0: no clipping)";
     normalize_advantage: bool = false, ParamKind::Bool, true,
         "scale each update's advantages to mean 0, standard deviation 1";
-    train_steps: u64 = 300_000, int(1, 1_000_000_000), true,
+    train_steps: u64 = 100_000, int(1, 1_000_000_000), true,
         "environment steps `rltutor run` trains for when given no --episodes/--steps";
 }
 
-impl A2cConfig {
-    fn nets(&self) -> NetSettings<'_> {
-        NetSettings {
-            hidden: &self.hidden,
-            activation: self.activation,
-            shared: self.shared,
-            learning_rate: self.learning_rate,
-            max_grad_norm: self.max_grad_norm,
-        }
-    }
-}
+actor_critic_config!(A2cAgent, A2cConfig, "a2c");
 
 /// The numbers of the first transition of the last update, for the explanation.
 #[derive(Clone, Debug, PartialEq)]
@@ -232,26 +216,14 @@ impl A2cAgent {
         Ok(loss)
     }
 
-    fn rebuild(&mut self) {
-        *self = Self::with_config(&self.core.env_info(), self.cfg.clone(), self.core.seed);
-    }
-
     /// Restores an agent saved by [`Agent::save`], the segment under way included.
     pub fn load(json: &Value, env: &EnvInfo) -> Result<Self, String> {
-        check_header(json, "a2c")?;
-        let seed = json["seed"].as_u64().ok_or("`seed` must be a whole number")?;
-        let mut agent = Self::new(env, seed);
-        apply_saved_params(&mut agent, &json["params"])?;
+        let mut agent: Self = load_fresh(json, env)?;
         agent.core.restore(json)?;
         let seg = &json["segment"];
-        let floats = |v: &Value, what: &str| -> Result<Vec<f32>, String> {
-            serde_json::from_value(v.clone()).map_err(|e| format!("segment `{what}`: {e}"))
-        };
-        agent.seg_obs = floats(&seg["obs"], "obs")?;
-        agent.seg_actions =
-            serde_json::from_value(seg["actions"].clone()).map_err(|e| format!("segment `actions`: {e}"))?;
-        agent.seg_rewards =
-            serde_json::from_value(seg["rewards"].clone()).map_err(|e| format!("segment `rewards`: {e}"))?;
+        agent.seg_obs = saved_field(seg, "segment", "obs")?;
+        agent.seg_actions = saved_field(seg, "segment", "actions")?;
+        agent.seg_rewards = saved_field(seg, "segment", "rewards")?;
         let dim = agent.core.encoder.dim();
         if agent.seg_obs.len() != agent.seg_actions.len() * dim
             || agent.seg_rewards.len() != agent.seg_actions.len()
@@ -264,17 +236,7 @@ impl A2cAgent {
 }
 
 impl Agent for A2cAgent {
-    fn kind(&self) -> &'static str {
-        "a2c"
-    }
-
-    fn act(&mut self, obs: &Obs) -> usize {
-        self.core.act(obs)
-    }
-
-    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
-        self.core.greedy_action(obs, rng)
-    }
+    actor_critic_methods!();
 
     fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
         self.core.env_steps += 1;
@@ -307,25 +269,6 @@ impl Agent for A2cAgent {
         }
         self.episode_sums = [0.0; 4];
         self.episode_updates = 0;
-    }
-
-    fn param_specs(&self) -> Vec<ParamSpec> {
-        A2cConfig::for_env(&self.core.env_info()).specs()
-    }
-
-    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        self.cfg.values()
-    }
-
-    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        let specs = self.param_specs();
-        if params::set_in("a2c", &mut self.cfg, &specs, name, value)? {
-            self.core.net.set_optim(self.cfg.nets().optim());
-            Ok(ParamEffect::Live)
-        } else {
-            self.rebuild();
-            Ok(ParamEffect::Restart)
-        }
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
@@ -416,15 +359,6 @@ impl Agent for A2cAgent {
         })
     }
 
-    fn default_budget(&self) -> Option<TrainingBudget> {
-        Some(TrainingBudget::Steps(self.cfg.train_steps))
-    }
-
-    /// The session's solved check runs every 2000 steps (at an episode's end).
-    fn solved_check_every(&self) -> Option<u64> {
-        Some(SOLVED_CHECK_EVERY)
-    }
-
     fn episode_report(&self) -> Vec<(&'static str, f64)> {
         let mut report = Vec::new();
         if let Some([h, v, p]) = self.last_report {
@@ -434,13 +368,9 @@ impl Agent for A2cAgent {
     }
 
     fn save(&self) -> Value {
-        let mut json = json!({
-            "format": "rltutor-agent",
-            "version": super::SAVE_VERSION,
-            "kind": "a2c",
-            "params": super::params_json(self),
-            "segment": {"obs": self.seg_obs, "actions": self.seg_actions, "rewards": self.seg_rewards},
-        });
+        let mut json = save_header(self);
+        json["segment"] =
+            json!({"obs": self.seg_obs, "actions": self.seg_actions, "rewards": self.seg_rewards});
         self.core.save_into(&mut json, &[]);
         json
     }

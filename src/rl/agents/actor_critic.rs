@@ -200,3 +200,60 @@ impl AcCore {
         Ok(())
     }
 }
+
+/// What an actor-critic agent (a struct with `cfg: $config` and `core: AcCore`, and
+/// `new`/`with_config` constructors) derives from its config: the network settings and
+/// its [`Configured`](super::common::Configured) impl. A live change reaches the
+/// optimisers.
+macro_rules! actor_critic_config {
+    ($agent:ty, $config:ident, $kind:literal) => {
+        impl $config {
+            fn nets(&self) -> $crate::rl::agents::actor_critic::NetSettings<'_> {
+                $crate::rl::agents::actor_critic::NetSettings {
+                    hidden: &self.hidden,
+                    activation: self.activation,
+                    shared: self.shared,
+                    learning_rate: self.learning_rate,
+                    max_grad_norm: self.max_grad_norm,
+                }
+            }
+        }
+
+        impl $agent {
+            fn apply_live_params(&mut self) {
+                self.core.net.set_optim(self.cfg.nets().optim());
+            }
+        }
+
+        $crate::rl::agents::kit::configured!($agent, $config, $kind, via core);
+    };
+}
+pub(crate) use actor_critic_config;
+
+/// The `Agent` methods A2C and PPO share, inside their `impl Agent`: the configured ones,
+/// acting through the core, the `train_steps` budget and the solved check's interval.
+macro_rules! actor_critic_methods {
+    () => {
+        $crate::rl::agents::kit::configured_agent!();
+
+        fn act(&mut self, obs: &$crate::rl::env::Obs) -> usize {
+            self.core.act(obs)
+        }
+
+        fn greedy_action(&mut self, obs: &$crate::rl::env::Obs, rng: &mut $crate::rl::seeding::Rng) -> usize {
+            self.core.greedy_action(obs, rng)
+        }
+
+        fn default_budget(&self) -> Option<$crate::rl::agents::TrainingBudget> {
+            Some($crate::rl::agents::TrainingBudget::Steps(
+                self.cfg.train_steps,
+            ))
+        }
+
+        /// The session's solved check runs every 2000 steps (at an episode's end).
+        fn solved_check_every(&self) -> Option<u64> {
+            Some($crate::rl::agents::actor_critic::SOLVED_CHECK_EVERY)
+        }
+    };
+}
+pub(crate) use actor_critic_methods;

@@ -11,15 +11,15 @@
 //! (van Hasselt et al. 2016) solved those 4 but failed 3 others, so it stays off (and the
 //! lesson's page on it compares): BENCHMARKS.md, "Defaults over seeds".
 
-use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, layer_sizes};
-use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
-use crate::rl::env::{Obs, ObservationSpace};
-use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_from_json, mlp_to_json};
-use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
-use crate::rl::params::{
-    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, choice_param_type, float, hidden_sizes,
-    hyperparams, int, log_float,
+use super::common::{
+    ObsEncoder, argmax, clip_norm, configured, configured_agent, layer_sizes, load_fresh, save_header,
+    saved_mlp,
 };
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
+use crate::rl::env::{Obs, ObservationSpace};
+use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_to_json};
+use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
+use crate::rl::params::{ParamKind, choice_param_type, float, hidden_sizes, hyperparams, int, log_float};
 use crate::rl::replay::ReplayBuffer;
 use crate::rl::seeding::{self, Rng};
 use crate::rl::seeding::{rng_from_json, rng_to_json};
@@ -390,7 +390,13 @@ impl DqnAgent {
         }
     }
 
-    /// Rebuilds networks, optimizer, buffer and counters (for `hidden`, `activation`, ...).
+    /// Puts a live change into effect where a copy of the value is held.
+    fn apply_live_params(&mut self) {
+        self.optimizer.set_learning_rate(self.cfg.learning_rate as f32);
+        self.optimizer.max_grad_norm = clip_norm(self.cfg.max_grad_norm);
+        self.epsilon_now = self.epsilon_at(self.env_steps);
+    }
+
     /// What the agent knows of its environment, to rebuild itself.
     fn env_info(&self) -> EnvInfo {
         EnvInfo {
@@ -401,36 +407,13 @@ impl DqnAgent {
         }
     }
 
-    fn rebuild(&mut self) {
-        *self = Self::with_config(&self.env_info(), self.cfg.clone(), self.seed);
-    }
-
-    /// Puts the live hyperparameters that other parts hold a copy of into effect.
-    fn apply_live_params(&mut self) {
-        self.optimizer.set_learning_rate(self.cfg.learning_rate as f32);
-        self.optimizer.max_grad_norm = clip_norm(self.cfg.max_grad_norm);
-        self.epsilon_now = self.epsilon_at(self.env_steps);
-    }
-
     /// Restores an agent saved by [`Agent::save`], so that it acts and evaluates exactly as
     /// the saved one did. The replay buffer is not saved: a loaded agent that goes on
     /// training refills it first (for `learning_starts` steps) before its next update.
     pub fn load(json: &Value, env: &EnvInfo) -> Result<Self, String> {
-        check_header(json, "dqn")?;
-        let seed = json["seed"].as_u64().ok_or("`seed` must be a whole number")?;
-        let mut agent = Self::new(env, seed);
-        apply_saved_params(&mut agent, &json["params"])?;
-        let q = mlp_from_json(&json["q"])?;
-        let q_target = mlp_from_json(&json["q_target"])?;
-        if q.sizes() != agent.q.sizes() || q_target.sizes() != agent.q.sizes() {
-            return Err(format!(
-                "the saved network has sizes {:?}, but this environment and `hidden` need {:?}",
-                q.sizes(),
-                agent.q.sizes()
-            ));
-        }
-        agent.q = q;
-        agent.q_target = q_target;
+        let mut agent: Self = load_fresh(json, env)?;
+        agent.q = saved_mlp(&json["q"], &agent.q, "network")?;
+        agent.q_target = saved_mlp(&json["q_target"], &agent.q, "target network")?;
         adam_from_json(&mut agent.optimizer, &json["optimizer"])?;
         agent.explore_rng = rng_from_json(&json["rng"]["explore"])?;
         agent.replay_rng = rng_from_json(&json["rng"]["replay"])?;
@@ -465,17 +448,17 @@ impl DqnAgent {
     }
 }
 
+configured!(DqnAgent, DqnConfig, "dqn");
+
 impl Agent for DqnAgent {
+    configured_agent!();
+
     fn default_budget(&self) -> Option<super::TrainingBudget> {
         Some(super::TrainingBudget::Steps(50_000))
     }
 
     fn solved_check_every(&self) -> Option<u64> {
         Some(1000)
-    }
-
-    fn kind(&self) -> &'static str {
-        "dqn"
     }
 
     fn act(&mut self, obs: &Obs) -> usize {
@@ -544,25 +527,6 @@ impl Agent for DqnAgent {
         self.last_episode_max_q = mean(self.episode_max_q);
         self.episode_loss = (0.0, 0);
         self.episode_max_q = (0.0, 0);
-    }
-
-    fn param_specs(&self) -> Vec<ParamSpec> {
-        DqnConfig::for_env(&self.env_info()).specs()
-    }
-
-    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        self.cfg.values()
-    }
-
-    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        let specs = self.param_specs();
-        if params::set_in("dqn", &mut self.cfg, &specs, name, value)? {
-            self.apply_live_params();
-            Ok(ParamEffect::Live)
-        } else {
-            self.rebuild();
-            Ok(ParamEffect::Restart)
-        }
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
@@ -666,27 +630,22 @@ impl Agent for DqnAgent {
     }
 
     fn save(&self) -> Value {
-        let params = super::params_json(self);
-        json!({
-            "format": "rltutor-agent",
-            "version": super::SAVE_VERSION,
-            "kind": "dqn",
-            "seed": self.seed,
-            "params": params,
-            "q": mlp_to_json(&self.q),
-            "q_target": mlp_to_json(&self.q_target),
-            "optimizer": adam_to_json(&self.optimizer),
-            "replay": self.replay.to_json(),
-            "rng": {
-                "explore": rng_to_json(&self.explore_rng),
-                "replay": rng_to_json(&self.replay_rng),
-            },
-            "counters": {
-                "env_steps": self.env_steps,
-                "gradient_steps": self.gradient_steps_done,
-                "max_abs_reward": self.max_abs_reward,
-                "last_loss": self.last_loss,
-            },
-        })
+        let mut json = save_header(self);
+        json["seed"] = json!(self.seed);
+        json["q"] = mlp_to_json(&self.q);
+        json["q_target"] = mlp_to_json(&self.q_target);
+        json["optimizer"] = adam_to_json(&self.optimizer);
+        json["replay"] = self.replay.to_json();
+        json["rng"] = json!({
+            "explore": rng_to_json(&self.explore_rng),
+            "replay": rng_to_json(&self.replay_rng),
+        });
+        json["counters"] = json!({
+            "env_steps": self.env_steps,
+            "gradient_steps": self.gradient_steps_done,
+            "max_abs_reward": self.max_abs_reward,
+            "last_loss": self.last_loss,
+        });
+        json
     }
 }

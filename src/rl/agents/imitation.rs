@@ -10,18 +10,16 @@
 //! learns. It imitates players that were only lucky, so it stops well short of the
 //! solved line: there is no reward signal past the threshold to climb.
 
-use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, layer_sizes};
-use super::{
-    Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
+use super::common::{
+    ObsEncoder, argmax, configured, configured_agent, layer_sizes, load_fresh, save_header, saved_field,
+    saved_mlp,
 };
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term, TrainingBudget};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::actor_critic::{add_log_prob_grad, policy_of};
-use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_from_json, mlp_to_json};
+use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_to_json};
 use crate::rl::nn::{Activation, Adam, Mlp, Optimizer, Workspace};
-use crate::rl::params::{
-    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, int,
-    log_float,
-};
+use crate::rl::params::{ParamKind, float, hidden_sizes, hyperparams, int, log_float};
 use crate::rl::seeding::{self, Rng};
 use crate::rl::seeding::{rng_from_json, rng_to_json};
 use rand::RngExt;
@@ -228,6 +226,11 @@ impl ImitationAgent {
         Ok(loss)
     }
 
+    /// Puts a live change into effect where a copy of the value is held.
+    fn apply_live_params(&mut self) {
+        self.optimizer.set_learning_rate(self.cfg.learning_rate as f32);
+    }
+
     /// What the agent knows of its environment, to rebuild itself.
     fn env_info(&self) -> EnvInfo {
         EnvInfo {
@@ -238,39 +241,21 @@ impl ImitationAgent {
         }
     }
 
-    fn rebuild(&mut self) {
-        *self = Self::with_config(&self.env_info(), self.cfg.clone(), self.seed);
-    }
-
     pub fn load(json: &Value, env: &EnvInfo) -> Result<Self, String> {
-        check_header(json, "imitation")?;
-        let seed = json["seed"].as_u64().ok_or("`seed` must be a whole number")?;
-        let mut agent = Self::new(env, seed);
-        apply_saved_params(&mut agent, &json["params"])?;
-        let net = mlp_from_json(&json["network"])?;
-        if net.sizes() != agent.net.sizes() {
-            return Err(format!(
-                "the saved classifier has sizes {:?}, but this environment and `hidden` need {:?}",
-                net.sizes(),
-                agent.net.sizes()
-            ));
-        }
-        agent.net = net;
+        let mut agent: Self = load_fresh(json, env)?;
+        agent.net = saved_mlp(&json["network"], &agent.net, "classifier")?;
         adam_from_json(&mut agent.optimizer, &json["optimizer"])?;
         agent.explore_rng = rng_from_json(&json["rng"]["explore"])?;
         agent.shuffle_rng = rng_from_json(&json["rng"]["minibatch"])?;
         let d = &json["data"];
-        fn field<T: serde::de::DeserializeOwned>(v: &Value, what: &str) -> Result<T, String> {
-            serde_json::from_value(v[what].clone()).map_err(|e| format!("data `{what}`: {e}"))
-        }
-        agent.episode_obs = field(d, "episode_obs")?;
-        agent.episode_actions = field(d, "episode_actions")?;
-        agent.episode_return = field(d, "episode_return")?;
-        agent.games_played = field(d, "games_played")?;
-        agent.kept_obs = field(d, "kept_obs")?;
-        agent.kept_actions = field(d, "kept_actions")?;
-        agent.kept_games = field(d, "kept_games")?;
-        agent.kept_return_sum = field(d, "kept_return_sum")?;
+        agent.episode_obs = saved_field(d, "data", "episode_obs")?;
+        agent.episode_actions = saved_field(d, "data", "episode_actions")?;
+        agent.episode_return = saved_field(d, "data", "episode_return")?;
+        agent.games_played = saved_field(d, "data", "games_played")?;
+        agent.kept_obs = saved_field(d, "data", "kept_obs")?;
+        agent.kept_actions = saved_field(d, "data", "kept_actions")?;
+        agent.kept_games = saved_field(d, "data", "kept_games")?;
+        agent.kept_return_sum = saved_field(d, "data", "kept_return_sum")?;
         let dim = agent.encoder.dim();
         if agent.kept_obs.len() != agent.kept_actions.len() * dim
             || agent.episode_obs.len() != agent.episode_actions.len() * dim
@@ -285,23 +270,23 @@ impl ImitationAgent {
         let t = &json["trained"];
         if !t.is_null() {
             agent.trained = Some(TrainReport {
-                games: field(t, "games")?,
-                kept_games: field(t, "kept_games")?,
-                samples: field(t, "samples")?,
-                kept_mean_return: field(t, "kept_mean_return")?,
-                first_epoch_loss: field(t, "first_epoch_loss")?,
-                last_epoch_loss: field(t, "last_epoch_loss")?,
-                train_accuracy: field(t, "train_accuracy")?,
+                games: saved_field(t, "data", "games")?,
+                kept_games: saved_field(t, "data", "kept_games")?,
+                samples: saved_field(t, "data", "samples")?,
+                kept_mean_return: saved_field(t, "data", "kept_mean_return")?,
+                first_epoch_loss: saved_field(t, "data", "first_epoch_loss")?,
+                last_epoch_loss: saved_field(t, "data", "last_epoch_loss")?,
+                train_accuracy: saved_field(t, "data", "train_accuracy")?,
             });
         }
         Ok(agent)
     }
 }
 
+configured!(ImitationAgent, ImitationConfig, "imitation");
+
 impl Agent for ImitationAgent {
-    fn kind(&self) -> &'static str {
-        "imitation"
-    }
+    configured_agent!();
 
     fn act(&mut self, obs: &Obs) -> usize {
         if self.trained.is_none() {
@@ -347,25 +332,6 @@ impl Agent for ImitationAgent {
             td_error: None,
             loss: Some(loss),
         })
-    }
-
-    fn param_specs(&self) -> Vec<ParamSpec> {
-        ImitationConfig::for_env(&self.env_info()).specs()
-    }
-
-    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        self.cfg.values()
-    }
-
-    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        let specs = self.param_specs();
-        if params::set_in("imitation", &mut self.cfg, &specs, name, value)? {
-            self.optimizer.set_learning_rate(self.cfg.learning_rate as f32);
-            Ok(ParamEffect::Live)
-        } else {
-            self.rebuild();
-            Ok(ParamEffect::Restart)
-        }
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
@@ -461,17 +427,13 @@ impl Agent for ImitationAgent {
     }
 
     fn save(&self) -> Value {
-        let params = super::params_json(self);
-        json!({
-            "format": "rltutor-agent",
-            "version": super::SAVE_VERSION,
-            "kind": "imitation",
-            "seed": self.seed,
-            "params": params,
-            "network": mlp_to_json(&self.net),
-            "optimizer": adam_to_json(&self.optimizer),
-            "rng": {"explore": rng_to_json(&self.explore_rng), "minibatch": rng_to_json(&self.shuffle_rng)},
-            "data": {
+        let mut json = save_header(self);
+        json["seed"] = json!(self.seed);
+        json["network"] = mlp_to_json(&self.net);
+        json["optimizer"] = adam_to_json(&self.optimizer);
+        json["rng"] =
+            json!({"explore": rng_to_json(&self.explore_rng), "minibatch": rng_to_json(&self.shuffle_rng)});
+        json["data"] = json!({
                 "episode_obs": self.episode_obs,
                 "episode_actions": self.episode_actions,
                 "episode_return": self.episode_return,
@@ -480,8 +442,8 @@ impl Agent for ImitationAgent {
                 "kept_actions": self.kept_actions,
                 "kept_games": self.kept_games,
                 "kept_return_sum": self.kept_return_sum,
-            },
-            "trained": self.trained.as_ref().map(|t| json!({
+        });
+        json["trained"] = json!(self.trained.as_ref().map(|t| json!({
                 "games": t.games,
                 "kept_games": t.kept_games,
                 "samples": t.samples,
@@ -489,7 +451,7 @@ impl Agent for ImitationAgent {
                 "first_epoch_loss": t.first_epoch_loss,
                 "last_epoch_loss": t.last_epoch_loss,
                 "train_accuracy": t.train_accuracy,
-            })),
-        })
+        })));
+        json
     }
 }

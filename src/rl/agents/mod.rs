@@ -180,6 +180,16 @@ pub trait Agent: Send + AgentClone {
 pub mod a2c;
 mod actor_critic;
 mod common;
+
+/// The agent kit: what an agent's file uses to declare its hyperparameters once and get
+/// its `kind`, `param_specs`, `param_values`, `set_param`, the start of its `load` and
+/// the header of its `save` from them (CONTRIBUTING.md, "Adding an agent").
+pub mod kit {
+    pub use super::common::{Configured, load_fresh, save_header, saved_field, saved_mlp, set_configured};
+    pub use crate::{configured, configured_agent, hyperparams};
+    /// The save files' JSON, for the macros.
+    pub use serde_json;
+}
 pub mod dqn;
 pub mod imitation;
 pub mod ppo;
@@ -198,6 +208,7 @@ pub fn params_json(agent: &dyn Agent) -> serde_json::Value {
 }
 
 /// One kind of agent: its id, what it is, and how to make or restore one.
+#[derive(Clone, Copy)]
 pub struct AgentKind {
     /// The id `run --agent` and lesson files use.
     pub id: &'static str,
@@ -214,6 +225,33 @@ type LoadFn = fn(&serde_json::Value, &EnvInfo) -> Result<Box<dyn Agent>, String>
 
 fn boxed<A: Agent + 'static, E>(agent: Result<A, E>) -> Result<Box<dyn Agent>, E> {
     agent.map(|a| Box::new(a) as Box<dyn Agent>)
+}
+
+fn make_configured<A: Agent + kit::Configured + 'static>(
+    env: &EnvInfo,
+    seed: u64,
+) -> Result<Box<dyn Agent>, MakeAgentError> {
+    Ok(Box::new(A::fresh(env, seed)))
+}
+
+fn load_configured<A: Agent + kit::Configured + 'static>(
+    json: &serde_json::Value,
+    env: &EnvInfo,
+) -> Result<Box<dyn Agent>, String> {
+    boxed(A::load_saved(json, env))
+}
+
+impl AgentKind {
+    /// The row of an agent built with the kit ([`kit::Configured`]): its id is its `KIND`,
+    /// it is made with its defaults and restored by its `load`.
+    pub const fn configured<A: Agent + kit::Configured + 'static>(summary: &'static str) -> Self {
+        Self {
+            id: A::KIND,
+            summary,
+            make: make_configured::<A>,
+            load: load_configured::<A>,
+        }
+    }
 }
 
 /// Every agent `run --agent` and lessons accept, in the order they are listed.
@@ -236,36 +274,15 @@ pub const AGENTS: &[AgentKind] = &[
         make: |env, seed| boxed(q_learning::TabularQ::new(q_learning::Rule::Sarsa, env, seed)),
         load: |json, env| boxed(q_learning::TabularQ::load(q_learning::Rule::Sarsa, json, env)),
     },
-    AgentKind {
-        id: "dqn",
-        summary: "deep Q-learning with a replay buffer and a target network",
-        make: |env, seed| boxed(Ok(dqn::DqnAgent::new(env, seed))),
-        load: |json, env| boxed(dqn::DqnAgent::load(json, env)),
-    },
-    AgentKind {
-        id: "reinforce",
-        summary: "Monte-Carlo policy gradient, one update per episode",
-        make: |env, seed| boxed(Ok(reinforce::ReinforceAgent::new(env, seed))),
-        load: |json, env| boxed(reinforce::ReinforceAgent::load(json, env)),
-    },
-    AgentKind {
-        id: "a2c",
-        summary: "advantage actor-critic on n-step returns",
-        make: |env, seed| boxed(Ok(a2c::A2cAgent::new(env, seed))),
-        load: |json, env| boxed(a2c::A2cAgent::load(json, env)),
-    },
-    AgentKind {
-        id: "ppo",
-        summary: "proximal policy optimisation with GAE(λ) and a clipped surrogate",
-        make: |env, seed| boxed(Ok(ppo::PpoAgent::new(env, seed))),
-        load: |json, env| boxed(ppo::PpoAgent::load(json, env)),
-    },
-    AgentKind {
-        id: "imitation",
-        summary: "a classifier trained on the lucky games of a random player",
-        make: |env, seed| boxed(Ok(imitation::ImitationAgent::new(env, seed))),
-        load: |json, env| boxed(imitation::ImitationAgent::load(json, env)),
-    },
+    AgentKind::configured::<dqn::DqnAgent>("deep Q-learning with a replay buffer and a target network"),
+    AgentKind::configured::<reinforce::ReinforceAgent>("Monte-Carlo policy gradient, one update per episode"),
+    AgentKind::configured::<a2c::A2cAgent>("advantage actor-critic on n-step returns"),
+    AgentKind::configured::<ppo::PpoAgent>(
+        "proximal policy optimisation with GAE(λ) and a clipped surrogate",
+    ),
+    AgentKind::configured::<imitation::ImitationAgent>(
+        "a classifier trained on the lucky games of a random player",
+    ),
 ];
 
 /// The ids of [`AGENTS`], in order.
@@ -330,7 +347,18 @@ pub fn make(
     settings: &[(String, String)],
     seed: u64,
 ) -> Result<Box<dyn Agent>, MakeAgentError> {
-    let Some(agent_kind) = self::kind(kind) else {
+    make_from(AGENTS, kind, env, settings, seed)
+}
+
+/// [`make`] from another table than [`AGENTS`] (a test's, with a toy agent's row).
+pub fn make_from(
+    table: &[AgentKind],
+    kind: &str,
+    env: &EnvInfo,
+    settings: &[(String, String)],
+    seed: u64,
+) -> Result<Box<dyn Agent>, MakeAgentError> {
+    let Some(agent_kind) = table.iter().find(|k| k.id.eq_ignore_ascii_case(kind)) else {
         return Err(MakeAgentError::UnknownAgent {
             kind: kind.to_string(),
             suggestion: crate::rl::params::did_you_mean(kind, AGENT_KINDS),
@@ -369,6 +397,15 @@ fn migrate_v1(json: &serde_json::Value) -> Result<serde_json::Value, String> {
 /// (tables, counters, hyperparameters and random-stream positions are all restored).
 /// The error says what is wrong with the file.
 pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, String> {
+    load_from(AGENTS, json, env)
+}
+
+/// [`load`] from another table than [`AGENTS`].
+pub fn load_from(
+    table: &[AgentKind],
+    json: &serde_json::Value,
+    env: &EnvInfo,
+) -> Result<Box<dyn Agent>, String> {
     if json["format"] != "rltutor-agent" {
         return Err("it is not an rltutor agent file (no `\"format\": \"rltutor-agent\"`)".to_string());
     }
@@ -387,7 +424,7 @@ pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Box<dyn Agent>, S
         }
     };
     let kind = json["kind"].as_str().ok_or("it names no agent `kind`")?;
-    let agent_kind = AGENTS.iter().find(|k| k.id == kind).ok_or_else(|| {
+    let agent_kind = table.iter().find(|k| k.id == kind).ok_or_else(|| {
         format!(
             "it holds a `{kind}` agent, which this rltutor cannot load; loadable agents: {}",
             AGENT_KINDS.join(", ")

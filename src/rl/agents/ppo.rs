@@ -17,18 +17,13 @@
 //! Stopping once solved, and keeping the best policy, is the training session's
 //! (`train::solved`), as for every agent.
 
-use super::actor_critic::{AcCore, NetSettings, SOLVED_CHECK_EVERY};
-use super::common::{apply_saved_params, check_header, normalize};
-use super::{
-    Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term, TrainingBudget,
-};
+use super::actor_critic::{AcCore, actor_critic_config, actor_critic_methods};
+use super::common::{load_fresh, normalize, save_header, saved_field};
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
 use crate::rl::env::Obs;
 use crate::rl::nn::Activation;
 use crate::rl::nn::actor_critic::{add_entropy_grad, add_log_prob_grad, entropy, policy_of};
-use crate::rl::params::{
-    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams, int,
-    log_float,
-};
+use crate::rl::params::{ParamKind, float, hidden_sizes, hyperparams, int, log_float};
 use crate::rl::seeding::rng_from_json;
 use crate::rl::seeding::{self, Rng};
 use rand::RngExt;
@@ -60,21 +55,11 @@ hyperparams! {
     max_grad_norm: f64 = 0.5, float(0.0, 1e6), true, "clip each network's gradient norm to this (0: no clipping)";
     normalize_advantage: bool = true, ParamKind::Bool, true,
         "scale each minibatch's advantages to mean 0, standard deviation 1";
-    train_steps: u64 = 200_000, int(1, 1_000_000_000), true,
+    train_steps: u64 = 100_000, int(1, 1_000_000_000), true,
         "environment steps `rltutor run` trains for when given no --episodes/--steps";
 }
 
-impl PpoConfig {
-    fn nets(&self) -> NetSettings<'_> {
-        NetSettings {
-            hidden: &self.hidden,
-            activation: self.activation,
-            shared: self.shared,
-            learning_rate: self.learning_rate,
-            max_grad_norm: self.max_grad_norm,
-        }
-    }
-}
+actor_critic_config!(PpoAgent, PpoConfig, "ppo");
 
 /// One sampled transition of the last gradient step, for the explanation.
 #[derive(Clone, Debug, PartialEq)]
@@ -394,28 +379,18 @@ impl PpoAgent {
         self.truncated_next.clear();
     }
 
-    fn rebuild(&mut self) {
-        *self = Self::with_config(&self.core.env_info(), self.cfg.clone(), self.core.seed);
-    }
-
     /// Restores an agent saved by [`Agent::save`], the rollout under way included.
     pub fn load(json: &Value, env: &EnvInfo) -> Result<Self, String> {
-        check_header(json, "ppo")?;
-        let seed = json["seed"].as_u64().ok_or("`seed` must be a whole number")?;
-        let mut agent = Self::new(env, seed);
-        apply_saved_params(&mut agent, &json["params"])?;
+        let mut agent: Self = load_fresh(json, env)?;
         agent.core.restore(json)?;
         agent.minibatch_rng = rng_from_json(&json["rng"]["minibatch"])?;
         let r = &json["rollout"];
-        fn field<T: serde::de::DeserializeOwned>(v: &Value, what: &str) -> Result<T, String> {
-            serde_json::from_value(v[what].clone()).map_err(|e| format!("rollout `{what}`: {e}"))
-        }
-        agent.obs = field(r, "obs")?;
-        agent.actions = field(r, "actions")?;
-        agent.rewards = field(r, "rewards")?;
-        agent.terminated = field(r, "terminated")?;
-        agent.done = field(r, "done")?;
-        agent.truncated_next = field(r, "truncated_next")?;
+        agent.obs = saved_field(r, "rollout", "obs")?;
+        agent.actions = saved_field(r, "rollout", "actions")?;
+        agent.rewards = saved_field(r, "rollout", "rewards")?;
+        agent.terminated = saved_field(r, "rollout", "terminated")?;
+        agent.done = saved_field(r, "rollout", "done")?;
+        agent.truncated_next = saved_field(r, "rollout", "truncated_next")?;
         let (n, dim) = (agent.actions.len(), agent.core.encoder.dim());
         if agent.obs.len() != n * dim
             || agent.rewards.len() != n
@@ -443,17 +418,7 @@ fn signed(x: f64) -> String {
 }
 
 impl Agent for PpoAgent {
-    fn kind(&self) -> &'static str {
-        "ppo"
-    }
-
-    fn act(&mut self, obs: &Obs) -> usize {
-        self.core.act(obs)
-    }
-
-    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
-        self.core.greedy_action(obs, rng)
-    }
+    actor_critic_methods!();
 
     fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
         self.core.env_steps += 1;
@@ -479,25 +444,6 @@ impl Agent for PpoAgent {
             td_error: None,
             loss: Some(loss),
         })
-    }
-
-    fn param_specs(&self) -> Vec<ParamSpec> {
-        PpoConfig::for_env(&self.core.env_info()).specs()
-    }
-
-    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        self.cfg.values()
-    }
-
-    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        let specs = self.param_specs();
-        if params::set_in("ppo", &mut self.cfg, &specs, name, value)? {
-            self.core.net.set_optim(self.cfg.nets().optim());
-            Ok(ParamEffect::Live)
-        } else {
-            self.rebuild();
-            Ok(ParamEffect::Restart)
-        }
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
@@ -588,15 +534,6 @@ impl Agent for PpoAgent {
         })
     }
 
-    fn default_budget(&self) -> Option<TrainingBudget> {
-        Some(TrainingBudget::Steps(self.cfg.train_steps))
-    }
-
-    /// The session's solved check runs every 2000 steps (at an episode's end).
-    fn solved_check_every(&self) -> Option<u64> {
-        Some(SOLVED_CHECK_EVERY)
-    }
-
     fn episode_report(&self) -> Vec<(&'static str, f64)> {
         let mut report = Vec::new();
         if let Some([h, v, p, kl, cf]) = self.last_report {
@@ -612,19 +549,14 @@ impl Agent for PpoAgent {
     }
 
     fn save(&self) -> Value {
-        let mut json = json!({
-            "format": "rltutor-agent",
-            "version": super::SAVE_VERSION,
-            "kind": "ppo",
-            "params": super::params_json(self),
-            "rollout": {
-                "obs": self.obs,
-                "actions": self.actions,
-                "rewards": self.rewards,
-                "terminated": self.terminated,
-                "done": self.done,
-                "truncated_next": self.truncated_next,
-            },
+        let mut json = save_header(self);
+        json["rollout"] = json!({
+            "obs": self.obs,
+            "actions": self.actions,
+            "rewards": self.rewards,
+            "terminated": self.terminated,
+            "done": self.done,
+            "truncated_next": self.truncated_next,
         });
         self.core
             .save_into(&mut json, &[("minibatch", &self.minibatch_rng)]);

@@ -4,16 +4,16 @@
 //! and standard deviation 1, the episode's losses summed, one Adam step. An optional
 //! learned baseline (a value network) subtracts `V(s_t)` from the return.
 
-use super::common::{ObsEncoder, apply_saved_params, argmax, check_header, clip_norm, diverged, layer_sizes};
-use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, ParamEffect, Term};
+use super::common::{
+    ObsEncoder, argmax, clip_norm, configured, configured_agent, diverged, layer_sizes, load_fresh,
+    save_header, saved_mlp,
+};
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
 use crate::rl::env::{Obs, ObservationSpace};
-use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_from_json, mlp_to_json};
+use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_to_json};
 use crate::rl::nn::softmax::{policy_gradient_loss, softmax};
 use crate::rl::nn::{Activation, Adam, Loss, Mlp, Optimizer, Workspace};
-use crate::rl::params::{
-    self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float, hidden_sizes, hyperparams,
-    log_float,
-};
+use crate::rl::params::{ParamKind, float, hidden_sizes, hyperparams, log_float};
 use crate::rl::seeding::{self, Rng};
 use crate::rl::seeding::{rng_from_json, rng_to_json};
 use rand::RngExt;
@@ -56,6 +56,12 @@ struct StepTrace {
     counted: usize,
 }
 
+/// Episodes in a row of one action at every step before the policy counts as collapsed.
+const COLLAPSE_EPISODES: u64 = 20;
+/// Mean entropy per step (nats) below which a policy counts as sure of its action
+/// (π(a|s) above about 0.9999 for two actions).
+const COLLAPSE_ENTROPY: f64 = 1e-3;
+
 #[derive(Clone)]
 pub struct ReinforceAgent {
     cfg: ReinforceConfig,
@@ -80,6 +86,10 @@ pub struct ReinforceAgent {
     episode_actions: Vec<usize>,
     episode_rewards: Vec<f64>,
     episode_entropy: f64,
+    /// Steps of the episode under way whose action `act` chose (and whose entropy it added).
+    episode_acted: usize,
+    /// Episodes in a row whose every action was the same, chosen with almost no entropy.
+    collapsed_episodes: u64,
     /// The episode under way ended by its time limit; its last state, encoded.
     episode_truncated: bool,
     final_obs: Vec<f32>,
@@ -127,6 +137,8 @@ impl ReinforceAgent {
             episode_actions: Vec::new(),
             episode_rewards: Vec::new(),
             episode_entropy: 0.0,
+            episode_acted: 0,
+            collapsed_episodes: 0,
             returns: Vec::new(),
             weights: Vec::new(),
             episodes_learned: 0,
@@ -201,6 +213,31 @@ impl ReinforceAgent {
         }
         self.episodes_learned += 1;
         Ok(loss)
+    }
+
+    /// A policy that has become sure of one action everywhere learns no more: the gradient
+    /// of log π(a|s) is onehot(a) − π, about 0 when π(a|s) ≈ 1, so a collapse (typically
+    /// from a learning rate so large that one step saturates the softmax) is reported like
+    /// a divergence instead of training on in silence. Counted only over episodes whose
+    /// every action `act` chose, on environments with more than one action.
+    fn check_collapse(&mut self, mean_entropy: f64) -> Result<(), Diverged> {
+        let first = self.episode_actions[0];
+        let collapsed = self.n_actions > 1
+            && self.episode_acted == self.episode_actions.len()
+            && mean_entropy < COLLAPSE_ENTROPY
+            && self.episode_actions.iter().all(|&a| a == first);
+        self.collapsed_episodes = if collapsed { self.collapsed_episodes + 1 } else { 0 };
+        if self.collapsed_episodes < COLLAPSE_EPISODES {
+            return Ok(());
+        }
+        Err(Diverged {
+            step: self.env_steps,
+            what: format!(
+                "the policy collapsed: it took action {first} at every step of the last {COLLAPSE_EPISODES} episodes, \
+                 with entropy {mean_entropy:.1e} per step, and a softmax that sure has almost no gradient left"
+            ),
+            advice: "learning_rate".to_string(),
+        })
     }
 
     /// V(s_T) of the state a time limit cut the episode at, when the baseline learns
@@ -326,6 +363,16 @@ impl ReinforceAgent {
         loss
     }
 
+    /// The optimisers hold copies of the learning rates and the clip.
+    fn apply_live_params(&mut self) {
+        let clip = clip_norm(self.cfg.max_grad_norm);
+        self.optimizer.set_learning_rate(self.cfg.learning_rate as f32);
+        self.value_optimizer
+            .set_learning_rate(self.cfg.value_learning_rate as f32);
+        self.optimizer.max_grad_norm = clip;
+        self.value_optimizer.max_grad_norm = clip;
+    }
+
     /// What the agent knows of its environment, to rebuild itself.
     fn env_info(&self) -> EnvInfo {
         EnvInfo {
@@ -336,38 +383,12 @@ impl ReinforceAgent {
         }
     }
 
-    fn rebuild(&mut self) {
-        *self = Self::with_config(&self.env_info(), self.cfg.clone(), self.seed);
-    }
-
-    /// Puts the live hyperparameters the optimizers hold a copy of into effect.
-    fn apply_live_params(&mut self) {
-        let clip = clip_norm(self.cfg.max_grad_norm);
-        self.optimizer.set_learning_rate(self.cfg.learning_rate as f32);
-        self.value_optimizer
-            .set_learning_rate(self.cfg.value_learning_rate as f32);
-        self.optimizer.max_grad_norm = clip;
-        self.value_optimizer.max_grad_norm = clip;
-    }
-
     /// Restores an agent saved by [`Agent::save`] (between episodes: a half-finished
     /// episode's steps are not saved).
     pub fn load(json: &Value, env: &EnvInfo) -> Result<Self, String> {
-        check_header(json, "reinforce")?;
-        let seed = json["seed"].as_u64().ok_or("`seed` must be a whole number")?;
-        let mut agent = Self::new(env, seed);
-        apply_saved_params(&mut agent, &json["params"])?;
-        let policy = mlp_from_json(&json["policy"])?;
-        let value = mlp_from_json(&json["value"])?;
-        if policy.sizes() != agent.policy.sizes() || value.sizes() != agent.value.sizes() {
-            return Err(format!(
-                "the saved policy has sizes {:?}, but this environment and `hidden` need {:?}",
-                policy.sizes(),
-                agent.policy.sizes()
-            ));
-        }
-        agent.policy = policy;
-        agent.value = value;
+        let mut agent: Self = load_fresh(json, env)?;
+        agent.policy = saved_mlp(&json["policy"], &agent.policy, "policy")?;
+        agent.value = saved_mlp(&json["value"], &agent.value, "value network")?;
         adam_from_json(&mut agent.optimizer, &json["optimizer"])?;
         adam_from_json(&mut agent.value_optimizer, &json["value_optimizer"])?;
         agent.explore_rng = rng_from_json(&json["rng"]["explore"])?;
@@ -378,11 +399,17 @@ impl ReinforceAgent {
         agent.episodes_learned = counters["episodes_learned"]
             .as_u64()
             .ok_or("counter `episodes_learned` must be a whole number")?;
+        // Files from before the collapse check have no count: none so far.
+        agent.collapsed_episodes = counters["collapsed_episodes"].as_u64().unwrap_or(0);
         Ok(agent)
     }
 }
 
+configured!(ReinforceAgent, ReinforceConfig, "reinforce");
+
 impl Agent for ReinforceAgent {
+    configured_agent!();
+
     fn default_budget(&self) -> Option<super::TrainingBudget> {
         Some(super::TrainingBudget::Episodes(1_000))
     }
@@ -391,13 +418,10 @@ impl Agent for ReinforceAgent {
         Some(2000)
     }
 
-    fn kind(&self) -> &'static str {
-        "reinforce"
-    }
-
     fn act(&mut self, obs: &Obs) -> usize {
         self.action_probabilities(obs);
         self.episode_entropy += Self::entropy(&self.probs);
+        self.episode_acted += 1;
         // Sample a ~ π(·|s) by inverting the cumulative distribution.
         let u: f32 = self.explore_rng.random();
         let mut cumulative = 0.0;
@@ -432,9 +456,13 @@ impl Agent for ReinforceAgent {
         }
         // Monte Carlo: learning waits for the episode's end, when every return is known.
         let steps = self.episode_actions.len();
-        let result = self.learn_from_episode();
-        self.last_entropy = Some(self.episode_entropy / steps as f64);
+        let mean_entropy = self.episode_entropy / steps as f64;
+        let result = self
+            .learn_from_episode()
+            .and_then(|loss| self.check_collapse(mean_entropy).map(|()| loss));
+        self.last_entropy = Some(mean_entropy);
         self.episode_entropy = 0.0;
+        self.episode_acted = 0;
         self.episode_obs.clear();
         self.episode_actions.clear();
         self.episode_rewards.clear();
@@ -444,25 +472,6 @@ impl Agent for ReinforceAgent {
             td_error: None,
             loss: Some(loss),
         })
-    }
-
-    fn param_specs(&self) -> Vec<ParamSpec> {
-        ReinforceConfig::for_env(&self.env_info()).specs()
-    }
-
-    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        self.cfg.values()
-    }
-
-    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        let specs = self.param_specs();
-        if params::set_in("reinforce", &mut self.cfg, &specs, name, value)? {
-            self.apply_live_params();
-            Ok(ParamEffect::Live)
-        } else {
-            self.rebuild();
-            Ok(ParamEffect::Restart)
-        }
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
@@ -573,19 +582,18 @@ impl Agent for ReinforceAgent {
     }
 
     fn save(&self) -> Value {
-        let params = super::params_json(self);
-        json!({
-            "format": "rltutor-agent",
-            "version": super::SAVE_VERSION,
-            "kind": "reinforce",
-            "seed": self.seed,
-            "params": params,
-            "policy": mlp_to_json(&self.policy),
-            "value": mlp_to_json(&self.value),
-            "optimizer": adam_to_json(&self.optimizer),
-            "value_optimizer": adam_to_json(&self.value_optimizer),
-            "rng": {"explore": rng_to_json(&self.explore_rng)},
-            "counters": {"env_steps": self.env_steps, "episodes_learned": self.episodes_learned},
-        })
+        let mut json = save_header(self);
+        json["seed"] = json!(self.seed);
+        json["policy"] = mlp_to_json(&self.policy);
+        json["value"] = mlp_to_json(&self.value);
+        json["optimizer"] = adam_to_json(&self.optimizer);
+        json["value_optimizer"] = adam_to_json(&self.value_optimizer);
+        json["rng"] = json!({"explore": rng_to_json(&self.explore_rng)});
+        json["counters"] = json!({
+            "env_steps": self.env_steps,
+            "episodes_learned": self.episodes_learned,
+            "collapsed_episodes": self.collapsed_episodes,
+        });
+        json
     }
 }

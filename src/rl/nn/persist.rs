@@ -29,6 +29,20 @@ pub fn mlp_from_json(value: &Value) -> Result<Mlp<f32>, String> {
         .ok_or_else(|| format!("network `activation` must be one of {:?}", Activation::NAMES))?;
     let params: Vec<f32> =
         serde_json::from_value(value["params"].clone()).map_err(|e| format!("network `params`: {e}"))?;
+    // The sizes are checked against the weights actually stored before a network of those
+    // sizes is allocated: an edited file naming huge layers must be refused, not built.
+    let needed = sizes.windows(2).try_fold(0usize, |total, w| {
+        w[0].checked_add(1)
+            .and_then(|inputs| inputs.checked_mul(w[1]))
+            .and_then(|layer| total.checked_add(layer))
+    });
+    if needed != Some(params.len()) {
+        return Err(format!(
+            "network `sizes` {sizes:?} need {} parameters, but the file holds {}",
+            needed.map_or("more than 2^64".to_string(), |n| n.to_string()),
+            params.len()
+        ));
+    }
     let mut net = Mlp::new(&sizes, activation, &mut Rng::seed_from_u64(0));
     net.set_flat_params(&params)?;
     Ok(net)

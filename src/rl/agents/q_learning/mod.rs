@@ -1,0 +1,498 @@
+//! Tabular Q-learning and SARSA with ε-greedy exploration.
+//!
+//! Both keep a table `Q[s][a]` and move one cell per step toward a target:
+//!
+//! ```text
+//! Q-learning:  Q(s,a) ← Q(s,a) + α·[r + γ·max_a' Q(s',a') − Q(s,a)]
+//! SARSA:       Q(s,a) ← Q(s,a) + α·[r + γ·Q(s',a') − Q(s,a)]     (a' = the next action taken)
+//! ```
+//!
+//! A terminated step has no future (`r` alone is the target); a truncated one (time limit)
+//! still bootstraps. Continuous observations (CartPole) are bucketed by a
+//! [`Discretizer`] first. ε and α follow a [`Schedule`] over finished episodes.
+//!
+//! The defaults depend on the environment (see [`TabularParams::for_env`]) so that
+//! `--agent q-learning` with no `--set` learns each of the course's environments.
+
+use super::{
+    Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, MakeAgentError, ParamEffect,
+    TrainingBudget,
+};
+use crate::rl::discretize::Discretizer;
+use crate::rl::env::{Obs, ObservationSpace};
+use crate::rl::params::{self, Hyperparams, ParamError, ParamSpec, ParamValue};
+use crate::rl::schedule::{Schedule, ScheduleKind};
+use crate::rl::seeding::{self, Rng};
+use rand::RngExt;
+
+/// Which target the update uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// Off-policy: the best next action's value.
+    QLearning,
+    /// On-policy: the value of the next action actually taken.
+    Sarsa,
+}
+
+impl Rule {
+    pub fn kind(self) -> &'static str {
+        match self {
+            Rule::QLearning => "q-learning",
+            Rule::Sarsa => "sarsa",
+        }
+    }
+}
+
+mod config;
+mod explain;
+mod save;
+#[cfg(test)]
+mod tests;
+
+use config::SHAPE_PARAMS;
+pub use config::{TabularParams, default_episodes};
+
+/// The numbers of the last update, kept raw (building text every step would be slow).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct LastUpdate {
+    state: usize,
+    action: usize,
+    reward: f64,
+    next_state: usize,
+    /// SARSA: the next action; Q-learning: the best next action.
+    next_action: Option<usize>,
+    next_value: f64,
+    old_q: f64,
+    new_q: f64,
+    alpha: f64,
+    gamma: f64,
+    terminated: bool,
+    truncated: bool,
+}
+
+/// Q-learning or SARSA on a table.
+#[derive(Clone)]
+pub struct TabularQ {
+    rule: Rule,
+    env_id: String,
+    n_actions: usize,
+    /// The observation dimension for continuous environments (0: discrete).
+    obs_dims: usize,
+    discretizer: Option<Discretizer>,
+    /// The values `--set help` shows as defaults (chosen by the environment).
+    defaults: TabularParams,
+    hp: TabularParams,
+    /// Episodes `run` trains for by default.
+    episodes: usize,
+    q: Vec<f64>,
+    episode: u64,
+    steps: u64,
+    epsilon_now: f64,
+    alpha_now: f64,
+    rng: Rng,
+    /// SARSA: the action already chosen for the next state.
+    pending: Option<(usize, usize)>,
+    max_abs_reward: f64,
+    last: Option<LastUpdate>,
+    ties: Vec<usize>,
+}
+
+impl TabularQ {
+    pub fn new(rule: Rule, env: &EnvInfo, seed: u64) -> Result<Self, MakeAgentError> {
+        let obs_dims = match &env.observation_space {
+            ObservationSpace::Discrete(_) => 0,
+            ObservationSpace::Box { low, .. } => low.len(),
+        };
+        if env.n_actions == 0 {
+            return Err(MakeAgentError::Unsupported {
+                kind: rule.kind().to_string(),
+                env: env.id.clone(),
+                why: "it has no actions".to_string(),
+            });
+        }
+        let hp = TabularParams::for_env(rule, env);
+        let mut agent = Self {
+            rule,
+            env_id: env.id.clone(),
+            n_actions: env.n_actions,
+            obs_dims,
+            discretizer: None,
+            defaults: hp.clone(),
+            hp,
+            episodes: default_episodes(rule, env),
+            q: Vec::new(),
+            episode: 0,
+            steps: 0,
+            epsilon_now: 0.0,
+            alpha_now: 0.0,
+            rng: seeding::stream(seed, "explore"),
+            pending: None,
+            max_abs_reward: env.max_abs_reward.unwrap_or(1.0).max(1e-12),
+            last: None,
+            ties: Vec::with_capacity(env.n_actions),
+        };
+        let n_states = match &env.observation_space {
+            ObservationSpace::Discrete(n) => *n,
+            ObservationSpace::Box { .. } => {
+                agent
+                    .rebuild_discretizer()
+                    .map_err(|why| MakeAgentError::Unsupported {
+                        kind: rule.kind().to_string(),
+                        env: env.id.clone(),
+                        why,
+                    })?;
+                agent.discretizer.as_ref().map_or(1, Discretizer::n_states)
+            }
+        };
+        agent.q = vec![agent.hp.initial_q; n_states * agent.n_actions];
+        agent.refresh_schedules();
+        Ok(agent)
+    }
+
+    fn rebuild_discretizer(&mut self) -> Result<(), String> {
+        let bounds = Discretizer::parse_bounds(&self.hp.bounds, self.obs_dims)?;
+        let buckets = self.hp.buckets.iter().map(|&b| b as usize).collect();
+        self.discretizer = Some(Discretizer::new(buckets, bounds)?);
+        Ok(())
+    }
+
+    pub fn rule(&self) -> Rule {
+        self.rule
+    }
+
+    pub fn n_states(&self) -> usize {
+        self.q.len() / self.n_actions
+    }
+
+    pub fn q_table(&self) -> &[f64] {
+        &self.q
+    }
+
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon_now
+    }
+
+    pub fn alpha(&self) -> f64 {
+        self.alpha_now
+    }
+
+    fn epsilon_schedule(&self) -> Schedule {
+        let h = &self.hp;
+        schedule(
+            h.epsilon_schedule,
+            h.epsilon,
+            h.epsilon_min,
+            h.epsilon_decay,
+            h.decay_episodes,
+            h.thesis_k,
+        )
+    }
+
+    fn alpha_schedule(&self) -> Schedule {
+        let h = &self.hp;
+        schedule(
+            h.alpha_schedule,
+            h.alpha,
+            h.alpha_min,
+            h.alpha_decay,
+            h.decay_episodes,
+            h.thesis_k,
+        )
+    }
+
+    fn refresh_schedules(&mut self) {
+        self.epsilon_now = self.epsilon_schedule().value(self.episode);
+        self.alpha_now = self.alpha_schedule().value(self.episode);
+    }
+
+    /// The table row of an observation.
+    pub fn state_of(&self, obs: &Obs) -> usize {
+        match (obs, &self.discretizer) {
+            (Obs::Discrete(s), _) => *s,
+            (Obs::Vector(v), Some(d)) => d.index(v.as_slice()),
+            (Obs::Vector(_), None) | (Obs::Binary(_), _) => 0,
+        }
+    }
+
+    fn row(&self, state: usize) -> &[f64] {
+        &self.q[state * self.n_actions..(state + 1) * self.n_actions]
+    }
+
+    fn max_q(&self, state: usize) -> (usize, f64) {
+        let row = self.row(state);
+        let mut best = 0;
+        for (a, &v) in row.iter().enumerate() {
+            if v > row[best] {
+                best = a;
+            }
+        }
+        (best, row[best])
+    }
+
+    /// A greedy action, exact ties broken uniformly from `rng`.
+    fn greedy_from(q: &[f64], ties: &mut Vec<usize>, rng: &mut Rng) -> usize {
+        let best = q.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        ties.clear();
+        ties.extend((0..q.len()).filter(|&a| q[a] == best));
+        match ties.len() {
+            0 => 0,
+            1 => ties[0],
+            n => ties[rng.random_range(0..n)],
+        }
+    }
+
+    fn epsilon_greedy(&mut self, state: usize) -> usize {
+        if self.rng.random::<f64>() < self.epsilon_now {
+            self.rng.random_range(0..self.n_actions)
+        } else {
+            let row = &self.q[state * self.n_actions..(state + 1) * self.n_actions];
+            Self::greedy_from(row, &mut self.ties, &mut self.rng)
+        }
+    }
+
+    /// `π(a|s)` of the ε-greedy policy (ties share the greedy mass).
+    pub fn action_probabilities(&self, state: usize) -> Vec<f64> {
+        let row = self.row(state);
+        let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let n_best = row.iter().filter(|&&v| v == best).count().max(1) as f64;
+        let explore = self.epsilon_now / self.n_actions as f64;
+        row.iter()
+            .map(|&v| {
+                explore
+                    + if v == best {
+                        (1.0 - self.epsilon_now) / n_best
+                    } else {
+                        0.0
+                    }
+            })
+            .collect()
+    }
+
+    fn divergence_bound(&self) -> f64 {
+        if self.hp.gamma < 1.0 {
+            100.0 * self.max_abs_reward / (1.0 - self.hp.gamma)
+        } else {
+            1e12 * self.max_abs_reward
+        }
+    }
+
+    /// Whether the agent takes hyperparameter `name` (the shape ones only on continuous
+    /// observations).
+    fn takes(&self, name: &str) -> bool {
+        self.obs_dims > 0 || !SHAPE_PARAMS.contains(&name)
+    }
+
+    fn specs(&self) -> Vec<ParamSpec> {
+        let mut specs = self.defaults.specs();
+        specs.retain(|s| self.takes(s.name));
+        specs
+    }
+
+    fn values(&self) -> Vec<(&'static str, ParamValue)> {
+        let mut values = self.hp.values();
+        values.retain(|(name, _)| self.takes(name));
+        values
+    }
+
+    /// Puts a changed hyperparameter into effect: the schedules for live ones; a new table
+    /// (and for the shape ones, a new discretizer) otherwise. A shape the discretizer
+    /// refuses is undone.
+    fn apply(&mut self, name: &str, live: bool, before: TabularParams) -> Result<ParamEffect, ParamError> {
+        if live {
+            self.refresh_schedules();
+            return Ok(ParamEffect::Live);
+        }
+        if SHAPE_PARAMS.contains(&name)
+            && let Err(why) = self.rebuild_discretizer()
+        {
+            let text = self
+                .hp
+                .values()
+                .into_iter()
+                .find(|(n, _)| *n == name)
+                .map(|(_, v)| v.to_string())
+                .unwrap_or_default();
+            self.hp = before;
+            self.rebuild_discretizer().ok();
+            return Err(ParamError::Invalid {
+                name: name.to_string(),
+                value: text,
+                expected: why,
+            });
+        }
+        self.reset_table();
+        Ok(ParamEffect::Restart)
+    }
+
+    fn reset_table(&mut self) {
+        let n_states = self
+            .discretizer
+            .as_ref()
+            .map_or(self.n_states(), Discretizer::n_states);
+        self.q = vec![self.hp.initial_q; n_states * self.n_actions];
+        self.pending = None;
+        self.last = None;
+    }
+}
+
+/// Builds a schedule from the agent's hyperparameters.
+fn schedule(kind: ScheduleKind, start: f64, min: f64, decay: f64, episodes: i64, k: f64) -> Schedule {
+    match kind {
+        ScheduleKind::Constant => Schedule::constant(start),
+        ScheduleKind::Linear => Schedule::linear(start, min, episodes as f64),
+        ScheduleKind::Exponential => Schedule::exponential(start, min, decay),
+        ScheduleKind::Thesis => Schedule::thesis(min, k),
+    }
+}
+
+impl Agent for TabularQ {
+    fn kind(&self) -> &'static str {
+        self.rule.kind()
+    }
+
+    fn act(&mut self, obs: &Obs) -> usize {
+        let state = self.state_of(obs);
+        if let Some((s, a)) = self.pending.take()
+            && s == state
+        {
+            return a;
+        }
+        self.epsilon_greedy(state)
+    }
+
+    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
+        let state = self.state_of(obs);
+        let row = &self.q[state * self.n_actions..(state + 1) * self.n_actions];
+        Self::greedy_from(row, &mut self.ties, rng)
+    }
+
+    fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
+        let s = self.state_of(&e.obs);
+        let s_next = self.state_of(&e.next_obs);
+        let (next_action, next_value) = if e.terminated {
+            (None, 0.0)
+        } else {
+            match self.rule {
+                Rule::QLearning => {
+                    let (a, v) = self.max_q(s_next);
+                    (Some(a), v)
+                }
+                Rule::Sarsa => {
+                    let a = self.epsilon_greedy(s_next);
+                    (Some(a), self.q[s_next * self.n_actions + a])
+                }
+            }
+        };
+        // SARSA acts with the a' it learned from, unless the episode ends here.
+        self.pending = match (self.rule, next_action) {
+            (Rule::Sarsa, Some(a)) if !e.done() => Some((s_next, a)),
+            _ => None,
+        };
+        let cell = s * self.n_actions + e.action;
+        let old_q = self.q[cell];
+        let target = e.reward + self.hp.gamma * next_value;
+        let td_error = target - old_q;
+        let new_q = old_q + self.alpha_now * td_error;
+        self.q[cell] = new_q;
+        self.steps += 1;
+        self.last = Some(LastUpdate {
+            state: s,
+            action: e.action,
+            reward: e.reward,
+            next_state: s_next,
+            next_action,
+            next_value,
+            old_q,
+            new_q,
+            alpha: self.alpha_now,
+            gamma: self.hp.gamma,
+            terminated: e.terminated,
+            truncated: e.truncated,
+        });
+        if !new_q.is_finite() || new_q.abs() > self.divergence_bound() {
+            // Starting the table beyond what the rewards allow is the cause, not α.
+            let advice = if old_q.abs() > self.divergence_bound()
+                && self.hp.initial_q.abs() > self.divergence_bound()
+            {
+                "initial_q"
+            } else {
+                "alpha"
+            };
+            return Err(Diverged {
+                step: self.steps,
+                what: format!(
+                    "|Q| reached {:.3e}, beyond {:.3e} (100·max|r|/(1−γ))",
+                    new_q.abs(),
+                    self.divergence_bound()
+                ),
+                advice: advice.to_string(),
+            });
+        }
+        Ok(Learned {
+            td_error: Some(td_error),
+            loss: None,
+        })
+    }
+
+    fn end_episode(&mut self) {
+        self.episode += 1;
+        self.pending = None;
+        self.refresh_schedules();
+    }
+
+    fn param_specs(&self) -> Vec<ParamSpec> {
+        self.specs()
+    }
+
+    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
+        self.values()
+    }
+
+    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
+        let specs = self.specs();
+        let kind = self.rule.kind();
+        if name == "bounds"
+            && let ParamValue::FloatList(b) = params::find(kind, &specs, name)?.parse(value)?
+            && let Err(expected) = Discretizer::parse_bounds(&b, self.obs_dims)
+        {
+            return Err(ParamError::Invalid {
+                name: name.to_string(),
+                value: value.to_string(),
+                expected,
+            });
+        }
+        let before = self.hp.clone();
+        let live = params::set_in(kind, &mut self.hp, &specs, name, value)?;
+        self.apply(name, live, before)
+    }
+
+    fn inspect(&mut self, obs: &Obs) -> AgentView {
+        let state = self.state_of(obs);
+        AgentView {
+            q_values: Some(self.row(state).to_vec()),
+            probabilities: Some(self.action_probabilities(state)),
+            q_table: Some(self.q.clone()),
+            scalars: vec![
+                ("epsilon", self.epsilon_now),
+                ("alpha", self.alpha_now),
+                ("gamma", self.hp.gamma),
+            ],
+        }
+    }
+
+    fn explain_last_update(&self) -> Option<Explanation> {
+        self.explanation()
+    }
+
+    fn episode_report(&self) -> Vec<(&'static str, f64)> {
+        vec![("epsilon", self.epsilon_now), ("alpha", self.alpha_now)]
+    }
+
+    fn default_budget(&self) -> Option<TrainingBudget> {
+        Some(TrainingBudget::Episodes(self.episodes))
+    }
+
+    fn save(&self) -> serde_json::Value {
+        self.save_json()
+    }
+}

@@ -1,0 +1,173 @@
+//! Adding an agent is one file and one table row (CONTRIBUTING.md, "Adding an agent"):
+//! this file is that file for a toy agent, written outside the crate with the agent kit
+//! alone, and `TABLE` is the built-in table plus its one row. Making it by id, `--set`
+//! with the range checks and messages every agent has, saving and loading through the
+//! table, and training in a loop all work with nothing else written.
+
+use rand::RngExt;
+use rltutor::rl::agents::kit::{load_fresh, save_header};
+use rltutor::rl::agents::{
+    self, AGENTS, Agent, AgentKind, AgentView, Diverged, EnvInfo, Experience, Learned, ParamEffect,
+};
+use rltutor::rl::env::{Env, Obs};
+use rltutor::rl::envs;
+use rltutor::rl::params::float;
+use rltutor::rl::seeding::{self, Rng, rng_from_json, rng_to_json};
+
+rltutor::hyperparams! {
+    /// The toy's one hyperparameter.
+    pub struct ToyConfig;
+    defaults: fn for_env(env);
+    specs: d;
+    bias: f64 = 0.5, float(0.0, 1.0), true, "the chance of choosing the last action";
+}
+
+/// Chooses the last action with probability `bias`, else the first; learns nothing but
+/// counts its steps.
+#[derive(Clone)]
+struct ToyAgent {
+    cfg: ToyConfig,
+    seed: u64,
+    info: EnvInfo,
+    rng: Rng,
+    steps: u64,
+}
+
+impl ToyAgent {
+    fn new(env: &EnvInfo, seed: u64) -> Self {
+        Self::with_config(env, ToyConfig::for_env(env), seed)
+    }
+
+    fn with_config(env: &EnvInfo, cfg: ToyConfig, seed: u64) -> Self {
+        Self {
+            cfg,
+            seed,
+            info: env.clone(),
+            rng: seeding::stream(seed, "explore"),
+            steps: 0,
+        }
+    }
+
+    fn env_info(&self) -> EnvInfo {
+        self.info.clone()
+    }
+
+    fn apply_live_params(&mut self) {}
+
+    fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Self, String> {
+        let mut agent: Self = load_fresh(json, env)?;
+        agent.rng = rng_from_json(&json["rng"])?;
+        agent.steps = json["steps"].as_u64().ok_or("`steps` must be a whole number")?;
+        Ok(agent)
+    }
+}
+
+rltutor::configured!(ToyAgent, ToyConfig, "toy");
+
+impl Agent for ToyAgent {
+    rltutor::configured_agent!();
+
+    fn act(&mut self, _obs: &Obs) -> usize {
+        if self.rng.random::<f64>() < self.cfg.bias {
+            self.info.n_actions - 1
+        } else {
+            0
+        }
+    }
+
+    fn greedy_action(&mut self, _obs: &Obs, _rng: &mut Rng) -> usize {
+        usize::from(self.cfg.bias >= 0.5) * (self.info.n_actions - 1)
+    }
+
+    fn observe(&mut self, _e: &Experience) -> Result<Learned, Diverged> {
+        self.steps += 1;
+        Ok(Learned::default())
+    }
+
+    fn inspect(&mut self, _obs: &Obs) -> AgentView {
+        AgentView::default()
+    }
+
+    fn save(&self) -> serde_json::Value {
+        let mut json = save_header(self);
+        json["seed"] = self.seed.into();
+        json["rng"] = rng_to_json(&self.rng);
+        json["steps"] = self.steps.into();
+        json
+    }
+}
+
+/// The built-in table and the toy's one row.
+fn table() -> Vec<AgentKind> {
+    let mut table = AGENTS.to_vec();
+    table.push(AgentKind::configured::<ToyAgent>("a toy that leans one way"));
+    table
+}
+
+fn cartpole() -> (Box<dyn Env>, EnvInfo) {
+    let env = envs::make("CartPole-v1", &[]).unwrap();
+    let info = EnvInfo::of(env.as_ref());
+    (env, info)
+}
+
+fn play(agent: &mut dyn Agent, env: &mut dyn Env, steps: usize) -> Vec<usize> {
+    let mut obs = env.reset(Some(3));
+    (0..steps)
+        .map(|_| {
+            let action = agent.act(&obs);
+            let step = env.step(action).unwrap();
+            let e = Experience {
+                obs,
+                action,
+                reward: step.reward,
+                next_obs: step.obs,
+                terminated: step.terminated,
+                truncated: step.truncated,
+            };
+            agent.observe(&e).unwrap();
+            obs = if e.done() { env.reset(None) } else { step.obs };
+            action
+        })
+        .collect()
+}
+
+#[test]
+fn a_toy_agent_is_one_file_and_one_row() {
+    let table = table();
+    let (mut env, info) = cartpole();
+    let settings = vec![("bias".to_string(), "0.9".to_string())];
+    let mut toy = agents::make_from(&table, "toy", &info, &settings, 7).unwrap();
+    assert_eq!(toy.kind(), "toy");
+    // `--set help` and the panel read the declaration: name, default, range, doc.
+    let spec = &toy.param_specs()[0];
+    assert_eq!((spec.name, spec.live), ("bias", true));
+    assert_eq!(spec.default.to_string(), "0.5");
+    assert_eq!(toy.param_values()[0].1.to_string(), "0.9");
+    // Bad values get the message every agent gives.
+    let err = toy.set_param("bias", "2").unwrap_err().to_string();
+    assert_eq!(err, "bias must be a number in [0, 1], got `2`");
+    let err = toy.set_param("bais", "0.2").unwrap_err().to_string();
+    assert!(
+        err.contains("did you mean `bias`") && err.contains("agent `toy`"),
+        "{err}"
+    );
+    assert_eq!(toy.set_param("bias", "0.8"), Ok(ParamEffect::Live));
+    let before = play(toy.as_mut(), env.as_mut(), 50);
+    assert!(before.iter().filter(|&&a| a == 1).count() > 25, "it leans as set");
+    // Saved and loaded through the table, it continues exactly.
+    let saved = toy.save();
+    assert_eq!(saved["kind"], "toy");
+    assert_eq!(saved["params"]["bias"], 0.8);
+    let mut loaded = agents::load_from(&table, &saved, &info).unwrap();
+    assert_eq!(
+        play(toy.as_mut(), env.as_mut(), 40),
+        play(loaded.as_mut(), env.as_mut(), 40)
+    );
+    assert_eq!(toy.save(), loaded.save());
+    // The built-in rows still work from the same table.
+    assert_eq!(
+        agents::make_from(&table, "dqn", &info, &[], 0).unwrap().kind(),
+        "dqn"
+    );
+    assert!(agents::make_from(&table, "toys", &info, &[], 0).is_err());
+}
