@@ -266,6 +266,8 @@ fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
         let (episodes, eval) = match id {
             "taxi" => (3000, 100),
             "frozen-lake" => (5000, eval_episodes.unwrap_or(100)),
+            // Its broken page's policy collapses at episode 78 of seed 0 (training stops).
+            "policy-gradient" => (60, 10),
             // Enough for DQN to pass its `learning_starts` and take gradient steps.
             _ => (80, 10),
         };

@@ -1,7 +1,7 @@
 //! A2C learns CartPole-v1 with its defaults; with n_steps = 1 its advantage is the
 //! critic's TD error, shown term by term; a saved agent continues exactly.
 
-use crate::support::learning_stopped;
+use crate::support::{last_report_names, learning_stopped};
 
 use rltutor::rl::agents::{self, EnvInfo, Experience};
 use rltutor::rl::envs;
@@ -19,19 +19,11 @@ fn a2c_solves_cartpole_with_its_defaults() {
     }
     assert!(
         learning_stopped(&s),
-        "no early stop within the default budget (300k steps)"
+        "no early stop within the default budget (100k steps)"
     );
     let eval = s.evaluate(100);
     assert!(eval.mean_return >= 475.0, "greedy mean {}", eval.mean_return);
-    let report: Vec<&str> = s
-        .metrics()
-        .recent()
-        .last()
-        .unwrap()
-        .report
-        .iter()
-        .map(|r| r.0)
-        .collect();
+    let report = last_report_names(&s);
     for key in ["entropy", "value_loss", "policy_loss"] {
         assert!(report.contains(&key), "{key} missing from {report:?}");
     }

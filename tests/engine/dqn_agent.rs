@@ -2,7 +2,7 @@
 //! learning test on CartPole-v1.
 
 use crate::driver;
-use crate::support::line_info;
+use crate::support::{line_info, set_all};
 
 use rltutor::rl::agents::dqn::DqnAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
@@ -19,17 +19,18 @@ fn cartpole_session(agent: &str, settings: &[(&str, &str)], seed: u64) -> Sessio
 /// network refreshed just before (so Q_target is the online network as it was).
 fn one_step_learner() -> DqnAgent {
     let mut agent = DqnAgent::new(&line_info(), 3);
-    for (k, v) in [
-        ("learning_starts", "0"),
-        ("train_freq", "1"),
-        ("gradient_steps", "1"),
-        ("batch_size", "1"),
-        ("buffer_size", "1"),
-        ("target_update", "1"),
-        ("hidden", "8"),
-    ] {
-        agent.set_param(k, v).unwrap();
-    }
+    set_all(
+        &mut agent,
+        &[
+            ("learning_starts", "0"),
+            ("train_freq", "1"),
+            ("gradient_steps", "1"),
+            ("batch_size", "1"),
+            ("buffer_size", "1"),
+            ("target_update", "1"),
+            ("hidden", "8"),
+        ],
+    );
     agent
 }
 
@@ -248,13 +249,14 @@ fn epsilon_of(agent: &mut DqnAgent) -> f64 {
 #[test]
 fn epsilon_follows_its_linear_or_exponential_schedule() {
     let mut agent = DqnAgent::new(&line_info(), 0);
-    for (k, v) in [
-        ("learning_starts", "100000"),
-        ("exploration_steps", "100"),
-        ("epsilon_min", "0.1"),
-    ] {
-        agent.set_param(k, v).unwrap();
-    }
+    set_all(
+        &mut agent,
+        &[
+            ("learning_starts", "100000"),
+            ("exploration_steps", "100"),
+            ("epsilon_min", "0.1"),
+        ],
+    );
     assert_eq!(epsilon_of(&mut agent), 1.0);
     for _ in 0..50 {
         agent
@@ -270,13 +272,14 @@ fn epsilon_follows_its_linear_or_exponential_schedule() {
     assert!((epsilon_of(&mut agent) - 0.1).abs() < 1e-12);
 
     let mut agent = DqnAgent::new(&line_info(), 0);
-    for (k, v) in [
-        ("learning_starts", "100000"),
-        ("epsilon_schedule", "exponential"),
-        ("epsilon_decay", "0.9"),
-    ] {
-        agent.set_param(k, v).unwrap();
-    }
+    set_all(
+        &mut agent,
+        &[
+            ("learning_starts", "100000"),
+            ("epsilon_schedule", "exponential"),
+            ("epsilon_decay", "0.9"),
+        ],
+    );
     for _ in 0..10 {
         agent
             .observe(&experience(0.0, 0, 0.0, 0.0, false, false))

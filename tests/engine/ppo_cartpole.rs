@@ -1,7 +1,7 @@
 //! PPO learns CartPole-v1 with its defaults, explains its clipped update, and a saved
 //! agent evaluates and continues exactly like the one it was saved from.
 
-use crate::support::learning_stopped;
+use crate::support::{last_report_names, learning_stopped};
 
 use rltutor::rl::agents::{self, EnvInfo, TrainingBudget};
 use rltutor::rl::envs;
@@ -30,15 +30,7 @@ fn ppo_solves_cartpole_with_its_defaults() {
     let lp_old = term("log π_old(a|s)");
     assert!((ratio - (lp - lp_old).exp()).abs() < 1e-4);
     assert!(e.notes.iter().any(|n| n.contains("clipping")));
-    let report: Vec<&str> = s
-        .metrics()
-        .recent()
-        .last()
-        .unwrap()
-        .report
-        .iter()
-        .map(|r| r.0)
-        .collect();
+    let report = last_report_names(&s);
     for key in [
         "entropy",
         "value_loss",

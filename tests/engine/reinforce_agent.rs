@@ -2,7 +2,7 @@
 //! save/load, and learning tests on CartPole-v1.
 
 use crate::driver;
-use crate::support::line_info;
+use crate::support::{line_info, set_all};
 
 use rltutor::rl::agents::reinforce::ReinforceAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
@@ -80,13 +80,14 @@ fn truncated(obs: f64, action: usize, reward: f64, last: bool) -> Experience {
 fn a_time_limit_is_not_scored_as_a_failure() {
     // γ = 0.5: horizon 2, so of 3 steps only the first is weighted, by its raw return.
     let mut agent = ReinforceAgent::new(&line_info(), 0);
-    for (k, v) in [
-        ("normalize_returns", "false"),
-        ("baseline", "false"),
-        ("gamma", "0.5"),
-    ] {
-        agent.set_param(k, v).unwrap();
-    }
+    set_all(
+        &mut agent,
+        &[
+            ("normalize_returns", "false"),
+            ("baseline", "false"),
+            ("gamma", "0.5"),
+        ],
+    );
     for t in 0..3 {
         agent.observe(&truncated(0.1 * t as f64, 0, 1.0, t == 2)).unwrap();
     }
@@ -95,13 +96,14 @@ fn a_time_limit_is_not_scored_as_a_failure() {
     assert!(e.notes.iter().any(|n| n.contains("time limit")), "{:?}", e.notes);
     // The same episode ended by failure: every step counts, G_0 the same 1.75.
     let mut failed = ReinforceAgent::new(&line_info(), 0);
-    for (k, v) in [
-        ("normalize_returns", "false"),
-        ("baseline", "false"),
-        ("gamma", "0.5"),
-    ] {
-        failed.set_param(k, v).unwrap();
-    }
+    set_all(
+        &mut failed,
+        &[
+            ("normalize_returns", "false"),
+            ("baseline", "false"),
+            ("gamma", "0.5"),
+        ],
+    );
     for t in 0..3 {
         failed.observe(&step(0.1 * t as f64, 0, 1.0, t == 2)).unwrap();
     }
@@ -115,9 +117,7 @@ fn a_time_limit_is_not_scored_as_a_failure() {
 
     // With the baseline on raw returns the bootstrap is V(s_T): G_0 = 1 + .5 + .25 + .125·V.
     let mut boot = ReinforceAgent::new(&line_info(), 0);
-    for (k, v) in [("normalize_returns", "false"), ("gamma", "0.5")] {
-        boot.set_param(k, v).unwrap();
-    }
+    set_all(&mut boot, &[("normalize_returns", "false"), ("gamma", "0.5")]);
     for t in 0..3 {
         boot.observe(&truncated(0.1 * t as f64, 0, 1.0, t == 2)).unwrap();
     }

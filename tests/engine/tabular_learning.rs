@@ -56,12 +56,14 @@ fn bucketed_q_learning_balances_cartpole_v0_within_300_episodes() {
     );
 }
 
+/// SARSA's Taxi defaults reach the same 7.7 over 1,000 greedy episodes (they solved 99
+/// of seeds 1000–1099; BENCHMARKS.md, "Defaults over seeds").
 #[test]
-fn sarsa_learns_taxi_too() {
-    for seed in 0..3 {
-        let (_, eval) = train("Taxi-v3", "sarsa", seed, 300);
+fn sarsa_solves_taxi_for_every_seed() {
+    for seed in 0..5 {
+        let (_, eval) = train("Taxi-v3", "sarsa", seed, 1000);
         assert!(
-            eval.mean_return >= 7.0,
+            eval.mean_return >= 7.7,
             "seed {seed}: greedy mean {}",
             eval.mean_return
         );

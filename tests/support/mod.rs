@@ -87,3 +87,24 @@ pub fn line_info() -> rltutor::rl::agents::EnvInfo {
         max_abs_reward: Some(1.0),
     }
 }
+
+/// Sets each `(name, value)` on `agent`, panicking with the error if one is refused.
+pub fn set_all(agent: &mut dyn rltutor::rl::agents::Agent, settings: &[(&str, &str)]) {
+    for (name, value) in settings {
+        agent
+            .set_param(name, value)
+            .unwrap_or_else(|e| panic!("{name} = {value}: {e}"));
+    }
+}
+
+/// The names in the last episode's report (`entropy`, `loss`, ...).
+pub fn last_report_names(s: &Session) -> Vec<&'static str> {
+    s.metrics()
+        .recent()
+        .last()
+        .expect("an episode has ended")
+        .report
+        .iter()
+        .map(|r| r.0)
+        .collect()
+}

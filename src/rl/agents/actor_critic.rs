@@ -2,7 +2,7 @@
 //! observation, acting by sampling π(·|s), the divergence checks of an update, and the
 //! parts of the tutor's view and the save file that do not depend on the loss. Each algorithm keeps only its rollout and its update.
 
-use super::common::{ObsEncoder, argmax, clip_norm, diverged};
+use super::common::{ObsEncoder, argmax, clip_norm, diverged, saved_count};
 use super::{AgentView, Diverged, EnvInfo};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::Activation;
@@ -191,12 +191,8 @@ impl AcCore {
         self.net.restore_json(&json["networks"])?;
         self.explore_rng = rng_from_json(&json["rng"]["explore"])?;
         let counters = &json["counters"];
-        self.env_steps = counters["env_steps"]
-            .as_u64()
-            .ok_or("counter `env_steps` must be a whole number")?;
-        self.updates = counters["updates"]
-            .as_u64()
-            .ok_or("counter `updates` must be a whole number")?;
+        self.env_steps = saved_count(counters, "env_steps")?;
+        self.updates = saved_count(counters, "updates")?;
         Ok(())
     }
 }

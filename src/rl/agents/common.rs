@@ -327,3 +327,10 @@ pub fn saved_field<T: serde::de::DeserializeOwned>(
 ) -> Result<T, String> {
     serde_json::from_value(json[what].clone()).map_err(|e| format!("{section} `{what}`: {e}"))
 }
+
+/// A save file's counter `name` (in its `counters` object), a whole number.
+pub(crate) fn saved_count(counters: &Value, name: &str) -> Result<u64, String> {
+    counters[name]
+        .as_u64()
+        .ok_or(format!("counter `{name}` must be a whole number"))
+}

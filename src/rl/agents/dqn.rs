@@ -13,7 +13,7 @@
 
 use super::common::{
     ObsEncoder, argmax, clip_norm, configured, configured_agent, layer_sizes, load_fresh, save_header,
-    saved_mlp,
+    saved_count, saved_mlp,
 };
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
 use crate::rl::env::{Obs, ObservationSpace};
@@ -399,12 +399,7 @@ impl DqnAgent {
 
     /// What the agent knows of its environment, to rebuild itself.
     fn env_info(&self) -> EnvInfo {
-        EnvInfo {
-            id: String::new(),
-            observation_space: self.observation_space.clone(),
-            n_actions: self.n_actions,
-            max_abs_reward: Some(self.max_abs_reward),
-        }
+        EnvInfo::spaces(&self.observation_space, self.n_actions, Some(self.max_abs_reward))
     }
 
     /// Restores an agent saved by [`Agent::save`], so that it acts and evaluates exactly as
@@ -432,13 +427,8 @@ impl DqnAgent {
             agent.replay = replay;
         }
         let counters = &json["counters"];
-        let count = |name: &str| {
-            counters[name]
-                .as_u64()
-                .ok_or(format!("counter `{name}` must be a whole number"))
-        };
-        agent.env_steps = count("env_steps")?;
-        agent.gradient_steps_done = count("gradient_steps")?;
+        agent.env_steps = saved_count(counters, "env_steps")?;
+        agent.gradient_steps_done = saved_count(counters, "gradient_steps")?;
         agent.max_abs_reward = counters["max_abs_reward"]
             .as_f64()
             .unwrap_or(agent.max_abs_reward);

@@ -233,12 +233,7 @@ impl ImitationAgent {
 
     /// What the agent knows of its environment, to rebuild itself.
     fn env_info(&self) -> EnvInfo {
-        EnvInfo {
-            id: String::new(),
-            observation_space: self.observation_space.clone(),
-            n_actions: self.n_actions,
-            max_abs_reward: None,
-        }
+        EnvInfo::spaces(&self.observation_space, self.n_actions, None)
     }
 
     pub fn load(json: &Value, env: &EnvInfo) -> Result<Self, String> {

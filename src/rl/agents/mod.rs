@@ -312,6 +312,20 @@ pub struct EnvInfo {
 }
 
 impl EnvInfo {
+    /// What an agent keeps of its environment to rebuild itself: the spaces, no id.
+    pub fn spaces(
+        observation_space: &crate::rl::env::ObservationSpace,
+        n_actions: usize,
+        max_abs_reward: Option<f64>,
+    ) -> Self {
+        Self {
+            id: String::new(),
+            observation_space: observation_space.clone(),
+            n_actions,
+            max_abs_reward,
+        }
+    }
+
     pub fn of(env: &dyn crate::rl::env::Env) -> Self {
         let max_abs_reward = env.tabular().map(|m| {
             (0..m.n_states())

@@ -6,7 +6,7 @@
 
 use super::common::{
     ObsEncoder, argmax, clip_norm, configured, configured_agent, diverged, layer_sizes, load_fresh,
-    save_header, saved_mlp,
+    save_header, saved_count, saved_mlp,
 };
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
 use crate::rl::env::{Obs, ObservationSpace};
@@ -375,12 +375,7 @@ impl ReinforceAgent {
 
     /// What the agent knows of its environment, to rebuild itself.
     fn env_info(&self) -> EnvInfo {
-        EnvInfo {
-            id: String::new(),
-            observation_space: self.observation_space.clone(),
-            n_actions: self.n_actions,
-            max_abs_reward: None,
-        }
+        EnvInfo::spaces(&self.observation_space, self.n_actions, None)
     }
 
     /// Restores an agent saved by [`Agent::save`] (between episodes: a half-finished
@@ -393,12 +388,8 @@ impl ReinforceAgent {
         adam_from_json(&mut agent.value_optimizer, &json["value_optimizer"])?;
         agent.explore_rng = rng_from_json(&json["rng"]["explore"])?;
         let counters = &json["counters"];
-        agent.env_steps = counters["env_steps"]
-            .as_u64()
-            .ok_or("counter `env_steps` must be a whole number")?;
-        agent.episodes_learned = counters["episodes_learned"]
-            .as_u64()
-            .ok_or("counter `episodes_learned` must be a whole number")?;
+        agent.env_steps = saved_count(counters, "env_steps")?;
+        agent.episodes_learned = saved_count(counters, "episodes_learned")?;
         // Files from before the collapse check have no count: none so far.
         agent.collapsed_episodes = counters["collapsed_episodes"].as_u64().unwrap_or(0);
         Ok(agent)

@@ -14,7 +14,7 @@ hyperparams! {
     defaults: fn generic(env);
     specs: d;
     alpha: f64 = 0.1, float(0.0, 1.0), true,
-        "learning rate α: how far an update moves Q(s,a) toward its target (the start value when alpha_schedule decays; default by env: Taxi 0.5 (SARSA 0.3, falling to 0.01), FrozenLake 0.1, CartPole 1 on the thesis schedule, others 0.1)";
+        "learning rate α: how far an update moves Q(s,a) toward its target (the start value when alpha_schedule decays; default by env: Taxi 1 (SARSA 0.3, falling to 0.01), FrozenLake 0.1, CartPole 1 on the thesis schedule, others 0.1)";
     alpha_schedule: ScheduleKind = ScheduleKind::Constant, ParamKind::Choice(ScheduleKind::NAMES), true,
         "how α changes per episode: constant, linear (to alpha_min over decay_episodes), exponential (×alpha_decay), thesis (max(alpha_min, min(1, 1 − log10((episode+1)/thesis_k))))";
     alpha_min: f64 = 0.01, float(0.0, 1.0), true, "the floor α decays to";
@@ -57,7 +57,7 @@ pub fn default_episodes(rule: Rule, env: &EnvInfo) -> usize {
     let id = env.id.to_ascii_lowercase();
     if id.starts_with("taxi") {
         match rule {
-            Rule::QLearning => 5_000,
+            Rule::QLearning => 10_000,
             Rule::Sarsa => 15_000,
         }
     } else if id.starts_with("frozenlake") {
@@ -74,8 +74,11 @@ impl TabularParams {
     /// the course's environments on at least 99 of 100 seeds (BENCHMARKS.md, "Defaults
     /// over seeds", has the measurements behind each number). ε decays exponentially per
     /// episode (`ε ← max(ε_min, ε·epsilon_decay)`) except on CartPole:
-    /// - Taxi-v3, Q-learning: α 0.5 constant, γ 0.99, ε 1 → 0.01 by ×0.999 (0.01 after
-    ///   ~4,600 episodes); 5,000 episodes.
+    /// - Taxi-v3, Q-learning: α 1 constant (Taxi is deterministic, so one update with α = 1
+    ///   puts Q(s,a) at its target, r + γ·max Q(s′,·)), γ 0.99, ε 1 → 0.01 by ×0.9995 (0.01
+    ///   after ~9,200 episodes); 10,000 episodes. On the evaluation seeds tried this greedy
+    ///   policy scores what 40,000 episodes reach: the 1,000-episode target of 7.7 sits
+    ///   within the sampling noise of the optimum on some seeds (BENCHMARKS.md).
     /// - Taxi-v3, SARSA: α linear 0.3 → 0.01 over its 15,000 episodes, ε 1 → 0.01 by
     ///   ×0.9997 (0.01 after ~15,000). SARSA learns the values of the policy it follows, so
     ///   the values of the early, random one linger where later visits are rare: it needs
@@ -95,13 +98,15 @@ impl TabularParams {
         let generic = Self::generic(env);
         if id.starts_with("taxi") {
             let taxi = Self {
-                alpha: 0.5,
                 epsilon_min: 0.01,
-                epsilon_decay: 0.999,
                 ..generic
             };
             match rule {
-                Rule::QLearning => taxi,
+                Rule::QLearning => Self {
+                    alpha: 1.0,
+                    epsilon_decay: 0.9995,
+                    ..taxi
+                },
                 Rule::Sarsa => Self {
                     alpha: 0.3,
                     alpha_schedule: ScheduleKind::Linear,
