@@ -2,6 +2,7 @@
 //! deterministically, with per-episode metrics and greedy evaluation on seeds of its own.
 //! The tutor's worker thread, the script mode and `rltutor run` all drive this one type.
 
+pub mod compare;
 pub mod drivers;
 pub mod metrics;
 pub mod planner_run;
@@ -300,6 +301,13 @@ impl Session {
         self.solved.stop_when_solved = on;
     }
 
+    /// Whether a run that has ended is graded on the best network the checks kept rather
+    /// than on the last one: it spent its budget (did not stop solved), did not diverge,
+    /// and a check ran. `rltutor run` and `rltutor compare` both grade this way.
+    pub fn graded_on_best(&self) -> bool {
+        !self.stopped_solved() && self.diverged.is_none() && self.solved.best().is_some()
+    }
+
     /// Puts the best network the checks found in the agent's place (nothing happens
     /// before the first check). Returns whether it did.
     pub fn restore_best(&mut self) -> bool {
@@ -400,6 +408,9 @@ pub fn evaluate_on(env: &dyn Env, agent: &mut dyn Agent, seed: u64, stream: &str
     evaluate_from(env, agent, seed, stream, 0, n)
 }
 
+/// The longest greedy episode an evaluation runs when the environment has no time limit.
+pub const EVAL_STEP_CAP: usize = 10_000;
+
 /// [`evaluate_on`] from the stream's `first` seed on: episode `i` resets with
 /// `derive(seed, stream) + first + i` (the solved checks take fresh seeds this way).
 pub fn evaluate_from(
@@ -429,8 +440,15 @@ pub fn evaluate_from(
                 successes += usize::from(env.is_success(&step));
                 break;
             }
-            // Without a time limit a greedy policy can loop for ever; stop it.
-            if env.max_episode_steps().is_none() && len >= 10_000 {
+            // Without a time limit a greedy policy can loop for ever; stop it. The cut is a
+            // time limit like Gymnasium's TimeLimit (truncated), so success is judged the
+            // same way: a CartPole episode that outlasts the cap succeeded, as its return says.
+            if env.max_episode_steps().is_none() && len >= EVAL_STEP_CAP {
+                let cut = Step {
+                    truncated: true,
+                    ..step
+                };
+                successes += usize::from(env.is_success(&cut));
                 break;
             }
         }

@@ -22,7 +22,8 @@ pub(super) fn argmax_all(q: &[f64]) -> Vec<usize> {
 /// The agent view's title for a snapshot.
 fn title(snap: &Snapshot) -> String {
     if let Some(p) = &snap.planner {
-        return format!(" Values V(s) · {} · sweep {} ", p.method, p.sweeps);
+        // The count first: a narrow title is cut from the end.
+        return format!(" V(s) · sweep {} · {} ", p.sweeps, p.method);
     }
     match (&snap.view.q_table, &snap.frame) {
         (Some(_), Some(EnvFrame::Grid(_))) => " Q-table: max Q and greedy arrows ".to_string(),
@@ -33,16 +34,13 @@ fn title(snap: &Snapshot) -> String {
     }
 }
 
-/// The height (borders included) the view would like at `width`.
+/// The height (borders included) the view would like at `width`: all its lines.
 pub(super) fn preferred_height(snap: &Snapshot, width: u16) -> u16 {
-    let n_actions = snap.action_names.len().max(1);
-    let body = match (&snap.frame, &snap.view.q_table, &snap.planner) {
-        (Some(EnvFrame::Grid(g)), Some(_), _) if width as usize >= g.ncol * 19 => g.nrow * 3 + 2,
-        (Some(EnvFrame::Grid(g)), _, Some(_)) | (Some(EnvFrame::Grid(g)), Some(_), _) => g.nrow + 2,
-        (Some(EnvFrame::Taxi(_)), _, _) => n_actions + 3,
-        _ => n_actions + 2,
+    let th = Theme {
+        color: false,
+        ascii: false,
     };
-    body as u16 + 2
+    u16::try_from(lines(snap, None, &th, width, 200).len() + 2).unwrap_or(u16::MAX)
 }
 
 pub(super) fn render(frame: &mut Frame, area: Rect, snap: &Snapshot, cursor: Option<usize>, th: &Theme) {
@@ -332,8 +330,20 @@ fn symbol(name: &str) -> String {
     }
 }
 
+/// The lines that fit in `height`; when some do not, the last row says how many are
+/// hidden, so nothing is cut without a word (the view has no keys of its own to scroll;
+/// a taller terminal shows them).
 fn fit(mut lines: Vec<Line<'static>>, height: u16) -> Vec<Line<'static>> {
-    lines.truncate(height as usize);
+    let height = usize::from(height);
+    if lines.len() > height && height > 0 {
+        let hidden = lines.len() - (height - 1);
+        lines.truncate(height - 1);
+        // Short, so that it fits the narrowest view on one row.
+        lines.push(Line::raw(format!(
+            "… {hidden} more line{} hidden",
+            if hidden == 1 { "" } else { "s" }
+        )));
+    }
     lines
 }
 
@@ -393,7 +403,7 @@ pub(super) fn value_grid(
             let cell = cells.and_then(|cs| cs.get(s).copied());
             let text = match cell {
                 Some(Cell::Wall) => "#".repeat(cell_w),
-                Some(Cell::Hole) => format!("{:^cell_w$}", "O"),
+                Some(Cell::Hole) => format!("{:^cell_w$}", "H"),
                 Some(Cell::Goal) => format!("{:^cell_w$}", "G"),
                 Some(Cell::Terminal(x)) => format!("{:^cell_w$}", crate::app::format_number(x)),
                 _ => {
@@ -489,7 +499,7 @@ fn four_value_grid(
             if blocked(s) {
                 let label = match cells.get(s) {
                     Some(Cell::Wall) => "#".to_string(),
-                    Some(Cell::Hole) => "O".to_string(),
+                    Some(Cell::Hole) => "H".to_string(),
                     Some(Cell::Goal) => "G".to_string(),
                     Some(Cell::Terminal(x)) => crate::app::format_number(*x),
                     _ => String::new(),
@@ -526,7 +536,10 @@ pub(super) fn bars(
     // Probabilities beside the values only where there is room for them and a bar.
     let probs = probs.filter(|_| width as usize >= name_w + 2 + 9 + 8 + 6);
     let prob_w = if probs.is_some() { 8 } else { 0 };
-    let bar_room = (width as usize).saturating_sub(name_w + 2 + 9 + prob_w).max(1);
+    // Bars longer than 40 cells only make the numbers harder to find.
+    let bar_room = (width as usize)
+        .saturating_sub(name_w + 2 + 9 + prob_w)
+        .clamp(1, 40);
     // Non-negative numbers (probabilities) scale from 0; others over their range, so the
     // best action has the longest bar even when every value is negative.
     let lo = values.iter().copied().fold(f64::INFINITY, f64::min);

@@ -9,6 +9,7 @@ mod lesson;
 mod menu;
 mod overlays;
 mod play;
+mod scroll;
 pub mod theme;
 
 use crate::app::{App, Overlay, Screen};
@@ -33,10 +34,27 @@ pub fn theme(app: &App) -> Theme {
 pub fn draw(app: &App, frame: &mut Frame) {
     let area = frame.area();
     let th = theme(app);
-    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+    let too_small = area.width < MIN_WIDTH || area.height < MIN_HEIGHT;
+    app.too_small.set(too_small);
+    if too_small {
         render_too_small(frame, area, &th);
-        return;
+    } else {
+        draw_screen(app, frame, area, &th);
     }
+    if th.ascii {
+        asciify(frame.buffer_mut());
+    }
+}
+
+/// Whether the screen has room to show the microscope below the page text instead of over
+/// the views.
+fn microscope_docked(area: Rect) -> bool {
+    area.width >= 150 && area.height >= 40
+}
+
+/// The screen and its overlay, on a terminal large enough for them.
+fn draw_screen(app: &App, frame: &mut Frame, area: Rect, th: &Theme) {
+    let th = *th;
     if app.play.is_some() {
         play::render(frame, area, app, &th);
     } else {
@@ -48,13 +66,12 @@ pub fn draw(app: &App, frame: &mut Frame) {
     }
     match app.overlay {
         Some(Overlay::Help) => overlays::render_help(frame, area, app.help_scroll, &th),
+        // Docked beside the page on large screens (drawn by the lesson screen).
+        Some(Overlay::Microscope) if microscope_docked(area) && app.play.is_none() => {}
         Some(Overlay::Microscope) => overlays::render_microscope(frame, area, app, &th),
         Some(Overlay::Challenge) => overlays::render_challenge(frame, area, app, &th),
         Some(Overlay::Hints) => overlays::render_hints(frame, area, app, &th),
         None => {}
-    }
-    if th.ascii {
-        asciify(frame.buffer_mut());
     }
 }
 
@@ -112,7 +129,7 @@ fn render_too_small(frame: &mut Frame, area: Rect, th: &Theme) {
         Line::styled("Please enlarge the terminal", th.warn()),
         Line::raw(format!("to at least {MIN_WIDTH}x{MIN_HEIGHT}")),
         Line::raw(format!("(now {}x{})", area.width, area.height)),
-        Line::raw("Ctrl-C quits"),
+        Line::raw("q quits · other keys wait"),
     ];
     let top = area.height.saturating_sub(text.len() as u16) / 2;
     let [_, middle] = Layout::vertical([Constraint::Length(top), Constraint::Min(0)]).areas(area);

@@ -3,9 +3,12 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod claim_measures;
+mod compare;
 mod env_cli;
 mod env_errors;
 mod faults;
+mod faults_more;
 mod imitation_cli;
 mod lesson_docs;
 mod lesson_files;
