@@ -2,8 +2,8 @@
 //! in `tests/fixtures/saves/`, format version 1) still load, save back the same state in
 //! the current version, and go on training exactly as a load of the new file does.
 
-use rltutor::rl::agents::{self, EnvInfo, Experience};
-use rltutor::rl::env::Env;
+use crate::support::play_episodes;
+use rltutor::rl::agents::{self, EnvInfo};
 use rltutor::rl::envs;
 
 /// Each fixture with the environment it was trained on.
@@ -24,34 +24,6 @@ fn fixture(name: &str) -> serde_json::Value {
     let path = format!("{}/tests/fixtures/saves/{name}", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     serde_json::from_str(&text).unwrap()
-}
-
-/// Trains `agent` for `episodes` episodes; returns every action taken.
-fn train(agent: &mut dyn agents::Agent, env: &mut dyn Env, episodes: usize) -> Vec<usize> {
-    let mut actions = Vec::new();
-    for episode in 0..episodes {
-        let mut obs = env.reset(Some(9 + episode as u64));
-        loop {
-            let action = agent.act(&obs);
-            actions.push(action);
-            let step = env.step(action).unwrap();
-            let experience = Experience {
-                obs,
-                action,
-                reward: step.reward,
-                next_obs: step.obs,
-                terminated: step.terminated,
-                truncated: step.truncated,
-            };
-            agent.observe(&experience).unwrap();
-            obs = step.obs;
-            if step.terminated || step.truncated {
-                agent.end_episode();
-                break;
-            }
-        }
-    }
-    actions
 }
 
 /// `json` without the fields named.
@@ -107,8 +79,8 @@ fn every_old_save_file_loads_saves_back_the_same_and_continues() {
         );
         let mut from_new_file = agents::load(&resaved, &info).unwrap();
         assert_eq!(from_new_file.save(), resaved, "{name}");
-        let first = train(agent.as_mut(), env.as_mut(), 3);
-        let second = train(from_new_file.as_mut(), env.as_mut(), 3);
+        let first = play_episodes(agent.as_mut(), env.as_mut(), 3);
+        let second = play_episodes(from_new_file.as_mut(), env.as_mut(), 3);
         assert!(!first.is_empty(), "{name}");
         assert_eq!(
             first, second,

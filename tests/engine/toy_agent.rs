@@ -4,6 +4,7 @@
 //! with the range checks and messages every agent has, saving and loading through the
 //! table, and training in a loop all work with nothing else written.
 
+use crate::support::play_episodes;
 use rand::RngExt;
 use rltutor::rl::agents::kit::{load_fresh, save_header};
 use rltutor::rl::agents::{
@@ -110,27 +111,6 @@ fn cartpole() -> (Box<dyn Env>, EnvInfo) {
     (env, info)
 }
 
-fn play(agent: &mut dyn Agent, env: &mut dyn Env, steps: usize) -> Vec<usize> {
-    let mut obs = env.reset(Some(3));
-    (0..steps)
-        .map(|_| {
-            let action = agent.act(&obs);
-            let step = env.step(action).unwrap();
-            let e = Experience {
-                obs,
-                action,
-                reward: step.reward,
-                next_obs: step.obs,
-                terminated: step.terminated,
-                truncated: step.truncated,
-            };
-            agent.observe(&e).unwrap();
-            obs = if e.done() { env.reset(None) } else { step.obs };
-            action
-        })
-        .collect()
-}
-
 #[test]
 fn a_toy_agent_is_one_file_and_one_row() {
     let table = table();
@@ -152,16 +132,19 @@ fn a_toy_agent_is_one_file_and_one_row() {
         "{err}"
     );
     assert_eq!(toy.set_param("bias", "0.8"), Ok(ParamEffect::Live));
-    let before = play(toy.as_mut(), env.as_mut(), 50);
-    assert!(before.iter().filter(|&&a| a == 1).count() > 25, "it leans as set");
+    let before = play_episodes(toy.as_mut(), env.as_mut(), 3);
+    assert!(
+        before.iter().filter(|&&a| a == 1).count() * 2 > before.len(),
+        "it leans as set"
+    );
     // Saved and loaded through the table, it continues exactly.
     let saved = toy.save();
     assert_eq!(saved["kind"], "toy");
     assert_eq!(saved["params"]["bias"], 0.8);
     let mut loaded = agents::load_from(&table, &saved, &info).unwrap();
     assert_eq!(
-        play(toy.as_mut(), env.as_mut(), 40),
-        play(loaded.as_mut(), env.as_mut(), 40)
+        play_episodes(toy.as_mut(), env.as_mut(), 2),
+        play_episodes(loaded.as_mut(), env.as_mut(), 2)
     );
     assert_eq!(toy.save(), loaded.save());
     // The built-in rows still work from the same table.

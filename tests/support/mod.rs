@@ -187,3 +187,36 @@ pub fn assert_gradients(what: &str, analytic: &[f64], numeric: &[f64], tol: f64)
         assert!(close(*a, *n, tol), "{what} {i}: analytic {a}, numeric {n}");
     }
 }
+
+/// Plays `episodes` episodes of `agent` learning on `env` (episode `i` reset with seed
+/// `9 + i`), calling `end_episode` after each; returns every action taken.
+pub fn play_episodes(
+    agent: &mut dyn rltutor::rl::agents::Agent,
+    env: &mut dyn rltutor::rl::env::Env,
+    episodes: usize,
+) -> Vec<usize> {
+    let mut actions = Vec::new();
+    for episode in 0..episodes {
+        let mut obs = env.reset(Some(9 + episode as u64));
+        loop {
+            let action = agent.act(&obs);
+            actions.push(action);
+            let step = env.step(action).unwrap();
+            let experience = rltutor::rl::agents::Experience {
+                obs,
+                action,
+                reward: step.reward,
+                next_obs: step.obs,
+                terminated: step.terminated,
+                truncated: step.truncated,
+            };
+            agent.observe(&experience).unwrap();
+            obs = step.obs;
+            if step.terminated || step.truncated {
+                agent.end_episode();
+                break;
+            }
+        }
+    }
+    actions
+}

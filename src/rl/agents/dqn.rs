@@ -7,9 +7,11 @@
 //! every 256 env steps, ε from 1 to 0.04) with a smaller 64,64 network, which learns as well
 //! and trains several times faster, and ε falling over the first 5000 steps instead of the
 //! zoo's 8000 (16% of 50k): over 21 seeds this solved CartPole-v1 on all of them, the zoo's
-//! schedule on 20. Over 100 seeds (1000–1099) these defaults solve 96; Double DQN
-//! (van Hasselt et al. 2016) solved those 4 but failed 3 others, so it stays off (and the
-//! lesson's page on it compares): BENCHMARKS.md, "Defaults over seeds".
+//! schedule on 20. Over 100 seeds (1000–1099) these defaults solved 96 with the solved
+//! check of the time; Double DQN (van Hasselt et al. 2016) solved those 4 but failed 3
+//! others, so it stays off (and the lesson's page on it compares), and a learning rate of
+//! 1e-3 solved only 92 (too slow for the 50k-step budget). BENCHMARKS.md, "Defaults over
+//! seeds", has these and the fresh-seed figures: still short of 99 in 100.
 
 use super::common::{
     ObsEncoder, argmax, clip_norm, configured, configured_agent, layer_sizes, load_fresh, save_header,

@@ -176,33 +176,21 @@ impl TabularQ {
         self.alpha_now
     }
 
-    fn epsilon_schedule(&self) -> Schedule {
+    /// The ε and α schedules the hyperparameters describe (they share `decay_episodes` and
+    /// `thesis_k`).
+    fn schedules(&self) -> (Schedule, Schedule) {
         let h = &self.hp;
-        schedule(
-            h.epsilon_schedule,
-            h.epsilon,
-            h.epsilon_min,
-            h.epsilon_decay,
-            h.decay_episodes,
-            h.thesis_k,
-        )
-    }
-
-    fn alpha_schedule(&self) -> Schedule {
-        let h = &self.hp;
-        schedule(
-            h.alpha_schedule,
-            h.alpha,
-            h.alpha_min,
-            h.alpha_decay,
-            h.decay_episodes,
-            h.thesis_k,
+        let of = |kind, start, min, decay| schedule(kind, start, min, decay, h.decay_episodes, h.thesis_k);
+        (
+            of(h.epsilon_schedule, h.epsilon, h.epsilon_min, h.epsilon_decay),
+            of(h.alpha_schedule, h.alpha, h.alpha_min, h.alpha_decay),
         )
     }
 
     fn refresh_schedules(&mut self) {
-        self.epsilon_now = self.epsilon_schedule().value(self.episode);
-        self.alpha_now = self.alpha_schedule().value(self.episode);
+        let (epsilon, alpha) = self.schedules();
+        self.epsilon_now = epsilon.value(self.episode);
+        self.alpha_now = alpha.value(self.episode);
     }
 
     /// The table row of an observation.
