@@ -9,6 +9,7 @@ mod support;
 mod driver;
 
 mod a2c_cartpole;
+mod agent_faults;
 mod compare_runs;
 mod conv;
 mod dqn_agent;
@@ -28,3 +29,4 @@ mod resume_exactly;
 mod saved_agents;
 mod solved_check;
 mod tabular_learning;
+mod toy_agent;

@@ -45,10 +45,12 @@ fn bucketed_q_learning_balances_cartpole_v0_within_300_episodes() {
     );
 }
 
+/// SARSA's Taxi defaults reach the same 7.7 over 1,000 greedy episodes (they solved 99
+/// of seeds 1000–1099; BENCHMARKS.md, "Defaults over seeds").
 #[test]
-fn sarsa_learns_taxi_too() {
-    for seed in 0..3 {
-        let mean = train("Taxi-v3", "sarsa", seed, 300).1.mean_return;
-        assert!(mean >= 7.0, "seed {seed}: greedy mean {mean}");
+fn sarsa_solves_taxi_for_every_seed() {
+    for seed in 0..5 {
+        let mean = train("Taxi-v3", "sarsa", seed, 1000).1.mean_return;
+        assert!(mean >= 7.7, "seed {seed}: greedy mean {mean}");
     }
 }

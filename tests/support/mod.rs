@@ -121,6 +121,26 @@ pub fn line_info() -> rltutor::rl::agents::EnvInfo {
     }
 }
 
+/// Sets each `(name, value)` on `agent`, panicking with the error if one is refused.
+pub fn set_all(agent: &mut dyn rltutor::rl::agents::Agent, settings: &[(&str, &str)]) {
+    for (name, value) in settings {
+        agent
+            .set_param(name, value)
+            .unwrap_or_else(|e| panic!("{name} = {value}: {e}"));
+    }
+}
+
+/// The names in the last episode's report (`entropy`, `loss`, ...).
+pub fn last_report_names(s: &Session) -> Vec<&'static str> {
+    s.metrics()
+        .recent()
+        .last()
+        .expect("an episode has ended")
+        .report
+        .iter()
+        .map(|r| r.0)
+        .collect()
+}
 /// The start of a script that opens lesson `id` and turns to its last page (where the
 /// challenge is), `pages` pages in all.
 pub fn script_to_last_page(id: &str, pages: usize) -> String {
@@ -166,4 +186,37 @@ pub fn assert_gradients(what: &str, analytic: &[f64], numeric: &[f64], tol: f64)
     for (i, (a, n)) in analytic.iter().zip(numeric).enumerate() {
         assert!(close(*a, *n, tol), "{what} {i}: analytic {a}, numeric {n}");
     }
+}
+
+/// Plays `episodes` episodes of `agent` learning on `env` (episode `i` reset with seed
+/// `9 + i`), calling `end_episode` after each; returns every action taken.
+pub fn play_episodes(
+    agent: &mut dyn rltutor::rl::agents::Agent,
+    env: &mut dyn rltutor::rl::env::Env,
+    episodes: usize,
+) -> Vec<usize> {
+    let mut actions = Vec::new();
+    for episode in 0..episodes {
+        let mut obs = env.reset(Some(9 + episode as u64));
+        loop {
+            let action = agent.act(&obs);
+            actions.push(action);
+            let step = env.step(action).unwrap();
+            let experience = rltutor::rl::agents::Experience {
+                obs,
+                action,
+                reward: step.reward,
+                next_obs: step.obs,
+                terminated: step.terminated,
+                truncated: step.truncated,
+            };
+            agent.observe(&experience).unwrap();
+            obs = step.obs;
+            if step.terminated || step.truncated {
+                agent.end_episode();
+                break;
+            }
+        }
+    }
+    actions
 }
