@@ -131,9 +131,9 @@ fn the_summary_counts_solved_and_the_stops_spread() {
 }
 
 #[test]
-fn curves_share_one_grid_and_carry_a_finished_run_on() {
+fn curves_share_one_grid_and_a_finished_run_counts_with_its_greedy_score() {
     let p = plan(2, 2);
-    // Arm 0: a short run that ends at 20 episodes on 5.0, a long one on 1.0 for 1000.
+    // Arm 0: a short run that stops at 20 episodes on 5.0 (greedy 8.0), a long one on 1.0.
     // Arm 1: two runs of 1000 episodes, rising from 0 to 999.
     let rising: Vec<f64> = (0..1000).map(f64::from).collect();
     let runs = vec![
@@ -149,10 +149,13 @@ fn curves_share_one_grid_and_carry_a_finished_run_on() {
     assert_eq!(curves.window, (1000usize.div_ceil(CURVE_POINTS)).max(MIN_WINDOW));
     assert!(curves.carried);
     let arm0 = &curves.arms[0];
-    // At the end: the short run still counts, with its last value 5.0; the other is 1.0.
+    // Up to its end the short run counts with its training returns (5.0), after it with its
+    // greedy evaluation (8.0); the long one is 1.0 throughout.
+    let at_20 = curves.x.iter().position(|&x| x == 20).expect("20 is on the grid");
+    assert_eq!((arm0.min[at_20], arm0.max[at_20]), (1.0, 5.0));
     let end = curves.x.len() - 1;
-    assert_eq!((arm0.min[end], arm0.max[end], arm0.mean[end]), (1.0, 5.0, 3.0));
-    assert_eq!((arm0.q1[end], arm0.q3[end]), (2.0, 4.0));
+    assert_eq!((arm0.min[end], arm0.max[end], arm0.mean[end]), (1.0, 8.0, 4.5));
+    assert_eq!((arm0.q1[end], arm0.q3[end]), (2.75, 6.25));
     // Arm 1 at episode 1000: the mean of the last `window` returns, 1000 − window ..= 999.
     let w = curves.window;
     assert_eq!(curves.arms[1].mean[end], ((1000 - w) + 999) as f64 / 2.0);

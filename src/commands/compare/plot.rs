@@ -162,7 +162,10 @@ fn draw(
     chart
         .configure_mesh()
         .x_desc("training episode")
-        .y_desc(format!("return (mean of the last {} episodes)", curves.window))
+        .y_desc(format!(
+            "training return (mean of the last {} episodes)",
+            curves.window
+        ))
         .light_line_style(WHITE.mix(0.0))
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_label_formatter(&|y| {
@@ -256,7 +259,10 @@ fn draw(
         band.words()
     )];
     if curves.carried {
-        notes.push("A run that ended early (stopped solved) keeps its last value.".to_string());
+        notes.push(
+            "A run that ended early (stopped solved) counts with its final greedy evaluation from its end on."
+                .to_string(),
+        );
     }
     for (i, note) in notes.into_iter().enumerate() {
         foot.draw(&Text::new(note, (16, 2 + 18 * i as i32), ("sans-serif", 16)))

@@ -106,15 +106,17 @@ pub const CURVE_POINTS: usize = 200;
 pub const MIN_WINDOW: usize = 10;
 
 /// Learning curves on one grid of training episodes. A run's value at episode `x` is the
-/// mean return of its `window` training episodes up to `x`; a run that ended before `x`
-/// (stopped solved, or a step budget spent in fewer episodes) keeps its last value, so
-/// that finishing early does not drop a run out of its arm's mean.
+/// mean return of its `window` training episodes up to `x`. A run that ended before `x`
+/// (stopped solved, or a step budget spent in fewer episodes) counts from then on with its
+/// final greedy evaluation — what its kept network scores — so that finishing early neither
+/// drops it out of its arm's mean nor leaves it at a training return that still explores
+/// (its last value when it was not evaluated).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Curves {
     /// Episodes, increasing, ending at the longest run's count.
     pub x: Vec<usize>,
     pub window: usize,
-    /// Whether some run ended before the last x (its last value is carried on).
+    /// Whether some run ended before the last x (and counts with its greedy score after).
     pub carried: bool,
     /// One per arm, in arm order.
     pub arms: Vec<Band>,
@@ -137,17 +139,20 @@ impl Curves {
         let points = longest.min(CURVE_POINTS);
         let x: Vec<usize> = (1..=points).map(|i| (longest * i).div_ceil(points)).collect();
         let window = longest.div_ceil(points).max(MIN_WINDOW);
-        let value = |returns: &[f64], at: usize| {
+        let value = |run: &RunResult, at: usize| {
+            let returns = &run.returns;
+            if let Some(eval) = run.eval.filter(|_| at > returns.len()) {
+                return eval.mean_return;
+            }
             let end = at.min(returns.len());
             let slice = &returns[end.saturating_sub(window)..end];
             slice.iter().sum::<f64>() / slice.len() as f64
         };
         let arms = (0..plan.arms.len())
             .map(|arm| {
-                let mine: Vec<&[f64]> = runs
+                let mine: Vec<&RunResult> = runs
                     .iter()
                     .filter(|r| r.arm == arm && !r.returns.is_empty())
-                    .map(|r| r.returns.as_slice())
                     .collect();
                 let mut band = Band {
                     mean: Vec::new(),
