@@ -28,9 +28,79 @@ pub fn printable(text: &str) -> Cow<'_, str> {
     Cow::Owned(out)
 }
 
+/// An error message as printed: [`printable`], with every number longer than 24 digits
+/// (serde writes the float `1e300` with all of its 301) in scientific notation, `1e300`.
+pub fn message(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(start) = rest.find(|c: char| c.is_ascii_digit()) {
+        out.push_str(&rest[..start]);
+        let digits = &rest[start..];
+        let end = digits
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(digits.len());
+        let number = &digits[..end];
+        match number.parse::<f64>() {
+            Ok(x) if number.chars().filter(char::is_ascii_digit).count() > 24 => {
+                out.push_str(&format!("{x:e}"));
+            }
+            _ => out.push_str(number),
+        }
+        rest = &digits[end..];
+    }
+    out.push_str(rest);
+    printable(&out).into_owned()
+}
+
+/// `n` and a noun, singular for one: "1 episode", "2 episodes", "0 sweeps".
+pub fn count(n: impl std::fmt::Display, noun: &str) -> String {
+    let n = n.to_string();
+    if n == "1" {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+/// How many terminal columns `text` takes (wide characters count two, combining marks none).
+pub fn width(text: &str) -> usize {
+    ratatui::text::Span::raw(text).width()
+}
+
+/// `text` followed by spaces up to `columns` display columns (nothing added past them).
+pub fn pad(text: &str, columns: usize) -> String {
+    format!("{text}{}", " ".repeat(columns.saturating_sub(width(text))))
+}
+
+/// Whether colour may be written to stdout: it is a terminal, and `NO_COLOR` is not set to
+/// a non-empty value (https://no-color.org).
+pub fn colour_on_stdout() -> bool {
+    use std::io::IsTerminal;
+    std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_numbers_in_messages_are_shortened() {
+        let huge = format!("floating point `1{}.0`, expected", "0".repeat(300));
+        assert_eq!(message(&huge), "floating point `1e300`, expected");
+        let kept = "seed 18446744073709551615 at 1.5, line 3.";
+        assert_eq!(message(kept), kept);
+        assert_eq!(message("a\u{1b}b"), "a\\u{1b}b");
+    }
+
+    #[test]
+    fn counts_and_columns() {
+        assert_eq!(count(1, "episode"), "1 episode");
+        assert_eq!(count(0usize, "sweep"), "0 sweeps");
+        assert_eq!(count(12u64, "step"), "12 steps");
+        assert_eq!(pad("γ", 3), "γ  ");
+        assert_eq!(pad("日本", 5), "日本 ");
+        assert_eq!(pad("toolong", 3), "toolong");
+    }
 
     #[test]
     fn escape_sequences_are_shown_not_obeyed() {

@@ -3,45 +3,35 @@
 //! the script mode's contract: byte-identical output run to run, the same numbers as
 //! `rltutor run`, exit 2 naming FILE:LINE for a bad line, exit 1 for a failed `expect`.
 
+use crate::support::script_to_last_page;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::process::Output;
 
 fn scripts_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/scripts")
 }
 
-/// A fresh folder under the target directory's test scratch space.
-fn scratch(name: &str) -> PathBuf {
-    static NEXT: AtomicUsize = AtomicUsize::new(0);
-    let n = NEXT.fetch_add(1, Ordering::Relaxed);
-    let dir =
-        Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("scripts-{}-{name}-{n}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).expect("create a scratch folder");
-    dir
-}
-
-/// `rltutor ARGS` with a data directory (and home) of its own.
+/// `rltutor ARGS` with a data directory (and home) of its own, removed afterwards.
 fn rltutor(args: &[&str]) -> Output {
-    let home = scratch("home");
-    Command::new(env!("CARGO_BIN_EXE_rltutor"))
+    let home = crate::support::temp_dir();
+    crate::support::command_in(home.path())
         .args(args)
-        .env("XDG_DATA_HOME", home.join("data"))
-        .env("HOME", &home)
         .env_remove("NO_COLOR")
         .output()
         .expect("run rltutor")
 }
 
-fn script_file(name: &str, text: &str) -> PathBuf {
-    let path = scratch("script").join(format!("{name}.script"));
+/// The script `text` as `NAME.script` in a folder that lives as long as the guard.
+fn script_file(name: &str, text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = crate::support::temp_dir();
+    let path = dir.path().join(format!("{name}.script"));
     std::fs::write(&path, text).expect("write a script");
-    path
+    (dir, path)
 }
 
+/// Runs the script `text` (with `extra` arguments): where it was, and what it printed.
 fn run_script_text(name: &str, text: &str, extra: &[&str]) -> (PathBuf, Output) {
-    let path = script_file(name, text);
+    let (_dir, path) = script_file(name, text);
     let mut args = vec!["script", path.to_str().expect("utf-8 path")];
     args.extend_from_slice(extra);
     let out = rltutor(&args);
@@ -270,11 +260,8 @@ fn a_lesson_script_reaches_the_numbers_of_run_lesson() {
             _ => (80, 10),
         };
         let pages = lesson.pages.len();
-        let mut text = format!("lesson {id}\n");
-        text.push_str(&"key pagedown\n".repeat(pages - 1));
-        text.push_str(&format!(
-            "expect screen \"Page {pages}/{pages}\"\ntrain {episodes} episodes\neval {eval}\nprint metrics\n"
-        ));
+        let text = script_to_last_page(id, pages)
+            + &format!("train {episodes} episodes\neval {eval}\nprint metrics\n");
         let (_, out) = run_script_text(id, &text, &[]);
         assert!(out.status.success(), "{id}: {}", stderr(&out));
         let script = &metrics_lines(&out)[0];
@@ -323,11 +310,8 @@ fn the_tutor_and_run_stop_at_the_same_episode_with_the_same_kept_network() {
         .find(|l| l.id == id)
         .unwrap();
     let pages = lesson.pages.len();
-    let mut text = format!("lesson {id}\n");
-    text.push_str(&"key pagedown\n".repeat(pages - 1));
-    text.push_str(&format!(
-        "expect screen \"Page {pages}/{pages}\"\ntrain 2000 episodes\nexpect screen \"solved at episode\"\nexpect screen \"learning paused\"\neval 100\nprint metrics\n"
-    ));
+    let text = script_to_last_page(id, pages)
+        + "train 2000 episodes\nexpect screen \"solved at episode\"\nexpect screen \"learning paused\"\neval 100\nprint metrics\n";
     let (_, out) = run_script_text(id, &text, &[]);
     assert!(out.status.success(), "{}", stderr(&out));
     let script = &metrics_lines(&out)[0];
@@ -345,6 +329,18 @@ fn the_tutor_and_run_stop_at_the_same_episode_with_the_same_kept_network() {
         assert_same(&script[ours], theirs, ours);
     }
     assert!(run["eval"]["mean_return"].as_f64().unwrap() >= 475.0, "{run}");
+}
+
+/// Runs the script `text`, which exits 2 naming `FILE:LINE:` and `needle`; its error output.
+fn refused_at(name: &str, text: &str, line: usize, needle: &str) -> String {
+    let (path, out) = run_script_text(name, text, &[]);
+    assert_eq!(out.status.code(), Some(2), "{text}");
+    let err = stderr(&out);
+    assert!(
+        err.contains(&format!("{}:{line}:", path.display())) && err.contains(needle),
+        "{text}: {err}"
+    );
+    err
 }
 
 #[test]
@@ -372,13 +368,7 @@ fn a_malformed_line_exits_2_naming_the_line_and_the_commands() {
         ("set alpha\n", "set PARAM VALUE"),
         ("size 10by10\n", "bad size `10by10`"),
     ] {
-        let (path, out) = run_script_text("bad", text, &[]);
-        assert_eq!(out.status.code(), Some(2), "{text}");
-        let err = stderr(&out);
-        assert!(
-            err.contains(&format!("{}:1:", path.display())) && err.contains(needle),
-            "{text}: {err}"
-        );
+        refused_at("bad", text, 1, needle);
     }
 }
 
@@ -399,13 +389,7 @@ fn a_line_that_cannot_run_exits_2_naming_the_line() {
         ("train 3 steps\n", 1, "needs an open lesson"),
         ("key q\nmenu\n", 2, "the tutor quit at line 1"),
     ] {
-        let (path, out) = run_script_text("cannot", text, &[]);
-        assert_eq!(out.status.code(), Some(2), "{text}");
-        let err = stderr(&out);
-        assert!(
-            err.contains(&format!("{}:{line}:", path.display())) && err.contains(needle),
-            "{text}: {err}"
-        );
+        let err = refused_at("cannot", text, line, needle);
         assert!(!err.contains("panicked"), "{err}");
     }
 }
@@ -468,7 +452,8 @@ fn bad_arguments_exit_2() {
 
 #[test]
 fn size_and_out_shape_the_snapshots() {
-    let dir = scratch("out");
+    let out_dir = crate::support::temp_dir();
+    let dir = out_dir.path();
     let (_, out) = run_script_text(
         "sizes",
         "snapshot big\nsize 60x20\nsnapshot small\n",
@@ -513,7 +498,7 @@ fn the_example_in_the_docs_runs() {
 
 #[test]
 fn ascii_applies_to_the_scripted_screen() {
-    let path = script_file(
+    let (_dir, path) = script_file(
         "ascii",
         "lesson taxi\nkey pagedown pagedown pagedown pagedown\ntrain 30 episodes\nkey n\nsnapshot s\n",
     );

@@ -6,9 +6,11 @@ mod support;
 
 mod script_random;
 mod tui_signals;
+mod tui_sizes;
 mod tui_tmux;
 mod ui_app;
 mod ui_challenges;
 mod ui_random_keys;
+mod ui_screen;
 mod ui_script;
 mod ui_snapshots;
