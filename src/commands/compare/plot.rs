@@ -131,8 +131,8 @@ fn draw(
         .ok()
         .and_then(|e| e.reward_threshold());
     let Some(curves) = &summary.curves else {
-        return Err(Failure::Failed(
-            "nothing to plot: no run finished a training episode".to_string(),
+        return Err(Failure::bad(
+            "nothing to plot: no run finished a training episode; give a budget of at least one episode",
         ));
     };
     let xs: Vec<f64> = curves.x.iter().map(|&x| x as f64).collect();
