@@ -191,7 +191,7 @@ impl Base {
         };
         if plan.total_runs() > MAX_RUNS {
             return Err(Failure::bad(format!(
-                "{} arms × {} seeds is {} runs; at most {MAX_RUNS} are trained at once: give fewer --seeds, or train shards (--shard I/N) and merge them",
+                "{} arms × {} seeds is {} runs; a comparison has at most {MAX_RUNS} (every run's curve is kept for the summary): give fewer --seeds or values",
                 plan.arms.len(),
                 plan.seeds.len(),
                 plan.total_runs()
