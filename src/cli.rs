@@ -317,9 +317,9 @@ fn agent_kinds_help() -> String {
 #[derive(Debug, Args)]
 pub struct ManyRunsArgs {
     /// The environment, as `rltutor env list` shows it.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub env: Option<String>,
-    #[arg(long, help = agent_kinds_help())]
+    #[arg(long, help = agent_kinds_help(), allow_hyphen_values = true)]
     pub agent: Option<String>,
     /// Seeds per arm, 1 to 1000 (every arm trains on the same seeds).
     #[arg(long, default_value = "10", allow_hyphen_values = true)]
@@ -328,7 +328,7 @@ pub struct ManyRunsArgs {
     #[arg(long, default_value_t = 0, value_parser = seed, allow_hyphen_values = true)]
     pub first_seed: u64,
     /// A hyperparameter `K=V` for every arm (repeatable).
-    #[arg(long = "set", value_name = "K=V")]
+    #[arg(long = "set", value_name = "K=V", allow_hyphen_values = true)]
     pub settings: Vec<String>,
     #[command(flatten)]
     pub env_args: EnvArgs,
@@ -356,13 +356,24 @@ pub struct CompareArgs {
     pub runs: ManyRunsArgs,
     /// The hyperparameter to vary and its 2 to 4 values, NAME=V1,V2[,V3,V4]; values that
     /// are lists themselves are separated by `;` (hidden=64;128,128).
-    #[arg(long, value_name = "NAME=V1,V2")]
+    #[arg(long, value_name = "NAME=V1,V2", allow_hyphen_values = true)]
     pub vary: Option<String>,
     /// Compare --agent with these agents (1 to 3 more, comma-separated).
-    #[arg(long, value_name = "A2,A3", conflicts_with = "vary")]
+    #[arg(
+        long,
+        value_name = "A2,A3",
+        conflicts_with = "vary",
+        allow_hyphen_values = true
+    )]
     pub vary_agent: Option<String>,
     /// Combine the JSON lines of `--shard` runs into the table (and plot) of the whole.
-    #[arg(long, num_args = 1.., value_name = "FILES", conflicts_with_all = ["vary", "vary_agent", "env", "agent", "shard"])]
+    #[arg(
+        long,
+        num_args = 1..,
+        value_name = "FILES",
+        conflicts_with_all = ["vary", "vary_agent", "env", "agent", "shard"],
+        allow_hyphen_values = true
+    )]
     pub merge: Vec<PathBuf>,
     #[command(flatten)]
     pub out: CompareOutput,
@@ -375,13 +386,13 @@ pub struct CompareOutput {
     #[arg(long)]
     pub json: bool,
     /// Also write a CSV file: compare, one row per run; sweep, one row per cell.
-    #[arg(long, value_name = "FILE", value_parser = output_file)]
+    #[arg(long, value_name = "FILE", value_parser = output_file, allow_hyphen_values = true)]
     pub csv: Option<PathBuf>,
     /// Also draw the mean curves with their bands to this SVG file.
-    #[arg(long, value_name = "FILE.svg", value_parser = output_file)]
+    #[arg(long, value_name = "FILE.svg", value_parser = output_file, allow_hyphen_values = true)]
     pub plot: Option<PathBuf>,
     /// The plot's band: iqr (inter-quartile range, the default) or range (min to max).
-    #[arg(long, default_value = "iqr")]
+    #[arg(long, default_value = "iqr", allow_hyphen_values = true)]
     pub band: String,
 }
 
@@ -391,7 +402,7 @@ pub struct SweepArgs {
     pub runs: ManyRunsArgs,
     /// A hyperparameter and its values, NAME=V1,V2,…: give it twice, the first for the
     /// rows, the second for the columns (2 to 4 values each).
-    #[arg(long, value_name = "NAME=V1,V2")]
+    #[arg(long, value_name = "NAME=V1,V2", allow_hyphen_values = true)]
     pub grid: Vec<String>,
     #[command(flatten)]
     pub out: CompareOutput,
