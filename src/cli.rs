@@ -372,7 +372,8 @@ pub struct CompareArgs {
         num_args = 1..,
         value_name = "FILES",
         conflicts_with_all = ["vary", "vary_agent", "env", "agent", "shard"],
-        allow_hyphen_values = true
+        // Not allow_hyphen_values: the files are followed by flags (`--merge a b --json`).
+        allow_negative_numbers = true
     )]
     pub merge: Vec<PathBuf>,
     #[command(flatten)]
