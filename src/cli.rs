@@ -465,7 +465,10 @@ mod tests {
         fn visit(command: &clap::Command, path: &mut Vec<String>, checked: &mut usize) {
             for arg in command.get_arguments() {
                 let Some(long) = arg.get_long() else { continue };
-                if !arg.get_action().takes_values() || arg.is_global_set() && path.len() > 1 {
+                // A list of files (`--merge A B`) has to stop at the next flag, so a value
+                // there cannot start with a hyphen.
+                let many = arg.get_num_args().is_some_and(|n| n.max_values() > 1);
+                if !arg.get_action().takes_values() || many || arg.is_global_set() && path.len() > 1 {
                     continue;
                 }
                 let mut words: Vec<String> = path.clone();

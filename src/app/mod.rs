@@ -159,6 +159,8 @@ pub enum Action {
     MoveCursor(i32, i32),
     /// Scroll the help overlay by this many lines.
     HelpScroll(i32),
+    /// The challenge window: the previous (-1) or next (+1) of the lesson's challenges.
+    StepChallenge(i32),
     /// Scroll the microscope, challenge or hints popup by this many lines.
     OverlayScroll(i32),
 }
@@ -337,11 +339,9 @@ impl App {
         let spec = run_spec(lesson.setup_at(0));
         let mut trainer = make_trainer(self.driver, spec.clone());
         let snapshot = trainer.latest().unwrap_or_default();
-        let parts = match lesson.challenge.as_ref().map(|c| &c.goal) {
-            Some(Goal::Policy { parts }) => parts.len(),
-            _ => 0,
-        };
         let saved = self.progress.get(&lesson.id);
+        let current = ChallengeState::first_open(&lesson.challenges, &saved);
+        let challenge = ChallengeState::new(current, lesson.challenge(current), saved.challenge(current));
         self.progress.page_seen(&lesson.id, 0);
         self.lesson = Some(LessonState {
             lesson,
@@ -357,12 +357,7 @@ impl App {
             trainer,
             snapshot,
             speed: Speed::PerSecond(30),
-            challenge: ChallengeState {
-                parts_held: vec![false; parts],
-                passed: saved.challenge_passed,
-                hints_shown: saved.hints_revealed,
-                ..ChallengeState::default()
-            },
+            challenge,
             pending_eval: None,
             cursor: 0,
             message: None,

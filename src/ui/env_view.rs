@@ -32,8 +32,9 @@ pub(super) fn preferred_size(env: &EnvFrame, large: bool) -> (u16, u16) {
 /// Whether the large drawing fits in a column of `width` x `height` and leaves the agent's
 /// view, the charts and the hyperparameters their room.
 pub(super) fn fits_large(env: &EnvFrame, width: u16, height: u16) -> bool {
+    // The agent's view beside it keeps 60 columns (a value grid with four numbers a cell).
     let (w, h) = preferred_size(env, true);
-    width >= w + 40 && height >= h + 18
+    width >= w + 60 && height >= h + 18
 }
 
 pub(super) fn render(frame: &mut Frame, area: Rect, env: &EnvFrame, title: &str, large: bool, th: &Theme) {
@@ -476,15 +477,6 @@ mod tests {
             color: false,
             ascii: false,
         };
-        let map = [
-            "+---------+",
-            "|R: | : :G|",
-            "| : | : : |",
-            "| : : : : |",
-            "| | : | : |",
-            "|Y| : |B: |",
-            "+---------+",
-        ];
         for (destination, letter) in [(0, "R"), (1, "G"), (2, "Y"), (3, "B")] {
             let frame = TaxiFrame {
                 taxi_row: 2,
@@ -492,7 +484,7 @@ mod tests {
                 passenger: (destination + 1) % 4,
                 destination,
                 last_action: None,
-                map: map.iter().map(|r| r.to_string()).collect(),
+                map: crate::rl::envs::taxi::MAP.iter().map(|r| r.to_string()).collect(),
             };
             for large in [false, true] {
                 let drawn = text(&taxi_lines(&frame, &th, large));

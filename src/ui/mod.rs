@@ -3,6 +3,7 @@
 //! message asks for a larger terminal.
 
 mod agent_view;
+mod challenge;
 mod charts;
 mod env_view;
 mod lesson;
@@ -69,8 +70,8 @@ fn draw_screen(app: &App, frame: &mut Frame, area: Rect, th: &Theme) {
         // Docked beside the page on large screens (drawn by the lesson screen).
         Some(Overlay::Microscope) if microscope_docked(area) && app.play.is_none() => {}
         Some(Overlay::Microscope) => overlays::render_microscope(frame, area, app, &th),
-        Some(Overlay::Challenge) => overlays::render_challenge(frame, area, app, &th),
-        Some(Overlay::Hints) => overlays::render_hints(frame, area, app, &th),
+        Some(Overlay::Challenge) => challenge::render_challenge(frame, area, app, &th),
+        Some(Overlay::Hints) => challenge::render_hints(frame, area, app, &th),
         None => {}
     }
 }

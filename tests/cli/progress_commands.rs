@@ -23,8 +23,8 @@ fn some_progress() -> Progress {
     let mut p = Progress::default();
     p.mark_page_seen("taxi", 4);
     p.mark_done("frozen-lake");
-    p.mark_challenge_passed("frozen-lake", 0.74);
-    p.reveal_hints("frozen-lake", 2);
+    p.mark_challenge_passed("frozen-lake", 0, 0.74);
+    p.reveal_hints("frozen-lake", 0, 2);
     p
 }
 
@@ -88,7 +88,7 @@ fn progress_survives_save_and_reopen_and_is_shown() {
     let out = rltutor(data, &["progress"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let shown = text(&out.stdout);
-    assert!(shown.contains("frozen-lake      done, passed"), "{shown}");
+    assert!(shown.contains("frozen-lake      done, 1 of 2 passed"), "{shown}");
     assert!(
         shown.contains("best 0.74") && shown.contains("hints 2/3"),
         "{shown}"
@@ -98,8 +98,10 @@ fn progress_survives_save_and_reopen_and_is_shown() {
     let out = rltutor(data, &["lessons", "--json"]);
     let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let lake = listed(&list, "frozen-lake");
-    assert_eq!(lake["progress"]["challenge_passed"], true);
-    assert_eq!(lake["progress"]["best_score"], 0.74);
+    // One of its two challenges passed: not all of them.
+    assert_eq!(lake["progress"]["challenge_passed"], false);
+    assert_eq!(lake["progress"]["challenges"][0]["passed"], true);
+    assert_eq!(lake["progress"]["challenges"][0]["best_score"], 0.74);
 }
 
 #[test]
@@ -171,5 +173,5 @@ fn reset_without_a_terminal_needs_yes_and_checks_the_id() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     let (left, _) = ProgressStore::at(progress_file(data)).load().unwrap();
     assert_eq!(left.get("taxi").furthest_page, None);
-    assert!(left.get("frozen-lake").challenge_passed);
+    assert!(left.get("frozen-lake").challenge(0).passed);
 }

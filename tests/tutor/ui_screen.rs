@@ -76,6 +76,15 @@ fn shows_in_order(screen: &str, words: &str) -> bool {
     true
 }
 
+/// Turns the open lesson's pages to the first one `wanted` picks (it must have one).
+pub(crate) fn turn_to_page(app: &mut App, wanted: impl Fn(&rltutor::lesson::Page) -> bool) {
+    let lesson = &app.lesson.as_ref().expect("a lesson is open").lesson;
+    let page = lesson.pages.iter().position(wanted).expect("a page that matches");
+    for _ in 0..page {
+        app.handle_key(Key::Right);
+    }
+}
+
 fn lesson_ids() -> Vec<String> {
     rltutor::lesson::builtin().into_iter().map(|l| l.id).collect()
 }
@@ -91,7 +100,7 @@ fn at_80x24_every_last_page_scrolls_to_its_last_words() {
         }
         let text = app.page_text();
         // The page ends with the challenge prompt when there is one.
-        let end = if app.lesson.as_ref().unwrap().lesson.challenge.is_some() {
+        let end = if !app.lesson.as_ref().unwrap().lesson.challenges.is_empty() {
             "Press c for the challenge.".to_string()
         } else {
             tail_words(&text, 3)
@@ -114,7 +123,7 @@ fn at_80x24_every_solution_and_every_hint_can_be_read_to_the_end() {
     for id in lesson_ids() {
         let mut app = app();
         app.open_lesson_id(&id).unwrap();
-        let Some(challenge) = app.lesson.as_ref().unwrap().lesson.challenge.clone() else {
+        let Some(challenge) = app.lesson.as_ref().unwrap().current_challenge().cloned() else {
             continue;
         };
         // The solution as the popup shows it once the challenge is passed.
@@ -304,17 +313,7 @@ fn hyperparameter_rows_below_the_panel_are_marked_and_follow_the_selection() {
     let mut app = app();
     app.open_lesson_id("cartpole-dqn").unwrap();
     // The page that says "Try loss = mse", whose `loss` row is below the panel's fold.
-    let page = app
-        .lesson
-        .as_ref()
-        .unwrap()
-        .lesson
-        .pages
-        .iter()
-        .position(|p| p.text.contains("loss = mse"));
-    for _ in 0..page.expect("the loss page") {
-        press(&mut app, &["right"]);
-    }
+    turn_to_page(&mut app, |p| p.text.contains("loss = mse"));
     let n = app.lesson.as_ref().unwrap().panel_rows().len();
     assert!(n > 2, "{n} rows");
     let first = screen(&app, 80, 24);
@@ -396,7 +395,8 @@ fn main_screens_at_160x48_and_200x60() {
     };
     let mut app = app();
     app.progress.lesson_done("frozen-lake");
-    app.progress.challenge_passed("frozen-lake", 0.72);
+    app.progress.challenge_passed("frozen-lake", 0, 0.72);
+    app.progress.challenge_passed("frozen-lake", 1, 1.0);
     press(&mut app, &["down", "down"]);
     snap("menu", &app);
 
@@ -415,17 +415,7 @@ fn main_screens_at_160x48_and_200x60() {
 
     let mut app = self::app();
     app.open_lesson_id("cartpole-dqn").unwrap();
-    let page = app
-        .lesson
-        .as_ref()
-        .unwrap()
-        .lesson
-        .pages
-        .iter()
-        .position(|p| p.text.contains("loss = mse"));
-    for _ in 0..page.expect("the loss page") {
-        press(&mut app, &["right"]);
-    }
+    turn_to_page(&mut app, |p| p.text.contains("loss = mse"));
     app.command(Command::Train(Budget::Steps(600)));
     snap("cartpole_dqn", &app);
 }

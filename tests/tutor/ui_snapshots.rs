@@ -72,7 +72,8 @@ fn snap_both(name: &str, app: &App) {
 fn menu() {
     let mut app = app();
     app.progress.lesson_done("frozen-lake");
-    app.progress.challenge_passed("frozen-lake", 0.72);
+    app.progress.challenge_passed("frozen-lake", 0, 0.72);
+    app.progress.challenge_passed("frozen-lake", 1, 1.0);
     press(&mut app, &["down"]);
     snap_both("menu", &app);
 }
@@ -124,18 +125,7 @@ fn frozen_lake_q_table_and_params() {
 #[test]
 fn frozen_lake_planner_page() {
     let mut app = opened("frozen-lake");
-    let page = app
-        .lesson
-        .as_ref()
-        .unwrap()
-        .lesson
-        .pages
-        .iter()
-        .position(|p| p.title == "Against the planner")
-        .unwrap();
-    for _ in 0..page {
-        press(&mut app, &["right"]);
-    }
+    crate::ui_screen::turn_to_page(&mut app, |p| p.title == "Against the planner");
     app.command(Command::Train(Budget::Sweeps(5)));
     snap_both("frozen_lake_planner", &app);
     press(&mut app, &["n", "right", "right"]);
@@ -158,7 +148,7 @@ fn dice_planner_and_answer_challenge() {
     snap_both("dice_planner", &app);
     press(&mut app, &["c", "0", ".", "6", "enter"]);
     snap_both("dice_challenge_passed", &app);
-    assert!(app.progress.get("test-dice").challenge_passed);
+    assert!(app.progress.get("test-dice").challenge(0).passed);
 }
 
 #[test]

@@ -49,6 +49,10 @@ use Context as C;
 use Key as K;
 use KeyBar as B;
 
+/// The challenge window's own keys, whether or not it takes typing: the lesson's other
+/// challenges.
+const CHALLENGE_STEPS: &[(Key, Action)] = &[(K::Left, A::StepChallenge(-1)), (K::Right, A::StepChallenge(1))];
+
 /// The keys that scroll a popup which is longer than the screen.
 const SCROLL_KEYS: &[(Key, Action)] = &[
     (K::Up, A::OverlayScroll(-1)),
@@ -253,14 +257,20 @@ pub static BINDINGS: &[Binding] = &[
         bar(B::Editing, 1, "Esc", "cancel"),
     ]),
     unlisted(C::Answer, SCROLL_KEYS),
+    // `H` is never part of a number or an option, so it asks for a hint even while
+    // typing (the wrong-answer message says "Press H for a hint").
     unlisted(
         C::Answer,
         &[
             (K::Enter, A::Submit),
             (K::Backspace, A::InputBackspace),
             (K::Esc, A::CloseOverlay),
+            (K::Char('H'), A::Hint),
         ],
     ),
+    // Both challenge windows (typing or not): the lesson's other challenges.
+    unlisted(C::Answer, CHALLENGE_STEPS),
+    unlisted(C::Challenge, CHALLENGE_STEPS),
     unlisted(
         C::HelpOverlay,
         &[

@@ -49,11 +49,7 @@ pub fn apply_lesson(args: &mut RunArgs, id: &str, lessons_dir: Option<&Path>) ->
         .collect();
     // `--seed 0` is a seed like any other: only a missing `--seed` takes the lesson's.
     args.seed.get_or_insert(setup.seed);
-    let budget = found
-        .challenge
-        .as_ref()
-        .and_then(|c| c.goal.budget())
-        .map(TrainingBudget::Episodes);
+    let budget = found.challenge_budget().map(TrainingBudget::Episodes);
     Ok(FromLesson {
         settings: agent.setting_pairs(),
         budget,
