@@ -367,7 +367,14 @@ pub struct CompareArgs {
     )]
     pub vary_agent: Option<String>,
     /// Combine the JSON lines of `--shard` runs into the table (and plot) of the whole.
-    #[arg(long, num_args = 1.., value_name = "FILES", conflicts_with_all = ["vary", "vary_agent", "env", "agent", "shard"])]
+    #[arg(
+        long,
+        num_args = 1..,
+        value_name = "FILES",
+        conflicts_with_all = ["vary", "vary_agent", "env", "agent", "shard"],
+        // Not allow_hyphen_values: the files are followed by flags (`--merge a b --json`).
+        allow_negative_numbers = true
+    )]
     pub merge: Vec<PathBuf>,
     #[command(flatten)]
     pub out: CompareOutput,
