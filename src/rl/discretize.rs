@@ -1,5 +1,5 @@
 //! Bucketing a continuous observation into a state index, so that a tabular agent can run
-//! on CartPole. This is the thesis's scheme (the classic bucketed CartPole Q-learner):
+//! on CartPole. This is the scheme of the classic bucketed CartPole Q-learner:
 //! per dimension, `ratio = (x − low) / (high − low)`, bucket `round((buckets − 1) · ratio)`
 //! clamped to `0..buckets` (Python's `round`: ties to even), and the buckets of all
 //! dimensions combined into one index, the first dimension varying slowest. A dimension

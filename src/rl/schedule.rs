@@ -4,9 +4,10 @@
 //! - `constant`: always `start`.
 //! - `linear`: from `start` down to `min` over `episodes` episodes, then `min`.
 //! - `exponential`: `max(min, start · decay^episode)`.
-//! - `thesis`: `max(min, min(1, 1 − log10((episode + 1) / k)))`, the schedule of the
-//!   bucketed CartPole Q-learner in the course's thesis (its `ada_divisor` is `k`): 1 for
-//!   the first `k/10` or so episodes, then falling by 1 every tenfold of episodes.
+//! - `log`: `max(min, min(1, 1 − log10((episode + 1) / k)))`, the schedule of the classic
+//!   bucketed CartPole Q-learner: 1 for the first `k/10` or so episodes, then falling by 1
+//!   every tenfold of episodes. (Older save and lesson files call it `thesis`, and `k`
+//!   `thesis_k`; both names still load.)
 
 use std::fmt;
 
@@ -16,12 +17,12 @@ pub enum ScheduleKind {
     Constant,
     Linear,
     Exponential,
-    Thesis,
+    Log,
 }
 
 impl ScheduleKind {
     /// The names the command line accepts, in this order.
-    pub const NAMES: &'static [&'static str] = &["constant", "linear", "exponential", "thesis"];
+    pub const NAMES: &'static [&'static str] = &["constant", "linear", "exponential", "log"];
 
     pub fn from_name(name: &str) -> Option<Self> {
         Self::parse(name)
@@ -32,7 +33,8 @@ impl ScheduleKind {
             "constant" => Some(Self::Constant),
             "linear" => Some(Self::Linear),
             "exponential" => Some(Self::Exponential),
-            "thesis" => Some(Self::Thesis),
+            // `thesis`: the name older save and lesson files use.
+            "log" | "thesis" => Some(Self::Log),
             _ => None,
         }
     }
@@ -42,7 +44,7 @@ impl ScheduleKind {
             Self::Constant => "constant",
             Self::Linear => "linear",
             Self::Exponential => "exponential",
-            Self::Thesis => "thesis",
+            Self::Log => "log",
         }
     }
 }
@@ -65,7 +67,7 @@ pub struct Schedule {
     pub decay: f64,
     /// `linear`: episodes from `start` to `min`.
     pub episodes: f64,
-    /// `thesis`: the divisor `k`.
+    /// `log`: the divisor `k`.
     pub k: f64,
 }
 
@@ -99,9 +101,9 @@ impl Schedule {
         }
     }
 
-    pub fn thesis(min: f64, k: f64) -> Self {
+    pub fn log(min: f64, k: f64) -> Self {
         Self {
-            kind: ScheduleKind::Thesis,
+            kind: ScheduleKind::Log,
             k,
             min,
             ..Self::constant(1.0)
@@ -123,7 +125,7 @@ impl Schedule {
                 (self.start + (self.min - self.start) * fraction).min(self.start)
             }
             ScheduleKind::Exponential => (self.start * self.decay.powf(e)).max(self.min).min(self.start),
-            ScheduleKind::Thesis => {
+            ScheduleKind::Log => {
                 let k = self.k.max(f64::MIN_POSITIVE);
                 (1.0 - ((e + 1.0) / k).log10()).min(1.0).max(self.min)
             }
@@ -159,9 +161,9 @@ mod tests {
     }
 
     #[test]
-    fn thesis_schedule_matches_its_formula() {
+    fn log_schedule_matches_its_formula() {
         // max(0.1, min(1, 1 - log10((e + 1) / 25)))
-        let s = Schedule::thesis(0.1, 25.0);
+        let s = Schedule::log(0.1, 25.0);
         assert_eq!(s.value(0), 1.0);
         assert_eq!(s.value(24), 1.0);
         assert_eq!(s.value(249), 0.1);

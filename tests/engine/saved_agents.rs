@@ -53,6 +53,23 @@ fn without_early_stops(json: &serde_json::Value) -> serde_json::Value {
     json
 }
 
+/// The old file's parameters under today's names: the `thesis` schedule is `log` now, and
+/// its `thesis_k` is `log_k` (the old names still load).
+fn with_current_names(json: &serde_json::Value) -> serde_json::Value {
+    let mut json = json.clone();
+    if let Some(params) = json.get_mut("params").and_then(|p| p.as_object_mut()) {
+        if let Some(k) = params.remove("thesis_k") {
+            params.insert("log_k".into(), k);
+        }
+        for value in params.values_mut() {
+            if value == "thesis" {
+                *value = "log".into();
+            }
+        }
+    }
+    json
+}
+
 #[test]
 fn every_old_save_file_loads_saves_back_the_same_and_continues() {
     for &(name, env_id) in FIXTURES {
@@ -74,7 +91,7 @@ fn every_old_save_file_loads_saves_back_the_same_and_continues() {
         }
         assert_eq!(
             resaved_old_fields,
-            without(&without_early_stops(&saved), &["version", "rng", "run"]),
+            with_current_names(&without(&without_early_stops(&saved), &["version", "rng", "run"])),
             "{name}: saving the loaded agent changed its state"
         );
         let mut from_new_file = agents::load(&resaved, &info).unwrap();

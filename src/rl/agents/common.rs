@@ -157,13 +157,31 @@ pub(crate) fn param_text(value: &Value) -> String {
 
 /// Applies saved hyperparameters (`{"name": value}`) through `set_param`, in the order of
 /// the agent's specs.
+/// Hyperparameters and choice values saved under an older name, as (old, new): older
+/// files still load.
+const RENAMED: &[(&str, &str)] = &[("thesis_k", "log_k")];
+const RENAMED_VALUES: &[(&str, &str)] = &[("thesis", "log")];
+
+/// The text of hyperparameter `name` in a save file's `params`, read under its old name
+/// too, with an old choice value given its current name.
+pub(crate) fn saved_param(params: &serde_json::Map<String, Value>, name: &str) -> Option<String> {
+    let old_name = RENAMED.iter().find(|(_, now)| *now == name).map(|(was, _)| *was);
+    let value = params
+        .get(name)
+        .or_else(|| old_name.and_then(|n| params.get(n)))?;
+    let text = param_text(value);
+    Some(match RENAMED_VALUES.iter().find(|(was, _)| *was == text) {
+        Some((_, now)) => now.to_string(),
+        None => text,
+    })
+}
+
 pub(crate) fn apply_saved_params(agent: &mut dyn Agent, params: &Value) -> Result<(), String> {
     let map = params.as_object().ok_or("`params` must be an object")?;
     for spec in agent.param_specs() {
-        let Some(v) = map.get(spec.name) else { continue };
-        agent
-            .set_param(spec.name, &param_text(v))
-            .map_err(|e| e.to_string())?;
+        if let Some(text) = saved_param(map, spec.name) {
+            agent.set_param(spec.name, &text).map_err(|e| e.to_string())?;
+        }
     }
     Ok(())
 }

@@ -160,7 +160,7 @@ pub trait Agent: Send + AgentClone {
 
     /// How often (in env steps) `rltutor run` should check, with a greedy evaluation of its
     /// own seeds, whether the agent has solved the environment, and stop training once it
-    /// has: the thesis's cure for the catastrophic forgetting of neural agents, which can
+    /// has: a cure for the catastrophic forgetting of neural agents, which can
     /// reach the threshold and then lose it again. `None` (tabular agents): train the
     /// whole budget.
     fn solved_check_every(&self) -> Option<u64> {

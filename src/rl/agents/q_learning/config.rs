@@ -14,24 +14,24 @@ hyperparams! {
     defaults: fn generic(env);
     specs: d;
     alpha: f64 = 0.1, float(0.0, 1.0), true,
-        "learning rate α: how far an update moves Q(s,a) toward its target (the start value when alpha_schedule decays; default by env: Taxi 1 (SARSA 0.3, falling to 0.01), FrozenLake 0.1, CartPole 1 on the thesis schedule, others 0.1)";
+        "learning rate α: how far an update moves Q(s,a) toward its target (the start value when alpha_schedule decays; default by env: Taxi 1 (SARSA 0.3, falling to 0.01), FrozenLake 0.1, CartPole 1 on the log schedule, others 0.1)";
     alpha_schedule: ScheduleKind = ScheduleKind::Constant, ParamKind::Choice(ScheduleKind::NAMES), true,
-        "how α changes per episode: constant, linear (to alpha_min over decay_episodes), exponential (×alpha_decay), thesis (max(alpha_min, min(1, 1 − log10((episode+1)/thesis_k))))";
+        "how α changes per episode: constant, linear (to alpha_min over decay_episodes), exponential (×alpha_decay), log (max(alpha_min, min(1, 1 − log10((episode+1)/log_k))))";
     alpha_min: f64 = 0.01, float(0.0, 1.0), true, "the floor α decays to";
     alpha_decay: f64 = 0.999, float(0.0, 1.0), true, "exponential α schedule: the factor per episode";
     gamma: f64 = 0.99, float(0.0, 1.0), true,
         "discount factor γ: how much a reward one step later counts (default 0.99; CartPole 0.999)";
     epsilon: f64 = 1.0, float(0.0, 1.0), true,
-        "exploration rate ε: the chance of a uniformly random action (the start value when epsilon_schedule decays; CartPole's thesis schedule starts at 1)";
+        "exploration rate ε: the chance of a uniformly random action (the start value when epsilon_schedule decays; CartPole's log schedule starts at 1)";
     epsilon_schedule: ScheduleKind = ScheduleKind::Exponential, ParamKind::Choice(ScheduleKind::NAMES), true,
-        "how ε changes per episode: constant, linear (to epsilon_min over decay_episodes), exponential (×epsilon_decay), thesis (max(epsilon_min, min(1, 1 − log10((episode+1)/thesis_k))))";
+        "how ε changes per episode: constant, linear (to epsilon_min over decay_episodes), exponential (×epsilon_decay), log (max(epsilon_min, min(1, 1 − log10((episode+1)/log_k))))";
     epsilon_min: f64 = 0.05, float(0.0, 1.0), true,
         "the floor ε decays to (default by env: Taxi and FrozenLake 0.01, CartPole 0.1, others 0.05)";
     epsilon_decay: f64 = 0.995, float(0.0, 1.0), true, "exponential ε schedule: the factor per episode";
     decay_episodes: i64 = 800, int(1, 1_000_000_000), true,
         "linear schedules: episodes from the start value to the floor (default 800; FrozenLake 4/5 of its budget and SARSA on Taxi all of it, for their linear α)";
-    thesis_k: f64 = 25.0, log_float(1e-3, 1e9), true,
-        "thesis schedules: the divisor k (the value stays 1 until episode k/10 − 1 and reaches 0 at episode 10k)";
+    log_k: f64 = 25.0, log_float(1e-3, 1e9), true,
+        "log schedules: the divisor k (the value stays 1 until episode k/10 − 1 and reaches 0 at episode 10k)";
     initial_q: f64 = 0.0, float(-1e6, 1e6), false,
         "the value every Q(s,a) starts at (optimism above the true values drives exploration)";
     buckets: Vec<i64> = Vec::new(),
@@ -87,9 +87,9 @@ impl TabularParams {
     /// - FrozenLake-v1: γ 0.99, α linear 0.1 → 0.005 over 24,000 episodes, ε 1 → 0.01 by
     ///   ×0.9998; 30,000 episodes (8x8 maps: ×0.9999, α over 48,000, 60,000 episodes). The
     ///   slippery lake's returns are noisy: α must end small for the greedy policy to settle.
-    /// - CartPole (bucketed): the thesis's settings — buckets 1,1,6,12, α and ε on the
-    ///   thesis schedule (k 25) down to 0.1; 300 episodes — with γ 0.999 instead of the
-    ///   thesis's 1, so Q(s,a) is a discounted return bounded by 1/(1−γ) = 1000 even though
+    /// - CartPole (bucketed): the classic bucketed Q-learner's settings — buckets 1,1,6,12,
+    ///   α and ε on the log schedule (k 25) down to 0.1; 300 episodes — with γ 0.999 instead
+    ///   of its 1, so Q(s,a) is a discounted return bounded by 1/(1−γ) = 1000 even though
     ///   the time limit's last step bootstraps (γ 0.99 solved fewer seeds within 300 episodes).
     /// - Anything else (grid worlds, the dice game): α 0.1 constant, γ 0.99, ε 1 → 0.05
     ///   by ×0.995; 1,000 episodes.
@@ -138,10 +138,10 @@ impl TabularParams {
             };
             Self {
                 alpha: 1.0,
-                alpha_schedule: ScheduleKind::Thesis,
+                alpha_schedule: ScheduleKind::Log,
                 alpha_min: 0.1,
                 gamma: 0.999,
-                epsilon_schedule: ScheduleKind::Thesis,
+                epsilon_schedule: ScheduleKind::Log,
                 epsilon_min: 0.1,
                 buckets,
                 bounds,

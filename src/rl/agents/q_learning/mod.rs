@@ -177,10 +177,10 @@ impl TabularQ {
     }
 
     /// The ε and α schedules the hyperparameters describe (they share `decay_episodes` and
-    /// `thesis_k`).
+    /// `log_k`).
     fn schedules(&self) -> (Schedule, Schedule) {
         let h = &self.hp;
-        let of = |kind, start, min, decay| schedule(kind, start, min, decay, h.decay_episodes, h.thesis_k);
+        let of = |kind, start, min, decay| schedule(kind, start, min, decay, h.decay_episodes, h.log_k);
         (
             of(h.epsilon_schedule, h.epsilon, h.epsilon_min, h.epsilon_decay),
             of(h.alpha_schedule, h.alpha, h.alpha_min, h.alpha_decay),
@@ -329,7 +329,7 @@ fn schedule(kind: ScheduleKind, start: f64, min: f64, decay: f64, episodes: i64,
         ScheduleKind::Constant => Schedule::constant(start),
         ScheduleKind::Linear => Schedule::linear(start, min, episodes as f64),
         ScheduleKind::Exponential => Schedule::exponential(start, min, decay),
-        ScheduleKind::Thesis => Schedule::thesis(min, k),
+        ScheduleKind::Log => Schedule::log(min, k),
     }
 }
 

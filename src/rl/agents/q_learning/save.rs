@@ -1,7 +1,7 @@
 //! Saving and restoring a tabular agent: its hyperparameters, table, counters and stream.
 
 use super::{Rule, SHAPE_PARAMS, TabularQ};
-use crate::rl::agents::common::param_text;
+use crate::rl::agents::common::saved_param;
 use crate::rl::agents::{Agent, EnvInfo};
 use crate::rl::seeding::{rng_from_json, rng_to_json};
 
@@ -21,10 +21,8 @@ impl TabularQ {
         let specs = agent.specs();
         // Shape parameters first, so the table is sized before it is filled.
         for name in SHAPE_PARAMS.into_iter().chain(specs.iter().map(|s| s.name)) {
-            if let Some(value) = params.get(name) {
-                agent
-                    .set_param(name, &param_text(value))
-                    .map_err(|e| e.to_string())?;
+            if let Some(text) = saved_param(params, name) {
+                agent.set_param(name, &text).map_err(|e| e.to_string())?;
             }
         }
         let q = json["q"].as_array().ok_or("it has no `q` table")?;
