@@ -72,11 +72,16 @@ pub fn pad(text: &str, columns: usize) -> String {
     format!("{text}{}", " ".repeat(columns.saturating_sub(width(text))))
 }
 
-/// Whether colour may be written to stdout: it is a terminal, and `NO_COLOR` is not set to
-/// a non-empty value (https://no-color.org).
+/// Whether colour may be written to stdout: it is a terminal, and [`no_color`] is false.
 pub fn colour_on_stdout() -> bool {
     use std::io::IsTerminal;
-    std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+    std::io::stdout().is_terminal() && !no_color()
+}
+
+/// Whether the user asked for no colour: `NO_COLOR` set to a non-empty value
+/// (https://no-color.org). The one rule for the CLI's output and the tutor's screens.
+pub fn no_color() -> bool {
+    std::env::var_os("NO_COLOR").is_some_and(|v| !v.is_empty())
 }
 
 #[cfg(test)]

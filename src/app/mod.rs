@@ -290,7 +290,7 @@ impl LessonState {
 
 impl App {
     pub fn new(lessons: Vec<Lesson>, driver: Driver, progress: ProgressLink) -> Self {
-        let color = std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty());
+        let color = !crate::plain::no_color();
         Self {
             lessons,
             screen: Screen::Menu,
@@ -443,7 +443,7 @@ impl App {
         // A planner that never converges (γ = 1 with a positive reward cycle: the values
         // grow without bound) stops where `rltutor solve` stops, and says why.
         let sweeps = lesson.snapshot.planner.as_ref().map_or(0, |p| p.sweeps);
-        if sweeps < crate::commands::solve::MAX_SWEEPS {
+        if sweeps < crate::rl::planning::MAX_SWEEPS {
             lesson.said_unbounded = false;
         } else if !matches!(lesson.snapshot.status, Status::Converged | Status::Failed(_))
             && !lesson.said_unbounded

@@ -8,16 +8,12 @@ use crate::cli::SolveArgs;
 use crate::error::Failure;
 use crate::rl::env::{Cell, Env, Frame};
 use crate::rl::envs;
-use crate::rl::planning::{Method, PlanError, Planner, Policy, SweepReport};
+use crate::rl::planning::{MAX_SWEEPS, Method, PlanError, Planner, Policy, SweepReport};
 use std::io::{IsTerminal, Write};
 use std::time::{Duration, Instant};
 
 /// The default stopping threshold (as planning_optimal.json uses).
 pub const DEFAULT_THETA: f64 = 1e-10;
-
-/// More sweeps than any of the course's problems needs at γ < 1 (FrozenLake 8x8 at
-/// γ = 0.99 takes 662).
-pub const MAX_SWEEPS: usize = 1_000_000;
 
 fn parse_gamma(text: &str) -> Result<f64, Failure> {
     match text.trim().parse::<f64>() {

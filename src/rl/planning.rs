@@ -33,6 +33,11 @@ pub use explain::{ActionBackup, BackupExplanation, BackupTerm};
 use crate::rl::tabular::TabularModel;
 use std::fmt;
 
+/// The most sweeps a planner runs before it stops as not converged (`rltutor solve`, the
+/// tutor's planner pages and a script's `sweep N`): more than any of the course's problems
+/// needs at γ < 1 (FrozenLake 8x8 at γ = 0.99 takes 662).
+pub const MAX_SWEEPS: usize = 1_000_000;
+
 /// Q values closer than this to the best count as ties for the greedy policy.
 pub const TIE_TOLERANCE: f64 = 1e-9;
 

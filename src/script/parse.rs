@@ -385,7 +385,7 @@ fn parse_line(line: &str) -> Result<ScriptCommand, LineError> {
         "sweep" => capped(
             "the number of sweeps",
             one_argument("sweep N", rest)?,
-            crate::commands::solve::MAX_SWEEPS as u64,
+            crate::rl::planning::MAX_SWEEPS as u64,
         )
         .map(ScriptCommand::Sweep),
         "wait" => {

@@ -478,7 +478,7 @@ fn an_unbounded_planner_stops_and_says_so() {
     grid.setup.planner.as_mut().unwrap().gamma = 1.0;
     let mut app = App::new(lessons, Driver::Inline, ProgressLink::in_memory());
     app.open_lesson_id("test-grid").unwrap();
-    let cap = rltutor::commands::solve::MAX_SWEEPS;
+    let cap = rltutor::rl::planning::MAX_SWEEPS;
     app.command(Command::Train(Budget::Sweeps(cap)));
     let lesson = app.lesson.as_ref().unwrap();
     let message = lesson.message.clone().unwrap_or_default();
