@@ -34,7 +34,33 @@ const RULES: [&str; 5] = [
     "fresh_in_row",
 ];
 
+/// Graded as `rltutor run` grades: the greedy evaluation's mean reaches this.
+const THRESHOLD: f64 = 475.0;
+
+/// What the seeds add up to: per rule, how often it stopped and how often falsely; and how
+/// often the kept best network and the last one were solved.
+#[derive(Default)]
+struct Tally {
+    stops: [u32; RULES.len()],
+    false_stops: [u32; RULES.len()],
+    best_solved: u32,
+    last_solved: u32,
+}
+
+/// Where each rule would first stop: the check's episode and the evaluation mean there.
+type FirstStops = [Option<(usize, f64)>; RULES.len()];
+
 fn main() {
+    let (kind, seeds, first_seed) = parse_args();
+    let mut tally = Tally::default();
+    for seed in first_seed..first_seed + seeds {
+        println!("{}", run_seed(&kind, seed, &mut tally));
+    }
+    println!("{}", summary(&kind, first_seed, seeds, &tally));
+}
+
+/// `AGENT [--seeds N] [--first-seed N]`.
+fn parse_args() -> (String, u64, u64) {
     let mut args = std::env::args().skip(1);
     let kind = args.next().unwrap_or_else(|| "dqn".to_string());
     let (mut seeds, mut first_seed) = (10u64, 0u64);
@@ -45,88 +71,96 @@ fn main() {
             other => panic!("unknown argument {other}"),
         }
     }
-    let threshold = 475.0;
-    // Per rule: stops, false stops, and the evaluation means at the stops.
-    let mut stops = [0u32; RULES.len()];
-    let mut false_stops = [0u32; RULES.len()];
-    let (mut best_solved, mut last_solved) = (0u32, 0u32);
-    for seed in first_seed..first_seed + seeds {
-        let mut session = Session::new(SessionConfig {
-            env_id: "CartPole-v1".to_string(),
-            env_args: Vec::new(),
-            agent: kind.clone(),
-            settings: vec![("stop_when_solved".to_string(), "false".to_string())],
-            seed,
-        })
-        .unwrap_or_else(|e| panic!("{e}"));
-        let budget = match session.default_budget() {
-            rltutor::rl::agents::TrainingBudget::Steps(n) => n,
-            rltutor::rl::agents::TrainingBudget::Episodes(_) => panic!("{kind} has an episode budget"),
-        };
-        let mut first_stop: [Option<(usize, f64)>; RULES.len()] = [None; RULES.len()];
-        let mut passes_in_row = 0;
-        let mut extra = 0u64;
-        while session.metrics().total_steps < budget {
-            let Ok(event) = session.step() else { break };
-            let Some(check) = event.check else { continue };
-            passes_in_row = if check.passed { passes_in_row + 1 } else { 0 };
-            let env = session.env().clone_box();
-            let agent = session.agent_mut();
-            let old_quick = evaluate_on(env.as_ref(), agent, seed, "check", QUICK_EPISODES).mean_return;
-            let old = old_quick >= threshold
-                && evaluate_on(env.as_ref(), agent, seed, "check", FULL_EPISODES).mean_return >= threshold;
-            let twice = check.passed && {
-                extra += 1;
-                evaluate_from(
-                    env.as_ref(),
-                    agent,
-                    seed,
-                    "check-again",
-                    extra * 1000,
-                    FULL_EPISODES,
-                )
-                .mean_return
-                    >= threshold
-            };
-            let verdicts = [
-                old,
-                check.passed,
-                check.full_mean.is_some_and(|m| m >= 490.0),
-                twice,
-                passes_in_row >= 2,
-            ];
-            for (i, &stop) in verdicts.iter().enumerate() {
-                if stop && first_stop[i].is_none() {
-                    first_stop[i] = Some((check.episode, session.evaluate(100).mean_return));
-                }
+    (kind, seeds, first_seed)
+}
+
+/// Trains one seed, adds it to the tally, and returns its JSON line.
+fn run_seed(kind: &str, seed: u64, tally: &mut Tally) -> String {
+    let mut session = Session::new(SessionConfig {
+        env_id: "CartPole-v1".to_string(),
+        env_args: Vec::new(),
+        agent: kind.to_string(),
+        settings: vec![("stop_when_solved".to_string(), "false".to_string())],
+        seed,
+    })
+    .unwrap_or_else(|e| panic!("{e}"));
+    let first_stop = first_stops(&mut session, kind, seed);
+    let last_eval = session.evaluate(100).mean_return;
+    let best = session.solved_check().best().map(|b| b.check);
+    session.restore_best();
+    let best_eval = session.evaluate(100).mean_return;
+    tally.best_solved += u32::from(best_eval >= THRESHOLD);
+    tally.last_solved += u32::from(last_eval >= THRESHOLD);
+    let mut line = format!("{{\"agent\":\"{kind}\",\"seed\":{seed}");
+    for (i, rule) in RULES.iter().enumerate() {
+        match first_stop[i] {
+            Some((episode, eval)) => {
+                tally.stops[i] += 1;
+                tally.false_stops[i] += u32::from(eval < THRESHOLD);
+                line.push_str(&format!(
+                    ",\"{rule}\":{{\"episode\":{episode},\"eval\":{eval:.1}}}"
+                ));
             }
+            None => line.push_str(&format!(",\"{rule}\":null")),
         }
-        let last_eval = session.evaluate(100).mean_return;
-        let best = session.solved_check().best().map(|b| b.check);
-        session.restore_best();
-        let best_eval = session.evaluate(100).mean_return;
-        best_solved += u32::from(best_eval >= threshold);
-        last_solved += u32::from(last_eval >= threshold);
-        let mut line = format!("{{\"agent\":\"{kind}\",\"seed\":{seed}");
-        for (i, rule) in RULES.iter().enumerate() {
-            match first_stop[i] {
-                Some((episode, eval)) => {
-                    stops[i] += 1;
-                    false_stops[i] += u32::from(eval < threshold);
-                    line.push_str(&format!(
-                        ",\"{rule}\":{{\"episode\":{episode},\"eval\":{eval:.1}}}"
-                    ));
-                }
-                None => line.push_str(&format!(",\"{rule}\":null")),
-            }
-        }
-        line.push_str(&format!(
-            ",\"best\":{{\"episode\":{},\"check_mean\":{:.1},\"eval\":{best_eval:.1}}},\"last_eval\":{last_eval:.1}}}",
-            best.map_or(0, |b| b.episode),
-            best.map_or(f64::NAN, |b| b.mean()),
-        ));
-        println!("{line}");
     }
+    line.push_str(&format!(
+        ",\"best\":{{\"episode\":{},\"check_mean\":{:.1},\"eval\":{best_eval:.1}}},\"last_eval\":{last_eval:.1}}}",
+        best.map_or(0, |b| b.episode),
+        best.map_or(f64::NAN, |b| b.mean()),
+    ));
+    line
+}
+
+/// Trains the agent's default budget, deciding every rule at each of the session's checks.
+fn first_stops(session: &mut Session, kind: &str, seed: u64) -> FirstStops {
+    let budget = match session.default_budget() {
+        rltutor::rl::agents::TrainingBudget::Steps(n) => n,
+        rltutor::rl::agents::TrainingBudget::Episodes(_) => panic!("{kind} has an episode budget"),
+    };
+    let mut first_stop: FirstStops = [None; RULES.len()];
+    let mut passes_in_row = 0;
+    let mut extra = 0u64;
+    while session.metrics().total_steps < budget {
+        let Ok(event) = session.step() else { break };
+        let Some(check) = event.check else { continue };
+        passes_in_row = if check.passed { passes_in_row + 1 } else { 0 };
+        let env = session.env().clone_box();
+        let agent = session.agent_mut();
+        let old_quick = evaluate_on(env.as_ref(), agent, seed, "check", QUICK_EPISODES).mean_return;
+        let old = old_quick >= THRESHOLD
+            && evaluate_on(env.as_ref(), agent, seed, "check", FULL_EPISODES).mean_return >= THRESHOLD;
+        let twice = check.passed && {
+            extra += 1;
+            evaluate_from(
+                env.as_ref(),
+                agent,
+                seed,
+                "check-again",
+                extra * 1000,
+                FULL_EPISODES,
+            )
+            .mean_return
+                >= THRESHOLD
+        };
+        let verdicts = [
+            old,
+            check.passed,
+            check.full_mean.is_some_and(|m| m >= 490.0),
+            twice,
+            passes_in_row >= 2,
+        ];
+        for (i, &stop) in verdicts.iter().enumerate() {
+            if stop && first_stop[i].is_none() {
+                first_stop[i] = Some((check.episode, session.evaluate(100).mean_return));
+            }
+        }
+    }
+    first_stop
+}
+
+/// The summary line over the seeds.
+fn summary(kind: &str, first_seed: u64, seeds: u64, tally: &Tally) -> String {
     let mut summary = format!(
         "{{\"summary\":true,\"agent\":\"{kind}\",\"seeds\":\"{first_seed}..{}\"",
         first_seed + seeds
@@ -134,11 +168,12 @@ fn main() {
     for (i, rule) in RULES.iter().enumerate() {
         summary.push_str(&format!(
             ",\"{rule}\":{{\"stops\":{},\"false_stops\":{}}}",
-            stops[i], false_stops[i]
+            tally.stops[i], tally.false_stops[i]
         ));
     }
     summary.push_str(&format!(
-        ",\"best_kept_solved\":{best_solved},\"last_solved\":{last_solved}}}"
+        ",\"best_kept_solved\":{},\"last_solved\":{}}}",
+        tally.best_solved, tally.last_solved
     ));
-    println!("{summary}");
+    summary
 }

@@ -9,8 +9,9 @@
 use super::table;
 use crate::error::Failure;
 use crate::train::compare::Plan;
-use crate::train::compare::summary::{Band, Summary};
+use crate::train::compare::summary::{Band, Curves, Summary};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -120,6 +121,9 @@ pub fn svg(plan: &Plan, summary: &Summary, band: BandKind) -> Result<String, Fai
     Ok(text)
 }
 
+/// The chart's coordinates: training episode against return.
+type Chart<'a> = ChartContext<'a, SVGBackend<'a>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
 fn draw(
     root: &DrawingArea<SVGBackend, Shift>,
     plan: &Plan,
@@ -136,18 +140,7 @@ fn draw(
         ));
     };
     let xs: Vec<f64> = curves.x.iter().map(|&x| x as f64).collect();
-    let mut low = threshold.unwrap_or(f64::INFINITY);
-    let mut high = threshold.unwrap_or(f64::NEG_INFINITY);
-    for arm in &curves.arms {
-        let (lo, hi) = band.edges(arm);
-        low = lo.iter().chain(&arm.mean).copied().fold(low, f64::min);
-        high = hi.iter().chain(&arm.mean).copied().fold(high, f64::max);
-    }
-    if !(low.is_finite() && high.is_finite()) {
-        return Err(Failure::Failed(
-            "nothing to plot: the curves are empty".to_string(),
-        ));
-    }
+    let (low, high) = y_span(curves, band, threshold)?;
     let pad = if high > low { (high - low) * 0.05 } else { 1.0 };
     let x_max = xs.last().copied().unwrap_or(1.0).max(1.0);
     let title = format!("{} · {} per arm", table::title(plan), table::seeds(plan));
@@ -185,52 +178,7 @@ fn draw(
         .zip(plan.arms.iter().map(|a| &a.label))
         .enumerate()
     {
-        let colour = COLOURS[i % COLOURS.len()];
-        let (lo, hi) = band.edges(arm);
-        let outline: Vec<(f64, f64)> = xs
-            .iter()
-            .zip(hi)
-            .map(|(x, y)| (*x, *y))
-            .chain(xs.iter().zip(lo).rev().map(|(x, y)| (*x, *y)))
-            .collect();
-        chart
-            .draw_series(std::iter::once(Polygon::new(outline, colour.mix(0.18).filled())))
-            .map_err(draw_err)?;
-        let mean: Vec<(f64, f64)> = xs.iter().zip(&arm.mean).map(|(x, y)| (*x, *y)).collect();
-        let style = colour.stroke_width(2);
-        let (dash, gap) = PATTERNS[i % PATTERNS.len()];
-        let series = if gap == 0 {
-            chart.draw_series(LineSeries::new(mean.clone(), style))
-        } else {
-            chart.draw_series(DashedLineSeries::new(mean.clone(), dash, gap, style))
-        }
-        .map_err(draw_err)?;
-        let shape = marker(i);
-        let legend_shape = shape.clone();
-        series.label(label.as_str()).legend(move |(x, y)| {
-            // The line's own pattern over 24 pixels (its first three dashes), with its
-            // marker in the middle.
-            let period = if gap == 0 { 8 } else { dash + gap };
-            let piece = |k: i32| {
-                let from = (-12 + k * period).min(12);
-                let to = if gap == 0 { from + period } else { from + dash };
-                PathElement::new(vec![(from, 0), (to.min(12), 0)], style)
-            };
-            EmptyElement::at((x + 12, y))
-                + Polygon::new(legend_shape.clone(), colour.filled())
-                + piece(0)
-                + piece(1)
-                + piece(2)
-        });
-        let step = (mean.len() / MARKERS).max(1);
-        chart
-            .draw_series(
-                mean.iter()
-                    .skip(step / 2 + i * step / (2 * plan.arms.len().max(1)))
-                    .step_by(step)
-                    .map(|&p| EmptyElement::at(p) + Polygon::new(shape.clone(), colour.filled())),
-            )
-            .map_err(draw_err)?;
+        draw_arm(&mut chart, i, plan.arms.len(), &xs, arm, label, band)?;
     }
     if let Some(t) = threshold {
         let grey = RGBColor(110, 110, 110);
@@ -254,6 +202,88 @@ fn draw(
         .label_font(("sans-serif", 16))
         .draw()
         .map_err(draw_err)?;
+    draw_notes(&foot, curves, band)
+}
+
+/// The lowest and highest value the figure shows: every band and mean, and the threshold.
+fn y_span(curves: &Curves, band: BandKind, threshold: Option<f64>) -> Result<(f64, f64), Failure> {
+    let mut low = threshold.unwrap_or(f64::INFINITY);
+    let mut high = threshold.unwrap_or(f64::NEG_INFINITY);
+    for arm in &curves.arms {
+        let (lo, hi) = band.edges(arm);
+        low = lo.iter().chain(&arm.mean).copied().fold(low, f64::min);
+        high = hi.iter().chain(&arm.mean).copied().fold(high, f64::max);
+    }
+    if !(low.is_finite() && high.is_finite()) {
+        return Err(Failure::Failed(
+            "nothing to plot: the curves are empty".to_string(),
+        ));
+    }
+    Ok((low, high))
+}
+
+/// Arm `i` of `arms`: its shaded band, its mean line in its pattern, its legend entry and
+/// its markers (offset from the other arms' so that they do not cover each other).
+fn draw_arm(
+    chart: &mut Chart<'_>,
+    i: usize,
+    arms: usize,
+    xs: &[f64],
+    arm: &Band,
+    label: &str,
+    band: BandKind,
+) -> Result<(), Failure> {
+    let colour = COLOURS[i % COLOURS.len()];
+    let (lo, hi) = band.edges(arm);
+    let outline: Vec<(f64, f64)> = xs
+        .iter()
+        .zip(hi)
+        .map(|(x, y)| (*x, *y))
+        .chain(xs.iter().zip(lo).rev().map(|(x, y)| (*x, *y)))
+        .collect();
+    chart
+        .draw_series(std::iter::once(Polygon::new(outline, colour.mix(0.18).filled())))
+        .map_err(draw_err)?;
+    let mean: Vec<(f64, f64)> = xs.iter().zip(&arm.mean).map(|(x, y)| (*x, *y)).collect();
+    let style = colour.stroke_width(2);
+    let (dash, gap) = PATTERNS[i % PATTERNS.len()];
+    let series = if gap == 0 {
+        chart.draw_series(LineSeries::new(mean.clone(), style))
+    } else {
+        chart.draw_series(DashedLineSeries::new(mean.clone(), dash, gap, style))
+    }
+    .map_err(draw_err)?;
+    let shape = marker(i);
+    let legend_shape = shape.clone();
+    series.label(label).legend(move |(x, y)| {
+        // The line's own pattern over 24 pixels (its first three dashes), with its
+        // marker in the middle.
+        let period = if gap == 0 { 8 } else { dash + gap };
+        let piece = |k: i32| {
+            let from = (-12 + k * period).min(12);
+            let to = if gap == 0 { from + period } else { from + dash };
+            PathElement::new(vec![(from, 0), (to.min(12), 0)], style)
+        };
+        EmptyElement::at((x + 12, y))
+            + Polygon::new(legend_shape.clone(), colour.filled())
+            + piece(0)
+            + piece(1)
+            + piece(2)
+    });
+    let step = (mean.len() / MARKERS).max(1);
+    chart
+        .draw_series(
+            mean.iter()
+                .skip(step / 2 + i * step / (2 * arms.max(1)))
+                .step_by(step)
+                .map(|&p| EmptyElement::at(p) + Polygon::new(shape.clone(), colour.filled())),
+        )
+        .map_err(draw_err)?;
+    Ok(())
+}
+
+/// The notes under the chart: what the lines and the band are, and how early stops count.
+fn draw_notes(foot: &DrawingArea<SVGBackend, Shift>, curves: &Curves, band: BandKind) -> Result<(), Failure> {
     let mut notes = vec![format!(
         "Lines: mean over seeds (the same seeds in every arm); shaded: {}.",
         band.words()

@@ -89,17 +89,7 @@ fn columns(rows: &[Vec<String>]) -> String {
 /// The report: a header, the per-arm table (a sweep: the rows × columns tables), what
 /// each column means.
 pub fn text(plan: &Plan, summary: &Summary) -> String {
-    let budget = match plan.budget {
-        None => "each agent's default budget".to_string(),
-        Some(Budget::Episodes(n)) => format!("{n} episodes"),
-        Some(Budget::Steps(n)) => format!("{n} env steps"),
-    };
-    let mut out = format!(
-        "{}: {} per arm, the same seeds in every arm.\nEach run is `rltutor run` with that seed: {budget}, then {} greedy evaluation episodes.\n\n",
-        title(plan),
-        seeds(plan),
-        plan.eval_episodes
-    );
+    let mut out = header(plan);
     let any_checks = (0..plan.arms.len()).any(|a| checks(plan, a));
     match &plan.varied {
         Varied::Grid {
@@ -107,61 +97,102 @@ pub fn text(plan: &Plan, summary: &Summary) -> String {
             row_values,
             columns: cols,
             column_values,
-        } => {
-            let grid = |cell: &dyn Fn(&ArmSummary) -> String| {
-                let mut table = vec![
-                    std::iter::once(format!("{rows} \\ {cols}"))
-                        .chain(column_values.iter().cloned())
-                        .collect::<Vec<_>>(),
-                ];
-                for (r, value) in row_values.iter().enumerate() {
-                    let mut row = vec![value.clone()];
-                    for c in 0..column_values.len() {
-                        row.push(cell(&summary.arms[r * column_values.len() + c]));
-                    }
-                    table.push(row);
-                }
-                columns(&table)
-            };
-            if any_checks {
-                out.push_str("Solved k/n, median episodes when the solved check stopped:\n");
-                out.push_str(&grid(&|a| {
-                    let median = a
-                        .episodes_to_stop
-                        .map_or_else(|| "—".to_string(), |s| num(s.median));
-                    format!("{} {median}", of_runs(a.solved, a.runs))
-                }));
-            } else {
-                out.push_str("Solved k/n:\n");
-                out.push_str(&grid(&|a| of_runs(a.solved, a.runs)));
-            }
-            out.push_str("\nGreedy return, mean ± std over seeds:\n");
-            out.push_str(&grid(&greedy));
-        }
-        _ => {
-            let mut table = vec![vec![
-                "arm".to_string(),
-                "solved".to_string(),
-                "stopped".to_string(),
-                "episodes to stop".to_string(),
-                "steps to stop".to_string(),
-                "greedy return".to_string(),
-            ]];
-            for (i, a) in summary.arms.iter().enumerate() {
-                let checked = checks(plan, i);
-                table.push(vec![
-                    a.label.clone(),
-                    of_runs(a.solved, a.runs),
-                    of_runs(checked.then_some(a.stopped), a.runs),
-                    spread(a.episodes_to_stop, num),
-                    spread(a.steps_to_stop, whole),
-                    greedy(a),
-                ]);
-            }
-            out.push_str(&columns(&table));
-        }
+        } => out.push_str(&grid_tables(
+            summary,
+            any_checks,
+            (rows, row_values),
+            (cols, column_values),
+        )),
+        _ => out.push_str(&arm_table(plan, summary)),
     }
     out.push('\n');
+    out.push_str(&legend(plan, summary, any_checks));
+    out
+}
+
+/// What was compared, on which seeds, and how each run was trained and evaluated.
+fn header(plan: &Plan) -> String {
+    let budget = match plan.budget {
+        None => "each agent's default budget".to_string(),
+        Some(Budget::Episodes(n)) => format!("{n} episodes"),
+        Some(Budget::Steps(n)) => format!("{n} env steps"),
+    };
+    format!(
+        "{}: {} per arm, the same seeds in every arm.\nEach run is `rltutor run` with that seed: {budget}, then {} greedy evaluation episodes.\n\n",
+        title(plan),
+        seeds(plan),
+        plan.eval_episodes
+    )
+}
+
+/// A sweep's tables: one cell per (row value, column value) arm, for solved and for the
+/// greedy return. `rows` and `cols` are each a setting's name and its values.
+fn grid_tables(
+    summary: &Summary,
+    any_checks: bool,
+    (rows, row_values): (&String, &[String]),
+    (cols, column_values): (&String, &[String]),
+) -> String {
+    let mut out = String::new();
+    let grid = |cell: &dyn Fn(&ArmSummary) -> String| {
+        let mut table = vec![
+            std::iter::once(format!("{rows} \\ {cols}"))
+                .chain(column_values.iter().cloned())
+                .collect::<Vec<_>>(),
+        ];
+        for (r, value) in row_values.iter().enumerate() {
+            let mut row = vec![value.clone()];
+            for c in 0..column_values.len() {
+                row.push(cell(&summary.arms[r * column_values.len() + c]));
+            }
+            table.push(row);
+        }
+        columns(&table)
+    };
+    if any_checks {
+        out.push_str("Solved k/n, median episodes when the solved check stopped:\n");
+        out.push_str(&grid(&|a| {
+            let median = a
+                .episodes_to_stop
+                .map_or_else(|| "—".to_string(), |s| num(s.median));
+            format!("{} {median}", of_runs(a.solved, a.runs))
+        }));
+    } else {
+        out.push_str("Solved k/n:\n");
+        out.push_str(&grid(&|a| of_runs(a.solved, a.runs)));
+    }
+    out.push_str("\nGreedy return, mean ± std over seeds:\n");
+    out.push_str(&grid(&greedy));
+    out
+}
+
+/// One row per arm: solved, stopped, episodes and steps to stop, greedy return.
+fn arm_table(plan: &Plan, summary: &Summary) -> String {
+    let mut table = vec![vec![
+        "arm".to_string(),
+        "solved".to_string(),
+        "stopped".to_string(),
+        "episodes to stop".to_string(),
+        "steps to stop".to_string(),
+        "greedy return".to_string(),
+    ]];
+    for (i, a) in summary.arms.iter().enumerate() {
+        let checked = checks(plan, i);
+        table.push(vec![
+            a.label.clone(),
+            of_runs(a.solved, a.runs),
+            of_runs(checked.then_some(a.stopped), a.runs),
+            spread(a.episodes_to_stop, num),
+            spread(a.steps_to_stop, whole),
+            greedy(a),
+        ]);
+    }
+    columns(&table)
+}
+
+/// What each column means, which agents have no solved check, and how many runs diverged.
+fn legend(plan: &Plan, summary: &Summary, any_checks: bool) -> String {
+    let mut out = String::new();
     if let Some(t) = crate::rl::envs::make(&plan.env, &plan.env_args)
         .ok()
         .and_then(|e| e.reward_threshold())

@@ -217,12 +217,11 @@ mod tests {
         );
     }
 
-    /// The key table that finds every typo must know every field of the model: a lesson
-    /// with every optional field set, written out, has no unknown keys.
-    #[test]
-    fn the_key_table_matches_the_model() {
-        use super::super::super::model::*;
-        let setup = Setup {
+    use super::super::super::model::*;
+
+    /// A setup with every optional field set.
+    fn full_setup() -> Setup {
+        Setup {
             env: "GridWorld-4x3".into(),
             env_args: [("noise".to_string(), toml::Value::Float(0.1))].into(),
             agent: Some(AgentSetup {
@@ -241,8 +240,12 @@ mod tests {
                 max: Some(0.9),
             }],
             seed: 3,
-        };
-        let goals = [
+        }
+    }
+
+    /// One goal of each kind, with every optional field set.
+    fn every_goal() -> Vec<Goal> {
+        vec![
             Goal::Evaluate {
                 metric: "mean_return".into(),
                 threshold: 1.0,
@@ -282,49 +285,61 @@ mod tests {
                     action: 2,
                 }],
             },
-        ];
-        for goal in goals {
-            let lesson = Lesson {
-                id: "full".into(),
-                title: "t".into(),
-                summary: "s".into(),
-                order: 1,
-                setup: setup.clone(),
-                pages: vec![Page {
-                    title: "p".into(),
-                    text: "t".into(),
-                    setup: Some(setup.clone()),
-                    claims: vec![Claim {
-                        says: "s".into(),
-                        set: [("alpha".to_string(), toml::Value::Float(0.5))].into(),
-                        planner: setup.planner.clone(),
-                        agent: Some("q-learning".into()),
-                        seed: Some(1),
-                        seeds: Some(2),
-                        at_least: Some(1),
-                        episodes: Some(3),
-                        steps: Some(4),
-                        sweeps: Some(5),
-                        measure: "sweeps".into(),
-                        eval_episodes: Some(6),
-                        min: Some(0.0),
-                        max: Some(1.0),
-                        equals: Some(0.5),
-                        tolerance: Some(0.1),
-                        across: Some("alpha".into()),
-                        slow: true,
-                    }],
+        ]
+    }
+
+    /// A lesson with every optional field set, its challenges aiming at `goal`.
+    fn full_lesson(setup: &Setup, goal: Goal) -> Lesson {
+        Lesson {
+            id: "full".into(),
+            title: "t".into(),
+            summary: "s".into(),
+            order: 1,
+            setup: setup.clone(),
+            pages: vec![Page {
+                title: "p".into(),
+                text: "t".into(),
+                setup: Some(setup.clone()),
+                claims: vec![Claim {
+                    says: "s".into(),
+                    set: [("alpha".to_string(), toml::Value::Float(0.5))].into(),
+                    planner: setup.planner.clone(),
+                    agent: Some("q-learning".into()),
+                    seed: Some(1),
+                    seeds: Some(2),
+                    at_least: Some(1),
+                    episodes: Some(3),
+                    steps: Some(4),
+                    sweeps: Some(5),
+                    measure: "sweeps".into(),
+                    eval_episodes: Some(6),
+                    min: Some(0.0),
+                    max: Some(1.0),
+                    equals: Some(0.5),
+                    tolerance: Some(0.1),
+                    across: Some("alpha".into()),
+                    slow: true,
                 }],
-                challenges: vec![
-                    Challenge {
-                        description: "d".into(),
-                        goal,
-                        hints: vec!["h".into()],
-                        solution: "s".into(),
-                    };
-                    2
-                ],
-            };
+            }],
+            challenges: vec![
+                Challenge {
+                    description: "d".into(),
+                    goal,
+                    hints: vec!["h".into()],
+                    solution: "s".into(),
+                };
+                2
+            ],
+        }
+    }
+
+    /// The key table that finds every typo must know every field of the model: a lesson
+    /// with every optional field set, written out, has no unknown keys.
+    #[test]
+    fn the_key_table_matches_the_model() {
+        let setup = full_setup();
+        for goal in every_goal() {
+            let lesson = full_lesson(&setup, goal);
             let text = toml::to_string(&lesson).unwrap();
             assert_eq!(super::unknown_keys(&text), Vec::new(), "{text}");
             assert_eq!(toml::from_str::<Lesson>(&text).unwrap(), lesson);
