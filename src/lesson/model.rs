@@ -289,6 +289,15 @@ impl Goal {
             _ => None,
         }
     }
+
+    /// The number of seeds an `evaluate` or `fix` goal grades on (`None`: the page's seed).
+    pub fn seeds(&self) -> Option<usize> {
+        match self {
+            Goal::Evaluate { seeds, .. } => *seeds,
+            Goal::Fix { seeds, .. } => Some(*seeds),
+            _ => None,
+        }
+    }
 }
 
 /// How a many-seed challenge is graded.

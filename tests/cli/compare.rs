@@ -252,40 +252,32 @@ fn bad_input_exits_2_naming_it() {
         let err = refused(&with(&base, more));
         assert!(err.contains(expected), "{more:?}: {err}");
     }
-    let err = refused(&[
-        "compare",
-        "--env",
-        "Nope-v0",
-        "--agent",
-        "dqn",
-        "--vary",
-        "lr=0.001,0.01",
-    ]);
-    assert!(err.contains("Nope-v0"), "{err}");
-    let err = refused(&["compare", "--vary", "alpha=0.1,0.2"]);
-    assert!(err.contains("--env"), "{err}");
-    let err = refused(&[
-        "sweep",
-        "--env",
-        "Taxi-v3",
-        "--agent",
-        "q-learning",
-        "--grid",
-        "alpha=0.1,0.2",
-    ]);
-    assert!(err.contains("give --grid twice"), "{err}");
-    let err = refused(&[
-        "sweep",
-        "--env",
-        "Taxi-v3",
-        "--agent",
-        "q-learning",
-        "--grid",
-        "alpha=0.1,0.2",
-        "--grid",
-        "alpha=0.3,0.4",
-    ]);
-    assert!(err.contains("twice"), "{err}");
+    // Whole command lines: another environment, no environment, and `sweep`'s grids.
+    let sweep = ["sweep", "--env", "Taxi-v3", "--agent", "q-learning"];
+    let lines: &[(Vec<&str>, &str)] = &[
+        (
+            vec![
+                "compare",
+                "--env",
+                "Nope-v0",
+                "--agent",
+                "dqn",
+                "--vary",
+                "lr=0.001,0.01",
+            ],
+            "Nope-v0",
+        ),
+        (vec!["compare", "--vary", "alpha=0.1,0.2"], "--env"),
+        (with(&sweep, &["--grid", "alpha=0.1,0.2"]), "give --grid twice"),
+        (
+            with(&sweep, &["--grid", "alpha=0.1,0.2", "--grid", "alpha=0.3,0.4"]),
+            "twice",
+        ),
+    ];
+    for (args, expected) in lines {
+        let err = refused(args);
+        assert!(err.contains(expected), "{args:?}: {err}");
+    }
 }
 
 #[test]

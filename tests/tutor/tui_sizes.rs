@@ -4,17 +4,7 @@
 //!
 //! Like `tui_tmux`, skipped with a notice only when tmux is missing outside CI.
 
-use crate::tui_tmux::{Tmux, bin, check_terminal_is_clean, skip_without_tmux};
-
-const LESSONS: &[(&str, &str)] = &[
-    ("mdp", "DiceGame"),
-    ("bellman", "GridWorld-4x4"),
-    ("frozen-lake", "FrozenLake-v1"),
-    ("taxi", "Taxi-v3"),
-    ("cartpole-dqn", "CartPole-v1"),
-    ("policy-gradient", "CartPole-v1"),
-    ("actor-critic", "CartPole-v1"),
-];
+use crate::tui_tmux::{LESSONS, Tmux, bin, check_terminal_is_clean, skip_without_tmux};
 
 /// The number of pages a lesson screen's title names (`Page 3/9`).
 fn pages(screen: &str) -> Option<usize> {

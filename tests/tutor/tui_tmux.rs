@@ -282,18 +282,20 @@ fn play_on_its_own() {
     check_terminal_is_clean(&tmux);
 }
 
+/// The built-in lessons in the menu's order, each with the environment its first page runs.
+pub const LESSONS: &[(&str, &str)] = &[
+    ("mdp", "DiceGame"),
+    ("bellman", "GridWorld-4x4"),
+    ("frozen-lake", "FrozenLake-v1"),
+    ("taxi", "Taxi-v3"),
+    ("cartpole-dqn", "CartPole-v1"),
+    ("policy-gradient", "CartPole-v1"),
+    ("actor-critic", "CartPole-v1"),
+];
+
 /// Every built-in lesson opens with `rltutor learn ID` and from the menu (the n-th entry),
 /// and the shell comes back clean after each.
 fn every_lesson_opens() {
-    const LESSONS: &[(&str, &str)] = &[
-        ("mdp", "DiceGame"),
-        ("bellman", "GridWorld-4x4"),
-        ("frozen-lake", "FrozenLake-v1"),
-        ("taxi", "Taxi-v3"),
-        ("cartpole-dqn", "CartPole-v1"),
-        ("policy-gradient", "CartPole-v1"),
-        ("actor-critic", "CartPole-v1"),
-    ];
     let tmux = Tmux::start("lessons", 80, 24);
     for (n, (id, env)) in LESSONS.iter().enumerate() {
         tmux.shell(&format!("{} learn {id}", bin()));

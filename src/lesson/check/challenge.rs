@@ -45,51 +45,37 @@ pub(super) fn check_challenge(
         }
     }
     match &challenge.goal {
-        Goal::Evaluate {
+        goal @ (Goal::Evaluate {
             metric,
             threshold,
             eval_episodes,
-            max_train_episodes,
-            seeds,
             required,
-        } => {
+            ..
+        }
+        | Goal::Fix {
+            metric,
+            threshold,
+            eval_episodes,
+            required,
+            ..
+        }) => {
             check_evaluate(
                 lesson,
                 gpath,
                 metric,
                 *threshold,
                 *eval_episodes,
-                *max_train_episodes,
+                goal.budget(),
                 facts,
                 problems,
             );
-            if seeds.is_some() && max_train_episodes.is_none() {
+            if goal.seeds().is_some() && goal.budget().is_none() {
                 problems.push(Problem::new(
                     gpath.key("seeds"),
                     "grading on seeds trains each seed for the budget: set max_train_episodes too",
                 ));
             }
-            check_seeds(gpath, *seeds, *required, problems);
-        }
-        Goal::Fix {
-            metric,
-            threshold,
-            eval_episodes,
-            max_train_episodes,
-            seeds,
-            required,
-        } => {
-            check_evaluate(
-                lesson,
-                gpath,
-                metric,
-                *threshold,
-                *eval_episodes,
-                Some(*max_train_episodes),
-                facts,
-                problems,
-            );
-            check_seeds(gpath, Some(*seeds), *required, problems);
+            check_seeds(gpath, goal.seeds(), *required, problems);
         }
         Goal::Predict {
             term,
