@@ -83,25 +83,22 @@ fn each_run_is_the_run_of_its_seed() {
             .iter()
             .map(|l| l["return"].as_f64().expect("a return"))
             .collect();
-        assert_eq!(r["episodes"], summary["episodes"], "seed {seed} {value}");
-        assert_eq!(r["env_steps"], summary["env_steps"], "seed {seed} {value}");
-        assert_eq!(
-            r["eval"]["mean_return"], summary["eval"]["mean_return"],
-            "seed {seed} {value}"
-        );
-        assert_eq!(
-            r["eval"]["std_return"], summary["eval"]["std_return"],
-            "seed {seed} {value}"
-        );
-        assert_eq!(r["solved"], summary["solved"], "seed {seed} {value}");
-        assert_eq!(
-            r["stopped_at"]["episode"], summary["stopped_at"]["episode"],
-            "seed {seed} {value}"
-        );
-        assert_eq!(
-            r["stopped_at"]["env_steps"], summary["stopped_at"]["env_steps"],
-            "seed {seed} {value}"
-        );
+        // Each of the compare run's fields is the `run` summary's.
+        for field in [
+            "/episodes",
+            "/env_steps",
+            "/eval/mean_return",
+            "/eval/std_return",
+            "/solved",
+            "/stopped_at/episode",
+            "/stopped_at/env_steps",
+        ] {
+            assert_eq!(
+                r.pointer(field),
+                summary.pointer(field),
+                "seed {seed} {value} {field}"
+            );
+        }
         let compared: Vec<f64> = r["returns"]
             .as_array()
             .expect("returns")
