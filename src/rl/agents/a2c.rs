@@ -353,9 +353,9 @@ impl Agent for A2cAgent {
                 t.entropy
             ),
             terms,
-            cells_read: Vec::new(),
-            cell_written: None,
             notes,
+            // A network reads and writes no table cells.
+            ..Explanation::default()
         })
     }
 

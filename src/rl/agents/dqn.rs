@@ -604,9 +604,9 @@ impl Agent for DqnAgent {
                 term("loss", "this transition's loss", t.loss),
             ],
             substituted,
-            cells_read: Vec::new(),
-            cell_written: None,
             notes,
+            // A network reads and writes no table cells.
+            ..Explanation::default()
         })
     }
 

@@ -402,9 +402,9 @@ impl Agent for ImitationAgent {
                     t.train_accuracy,
                 ),
             ],
-            cells_read: Vec::new(),
-            cell_written: None,
             notes,
+            // A network reads and writes no table cells.
+            ..Explanation::default()
         })
     }
 

@@ -528,9 +528,9 @@ impl Agent for PpoAgent {
                 -t.surrogate
             ),
             terms,
-            cells_read: Vec::new(),
-            cell_written: None,
             notes,
+            // A network reads and writes no table cells.
+            ..Explanation::default()
         })
     }
 

@@ -555,9 +555,9 @@ impl Agent for ReinforceAgent {
                 t.t, t.weight, t.action, t.log_prob, t.loss
             ),
             terms,
-            cells_read: Vec::new(),
-            cell_written: None,
             notes,
+            // A network reads and writes no table cells.
+            ..Explanation::default()
         })
     }
 
