@@ -83,25 +83,22 @@ fn each_run_is_the_run_of_its_seed() {
             .iter()
             .map(|l| l["return"].as_f64().expect("a return"))
             .collect();
-        assert_eq!(r["episodes"], summary["episodes"], "seed {seed} {value}");
-        assert_eq!(r["env_steps"], summary["env_steps"], "seed {seed} {value}");
-        assert_eq!(
-            r["eval"]["mean_return"], summary["eval"]["mean_return"],
-            "seed {seed} {value}"
-        );
-        assert_eq!(
-            r["eval"]["std_return"], summary["eval"]["std_return"],
-            "seed {seed} {value}"
-        );
-        assert_eq!(r["solved"], summary["solved"], "seed {seed} {value}");
-        assert_eq!(
-            r["stopped_at"]["episode"], summary["stopped_at"]["episode"],
-            "seed {seed} {value}"
-        );
-        assert_eq!(
-            r["stopped_at"]["env_steps"], summary["stopped_at"]["env_steps"],
-            "seed {seed} {value}"
-        );
+        // Each of the compare run's fields is the `run` summary's.
+        for field in [
+            "/episodes",
+            "/env_steps",
+            "/eval/mean_return",
+            "/eval/std_return",
+            "/solved",
+            "/stopped_at/episode",
+            "/stopped_at/env_steps",
+        ] {
+            assert_eq!(
+                r.pointer(field),
+                summary.pointer(field),
+                "seed {seed} {value} {field}"
+            );
+        }
         let compared: Vec<f64> = r["returns"]
             .as_array()
             .expect("returns")
@@ -252,40 +249,32 @@ fn bad_input_exits_2_naming_it() {
         let err = refused(&with(&base, more));
         assert!(err.contains(expected), "{more:?}: {err}");
     }
-    let err = refused(&[
-        "compare",
-        "--env",
-        "Nope-v0",
-        "--agent",
-        "dqn",
-        "--vary",
-        "lr=0.001,0.01",
-    ]);
-    assert!(err.contains("Nope-v0"), "{err}");
-    let err = refused(&["compare", "--vary", "alpha=0.1,0.2"]);
-    assert!(err.contains("--env"), "{err}");
-    let err = refused(&[
-        "sweep",
-        "--env",
-        "Taxi-v3",
-        "--agent",
-        "q-learning",
-        "--grid",
-        "alpha=0.1,0.2",
-    ]);
-    assert!(err.contains("give --grid twice"), "{err}");
-    let err = refused(&[
-        "sweep",
-        "--env",
-        "Taxi-v3",
-        "--agent",
-        "q-learning",
-        "--grid",
-        "alpha=0.1,0.2",
-        "--grid",
-        "alpha=0.3,0.4",
-    ]);
-    assert!(err.contains("twice"), "{err}");
+    // Whole command lines: another environment, no environment, and `sweep`'s grids.
+    let sweep = ["sweep", "--env", "Taxi-v3", "--agent", "q-learning"];
+    let lines: &[(Vec<&str>, &str)] = &[
+        (
+            vec![
+                "compare",
+                "--env",
+                "Nope-v0",
+                "--agent",
+                "dqn",
+                "--vary",
+                "lr=0.001,0.01",
+            ],
+            "Nope-v0",
+        ),
+        (vec!["compare", "--vary", "alpha=0.1,0.2"], "--env"),
+        (with(&sweep, &["--grid", "alpha=0.1,0.2"]), "give --grid twice"),
+        (
+            with(&sweep, &["--grid", "alpha=0.1,0.2", "--grid", "alpha=0.3,0.4"]),
+            "twice",
+        ),
+    ];
+    for (args, expected) in lines {
+        let err = refused(args);
+        assert!(err.contains(expected), "{args:?}: {err}");
+    }
 }
 
 #[test]
