@@ -302,10 +302,13 @@ fn jobs(text: &str) -> Result<usize, String> {
     }
 }
 
-/// `--eval-episodes`: capped as a script's `eval` is, since the evaluation keeps every
-/// episode's return (a huge count would allocate before the first episode runs).
+/// The most episodes one evaluation runs (`--eval-episodes`, a script's `eval`): it keeps
+/// every episode's return, so a huge count would allocate before the first episode runs.
+pub const MAX_EVAL_EPISODES: usize = 100_000;
+
+/// `--eval-episodes`, from 0 to [`MAX_EVAL_EPISODES`].
 fn eval_episodes(text: &str) -> Result<usize, String> {
-    let max = crate::script::parse::MAX_EVAL_EPISODES;
+    let max = MAX_EVAL_EPISODES;
     match text.trim().parse::<u64>() {
         Ok(n) if n <= max as u64 => Ok(n as usize),
         Ok(_) => Err(format!(

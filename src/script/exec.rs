@@ -2,7 +2,7 @@
 //! `update` as in the terminal, training runs on the inline trainer in virtual time, and
 //! the screen is `crate::ui::draw` rendered into a test backend.
 
-use super::parse::{Amount, Line, Op, ScriptCommand};
+use super::command::{Amount, Line, Op, ScriptCommand};
 use super::screen;
 use crate::app::{App, Driver, Focus, Key, ProgressLink, Screen};
 use crate::lesson::Lesson;

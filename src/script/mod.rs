@@ -4,10 +4,11 @@
 //! Nothing on screen depends on the clock, so a script prints the same bytes every run.
 //!
 //! The language (see `docs/scripts.md`): one command per line, blank lines and `#`
-//! comments ignored; [`parse::COMMANDS`] lists them. Exit codes: 2 for a line that is not
+//! comments ignored; [`command::COMMANDS`] lists them. Exit codes: 2 for a line that is not
 //! a command or asks for something impossible (naming `FILE:LINE`), 1 for an `expect` that
 //! does not hold (naming `FILE:LINE`, the expected and actual values, and the screen).
 
+pub mod command;
 pub mod exec;
 mod metrics;
 pub mod parse;
@@ -59,22 +60,22 @@ pub fn run_text(
 }
 
 /// Parses a script and checks what can be checked before it runs (lesson ids, metric names).
-pub fn check(name: &str, text: &str, lessons: &[Lesson]) -> Result<Vec<parse::Line>, Failure> {
+pub fn check(name: &str, text: &str, lessons: &[Lesson]) -> Result<Vec<command::Line>, Failure> {
     let lines = parse::parse(text).map_err(|e| {
         Failure::bad(format!(
             "{name}:{}: {}. The commands are: {}",
             e.line,
             e.error,
-            parse::COMMANDS.join(", ")
+            command::COMMANDS.join(", ")
         ))
     })?;
     for line in &lines {
-        if let parse::ScriptCommand::ExpectMetric { name: metric, .. } = &line.command
+        if let command::ScriptCommand::ExpectMetric { name: metric, .. } = &line.command
             && let Some(why) = metrics::unknown(metric)
         {
             return Err(Failure::bad(format!("{name}:{}: {why}", line.number)));
         }
-        if let parse::ScriptCommand::Lesson(id) = &line.command
+        if let command::ScriptCommand::Lesson(id) = &line.command
             && !lessons.iter().any(|l| &l.id == id)
         {
             let ids: Vec<&str> = lessons.iter().map(|l| l.id.as_str()).collect();

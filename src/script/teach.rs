@@ -5,8 +5,9 @@
 //! Q-table and `episode_length` (the last finished episode's). Also `rltutor script DIR`
 //! and `--seeds`: many scripts, or one over many seeds, with a k/n summary.
 
+use super::command::ScriptCommand;
 use super::exec::{Executor, Stop};
-use super::parse::{LineError, ScriptCommand, parse_set};
+use super::parse::{LineError, parse_set};
 use crate::cli::ScriptArgs;
 use crate::error::Failure;
 use crate::lesson::Lesson;

@@ -132,38 +132,6 @@ impl Theme {
         }
     }
 
-    pub fn done_mark(&self) -> &'static str {
-        if self.ascii { "v" } else { "✓" }
-    }
-
-    pub fn star_mark(&self) -> &'static str {
-        if self.ascii { "*" } else { "★" }
-    }
-
-    pub fn dot(&self) -> &'static str {
-        if self.ascii { "." } else { "·" }
-    }
-
-    pub fn bar_full(&self) -> &'static str {
-        if self.ascii { "#" } else { "█" }
-    }
-
-    pub fn pointer(&self) -> &'static str {
-        if self.ascii { ">" } else { "›" }
-    }
-
-    pub fn bullet(&self) -> &'static str {
-        if self.ascii { "*" } else { "•" }
-    }
-
-    pub fn running(&self) -> &'static str {
-        if self.ascii { ">" } else { "▶" }
-    }
-
-    pub fn paused(&self) -> &'static str {
-        if self.ascii { "||" } else { "⏸" }
-    }
-
     pub fn border(&self) -> ratatui::symbols::border::Set<'static> {
         if self.ascii {
             ratatui::symbols::border::Set {
@@ -222,4 +190,28 @@ impl Theme {
         }
         out
     }
+}
+
+/// The marks the screens draw, one a line: the mark and the ASCII stand-in `--ascii` draws.
+macro_rules! marks {
+    ($($name:ident: $unicode:literal, $ascii:literal;)*) => {
+        impl Theme {
+            $(
+                pub fn $name(&self) -> &'static str {
+                    if self.ascii { $ascii } else { $unicode }
+                }
+            )*
+        }
+    };
+}
+
+marks! {
+    done_mark: "✓", "v";
+    star_mark: "★", "*";
+    dot: "·", ".";
+    bar_full: "█", "#";
+    pointer: "›", ">";
+    bullet: "•", "*";
+    running: "▶", ">";
+    paused: "⏸", "||";
 }

@@ -2,7 +2,7 @@
 //! (see the README there for how they were made): the table, the totals and the CSV, and
 //! with `--verify` which passes reproduce.
 
-use crate::support::{fixtures, rltutor_in, text};
+use crate::support::{fixtures, refused, rltutor_in, text};
 
 fn report(data: &std::path::Path, extra: &[&str]) -> std::process::Output {
     let course = fixtures::path("teachers/course");
@@ -93,10 +93,5 @@ fn verify_marks_forged_passes_and_the_csv_has_every_field() {
 fn a_missing_path_is_bad_input() {
     let temp = crate::support::temp_dir();
     let out = rltutor_in(temp.path(), &["class", "report", "/no/such/exports"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("/no/such/exports"),
-        "{}",
-        text(&out.stderr)
-    );
+    refused(&out, &["/no/such/exports"]);
 }

@@ -2,7 +2,7 @@
 //! and `RLTUTOR_ONLY`, a broken lesson file skipped with a notice while the rest runs, and
 //! lesson versions (a pass of another version is asked again; unversioned progress stays).
 
-use crate::support::{command_in, fixtures, listed, rltutor_in, text};
+use crate::support::{assert_shows, command_in, fixtures, listed, refused, rltutor_in, text};
 use std::path::Path;
 
 fn course() -> std::path::PathBuf {
@@ -79,19 +79,9 @@ fn only_shows_the_course_lessons() {
         temp.path(),
         &["--only", "taxi", "run", "--lesson", "mdp", "--episodes", "1"],
     );
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("unknown lesson `mdp`"),
-        "{}",
-        text(&out.stderr)
-    );
+    refused(&out, &["unknown lesson `mdp`"]);
     let out = rltutor_in(temp.path(), &["--only", "taxy", "lessons"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("unknown lesson `taxy` (did you mean `taxi`?)"),
-        "{}",
-        text(&out.stderr)
-    );
+    refused(&out, &["unknown lesson `taxy` (did you mean `taxi`?)"]);
 }
 
 #[test]
@@ -121,17 +111,9 @@ fn a_broken_file_is_skipped_with_a_notice_and_the_rest_runs() {
     // `lessons check` reports the problem (exit 2) and says the tutor skips the file.
     let out = rltutor_in(temp.path(), &["lessons", "check", &dir]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stdout).contains("1 lesson OK; the tutor skips"),
-        "{}",
-        text(&out.stdout)
-    );
-    assert!(text(&out.stdout).contains("broken.toml"), "{}", text(&out.stdout));
-    assert!(
-        text(&out.stderr).contains("broken.toml:2"),
-        "{}",
-        text(&out.stderr)
-    );
+    assert_shows(&out.stdout, &["1 lesson OK; the tutor skips"]);
+    assert_shows(&out.stdout, &["broken.toml"]);
+    assert_shows(&out.stderr, &["broken.toml:2"]);
 }
 
 #[test]
@@ -188,9 +170,8 @@ fn lessons_check_notes_a_lesson_that_replaces_a_builtin_one() {
     let over = fixtures::path("lessons/override").display().to_string();
     let out = rltutor_in(temp.path(), &["lessons", "check", &over]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    assert!(
-        text(&out.stdout).contains("note: lesson `taxi` replaces the built-in lesson with that id"),
-        "{}",
-        text(&out.stdout)
+    assert_shows(
+        &out.stdout,
+        &["note: lesson `taxi` replaces the built-in lesson with that id"],
     );
 }

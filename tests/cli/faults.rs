@@ -6,19 +6,9 @@
 //! with a message naming the value and what is accepted, never a panic (101).
 
 use crate::support::words;
-use crate::support::{rltutor_in, text};
+use crate::support::{assert_shows, refused, rltutor_in, text};
 use std::path::Path;
-use std::process::{Output, Stdio};
-
-/// Exit 2 and a message containing every one of `names`.
-pub(crate) fn refused(out: &Output, names: &[&str]) {
-    let err = text(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "exit 2 expected: {err}");
-    assert!(!err.contains("panicked"), "{err}");
-    for name in names {
-        assert!(err.contains(name), "`{name}` is named: {err}");
-    }
-}
+use std::process::Stdio;
 
 /// Every plain-output command whose reader has gone ends quietly: exit 0, nothing on
 /// stderr. The pipe's read end is closed before the command starts, so its first write
@@ -153,11 +143,7 @@ fn devices_are_written_to_and_their_errors_are_the_real_ones() {
         let run = ["run", "--env", "Taxi-v3", "--agent", "random", "--episodes", "1"];
         let out = rltutor_in(data.path(), &[&run[..], &["--save", "/dev/full"]].concat());
         assert_ne!(out.status.code(), Some(0), "{}", text(&out.stderr));
-        assert!(
-            text(&out.stderr).contains("No space left on device"),
-            "{}",
-            text(&out.stderr)
-        );
+        assert_shows(&out.stderr, &["No space left on device"]);
     }
 }
 
@@ -248,11 +234,7 @@ fn control_characters_never_reach_the_terminal_raw() {
         );
     }
     let out = rltutor_in(data.path(), &["--lessons-dir", dir_arg, "lessons"]);
-    assert!(
-        text(&out.stdout).contains("Evil\\u{1b}]0;owned\\u{7}\\u{1b}[2J"),
-        "{}",
-        text(&out.stdout)
-    );
+    assert_shows(&out.stdout, &["Evil\\u{1b}]0;owned\\u{7}\\u{1b}[2J"]);
     let out = rltutor_in(data.path(), &["learn", "no\u{1b}[2Jsuch"]);
     refused(&out, &["no\\u{1b}[2Jsuch"]);
     assert!(!out.stderr.contains(&0x1b));

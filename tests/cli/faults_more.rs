@@ -4,8 +4,7 @@
 //! script metrics checked before anything runs (18), save counters that cannot wrap (20),
 //! and the unclear messages (22, 24).
 
-use crate::faults::refused;
-use crate::support::{rltutor_in, text};
+use crate::support::{assert_shows, refused, rltutor_in, text};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -133,11 +132,7 @@ fn csv_rows_are_streamed_and_a_signal_leaves_nothing_behind() {
     assert!(status.success());
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
-    assert!(
-        text(&out.stderr).contains("stopped by SIGTERM"),
-        "{}",
-        text(&out.stderr)
-    );
+    assert_shows(&out.stderr, &["stopped by SIGTERM"]);
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "nothing left behind");
 }
 
@@ -278,11 +273,7 @@ fn settings_that_need_gigabytes_are_refused_with_the_figure() {
     assert!(start.elapsed().as_secs() < 30, "refused before allocating");
     let out = cartpole("imitation", &["--set", "games=10000000", "--eval-episodes", "1"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
-    assert!(
-        text(&out.stderr).contains("up to 120.0 GB"),
-        "{}",
-        text(&out.stderr)
-    );
+    assert_shows(&out.stderr, &["up to 120.0 GB"]);
 }
 
 /// A save whose `kind` was edited says which agent it holds; a non-ASCII tile is named.
@@ -493,9 +484,5 @@ fn an_explicit_seed_zero_is_kept_with_a_lesson() {
     assert_eq!(run(&["--seed", "0"]), 0);
     assert_eq!(run(&["--seed", "3"]), 3);
     let out = rltutor_in(data.path(), &base);
-    assert!(
-        text(&out.stdout).contains("with seed 7 "),
-        "{}",
-        text(&out.stdout)
-    );
+    assert_shows(&out.stdout, &["with seed 7 "]);
 }

@@ -1,7 +1,7 @@
 //! Lesson files: the built-in ones are valid and fit the screen; `rltutor lessons check`
 //! reports every mistake as FILE:LINE: field; `--lessons-dir` adds and overrides lessons.
 
-use crate::support::{listed, rltutor_in as rltutor, text};
+use crate::support::{assert_shows, listed, refused, rltutor_in as rltutor, text};
 use rltutor::lesson;
 use std::path::PathBuf;
 
@@ -151,18 +151,9 @@ fn a_bad_lessons_dir_is_skipped_with_a_notice_and_a_missing_one_refused() {
     let out = rltutor(data, &["--lessons-dir", bad.to_str().unwrap(), "lessons"]);
     assert_eq!(out.status.code(), Some(0));
     assert!(text(&out.stdout).contains("taxi"));
-    assert!(
-        text(&out.stderr).contains("typo.toml:8: setup.sed"),
-        "{}",
-        text(&out.stderr)
-    );
+    assert_shows(&out.stderr, &["typo.toml:8: setup.sed"]);
     let out = rltutor(data, &["--lessons-dir", "/no/such/folder", "lessons"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("/no/such/folder"),
-        "{}",
-        text(&out.stderr)
-    );
+    refused(&out, &["/no/such/folder"]);
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! and import round-trip, a damaged import is refused without touching the saved file,
 //! reset asks (or refuses without a terminal). Each test has its own XDG_DATA_HOME.
 
-use crate::support::{listed, rltutor_in as rltutor, text};
+use crate::support::{assert_shows, listed, refused, rltutor_in as rltutor, text};
 use rltutor::lesson::progress::{Progress, ProgressStore};
 use std::path::{Path, PathBuf};
 
@@ -53,11 +53,7 @@ fn a_damaged_file_is_moved_aside_reported_and_the_commands_start_fresh() {
         err.contains("could not be read") && err.contains("progress.json.damaged-"),
         "{err}"
     );
-    assert!(
-        text(&out.stdout).contains("taxi             new"),
-        "{}",
-        text(&out.stdout)
-    );
+    assert_shows(&out.stdout, &["taxi             new"]);
 
     // Kept, never deleted, under the name the notice gave.
     let names = files_in(file.parent().unwrap());
@@ -157,17 +153,11 @@ fn reset_without_a_terminal_needs_yes_and_checks_the_id() {
     let data = data_dir.path();
 
     let out = rltutor(data, &["progress", "reset"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(text(&out.stderr).contains("--yes"), "{}", text(&out.stderr));
+    refused(&out, &["--yes"]);
     assert_eq!(std::fs::read_to_string(progress_file(data)).unwrap(), saved);
 
     let out = rltutor(data, &["progress", "reset", "taxy", "--yes"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("did you mean `taxi`?"),
-        "{}",
-        text(&out.stderr)
-    );
+    refused(&out, &["did you mean `taxi`?"]);
 
     let out = rltutor(data, &["progress", "reset", "taxi", "--yes"]);
     assert!(out.status.success(), "{}", text(&out.stderr));

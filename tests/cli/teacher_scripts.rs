@@ -1,7 +1,7 @@
 //! Scripts for teachers (issue 19): `expect refused set`, `expect metric` on the agent's
 //! own numbers (`Q(s,a)`, `episode_length`), `--seeds` with its k/n, and `script DIR`.
 
-use crate::support::{fixtures, rltutor_in, text};
+use crate::support::{fixtures, refused, rltutor_in, text};
 use std::path::Path;
 
 fn run_script(dir: &Path, body: &str, extra: &[&str]) -> std::process::Output {
@@ -34,12 +34,7 @@ fn refusals_can_be_expected() {
     let out = run_script(temp.path(), "expect refused set alpha 2\n", &[]);
     assert_eq!(out.status.code(), Some(2), "no lesson open: not a refusal");
     let out = run_script(temp.path(), "lesson lake-course\nexpect refused alpha 2\n", &[]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("expect refused set PARAM VALUE"),
-        "{}",
-        text(&out.stderr)
-    );
+    refused(&out, &["expect refused set PARAM VALUE"]);
 }
 
 #[test]
@@ -80,12 +75,7 @@ fn seeds_run_the_script_on_each_and_count_the_passes() {
     );
     assert!(out.status.success(), "{}", text(&out.stdout));
     let out = run_script(temp.path(), "menu\n", &["--seeds", "5-2"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("--seeds `5-2`"),
-        "{}",
-        text(&out.stderr)
-    );
+    refused(&out, &["--seeds `5-2`"]);
 }
 
 #[test]

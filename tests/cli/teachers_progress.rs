@@ -3,7 +3,7 @@
 //! seed the page does not use do not verify, and the message names the lesson; an export
 //! from before pass records is "unverifiable (old format)". Also `progress import --merge`.
 
-use crate::support::{fixtures, rltutor_in, text};
+use crate::support::{assert_shows, fixtures, refused, rltutor_in, text};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -170,21 +170,12 @@ fn impossible_and_old_exports_are_never_passes() {
         &["progress", "verify", exports.join("alice.json").to_str().unwrap()],
     );
     assert_eq!(out.status.code(), Some(1));
-    assert!(
-        text(&out.stdout).contains("no lesson `lake-course` is loaded"),
-        "{}",
-        text(&out.stdout)
-    );
+    assert_shows(&out.stdout, &["no lesson `lake-course` is loaded"]);
     // Not a progress file: bad input.
     let bogus = temp.path().join("bogus.json");
     std::fs::write(&bogus, "[1, 2]").unwrap();
     let out = verify(temp.path(), &bogus);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(
-        text(&out.stderr).contains("is not a progress export"),
-        "{}",
-        text(&out.stderr)
-    );
+    refused(&out, &["is not a progress export"]);
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! learning test on CartPole-v1.
 
 use crate::driver;
-use crate::support::{line_info, set_all};
+use crate::support::{assert_specs_agree, line_info, set_all};
 
 use rltutor::rl::agents::dqn::DqnAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
@@ -110,19 +110,7 @@ fn a_gradient_step_moves_q_of_the_taken_action_towards_the_target() {
 #[test]
 fn hyperparameters_are_validated_with_clear_messages() {
     let mut agent = DqnAgent::new(&line_info(), 0);
-    let specs = agent.param_specs();
-    let names: Vec<&str> = specs.iter().map(|s| s.name).collect();
-    let values: Vec<&str> = agent.param_values().iter().map(|(n, _)| *n).collect();
-    assert_eq!(names, values);
-    for spec in &specs {
-        assert!(!spec.doc.is_empty());
-        assert_eq!(
-            spec.parse(&spec.default.to_string()).as_ref(),
-            Ok(&spec.default),
-            "{}",
-            spec.name
-        );
-    }
+    assert_specs_agree(&agent);
     assert_eq!(agent.set_param("learning_rate", "10"), Ok(ParamEffect::Live));
     let err = agent.set_param("learning_rate", "11").unwrap_err();
     assert_eq!(

@@ -2,7 +2,7 @@
 //! save/load, and learning tests on CartPole-v1.
 
 use crate::driver;
-use crate::support::{line_info, set_all};
+use crate::support::{assert_specs_agree, line_info, set_all};
 
 use rltutor::rl::agents::reinforce::ReinforceAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
@@ -147,18 +147,7 @@ fn normalised_returns_and_the_baseline_show_in_the_explanation() {
 #[test]
 fn hyperparameters_are_validated() {
     let mut agent = ReinforceAgent::new(&line_info(), 0);
-    let specs = agent.param_specs();
-    let names: Vec<&str> = specs.iter().map(|s| s.name).collect();
-    let values: Vec<&str> = agent.param_values().iter().map(|(n, _)| *n).collect();
-    assert_eq!(names, values);
-    for spec in &specs {
-        assert_eq!(
-            spec.parse(&spec.default.to_string()).as_ref(),
-            Ok(&spec.default),
-            "{}",
-            spec.name
-        );
-    }
+    assert_specs_agree(&agent);
     assert!(
         agent
             .set_param("gamma", "1.5")

@@ -13,6 +13,11 @@ pub fn path(rel: &str) -> PathBuf {
         .join(rel)
 }
 
+/// The built-in lessons and the test lessons of `tests/fixtures/lessons`.
+pub fn lessons() -> Vec<rltutor::lesson::Lesson> {
+    rltutor::lesson::load_all(Some(&path("lessons"))).expect("test lessons load")
+}
+
 /// The JSON file `tests/fixtures/REL`.
 pub fn json(rel: &str) -> Value {
     let path = path(rel);

@@ -4,6 +4,7 @@
 #![allow(dead_code)] // each binary uses a different subset
 
 pub mod fixtures;
+pub mod screen;
 
 use rltutor::train::{Session, SessionConfig};
 use std::path::Path;
@@ -74,6 +75,28 @@ pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
+/// Asserts that a command refused its input: exit 2, no panic, and a message on stderr that
+/// contains every one of `names`.
+#[track_caller]
+pub fn refused(out: &Output, names: &[&str]) {
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "exit 2 expected: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    for name in names {
+        assert!(err.contains(name), "`{name}` is named: {err}");
+    }
+}
+
+/// Asserts that `shown` (a command's stdout or stderr) contains every one of `needles`,
+/// printing it whole if not.
+#[track_caller]
+pub fn assert_shows(shown: &[u8], needles: &[&str]) {
+    let shown = text(shown);
+    for needle in needles {
+        assert!(shown.contains(needle), "`{needle}` is not shown in:\n{shown}");
+    }
+}
+
 /// `(name, value)` pairs as the owned strings a `SessionConfig` takes.
 pub fn pairs(items: &[(&str, &str)]) -> Vec<(String, String)> {
     items
@@ -128,6 +151,25 @@ pub fn set_all(agent: &mut dyn rltutor::rl::agents::Agent, settings: &[(&str, &s
         agent
             .set_param(name, value)
             .unwrap_or_else(|e| panic!("{name} = {value}: {e}"));
+    }
+}
+
+/// Asserts that an agent's hyperparameters agree with themselves: its values are listed in
+/// the order of its specs, every spec has a doc line, and every default parses back to itself.
+#[track_caller]
+pub fn assert_specs_agree(agent: &dyn rltutor::rl::agents::Agent) {
+    let specs = agent.param_specs();
+    let names: Vec<&str> = specs.iter().map(|s| s.name).collect();
+    let values: Vec<&str> = agent.param_values().iter().map(|(n, _)| *n).collect();
+    assert_eq!(names, values);
+    for spec in &specs {
+        assert!(!spec.doc.is_empty(), "{} has no doc line", spec.name);
+        assert_eq!(
+            spec.parse(&spec.default.to_string()).as_ref(),
+            Ok(&spec.default),
+            "{}",
+            spec.name
+        );
     }
 }
 

@@ -3,8 +3,7 @@
 //! starts at the first one not passed. Also: `H` while typing an answer asks for a hint
 //! (issue 17, bug 1), and the challenge window never cuts its last line at 80x24.
 
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
+use crate::support::screen::{press, screen};
 use rltutor::app::{App, Driver, Key, Overlay, ProgressLink};
 
 /// A lesson with two cheap challenges: a choice, then a number.
@@ -60,25 +59,10 @@ fn two() -> App {
     ])
 }
 
-fn keys(app: &mut App, keys: &[&str]) {
-    for k in keys {
-        app.handle_key(Key::parse(k).unwrap());
-    }
-}
-
 fn typed(app: &mut App, text: &str) {
     for c in text.chars() {
         app.handle_key(Key::Char(c));
     }
-}
-
-fn screen(app: &App, w: u16, h: u16) -> String {
-    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
-    terminal.draw(|f| rltutor::ui::draw(app, f)).unwrap();
-    let buffer = terminal.backend().buffer().clone();
-    (0..h)
-        .map(|y| (0..w).map(|x| buffer[(x, y)].symbol()).collect::<String>() + "\n")
-        .collect()
 }
 
 fn current(app: &App) -> (usize, bool) {
@@ -90,25 +74,25 @@ fn current(app: &App) -> (usize, bool) {
 fn challenges_are_graded_one_after_another_and_kept_apart() {
     let mut app = two();
     app.open_lesson_id("two").unwrap();
-    keys(&mut app, &["c"]);
+    press(&mut app, &["c"]);
     assert!(screen(&app, 80, 24).contains("Challenge 1 of 2"));
     typed(&mut app, "2");
-    keys(&mut app, &["enter"]);
+    press(&mut app, &["enter"]);
     assert_eq!(current(&app), (0, true));
     assert!(screen(&app, 80, 24).contains("Enter: challenge 2 of 2."));
     // Enter after the pass moves on.
-    keys(&mut app, &["enter"]);
+    press(&mut app, &["enter"]);
     assert_eq!(current(&app), (1, false));
     assert!(screen(&app, 80, 24).contains("Challenge 2 of 2"));
     // The hints are the second challenge's own.
-    keys(&mut app, &["H"]);
+    press(&mut app, &["H"]);
     assert_eq!(app.overlay, Some(Overlay::Hints));
     assert!(screen(&app, 80, 24).contains("Half."));
-    keys(&mut app, &["esc", "c"]);
+    press(&mut app, &["esc", "c"]);
     // ← goes back to the first, still passed; → returns.
-    keys(&mut app, &["left"]);
+    press(&mut app, &["left"]);
     assert_eq!(current(&app), (0, true));
-    keys(&mut app, &["right"]);
+    press(&mut app, &["right"]);
     assert_eq!(current(&app), (1, false));
     let p = app.progress.get("two");
     assert!(p.challenge(0).passed && !p.challenge(1).passed);
@@ -117,16 +101,16 @@ fn challenges_are_graded_one_after_another_and_kept_apart() {
         (0, 1)
     );
     // Reopened, the lesson starts at the first challenge not passed.
-    keys(&mut app, &["esc", "esc"]);
+    press(&mut app, &["esc", "esc"]);
     app.open_lesson_id("two").unwrap();
     assert_eq!(current(&app), (1, false));
-    keys(&mut app, &["c"]);
+    press(&mut app, &["c"]);
     typed(&mut app, "0.5");
-    keys(&mut app, &["enter"]);
+    press(&mut app, &["enter"]);
     assert_eq!(current(&app), (1, true));
     assert!(app.progress.get("two").all_passed(2));
     // The last one passed: Enter stays (there is no next).
-    keys(&mut app, &["enter"]);
+    press(&mut app, &["enter"]);
     assert_eq!(current(&app), (1, true));
 }
 
@@ -134,14 +118,14 @@ fn challenges_are_graded_one_after_another_and_kept_apart() {
 fn h_while_typing_an_answer_asks_for_a_hint() {
     let mut app = two();
     app.open_lesson_id("two").unwrap();
-    keys(&mut app, &["c", "right"]);
+    press(&mut app, &["c", "right"]);
     typed(&mut app, "0.4");
-    keys(&mut app, &["enter"]);
+    press(&mut app, &["enter"]);
     let shown = screen(&app, 80, 24);
     assert!(shown.contains("Press H for a hint"), "{shown}");
-    keys(&mut app, &["backspace", "backspace", "backspace"]);
+    press(&mut app, &["backspace", "backspace", "backspace"]);
     typed(&mut app, "0.");
-    keys(&mut app, &["H"]);
+    press(&mut app, &["H"]);
     let lesson = app.lesson.as_ref().unwrap();
     assert_eq!(lesson.challenge.answer, "0.", "H is not typed");
     assert_eq!(lesson.challenge.hints_shown, 1);
@@ -157,32 +141,32 @@ fn the_challenge_window_scrolls_instead_of_cutting() {
         app.open_lesson_id(&id).unwrap();
         let pages = app.lesson.as_ref().unwrap().lesson.pages.len();
         for _ in 1..pages {
-            keys(&mut app, &["pagedown"]);
+            press(&mut app, &["pagedown"]);
         }
-        keys(&mut app, &["c"]);
+        press(&mut app, &["c"]);
         let n = app.lesson.as_ref().unwrap().lesson.challenges.len();
         for i in 0..n {
             let shown = screen(&app, 80, 24);
             assert!(shown.contains("Esc close"), "{id} challenge {}:\n{shown}", i + 1);
-            keys(&mut app, &["right"]);
+            press(&mut app, &["right"]);
         }
-        keys(&mut app, &["esc", "esc"]);
+        press(&mut app, &["esc", "esc"]);
     }
     app.open_lesson_id("frozen-lake").unwrap();
     for _ in 1..9 {
-        keys(&mut app, &["pagedown"]);
+        press(&mut app, &["pagedown"]);
     }
-    keys(&mut app, &["c", "enter"]);
+    press(&mut app, &["c", "enter"]);
     let shown = screen(&app, 80, 24);
     assert!(
         shown.contains("grade again.") && shown.contains("Esc close"),
         "{shown}"
     );
     // Passed, the verdict and the solution do not fit: the end shows, and says so.
-    keys(&mut app, &["esc"]);
+    press(&mut app, &["esc"]);
     app.set_param_by_name("epsilon", "0.1").unwrap();
     app.set_param_by_name("epsilon_decay", "1").unwrap();
-    keys(&mut app, &["c", "enter"]);
+    press(&mut app, &["c", "enter"]);
     let shown = screen(&app, 80, 24);
     assert!(
         shown.contains("Enter: challenge 2 of 2.") && shown.contains("Esc close"),
@@ -200,7 +184,7 @@ fn the_challenge_window_scrolls_instead_of_cutting() {
     );
     let mut app = app_with(vec![rltutor::lesson::parse("two.toml", &long).unwrap()]);
     app.open_lesson_id("two").unwrap();
-    keys(&mut app, &["c"]);
+    press(&mut app, &["c"]);
     let shown = screen(&app, 80, 24);
     assert!(
         shown.contains("First line.") && shown.contains("more (↓)"),
@@ -211,7 +195,7 @@ fn the_challenge_window_scrolls_instead_of_cutting() {
         "{shown}"
     );
     for _ in 0..40 {
-        keys(&mut app, &["down"]);
+        press(&mut app, &["down"]);
     }
     let shown = screen(&app, 80, 24);
     assert!(

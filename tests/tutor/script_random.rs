@@ -7,7 +7,8 @@ use crate::support::words;
 use proptest::prelude::*;
 use rand::RngExt;
 use rltutor::app::key::KEY_NAMES;
-use rltutor::script::parse::{self, ScriptCommand};
+use rltutor::script::command::{self, ScriptCommand};
+use rltutor::script::parse;
 use rltutor::script::{Executor, Stop};
 use std::sync::LazyLock;
 
@@ -43,12 +44,12 @@ proptest! {
             for l in lines {
                 match l.command {
                     ScriptCommand::Size { width, height } => {
-                        prop_assert!((1..=parse::MAX_SIDE).contains(&width));
-                        prop_assert!((1..=parse::MAX_SIDE).contains(&height));
+                        prop_assert!((1..=command::MAX_SIDE).contains(&width));
+                        prop_assert!((1..=command::MAX_SIDE).contains(&height));
                     }
-                    ScriptCommand::Eval(n) => prop_assert!((1..=parse::MAX_EVAL_EPISODES).contains(&n)),
+                    ScriptCommand::Eval(n) => prop_assert!((1..=rltutor::cli::MAX_EVAL_EPISODES).contains(&n)),
                     ScriptCommand::ExpectMetric { value, .. } => prop_assert!(value.is_finite()),
-                    ScriptCommand::Set { value, .. } => prop_assert!(value.chars().count() <= parse::MAX_VALUE_LEN),
+                    ScriptCommand::Set { value, .. } => prop_assert!(value.chars().count() <= command::MAX_VALUE_LEN),
                     _ => {}
                 }
             }

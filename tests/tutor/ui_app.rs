@@ -4,9 +4,11 @@ use rltutor::app::{App, Driver, Focus, Key, ProgressLink};
 use rltutor::train::runner::{Budget, Command, RunSpec};
 
 fn app() -> App {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons");
-    let lessons = rltutor::lesson::load_all(Some(&dir)).expect("test lessons load");
-    App::new(lessons, Driver::Inline, ProgressLink::in_memory())
+    App::new(
+        crate::support::fixtures::lessons(),
+        Driver::Inline,
+        ProgressLink::in_memory(),
+    )
 }
 
 fn press(app: &mut App, keys: &[Key]) {

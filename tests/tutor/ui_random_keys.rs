@@ -26,8 +26,7 @@ const KEYS: &[Key] = &[
 const CHARS: &str = " nfgcHprqd?+-=hjklsx0123456789.e-abz";
 
 fn lessons() -> Vec<rltutor::lesson::Lesson> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons");
-    rltutor::lesson::load_all(Some(&dir)).expect("test lessons load")
+    crate::support::fixtures::lessons()
 }
 
 fn random_key(rng: &mut rltutor::rl::seeding::Rng) -> Key {

@@ -7,6 +7,9 @@ use ratatui::backend::TestBackend;
 use rltutor::app::{App, Driver, Key, ProgressLink};
 use rltutor::train::runner::{Budget, Command};
 
+use crate::support::screen::rows;
+pub(crate) use crate::support::screen::{press, screen};
+
 pub(crate) fn app() -> App {
     let mut app = App::new(
         rltutor::lesson::builtin(),
@@ -15,26 +18,6 @@ pub(crate) fn app() -> App {
     );
     app.color = false;
     app
-}
-
-/// The screen's rows as text.
-fn rows(app: &App, w: u16, h: u16) -> Vec<String> {
-    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
-    terminal.draw(|f| rltutor::ui::draw(app, f)).unwrap();
-    let buffer = terminal.backend().buffer().clone();
-    (0..h)
-        .map(|y| (0..w).map(|x| buffer[(x, y)].symbol()).collect::<String>())
-        .collect()
-}
-
-pub(crate) fn screen(app: &App, w: u16, h: u16) -> String {
-    rows(app, w, h).join("\n")
-}
-
-pub(crate) fn press(app: &mut App, keys: &[&str]) {
-    for k in keys {
-        app.handle_key(Key::parse(k).unwrap());
-    }
 }
 
 /// Presses `key` until the screen stops changing (the end of a scroll), drawing between
@@ -76,6 +59,22 @@ fn shows_in_order(screen: &str, words: &str) -> bool {
     true
 }
 
+/// Asserts that at 80x24 `what` either shows its `end` or marks that it goes on, and that
+/// scrolling down reaches that end; the scrolled screen.
+fn assert_readable_to_end(app: &mut App, end: &str, what: &str) -> String {
+    let first = screen(app, 80, 24);
+    assert!(
+        shows_in_order(&first, end) || first.contains("more (↓)"),
+        "{what} is cut without a mark:\n{first}"
+    );
+    let scrolled = scroll_to_end(app, "down", 80, 24);
+    assert!(
+        shows_in_order(&scrolled, end),
+        "{what}: scrolled to the end, `{end}` is not on screen:\n{scrolled}"
+    );
+    scrolled
+}
+
 /// Turns the open lesson's pages to the first one `wanted` picks (it must have one).
 pub(crate) fn turn_to_page(app: &mut App, wanted: impl Fn(&rltutor::lesson::Page) -> bool) {
     let lesson = &app.lesson.as_ref().expect("a lesson is open").lesson;
@@ -105,16 +104,7 @@ fn at_80x24_every_last_page_scrolls_to_its_last_words() {
         } else {
             tail_words(&text, 3)
         };
-        let first = screen(&app, 80, 24);
-        assert!(
-            shows_in_order(&first, &end) || first.contains("more (↓)"),
-            "{id}: the last page is cut without a mark:\n{first}"
-        );
-        let scrolled = scroll_to_end(&mut app, "down", 80, 24);
-        assert!(
-            shows_in_order(&scrolled, &end),
-            "{id}: scrolled to the end, `{end}` is not on screen:\n{scrolled}"
-        );
+        assert_readable_to_end(&mut app, &end, &format!("{id}: the last page"));
     }
 }
 
@@ -134,16 +124,8 @@ fn at_80x24_every_solution_and_every_hint_can_be_read_to_the_end() {
         }
         press(&mut app, &["c"]);
         let end = tail_words(&challenge.solution, 3);
-        let first = screen(&app, 80, 24);
-        assert!(
-            shows_in_order(&first, &end) || first.contains("more (↓)"),
-            "{id}: the solution is cut without a mark:\n{first}"
-        );
-        let scrolled = scroll_to_end(&mut app, "down", 80, 24);
-        assert!(
-            shows_in_order(&scrolled, &end) && scrolled.contains("Esc close"),
-            "{id}: the solution's end `{end}` is not reachable:\n{scrolled}"
-        );
+        let scrolled = assert_readable_to_end(&mut app, &end, &format!("{id}: the solution"));
+        assert!(scrolled.contains("Esc close"), "{id}: the solution:\n{scrolled}");
         // Every hint revealed (H reveals them one by one), scrolled to the last one's end.
         press(&mut app, &["esc"]);
         app.lesson.as_mut().unwrap().challenge.hints_shown = challenge.hints.len();
@@ -466,8 +448,7 @@ fn the_panel_shows_the_schedule_in_force() {
 #[test]
 #[ignore = "a million sweeps, about 30 s"]
 fn an_unbounded_planner_stops_and_says_so() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons");
-    let mut lessons = rltutor::lesson::load_all(Some(&dir)).expect("test lessons load");
+    let mut lessons = crate::support::fixtures::lessons();
     let grid = lessons
         .iter_mut()
         .find(|l| l.id == "test-grid")

@@ -4,9 +4,7 @@
 //! frame rate is on screen, so the same inputs give the same text.
 
 use crate::support::words;
-use ratatui::Terminal;
-use ratatui::backend::TestBackend;
-use rltutor::app::{App, Driver, Key, ProgressLink};
+use rltutor::app::{App, Driver, ProgressLink};
 use rltutor::train::runner::{Budget, Command};
 
 const SIZES: [(u16, u16); 2] = [(80, 24), (120, 40)];
@@ -14,8 +12,7 @@ const SIZES: [(u16, u16); 2] = [(80, 24), (120, 40)];
 /// The built-in lessons plus test lessons (tests/fixtures/lessons) for the environments the
 /// built-in ones do not cover yet.
 fn lessons() -> Vec<rltutor::lesson::Lesson> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lessons");
-    rltutor::lesson::load_all(Some(&dir)).expect("test lessons load")
+    crate::support::fixtures::lessons()
 }
 
 fn app() -> App {
@@ -26,19 +23,10 @@ fn app() -> App {
 
 /// The screen as text, one line per row.
 pub(crate) fn screen(app: &App, w: u16, h: u16) -> String {
-    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
-    terminal.draw(|f| rltutor::ui::draw(app, f)).unwrap();
-    let buffer = terminal.backend().buffer().clone();
-    let mut out = String::new();
-    for y in 0..h {
-        let mut line = String::new();
-        for x in 0..w {
-            line.push_str(buffer[(x, y)].symbol());
-        }
-        out.push_str(line.trim_end());
-        out.push('\n');
-    }
-    out
+    crate::support::screen::rows(app, w, h)
+        .iter()
+        .map(|row| format!("{}\n", row.trim_end()))
+        .collect()
 }
 
 /// The app with lesson `id` open.
@@ -56,11 +44,7 @@ fn taxi_q_learning(episodes: usize) -> App {
     app
 }
 
-pub(crate) fn press(app: &mut App, keys: &[&str]) {
-    for k in keys {
-        app.handle_key(Key::parse(k).unwrap());
-    }
-}
+pub(crate) use crate::support::screen::press;
 
 fn snap_both(name: &str, app: &App) {
     for (w, h) in SIZES {

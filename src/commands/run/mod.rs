@@ -132,23 +132,8 @@ pub fn run(mut args: RunArgs, course: &crate::lesson::course::Course) -> Result<
             eprintln!("note: {note}");
         }
     }
-    let mut csv = args
-        .csv
-        .as_deref()
-        .map(|path| output::CsvStream::create(path).map_err(|e| cannot_write(path, "--csv", &e)))
-        .transpose()?;
     let budget = budget.unwrap_or_else(|| session.default_budget());
-    let report = train_and_evaluate(&mut session, budget, args.json, csv.as_mut(), args.eval_episodes);
-    if let Some(signal) = csv.as_ref().and_then(output::CsvStream::interrupted) {
-        // Dropping the stream removes its temporary file.
-        drop(csv);
-        return Err(Failure::Failed(format!(
-            "stopped by {signal}: nothing was written (the --csv file appears only when training ends)"
-        )));
-    }
-    if let (Some(csv), Some(path)) = (csv, &args.csv) {
-        csv.finish().map_err(|e| cannot_write(path, "--csv", &e))?;
-    }
+    let report = train_with_csv(&args, &mut session, budget)?;
     write_files(&args, &session)?;
     match session.diverged() {
         Some(d) => Err(Failure::Failed(format!("training {d}"))),
@@ -159,6 +144,32 @@ pub fn run(mut args: RunArgs, course: &crate::lesson::course::Course) -> Result<
             Ok(())
         }
     }
+}
+
+/// Trains for `budget` and evaluates, writing the `--csv` rows as training goes; the report
+/// to print. An interrupted run leaves no `--csv` file.
+fn train_with_csv(
+    args: &RunArgs,
+    session: &mut Session,
+    budget: TrainingBudget,
+) -> Result<Option<String>, Failure> {
+    let mut csv = args
+        .csv
+        .as_deref()
+        .map(|path| output::CsvStream::create(path).map_err(|e| cannot_write(path, "--csv", &e)))
+        .transpose()?;
+    let report = train_and_evaluate(session, budget, args.json, csv.as_mut(), args.eval_episodes);
+    if let Some(signal) = csv.as_ref().and_then(output::CsvStream::interrupted) {
+        // Dropping the stream removes its temporary file.
+        drop(csv);
+        return Err(Failure::Failed(format!(
+            "stopped by {signal}: nothing was written (the --csv file appears only when training ends)"
+        )));
+    }
+    if let (Some(csv), Some(path)) = (csv, &args.csv) {
+        csv.finish().map_err(|e| cannot_write(path, "--csv", &e))?;
+    }
+    Ok(report)
 }
 
 fn cannot_write(path: &Path, flag: &str, e: &std::io::Error) -> Failure {

@@ -11,22 +11,9 @@ use super::super::{Problem, text};
 use crate::rl::planning::Method;
 use crate::train::runner::RunSpec;
 
-/// Numbers only an agent's run has: on a planner page they show as "–".
-const AGENT_ONLY: &[&str] = &[
-    "alpha",
-    "epsilon",
-    "episodes",
-    "steps",
-    "mean_return_100",
-    "eval_mean_return",
-    "eval_success_rate",
-    "loss",
-    "episode_return",
-    "episode_step",
-    "last_return",
-    "last_length",
-    "success_rate_100",
-];
+/// The placeholders a planner's run has a value for; the rest of [`text::PLACEHOLDERS`] only
+/// an agent's run has, and on a planner page they show as "–".
+const PLANNER_HAS: &[&str] = &["gamma", "delta", "sweeps", "theta", "seed"];
 
 pub fn check(lesson: &Lesson, problems: &mut Vec<Problem>) {
     let root = FieldPath::root();
@@ -84,7 +71,7 @@ pub fn check(lesson: &Lesson, problems: &mut Vec<Problem>) {
 fn brace_mistakes(page: &str, planner: bool) -> Vec<String> {
     let mut out = Vec::new();
     for name in text::placeholders(page) {
-        if planner && AGENT_ONLY.contains(&name) && text::PLACEHOLDERS.contains(&name) {
+        if planner && text::PLACEHOLDERS.contains(&name) && !PLANNER_HAS.contains(&name) {
             out.push(format!(
                 "placeholder `{{{name}}}` has no value on a page whose setup runs a planner (it would show as \"–\")"
             ));

@@ -271,6 +271,19 @@ impl AgentKind {
     }
 }
 
+/// The row of an agent whose type makes itself with `make(env, seed)` and restores itself
+/// with `load(json, env)` (the Monte Carlo and TD agents).
+macro_rules! inherent_row {
+    ($id:literal, $summary:literal, $agent:ty) => {
+        AgentKind {
+            id: $id,
+            summary: $summary,
+            make: |env, seed| boxed(<$agent>::make(env, seed)),
+            load: |json, env| boxed(<$agent>::load(json, env)),
+        }
+    };
+}
+
 /// Every agent `run --agent` and lessons accept, in the order they are listed.
 pub const AGENTS: &[AgentKind] = &[
     AgentKind {
@@ -330,30 +343,26 @@ pub const AGENTS: &[AgentKind] = &[
         "a classifier trained on the lucky games of a random player",
     ),
     // Issue 16: Monte Carlo and TD (Sutton & Barto chapters 5 and 6), discrete states only.
-    AgentKind {
-        id: "mc-prediction",
-        summary: "Monte Carlo prediction of a fixed policy's V, first-visit or every-visit (S&B §5.1)",
-        make: |env, seed| boxed(mc_td::prediction::McPrediction::make(env, seed)),
-        load: |json, env| boxed(mc_td::prediction::McPrediction::load(json, env)),
-    },
-    AgentKind {
-        id: "td0",
-        summary: "TD(0) prediction of a fixed policy's V (S&B §6.1)",
-        make: |env, seed| boxed(mc_td::prediction::Td0::make(env, seed)),
-        load: |json, env| boxed(mc_td::prediction::Td0::load(json, env)),
-    },
-    AgentKind {
-        id: "mc-es",
-        summary: "Monte Carlo control with exploring starts (S&B §5.3)",
-        make: |env, seed| boxed(mc_td::control::McEs::make(env, seed)),
-        load: |json, env| boxed(mc_td::control::McEs::load(json, env)),
-    },
-    AgentKind {
-        id: "mc-control",
-        summary: "on-policy first-visit Monte Carlo control, ε-soft (S&B §5.4)",
-        make: |env, seed| boxed(mc_td::control::McEpsilonSoft::make(env, seed)),
-        load: |json, env| boxed(mc_td::control::McEpsilonSoft::load(json, env)),
-    },
+    inherent_row!(
+        "mc-prediction",
+        "Monte Carlo prediction of a fixed policy's V, first-visit or every-visit (S&B §5.1)",
+        mc_td::prediction::McPrediction
+    ),
+    inherent_row!(
+        "td0",
+        "TD(0) prediction of a fixed policy's V (S&B §6.1)",
+        mc_td::prediction::Td0
+    ),
+    inherent_row!(
+        "mc-es",
+        "Monte Carlo control with exploring starts (S&B §5.3)",
+        mc_td::control::McEs
+    ),
+    inherent_row!(
+        "mc-control",
+        "on-policy first-visit Monte Carlo control, ε-soft (S&B §5.4)",
+        mc_td::control::McEpsilonSoft
+    ),
 ];
 
 /// The ids of [`AGENTS`], in order.

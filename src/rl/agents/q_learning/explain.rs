@@ -8,33 +8,7 @@ impl TabularQ {
     pub(super) fn explanation(&self) -> Option<Explanation> {
         let u = self.last?;
         let target = u.reward + u.gamma * u.next_value;
-        let (formula, next_symbol, next_meaning) = match self.rule {
-            Rule::QLearning => (
-                "Q(s,a) ← Q(s,a) + α·[r + γ·max_a' Q(s',a') − Q(s,a)]",
-                "max_a' Q(s',a')",
-                "the best value in the next state",
-            ),
-            Rule::Sarsa => (
-                "Q(s,a) ← Q(s,a) + α·[r + γ·Q(s',a') − Q(s,a)]",
-                "Q(s',a')",
-                "the value of the next action the agent will take",
-            ),
-            Rule::ExpectedSarsa => (
-                "Q(s,a) ← Q(s,a) + α·[r + γ·Σ_a' π(a'|s')·Q(s',a') − Q(s,a)]",
-                "Σ π·Q(s',·)",
-                "the next state's value under the ε-greedy policy",
-            ),
-            Rule::DoubleQ if u.table == Some(2) => (
-                "Q2(s,a) ← Q2(s,a) + α·[r + γ·Q1(s', argmax_a' Q2(s',a')) − Q2(s,a)]",
-                "Q1(s',a*)",
-                "the other table's value of this table's best next action a*",
-            ),
-            Rule::DoubleQ => (
-                "Q1(s,a) ← Q1(s,a) + α·[r + γ·Q2(s', argmax_a' Q1(s',a')) − Q1(s,a)]",
-                "Q2(s',a*)",
-                "the other table's value of this table's best next action a*",
-            ),
-        };
+        let (formula, next_symbol, next_meaning) = formula(self.rule, u.table);
         let term = Term::new;
         let mut terms = vec![
             term("s", "the state", u.state as f64),
@@ -105,5 +79,37 @@ impl TabularQ {
             cell_written: Some((u.state, u.action)),
             notes,
         })
+    }
+}
+
+/// The rule's update, the symbol of the next state's value it bootstraps from, and what that
+/// value is. Double Q-learning's formula names the table the coin picked (`table`).
+fn formula(rule: Rule, table: Option<u8>) -> (&'static str, &'static str, &'static str) {
+    match rule {
+        Rule::QLearning => (
+            "Q(s,a) ← Q(s,a) + α·[r + γ·max_a' Q(s',a') − Q(s,a)]",
+            "max_a' Q(s',a')",
+            "the best value in the next state",
+        ),
+        Rule::Sarsa => (
+            "Q(s,a) ← Q(s,a) + α·[r + γ·Q(s',a') − Q(s,a)]",
+            "Q(s',a')",
+            "the value of the next action the agent will take",
+        ),
+        Rule::ExpectedSarsa => (
+            "Q(s,a) ← Q(s,a) + α·[r + γ·Σ_a' π(a'|s')·Q(s',a') − Q(s,a)]",
+            "Σ π·Q(s',·)",
+            "the next state's value under the ε-greedy policy",
+        ),
+        Rule::DoubleQ if table == Some(2) => (
+            "Q2(s,a) ← Q2(s,a) + α·[r + γ·Q1(s', argmax_a' Q2(s',a')) − Q2(s,a)]",
+            "Q1(s',a*)",
+            "the other table's value of this table's best next action a*",
+        ),
+        Rule::DoubleQ => (
+            "Q1(s,a) ← Q1(s,a) + α·[r + γ·Q2(s', argmax_a' Q1(s',a')) − Q1(s,a)]",
+            "Q2(s',a*)",
+            "the other table's value of this table's best next action a*",
+        ),
     }
 }

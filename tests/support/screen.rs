@@ -1,0 +1,28 @@
+//! The tutor's screen as text, drawn by the real `ui::draw` on ratatui's test backend, and
+//! keys pressed by name: what the `tutor` tests look at and type.
+
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use rltutor::app::{App, Key};
+
+/// The screen's rows as text, `w` cells each.
+pub fn rows(app: &App, w: u16, h: u16) -> Vec<String> {
+    let mut terminal = Terminal::new(TestBackend::new(w, h)).unwrap();
+    terminal.draw(|f| rltutor::ui::draw(app, f)).unwrap();
+    let buffer = terminal.backend().buffer().clone();
+    (0..h)
+        .map(|y| (0..w).map(|x| buffer[(x, y)].symbol()).collect::<String>())
+        .collect()
+}
+
+/// The screen as one text, its rows joined by newlines.
+pub fn screen(app: &App, w: u16, h: u16) -> String {
+    rows(app, w, h).join("\n")
+}
+
+/// Presses keys given by their script names (`right`, `esc`, `c`).
+pub fn press(app: &mut App, keys: &[&str]) {
+    for k in keys {
+        app.handle_key(Key::parse(k).unwrap());
+    }
+}
