@@ -6,7 +6,7 @@
 //! with a message naming the value and what is accepted, never a panic (101).
 
 use crate::support::words;
-use crate::support::{assert_shows, refused, rltutor_in, text};
+use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, text};
 use std::path::Path;
 use std::process::Stdio;
 
@@ -207,20 +207,13 @@ fn import_confirms_and_keeps_what_it_replaces() {
 #[test]
 fn control_characters_never_reach_the_terminal_raw() {
     let data = crate::support::temp_dir();
-    let dir = data.path().join("lessons");
-    std::fs::create_dir(&dir).unwrap();
-    let good = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("lessons")
-            .join("02-mdp.toml"),
-    )
-    .unwrap();
-    let title_line = good
-        .lines()
-        .find(|l| l.starts_with("title"))
-        .expect("a title line");
-    let evil = good.replacen(title_line, "title = \"Evil\\u001b]0;owned\\u0007\\u001b[2J\"", 1);
-    std::fs::write(dir.join("mdp.toml"), evil).unwrap();
+    let dir = edited_lesson_dir(data.path(), "02-mdp.toml", "mdp.toml", |good| {
+        let title_line = good
+            .lines()
+            .find(|l| l.starts_with("title"))
+            .expect("a title line");
+        good.replacen(title_line, "title = \"Evil\\u001b]0;owned\\u0007\\u001b[2J\"", 1)
+    });
     let dir_arg = dir.to_str().unwrap();
     for args in [
         &["--lessons-dir", dir_arg, "lessons"][..],

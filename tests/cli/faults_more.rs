@@ -4,7 +4,7 @@
 //! script metrics checked before anything runs (18), save counters that cannot wrap (20),
 //! and the unclear messages (22, 24).
 
-use crate::support::{assert_shows, refused, rltutor_in, text};
+use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, text};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -347,19 +347,15 @@ fn columns_line_up_for_long_names() {
     let at = column(rows[0], " default ");
     assert!(rows.iter().all(|r| column(r, " default ") == at), "{help}");
 
-    let dir = data.path().join("lessons");
-    std::fs::create_dir(&dir).unwrap();
-    let good =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/02-mdp.toml")).unwrap();
-    let long = good
-        .replacen("id = \"mdp\"", "id = \"a-lesson-with-a-very-long-identifier\"", 1)
-        .replacen(
-            "title = \"Markov decision processes\"",
-            "title = \"Markov decision processes, explained at great length for γ-lovers\"",
-            1,
-        )
-        .replacen("order = 2", "order = 99", 1);
-    std::fs::write(dir.join("long.toml"), long).unwrap();
+    let dir = edited_lesson_dir(data.path(), "02-mdp.toml", "long.toml", |good| {
+        good.replacen("id = \"mdp\"", "id = \"a-lesson-with-a-very-long-identifier\"", 1)
+            .replacen(
+                "title = \"Markov decision processes\"",
+                "title = \"Markov decision processes, explained at great length for γ-lovers\"",
+                1,
+            )
+            .replacen("order = 2", "order = 99", 1)
+    });
     let out = rltutor_in(data.path(), &["--lessons-dir", dir.to_str().unwrap(), "lessons"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     let list = text(&out.stdout);
@@ -387,15 +383,9 @@ fn columns_line_up_for_long_names() {
 #[test]
 fn a_huge_number_is_quoted_short() {
     let data = crate::support::temp_dir();
-    let dir = data.path().join("lessons");
-    std::fs::create_dir(&dir).unwrap();
-    let good =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/02-mdp.toml")).unwrap();
-    std::fs::write(
-        dir.join("huge.toml"),
-        good.replacen("order = 2\n", "order = 1e300\n", 1),
-    )
-    .unwrap();
+    let dir = edited_lesson_dir(data.path(), "02-mdp.toml", "huge.toml", |good| {
+        good.replacen("order = 2\n", "order = 1e300\n", 1)
+    });
     let out = rltutor_in(data.path(), &["lessons", "check", dir.to_str().unwrap()]);
     refused(&out, &["huge.toml:", "order", "1e300"]);
     assert!(!text(&out.stderr).contains("0000000000"), "{}", text(&out.stderr));
@@ -455,13 +445,11 @@ fn a_long_solve_shows_its_progress_on_a_terminal() {
 #[test]
 fn an_explicit_seed_zero_is_kept_with_a_lesson() {
     let data = crate::support::temp_dir();
-    let dir = data.path().join("lessons");
-    std::fs::create_dir(&dir).unwrap();
-    let taxi =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("lessons/08-taxi.toml")).unwrap();
-    let seeded = taxi.replace("\nseed = 0\n", "\nseed = 7\n");
-    assert_ne!(seeded, taxi, "the setup's seed line is found");
-    std::fs::write(dir.join("taxi.toml"), seeded).unwrap();
+    let dir = edited_lesson_dir(data.path(), "08-taxi.toml", "taxi.toml", |taxi| {
+        let seeded = taxi.replace("\nseed = 0\n", "\nseed = 7\n");
+        assert_ne!(seeded, taxi, "the setup's seed line is found");
+        seeded
+    });
     let base = [
         "--lessons-dir",
         dir.to_str().unwrap(),

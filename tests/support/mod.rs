@@ -7,7 +7,7 @@ pub mod fixtures;
 pub mod screen;
 
 use rltutor::train::{Session, SessionConfig};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// A `Command` for the `rltutor` binary under test.
@@ -73,6 +73,24 @@ pub fn of_json<T: serde::de::DeserializeOwned>(value: &serde_json::Value) -> T {
 /// Standard output or error as text.
 pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// A folder `lessons` in `data` holding one lesson file, `name`: the built-in lesson file
+/// `lessons/BUILTIN` as `edit` changes it. The folder is what `--lessons-dir` takes.
+pub fn edited_lesson_dir(
+    data: &Path,
+    builtin: &str,
+    name: &str,
+    edit: impl FnOnce(&str) -> String,
+) -> PathBuf {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("lessons")
+        .join(builtin);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let dir = data.join("lessons");
+    std::fs::create_dir(&dir).unwrap();
+    std::fs::write(dir.join(name), edit(&text)).unwrap();
+    dir
 }
 
 /// Asserts that a command refused its input: exit 2, no panic, and a message on stderr that

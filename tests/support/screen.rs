@@ -3,7 +3,15 @@
 
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
-use rltutor::app::{App, Key};
+use rltutor::app::{App, Driver, Key, ProgressLink};
+
+/// The tutor on `lessons` as the screen tests see it: trained inline (in virtual time),
+/// progress kept in memory, no colour.
+pub fn app_with(lessons: Vec<rltutor::lesson::Lesson>) -> App {
+    let mut app = App::new(lessons, Driver::Inline, ProgressLink::in_memory());
+    app.color = false;
+    app
+}
 
 /// The screen's rows as text, `w` cells each.
 pub fn rows(app: &App, w: u16, h: u16) -> Vec<String> {

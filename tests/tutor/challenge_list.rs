@@ -3,8 +3,8 @@
 //! starts at the first one not passed. Also: `H` while typing an answer asks for a hint
 //! (issue 17, bug 1), and the challenge window never cuts its last line at 80x24.
 
-use crate::support::screen::{press, screen};
-use rltutor::app::{App, Driver, Key, Overlay, ProgressLink};
+use crate::support::screen::{app_with, press, screen};
+use rltutor::app::{App, Key, Overlay};
 
 /// A lesson with two cheap challenges: a choice, then a number.
 const TWO: &str = r#"
@@ -46,12 +46,6 @@ kind = "answer"
 answer = 0.5
 tolerance = 0.001
 "#;
-
-fn app_with(lessons: Vec<rltutor::lesson::Lesson>) -> App {
-    let mut app = App::new(lessons, Driver::Inline, ProgressLink::in_memory());
-    app.color = false;
-    app
-}
 
 fn two() -> App {
     app_with(vec![

@@ -11,13 +11,7 @@ use crate::support::screen::rows;
 pub(crate) use crate::support::screen::{press, screen};
 
 pub(crate) fn app() -> App {
-    let mut app = App::new(
-        rltutor::lesson::builtin(),
-        Driver::Inline,
-        ProgressLink::in_memory(),
-    );
-    app.color = false;
-    app
+    crate::support::screen::app_with(rltutor::lesson::builtin())
 }
 
 /// Presses `key` until the screen stops changing (the end of a scroll), drawing between

@@ -4,7 +4,7 @@
 //! frame rate is on screen, so the same inputs give the same text.
 
 use crate::support::words;
-use rltutor::app::{App, Driver, ProgressLink};
+use rltutor::app::App;
 use rltutor::train::runner::{Budget, Command};
 
 const SIZES: [(u16, u16); 2] = [(80, 24), (120, 40)];
@@ -16,9 +16,7 @@ fn lessons() -> Vec<rltutor::lesson::Lesson> {
 }
 
 fn app() -> App {
-    let mut app = App::new(lessons(), Driver::Inline, ProgressLink::in_memory());
-    app.color = false;
-    app
+    crate::support::screen::app_with(lessons())
 }
 
 /// The screen as text, one line per row.
