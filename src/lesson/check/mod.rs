@@ -191,23 +191,37 @@ fn not_shown_here(name: &str, facts: &Facts) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
-    /// The problems of a lesson made of a header, `body` and one page.
-    fn problems(body: &str) -> Vec<String> {
-        let text = format!(
-            "id = \"t\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n{body}\n[[page]]\ntitle = \"p\"\ntext = \"t\"\n"
-        );
-        match super::super::parse("t.toml", &text) {
+    /// The problems of the lesson file `name` holding `text`, as printed.
+    pub(super) fn problems_of(name: &str, text: &str) -> Vec<String> {
+        match super::super::parse(name, text) {
             Ok(_) => Vec::new(),
             Err(found) => found.iter().map(|p| p.to_string()).collect(),
         }
     }
 
-    fn assert_one(body: &str, expected: &str) {
-        let found = problems(body);
+    /// Asserts that one of the problems of `name` holding `text` says `expected`.
+    pub(super) fn assert_found_in(name: &str, text: &str, expected: &str) {
+        let found = problems_of(name, text);
         assert!(
             found.iter().any(|p| p.contains(expected)),
             "expected {expected:?} in {found:#?}"
         );
+    }
+
+    /// A lesson made of a header, `body` and one page.
+    fn lesson(body: &str) -> String {
+        format!(
+            "id = \"t\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n{body}\n[[page]]\ntitle = \"p\"\ntext = \"t\"\n"
+        )
+    }
+
+    /// The problems of a lesson made of a header, `body` and one page.
+    fn problems(body: &str) -> Vec<String> {
+        problems_of("t.toml", &lesson(body))
+    }
+
+    fn assert_one(body: &str, expected: &str) {
+        assert_found_in("t.toml", &lesson(body), expected);
     }
 
     #[test]

@@ -165,20 +165,15 @@ fn fixed_state(setup: &Setup, state: usize) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::tests::{assert_found_in, problems_of};
+
     /// The problems of `x.toml` holding `text`, as printed.
     fn problems(text: &str) -> Vec<String> {
-        match super::super::super::parse("x.toml", text) {
-            Ok(_) => Vec::new(),
-            Err(found) => found.iter().map(|p| p.to_string()).collect(),
-        }
+        problems_of("x.toml", text)
     }
 
     fn assert_found(text: &str, expected: &str) {
-        let found = problems(text);
-        assert!(
-            found.iter().any(|p| p.contains(expected)),
-            "expected {expected:?} in {found:#?}"
-        );
+        assert_found_in("x.toml", text, expected);
     }
 
     const AGENT: &str = "id = \"a\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n[setup]\nenv = \"FrozenLake-v1\"\nEDITABLE\n[setup.agent]\nkind = \"q-learning\"\n[[page]]\ntitle = \"p\"\ntext = \"TEXT\"\n";
