@@ -2,7 +2,7 @@
 //! and `RLTUTOR_ONLY`, a broken lesson file skipped with a notice while the rest runs, and
 //! lesson versions (a pass of another version is asked again; unversioned progress stays).
 
-use crate::support::{assert_shows, command_in, fixtures, listed, refused, rltutor_in, text};
+use crate::support::{assert_shows, command_in, fixtures, listed, refused, rltutor_in, run_script_in, text};
 use std::path::Path;
 
 fn course() -> std::path::PathBuf {
@@ -101,12 +101,8 @@ fn a_broken_file_is_skipped_with_a_notice_and_the_rest_runs() {
         "{stderr}"
     );
     // A script over the course still runs.
-    let script = temp.path().join("s.script");
-    std::fs::write(&script, "lesson lake-course\nexpect screen \"Train it\"\n").unwrap();
-    let out = rltutor_in(
-        temp.path(),
-        &["--lessons-dir", &dir, "script", script.to_str().unwrap()],
-    );
+    let body = "lesson lake-course\nexpect screen \"Train it\"\n";
+    let out = run_script_in(temp.path(), Some(&dir), "s.script", body, &[]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     // `lessons check` reports the problem (exit 2) and says the tutor skips the file.
     let out = rltutor_in(temp.path(), &["lessons", "check", &dir]);

@@ -6,7 +6,7 @@
 //! with a message naming the value and what is accepted, never a panic (101).
 
 use crate::support::words;
-use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, text};
+use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, run_script_in, text};
 use std::path::Path;
 use std::process::Stdio;
 
@@ -64,9 +64,8 @@ fn counts_are_capped_and_signed_numbers_name_their_flag() {
         text(&out.stderr)
     );
 
-    let script = data.path().join("huge.script");
-    std::fs::write(&script, "lesson taxi\ntrain 18446744073709551615 episodes\n").unwrap();
-    let out = rltutor_in(data.path(), &["script", script.to_str().unwrap()]);
+    let body = "lesson taxi\ntrain 18446744073709551615 episodes\n";
+    let out = run_script_in(data.path(), None, "huge.script", body, &[]);
     refused(&out, &["huge.script:2:", "at most 1000000"]);
 }
 
@@ -81,18 +80,15 @@ fn input_files_are_size_limited() {
     refused(&out, &["/dev/zero", "larger than 16 MiB"]);
     let out = rltutor_in(data.path(), &["script", "/dev/zero"]);
     refused(&out, &["/dev/zero", "larger than 16 MiB"]);
-    let big = data.path().join("big.script");
-    std::fs::write(&big, vec![b'#'; (16 << 20) + 1]).unwrap();
-    let out = rltutor_in(data.path(), &["script", big.to_str().unwrap()]);
+    let out = run_script_in(data.path(), None, "big.script", vec![b'#'; (16 << 20) + 1], &[]);
     refused(&out, &["big.script", "larger than 16 MiB"]);
 }
 
 #[test]
 fn a_script_may_start_with_a_byte_order_mark() {
     let data = crate::support::temp_dir();
-    let script = data.path().join("bom.script");
-    std::fs::write(&script, "\u{feff}lesson mdp\nexpect screen \"Page 1/\"\n").unwrap();
-    let out = rltutor_in(data.path(), &["script", script.to_str().unwrap()]);
+    let body = "\u{feff}lesson mdp\nexpect screen \"Page 1/\"\n";
+    let out = run_script_in(data.path(), None, "bom.script", body, &[]);
     assert!(out.status.success(), "{}", text(&out.stderr));
 }
 

@@ -4,7 +4,7 @@
 //! script metrics checked before anything runs (18), save counters that cannot wrap (20),
 //! and the unclear messages (22, 24).
 
-use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, text};
+use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, run_script_in, text};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -189,14 +189,9 @@ fn a_save_never_touches_a_file_named_like_a_temporary_one() {
 #[test]
 fn an_unknown_metric_is_refused_before_the_script_runs() {
     let data = crate::support::temp_dir();
-    let script = data.path().join("happy.script");
-    std::fs::write(
-        &script,
-        "lesson taxi\nprint metrics\ntrain 100000 episodes\nexpect metric happiness >= 1\n",
-    )
-    .unwrap();
+    let body = "lesson taxi\nprint metrics\ntrain 100000 episodes\nexpect metric happiness >= 1\n";
     let start = std::time::Instant::now();
-    let out = rltutor_in(data.path(), &["script", script.to_str().unwrap()]);
+    let out = run_script_in(data.path(), None, "happy.script", body, &[]);
     refused(
         &out,
         &[

@@ -1,16 +1,12 @@
 //! Scripts for teachers (issue 19): `expect refused set`, `expect metric` on the agent's
 //! own numbers (`Q(s,a)`, `episode_length`), `--seeds` with its k/n, and `script DIR`.
 
-use crate::support::{fixtures, refused, rltutor_in, text};
+use crate::support::{fixtures, refused, rltutor_in, run_script_in, text};
 use std::path::Path;
 
 fn run_script(dir: &Path, body: &str, extra: &[&str]) -> std::process::Output {
-    let file = dir.join("t.script");
-    std::fs::write(&file, body).unwrap();
     let course = fixtures::path("teachers/course").display().to_string();
-    let mut args = vec!["--lessons-dir", course.as_str(), "script", file.to_str().unwrap()];
-    args.extend_from_slice(extra);
-    rltutor_in(dir, &args)
+    run_script_in(dir, Some(&course), "t.script", body, extra)
 }
 
 #[test]

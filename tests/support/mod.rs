@@ -75,6 +75,26 @@ pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
+/// Writes `body` to the script file `data/NAME` and runs `rltutor [--lessons-dir DIR] script
+/// FILE [EXTRA...]` with `data` as its data folder.
+pub fn run_script_in(
+    data: &Path,
+    lessons_dir: Option<&str>,
+    name: &str,
+    body: impl AsRef<[u8]>,
+    extra: &[&str],
+) -> Output {
+    let file = data.join(name);
+    std::fs::write(&file, body).unwrap();
+    let mut args = match lessons_dir {
+        Some(dir) => vec!["--lessons-dir", dir],
+        None => Vec::new(),
+    };
+    args.extend(["script", file.to_str().unwrap()]);
+    args.extend_from_slice(extra);
+    rltutor_in(data, &args)
+}
+
 /// A folder `lessons` in `data` holding one lesson file, `name`: the built-in lesson file
 /// `lessons/BUILTIN` as `edit` changes it. The folder is what `--lessons-dir` takes.
 pub fn edited_lesson_dir(
