@@ -11,6 +11,22 @@ use std::process::{Command, Stdio};
 /// The quickest run there is.
 const RANDOM_TAXI: [&str; 5] = ["run", "--env", "Taxi-v3", "--agent", "random"];
 
+/// `rltutor ARGS` under `script(1)`, which gives it a terminal (a pty), with standard input
+/// closed; `None`, and a notice that the test is skipped, where script(1) is not installed.
+#[cfg(unix)]
+fn on_a_terminal(args: &str) -> Option<Command> {
+    if Command::new("script").arg("--version").output().is_err() {
+        eprintln!("skipped: script(1) is not installed");
+        return None;
+    }
+    let command = format!("{} {args}", env!("CARGO_BIN_EXE_rltutor"));
+    let mut script = Command::new("script");
+    script
+        .args(["-q", "-e", "-c", &command, "/dev/null"])
+        .stdin(Stdio::null());
+    Some(script)
+}
+
 fn fixture_save(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures/saves")
@@ -54,15 +70,12 @@ fn render_without_a_terminal_has_no_colour_and_says_what_colour_marked() {
 #[cfg(unix)]
 #[test]
 fn on_a_terminal_no_color_turns_colour_off() {
-    if Command::new("script").arg("--version").output().is_err() {
-        eprintln!("skipped: script(1) is not installed");
+    if on_a_terminal("").is_none() {
         return;
     }
     let on_a_tty = |no_color: Option<&str>| {
-        let command = format!("{} env render Taxi-v3 --state 328", env!("CARGO_BIN_EXE_rltutor"));
-        let mut script = Command::new("script");
-        script.args(["-q", "-e", "-c", &command, "/dev/null"]);
-        script.env_remove("NO_COLOR").stdin(Stdio::null());
+        let mut script = on_a_terminal("env render Taxi-v3 --state 328").unwrap();
+        script.env_remove("NO_COLOR");
         if let Some(value) = no_color {
             script.env("NO_COLOR", value);
         }
@@ -391,10 +404,6 @@ fn a_huge_number_is_quoted_short() {
 #[cfg(unix)]
 #[test]
 fn a_long_solve_shows_its_progress_on_a_terminal() {
-    if Command::new("script").arg("--version").output().is_err() {
-        eprintln!("skipped: script(1) is not installed");
-        return;
-    }
     let mut rows = vec!["F".repeat(300); 300];
     rows[0].replace_range(0..1, "S");
     rows[299].replace_range(299..300, "G");
@@ -412,12 +421,12 @@ fn a_long_solve_shows_its_progress_on_a_terminal() {
         "0.99",
         "--json",
     ];
-    let command = format!("{} {}", env!("CARGO_BIN_EXE_rltutor"), args.join(" "));
+    let Some(mut script) = on_a_terminal(&args.join(" ")) else {
+        return;
+    };
     // The line waits a second by default; a fast machine may finish sooner than that.
-    let out = Command::new("script")
-        .args(["-q", "-e", "-c", &command, "/dev/null"])
+    let out = script
         .env("RLTUTOR_PROGRESS_AFTER_MS", "0")
-        .stdin(Stdio::null())
         .output()
         .expect("script runs");
     assert!(out.status.success(), "{}", text(&out.stderr));
