@@ -16,7 +16,10 @@
 //! (the environment's reward threshold unless told). Seeds run one after another on
 //! `--threads` threads (2 unless told); each seed's numbers do not depend on the threads.
 //! Prints a line per seed and then: solved k/N, median and max wall, median and max env
-//! steps and episodes, and the seeds that failed.
+//! steps and episodes, and the seeds that failed. With `--optimum`, a seed the agent did not
+//! solve is *impossible* when even the optimal policy scores below the target on its
+//! evaluation episodes (Taxi's 1,000 start states can be that unlucky), else *failed*; the two
+//! are listed apart.
 
 use rltutor::rl::agents::TrainingBudget;
 use rltutor::rl::env::{Env, Obs};
@@ -113,6 +116,8 @@ fn parse() -> Args {
 struct Outcome {
     seed: u64,
     mean: f64,
+    /// The mean return that counts as solved.
+    target: f64,
     solved: bool,
     stopped_early: bool,
     env_steps: u64,
@@ -168,6 +173,7 @@ fn run_seed(args: &Args, seed: u64) -> Outcome {
     Outcome {
         seed,
         mean: eval.mean_return,
+        target,
         solved: !diverged && eval.mean_return >= target,
         stopped_early,
         env_steps: session.metrics().total_steps,
@@ -254,7 +260,11 @@ fn main() {
                         "seed {:>6}  mean {:>9.3}  {}  steps {:>7}  episodes {:>6}  wall {:.2} s  cpu {:.2} s{}{}{}",
                         o.seed,
                         o.mean,
-                        if o.solved { "solved" } else { "FAILED" },
+                        match (o.solved, o.optimum) {
+                            (true, _) => "solved",
+                            (false, Some(best)) if best < o.target => "IMPOSSIBLE",
+                            (false, _) => "FAILED",
+                        },
                         o.env_steps,
                         o.episodes,
                         o.wall_s,
@@ -277,14 +287,14 @@ fn main() {
     let steps: Vec<f64> = results.iter().map(|o| o.env_steps as f64).collect();
     let episodes: Vec<f64> = results.iter().map(|o| o.episodes as f64).collect();
     let max = |x: &[f64]| x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let failed: Vec<String> = results
+    let describe = |o: &Outcome| match o.optimum {
+        Some(best) => format!("{} ({:.3}; optimum {best:.3})", o.seed, o.mean),
+        None => format!("{} ({:.1})", o.seed, o.mean),
+    };
+    let (impossible, failed): (Vec<&Outcome>, Vec<&Outcome>) = results
         .iter()
         .filter(|o| !o.solved)
-        .map(|o| match o.optimum {
-            Some(best) => format!("{} ({:.3}; optimum {best:.3})", o.seed, o.mean),
-            None => format!("{} ({:.1})", o.seed, o.mean),
-        })
-        .collect();
+        .partition(|o| o.optimum.is_some_and(|best| best < o.target));
     println!(
         "{} on {}, seeds {}..={}{}: solved {solved}/{n}; wall median {:.2} s, max {:.2} s; cpu median {:.2} s, max {:.2} s; env steps median {:.0}, max {:.0}; episodes median {:.0}, max {:.0}",
         args.agent,
@@ -312,7 +322,24 @@ fn main() {
         median(episodes.clone()),
         max(&episodes),
     );
+    if args.optimum {
+        println!(
+            "of the {n} seeds: {solved} solved, {} impossible (even the optimal policy scores below the target on their evaluation episodes), {} failed",
+            impossible.len(),
+            failed.len()
+        );
+    }
+    let list = |outcomes: &[&Outcome]| {
+        outcomes
+            .iter()
+            .map(|o| describe(o))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if !impossible.is_empty() {
+        println!("impossible: {}", list(&impossible));
+    }
     if !failed.is_empty() {
-        println!("failed: {}", failed.join(", "));
+        println!("failed: {}", list(&failed));
     }
 }

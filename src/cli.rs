@@ -247,8 +247,8 @@ pub struct RunArgs {
     #[arg(long, help = agent_kinds_help(), allow_hyphen_values = true)]
     pub agent: Option<String>,
     /// Train for this many episodes. Without --episodes or --steps the agent's default
-    /// budget for the environment is used: q-learning/sarsa train Taxi-v3 3000 episodes,
-    /// FrozenLake-v1 30000 (8x8: 60000), CartPole 300, others 1000; agents without a
+    /// budget for the environment is used: q-learning trains Taxi-v3 10000 episodes (sarsa
+    /// 15000), FrozenLake-v1 30000 (sarsa, and 8x8 maps: 60000), CartPole 300, others 1000; agents without a
     /// default train 500 episodes. `--load FILE --episodes 0` only evaluates.
     #[arg(long, conflicts_with = "steps", allow_hyphen_values = true)]
     pub episodes: Option<String>,

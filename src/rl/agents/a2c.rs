@@ -15,35 +15,23 @@
 //! Plain actor-critic can forget CartPole after it has solved it; the training session's
 //! solved check (`train::solved`) stops learning then and keeps the best policy.
 
-use super::actor_critic::{AcCore, actor_critic_config, actor_critic_methods};
-use super::common::{load_fresh, normalize, save_header, saved_field};
+use super::actor_critic::{AcCore, actor_critic_config, actor_critic_hyperparams, actor_critic_methods};
+use super::common::{load_fresh, normalize, save_header, saved_field, terms};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
 use crate::rl::env::Obs;
-use crate::rl::nn::Activation;
 use crate::rl::nn::actor_critic::{add_entropy_grad, add_log_prob_grad, entropy, policy_of};
-use crate::rl::params::{ParamKind, float, hidden_sizes, hyperparams, int, log_float};
+use crate::rl::params::{float, int, log_float};
 use serde_json::{Value, json};
 
-hyperparams! {
+actor_critic_hyperparams! {
     /// A2C's hyperparameters.
     pub struct A2cConfig;
-    defaults: fn for_env(env);
-    specs: d;
+    normalize_advantage: false, "scale each update's advantages to mean 0, standard deviation 1";
     learning_rate: f64 = 1e-3, log_float(1e-6, 1.0), true, "Adam's step size for the actor and the critic";
     gamma: f64 = 0.99, float(0.0, 1.0), true, "discount factor γ in R_t = r_t + γ·R_{t+1}";
     n_steps: usize = 8, int(1, 4096), true, "transitions per update; 1 is TD(0), more is an n-step return";
     ent_coef: f64 = 0.0, float(0.0, 1.0), true, "weight of the entropy bonus (keeps the policy exploring)";
     vf_coef: f64 = 0.5, float(0.0, 100.0), true, "weight of the critic's loss (R_t − V(s_t))² in the total loss";
-    hidden: Vec<usize> = vec![64, 64], hidden_sizes(), false,
-        "hidden layer sizes of the actor and the critic, e.g. 64,64";
-    activation: Activation = Activation::Tanh, ParamKind::Choice(Activation::NAMES), false,
-        "non-linearity of the hidden layers";
-    shared: bool = false, ParamKind::Bool, false, "one network with two heads (policy and value) instead of two";
-    max_grad_norm: f64 = 0.5, float(0.0, 1e6), true, "clip each network's gradient norm to this (0: no clipping)";
-    normalize_advantage: bool = false, ParamKind::Bool, true,
-        "scale each update's advantages to mean 0, standard deviation 1";
-    train_steps: u64 = 100_000, int(1, 1_000_000_000), true,
-        "environment steps `rltutor run` trains for when given no --episodes/--steps";
 }
 
 actor_critic_config!(A2cAgent, A2cConfig, "a2c");
@@ -89,10 +77,6 @@ pub struct A2cAgent {
 }
 
 impl A2cAgent {
-    pub fn new(env: &EnvInfo, seed: u64) -> Self {
-        Self::with_config(env, A2cConfig::for_env(env), seed)
-    }
-
     pub fn with_config(env: &EnvInfo, cfg: A2cConfig, seed: u64) -> Self {
         let core = AcCore::new(env, &cfg.nets(), seed);
         Self {
@@ -278,37 +262,36 @@ impl Agent for A2cAgent {
     fn explain_last_update(&self) -> Option<Explanation> {
         let t = self.last_trace.as_ref()?;
         let g = self.cfg.gamma;
-        let term = Term::new;
-        let mut terms = vec![
-            term("r", "reward of the step", t.reward),
-            term("γ", "discount factor", g),
-            term(
+        let mut rows = terms(&[
+            ("r", "reward of the step", t.reward),
+            ("γ", "discount factor", g),
+            (
                 "V(s′)",
                 "the critic's value of the next state (0 if it terminated)",
                 t.next_value,
             ),
-            term("V(s)", "the critic's value of the state", t.value),
-            term(
+            ("V(s)", "the critic's value of the state", t.value),
+            (
                 "δ",
                 "TD error r + γ·V(s′) − V(s): the advantage estimate",
                 t.td_error,
             ),
-        ];
+        ]);
         if t.transitions > 1 {
-            terms.push(term(
+            rows.push(Term::new(
                 "R",
                 "the n-step return from s used as the critic's target",
                 t.n_step_return,
             ));
         }
-        terms.extend([
-            term("A", "the advantage that scales ∇log π(a|s)", t.advantage),
-            term("π(a|s)", "probability of the action taken", t.prob),
-            term("log π(a|s)", "its logarithm", t.log_prob),
-            term("L_π", "policy loss −mean(A·log π(a|s))", t.policy_loss),
-            term("L_V", "value loss mean((R − V(s))²)", t.value_loss),
-            term("H", "entropy of π(·|s)", t.entropy),
-        ]);
+        rows.extend(terms(&[
+            ("A", "the advantage that scales ∇log π(a|s)", t.advantage),
+            ("π(a|s)", "probability of the action taken", t.prob),
+            ("log π(a|s)", "its logarithm", t.log_prob),
+            ("L_π", "policy loss −mean(A·log π(a|s))", t.policy_loss),
+            ("L_V", "value loss mean((R − V(s))²)", t.value_loss),
+            ("H", "entropy of π(·|s)", t.entropy),
+        ]));
         let mut notes = vec![format!(
             "an update of {} transition(s); the first is shown, action {}",
             t.transitions, t.action
@@ -348,7 +331,7 @@ impl Agent for A2cAgent {
                 self.cfg.ent_coef,
                 t.entropy
             ),
-            terms,
+            terms: rows,
             notes,
             // A network reads and writes no table cells.
             ..Explanation::default()

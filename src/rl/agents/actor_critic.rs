@@ -199,10 +199,44 @@ impl AcCore {
     }
 }
 
-/// What an actor-critic agent (a struct with `cfg: $config` and `core: AcCore`, and
-/// `new`/`with_config` constructors) derives from its config: the network settings and
-/// its [`Configured`](super::common::Configured) impl. A live change reaches the
-/// optimisers.
+/// An actor-critic agent's hyperparameters (`hyperparams!` with the constructor `for_env`):
+/// the algorithm's own, then the ones A2C and PPO share — the two networks' shape, the
+/// gradient clip, whether advantages are normalised (its default and doc given first, as
+/// they differ) and the `train_steps` budget.
+macro_rules! actor_critic_hyperparams {
+    (
+        $(#[$meta:meta])*
+        pub struct $name:ident;
+        normalize_advantage: $normalize:expr, $normalize_doc:literal;
+        $($own:tt)*
+    ) => {
+        $crate::hyperparams! {
+            $(#[$meta])*
+            pub struct $name;
+            defaults: fn for_env(env);
+            specs: d;
+            $($own)*
+            hidden: Vec<usize> = vec![64, 64], $crate::rl::params::hidden_sizes(), false,
+                "hidden layer sizes of the actor and the critic, e.g. 64,64";
+            activation: $crate::rl::nn::Activation = $crate::rl::nn::Activation::Tanh,
+                $crate::rl::params::ParamKind::Choice($crate::rl::nn::Activation::NAMES), false,
+                "non-linearity of the hidden layers";
+            shared: bool = false, $crate::rl::params::ParamKind::Bool, false,
+                "one network with two heads (policy and value) instead of two";
+            max_grad_norm: f64 = 0.5, $crate::rl::params::float(0.0, 1e6), true,
+                "clip each network's gradient norm to this (0: no clipping)";
+            normalize_advantage: bool = $normalize, $crate::rl::params::ParamKind::Bool, true, $normalize_doc;
+            train_steps: u64 = 100_000, $crate::rl::params::int(1, 1_000_000_000), true,
+                "environment steps `rltutor run` trains for when given no --episodes/--steps";
+        }
+    };
+}
+pub(crate) use actor_critic_hyperparams;
+
+/// What an actor-critic agent (a struct with `cfg: $config` and `core: AcCore`, and a
+/// `with_config` constructor) derives from its config: the network settings, the
+/// constructor `new` with the defaults, and its [`Configured`](super::common::Configured)
+/// impl. A live change reaches the optimisers.
 macro_rules! actor_critic_config {
     ($agent:ty, $config:ident, $kind:literal) => {
         impl $config {
@@ -218,6 +252,10 @@ macro_rules! actor_critic_config {
         }
 
         impl $agent {
+            pub fn new(env: &$crate::rl::agents::EnvInfo, seed: u64) -> Self {
+                Self::with_config(env, $config::for_env(env), seed)
+            }
+
             fn apply_live_params(&mut self) {
                 self.core.net.set_optim(self.cfg.nets().optim());
             }

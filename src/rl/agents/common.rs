@@ -2,7 +2,7 @@
 //! choices, the checks and parameter replay of a save file, and the environment's solved
 //! line.
 
-use super::{Agent, Diverged, EnvInfo, ParamEffect};
+use super::{Agent, Diverged, EnvInfo, ParamEffect, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::Mlp;
 use crate::rl::nn::persist::mlp_from_json;
@@ -335,6 +335,22 @@ pub fn saved_mlp(json: &Value, like: &Mlp<f32>, what: &str) -> Result<Mlp<f32>, 
     }
     Ok(net)
 }
+
+/// An explanation's terms from rows of (symbol, meaning, value).
+pub(crate) fn terms(rows: &[(&str, &str, f64)]) -> Vec<Term> {
+    rows.iter()
+        .map(|&(symbol, meaning, value)| Term::new(symbol, meaning, value))
+        .collect()
+}
+
+/// Restores the fields `$field` of `$into` from the save file's section `$json` (named
+/// `$section` in messages), each saved under its own name (see [`saved_field`]).
+macro_rules! restore_fields {
+    ($into:ident from $json:expr, $section:literal: $($field:ident),+ $(,)?) => {
+        $( $into.$field = $crate::rl::agents::common::saved_field($json, $section, stringify!($field))?; )+
+    };
+}
+pub(crate) use restore_fields;
 
 /// Field `what` of the save file's `section`, deserialised (`section` names it in the
 /// message: "rollout `obs`: ...").

@@ -11,8 +11,8 @@
 //! solved line: there is no reward signal past the threshold to climb.
 
 use super::common::{
-    ObsEncoder, argmax, configured, configured_agent, layer_sizes, load_fresh, save_header, saved_field,
-    saved_mlp,
+    ObsEncoder, argmax, configured, configured_agent, layer_sizes, load_fresh, restore_fields, save_header,
+    saved_field, saved_mlp,
 };
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term, TrainingBudget};
 use crate::rl::env::{Obs, ObservationSpace};
@@ -243,14 +243,10 @@ impl ImitationAgent {
         agent.explore_rng = rng_from_json(&json["rng"]["explore"])?;
         agent.shuffle_rng = rng_from_json(&json["rng"]["minibatch"])?;
         let d = &json["data"];
-        agent.episode_obs = saved_field(d, "data", "episode_obs")?;
-        agent.episode_actions = saved_field(d, "data", "episode_actions")?;
-        agent.episode_return = saved_field(d, "data", "episode_return")?;
-        agent.games_played = saved_field(d, "data", "games_played")?;
-        agent.kept_obs = saved_field(d, "data", "kept_obs")?;
-        agent.kept_actions = saved_field(d, "data", "kept_actions")?;
-        agent.kept_games = saved_field(d, "data", "kept_games")?;
-        agent.kept_return_sum = saved_field(d, "data", "kept_return_sum")?;
+        restore_fields!(agent from d, "data":
+            episode_obs, episode_actions, episode_return, games_played,
+            kept_obs, kept_actions, kept_games, kept_return_sum,
+        );
         let dim = agent.encoder.dim();
         if agent.kept_obs.len() != agent.kept_actions.len() * dim
             || agent.episode_obs.len() != agent.episode_actions.len() * dim

@@ -17,24 +17,22 @@
 //! Stopping once solved, and keeping the best policy, is the training session's
 //! (`train::solved`), as for every agent.
 
-use super::actor_critic::{AcCore, actor_critic_config, actor_critic_methods};
-use super::common::{load_fresh, normalize, save_header, saved_field};
-use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
+use super::actor_critic::{AcCore, actor_critic_config, actor_critic_hyperparams, actor_critic_methods};
+use super::common::{load_fresh, normalize, restore_fields, save_header, terms};
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned};
 use crate::rl::env::Obs;
-use crate::rl::nn::Activation;
 use crate::rl::nn::actor_critic::{add_entropy_grad, add_log_prob_grad, entropy, policy_of};
-use crate::rl::params::{ParamKind, float, hidden_sizes, hyperparams, int, log_float};
+use crate::rl::params::{float, int, log_float};
 use crate::rl::seeding::rng_from_json;
 use crate::rl::seeding::{self, Rng};
 use rand::RngExt;
 use serde_json::{Value, json};
 
-hyperparams! {
+actor_critic_hyperparams! {
     /// PPO's hyperparameters: close to the RL Zoo's CartPole-v1 settings (γ 0.98, λ 0.8,
     /// learning rate 1e-3), with 256-step rollouts from one environment instead of 8×32.
     pub struct PpoConfig;
-    defaults: fn for_env(env);
-    specs: d;
+    normalize_advantage: true, "scale each minibatch's advantages to mean 0, standard deviation 1";
     learning_rate: f64 = 1e-3, log_float(1e-6, 1.0), true, "Adam's step size for the actor and the critic";
     gamma: f64 = 0.98, float(0.0, 1.0), true, "discount factor γ";
     gae_lambda: f64 = 0.8, float(0.0, 1.0), true,
@@ -47,16 +45,6 @@ hyperparams! {
     vf_coef: f64 = 0.5, float(0.0, 100.0), true, "weight of the value loss (R − V(s))²";
     target_kl: f64 = 0.0, float(0.0, 10.0), true,
         "stop a rollout's epochs when the approximate KL exceeds 1.5× this (0: never)";
-    hidden: Vec<usize> = vec![64, 64], hidden_sizes(), false,
-        "hidden layer sizes of the actor and the critic, e.g. 64,64";
-    activation: Activation = Activation::Tanh, ParamKind::Choice(Activation::NAMES), false,
-        "non-linearity of the hidden layers";
-    shared: bool = false, ParamKind::Bool, false, "one network with two heads (policy and value) instead of two";
-    max_grad_norm: f64 = 0.5, float(0.0, 1e6), true, "clip each network's gradient norm to this (0: no clipping)";
-    normalize_advantage: bool = true, ParamKind::Bool, true,
-        "scale each minibatch's advantages to mean 0, standard deviation 1";
-    train_steps: u64 = 100_000, int(1, 1_000_000_000), true,
-        "environment steps `rltutor run` trains for when given no --episodes/--steps";
 }
 
 actor_critic_config!(PpoAgent, PpoConfig, "ppo");
@@ -123,10 +111,6 @@ pub struct PpoAgent {
 }
 
 impl PpoAgent {
-    pub fn new(env: &EnvInfo, seed: u64) -> Self {
-        Self::with_config(env, PpoConfig::for_env(env), seed)
-    }
-
     pub fn with_config(env: &EnvInfo, cfg: PpoConfig, seed: u64) -> Self {
         let core = AcCore::new(env, &cfg.nets(), seed);
         Self {
@@ -385,12 +369,7 @@ impl PpoAgent {
         agent.core.restore(json)?;
         agent.minibatch_rng = rng_from_json(&json["rng"]["minibatch"])?;
         let r = &json["rollout"];
-        agent.obs = saved_field(r, "rollout", "obs")?;
-        agent.actions = saved_field(r, "rollout", "actions")?;
-        agent.rewards = saved_field(r, "rollout", "rewards")?;
-        agent.terminated = saved_field(r, "rollout", "terminated")?;
-        agent.done = saved_field(r, "rollout", "done")?;
-        agent.truncated_next = saved_field(r, "rollout", "truncated_next")?;
+        restore_fields!(agent from r, "rollout": obs, actions, rewards, terminated, done, truncated_next);
         let (n, dim) = (agent.actions.len(), agent.core.encoder.dim());
         if agent.obs.len() != n * dim
             || agent.rewards.len() != n
@@ -454,39 +433,38 @@ impl Agent for PpoAgent {
     fn explain_last_update(&self) -> Option<Explanation> {
         let t = self.last_trace.as_ref()?;
         let eps = self.cfg.clip_range;
-        let term = Term::new;
-        let terms = vec![
-            term(
+        let terms = terms(&[
+            (
                 "A",
                 "the GAE advantage of the sampled transition (normalised in its minibatch)",
                 t.advantage,
             ),
-            term(
+            (
                 "log π_old(a|s)",
                 "log-probability when the rollout was collected",
                 t.old_log_prob,
             ),
-            term("log π(a|s)", "log-probability now", t.new_log_prob),
-            term("ρ", "the ratio π(a|s)/π_old(a|s)", t.ratio),
-            term("ε", "clip_range", eps),
-            term(
+            ("log π(a|s)", "log-probability now", t.new_log_prob),
+            ("ρ", "the ratio π(a|s)/π_old(a|s)", t.ratio),
+            ("ε", "clip_range", eps),
+            (
                 "min(ρA, clip(ρ)A)",
                 "the clipped surrogate of this transition",
                 t.surrogate,
             ),
-            term("V(s)", "the critic's value", t.value),
-            term("R", "the value target A + V_old(s)", t.target),
-            term(
+            ("V(s)", "the critic's value", t.value),
+            ("R", "the value target A + V_old(s)", t.target),
+            (
                 "KL",
                 "approximate KL of the last minibatch, mean((ρ−1) − log ρ)",
                 t.approx_kl,
             ),
-            term(
+            (
                 "clip fraction",
                 "share of transitions with |ρ − 1| > ε in the update",
                 t.clip_fraction,
             ),
-        ];
+        ]);
         let mut notes = vec![format!(
             "epoch {} of {}; one transition (action {}) of the last minibatch shown",
             t.epoch + 1,

@@ -26,10 +26,10 @@ hyperparams! {
     epsilon_schedule: ScheduleKind = ScheduleKind::Exponential, ParamKind::Choice(ScheduleKind::NAMES), true,
         "how ε changes per episode: constant, linear (to epsilon_min over decay_episodes), exponential (×epsilon_decay), log (max(epsilon_min, min(1, 1 − log10((episode+1)/log_k))))";
     epsilon_min: f64 = 0.05, float(0.0, 1.0), true,
-        "the floor ε decays to (default by env: Taxi and FrozenLake 0.01, CartPole 0.1, others 0.05)";
+        "the floor ε decays to (default by env: Taxi and FrozenLake 0.01, SARSA on Taxi 0, CartPole 0, others 0.05)";
     epsilon_decay: f64 = 0.995, float(0.0, 1.0), true, "exponential ε schedule: the factor per episode";
     decay_episodes: i64 = 800, int(1, 1_000_000_000), true,
-        "linear schedules: episodes from the start value to the floor (default 800; FrozenLake 4/5 of its budget and SARSA on Taxi all of it, for their linear α)";
+        "linear schedules: episodes from the start value to the floor (default 800; FrozenLake 4/5 of its budget for its linear α, SARSA on Taxi all of it for its linear α and ε)";
     log_k: f64 = 25.0, log_float(1e-3, 1e9), true,
         "log schedules: the divisor k (the value stays 1 until episode k/10 − 1 and reaches 0 at episode 10k)";
     initial_q: f64 = 0.0, float(-1e6, 1e6), false,
@@ -51,6 +51,18 @@ fn is_big_lake(env: &EnvInfo) -> bool {
     env.id.to_ascii_lowercase().contains("8x8") || env.observation_space.n_states().is_some_and(|n| n > 16)
 }
 
+/// Whether the rule learns the values of the ε-greedy policy it follows (SARSA, Expected
+/// SARSA), so that its greedy policy is the optimal one only once ε has fallen to (near) 0.
+fn is_on_policy(rule: Rule) -> bool {
+    matches!(rule, Rule::Sarsa | Rule::ExpectedSarsa)
+}
+
+/// Whether FrozenLake needs the long, slowly cooling schedule: on the big maps, and for the
+/// on-policy rules on every map.
+fn slow_lake(rule: Rule, env: &EnvInfo) -> bool {
+    is_big_lake(env) || is_on_policy(rule)
+}
+
 /// CliffWalking's budget: Figure 6.4's 500 episodes.
 pub const CLIFF_EPISODES: usize = 500;
 
@@ -64,7 +76,7 @@ pub fn default_episodes(rule: Rule, env: &EnvInfo) -> usize {
             Rule::Sarsa | Rule::ExpectedSarsa => 15_000,
         }
     } else if id.starts_with("frozenlake") {
-        if is_big_lake(env) { 60_000 } else { 30_000 }
+        if slow_lake(rule, env) { 60_000 } else { 30_000 }
     } else if id.starts_with("cliffwalking") {
         CLIFF_EPISODES
     } else if matches!(env.observation_space, ObservationSpace::Box { .. }) {
@@ -84,18 +96,27 @@ impl TabularParams {
     ///   after ~9,200 episodes); 10,000 episodes. On the evaluation seeds tried this greedy
     ///   policy scores what 40,000 episodes reach: the 1,000-episode target of 7.7 sits
     ///   within the sampling noise of the optimum on some seeds (BENCHMARKS.md).
-    /// - Taxi-v3, SARSA: α linear 0.3 → 0.01 over its 15,000 episodes, ε 1 → 0.01 by
-    ///   ×0.9997 (0.01 after ~15,000). SARSA learns the values of the policy it follows, so
-    ///   the values of the early, random one linger where later visits are rare: it needs
-    ///   the long, slowly cooling exploration, and a small final α to average its sampled
-    ///   next actions (Sutton & Barto 2nd ed., §6.4–6.5).
+    /// - Taxi-v3, SARSA and Expected SARSA: α linear 0.3 → 0.01 and ε linear 1 → 0, both
+    ///   over their 15,000 episodes. SARSA learns the values of the ε-greedy policy it
+    ///   follows and converges to the optimal policy only as ε → 0 (GLIE; Sutton & Barto
+    ///   2nd ed., §6.4): with ε stopping at 0.01 its greedy policy stayed ~0.03 per episode
+    ///   below the optimum. The slow, linear cooling keeps exploring long enough for the
+    ///   values of the early, random policy to be replaced everywhere, and the small final
+    ///   α averages its sampled next actions (§6.5).
     /// - FrozenLake-v1: γ 0.99, α linear 0.1 → 0.005 over 24,000 episodes, ε 1 → 0.01 by
-    ///   ×0.9998; 30,000 episodes (8x8 maps: ×0.9999, α over 48,000, 60,000 episodes). The
-    ///   slippery lake's returns are noisy: α must end small for the greedy policy to settle.
+    ///   ×0.9998; 30,000 episodes. 8x8 maps, and SARSA and Expected SARSA on every map:
+    ///   ε ×0.9999, α over 48,000, 60,000 episodes. The slippery lake's returns are noisy: α
+    ///   must end small for the greedy policy to settle, and an on-policy learner needs the
+    ///   longer cooling to find the optimal policy's values (with 30,000 its greedy policy
+    ///   was ~0.01 below the optimum).
     /// - CartPole (bucketed): the classic bucketed Q-learner's settings — buckets 1,1,6,12,
-    ///   α and ε on the log schedule (k 25) down to 0.1; 300 episodes — with γ 0.999 instead
-    ///   of its 1, so Q(s,a) is a discounted return bounded by 1/(1−γ) = 1000 even though
-    ///   the time limit's last step bootstraps (γ 0.99 solved fewer seeds within 300 episodes).
+    ///   α and ε on the log schedule (k 25), α down to 0.1; 300 episodes — with γ 0.999
+    ///   instead of its 1, so Q(s,a) is a discounted return bounded by 1/(1−γ) = 1000 even
+    ///   though the time limit's last step bootstraps (γ 0.99 solved fewer seeds within 300
+    ///   episodes), and ε down to 0 (by episode 250) instead of its 0.1: the buckets alias
+    ///   states, so the table's values depend on which states the behaviour policy visits,
+    ///   and the last episodes train on the greedy policy's own (0.1 left 2–4 seeds in 100
+    ///   short of 195).
     /// - CliffWalking: Figure 6.4's setting (Sutton & Barto 2nd ed., Example 6.6): ε 0.1
     ///   constant, α 0.5, γ 1 (undiscounted, as the book's episodic task); 500 episodes.
     /// - Anything else (grid worlds, the dice game): α 0.1 constant, γ 0.99, ε 1 → 0.05
@@ -119,7 +140,8 @@ impl TabularParams {
                     alpha_schedule: ScheduleKind::Linear,
                     alpha_min: 0.01,
                     decay_episodes: default_episodes(rule, env) as i64,
-                    epsilon_decay: 0.9997,
+                    epsilon_schedule: ScheduleKind::Linear,
+                    epsilon_min: 0.0,
                     ..taxi
                 },
             }
@@ -129,7 +151,7 @@ impl TabularParams {
                 alpha_schedule: ScheduleKind::Linear,
                 alpha_min: 0.005,
                 epsilon_min: 0.01,
-                epsilon_decay: if is_big_lake(env) { 0.9999 } else { 0.9998 },
+                epsilon_decay: if slow_lake(rule, env) { 0.9999 } else { 0.9998 },
                 decay_episodes: (default_episodes(rule, env) * 4 / 5) as i64,
                 ..generic
             }
@@ -157,7 +179,7 @@ impl TabularParams {
                 alpha_min: 0.1,
                 gamma: 0.999,
                 epsilon_schedule: ScheduleKind::Log,
-                epsilon_min: 0.1,
+                epsilon_min: 0.0,
                 buckets,
                 bounds,
                 ..generic

@@ -1,0 +1,53 @@
+//! Issue 12: every Q-value view shows the bound r_max/(1−γ) beside the values and flags a
+//! value beyond it. A table started above the bound (initial_q) must be flagged; one within
+//! it must not.
+
+use crate::ui_snapshots::screen;
+use rltutor::app::{App, Driver, ProgressLink};
+
+/// FrozenLake's rewards are 0 and 1, so at γ = 0.99 no return exceeds 1/(1 − 0.99) = 100.
+const LESSON: &str = r#"
+id = "test-q-bound"
+title = "Q bound test"
+summary = "A Q-table started above what the rewards allow."
+order = 95
+[setup]
+env = "FrozenLake-v1"
+env_args = { is_slippery = false }
+editable = [{ name = "initial_q", min = -1000.0, max = 1000.0 }]
+[setup.agent]
+kind = "q-learning"
+settings = { gamma = 0.99, initial_q = 150.0 }
+[[page]]
+title = "Optimism"
+text = "Every Q(s,a) starts at {initial_q}."
+"#;
+
+fn app() -> App {
+    let lesson = rltutor::lesson::parse("test-q-bound.toml", LESSON).expect("the test lesson parses");
+    let mut app = App::new(vec![lesson], Driver::Inline, ProgressLink::in_memory());
+    app.color = false;
+    app.open_lesson_id("test-q-bound").unwrap();
+    app
+}
+
+#[test]
+fn ui_q_values_beyond_r_max_over_one_minus_gamma_are_flagged_and_within_it_are_not() {
+    let mut app = app();
+    for (w, h) in [(80, 24), (160, 48)] {
+        let text = screen(&app, w, h);
+        assert!(
+            text.contains("! |Q| 150 beyond r_max/(1−γ) = 100"),
+            "{w}x{h}: a table at 150 is beyond the bound 100:\n{text}"
+        );
+    }
+    // The same table restarted at 50, within the bound: the bound is shown, no flag.
+    app.set_param_by_name("initial_q", "50").unwrap();
+    for (w, h) in [(80, 24), (160, 48)] {
+        let text = screen(&app, w, h);
+        assert!(
+            text.contains("|Q| ≤ r_max/(1−γ) = 100") && !text.contains("beyond r_max"),
+            "{w}x{h}: a table at 50 is within the bound 100:\n{text}"
+        );
+    }
+}
