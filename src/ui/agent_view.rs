@@ -97,7 +97,7 @@ fn lines(snap: &Snapshot, cursor: Option<usize>, th: &Theme, width: u16, height:
         out.push(Line::styled(text.join(" · "), th.dim()));
     }
     // After the scalars, so that a short panel keeps ε, α and γ first.
-    if let Some(line) = bound_line(snap, th) {
+    if let Some(line) = bound_line(snap, th, width) {
         out.push(line);
     }
     if out.is_empty() {
@@ -303,8 +303,9 @@ fn q_state_lines(
 
 /// Beside any Q-values: the most a Q-value can be worth, r_max/(1−γ), and a warning when
 /// a value shown is beyond it (an estimate that has run away: overestimation, or a
-/// learning rate too large).
-fn bound_line(snap: &Snapshot, th: &Theme) -> Option<Line<'static>> {
+/// learning rate too large). One row: the shortest wording where the longest does not fit,
+/// so that the flag is never wrapped out of a short panel.
+fn bound_line(snap: &Snapshot, th: &Theme, width: u16) -> Option<Line<'static>> {
     let view = &snap.view;
     let qb = snap.q_bound?;
     let values: Vec<f64> = view
@@ -318,16 +319,34 @@ fn bound_line(snap: &Snapshot, th: &Theme) -> Option<Line<'static>> {
         return None;
     }
     let bound = qb.bound();
-    let f = crate::app::format_number;
     let worst = values.iter().copied().map(f64::abs).fold(0.0, f64::max);
-    Some(if worst > bound * (1.0 + 1e-9) {
-        Line::styled(
-            th.text(&format!("! |Q| {} beyond r_max/(1−γ) = {}", f(worst), f(bound))),
+    let beyond = worst > bound * (1.0 + 1e-9);
+    let f = crate::app::format_number;
+    let (worst, bound) = (f(worst), f(bound));
+    let (wordings, style) = if beyond {
+        (
+            vec![
+                format!("! |Q| {worst} beyond r_max/(1−γ) = {bound}"),
+                format!("! |Q| {worst} > r_max/(1−γ) = {bound}"),
+                format!("! |Q| {worst} > bound {bound}"),
+            ],
             th.bad(),
         )
     } else {
-        Line::styled(th.text(&format!("|Q| ≤ r_max/(1−γ) = {}", f(bound))), th.dim())
-    })
+        (
+            vec![
+                format!("|Q| ≤ r_max/(1−γ) = {bound}"),
+                format!("|Q| ≤ bound {bound}"),
+            ],
+            th.dim(),
+        )
+    };
+    let shortest = wordings.len() - 1;
+    let text = wordings
+        .iter()
+        .find(|t| t.chars().count() <= usize::from(width))
+        .unwrap_or(&wordings[shortest]);
+    Some(Line::styled(th.text(text), style))
 }
 
 fn symbol(name: &str) -> String {

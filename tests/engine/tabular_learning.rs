@@ -45,12 +45,30 @@ fn bucketed_q_learning_balances_cartpole_v0_within_300_episodes() {
     );
 }
 
-/// SARSA's Taxi defaults reach the same 7.7 over 1,000 greedy episodes (they solved 99
-/// of seeds 1000–1099; BENCHMARKS.md, "Defaults over seeds").
+/// SARSA's Taxi defaults reach the same 7.7 over 1,000 greedy episodes (they solved 100
+/// of the fresh seeds 14000–14099; BENCHMARKS.md, "Defaults over seeds").
 #[test]
 fn sarsa_solves_taxi_for_every_seed() {
     for seed in 0..5 {
         let mean = train("Taxi-v3", "sarsa", seed, 1000).1.mean_return;
         assert!(mean >= 7.7, "seed {seed}: greedy mean {mean}");
     }
+}
+
+/// SARSA on the slippery lake: the on-policy rule gets the long schedule (60,000 episodes,
+/// ε cooling to 0.01 by episode ~46,000), so its greedy policy reaches the optimal one's
+/// success (it solved 100 of the fresh seeds 14000–14099).
+#[test]
+fn sarsa_reaches_near_optimal_success_on_slippery_frozenlake() {
+    let successes: Vec<f64> = (0..5)
+        .map(|seed| {
+            let (budget, eval) = train("FrozenLake-v1", "sarsa", seed, 1000);
+            assert!(matches!(budget, TrainingBudget::Episodes(60_000)), "{budget:?}");
+            eval.success_rate
+        })
+        .collect();
+    assert!(
+        successes.iter().all(|&s| s >= 0.70),
+        "greedy success rates {successes:?}"
+    );
 }

@@ -34,10 +34,15 @@ fn app() -> App {
 #[test]
 fn ui_q_values_beyond_r_max_over_one_minus_gamma_are_flagged_and_within_it_are_not() {
     let mut app = app();
-    for (w, h) in [(80, 24), (160, 48)] {
+    // At 80x24 the panel is too narrow for "beyond": the shorter wording keeps the whole
+    // flag on its row.
+    for (w, h, flag) in [
+        (80, 24, "! |Q| 150 > r_max/(1−γ) = 100"),
+        (160, 48, "! |Q| 150 beyond r_max/(1−γ) = 100"),
+    ] {
         let text = screen(&app, w, h);
         assert!(
-            text.contains("! |Q| 150 beyond r_max/(1−γ) = 100"),
+            text.contains(flag),
             "{w}x{h}: a table at 150 is beyond the bound 100:\n{text}"
         );
     }
@@ -46,7 +51,7 @@ fn ui_q_values_beyond_r_max_over_one_minus_gamma_are_flagged_and_within_it_are_n
     for (w, h) in [(80, 24), (160, 48)] {
         let text = screen(&app, w, h);
         assert!(
-            text.contains("|Q| ≤ r_max/(1−γ) = 100") && !text.contains("beyond r_max"),
+            text.contains("|Q| ≤ r_max/(1−γ) = 100") && !text.contains("! |Q|"),
             "{w}x{h}: a table at 50 is within the bound 100:\n{text}"
         );
     }
