@@ -95,14 +95,6 @@ impl A2cAgent {
         }
     }
 
-    pub fn config(&self) -> &A2cConfig {
-        &self.cfg
-    }
-
-    pub fn updates_done(&self) -> u64 {
-        self.core.updates
-    }
-
     /// One A2C update from the segment collected; `terminated` says whether its last
     /// transition ended the episode with no value beyond.
     fn update(&mut self, terminated: bool, truncated: bool) -> Result<f64, Diverged> {

@@ -235,8 +235,8 @@ pub(crate) use actor_critic_hyperparams;
 
 /// What an actor-critic agent (a struct with `cfg: $config` and `core: AcCore`, and a
 /// `with_config` constructor) derives from its config: the network settings, the
-/// constructor `new` with the defaults, and its [`Configured`](super::common::Configured)
-/// impl. A live change reaches the optimisers.
+/// constructor `new` with the defaults, the accessors `config` and `updates_done`, and its
+/// [`Configured`](super::common::Configured) impl. A live change reaches the optimisers.
 macro_rules! actor_critic_config {
     ($agent:ty, $config:ident, $kind:literal) => {
         impl $config {
@@ -254,6 +254,15 @@ macro_rules! actor_critic_config {
         impl $agent {
             pub fn new(env: &$crate::rl::agents::EnvInfo, seed: u64) -> Self {
                 Self::with_config(env, $config::for_env(env), seed)
+            }
+
+            pub fn config(&self) -> &$config {
+                &self.cfg
+            }
+
+            /// Gradient updates so far.
+            pub fn updates_done(&self) -> u64 {
+                self.core.updates
             }
 
             fn apply_live_params(&mut self) {

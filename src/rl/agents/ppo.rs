@@ -135,14 +135,6 @@ impl PpoAgent {
         }
     }
 
-    pub fn config(&self) -> &PpoConfig {
-        &self.cfg
-    }
-
-    pub fn updates_done(&self) -> u64 {
-        self.core.updates
-    }
-
     /// The value of one encoded state.
     fn value_of(&mut self, encoded: &[f32]) -> f64 {
         self.core.net.forward(encoded, 1);
