@@ -221,3 +221,17 @@ pub fn play_episodes(
     }
     actions
 }
+
+/// The tutor with one lesson, parsed from `toml` (its file name in messages `file`), open on
+/// its first page: trained inline, progress kept in memory.
+pub fn app_with_lesson(file: &str, toml: &str) -> rltutor::app::App {
+    let lesson = rltutor::lesson::parse(file, toml).expect("the test lesson parses");
+    let id = lesson.id.clone();
+    let mut app = rltutor::app::App::new(
+        vec![lesson],
+        rltutor::app::Driver::Inline,
+        rltutor::app::ProgressLink::in_memory(),
+    );
+    app.open_lesson_id(&id).unwrap();
+    app
+}

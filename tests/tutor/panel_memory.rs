@@ -2,7 +2,7 @@
 //! 4096-unit layers and batch 4096). `rltutor run` refuses them with the figure; the
 //! tutor's panel refuses them the same way, before the agent is rebuilt with them.
 
-use rltutor::app::{App, AppError, Driver, ProgressLink};
+use rltutor::app::{App, AppError};
 
 const LESSON: &str = r#"
 id = "test-giant-dqn"
@@ -21,10 +21,7 @@ text = "Try hidden = 4096,4096,4096,4096,4096,4096,4096,4096."
 "#;
 
 fn app() -> App {
-    let lesson = rltutor::lesson::parse("giant.toml", LESSON).expect("the test lesson parses");
-    let mut app = App::new(vec![lesson], Driver::Inline, ProgressLink::in_memory());
-    app.open_lesson_id("test-giant-dqn").unwrap();
-    app
+    crate::support::app_with_lesson("giant.toml", LESSON)
 }
 
 #[test]

@@ -3,7 +3,7 @@
 //! it must not.
 
 use crate::ui_snapshots::screen;
-use rltutor::app::{App, Driver, ProgressLink};
+use rltutor::app::App;
 
 /// FrozenLake's rewards are 0 and 1, so at γ = 0.99 no return exceeds 1/(1 − 0.99) = 100.
 const LESSON: &str = r#"
@@ -24,10 +24,8 @@ text = "Every Q(s,a) starts at {initial_q}."
 "#;
 
 fn app() -> App {
-    let lesson = rltutor::lesson::parse("test-q-bound.toml", LESSON).expect("the test lesson parses");
-    let mut app = App::new(vec![lesson], Driver::Inline, ProgressLink::in_memory());
+    let mut app = crate::support::app_with_lesson("test-q-bound.toml", LESSON);
     app.color = false;
-    app.open_lesson_id("test-q-bound").unwrap();
     app
 }
 
