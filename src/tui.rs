@@ -96,7 +96,10 @@ pub enum Start {
 /// (an unknown lesson or environment is refused before the terminal is touched).
 pub fn build_app(lessons: Vec<crate::lesson::Lesson>, ascii: bool, start: &Start) -> Result<App, Failure> {
     let (progress, notice) = match crate::lesson::progress::ProgressStore::open_default() {
-        Ok((store, progress, notice)) => (crate::app::ProgressLink::with_store(store, progress), notice),
+        Ok((store, loaded)) => {
+            let notice = loaded.notice.clone();
+            (crate::app::ProgressLink::with_store(store, loaded), notice)
+        }
         Err(e) => (
             crate::app::ProgressLink::in_memory(),
             Some(format!(
@@ -133,6 +136,16 @@ pub fn run(mut app: App) -> Result<(), Failure> {
     })?;
     let result = event_loop(&mut terminal, &mut app, &signals);
     restore();
+    // A failed save is tried once more; if it still fails, the student hears it here.
+    if app.progress.unsaved() {
+        app.progress.save();
+        if let Some(why) = app.progress.failure() {
+            eprintln!(
+                "rltutor: {}; what you did since the last save could not be kept",
+                crate::plain::printable(why)
+            );
+        }
+    }
     match result {
         Ok(None) => Ok(()),
         Ok(Some(signal)) => Err(Failure::Failed(format!(
@@ -190,10 +203,6 @@ fn event_loop(
         if now >= next_frame {
             next_frame = now + FRAME;
             if app.tick() {
-                dirty = true;
-            }
-            if let Some(why) = app.progress.save_error.take() {
-                app.notice = Some(why);
                 dirty = true;
             }
         }

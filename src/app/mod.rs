@@ -454,6 +454,7 @@ impl App {
             self.after_snapshot();
         }
         self.poll_grading();
+        self.show_save_news();
         fresh
     }
 
@@ -578,9 +579,10 @@ impl App {
         lesson.message = left;
         let id = lesson.lesson.id.clone();
         self.sync_budget();
-        self.progress.page_seen(&id, page);
         if page == last {
-            self.progress.lesson_done(&id);
+            self.progress.last_page_seen(&id, page);
+        } else {
+            self.progress.page_seen(&id, page);
         }
         self.after_snapshot();
     }

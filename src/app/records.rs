@@ -1,6 +1,7 @@
-//! A pass saved with its record (see [`crate::lesson::passes`]), so a teacher can re-run it.
+//! A pass saved with its record (see [`crate::lesson::passes`]), so a teacher can re-run it;
+//! and what saving did, told where the student is.
 
-use super::{App, LessonState};
+use super::{App, LessonState, Overlay};
 use crate::lesson::passes::{Evidence, PassRecord, PlannerState};
 use crate::train::runner::RunSpec;
 
@@ -35,5 +36,23 @@ impl App {
             }
             None => self.progress.challenge_passed(&id, index, score),
         }
+    }
+
+    /// What saving did since the last action or frame (a failure, the recovery, a file
+    /// moved aside), told where the student is: the lesson's status line, the challenge's
+    /// result while its window is open, and the menu's notice.
+    pub(super) fn show_save_news(&mut self) {
+        let Some(news) = self.progress.take_news() else {
+            return;
+        };
+        if let Some(lesson) = self.lesson.as_mut() {
+            lesson.message = Some(news.clone());
+            if self.overlay == Some(Overlay::Challenge) {
+                let result = lesson.challenge.message.take();
+                lesson.challenge.message =
+                    Some(result.map_or_else(|| news.clone(), |r| format!("{r}\n\n{news}")));
+            }
+        }
+        self.notice = Some(news);
     }
 }

@@ -9,6 +9,7 @@ use crate::train::snapshot::Speed;
 pub fn update(app: &mut App, action: Action) {
     let overlay = app.overlay;
     apply(app, action);
+    app.show_save_news();
     // A popup opens at its top.
     if app.overlay != overlay {
         app.overlay_scroll = 0;

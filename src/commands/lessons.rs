@@ -21,11 +21,11 @@ pub fn run(args: &LessonsArgs, course: &crate::lesson::course::Course) -> Result
 /// notice goes to stderr (the file has been moved aside by then).
 pub(crate) fn saved_progress() -> Progress {
     match ProgressStore::open_default() {
-        Ok((_, progress, notice)) => {
-            if let Some(notice) = notice {
+        Ok((_, loaded)) => {
+            if let Some(notice) = loaded.notice {
                 eprintln!("rltutor: {}", printable(&notice));
             }
-            progress
+            loaded.progress
         }
         Err(e) => {
             eprintln!("rltutor: saved progress not available: {e}");

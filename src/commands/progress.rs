@@ -16,9 +16,10 @@ pub fn run(args: &ProgressArgs, course: &crate::lesson::course::Course) -> Resul
         let lessons = course.lessons()?;
         return super::verify::verify_files(files, &lessons, super::verify::threads(*threads));
     }
-    let (store, progress, notice) = ProgressStore::open_default()
+    let (store, loaded) = ProgressStore::open_default()
         .map_err(|e| Failure::bad(format!("cannot open the saved progress: {e}")))?;
-    if let Some(notice) = notice {
+    let progress = loaded.progress;
+    if let Some(notice) = loaded.notice {
         eprintln!("rltutor: {}", printable(&notice));
     }
     match &args.command {

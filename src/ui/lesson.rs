@@ -11,20 +11,28 @@ use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Wrap};
 
+/// The most lines a status message takes below the status line.
+const MESSAGE_LINES: u16 = 3;
+
 pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     let Some(lesson) = app.lesson.as_ref() else {
         return;
     };
-    // A message gets a line of its own when it does not fit beside the status.
+    // A message gets lines of its own when it does not fit beside the status: wrapped
+    // whole (one that names a file must show all of its path), up to a few lines.
     let (status_text, message) = status_parts(lesson, th);
-    let own_line = message
-        .as_ref()
-        .is_some_and(|m| status_text.chars().count() + 3 + m.chars().count() > area.width as usize);
+    let message_h = match &message {
+        Some(m) if status_text.chars().count() + 3 + m.chars().count() > area.width as usize => {
+            let lines = super::scroll::wrap(&[Line::raw(m.clone())], area.width);
+            (lines.len() as u16).clamp(1, MESSAGE_LINES)
+        }
+        _ => 0,
+    };
     let [header, body, status, message_area, keys] = Layout::vertical([
         Constraint::Length(1),
         Constraint::Min(10),
         Constraint::Length(1),
-        Constraint::Length(u16::from(own_line)),
+        Constraint::Length(message_h),
         Constraint::Length(1),
     ])
     .areas(area);
@@ -455,7 +463,8 @@ fn render_status(frame: &mut Frame, area: Rect, message_area: Rect, lesson: &Les
     let mut spans = vec![Span::styled(text, style)];
     match message {
         Some(m) if message_area.height > 0 => {
-            frame.render_widget(Paragraph::new(Line::styled(m, th.accent())), message_area);
+            let lines = super::scroll::wrap(&[Line::styled(m, th.accent())], message_area.width);
+            frame.render_widget(Paragraph::new(lines), message_area);
         }
         Some(m) => {
             spans.push(Span::styled(" │ ".to_string(), th.dim()));

@@ -7,6 +7,7 @@ mod support;
 mod challenge_list;
 mod course_notice;
 mod microscope_state;
+mod notices;
 mod page_fill;
 mod panel_memory;
 mod script_random;
