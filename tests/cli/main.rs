@@ -11,6 +11,7 @@ mod env_cli;
 mod env_errors;
 mod faults;
 mod faults_more;
+mod faults_save;
 mod imitation_cli;
 mod lesson_compare;
 mod lesson_docs;

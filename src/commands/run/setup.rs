@@ -211,6 +211,9 @@ pub fn agent(
             agent.kind()
         )));
     }
+    for warning in agents::saved_weights::warnings(&saved.json) {
+        eprintln!("warning: `{}`: {warning}", saved.path);
+    }
     refuse_restarting(agent.as_ref(), settings, &saved.path)?;
     for (name, value) in settings {
         agent

@@ -348,7 +348,7 @@ const ENCODINGS: [Encoding; 2] = [
 ];
 
 /// The weights of a saved convolutional network, from whichever encoding it holds.
-fn conv_params(json: &Value, what: &str) -> Result<Vec<f32>, String> {
+pub(super) fn conv_params(json: &Value, what: &str) -> Result<Vec<f32>, String> {
     for (key, width, decode) in ENCODINGS {
         let Some(text) = json[key].as_str() else {
             continue;

@@ -213,6 +213,7 @@ pub mod ppo;
 pub mod q_learning;
 pub mod random;
 pub mod reinforce;
+pub mod saved_weights;
 
 /// An agent's hyperparameters as a JSON object `{name: value}`, for its save file.
 pub fn params_json(agent: &dyn Agent) -> serde_json::Value {
@@ -518,6 +519,7 @@ pub fn load_from(
         }
     };
     let kind = json["kind"].as_str().ok_or("it names no agent `kind`")?;
+    saved_weights::refuse_unusable(json)?;
     let agent_kind = table.iter().find(|k| k.id == kind).ok_or_else(|| {
         format!(
             "it holds a `{kind}` agent, which this rltutor cannot load; loadable agents: {}",
