@@ -174,12 +174,17 @@ fn keys_line<'a>(pairs: &[(&'a str, &'a str)], th: &Theme, width: u16) -> Line<'
     let total = |shown: &[(&str, &str)]| {
         shown.iter().map(cost).sum::<usize>() + sep.chars().count() * shown.len().saturating_sub(1)
     };
+    // Entries go from the end (the least used) until the bar fits; `?` stays, and says
+    // "more" once something is left out (the help lists every key).
     while total(&shown) > usize::from(width) && shown.len() > 1 {
         let drop = shown
             .iter()
             .rposition(|(k, _)| *k != "?")
             .unwrap_or(shown.len() - 1);
         shown.remove(drop);
+        if let Some(help) = shown.iter_mut().find(|(k, _)| *k == "?") {
+            help.1 = "more";
+        }
     }
     let mut spans = Vec::new();
     for (i, (k, what)) in shown.iter().enumerate() {

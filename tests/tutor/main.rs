@@ -6,6 +6,7 @@ mod support;
 
 mod challenge_list;
 mod course_notice;
+mod key_bar;
 mod microscope_state;
 mod notices;
 mod page_fill;

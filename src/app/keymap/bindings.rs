@@ -129,7 +129,7 @@ pub static BINDINGS: &[Binding] = &[
         ],
         ("← → / h l", "previous / next page (also PgUp PgDn)"),
     )
-    .shown(&[bar(B::Text, 5, "← →", "page")]),
+    .shown(&[bar(B::Text, 1, "←→", "page")]),
     bind(
         C::Lesson,
         &[(K::Home, A::FirstPage)],
@@ -159,7 +159,7 @@ pub static BINDINGS: &[Binding] = &[
         &[(K::Char('n'), A::StepOnce)],
         ("n", "one step (one sweep) and the update microscope"),
     )
-    .shown(&[bar(B::Text, 1, "n", "step")]),
+    .shown(&[bar(B::Text, 2, "n", "step")]),
     bind(
         C::Lesson,
         &[
@@ -170,7 +170,7 @@ pub static BINDINGS: &[Binding] = &[
         ],
         ("+ / -", "faster / slower"),
     )
-    .shown(&[bar(B::Text, 2, "+/-", "speed")]),
+    .shown(&[bar(B::Text, 7, "+/-", "speed")]),
     bind(
         C::Lesson,
         &[(K::Char('f'), A::FullSpeed)],
@@ -181,13 +181,13 @@ pub static BINDINGS: &[Binding] = &[
         &[(K::Char('x'), A::OpenCompare)],
         ("x", "compare settings over many seeds"),
     )
-    .shown(&[bar(B::Text, 3, "x", "compare")]),
+    .shown(&[bar(B::Text, 6, "x", "compare")]),
     bind(
         C::Lesson,
         &[(K::Tab, A::ToggleFocus), (K::BackTab, A::ToggleFocus)],
         ("Tab", "focus the hyperparameters"),
     )
-    .shown(&[bar(B::Text, 4, "Tab", "params")]),
+    .shown(&[bar(B::Text, 5, "Tab", "params")]),
     bind(
         C::Lesson,
         &[(K::Char('r'), A::ResetAgent)],
@@ -198,19 +198,19 @@ pub static BINDINGS: &[Binding] = &[
         &[(K::Char('p'), A::EnterPlay)],
         ("p", "play the environment yourself"),
     )
-    .shown(&[bar(B::Text, 6, "p", "play")]),
+    .shown(&[bar(B::Text, 3, "p", "play")]),
     bind(
         C::Lesson,
         &[(K::Char('g'), A::Evaluate)],
         ("g", "greedy evaluation (last page: grades the challenge)"),
     )
-    .shown(&[bar(B::Text, 7, "g", "eval")]),
+    .shown(&[bar(B::Text, 8, "g", "eval")]),
     bind(
         C::Lesson,
         &[(K::Char('c'), A::OpenChallenge)],
         ("c", "the challenge"),
     )
-    .shown(&[bar(B::Text, 8, "c", "challenge")]),
+    .shown(&[bar(B::Text, 4, "c", "challenge")]),
     bind(
         C::Lesson,
         &[(K::Char('H'), A::Hint)],
