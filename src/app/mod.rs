@@ -2,6 +2,7 @@
 //! [`update`] applies them; the UI (`crate::ui`) only reads the [`App`]. Nothing here
 //! knows the terminal, so the tests and the script mode drive exactly what a student sees.
 
+mod action;
 mod challenge;
 pub mod compare;
 mod editor;
@@ -9,6 +10,7 @@ pub mod fmt;
 pub mod grading;
 pub mod key;
 pub mod keymap;
+mod page_text;
 pub mod params;
 pub mod play;
 pub mod predict;
@@ -17,9 +19,12 @@ mod records;
 mod update;
 
 pub use crate::lesson::Goal;
+pub use action::Action;
 pub use challenge::ChallengeState;
 pub use fmt::{count, format_number};
 pub use key::Key;
+use page_text::PageKey;
+pub use page_text::fill_placeholders;
 pub use progress_link::ProgressLink;
 pub use update::update;
 
@@ -112,77 +117,6 @@ pub enum Overlay {
 pub enum Focus {
     Text,
     Params,
-}
-
-/// Everything a key can do.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Action {
-    Quit,
-    Back,
-    ToggleHelp,
-    CloseOverlay,
-    MenuUp,
-    MenuDown,
-    OpenSelected,
-    NextPage,
-    PrevPage,
-    /// Back to the lesson's first page (a reopened lesson resumes at the furthest one).
-    FirstPage,
-    ScrollUp,
-    ScrollDown,
-    ToggleRun,
-    /// One step (or sweep) and the microscope.
-    StepOnce,
-    Faster,
-    Slower,
-    FullSpeed,
-    ToggleFocus,
-    ParamUp,
-    ParamDown,
-    /// ←/→ on the selected hyperparameter.
-    Nudge(i32),
-    StartEdit,
-    /// Typing into the value being edited or the challenge's answer.
-    Input(char),
-    InputBackspace,
-    Submit,
-    Cancel,
-    ResetAgent,
-    EnterPlay,
-    /// The student takes this action in play mode.
-    PlayAction(usize),
-    PlayRestart,
-    PlayCompare,
-    Evaluate,
-    OpenChallenge,
-    Grade,
-    Hint,
-    /// Move the microscope's cell cursor (planner pages): dx, dy.
-    MoveCursor(i32, i32),
-    /// Scroll the help overlay by this many lines.
-    HelpScroll(i32),
-    /// The challenge window: the previous (-1) or next (+1) of the lesson's challenges.
-    StepChallenge(i32),
-    /// Scroll the microscope, challenge or hints popup by this many lines.
-    OverlayScroll(i32),
-    /// Show or hide the ground-truth view (tabular pages: learned Q against Q*).
-    ToggleTruth,
-    /// `x`: the comparison view.
-    OpenCompare,
-    /// The comparison form: the row above (-1) or below (+1).
-    CompareRow(i32),
-    /// The comparison form: the selected row's previous (-1) or next (+1) value.
-    CompareChange(i32),
-    /// The comparison form: type the selected row's value.
-    CompareEdit,
-    CompareStart,
-    ComparePause,
-    /// The band: quartiles or min–max.
-    CompareBand,
-    /// Back to the comparison's choices.
-    CompareAgain,
-    /// Scroll the comparison's table by this many lines.
-    CompareScroll(i32),
 }
 
 pub struct LessonState {
@@ -693,53 +627,4 @@ impl App {
         }
         self.truth_view = Some(!self.truth_shown());
     }
-
-    /// The lesson page's text with `{placeholders}` replaced by live numbers. Filled once
-    /// per change (of page, snapshot or environment arguments), not once per frame: a long
-    /// page would otherwise be filled again at every frame and every scroll.
-    pub fn page_text(&self) -> std::rc::Rc<str> {
-        let Some(lesson) = self.lesson.as_ref() else {
-            return std::rc::Rc::from("");
-        };
-        let key = PageKey {
-            lesson: lesson.lesson.id.clone(),
-            page: lesson.page,
-            version: lesson.snapshot.version,
-            env_args: lesson.spec.env_args().to_vec(),
-        };
-        let mut cache = self.page_cache.borrow_mut();
-        if let Some((cached, text)) = cache.as_ref()
-            && *cached == key
-        {
-            return text.clone();
-        }
-        let text = &lesson.lesson.pages[lesson.page].text;
-        let filled: std::rc::Rc<str> =
-            fill_placeholders(text, &lesson.snapshot, lesson.spec.env_args()).into();
-        self.page_fills.set(self.page_fills.get() + 1);
-        *cache = Some((key, filled.clone()));
-        filled
-    }
-}
-
-/// What a filled page depends on.
-#[derive(Clone, Debug, PartialEq)]
-struct PageKey {
-    lesson: String,
-    page: usize,
-    version: u64,
-    env_args: Vec<(String, String)>,
-}
-
-/// Fills `{placeholders}` with live numbers: metrics, settings, `env.NAME` arguments.
-pub fn fill_placeholders(text: &str, snapshot: &Snapshot, env_args: &[(String, String)]) -> String {
-    crate::lesson::text::render(text, |name| {
-        if let Some(arg) = name.strip_prefix("env.") {
-            return env_args.iter().find(|(k, _)| k == arg).map(|(_, v)| v.clone());
-        }
-        snapshot
-            .metric(name)
-            .map(format_number)
-            .or_else(|| snapshot.param(name).map(|v| v.to_string()))
-    })
 }

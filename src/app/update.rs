@@ -1,6 +1,5 @@
 //! [`update`]: the one place an [`Action`] changes the app.
 
-use super::compare::CompareView;
 use super::{Action, App, Focus, Overlay, keymap};
 use crate::train::runner::Command;
 use crate::train::snapshot::Speed;
@@ -38,16 +37,8 @@ fn apply(app: &mut App, action: Action) {
             }
         }
         Action::FirstPage => app.go_to_page(0),
-        Action::ScrollUp => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.scroll = l.scroll.saturating_sub(1);
-            }
-        }
-        Action::ScrollDown => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.scroll = app.page_limit.clamp(l.scroll.saturating_add(1));
-            }
-        }
+        Action::ScrollUp => app.scroll_page(-1),
+        Action::ScrollDown => app.scroll_page(1),
         Action::OverlayScroll(by) => {
             let wanted = (i32::from(app.overlay_scroll) + by).clamp(0, i32::from(u16::MAX));
             app.overlay_scroll = app.overlay_limit.clamp(wanted as u16);
@@ -68,20 +59,15 @@ fn apply(app: &mut App, action: Action) {
         Action::ParamDown => app.select_param(1),
         Action::Nudge(direction) => app.nudge_param(direction),
         Action::StartEdit => app.start_edit(),
-        Action::Input(c) if app.compare_typing() => with_view(app, |v| v.input(c)),
-        Action::InputBackspace if app.compare_typing() => with_view(app, CompareView::backspace),
-        Action::Submit if app.compare_typing() => with_view(app, CompareView::submit),
-        Action::Cancel if app.compare_typing() => with_view(app, CompareView::cancel_edit),
+        typed @ (Action::Input(_) | Action::InputBackspace | Action::Submit | Action::Cancel)
+            if app.compare_typing() =>
+        {
+            compare_action(app, typed);
+        }
         Action::Input(c) => app.input(c),
         Action::InputBackspace => app.backspace(),
         Action::Submit => app.submit(),
-        Action::Cancel => {
-            if let Some(l) = app.lesson.as_mut() {
-                l.editing = None;
-                l.param_error = None;
-                l.challenge.typing = false;
-            }
-        }
+        Action::Cancel => app.cancel_typing(),
         Action::ResetAgent => app.reset_agent(),
         Action::ToggleTruth => app.toggle_truth(),
         Action::EnterPlay => app.enter_play(),
@@ -107,23 +93,38 @@ fn apply(app: &mut App, action: Action) {
             app.step_challenge(by);
         }
         Action::OpenCompare => app.open_compare(),
-        Action::CompareRow(by) => with_view(app, |v| v.move_row(by)),
-        Action::CompareChange(by) => with_view(app, |v| v.change(by)),
-        Action::CompareEdit => with_view(app, CompareView::start_edit),
-        Action::CompareStart => with_view(app, CompareView::start),
-        Action::ComparePause => with_view(app, CompareView::toggle_pause),
-        Action::CompareBand => with_view(app, CompareView::toggle_band),
-        Action::CompareAgain => with_view(app, CompareView::choose_again),
-        Action::CompareScroll(by) => with_view(app, |v| {
-            v.scroll = (i32::from(v.scroll) + by).clamp(0, i32::from(u16::MAX)) as u16;
-        }),
+        compare @ (Action::CompareRow(_)
+        | Action::CompareChange(_)
+        | Action::CompareEdit
+        | Action::CompareStart
+        | Action::ComparePause
+        | Action::CompareBand
+        | Action::CompareAgain
+        | Action::CompareScroll(_)) => compare_action(app, compare),
     }
 }
 
-/// Applies `change` to the open comparison view, if there is one.
-fn with_view(app: &mut App, change: impl FnOnce(&mut CompareView)) {
-    if let Some(view) = app.compare_mut() {
-        change(view);
+/// An action on the open comparison view (its form, its runs, the value typed into it).
+fn compare_action(app: &mut App, action: Action) {
+    let Some(view) = app.compare_mut() else {
+        return;
+    };
+    match action {
+        Action::Input(c) => view.input(c),
+        Action::InputBackspace => view.backspace(),
+        Action::Submit => view.submit(),
+        Action::Cancel => view.cancel_edit(),
+        Action::CompareRow(by) => view.move_row(by),
+        Action::CompareChange(by) => view.change(by),
+        Action::CompareEdit => view.start_edit(),
+        Action::CompareStart => view.start(),
+        Action::ComparePause => view.toggle_pause(),
+        Action::CompareBand => view.toggle_band(),
+        Action::CompareAgain => view.choose_again(),
+        Action::CompareScroll(by) => {
+            view.scroll = (i32::from(view.scroll) + by).clamp(0, i32::from(u16::MAX)) as u16;
+        }
+        _ => {}
     }
 }
 
@@ -131,6 +132,26 @@ impl App {
     /// Whether keys are typed into the comparison form.
     fn compare_typing(&self) -> bool {
         self.compare_view().is_some_and(|v| v.editing.is_some())
+    }
+
+    /// The page text one line up (-1) or down (+1), no further than it goes.
+    fn scroll_page(&mut self, by: i32) {
+        if let Some(l) = self.lesson.as_mut() {
+            l.scroll = if by < 0 {
+                l.scroll.saturating_sub(1)
+            } else {
+                self.page_limit.clamp(l.scroll.saturating_add(1))
+            };
+        }
+    }
+
+    /// Esc while a value or an answer is typed: the typing ends, the text is dropped.
+    fn cancel_typing(&mut self) {
+        if let Some(l) = self.lesson.as_mut() {
+            l.editing = None;
+            l.param_error = None;
+            l.challenge.typing = false;
+        }
     }
 
     fn toggle_help(&mut self) {
