@@ -91,7 +91,7 @@ impl ProgressLink {
                 let why = format!("could not save your progress to {}: {e}", store.path().display());
                 self.known = None;
                 self.news = Some(format!(
-                    "{why}. It is kept while the tutor is open and saved again with your next step"
+                    "{why}. It is kept while the tutor is open and saved again at your next change"
                 ));
                 self.failure = Some(why);
             }
