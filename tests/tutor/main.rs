@@ -6,7 +6,9 @@ mod support;
 
 mod challenge_list;
 mod course_notice;
+mod key_bar;
 mod microscope_state;
+mod notices;
 mod page_fill;
 mod panel_memory;
 mod script_random;
