@@ -55,6 +55,7 @@ impl<T: Real> Linear<T> {
     }
 
     /// `y = W·x + b` for every column of `x`, into `y` (`fan_out × batch`).
+    #[inline(always)]
     pub fn forward(&self, x: &DMatrix<T>, y: &mut DMatrix<T>) {
         matmul(y, &self.weight, false, x, false, T::zero());
         let bias = self.bias.as_slice();
@@ -67,6 +68,7 @@ impl<T: Real> Linear<T> {
 
     /// From `x` (the forward pass's input) and `dy = ∂loss/∂y` (`fan_out × batch`):
     /// `∂W = dy·xᵀ`, `∂b = Σ_columns dy`, and, when asked, `dx = Wᵀ·dy`.
+    #[inline(always)]
     pub fn backward(&mut self, x: &DMatrix<T>, dy: &DMatrix<T>, dx: Option<&mut DMatrix<T>>) {
         matmul(&mut self.grad_weight, dy, false, x, true, T::zero());
         let grad_bias = self.grad_bias.as_mut_slice();

@@ -1,6 +1,7 @@
 //! A multi-layer perceptron: linear layers with an activation between them and a linear
 //! output, with batched forward and backward passes into a preallocated [`Workspace`].
 
+use super::gemm::with_simd;
 use super::{Linear, Real};
 use crate::rl::seeding::Rng;
 use nalgebra::DMatrix;
@@ -30,6 +31,7 @@ impl Activation {
         }
     }
 
+    #[inline(always)]
     fn apply<T: Real>(self, z: T) -> T {
         match self {
             Activation::Relu => {
@@ -44,6 +46,7 @@ impl Activation {
     }
 
     /// The derivative at pre-activation `z`, given the activation's output `a`.
+    #[inline(always)]
     fn derivative<T: Real>(self, z: T, a: T) -> T {
         match self {
             Activation::Relu => {
@@ -94,6 +97,12 @@ impl<T: Real> Mlp<T> {
 
     /// The forward pass of `ws.input` (`inputs × batch`); the result is `ws.output()`.
     pub fn forward(&self, ws: &mut Workspace<T>) {
+        with_simd(|| self.forward_passes(ws));
+    }
+
+    /// [`Mlp::forward`]'s body, compiled into its wide-vector copy (the bias and activation loops).
+    #[inline(always)]
+    fn forward_passes(&self, ws: &mut Workspace<T>) {
         let last = self.layers.len() - 1;
         for (l, layer) in self.layers.iter().enumerate() {
             let (before, after) = ws.post.split_at_mut(l + 1);
@@ -110,6 +119,12 @@ impl<T: Real> Mlp<T> {
     /// The backward pass of the last `forward` on this workspace, from
     /// `ws.grad_output` = ∂loss/∂output (`outputs × batch`). Sets every layer's gradients.
     pub fn backward(&mut self, ws: &mut Workspace<T>) {
+        with_simd(|| self.backward_passes(ws));
+    }
+
+    /// [`Mlp::backward`]'s body, compiled into its wide-vector copy.
+    #[inline(always)]
+    fn backward_passes(&mut self, ws: &mut Workspace<T>) {
         let last = self.layers.len() - 1;
         ws.grad_pre[last].copy_from(&ws.grad_output);
         for l in (0..=last).rev() {

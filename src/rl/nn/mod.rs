@@ -6,15 +6,19 @@
 //! sample (`features × batch`, column-major), so a layer is one `gemm`. Forward and backward
 //! passes write into preallocated buffers ([`Workspace`]): a training step allocates nothing.
 //!
-//! The products go straight to matrixmultiply (the kernel nalgebra itself uses) through
-//! [`gemm::matmul`]: nalgebra only calls it when every dimension is > 5 and otherwise
-//! falls back to column-by-column `gemv`, which was 3× slower on the 2-output layer of a
-//! CartPole Q-network; and transposes become strides, so no transposed copies (and none of
-//! nalgebra issue #1616's out-of-bounds writes with strided transposed views) are involved.
+//! The products go through [`gemm::matmul`] to matrixmultiply (the kernel nalgebra itself
+//! uses), or on CPUs with AVX-512 to [`gemm_fma`], which gives matrixmultiply's numbers bit
+//! for bit without packing its operands (1.4× faster DQN training on CartPole): nalgebra
+//! only calls matrixmultiply when every dimension is > 5 and otherwise falls back to
+//! column-by-column `gemv`, which was 3× slower on the 2-output layer of a CartPole
+//! Q-network; and transposes become strides, so no transposed copies (and none of nalgebra
+//! issue #1616's out-of-bounds writes with strided transposed views) are involved.
 
 pub mod actor_critic;
 pub mod conv;
 pub mod gemm;
+#[cfg(target_arch = "x86_64")]
+pub mod gemm_fma;
 pub mod init;
 pub mod linear;
 pub mod loss;
@@ -40,7 +44,13 @@ pub trait Real: nalgebra::RealField + Copy + 'static {
 
     /// `C ← α·A·B + β·C` on raw strided storage: matrixmultiply's `sgemm`/`dgemm`.
     const GEMM: Gemm<Self>;
+    /// A faster kernel with `GEMM`'s exact numbers for `β = 0`, where there is one: it
+    /// returns false when it cannot run on this CPU.
+    const FMA_GEMM: Option<FmaGemm<Self>>;
 }
+
+/// `c ← A·B` (dense column-major `c`), or false when the kernel cannot run here.
+pub type FmaGemm<T> = fn(&gemm::Product<'_, T>, &mut [T]) -> bool;
 
 /// matrixmultiply's kernel: `(m, k, n, α, a, rsa, csa, b, rsb, csb, β, c, rsc, csc)`.
 ///
@@ -66,9 +76,10 @@ pub type Gemm<T> = unsafe fn(
 
 /// The two impls differ only in the kernel and the conversions.
 macro_rules! impl_real {
-    ($t:ty, $gemm:path, of_f64: |$x:ident| $of_f64:expr, as_f64: $as_f64:path) => {
+    ($t:ty, $gemm:path, $fma:expr, of_f64: |$x:ident| $of_f64:expr, as_f64: $as_f64:path) => {
         impl Real for $t {
             const GEMM: Gemm<Self> = $gemm;
+            const FMA_GEMM: Option<FmaGemm<Self>> = $fma;
             const TINY_GRAD: Self = 1e-15;
             const TINY_MOMENT: Self = 1e-30;
 
@@ -83,5 +94,11 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f32, matrixmultiply::sgemm, of_f64: |x| x as f32, as_f64: f64::from);
-impl_real!(f64, matrixmultiply::dgemm, of_f64: |x| x, as_f64: std::convert::identity);
+#[cfg(target_arch = "x86_64")]
+const SGEMM_FMA: Option<FmaGemm<f32>> = Some(gemm_fma::sgemm);
+#[cfg(not(target_arch = "x86_64"))]
+const SGEMM_FMA: Option<FmaGemm<f32>> = None;
+
+impl_real!(f32, matrixmultiply::sgemm, SGEMM_FMA, of_f64: |x| x as f32, as_f64: f64::from);
+// f64 is the reference of the gradient checks, not a training type: matrixmultiply alone.
+impl_real!(f64, matrixmultiply::dgemm, None, of_f64: |x| x, as_f64: std::convert::identity);

@@ -2,6 +2,7 @@
 //! [`ConvNet`](super::conv::ConvNet)): plain SGD and Adam (as PyTorch's), both with optional
 //! clipping of the global gradient norm (as `clip_grad_norm_`).
 
+use super::gemm::with_simd;
 use super::{Mlp, Real};
 
 /// What [`Params::visit_params`] calls: tensor index, parameters, their gradient.
@@ -150,7 +151,9 @@ impl<T: Real> Optimizer<T> for Adam<T> {
             eps: self.eps,
         };
         let (ms, vs) = (&mut self.m, &mut self.v);
-        net.visit_params(&mut |k, params, grads| adam_update(&c, params, grads, &mut ms[k], &mut vs[k]));
+        net.visit_params(&mut |k, params, grads| {
+            with_simd(|| adam_update(&c, params, grads, &mut ms[k], &mut vs[k]))
+        });
     }
 
     fn learning_rate(&self) -> T {
@@ -173,6 +176,7 @@ struct AdamConstants<T> {
 
 /// One Adam update of a parameter tensor, written branch-free over equal-length slices so
 /// that it vectorises.
+#[inline(always)]
 fn adam_update<T: Real>(c: &AdamConstants<T>, params: &mut [T], grads: &[T], m: &mut [T], v: &mut [T]) {
     let n = params.len();
     let (grads, m, v) = (&grads[..n], &mut m[..n], &mut v[..n]);
