@@ -8,9 +8,13 @@
 //!
 //! On a shared machine wall time counts the moments other processes hold the core.
 //! `RLTUTOR_BENCH_CPU_TIME=1 cargo bench --bench envs` measures this thread's on-CPU time
-//! instead (from `/proc/thread-self/schedstat`), which stays meaningful under load.
+//! instead (`benches/support/cpu_time.rs`), which stays meaningful under load.
 
-use criterion::measurement::{Measurement, ValueFormatter, WallTime};
+#[path = "support/cpu_time.rs"]
+mod cpu_time;
+
+use cpu_time::ThreadCpuTime;
+use criterion::measurement::Measurement;
 use criterion::{Criterion, Throughput};
 use rand::{RngExt, SeedableRng};
 use rltutor::rl::env::{Env, TimeLimit};
@@ -35,47 +39,6 @@ fn run<E: Env + ?Sized>(env: &mut E, actions: &mut Rng) -> f64 {
         }
     }
     total
-}
-
-/// This thread's time on a CPU, in nanoseconds (Linux).
-struct ThreadCpuTime;
-
-fn thread_cpu_ns() -> u64 {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").expect("Linux schedstat");
-    text.split_whitespace()
-        .next()
-        .and_then(|t| t.parse().ok())
-        .expect("on-CPU nanoseconds")
-}
-
-impl Measurement for ThreadCpuTime {
-    type Intermediate = u64;
-    type Value = u64;
-
-    fn start(&self) -> u64 {
-        thread_cpu_ns()
-    }
-
-    fn end(&self, start: u64) -> u64 {
-        thread_cpu_ns() - start
-    }
-
-    fn add(&self, a: &u64, b: &u64) -> u64 {
-        a + b
-    }
-
-    fn zero(&self) -> u64 {
-        0
-    }
-
-    fn to_f64(&self, value: &u64) -> f64 {
-        *value as f64
-    }
-
-    /// Nanoseconds, like wall time, so criterion's duration formatting applies.
-    fn formatter(&self) -> &dyn ValueFormatter {
-        WallTime.formatter()
-    }
 }
 
 fn bench_env<E: Env + Clone + 'static, M: Measurement>(
@@ -133,8 +96,7 @@ fn envs_bench<M: Measurement>(c: &mut Criterion<M>) {
 }
 
 fn main() {
-    let cpu_time = std::env::var_os("RLTUTOR_BENCH_CPU_TIME").is_some_and(|v| v != "0");
-    if cpu_time {
+    if cpu_time::wanted() {
         let mut c = Criterion::default()
             .with_measurement(ThreadCpuTime)
             .configure_from_args();

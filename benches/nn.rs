@@ -1,8 +1,8 @@
 //! Speed of the neural-network agents' inner loops.
 //!
-//! `cargo bench --bench nn` — targets: one DQN gradient step (batch 64, 4-64-64-2, forward
-//! of online and target networks, Huber loss, backward, Adam) ≤ 80 µs; choosing an action
-//! (batch-1 forward) ≤ 1 µs. One training step of MinAtar's convolutional Q-network
+//! `cargo bench --bench nn` — targets: one DQN gradient step with the defaults (batch 64,
+//! 4-80-80-2, Double DQN: forward of the target network and twice of the online one, Huber
+//! loss, backward, Adam) ≤ 80 µs; choosing an action (batch-1 forward) ≤ 1 µs. One training step of MinAtar's convolutional Q-network
 //! (batch 32, 10×10×4 → 16 filters 3×3 → 128 → 3) is reported against its FLOP count
 //! (`cargo bench --bench nn -- conv`).
 
@@ -30,7 +30,7 @@ fn cartpole_info() -> EnvInfo {
     }
 }
 
-/// A DQN agent (defaults: 64,64 ReLU, batch 64) with 5000 random transitions stored.
+/// A DQN agent (defaults: 80,80 ReLU, batch 64, Double DQN) with 5000 random transitions stored.
 fn filled_dqn() -> DqnAgent {
     let mut agent = DqnAgent::new(&cartpole_info(), 0);
     agent.set_param("learning_starts", "1000000").unwrap();
@@ -52,7 +52,7 @@ fn filled_dqn() -> DqnAgent {
 
 fn bench(c: &mut Criterion) {
     let mut agent = filled_dqn();
-    c.bench_function("dqn gradient step (batch 64, 4-64-64-2)", |b| {
+    c.bench_function("dqn gradient step (defaults: batch 64, 4-80-80-2, double)", |b| {
         b.iter(|| black_box(agent.gradient_step().unwrap()))
     });
     let obs = Obs::vector(&[0.01, -0.02, 0.03, 0.04]);

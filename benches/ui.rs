@@ -4,9 +4,15 @@
 //! the comparison view of 2 arms × 10 seeds of DQN on CartPole (target: a frame ≤ 1 ms
 //! while the runs train).
 //!
-//! `cargo bench --bench ui` (`-- comparison` for the comparison's cases alone)
+//! `cargo bench --bench ui` (`-- comparison` for the comparison's cases alone);
+//! `RLTUTOR_BENCH_CPU_TIME=1` measures the comparison's cases in this thread's on-CPU time
+//! (the frame's own cost, whatever else holds the cores) instead of wall time.
 
-use criterion::{Criterion, criterion_group, criterion_main};
+#[path = "support/cpu_time.rs"]
+mod cpu_time;
+
+use criterion::Criterion;
+use criterion::measurement::Measurement;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use rltutor::app::compare::Stage;
@@ -105,7 +111,7 @@ fn dqn_comparison(driver: Driver) -> App {
 /// curve as long as its run: about 200–700 episodes), and the app's per-frame update
 /// (`tick`, which takes the newest progress) plus a draw while the 20 runs train on
 /// background threads — the tutor's situation, with the bench competing for the cores.
-fn comparison(c: &mut Criterion) {
+fn comparison<M: Measurement + 'static>(c: &mut Criterion<M>) {
     let mut done = dqn_comparison(Driver::Inline);
     while done.compare_view().map(|v| v.stage()) != Some(Stage::Ended) {
         done.tick();
@@ -143,5 +149,19 @@ fn comparison(c: &mut Criterion) {
     );
 }
 
-criterion_group!(benches, draw, snapshot, first_frame, comparison);
-criterion_main!(benches);
+fn main() {
+    let mut c = Criterion::default().configure_from_args();
+    draw(&mut c);
+    snapshot(&mut c);
+    first_frame(&mut c);
+    if cpu_time::wanted() {
+        let mut on_cpu = Criterion::default()
+            .with_measurement(cpu_time::ThreadCpuTime)
+            .configure_from_args();
+        comparison(&mut on_cpu);
+        on_cpu.final_summary();
+    } else {
+        comparison(&mut c);
+    }
+    c.final_summary();
+}
