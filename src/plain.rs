@@ -52,6 +52,24 @@ pub fn message(text: &str) -> String {
     printable(&out).into_owned()
 }
 
+/// A number as the tutor shows it: up to 4 significant decimals, no float noise.
+pub fn format_number(x: f64) -> String {
+    if x == 0.0 {
+        return "0".to_string();
+    }
+    if x.abs() < 1e-3 || x.abs() >= 1e6 {
+        let s = format!("{x:.2e}");
+        return s.replace(".00e", "e");
+    }
+    let digits = (4 - x.abs().log10().floor() as i32 - 1).clamp(0, 6) as usize;
+    let s = format!("{x:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 /// `n` and a noun, singular for one: "1 episode", "2 episodes", "0 sweeps".
 pub fn count(n: impl std::fmt::Display, noun: &str) -> String {
     let n = n.to_string();
@@ -87,6 +105,15 @@ pub fn no_color() -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn formats_numbers_without_float_noise() {
+        assert_eq!(format_number(0.30000000000000004), "0.3");
+        assert_eq!(format_number(0.99), "0.99");
+        assert_eq!(format_number(1e-10), "1e-10");
+        assert_eq!(format_number(-12.5), "-12.5");
+        assert_eq!(format_number(1234.5678), "1235");
+    }
 
     #[test]
     fn long_numbers_in_messages_are_shortened() {

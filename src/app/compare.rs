@@ -6,7 +6,7 @@
 //! The states: choosing (no runs yet) → running (paused or not) → ended (every run done,
 //! or cancelled). `Esc` cancels a running comparison and closes an ended or unstarted one.
 
-use super::fmt::{count, format_number};
+use crate::plain::{count, format_number};
 use super::params::{PanelRow, RowKind};
 use crate::lesson::ComparePreset;
 use crate::lesson::compare::DEFAULT_SEEDS;

@@ -6,7 +6,6 @@ mod action;
 mod challenge;
 pub mod compare;
 mod editor;
-pub mod fmt;
 pub mod grading;
 pub mod key;
 pub mod keymap;
@@ -19,9 +18,9 @@ mod records;
 mod update;
 
 pub use crate::lesson::Goal;
+pub use crate::plain::{count, format_number};
 pub use action::Action;
 pub use challenge::ChallengeState;
-pub use fmt::{count, format_number};
 pub use key::Key;
 use page_text::PageKey;
 pub use page_text::fill_placeholders;

@@ -137,7 +137,7 @@ fn cell(s: &Student, c: &Column, verified: bool) -> String {
         parts.push(verdict(s, c).to_string());
     }
     if let Some(best) = ch.best_score {
-        parts.push(crate::app::format_number(best));
+        parts.push(crate::plain::format_number(best));
     }
     if ch.hints_revealed > 0 {
         parts.push(format!("h{}", ch.hints_revealed));

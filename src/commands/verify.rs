@@ -245,14 +245,17 @@ fn rerun(lesson: &Lesson, record: &PassRecord) -> Result<String, String> {
             if gave < *threshold {
                 return Err(format!(
                     "the re-run gives {metric} = {}, below the goal of {threshold}",
-                    crate::app::format_number(gave)
+                    crate::plain::format_number(gave)
                 ));
             }
             same(gave).map(|s| format!("{metric} = {s}"))
         }
         (Goal::Answer { answer, tolerance }, Evidence::Answer { value }) => {
             if (value - answer).abs() > *tolerance {
-                return Err(format!("{} is not the answer", crate::app::format_number(*value)));
+                return Err(format!(
+                    "{} is not the answer",
+                    crate::plain::format_number(*value)
+                ));
             }
             same(*value).map(|v| format!("answered {v}"))
         }
@@ -285,12 +288,12 @@ fn rerun(lesson: &Lesson, record: &PassRecord) -> Result<String, String> {
 /// `Ok` with the number as printed when the re-run gave what was recorded.
 fn same_result(recorded: f64, gave: f64) -> Result<String, String> {
     if (gave - recorded).abs() <= 1e-9 * gave.abs().max(1.0) {
-        Ok(crate::app::format_number(gave))
+        Ok(crate::plain::format_number(gave))
     } else {
         Err(format!(
             "recorded {}, but the re-run gives {}",
-            crate::app::format_number(recorded),
-            crate::app::format_number(gave)
+            crate::plain::format_number(recorded),
+            crate::plain::format_number(gave)
         ))
     }
 }
@@ -312,8 +315,8 @@ fn check_predictions(
             return Err(format!(
                 "prediction {}: typed {}, but the update makes {}",
                 n + 1,
-                crate::app::format_number(a.typed),
-                crate::app::format_number(real)
+                crate::plain::format_number(a.typed),
+                crate::plain::format_number(real)
             ));
         }
     }

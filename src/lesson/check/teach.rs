@@ -135,10 +135,10 @@ fn starts_outside_range(setup: &Setup, path: &FieldPath, problems: &mut Vec<Prob
                 format!(
                     "`{}` starts at {} ({}), outside its editable range {}–{}: set it in the range in [setup.agent.settings], or widen the range",
                     e.name,
-                    crate::app::format_number(x),
+                    crate::plain::format_number(x),
                     if given { "the page's setting" } else { "the agent's default" },
-                    e.min.map_or("…".to_string(), crate::app::format_number),
-                    e.max.map_or("…".to_string(), crate::app::format_number),
+                    e.min.map_or("…".to_string(), crate::plain::format_number),
+                    e.max.map_or("…".to_string(), crate::plain::format_number),
                 ),
             ));
         }
