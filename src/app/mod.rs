@@ -167,6 +167,8 @@ pub enum Action {
     OverlayScroll(i32),
     /// Show or hide the ground-truth view (tabular pages: learned Q against Q*).
     ToggleTruth,
+    /// The next (+1) or previous (-1) convolution filter's activation map (pixels pages).
+    StepFilter(i32),
     /// `x`: the comparison view.
     OpenCompare,
     /// The comparison form: the row above (-1) or below (+1).
@@ -213,6 +215,8 @@ pub struct LessonState {
     said_unbounded: bool,
     /// The comparison view, while it is open (`x`).
     pub compare: Option<compare::CompareView>,
+    /// The convolution filter whose activation map is drawn (`m`), on pixels pages.
+    pub filter: usize,
 }
 
 pub struct App {
@@ -401,6 +405,7 @@ impl App {
             message: None,
             said_unbounded: false,
             compare: None,
+            filter: 0,
         });
         self.screen = Screen::Lesson;
         self.overlay = None;

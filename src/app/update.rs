@@ -83,6 +83,16 @@ fn apply(app: &mut App, action: Action) {
         }
         Action::ResetAgent => app.reset_agent(),
         Action::ToggleTruth => app.toggle_truth(),
+        Action::StepFilter(step) => {
+            if let Some(l) = app.lesson.as_mut() {
+                let filters = l.snapshot.filter_maps.as_ref().map_or(0, |m| m.filters);
+                if filters == 0 {
+                    l.message = Some("no filter map on this page: it shows a convolutional Q-network's filters (DQN on MinAtar)".to_string());
+                } else {
+                    l.filter = (l.filter as i64 + i64::from(step)).rem_euclid(filters as i64) as usize;
+                }
+            }
+        }
         Action::EnterPlay => app.enter_play(),
         Action::PlayAction(a) => {
             if let Some(p) = app.play.as_mut() {

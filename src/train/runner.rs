@@ -571,6 +571,8 @@ impl Runner {
         let mut snap = self.snapshot();
         if let Work::Agent(session) = &mut self.work {
             snap.view = inspect(session);
+            let obs = session.obs();
+            snap.filter_maps = session.agent_mut().filter_maps(&obs);
             if let (Some(truth), Some(q), Some(frame)) = (
                 session.ground_truth(),
                 snap.view.q_table.as_ref(),

@@ -5,7 +5,7 @@
 use crate::rl::params::{ParamSpec, ParamValue};
 use crate::train::EvalResult;
 
-pub use crate::rl::agents::{AgentView, Explanation};
+pub use crate::rl::agents::{AgentView, Explanation, FilterMaps};
 pub use crate::rl::env::{
     BlackjackFrame, CartPoleFrame, Cell, DiceFrame, Frame, GridFrame, MinAtarFrame, Obs, TaxiFrame,
     TextFrame, WalkFrame,
@@ -189,6 +189,9 @@ pub struct Snapshot {
     /// without a γ < 1 or a known r_max.
     pub q_bound: Option<QBound>,
     pub explanation: Option<Explanation>,
+    /// What each convolution filter responds to on the current board (a Q-network that
+    /// reads an image: DQN on MinAtar).
+    pub filter_maps: Option<FilterMaps>,
     /// The agent's run so far, to replay it (what a `predict` pass records).
     pub run: Option<crate::train::history::RunHistory>,
     pub planner: Option<PlannerView>,

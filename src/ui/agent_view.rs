@@ -549,9 +549,15 @@ pub(super) fn bars(
     // Probabilities beside the values only where there is room for them and a bar.
     let probs = probs.filter(|_| width as usize >= name_w + 2 + 9 + 8 + 6);
     let prob_w = if probs.is_some() { 8 } else { 0 };
+    // Shorter numbers where eight digits leave no room for a bar (beside a filter map).
+    let num_w = if (width as usize) < name_w + 2 + 9 + 2 {
+        6
+    } else {
+        8
+    };
     // Bars longer than 40 cells only make the numbers harder to find.
     let bar_room = (width as usize)
-        .saturating_sub(name_w + 2 + 9 + prob_w)
+        .saturating_sub(name_w + 2 + num_w + 1 + prob_w)
         .clamp(1, 40);
     // Non-negative numbers (probabilities) scale from 0; others over their range, so the
     // best action has the longest bar even when every value is negative.
@@ -585,7 +591,10 @@ pub(super) fn bars(
                 Span::raw(format!("{mark}{name:<name_w$} ")),
                 Span::styled(bar_char.repeat(len), bar_style),
                 Span::raw(" ".repeat(bar_room - len.min(bar_room))),
-                Span::raw(format!(" {}", num(*v, 8))),
+                Span::raw(match num_w {
+                    8 => format!(" {}", num(*v, 8)),
+                    _ => format!(" {:>num_w$}", short(*v, num_w)),
+                }),
             ];
             if let Some(p) = probs.and_then(|p| p.get(a)) {
                 spans.push(Span::styled(format!("  p {p:.2}"), th.dim()));

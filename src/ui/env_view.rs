@@ -45,7 +45,11 @@ pub(super) fn fits_large(env: &EnvFrame, width: u16, height: u16) -> bool {
 }
 
 pub(super) fn render(frame: &mut Frame, area: Rect, env: &EnvFrame, title: &str, large: bool, th: &Theme) {
-    let b = block(format!(" {title} "), th);
+    let mut b = block(format!(" {title} "), th);
+    if let EnvFrame::MinAtar(_) = env {
+        // Half the legend in the border: the board and one line of it fill 80x24's room.
+        b = b.title_bottom(Line::styled(MINATAR_LEGEND[1], th.dim()));
+    }
     let inner = b.inner(area);
     frame.render_widget(b, area);
     let wrap = ratatui::widgets::Wrap { trim: false };
@@ -484,9 +488,13 @@ pub(super) fn minatar_lines(m: &MinAtarFrame, th: &Theme) -> Vec<Line<'static>> 
             .collect();
         lines.push(Line::from(spans));
     }
-    lines.push(Line::styled("o ball . trail == paddle [] brick", th.dim()));
+    lines.push(Line::styled(MINATAR_LEGEND[0], th.dim()));
     lines
 }
+
+/// The board's legend: a line below the board, and the box's bottom border (each fits the
+/// board's width, 20 columns).
+const MINATAR_LEGEND: [&str; 2] = ["o ball  . trail", " == paddle [] brick "];
 
 #[cfg(test)]
 mod tests {

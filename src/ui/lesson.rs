@@ -1,7 +1,9 @@
 //! The lesson screen: the page's text (live numbers filled in), the environment, the
 //! agent's view, the charts, the hyperparameter panel and a status line.
 
-use super::{Theme, agent_view, block, charts, env_view, glossary, keys_line, scroll, truth_view};
+use super::{
+    Theme, agent_view, block, charts, env_view, filter_view, glossary, keys_line, scroll, truth_view,
+};
 use crate::app::keymap::{self, KeyBar};
 use crate::app::params::PanelRow;
 use crate::app::{App, Focus, LessonState};
@@ -254,7 +256,18 @@ fn render_right(
         }
     }
     let cursor = lesson.is_planner().then_some(lesson.cursor);
-    agent_view::render(frame, layout.agent, snap, cursor, th);
+    // A convolutional network's filter map takes the agent view's right side.
+    let agent = match &snap.filter_maps {
+        Some(maps) => {
+            let map_w = filter_view::width(maps, layout.agent.width);
+            let [agent, map] =
+                Layout::horizontal([Constraint::Min(14), Constraint::Length(map_w)]).areas(layout.agent);
+            filter_view::render(frame, map, maps, lesson.filter, th);
+            agent
+        }
+        None => layout.agent,
+    };
+    agent_view::render(frame, agent, snap, cursor, th);
     charts::render(frame, layout.chart, snap, th);
     render_params(frame, layout.params, lesson, &rows, th);
 }

@@ -7,6 +7,7 @@ mod challenge;
 mod charts;
 mod compare;
 mod env_view;
+mod filter_view;
 mod glossary;
 mod lesson;
 mod mc_td_view;

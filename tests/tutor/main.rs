@@ -17,6 +17,7 @@ mod tui_tmux;
 mod ui_app;
 mod ui_challenges;
 mod ui_compare;
+mod ui_pixels;
 mod ui_random_keys;
 mod ui_screen;
 mod ui_script;

@@ -222,6 +222,14 @@ pub static BINDINGS: &[Binding] = &[
         ("v", "tabular pages: learned values against the exact ones (Q*)"),
     ),
     bind(
+        C::Lesson,
+        &[
+            (K::Char('m'), A::StepFilter(1)),
+            (K::Char('M'), A::StepFilter(-1)),
+        ],
+        ("m M", "pixels pages: the next (previous) filter's activation map"),
+    ),
+    bind(
         C::Panel,
         &[
             (K::Up, A::ParamUp),

@@ -20,7 +20,7 @@ use super::common::{
     ObsEncoder, argmax, clip_norm, configured, configured_agent, load_fresh, save_header, saved_count,
 };
 use super::dqn_net::{QNet, QWorkspace};
-use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, FilterMaps, Learned, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::persist::{adam_from_json, adam_to_json};
 use crate::rl::nn::{Activation, Adam, Loss, Optimizer};
@@ -225,20 +225,7 @@ impl DqnAgent {
     /// at every position of the board, `out_rows × out_cols` row-major (8×8 on MinAtar's
     /// 10×10). `None` for an MLP or a filter that does not exist.
     pub fn filter_activation(&mut self, obs: &Obs, filter: usize) -> Option<Vec<f32>> {
-        let filters = self.q.conv()?.conv.filters();
-        if filter >= filters {
-            return None;
-        }
-        self.q_values_into_ws(obs);
-        let maps = self.ws_act.feature_maps()?;
-        Some(
-            maps.column(0)
-                .iter()
-                .skip(filter)
-                .step_by(filters)
-                .copied()
-                .collect(),
-        )
+        Some(Agent::filter_maps(self, obs)?.map(filter)?.to_vec())
     }
 
     /// The current exploration rate.
@@ -585,6 +572,12 @@ impl Agent for DqnAgent {
             scalars,
             state_values: None,
         }
+    }
+
+    fn filter_maps(&mut self, obs: &Obs) -> Option<FilterMaps> {
+        self.q.conv()?;
+        self.q_values_into_ws(obs);
+        self.q.filter_maps(&self.ws_act)
     }
 
     fn explain_last_update(&self) -> Option<Explanation> {

@@ -10,9 +10,9 @@
 //! little-endian f32 in an ordinary save, or bfloat16 (the top 16 bits of each f32, rounded)
 //! in a [`player_file`], which halves it again.
 
-use crate::rl::agents::EnvInfo;
 use crate::rl::agents::common::{layer_sizes, saved_mlp};
 use crate::rl::agents::dqn::DqnConfig;
+use crate::rl::agents::{EnvInfo, FilterMaps};
 use crate::rl::nn::conv::{ConvNet, ConvWorkspace};
 use crate::rl::nn::persist::{base64_decode, base64_encode, mlp_to_json};
 use crate::rl::nn::{Activation, Mlp, Params, Workspace};
@@ -213,6 +213,25 @@ impl QNet {
                 sizes
             }
         }
+    }
+
+    /// The convolution's feature maps of the first sample of `ws`'s last forward pass,
+    /// filter by filter; `None` for an MLP.
+    pub fn filter_maps(&self, ws: &QWorkspace) -> Option<FilterMaps> {
+        let conv = &self.conv()?.conv;
+        let (rows, cols) = conv.out_size();
+        let filters = conv.filters();
+        // The workspace holds them position by position, `(row · cols + col) · filters + filter`.
+        let sample = ws.feature_maps()?.column(0);
+        let values = (0..filters)
+            .flat_map(|f| sample.iter().skip(f).step_by(filters).copied())
+            .collect();
+        Some(FilterMaps {
+            filters,
+            rows,
+            cols,
+            values,
+        })
     }
 
     /// The convolutional network, if this is one.

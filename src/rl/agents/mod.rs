@@ -80,6 +80,26 @@ pub struct Explanation {
     pub notes: Vec<String>,
 }
 
+/// What the filters of a convolutional Q-network's first layer respond to on one board:
+/// each filter's activation (after ReLU) at every position it is tried (8×8 on MinAtar's
+/// 10×10 board; position `(r, c)` reads the 3×3 cells from `(r, c)` to `(r + 2, c + 2)`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FilterMaps {
+    pub filters: usize,
+    pub rows: usize,
+    pub cols: usize,
+    /// Filter by filter, each `rows × cols` row-major.
+    pub values: Vec<f32>,
+}
+
+impl FilterMaps {
+    /// Filter `filter`'s map, `rows × cols` row-major; `None` past the last filter.
+    pub fn map(&self, filter: usize) -> Option<&[f32]> {
+        let len = self.rows * self.cols;
+        (filter < self.filters).then(|| &self.values[filter * len..(filter + 1) * len])
+    }
+}
+
 /// What the agent shows of itself for a given observation.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct AgentView {
@@ -162,6 +182,12 @@ pub trait Agent: Send + AgentClone {
 
     /// The last update with its numbers, if it has learned anything yet.
     fn explain_last_update(&self) -> Option<Explanation> {
+        None
+    }
+
+    /// What each convolution filter responds to on `obs` (agents whose network reads an
+    /// image); `None` for every other agent.
+    fn filter_maps(&mut self, _obs: &Obs) -> Option<FilterMaps> {
         None
     }
 
