@@ -21,6 +21,7 @@ fn main() {
         settings.push((k.to_string(), v.to_string()));
     }
     let mut session = Session::new(SessionConfig {
+        load: None,
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: kind,

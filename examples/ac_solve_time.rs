@@ -45,6 +45,7 @@ fn main() {
     let mut solved_count = 0;
     for seed in first_seed..first_seed + seeds {
         let config = SessionConfig {
+            load: None,
             env_id: "CartPole-v1".to_string(),
             env_args: Vec::new(),
             agent: kind.clone(),

@@ -3,7 +3,8 @@
 //!
 //! ```text
 //! cargo run --release --example breakout_dqn -- --seeds 100,101,102 --frames 300000 --every 25000 --eval 50
-//! cargo run --release --example breakout_dqn -- --seeds 7 --frames 500000 --player assets/breakout-dqn.json
+//! cargo run --release --example breakout_dqn -- --seeds 102 --frames 150000 --every 25000 --eval 50 --player assets/breakout-dqn.json
+//! cargo run --release --example breakout_dqn -- --seeds 100,101,102 --frames 50000 --every 25000 --eval 50 --env-arg trail=false
 //! ```
 //!
 //! Each seed trains `dqn` with its defaults on `MinAtar/Breakout-v1` (MinAtar's DQN baseline;
@@ -104,6 +105,7 @@ fn main() {
     let last_seed = *args.seeds.last().unwrap_or_else(|| fail("--seeds is empty"));
     for &seed in &args.seeds {
         let config = SessionConfig {
+            load: None,
             env_id: ENV.to_string(),
             env_args: args.env_args.clone(),
             agent: "dqn".to_string(),
@@ -134,7 +136,8 @@ fn main() {
         last = Some(session);
     }
     if let (Some(path), Some(session)) = (args.player, last) {
-        let player = dqn_net::player_file(&session.agent().save()).unwrap_or_else(|e| fail(&e));
+        let player =
+            dqn_net::player_file(&session.agent().save(), ENV, &args.env_args).unwrap_or_else(|e| fail(&e));
         std::fs::write(&path, serde_json::to_string(&player).unwrap() + "\n")
             .unwrap_or_else(|e| fail(&format!("cannot write `{path}`: {e}")));
         let mut loaded = agents::load(&player, &EnvInfo::of(env.as_ref())).unwrap_or_else(|e| fail(&e));

@@ -146,6 +146,7 @@ fn run_seed(args: &Args, seed: u64) -> Outcome {
     let start = Instant::now();
     let cpu_start = thread_cpu_s();
     let config = SessionConfig {
+        load: None,
         env_id: args.env.clone(),
         env_args: args.env_args.clone(),
         agent: args.agent.clone(),

@@ -57,6 +57,7 @@ fn main() {
     let mut solved = 0;
     for seed in first_seed..first_seed + seeds {
         let config = SessionConfig {
+            load: None,
             env_id: if v0 { "CartPole-v0" } else { "CartPole-v1" }.to_string(),
             env_args: Vec::new(),
             agent: kind.clone(),

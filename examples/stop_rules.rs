@@ -77,6 +77,7 @@ fn parse_args() -> (String, u64, u64) {
 /// Trains one seed, adds it to the tally, and returns its JSON line.
 fn run_seed(kind: &str, seed: u64, tally: &mut Tally) -> String {
     let mut session = Session::new(SessionConfig {
+        load: None,
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: kind.to_string(),

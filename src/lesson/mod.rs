@@ -454,6 +454,7 @@ impl Setup {
                 seed: self.seed,
             }),
             (None, agent) => RunSpec::Agent(SessionConfig {
+                load: agent.as_ref().and_then(|a| a.load.clone()),
                 env_id: self.env.clone(),
                 env_args,
                 agent: agent.as_ref().map_or("random".to_string(), |a| a.kind.clone()),

@@ -90,6 +90,9 @@ pub struct AgentSetup {
     /// Hyperparameters that differ from the agent's defaults.
     #[serde(default)]
     pub settings: BTreeMap<String, toml::Value>,
+    /// A built-in trained agent to start from instead of a fresh one
+    /// ([`crate::rl::agents::players`], e.g. `breakout-dqn`).
+    pub load: Option<String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -266,6 +266,7 @@ mod tests {
 
     fn taxi(agent: &str) -> RunSpec {
         RunSpec::Agent(SessionConfig {
+            load: None,
             env_id: "Taxi-v3".into(),
             env_args: vec![],
             agent: agent.into(),

@@ -37,6 +37,7 @@ impl RunHistory {
     /// The session the run started as, for the environment and agent given.
     pub fn start(&self, env_id: &str, agent: &str) -> SessionConfig {
         SessionConfig {
+            load: None,
             env_id: env_id.to_string(),
             env_args: self.env_args.clone(),
             agent: agent.to_string(),

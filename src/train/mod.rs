@@ -29,7 +29,7 @@ pub use solved::{CheckResult, Checkpoint, SolvedCheck};
 pub const DEFAULT_EPISODES: usize = 500;
 
 /// What a session is made from. Same config, same numbers.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct SessionConfig {
     pub env_id: String,
     pub env_args: Vec<(String, String)>,
@@ -37,6 +37,9 @@ pub struct SessionConfig {
     /// Hyperparameters as `name=value` pairs, applied in order.
     pub settings: Vec<(String, String)>,
     pub seed: u64,
+    /// A built-in trained agent ([`agents::players`]) to start from instead of a fresh one
+    /// (a lesson's `load`); `settings` are applied to it.
+    pub load: Option<String>,
 }
 
 /// Why a session could not be made or changed.
@@ -48,6 +51,9 @@ pub enum SessionError {
     Agent(#[from] MakeAgentError),
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// A built-in player that does not exist or does not fit the environment.
+    #[error("{0}")]
+    Player(String),
 }
 
 /// What one call to [`Session::step`] did.
@@ -84,18 +90,43 @@ pub struct Session {
     edits: Vec<history::Edit>,
 }
 
+/// The built-in player `name` (an agent of kind `kind`) for `env`, with `settings` applied.
+pub fn load_player(
+    name: &str,
+    kind: &str,
+    env: &EnvInfo,
+    settings: &[(String, String)],
+) -> Result<Box<dyn Agent>, SessionError> {
+    let player = agents::players::find(name).ok_or_else(|| {
+        SessionError::Player(format!(
+            "no built-in player `{name}`; players: {}",
+            agents::players::names()
+        ))
+    })?;
+    if player.kind != kind {
+        return Err(SessionError::Player(format!(
+            "`{name}` is a `{}` agent, not a `{kind}` one",
+            player.kind
+        )));
+    }
+    let mut agent = player.load(env).map_err(SessionError::Player)?;
+    for (k, v) in settings {
+        agent.set_param(k, v)?;
+    }
+    Ok(agent)
+}
+
 impl Session {
     /// `config.settings` may hold the session's own [`solved::STOP_WHEN_SOLVED`]; the
     /// rest go to the agent.
     pub fn new(config: SessionConfig) -> Result<Self, SessionError> {
         let env = envs::make(&config.env_id, &config.env_args)?;
         let (agent_settings, _) = solved::split_settings(&config.settings)?;
-        let agent = agents::make(
-            &config.agent,
-            &EnvInfo::of(env.as_ref()),
-            &agent_settings,
-            config.seed,
-        )?;
+        let info = EnvInfo::of(env.as_ref());
+        let agent = match &config.load {
+            None => agents::make(&config.agent, &info, &agent_settings, config.seed)?,
+            Some(name) => load_player(name, &config.agent, &info, &agent_settings)?,
+        };
         Self::from_parts(config, env, agent)
     }
 

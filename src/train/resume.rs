@@ -26,6 +26,12 @@ impl Session {
     /// environment then keeps the fresh stream this session seeded. Errors on a damaged
     /// `"run"` object.
     pub fn resume(&mut self, run: &Value) -> Result<Option<String>, String> {
+        if run["player"] == true {
+            return Ok(Some(format!(
+                "it is a player file: a network trained on {}, its weights rounded to bfloat16, without its optimizer, replay buffer or run; it acts as trained, training on starts a fresh optimizer and an empty buffer, and the environment starts from --seed",
+                run["env"].as_str().unwrap_or("its environment")
+            )));
+        }
         if run.get("env_rng").is_none() {
             return Ok(Some(
                 "the file holds no environment stream (an older rltutor wrote it): the environment starts a fresh one from --seed".to_string(),

@@ -600,6 +600,7 @@ mod tests {
     #[test]
     fn a_setup_that_cannot_be_built_says_why() {
         let runner = Runner::new(RunSpec::Agent(SessionConfig {
+            load: None,
             env_id: "NoSuchEnv-v0".into(),
             env_args: vec![],
             agent: "random".into(),

@@ -15,6 +15,7 @@ mod imitation_cli;
 mod lesson_compare;
 mod lesson_docs;
 mod lesson_files;
+mod lesson_players;
 mod lesson_verify;
 mod planning_cli;
 mod ppo_cli;

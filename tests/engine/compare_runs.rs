@@ -181,6 +181,7 @@ fn merge_names_what_is_missing_or_repeated() {
 
 fn base() -> rltutor::train::SessionConfig {
     rltutor::train::SessionConfig {
+        load: None,
         env_id: "Taxi-v3".to_string(),
         env_args: Vec::new(),
         agent: "q-learning".to_string(),

@@ -212,6 +212,7 @@ fn loading_refuses_other_kinds_and_versions() {
 #[test]
 fn dqn_solves_cartpole_v1_with_its_defaults() {
     let config = SessionConfig {
+        load: None,
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: "dqn".to_string(),

@@ -27,6 +27,7 @@ fn bandit_plan(seeds: u64, episodes: usize) -> Plan {
 #[test]
 fn every_episode_records_the_environments_measure() {
     let mut session = Session::new(SessionConfig {
+        load: None,
         env_id: "Bandit-10".into(),
         env_args: Vec::new(),
         agent: "q-learning".into(),
@@ -48,6 +49,7 @@ fn every_episode_records_the_environments_measure() {
     assert!(optimal > 0.0 && optimal < 50.0, "{optimal}");
     // Environments without a measure record none.
     let mut taxi = Session::new(SessionConfig {
+        load: None,
         env_id: "Taxi-v3".into(),
         env_args: Vec::new(),
         agent: "q-learning".into(),

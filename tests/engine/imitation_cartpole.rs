@@ -7,6 +7,7 @@ use rltutor::train::{Session, SessionConfig};
 
 fn session(kind: &str, settings: &[(&str, &str)]) -> Session {
     Session::new(SessionConfig {
+        load: None,
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: kind.to_string(),

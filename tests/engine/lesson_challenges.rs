@@ -90,6 +90,7 @@ fn every_broken_setup_fails_on_every_grading_seed() {
         let agent = setup.agent.as_ref().unwrap();
         for seed in 1..=g.seeds as u64 {
             let mut session = Session::new(SessionConfig {
+                load: None,
                 env_id: setup.env.clone(),
                 env_args: setup.env_arg_pairs(),
                 agent: agent.kind.clone(),

@@ -21,6 +21,7 @@ fn session(
     seed: u64,
 ) -> Session {
     Session::new(SessionConfig {
+        load: None,
         env_id: env.to_string(),
         env_args: crate::support::pairs(env_args),
         agent: agent.to_string(),

@@ -294,3 +294,54 @@ fn a_board_observation_stays_small() {
     assert_eq!(bits.to_f64(), values);
     assert!(BinaryObs::from_values(&[0.0, 0.5]).is_none());
 }
+
+/// `trail=false` (the pixels lesson's broken setup) leaves channel 2 empty and changes
+/// nothing else: the same seed and actions give the same paddle, ball, bricks and rewards.
+/// A board without its trail cannot be set as a state: it does not say where the ball goes.
+#[test]
+fn without_the_trail_channel_only_the_trail_is_gone() {
+    let args = |trail: &str| pairs(&[("sticky", "0.1"), ("trail", trail)]);
+    let mut with = make("MinAtar/Breakout-v1", &args("true")).unwrap();
+    let mut without = make("MinAtar/Breakout-v1", &args("false")).unwrap();
+    let mut rng = seeding::stream(7, "actions");
+    let (mut a, mut b) = (vector(&with.reset(Some(3))), vector(&without.reset(Some(3))));
+    for step in 0..300 {
+        for cell in 0..OBS_LEN / 4 {
+            let k = cell * 4;
+            assert_eq!(b[k + 2], 0.0, "step {step}: the trail channel is empty");
+            for channel in [0, 1, 3] {
+                assert_eq!(
+                    a[k + channel],
+                    b[k + channel],
+                    "step {step}, cell {cell}, channel {channel}"
+                );
+            }
+        }
+        assert_eq!(
+            a.iter().skip(2).step_by(4).sum::<f64>(),
+            1.0,
+            "the trail is one cell"
+        );
+        let action = rng.random_range(0..3);
+        let (s, t) = (with.step(action).unwrap(), without.step(action).unwrap());
+        assert_eq!((s.reward, s.terminated), (t.reward, t.terminated), "step {step}");
+        (a, b) = if s.terminated {
+            (vector(&with.reset(None)), vector(&without.reset(None)))
+        } else {
+            (vector(&s.obs), vector(&t.obs))
+        };
+    }
+    let err = without
+        .set_state(Obs::Binary(BinaryObs::from_values(&b).unwrap()))
+        .unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("with trail=false a board does not say where the ball goes"),
+        "{err}"
+    );
+    let err = make("breakout", &pairs(&[("trail", "maybe")]))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("maybe") && err.contains("true or false"), "{err}");
+}

@@ -48,6 +48,7 @@ fn dqn_on_a_board_uses_minatar_baseline_and_a_conv_network() {
 #[test]
 fn a_conv_dqn_saves_and_loads_exactly_without_its_replay() {
     let mut session = Session::new(SessionConfig {
+        load: None,
         env_id: BREAKOUT.to_string(),
         env_args: vec![("sticky".to_string(), "0".to_string())],
         agent: "dqn".to_string(),

@@ -16,6 +16,7 @@ fn the_actor_critic_last_page_stops_learning_in_about_100_episodes() {
     // evaluation episodes once learning has stopped.
     let (threshold, eval_episodes, max_train_episodes) = (475.0, Some(100), Some(1000));
     let mut session = Session::new(SessionConfig {
+        load: None,
         env_id: setup.env.clone(),
         env_args: setup.env_arg_pairs(),
         agent: agent.kind.clone(),

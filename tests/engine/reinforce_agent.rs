@@ -199,6 +199,7 @@ fn a_saved_agent_loads_and_evaluates_exactly_like_the_original() {
 
 fn solves(settings: &[(&str, &str)], seed: u64) -> driver::Outcome {
     let config = SessionConfig {
+        load: None,
         env_id: "CartPole-v1".to_string(),
         env_args: Vec::new(),
         agent: "reinforce".to_string(),

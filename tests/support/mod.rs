@@ -85,6 +85,7 @@ pub fn pairs(items: &[(&str, &str)]) -> Vec<(String, String)> {
 /// A training session of `agent` on `env` with `settings`, seeded with `seed`.
 pub fn session(env: &str, agent: &str, settings: &[(&str, &str)], seed: u64) -> Session {
     Session::new(SessionConfig {
+        load: None,
         env_id: env.to_string(),
         env_args: Vec::new(),
         agent: agent.to_string(),

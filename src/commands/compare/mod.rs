@@ -156,6 +156,7 @@ impl Base {
     /// the same value (`0.1` and `0.10`): two arms would train the same runs.
     fn distinct(&self, agent: &str, name: &str, values: &[String], flag: &str) -> Result<(), Failure> {
         let session = Session::new(SessionConfig {
+            load: None,
             env_id: self.env.clone(),
             env_args: self.env_args.clone(),
             agent: agent.to_string(),

@@ -99,6 +99,7 @@ pub fn run(mut args: RunArgs, course: &crate::lesson::course::Course) -> Result<
     }
     let agent = setup::agent(
         saved.as_ref(),
+        from_lesson.player.as_deref(),
         args.agent.as_deref(),
         &info,
         &agent_settings,
@@ -106,6 +107,7 @@ pub fn run(mut args: RunArgs, course: &crate::lesson::course::Course) -> Result<
     )?;
 
     let config = SessionConfig {
+        load: from_lesson.player.clone(),
         env_id: env.id,
         env_args: env.args,
         agent: agent.kind().to_string(),

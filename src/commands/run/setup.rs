@@ -12,6 +12,8 @@ use std::path::Path;
 pub struct FromLesson {
     pub settings: Vec<(String, String)>,
     pub budget: Option<TrainingBudget>,
+    /// The built-in player the setup starts from (its agent's `load`).
+    pub player: Option<String>,
 }
 
 /// Fills `args` with lesson `id`'s challenge setup (its env, env args, agent, and seed unless
@@ -57,6 +59,7 @@ pub fn apply_lesson(
     Ok(FromLesson {
         settings: agent.setting_pairs(),
         budget,
+        player: agent.load.clone(),
     })
 }
 
@@ -177,15 +180,20 @@ pub fn chosen_env(
     })
 }
 
-/// The agent: the loaded one with `settings` applied (refusing a different `--agent`), or
-/// a fresh `kind`.
+/// The agent: the loaded one with `settings` applied (refusing a different `--agent`), a
+/// lesson's built-in `player`, or a fresh `kind`.
 pub fn agent(
     saved: Option<&Saved>,
+    player: Option<&str>,
     kind: Option<&str>,
     info: &EnvInfo,
     settings: &[(String, String)],
     seed: u64,
 ) -> Result<Box<dyn Agent>, Failure> {
+    if let (None, Some(name), Some(kind)) = (saved, player, kind) {
+        return crate::train::load_player(name, kind, info, settings)
+            .map_err(|e| Failure::bad(e.to_string()));
+    }
     let Some(saved) = saved else {
         let kind = kind.ok_or_else(|| {
             Failure::bad(format!(

@@ -322,6 +322,7 @@ pub fn microscope_terms(lesson: &Lesson) -> Option<Vec<String>> {
     let setup = lesson.challenge_setup();
     let agent = setup.agent.as_ref()?;
     let mut session = crate::train::Session::new(crate::train::SessionConfig {
+        load: None,
         env_id: setup.env.clone(),
         env_args: setup.env_arg_pairs(),
         agent: agent.kind.clone(),

@@ -235,6 +235,7 @@ mod tests {
             agent: Some(AgentSetup {
                 kind: "q-learning".into(),
                 settings: [("alpha".to_string(), toml::Value::Float(0.5))].into(),
+                load: None,
             }),
             planner: Some(PlannerSetup {
                 method: "policy-evaluation".into(),

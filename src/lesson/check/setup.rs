@@ -149,6 +149,49 @@ fn check_agent(
             }
         },
     }
+    if let Some(name) = &agent.load {
+        check_player(name, agent, info, &apath, problems);
+    }
+}
+
+/// A `load`ed player: one of the built-in ones, of the setup's agent kind, for its
+/// environment.
+fn check_player(
+    name: &str,
+    agent: &AgentSetup,
+    info: &EnvInfo,
+    apath: &FieldPath,
+    problems: &mut Vec<Problem>,
+) {
+    let field = apath.key("load");
+    let Some(player) = agents::players::find(name) else {
+        problems.push(Problem::new(
+            field,
+            format!(
+                "no built-in player `{name}`{}; players: {}",
+                params::did_you_mean(
+                    name,
+                    &agents::players::PLAYERS
+                        .iter()
+                        .map(|p| p.name)
+                        .collect::<Vec<_>>()
+                ),
+                agents::players::names()
+            ),
+        ));
+        return;
+    };
+    let why = if player.kind != agent.kind {
+        Some(format!(
+            "`{name}` is a `{}` agent, but the setup's agent is `{}`",
+            player.kind, agent.kind
+        ))
+    } else {
+        player.load(info).err()
+    };
+    if let Some(why) = why {
+        problems.push(Problem::new(field, why));
+    }
 }
 
 /// The planner's method, γ, θ and policy, and that the environment has a table to plan on.

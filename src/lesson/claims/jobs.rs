@@ -96,6 +96,7 @@ fn with_overrides(
         setup.agent = Some(crate::lesson::model::AgentSetup {
             kind: kind.clone(),
             settings: Default::default(),
+            load: None,
         });
     }
     let mut spec = setup.run_spec();

@@ -318,8 +318,10 @@ impl QNet {
 /// A DQN save file of a convolutional network made into a player file: only the online
 /// network, its weights rounded to bfloat16 (the target network, the optimizer's moments and
 /// any replay buffer dropped). About a quarter of the save; it loads, acts and evaluates
-/// (with the rounded weights), and a player that trains on starts a fresh optimizer.
-pub fn player_file(save: &Value) -> Result<Value, String> {
+/// (with the rounded weights), and a player that trains on starts a fresh optimizer. Its
+/// `run` names the environment it was trained on and marks it a player (`"player": true`),
+/// so `run --load` finds the environment and says what the file is.
+pub fn player_file(save: &Value, env_id: &str, env_args: &[(String, String)]) -> Result<Value, String> {
     let q = &save["q"];
     if q["conv"].is_null() {
         return Err("a player file is made from a DQN save of a convolutional network".to_string());
@@ -336,6 +338,11 @@ pub fn player_file(save: &Value) -> Result<Value, String> {
     fields.remove("params_f32");
     fields.insert("params_bf16".to_string(), json!(base64_encode(&bytes)));
     object.insert("q".to_string(), net);
+    let env_args: Vec<[&str; 2]> = env_args.iter().map(|(k, v)| [k.as_str(), v.as_str()]).collect();
+    object.insert(
+        "run".to_string(),
+        json!({"env": env_id, "env_args": env_args, "player": true}),
+    );
     Ok(player)
 }
 
@@ -422,8 +429,13 @@ mod tests {
     #[test]
     fn a_player_file_keeps_three_significant_digits() {
         let net = board_net();
-        let player = player_file(&json!({"q": net.to_json(), "q_target": net.to_json()})).unwrap();
+        let save = json!({"q": net.to_json(), "q_target": net.to_json()});
+        let player = player_file(&save, "MinAtar/Breakout-v1", &[]).unwrap();
         assert!(player["q_target"].is_null());
+        assert_eq!(
+            player["run"],
+            json!({"env": "MinAtar/Breakout-v1", "env_args": [], "player": true})
+        );
         let back = QNet::from_json(&player["q"], &board_net(), "network").unwrap();
         for (a, b) in net.flat_params().iter().zip(back.flat_params()) {
             assert!((a - b).abs() <= a.abs() / 256.0, "{a} became {b}");

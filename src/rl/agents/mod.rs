@@ -235,6 +235,7 @@ pub mod dqn_net;
 pub mod imitation;
 // Issue 16: Monte Carlo and TD prediction and control (Sutton & Barto ch. 5-6).
 pub mod mc_td;
+pub mod players;
 pub mod ppo;
 pub mod q_learning;
 pub mod random;

@@ -44,7 +44,9 @@
 //! `sticky=P` (default 0.1, `minatar/environment.py`'s `sticky_action_prob`): with
 //! probability P a step repeats the previous action instead of the one chosen (the previous
 //! action starts as `Noop` when the environment is made and, as in MinAtar, is not reset by
-//! `reset`). `ball_start=random|0|1`: the ball's starting side. `max_episode_steps`.
+//! `reset`). `ball_start=random|0|1`: the ball's starting side. `trail=false` (not
+//! MinAtar's): the trail channel stays empty, so a board shows where the ball is but not
+//! where it goes (the pixels lesson's broken setup). `max_episode_steps`.
 
 use super::last_action_line;
 use crate::rl::env::{BinaryObs, Env, EnvError, Frame, MinAtarFrame, Obs, ObservationSpace, Step};
@@ -94,6 +96,8 @@ pub struct Breakout {
     sticky: f64,
     /// `None`: the side is drawn at every reset.
     ball_start: Option<usize>,
+    /// Whether the observation shows the trail (`trail=false` leaves channel 2 empty).
+    trail: bool,
     ball_x: i32,
     ball_y: i32,
     ball_dir: u8,
@@ -128,6 +132,7 @@ impl Breakout {
             full_action_set,
             sticky,
             ball_start,
+            trail: true,
             ball_x: 0,
             ball_y: 3,
             ball_dir: 2,
@@ -161,7 +166,9 @@ impl Breakout {
                 });
             }
         };
-        Ok(Self::new(full_action_set, sticky, ball_start))
+        let mut env = Self::new(full_action_set, sticky, ball_start);
+        env.trail = args.bool("trail")?;
+        Ok(env)
     }
 
     fn fill_bricks(&mut self) {
@@ -232,7 +239,9 @@ impl Breakout {
         let mut obs = vec![0.0; OBS_LEN];
         obs[obs_index(self.ball_y as usize, self.ball_x as usize, BALL)] = 1.0;
         obs[obs_index(9, self.pos as usize, PADDLE)] = 1.0;
-        obs[obs_index(self.last_y as usize, self.last_x as usize, TRAIL)] = 1.0;
+        if self.trail {
+            obs[obs_index(self.last_y as usize, self.last_x as usize, TRAIL)] = 1.0;
+        }
         for (r, row) in self.bricks.iter().enumerate() {
             for (c, &b) in row.iter().enumerate() {
                 if b {
@@ -371,7 +380,9 @@ impl Env for Breakout {
         let mut obs = BinaryObs::from_fn(OBS_LEN, |_| false);
         obs.set(obs_index(self.ball_y as usize, self.ball_x as usize, BALL), true);
         obs.set(obs_index(9, self.pos as usize, PADDLE), true);
-        obs.set(obs_index(self.last_y as usize, self.last_x as usize, TRAIL), true);
+        if self.trail {
+            obs.set(obs_index(self.last_y as usize, self.last_x as usize, TRAIL), true);
+        }
         for (r, row) in self.bricks.iter().enumerate() {
             for c in (0..SIZE).filter(|&c| row[c]) {
                 obs.set(obs_index(r, c, BRICK), true);
@@ -405,6 +416,12 @@ impl Env for Breakout {
             .ok_or_else(|| self.bad_state(shown(), "the paddle must be one cell of row 9"))?;
         let ball = single_cell(obs, BALL, 0..10)
             .ok_or_else(|| self.bad_state(shown(), "the ball must be one cell"))?;
+        if !self.trail {
+            return Err(self.bad_state(
+                shown(),
+                "with trail=false a board does not say where the ball goes",
+            ));
+        }
         let trail = single_cell(obs, TRAIL, 0..10)
             .ok_or_else(|| self.bad_state(shown(), "the trail must be one cell"))?;
         let (dx, dy) = (ball.0 - trail.0, ball.1 - trail.1);

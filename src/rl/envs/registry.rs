@@ -311,6 +311,11 @@ const BREAKOUT_ARGS: &[EnvArg] = &[
         "0 (column 0, moving down-right), 1 (column 9, moving down-left) or random",
         "random",
     ),
+    EnvArg::new(
+        "trail",
+        "true or false: false leaves the trail channel empty (one board no longer shows where the ball goes)",
+        "true",
+    ),
 ];
 
 /// Every registered environment, in the order `env list` shows them.

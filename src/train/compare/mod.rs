@@ -113,6 +113,7 @@ impl Plan {
     pub fn config(&self, index: usize) -> SessionConfig {
         let (arm, seed) = self.run_at(index);
         SessionConfig {
+            load: None,
             env_id: self.env.clone(),
             env_args: self.env_args.clone(),
             agent: self.arms[arm].agent.clone(),
