@@ -377,6 +377,13 @@ fn replay(setup: &Setup, run: &RunHistory) -> Result<Session, String> {
     for e in &run.edits {
         allowed(&setup.editable, &e.name, &e.value)?;
     }
+    if run.load != config.load {
+        return Err(format!(
+            "the run's agent started as {}, but the page's starts as {}",
+            run.load.as_deref().unwrap_or("a fresh agent"),
+            config.load.as_deref().unwrap_or("a fresh agent")
+        ));
+    }
     Session::replay(&config.env_id, &config.agent, run)
 }
 

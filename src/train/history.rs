@@ -26,6 +26,9 @@ pub struct RunHistory {
     /// The settings the agent was made with, in the order they were applied.
     pub settings: Vec<(String, String)>,
     pub seed: u64,
+    /// The built-in player the agent started as ([`SessionConfig::load`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load: Option<String>,
     #[serde(default)]
     pub edits: Vec<Edit>,
     /// Steps and episodes trained.
@@ -37,7 +40,7 @@ impl RunHistory {
     /// The session the run started as, for the environment and agent given.
     pub fn start(&self, env_id: &str, agent: &str) -> SessionConfig {
         SessionConfig {
-            load: None,
+            load: self.load.clone(),
             env_id: env_id.to_string(),
             env_args: self.env_args.clone(),
             agent: agent.to_string(),
@@ -111,6 +114,7 @@ impl Session {
             env_args: self.started.env_args.clone(),
             settings: self.started.settings.clone(),
             seed: self.started.seed,
+            load: self.started.load.clone(),
             edits: self.edits.clone(),
             steps: self.metrics().total_steps,
             episodes: self.metrics().episode_count(),

@@ -144,3 +144,33 @@ fn a_filter_activation_map_is_its_relu_response_at_every_position() {
     let obs = env.reset(Some(0));
     assert_eq!(DqnAgent::new(&cartpole, 0).filter_activation(&obs, 0), None);
 }
+
+/// A run that started from the built-in player records it, so replaying its history (what
+/// `progress verify` does) starts from the player too and ends in the same agent.
+#[test]
+fn a_run_from_the_built_in_player_replays_from_it() {
+    let config = SessionConfig {
+        load: Some("breakout-dqn".to_string()),
+        env_id: BREAKOUT.to_string(),
+        env_args: Vec::new(),
+        agent: "dqn".to_string(),
+        settings: vec![("learning_starts".to_string(), "200".to_string())],
+        seed: 1,
+    };
+    let mut session = Session::new(config).unwrap();
+    assert_eq!(session.agent().save()["counters"]["env_steps"], 150_000);
+    session.run_steps(300).unwrap();
+    let history = session.history();
+    assert_eq!(history.load.as_deref(), Some("breakout-dqn"));
+    let replayed = Session::replay(BREAKOUT, "dqn", &history).unwrap();
+    assert_eq!(replayed.agent().save(), session.agent().save());
+    let unknown = SessionConfig {
+        load: Some("breakout-dqm".to_string()),
+        ..session.config().clone()
+    };
+    let err = Session::new(unknown).err().unwrap().to_string();
+    assert!(
+        err.contains("no built-in player `breakout-dqm`; players: breakout-dqn"),
+        "{err}"
+    );
+}
