@@ -54,6 +54,8 @@ pub enum Action {
     OverlayScroll(i32),
     /// Show or hide the ground-truth view (tabular pages: learned Q against Q*).
     ToggleTruth,
+    /// The next (+1) or previous (-1) convolution filter's activation map (pixels pages).
+    StepFilter(i32),
     /// `x`: the comparison view.
     OpenCompare,
     /// The comparison form: the row above (-1) or below (+1).

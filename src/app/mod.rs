@@ -146,6 +146,8 @@ pub struct LessonState {
     said_unbounded: bool,
     /// The comparison view, while it is open (`x`).
     pub compare: Option<compare::CompareView>,
+    /// The convolution filter whose activation map is drawn (`m`), on pixels pages.
+    pub filter: usize,
 }
 
 pub struct App {
@@ -334,6 +336,7 @@ impl App {
             message: None,
             said_unbounded: false,
             compare: None,
+            filter: 0,
         });
         self.screen = Screen::Lesson;
         self.overlay = None;

@@ -571,6 +571,8 @@ impl Runner {
         let mut snap = self.snapshot();
         if let Work::Agent(session) = &mut self.work {
             snap.view = inspect(session);
+            let obs = session.obs();
+            snap.filter_maps = session.agent_mut().filter_maps(&obs);
             if let (Some(truth), Some(q), Some(frame)) = (
                 session.ground_truth(),
                 snap.view.q_table.as_ref(),
@@ -598,6 +600,7 @@ mod tests {
     #[test]
     fn a_setup_that_cannot_be_built_says_why() {
         let runner = Runner::new(RunSpec::Agent(SessionConfig {
+            load: None,
             env_id: "NoSuchEnv-v0".into(),
             env_args: vec![],
             agent: "random".into(),

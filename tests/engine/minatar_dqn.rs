@@ -48,6 +48,7 @@ fn dqn_on_a_board_uses_minatar_baseline_and_a_conv_network() {
 #[test]
 fn a_conv_dqn_saves_and_loads_exactly_without_its_replay() {
     let mut session = Session::new(SessionConfig {
+        load: None,
         env_id: BREAKOUT.to_string(),
         env_args: vec![("sticky".to_string(), "0".to_string())],
         agent: "dqn".to_string(),
@@ -142,4 +143,34 @@ fn a_filter_activation_map_is_its_relu_response_at_every_position() {
     let mut env = envs::make("CartPole-v1", &[]).unwrap();
     let obs = env.reset(Some(0));
     assert_eq!(DqnAgent::new(&cartpole, 0).filter_activation(&obs, 0), None);
+}
+
+/// A run that started from the built-in player records it, so replaying its history (what
+/// `progress verify` does) starts from the player too and ends in the same agent.
+#[test]
+fn a_run_from_the_built_in_player_replays_from_it() {
+    let config = SessionConfig {
+        load: Some("breakout-dqn".to_string()),
+        env_id: BREAKOUT.to_string(),
+        env_args: Vec::new(),
+        agent: "dqn".to_string(),
+        settings: vec![("learning_starts".to_string(), "200".to_string())],
+        seed: 1,
+    };
+    let mut session = Session::new(config).unwrap();
+    assert_eq!(session.agent().save()["counters"]["env_steps"], 150_000);
+    session.run_steps(300).unwrap();
+    let history = session.history();
+    assert_eq!(history.load.as_deref(), Some("breakout-dqn"));
+    let replayed = Session::replay(BREAKOUT, "dqn", &history).unwrap();
+    assert_eq!(replayed.agent().save(), session.agent().save());
+    let unknown = SessionConfig {
+        load: Some("breakout-dqm".to_string()),
+        ..session.config().clone()
+    };
+    let err = Session::new(unknown).err().unwrap().to_string();
+    assert!(
+        err.contains("no built-in player `breakout-dqm`; players: breakout-dqn"),
+        "{err}"
+    );
 }
