@@ -27,6 +27,7 @@ fn cartpole_info() -> EnvInfo {
         n_actions: 2,
         max_abs_reward: Some(1.0),
         image: None,
+        legal_actions: None,
     }
 }
 

@@ -255,6 +255,15 @@ pub enum EnvError {
         n: usize,
         names: String,
     },
+    #[error("action {action} is not legal in state {state} of `{env}`: there it accepts {legal}")]
+    IllegalAction {
+        env: String,
+        action: usize,
+        /// The state's name (`A`, `B`).
+        state: String,
+        /// The legal actions, numbered and named (`0 Left, 1 Right`).
+        legal: String,
+    },
     #[error("bad state `{state}` for `{env}`: {expected}")]
     BadState {
         env: String,
@@ -292,6 +301,15 @@ pub trait Env: Send + CloneEnv {
 
     /// One name per action, in action order (`Left`, `Down`, `Right`, `Up`).
     fn action_names(&self) -> &'static [&'static str];
+
+    /// How many actions each state allows, when the states differ (MaxBias: 2 in A, K in
+    /// B): state `s` allows the actions `0..counts[s]`, and `step` refuses the others. The
+    /// transition table says it ([`TabularModel::with_legal`]); `None` (every other
+    /// environment): every action in every state. Tabular learners choose, maximise and
+    /// average over the legal actions only.
+    fn legal_actions(&self) -> Option<&[usize]> {
+        self.tabular().and_then(TabularModel::legal_counts)
+    }
 
     fn observation_space(&self) -> ObservationSpace;
 
@@ -572,6 +590,14 @@ pub fn strip_ansi(text: &str) -> String {
         out.push(c);
     }
     out
+}
+
+/// How many actions the current state allows (they are `0..legal_now(env)`).
+pub fn legal_now(env: &dyn Env) -> usize {
+    match (env.legal_actions(), env.state()) {
+        (Some(counts), Obs::Discrete(s)) if s < counts.len() => counts[s],
+        _ => env.n_actions(),
+    }
 }
 
 /// Checks an action against an environment's action count.

@@ -103,10 +103,10 @@ impl Policy {
         }
     }
 
-    /// `π(a|s)`.
-    pub fn probability(&self, state: usize, action: usize, n_actions: usize) -> f64 {
+    /// `π(a|s)`, where `state` allows the actions `0..legal`.
+    pub fn probability(&self, state: usize, action: usize, legal: usize) -> f64 {
         match self {
-            Policy::Uniform => 1.0 / n_actions as f64,
+            Policy::Uniform => 1.0 / legal as f64,
             Policy::Deterministic(actions) => f64::from(u8::from(actions[state] == action)),
             Policy::Stochastic(probs) => probs[state][action],
         }
@@ -157,7 +157,8 @@ impl Policy {
     }
 }
 
-/// `Q(s,a) = Σ p·(r + γ·V(s'))` for every action of `state`.
+/// `Q(s,a) = Σ p·(r + γ·V(s'))` for every action of `state` (0 for an action the state
+/// does not allow: it has no outcomes; only `..model.legal(state)` count).
 pub fn q_values(model: &TabularModel, state: usize, gamma: f64, values: &[f64]) -> Vec<f64> {
     (0..model.n_actions())
         .map(|a| model.backup(state, a, gamma, values))
@@ -176,7 +177,7 @@ pub fn greedy_policy(model: &TabularModel, gamma: f64, values: &[f64]) -> Vec<us
     (0..model.n_states())
         .map(|s| {
             q.clear();
-            q.extend((0..model.n_actions()).map(|a| model.backup(s, a, gamma, values)));
+            q.extend((0..model.legal(s)).map(|a| model.backup(s, a, gamma, values)));
             greedy_action(&q)
         })
         .collect()
@@ -293,13 +294,13 @@ impl Planner {
 
     /// The new value of one state: the expectation under the policy or the best action.
     fn backup_state(&self, model: &TabularModel, state: usize, values: &[f64]) -> f64 {
-        let n_actions = model.n_actions();
+        let legal = model.legal(state);
         match self.method {
-            Method::ValueIteration => (0..n_actions)
+            Method::ValueIteration => (0..legal)
                 .map(|a| model.backup(state, a, self.gamma, values))
                 .fold(f64::NEG_INFINITY, f64::max),
-            Method::PolicyEvaluation | Method::PolicyIteration => (0..n_actions)
-                .map(|a| (a, self.policy.probability(state, a, n_actions)))
+            Method::PolicyEvaluation | Method::PolicyIteration => (0..legal)
+                .map(|a| (a, self.policy.probability(state, a, legal)))
                 .filter(|&(_, p)| p > 0.0)
                 .map(|(a, p)| p * model.backup(state, a, self.gamma, values))
                 .sum(),

@@ -35,6 +35,9 @@ pub struct TabularModel {
     transitions: Vec<Transition>,
     /// The start distribution: `(state, probability)` for every state with nonzero mass.
     initial: Vec<(usize, f64)>,
+    /// How many actions each state allows, when the states differ ([`TabularModel::with_legal`]);
+    /// `None`: every action in every state.
+    legal: Option<Vec<usize>>,
 }
 
 impl TabularModel {
@@ -58,7 +61,40 @@ impl TabularModel {
             offsets,
             transitions,
             initial,
+            legal: None,
         }
+    }
+
+    /// The same model where state `s` allows only the actions `0..legal[s]` (Sutton &
+    /// Barto's Example 6.7: two actions in A, many in B). The illegal `(s, a)` have no
+    /// outcomes, and the planner's max and expectations skip them. A prefix of the actions
+    /// is all the course's MDPs need, and it keeps every legal row a slice of the table.
+    pub fn with_legal(mut self, legal: Vec<usize>) -> Self {
+        assert_eq!(legal.len(), self.n_states, "one action count per state");
+        assert!(
+            legal.iter().all(|&k| (1..=self.n_actions).contains(&k)),
+            "every state allows 1..=n_actions actions"
+        );
+        for (s, &k) in legal.iter().enumerate() {
+            assert!(
+                (k..self.n_actions).all(|a| self.outcomes(s, a).is_empty()),
+                "an illegal action has no outcomes"
+            );
+        }
+        self.legal = Some(legal);
+        self
+    }
+
+    /// How many actions `state` allows: they are `0..legal(state)`.
+    #[inline]
+    pub fn legal(&self, state: usize) -> usize {
+        self.legal.as_ref().map_or(self.n_actions, |k| k[state])
+    }
+
+    /// The action count of every state, when the states differ (`None`: all actions
+    /// everywhere).
+    pub fn legal_counts(&self) -> Option<&[usize]> {
+        self.legal.as_deref()
     }
 
     pub fn n_states(&self) -> usize {

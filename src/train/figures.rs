@@ -9,6 +9,8 @@
 //! - Figure 2.5: the gradient bandit with and without baseline, α = 0.1 and 0.4, q* mean +4.
 //! - Figure 6.4: SARSA vs Q-learning on CliffWalking, ε = 0.1, α = 0.5 (their defaults there),
 //!   500 episodes; Expected SARSA beside them (§6.6).
+//! - Figure 6.5: Q-learning vs Double Q-learning on MaxBias (Example 6.7), ε = 0.1,
+//!   α = 0.1, γ = 1, 300 episodes; the measure is whether the first action from A went left.
 
 use super::compare::{Arm, Budget, Plan, RunResult, Varied};
 
@@ -24,6 +26,17 @@ pub struct Figure {
 pub const BANDIT_STEPS: usize = 1000;
 /// The episodes of a CliffWalking run (Figure 6.4's 500).
 pub const CLIFF_EPISODES: usize = 500;
+
+/// The episodes of a MaxBias run (Figure 6.5's 300).
+pub const MAX_BIAS_EPISODES: usize = 300;
+
+/// Figure 6.5's settings, written out so that the figure does not hang on the defaults.
+const FIGURE_6_5: &[(&str, &str)] = &[
+    ("epsilon", "0.1"),
+    ("epsilon_schedule", "constant"),
+    ("alpha", "0.1"),
+    ("gamma", "1"),
+];
 
 /// An arm of a figure: its label, its agent and its settings.
 type ArmSpec<'a> = (&'a str, &'a str, &'a [(&'a str, &'a str)]);
@@ -157,6 +170,21 @@ pub fn figures(runs: u64, first: u64) -> Vec<Figure> {
                 runs,
                 first,
                 CLIFF_EPISODES,
+            ),
+        },
+        Figure {
+            id: "6.5",
+            caption: "Q-learning vs Double Q-learning on MaxBias: % left actions from A, ε = 0.1, α = 0.1",
+            plan: plan(
+                "MaxBias",
+                &[],
+                &[
+                    ("q-learning", "q-learning", FIGURE_6_5),
+                    ("double-q-learning", "double-q-learning", FIGURE_6_5),
+                ],
+                runs,
+                first,
+                MAX_BIAS_EPISODES,
             ),
         },
     ]

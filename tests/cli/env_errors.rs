@@ -4,7 +4,7 @@
 use crate::support::words;
 
 /// Runs the binary and expects a bad-input failure whose message contains every `needle`.
-fn refused(args: &[&str], needles: &[&str]) {
+pub(crate) fn refused(args: &[&str], needles: &[&str]) {
     let out = crate::support::command().args(args).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "rltutor {args:?}: {stderr}");

@@ -16,6 +16,7 @@ mod lesson_compare;
 mod lesson_docs;
 mod lesson_files;
 mod lesson_verify;
+mod max_bias_cli;
 mod planning_cli;
 mod ppo_cli;
 mod progress_challenges;

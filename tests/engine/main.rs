@@ -22,6 +22,7 @@ mod eval_cap;
 mod ground_truth;
 mod imitation_cartpole;
 mod lesson_challenges;
+mod max_bias;
 mod mc_td_envs;
 mod mc_td_figures;
 mod minatar;

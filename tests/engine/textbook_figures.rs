@@ -170,3 +170,50 @@ fn figure_6_4_paths_optimal_and_safe() {
         "SARSA's greedy path is a safe one in {safe} of 20 runs"
     );
 }
+
+/// Figure 6.5 (Example 6.7): the share of runs whose first action from A went left, per
+/// episode, Q-learning against Double Q-learning over 2,000 runs each.
+///
+/// Q-learning's target from A is max_b Q(B, b): B's untried actions sit at 0 and the tried
+/// ones scatter around −0.1, so the max is above the truth and Q(A, Left) rises above
+/// Q(A, Right) = 0; the greedy choice goes left on almost every run until B's estimates
+/// settle (the peak is near the ε-greedy cap of 95 %), then declines. Double Q-learning
+/// values B's best action with the other table and stays near the optimal 5 % after its
+/// start from the coin toss of equal values (50 %). An independent Python simulation of the
+/// book's algorithm (1,000 runs) gave the same shape: a peak of 0.95 near episode 18,
+/// 0.12 over episodes 251–300 for Q-learning, 0.07 for Double Q. The book's plot peaks
+/// lower (about 75 %); what it shares with ours, and what is asserted, is the shape.
+///
+/// Tolerances, set on seeds 0–1,999 (which measured 0.495 and 0.495 at episode 1; 0.930
+/// and 0.313 over episodes 11–30; 0.124 and 0.069 over 251–300; a peak of 0.955) and
+/// checked here on seeds 10,000–11,999: a fraction over 2,000 runs has a standard error of
+/// at most 0.011 per episode and less over a window of episodes (the runs of a window are
+/// correlated, so not √20 less), so each range is about five standard errors wide.
+#[test]
+fn figure_6_5_double_q_removes_the_maximisation_bias() {
+    let arms = reproduce("6.5", 2000);
+    let (q, double) = (&arms[0].metric, &arms[1].metric);
+    assert_eq!((q.len(), double.len()), (300, 300), "one measure per episode");
+    let window = |m: &[f64], from, to| ArmMeans::between(m, from, to);
+    // Both start from equal values: a coin toss between Left and Right.
+    within("Q-learning, episode 1", q[0], 0.45, 0.55);
+    within("Double Q, episode 1", double[0], 0.45, 0.55);
+    // Q-learning's peak: episodes 11–30 go left far above the optimal 5 %, Double Q's
+    // already falling.
+    within("Q-learning, episodes 11–30", window(q, 11, 30), 0.88, 0.95);
+    within("Double Q, episodes 11–30", window(double, 11, 30), 0.26, 0.37);
+    // The end: Double Q near 5 %, Q-learning still above it.
+    within("Q-learning, episodes 251–300", window(q, 251, 300), 0.10, 0.15);
+    within(
+        "Double Q, episodes 251–300",
+        window(double, 251, 300),
+        0.055,
+        0.085,
+    );
+    let qmax = q.iter().copied().fold(0.0, f64::max);
+    within("Q-learning's peak", qmax, 0.92, 0.98);
+    assert!(
+        (0..300).all(|e| q[e] >= double[e] - 0.03),
+        "Q-learning goes left at least as often as Double Q in every episode"
+    );
+}

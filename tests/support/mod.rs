@@ -119,6 +119,7 @@ pub fn line_info() -> rltutor::rl::agents::EnvInfo {
         n_actions: 2,
         max_abs_reward: Some(1.0),
         image: None,
+        legal_actions: None,
     }
 }
 

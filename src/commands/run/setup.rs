@@ -278,6 +278,7 @@ pub fn help_without_env(kind: &str) -> Result<String, Failure> {
         n_actions: 2,
         max_abs_reward: Some(1.0),
         image: None,
+        legal_actions: None,
     };
     let agent = agents::make(kind, &info, &[], 0).map_err(|e| {
         Failure::bad(format!(

@@ -92,6 +92,7 @@ impl AcCore {
             n_actions: self.n_actions,
             max_abs_reward: None,
             image: None,
+            legal_actions: None,
         }
     }
 

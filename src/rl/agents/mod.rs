@@ -382,6 +382,9 @@ pub struct EnvInfo {
     pub max_abs_reward: Option<f64>,
     /// `(rows, columns, channels)` when observations are images ([`Env::image_shape`](crate::rl::env::Env::image_shape)).
     pub image: Option<(usize, usize, usize)>,
+    /// How many actions each state allows when the states differ
+    /// ([`Env::legal_actions`](crate::rl::env::Env::legal_actions)); `None`: all of them.
+    pub legal_actions: Option<Vec<usize>>,
 }
 
 impl EnvInfo {
@@ -397,12 +400,21 @@ impl EnvInfo {
             n_actions,
             max_abs_reward,
             image: None,
+            legal_actions: None,
         }
     }
 
     /// The same, with observations that are images of `image` (rows, columns, channels).
     pub fn with_image(self, image: Option<(usize, usize, usize)>) -> Self {
         Self { image, ..self }
+    }
+
+    /// How many actions `state` allows (they are `0..legal_in(state)`).
+    pub fn legal_in(&self, state: usize) -> usize {
+        self.legal_actions
+            .as_ref()
+            .and_then(|k| k.get(state).copied())
+            .unwrap_or(self.n_actions)
     }
 
     pub fn of(env: &dyn crate::rl::env::Env) -> Self {
@@ -418,6 +430,7 @@ impl EnvInfo {
             n_actions: env.n_actions(),
             max_abs_reward: max_abs_reward.or(Some(1.0)),
             image: env.image_shape(),
+            legal_actions: env.legal_actions().map(<[usize]>::to_vec),
         }
     }
 }
@@ -431,6 +444,32 @@ pub enum MakeAgentError {
     Param(#[from] ParamError),
     #[error("agent `{kind}` cannot run on `{env}`: {why}")]
     Unsupported { kind: String, env: String, why: String },
+}
+
+/// The agents that choose, maximise and average over the legal actions of each state, the
+/// only ones that may run where states differ in their actions (MaxBias).
+pub const LEGAL_ACTION_AGENTS: &[&str] = &[
+    "random",
+    "q-learning",
+    "sarsa",
+    "expected-sarsa",
+    "double-q-learning",
+];
+
+/// Refuses an agent that would take any action anywhere on an environment whose states
+/// allow different actions.
+fn check_legal_actions(kind: &str, env: &EnvInfo) -> Result<(), MakeAgentError> {
+    if env.legal_actions.is_none() || LEGAL_ACTION_AGENTS.iter().any(|k| k.eq_ignore_ascii_case(kind)) {
+        return Ok(());
+    }
+    Err(MakeAgentError::Unsupported {
+        kind: kind.to_string(),
+        env: env.id.clone(),
+        why: format!(
+            "its states allow different actions, and only {} keep to each state's own",
+            LEGAL_ACTION_AGENTS.join(", ")
+        ),
+    })
 }
 
 /// Makes an agent by id, applies `settings` (`name=value` pairs, validated), and seeds
@@ -458,6 +497,7 @@ pub fn make_from(
             suggestion: crate::rl::params::did_you_mean(kind, AGENT_KINDS),
         });
     };
+    check_legal_actions(agent_kind.id, env)?;
     let mut agent = (agent_kind.make)(env, seed)?;
     for (name, value) in settings {
         agent.set_param(name, value)?;
@@ -524,6 +564,7 @@ pub fn load_from(
             AGENT_KINDS.join(", ")
         )
     })?;
+    check_legal_actions(agent_kind.id, env).map_err(|e| e.to_string())?;
     (agent_kind.load)(json, env)
 }
 

@@ -9,6 +9,8 @@ use rand::RngExt;
 #[derive(Clone)]
 pub struct RandomAgent {
     n_actions: usize,
+    /// The action count of each state when the states differ (MaxBias).
+    legal: Option<Vec<usize>>,
     rng: Rng,
 }
 
@@ -16,7 +18,16 @@ impl RandomAgent {
     pub fn new(env: &EnvInfo, seed: u64) -> Self {
         Self {
             n_actions: env.n_actions,
+            legal: env.legal_actions.clone(),
             rng: seeding::stream(seed, "explore"),
+        }
+    }
+
+    /// How many actions the observed state allows.
+    fn legal_in(&self, obs: &Obs) -> usize {
+        match (&self.legal, obs) {
+            (Some(k), Obs::Discrete(s)) => k.get(*s).copied().unwrap_or(self.n_actions),
+            _ => self.n_actions,
         }
     }
 }
@@ -26,6 +37,7 @@ impl RandomAgent {
     pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Self, String> {
         Ok(Self {
             n_actions: env.n_actions,
+            legal: env.legal_actions.clone(),
             rng: seeding::rng_from_json(&json["rng"])?,
         })
     }
@@ -36,12 +48,12 @@ impl Agent for RandomAgent {
         "random"
     }
 
-    fn act(&mut self, _obs: &Obs) -> usize {
-        self.rng.random_range(0..self.n_actions)
+    fn act(&mut self, obs: &Obs) -> usize {
+        self.rng.random_range(0..self.legal_in(obs))
     }
 
-    fn greedy_action(&mut self, _obs: &Obs, rng: &mut Rng) -> usize {
-        rng.random_range(0..self.n_actions)
+    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
+        rng.random_range(0..self.legal_in(obs))
     }
 
     fn observe(&mut self, _experience: &Experience) -> Result<Learned, Diverged> {
@@ -60,9 +72,11 @@ impl Agent for RandomAgent {
         params::find("random", &[], name).map(|_| ParamEffect::Live)
     }
 
-    fn inspect(&mut self, _obs: &Obs) -> AgentView {
+    fn inspect(&mut self, obs: &Obs) -> AgentView {
+        let legal = self.legal_in(obs);
+        let uniform = |a: usize| if a < legal { 1.0 / legal as f64 } else { 0.0 };
         AgentView {
-            probabilities: Some(vec![1.0 / self.n_actions as f64; self.n_actions]),
+            probabilities: Some((0..self.n_actions).map(uniform).collect()),
             ..AgentView::default()
         }
     }

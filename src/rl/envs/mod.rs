@@ -13,6 +13,7 @@ pub mod random_walk;
 // Issue 16 (bandits, cliff walking): the bandit testbed, CliffWalking.
 pub mod bandit;
 pub mod cliff_walking;
+pub mod max_bias;
 // (end of issue 16's bandits block)
 pub mod cartpole;
 pub mod dice;

@@ -5,8 +5,8 @@
 //! Adding an environment is its file and one row of [`ENTRIES`].
 
 use super::{
-    bandit, blackjack, cartpole, cliff_walking, dice, frozen_lake, gridworld, minatar_breakout, random_walk,
-    taxi,
+    bandit, blackjack, cartpole, cliff_walking, dice, frozen_lake, gridworld, max_bias, minatar_breakout,
+    random_walk, taxi,
 };
 use crate::rl::env::{Env, EnvError, SuccessRule, TimeLimit};
 use crate::rl::params::did_you_mean;
@@ -254,6 +254,20 @@ pub static ENTRIES: &[EnvEntry] = &[
         reward_threshold: None,
         success: SuccessRule::ReachesTheGoal,
         make: |args| args.limited(cliff_walking::from_args(args)?),
+    },
+    EnvEntry {
+        id: "MaxBias",
+        aliases: &["max-bias", "maxbias-v0"],
+        summary: "S&B Example 6.7: from A, right ends (0), left goes to B whose actions pay N(-0.1, 1); no step limit",
+        own_args: &[EnvArg::new(
+            "actions",
+            "a whole number from 1 to 20: how many actions B has (10 in the book)",
+            "10",
+        )],
+        max_episode_steps: None,
+        reward_threshold: None,
+        success: SuccessRule::ReachesTheGoal,
+        make: |args| args.limited(max_bias::MaxBias::from_args(args)?),
     },
     // (end of issue 16's bandits block)
     // Issue 16, Monte Carlo and TD (Sutton & Barto chapters 5 and 6).

@@ -243,7 +243,7 @@ mod tests {
             let env = envs::make(entry.id, &[]).unwrap();
             let Some(model) = env.tabular() else { continue };
             for s in 0..model.n_states() {
-                for a in 0..model.n_actions() {
+                for a in 0..model.legal(s) {
                     let outcomes = model.outcomes(s, a);
                     let mut draws: Vec<f64> = (0..20).map(|_| rng.random::<f64>()).collect();
                     let mut cumulative = 0.0;

@@ -54,10 +54,10 @@ impl Planner {
             zeros = vec![0.0; model.n_states()];
             &zeros
         };
-        let n_actions = model.n_actions();
+        let legal = model.legal(state);
         let q = q_values(model, state, self.gamma, values);
-        let best = greedy_action(&q);
-        let actions: Vec<ActionBackup> = (0..n_actions)
+        let best = greedy_action(&q[..legal]);
+        let actions: Vec<ActionBackup> = (0..legal)
             .map(|a| {
                 let terms = model
                     .outcomes(state, a)
@@ -76,7 +76,7 @@ impl Planner {
                     .collect();
                 let weight = match self.method {
                     Method::ValueIteration => f64::from(u8::from(a == best)),
-                    _ => self.policy.probability(state, a, n_actions),
+                    _ => self.policy.probability(state, a, legal),
                 };
                 ActionBackup {
                     action: a,

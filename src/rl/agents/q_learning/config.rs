@@ -54,6 +54,9 @@ fn is_big_lake(env: &EnvInfo) -> bool {
 /// CliffWalking's budget: Figure 6.4's 500 episodes.
 pub const CLIFF_EPISODES: usize = 500;
 
+/// MaxBias's budget: Figure 6.5's 300 episodes.
+pub const MAX_BIAS_EPISODES: usize = 300;
+
 /// Episodes `run` trains for when given no `--episodes`/`--steps` (see
 /// [`TabularParams::for_env`]).
 pub fn default_episodes(rule: Rule, env: &EnvInfo) -> usize {
@@ -67,6 +70,8 @@ pub fn default_episodes(rule: Rule, env: &EnvInfo) -> usize {
         if is_big_lake(env) { 60_000 } else { 30_000 }
     } else if id.starts_with("cliffwalking") {
         CLIFF_EPISODES
+    } else if id == "maxbias" {
+        MAX_BIAS_EPISODES
     } else if matches!(env.observation_space, ObservationSpace::Box { .. }) {
         300
     } else {
@@ -98,6 +103,8 @@ impl TabularParams {
     ///   the time limit's last step bootstraps (γ 0.99 solved fewer seeds within 300 episodes).
     /// - CliffWalking: Figure 6.4's setting (Sutton & Barto 2nd ed., Example 6.6): ε 0.1
     ///   constant, α 0.5, γ 1 (undiscounted, as the book's episodic task); 500 episodes.
+    /// - MaxBias: Figure 6.5's setting (Example 6.7): ε 0.1 constant, α 0.1, γ 1; 300
+    ///   episodes.
     /// - Anything else (grid worlds, the dice game): α 0.1 constant, γ 0.99, ε 1 → 0.05
     ///   by ×0.995; 1,000 episodes.
     pub fn for_env(rule: Rule, env: &EnvInfo) -> Self {
@@ -136,6 +143,14 @@ impl TabularParams {
         } else if id.starts_with("cliffwalking") {
             Self {
                 alpha: 0.5,
+                gamma: 1.0,
+                epsilon: 0.1,
+                epsilon_schedule: ScheduleKind::Constant,
+                ..generic
+            }
+        } else if id == "maxbias" {
+            Self {
+                alpha: 0.1,
                 gamma: 1.0,
                 epsilon: 0.1,
                 epsilon_schedule: ScheduleKind::Constant,

@@ -94,6 +94,9 @@ pub struct TabularQ {
     rule: Rule,
     env_id: String,
     n_actions: usize,
+    /// How many actions each state allows when the states differ (MaxBias): the choice,
+    /// the max and the expectation range over `0..legal_in(s)` only.
+    legal: Option<Vec<usize>>,
     /// The observation dimension for continuous environments (0: discrete).
     obs_dims: usize,
     discretizer: Option<Discretizer>,
@@ -135,6 +138,7 @@ impl TabularQ {
             rule,
             env_id: env.id.clone(),
             n_actions: env.n_actions,
+            legal: env.legal_actions.clone(),
             obs_dims,
             discretizer: None,
             defaults: hp.clone(),
@@ -228,8 +232,21 @@ impl TabularQ {
         &self.q[state * self.n_actions..(state + 1) * self.n_actions]
     }
 
+    /// How many actions `state` allows (its legal actions are `0..legal_in(state)`).
+    fn legal_in(&self, state: usize) -> usize {
+        self.legal
+            .as_ref()
+            .and_then(|k| k.get(state).copied())
+            .unwrap_or(self.n_actions)
+    }
+
+    /// The values of the actions `state` allows.
+    fn legal_row(&self, state: usize) -> &[f64] {
+        &self.row(state)[..self.legal_in(state)]
+    }
+
     fn max_q(&self, state: usize) -> (usize, f64) {
-        let row = self.row(state);
+        let row = self.legal_row(state);
         let mut best = 0;
         for (a, &v) in row.iter().enumerate() {
             if v > row[best] {
@@ -252,21 +269,24 @@ impl TabularQ {
     }
 
     fn epsilon_greedy(&mut self, state: usize) -> usize {
+        let legal = self.legal_in(state);
         if self.rng.random::<f64>() < self.epsilon_now {
-            self.rng.random_range(0..self.n_actions)
+            self.rng.random_range(0..legal)
         } else {
-            let row = &self.q[state * self.n_actions..(state + 1) * self.n_actions];
+            let row = &self.q[state * self.n_actions..state * self.n_actions + legal];
             Self::greedy_from(row, &mut self.ties, &mut self.rng)
         }
     }
 
-    /// `π(a|s)` of the ε-greedy policy (ties share the greedy mass).
+    /// `π(a|s)` of the ε-greedy policy (ties share the greedy mass), one per action: 0 for
+    /// an action the state does not allow.
     pub fn action_probabilities(&self, state: usize) -> Vec<f64> {
-        let row = self.row(state);
+        let row = self.legal_row(state);
         let best = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let n_best = row.iter().filter(|&&v| v == best).count().max(1) as f64;
-        let explore = self.epsilon_now / self.n_actions as f64;
-        row.iter()
+        let explore = self.epsilon_now / row.len() as f64;
+        let mut probs: Vec<f64> = row
+            .iter()
             .map(|&v| {
                 explore
                     + if v == best {
@@ -275,7 +295,9 @@ impl TabularQ {
                         0.0
                     }
             })
-            .collect()
+            .collect();
+        probs.resize(self.n_actions, 0.0);
+        probs
     }
 
     fn divergence_bound(&self) -> f64 {
@@ -368,7 +390,8 @@ impl TabularQ {
         }
         let row = |t: usize| &self.double[t][s_next * self.n_actions..(s_next + 1) * self.n_actions];
         let mine = row(table);
-        let best = (0..self.n_actions).fold(0, |b, a| if mine[a] > mine[b] { a } else { b });
+        let legal = self.legal_in(s_next);
+        let best = (0..legal).fold(0, |b, a| if mine[a] > mine[b] { a } else { b });
         (table, Some(best), row(1 - table)[best])
     }
 }
@@ -400,7 +423,7 @@ impl Agent for TabularQ {
 
     fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
         let state = self.state_of(obs);
-        let row = &self.q[state * self.n_actions..(state + 1) * self.n_actions];
+        let row = &self.q[state * self.n_actions..state * self.n_actions + self.legal_in(state)];
         Self::greedy_from(row, &mut self.ties, rng)
     }
 

@@ -7,6 +7,7 @@ fn info(n_states: usize, n_actions: usize) -> EnvInfo {
         n_actions,
         max_abs_reward: Some(1.0),
         image: None,
+        legal_actions: None,
     }
 }
 
@@ -139,6 +140,7 @@ fn continuous_observations_are_bucketed() {
         n_actions: 2,
         max_abs_reward: Some(1.0),
         image: None,
+        legal_actions: None,
     };
     let mut agent = TabularQ::new(Rule::QLearning, &env, 0).unwrap();
     assert_eq!(agent.n_states(), 72);
