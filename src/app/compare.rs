@@ -78,6 +78,9 @@ pub struct CompareView {
     /// Why the comparison could not start, or what just happened.
     pub message: Option<String>,
     pub band: BandKind,
+    /// Whether the chart draws the environment's per-episode measure (MaxBias's `left`,
+    /// Bandit-10's `optimal`) instead of the return, where there is one.
+    pub show_measure: bool,
     /// How far the table is scrolled.
     pub scroll: u16,
     /// The runs, once started.
@@ -108,6 +111,7 @@ impl CompareView {
             editing: None,
             message: None,
             band: BandKind::Quartiles,
+            show_measure: false,
             scroll: 0,
             live: None,
             progress: None,
@@ -339,6 +343,10 @@ impl CompareView {
             BandKind::Quartiles => BandKind::MinMax,
             BandKind::MinMax => BandKind::Quartiles,
         };
+    }
+
+    pub fn toggle_measure(&mut self) {
+        self.show_measure = !self.show_measure;
     }
 
     /// The progress line: `12 of 20 runs · running`.

@@ -179,6 +179,8 @@ pub enum Action {
     ComparePause,
     /// The band: quartiles or min–max.
     CompareBand,
+    /// The chart: the training return, or the environment's per-episode measure.
+    CompareMeasure,
     /// Back to the comparison's choices.
     CompareAgain,
     /// Scroll the comparison's table by this many lines.

@@ -112,6 +112,7 @@ fn apply(app: &mut App, action: Action) {
         Action::CompareStart => with_view(app, CompareView::start),
         Action::ComparePause => with_view(app, CompareView::toggle_pause),
         Action::CompareBand => with_view(app, CompareView::toggle_band),
+        Action::CompareMeasure => with_view(app, CompareView::toggle_measure),
         Action::CompareAgain => with_view(app, CompareView::choose_again),
         Action::CompareScroll(by) => with_view(app, |v| {
             v.scroll = (i32::from(v.scroll) + by).clamp(0, i32::from(u16::MAX)) as u16;

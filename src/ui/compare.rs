@@ -141,13 +141,21 @@ fn render_runs(frame: &mut Frame, area: Rect, view: &CompareView, plan: &Plan, t
     .areas(area);
     let status = Line::styled(th.text(&view.progress_line()), th.accent());
     frame.render_widget(Paragraph::new(status), progress);
-    render_chart(
-        frame,
-        chart,
-        summary.and_then(|s| s.curves.as_ref()),
-        view.band,
-        th,
-    );
+    let measure = summary.and_then(|s| s.metric.as_ref());
+    let (title, curves) = match measure.filter(|_| view.show_measure) {
+        Some(m) => (
+            format!(" {} by episode, over seeds (m: return) ", m.name),
+            Some(&m.curves),
+        ),
+        None => {
+            let other = measure.map(|m| format!("(m: {}) ", m.name)).unwrap_or_default();
+            (
+                format!(" training return by episode, over seeds {other}"),
+                summary.and_then(|s| s.curves.as_ref()),
+            )
+        }
+    };
+    render_chart(frame, chart, &title, curves, view.band, th);
     frame.render_widget(Paragraph::new(legend_text).wrap(Wrap { trim: true }), legend);
     if let Some(m) = &view.message {
         frame.render_widget(Paragraph::new(Line::styled(th.text(m), th.warn())), message_area);
@@ -177,11 +185,15 @@ fn legend_lines(plan: &Plan, summary: Option<&Summary>, band: BandKind, th: &The
 }
 
 /// The chart: a grid of cells, each arm's band in dots and its mean in its letter.
-fn render_chart(frame: &mut Frame, area: Rect, curves: Option<&Curves>, band: BandKind, th: &Theme) {
-    let b = block(
-        Line::styled(" training return by episode, over seeds ", th.title()),
-        th,
-    );
+fn render_chart(
+    frame: &mut Frame,
+    area: Rect,
+    title: &str,
+    curves: Option<&Curves>,
+    band: BandKind,
+    th: &Theme,
+) {
+    let b = block(Line::styled(th.text(title), th.title()), th);
     let inner = b.inner(area);
     frame.render_widget(b, area);
     let Some(curves) = curves.filter(|c| !c.x.is_empty()) else {

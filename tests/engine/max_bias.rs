@@ -104,8 +104,7 @@ fn the_measure_is_whether_the_first_action_from_a_went_left() {
 }
 
 /// Each tabular agent trains 300 episodes without one illegal action (a refused step
-/// would fail the unwrap), explores only among A's two actions, and gives the others no
-/// probability.
+/// would fail the unwrap), explores among A's two actions, and shows only those two.
 #[test]
 fn the_tabular_agents_act_and_learn_over_the_legal_actions_only() {
     for kind in [
@@ -147,8 +146,11 @@ fn the_tabular_agents_act_and_learn_over_the_legal_actions_only() {
             }
         }
         assert!(seen_in_a[..2].iter().all(|&n| n > 0), "{kind}: {seen_in_a:?}");
-        let probs = agent.inspect(&Obs::Discrete(max_bias::A)).probabilities.unwrap();
-        assert!(probs[2..].iter().all(|&p| p == 0.0), "{kind}: {probs:?}");
+        // What the agent shows of A: its two actions.
+        let view = agent.inspect(&Obs::Discrete(max_bias::A));
+        let probs = view.probabilities.unwrap();
+        assert_eq!(probs.len(), 2, "{kind}: {probs:?}");
+        assert!(view.q_values.is_none_or(|q| q.len() == 2), "{kind}");
         assert!(
             (probs.iter().sum::<f64>() - 1.0).abs() < 1e-12,
             "{kind}: {probs:?}"

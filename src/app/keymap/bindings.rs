@@ -395,6 +395,11 @@ pub static BINDINGS: &[Binding] = &[
     .shown(&[bar(B::CompareRuns, 2, "b", "band")]),
     bind(
         C::CompareRuns,
+        &[(K::Char('m'), A::CompareMeasure)],
+        ("m", "chart: return or the env's measure"),
+    ),
+    bind(
+        C::CompareRuns,
         &[(K::Char('e'), A::CompareAgain)],
         ("e", "choose again (cancels the runs)"),
     )

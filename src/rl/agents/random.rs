@@ -74,9 +74,8 @@ impl Agent for RandomAgent {
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
         let legal = self.legal_in(obs);
-        let uniform = |a: usize| if a < legal { 1.0 / legal as f64 } else { 0.0 };
         AgentView {
-            probabilities: Some((0..self.n_actions).map(uniform).collect()),
+            probabilities: Some(vec![1.0 / legal as f64; legal]),
             ..AgentView::default()
         }
     }

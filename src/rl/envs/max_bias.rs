@@ -109,16 +109,14 @@ impl MaxBias {
             let n = Self::state_name(s);
             if s == self.state { mark(n) } else { n.to_string() }
         };
+        // Short lines: the tutor's panel beside the page text is 23 columns wide at 80x24.
+        let chain = [LEFT_END, B, A, RIGHT_END].map(name);
         vec![
-            format!(
-                "{} ← {} ← {} → {}",
-                name(LEFT_END),
-                name(B),
-                name(A),
-                name(RIGHT_END)
-            ),
-            "A: Left → B (reward 0), Right → end (reward 0)".to_string(),
-            format!("B: {} actions → end, reward ~ N(−0.1, 1)", self.b_actions),
+            format!("{} ← {} ← {} → {}", chain[0], chain[1], chain[2], chain[3]),
+            "A: Left → B, reward 0".to_string(),
+            "   Right → end, 0".to_string(),
+            format!("B: {} actions → end,", self.b_actions),
+            "   reward N(−0.1, 1)".to_string(),
         ]
     }
 }

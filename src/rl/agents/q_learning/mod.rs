@@ -541,9 +541,13 @@ impl Agent for TabularQ {
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
         let state = self.state_of(obs);
+        // The state's own actions only (MaxBias's A shows Left and Right, not B's).
+        let legal = self.legal_in(state);
+        let mut probabilities = self.action_probabilities(state);
+        probabilities.truncate(legal);
         AgentView {
-            q_values: Some(self.row(state).to_vec()),
-            probabilities: Some(self.action_probabilities(state)),
+            q_values: Some(self.legal_row(state).to_vec()),
+            probabilities: Some(probabilities),
             q_table: Some(self.q.clone()),
             scalars: vec![
                 ("epsilon", self.epsilon_now),
