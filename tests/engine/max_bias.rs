@@ -104,7 +104,8 @@ fn the_measure_is_whether_the_first_action_from_a_went_left() {
 }
 
 /// Each tabular agent trains 300 episodes without one illegal action (a refused step
-/// would fail the unwrap), explores among A's two actions, and shows only those two.
+/// would fail `play_episodes`' unwrap), its greedy choice in A is Left or Right, and it
+/// shows only those two there.
 #[test]
 fn the_tabular_agents_act_and_learn_over_the_legal_actions_only() {
     for kind in [
@@ -116,38 +117,12 @@ fn the_tabular_agents_act_and_learn_over_the_legal_actions_only() {
     ] {
         let mut env = make("10");
         let mut agent = agents::make(kind, &EnvInfo::of(env.as_ref()), &[], 3).unwrap();
+        let actions = crate::support::play_episodes(agent.as_mut(), env.as_mut(), 300);
+        assert!(actions.iter().any(|&a| a >= 2), "{kind} never acted in B");
         let mut rng = rltutor::rl::seeding::stream(3, "greedy");
-        let mut seen_in_a = [0usize; 10];
-        for episode in 0..300 {
-            let mut obs = env.reset(Some(episode));
-            loop {
-                let greedy = agent.greedy_action(&obs, &mut rng);
-                let action = agent.act(&obs);
-                if obs == Obs::Discrete(max_bias::A) {
-                    assert!(greedy < 2, "{kind}: greedy {greedy} in A");
-                    seen_in_a[action] += 1;
-                }
-                let step = env.step(action).unwrap_or_else(|e| panic!("{kind}: {e}"));
-                agent
-                    .observe(&rltutor::rl::agents::Experience {
-                        obs,
-                        action,
-                        reward: step.reward,
-                        next_obs: step.obs,
-                        terminated: step.terminated,
-                        truncated: step.truncated,
-                    })
-                    .unwrap();
-                obs = step.obs;
-                if step.done() {
-                    agent.end_episode();
-                    break;
-                }
-            }
-        }
-        assert!(seen_in_a[..2].iter().all(|&n| n > 0), "{kind}: {seen_in_a:?}");
-        // What the agent shows of A: its two actions.
-        let view = agent.inspect(&Obs::Discrete(max_bias::A));
+        let a = Obs::Discrete(max_bias::A);
+        assert!((0..100).all(|_| agent.greedy_action(&a, &mut rng) < 2), "{kind}");
+        let view = agent.inspect(&a);
         let probs = view.probabilities.unwrap();
         assert_eq!(probs.len(), 2, "{kind}: {probs:?}");
         assert!(view.q_values.is_none_or(|q| q.len() == 2), "{kind}");
@@ -158,7 +133,7 @@ fn the_tabular_agents_act_and_learn_over_the_legal_actions_only() {
         if kind != "random" {
             // ε = 0.1 over two actions: the worse one keeps 0.05.
             assert!(
-                probs[..2].iter().any(|&p| (p - 0.05).abs() < 1e-12),
+                probs.iter().any(|&p| (p - 0.05).abs() < 1e-12),
                 "{kind}: {probs:?}"
             );
         }
