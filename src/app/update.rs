@@ -109,6 +109,7 @@ fn apply(app: &mut App, action: Action) {
         | Action::CompareStart
         | Action::ComparePause
         | Action::CompareBand
+        | Action::CompareMeasure
         | Action::CompareAgain
         | Action::CompareScroll(_)) => compare_action(app, compare),
     }
@@ -130,6 +131,7 @@ fn compare_action(app: &mut App, action: Action) {
         Action::CompareStart => view.start(),
         Action::ComparePause => view.toggle_pause(),
         Action::CompareBand => view.toggle_band(),
+        Action::CompareMeasure => view.toggle_measure(),
         Action::CompareAgain => view.choose_again(),
         Action::CompareScroll(by) => {
             view.scroll = (i32::from(view.scroll) + by).clamp(0, i32::from(u16::MAX)) as u16;

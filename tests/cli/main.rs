@@ -18,6 +18,7 @@ mod lesson_docs;
 mod lesson_files;
 mod lesson_players;
 mod lesson_verify;
+mod max_bias_cli;
 mod planning_cli;
 mod ppo_cli;
 mod progress_challenges;
