@@ -9,46 +9,65 @@ use crate::train::snapshot::{BackupExplanation, Explanation};
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::Paragraph;
 
+/// The key help: its sections in two columns when the screen has room for both whole, else
+/// in one, wrapped; what does not fit scrolls, with the "more" mark on the border.
 pub(super) fn render_help(frame: &mut Frame, area: Rect, scroll: u16, th: &Theme) {
-    let two_columns = area.width >= 120;
-    let mut columns: Vec<Vec<Line>> = vec![Vec::new(), Vec::new()];
     let key_w = 14;
-    for (i, (title, keys)) in keymap::help_sections().iter().enumerate() {
-        let col = if two_columns && i >= 2 { 1 } else { 0 };
-        let lines = &mut columns[col];
-        if !lines.is_empty() {
-            lines.push(Line::raw(""));
+    let sections: Vec<Vec<Line<'static>>> = keymap::help_sections()
+        .iter()
+        .map(|(title, keys)| {
+            let mut lines = vec![Line::styled(th.text(title), th.title())];
+            lines.extend(keys.iter().map(|(k, what)| {
+                Line::from(vec![
+                    Span::styled(format!("  {:<key_w$}", th.text(k)), th.key()),
+                    Span::raw(th.text(what)),
+                ])
+            }));
+            lines
+        })
+        .collect();
+    let column_w = sections.iter().flatten().map(Line::width).max().unwrap_or(0) as u16 + 2;
+    // The first two sections (everywhere, the menu) on the left, the rest on the right.
+    let two_columns = 2 * column_w + 2 <= area.width;
+    let stack = |parts: &[Vec<Line<'static>>]| -> Vec<Line<'static>> {
+        let mut out: Vec<Line<'static>> = Vec::new();
+        for part in parts {
+            if !out.is_empty() {
+                out.push(Line::raw(""));
+            }
+            out.extend(part.iter().cloned());
         }
-        lines.push(Line::styled(*title, th.title()));
-        for (k, what) in keys.iter() {
-            lines.push(Line::from(vec![
-                Span::styled(format!("  {:<key_w$}", th.text(k)), th.key()),
-                Span::raw(th.text(what)),
-            ]));
-        }
-    }
-    let height = columns.iter().map(|c| c.len()).max().unwrap_or(0) as u16 + 3;
-    let width = if two_columns { 130 } else { 76 };
-    let rect = centered(area, width, height);
+        out
+    };
+    let lines = if two_columns {
+        let split = sections.len().min(2);
+        let (left, right) = (stack(&sections[..split]), stack(&sections[split..]));
+        (0..left.len().max(right.len()))
+            .map(|i| {
+                let mut spans = left.get(i).map_or_else(Vec::new, |l| l.spans.clone());
+                let used: usize = spans.iter().map(Span::width).sum();
+                spans.push(Span::raw(" ".repeat(usize::from(column_w).saturating_sub(used))));
+                spans.extend(right.get(i).map_or_else(Vec::new, |l| l.spans.clone()));
+                Line::from(spans)
+            })
+            .collect()
+    } else {
+        stack(&sections)
+    };
+    let width = if two_columns { 2 * column_w + 2 } else { column_w.max(40) + 2 };
+    let rect = centered(area, width, u16::try_from(lines.len() + 2).unwrap_or(u16::MAX));
     popup(frame, rect);
     let b = block(th.text(" Keys (↑↓ scroll, any other key closes) "), th);
-    let inner = b.inner(rect);
-    frame.render_widget(b, rect);
-    if two_columns {
-        let half = inner.width / 2;
-        let left = Rect { width: half, ..inner };
-        let right = Rect {
-            x: inner.x + half,
-            width: inner.width - half,
-            ..inner
-        };
-        frame.render_widget(Paragraph::new(columns[0].clone()).scroll((scroll, 0)), left);
-        frame.render_widget(Paragraph::new(columns[1].clone()).scroll((scroll, 0)), right);
-    } else {
-        frame.render_widget(Paragraph::new(columns[0].clone()).scroll((scroll, 0)), inner);
-    }
+    let limit = crate::app::ScrollLimit::default();
+    let text = scroll::Scrolled {
+        lines: &lines,
+        scroll,
+        limit: &limit,
+        keys: &scroll::ARROWS,
+        footer: None,
+    };
+    scroll::render(frame, rect, b, text, th);
 }
 
 fn explanation_lines(e: &Explanation, th: &Theme) -> Vec<Line<'static>> {
