@@ -6,10 +6,10 @@
 //! The states: choosing (no runs yet) → running (paused or not) → ended (every run done,
 //! or cancelled). `Esc` cancels a running comparison and closes an ended or unstarted one.
 
-use crate::plain::{count, format_number};
 use super::params::{PanelRow, RowKind};
 use crate::lesson::ComparePreset;
 use crate::lesson::compare::DEFAULT_SEEDS;
+use crate::plain::{count, format_number};
 use crate::rl::params::ParamKind;
 use crate::train::SessionConfig;
 use crate::train::compare::live::{LiveCompare, Where};

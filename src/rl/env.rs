@@ -370,7 +370,14 @@ pub trait Env: Send + CloneEnv {
     /// Whether an episode that ended with this step counts as a success, by the
     /// registration's [`SuccessRule`] (outside the registry, the default rule).
     fn is_success(&self, last: &Step) -> bool {
-        SuccessRule::default().is_met(last)
+        SuccessRule::default().is_met(last, self.took_a_best_action())
+    }
+
+    /// Whether the episode just ended chose a best action, where one choice is the whole
+    /// point: Bandit-10's pull of a best arm, MaxBias's Right from A. `None` (most
+    /// environments): no such choice.
+    fn took_a_best_action(&self) -> Option<bool> {
+        None
     }
 
     /// The environment's per-episode measure for figures, read when an episode ends
@@ -421,14 +428,20 @@ pub enum SuccessRule {
     /// It terminated, whatever the last reward: CliffWalking's goal, the only terminal
     /// state, entered with the −1 every step costs.
     ReachesTheGoal,
+    /// It chose a best action ([`Env::took_a_best_action`]): Bandit-10's best arm (any pull
+    /// earns a reward, so a positive one says little), MaxBias's Right from A (every
+    /// episode terminates).
+    TookABestAction,
 }
 
 impl SuccessRule {
-    pub fn is_met(self, last: &Step) -> bool {
+    /// `best_action`: the environment's [`Env::took_a_best_action`].
+    pub fn is_met(self, last: &Step, best_action: Option<bool>) -> bool {
         match self {
             SuccessRule::EndsWithAReward => last.terminated && last.reward > 0.0,
             SuccessRule::LastsToTheLimit => last.truncated,
             SuccessRule::ReachesTheGoal => last.terminated,
+            SuccessRule::TookABestAction => best_action == Some(true),
         }
     }
 }
@@ -560,7 +573,11 @@ impl<E: Env + Clone + 'static> Env for TimeLimit<E> {
     }
 
     fn is_success(&self, last: &Step) -> bool {
-        self.success.is_met(last)
+        self.success.is_met(last, self.inner.took_a_best_action())
+    }
+
+    fn took_a_best_action(&self) -> Option<bool> {
+        self.inner.took_a_best_action()
     }
 
     fn episode_metric(&self, agent: &mut dyn crate::rl::agents::Agent) -> Option<EpisodeMetric> {

@@ -55,7 +55,11 @@ pub(super) fn render_help(frame: &mut Frame, area: Rect, scroll: u16, th: &Theme
     } else {
         stack(&sections)
     };
-    let width = if two_columns { 2 * column_w + 2 } else { column_w.max(40) + 2 };
+    let width = if two_columns {
+        2 * column_w + 2
+    } else {
+        column_w.max(40) + 2
+    };
     let rect = centered(area, width, u16::try_from(lines.len() + 2).unwrap_or(u16::MAX));
     popup(frame, rect);
     let b = block(th.text(" Keys (↑↓ scroll, any other key closes) "), th);

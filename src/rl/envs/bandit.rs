@@ -244,6 +244,10 @@ impl Env for Bandit {
         out
     }
 
+    fn took_a_best_action(&self) -> Option<bool> {
+        self.last_optimal
+    }
+
     fn episode_metric(&self, _agent: &mut dyn crate::rl::agents::Agent) -> Option<EpisodeMetric> {
         self.last_optimal.map(|optimal| EpisodeMetric {
             name: "optimal",

@@ -271,6 +271,11 @@ impl Env for MaxBias {
         Some(&self.model)
     }
 
+    /// Right from A is the best choice (0 against Left's −0.1).
+    fn took_a_best_action(&self) -> Option<bool> {
+        self.went_left.map(|left| !left)
+    }
+
     fn episode_metric(&self, _agent: &mut dyn crate::rl::agents::Agent) -> Option<EpisodeMetric> {
         self.went_left.map(|left| EpisodeMetric {
             name: "left",

@@ -228,7 +228,7 @@ pub static ENTRIES: &[EnvEntry] = &[
         ],
         max_episode_steps: None,
         reward_threshold: None,
-        success: SuccessRule::EndsWithAReward,
+        success: SuccessRule::TookABestAction,
         make: |args| args.limited(bandit::Bandit::from_args(args)?),
     },
     EnvEntry {
@@ -266,7 +266,7 @@ pub static ENTRIES: &[EnvEntry] = &[
         )],
         max_episode_steps: None,
         reward_threshold: None,
-        success: SuccessRule::ReachesTheGoal,
+        success: SuccessRule::TookABestAction,
         make: |args| args.limited(max_bias::MaxBias::from_args(args)?),
     },
     // (end of issue 16's bandits block)
@@ -564,5 +564,32 @@ mod tests {
         let taxi = make("Taxi-v3", &[]).unwrap();
         assert!(taxi.is_success(&end(20.0, true, false)));
         assert!(!taxi.is_success(&end(-1.0, false, true)));
+    }
+
+    /// On Bandit-10 and MaxBias a success is the best choice, whatever the reward: a
+    /// positive pull of a poor arm is no success, nor is Left from A.
+    #[test]
+    fn the_best_action_is_the_success_where_one_choice_is_the_point() {
+        let mut bandit = make("Bandit-10", &[]).unwrap();
+        let mut rewarded_misses = 0;
+        for seed in 0..20 {
+            for arm in 0..10 {
+                bandit.reset(Some(seed));
+                let step = bandit.step(arm).unwrap();
+                let best = bandit.took_a_best_action().expect("a pull is a choice");
+                assert_eq!(bandit.is_success(&step), best, "seed {seed}, arm {arm}");
+                rewarded_misses += usize::from(!best && step.reward > 0.0);
+            }
+        }
+        assert!(rewarded_misses > 0, "some poor arm pays a positive reward once");
+        let mut max_bias = make("MaxBias", &[]).unwrap();
+        for (action, success) in [(1, true), (0, false)] {
+            max_bias.reset(Some(0));
+            let mut step = max_bias.step(action).unwrap();
+            while !step.done() {
+                step = max_bias.step(0).unwrap();
+            }
+            assert_eq!(max_bias.is_success(&step), success, "first action {action}");
+        }
     }
 }
