@@ -81,6 +81,13 @@ fn plan(
 /// Every figure, with `runs` runs per arm on the seeds from `first` (the book averages
 /// 2,000 runs of each bandit method; 100 runs of the cliff draw Figure 6.4's curves).
 pub fn figures(runs: u64, first: u64) -> Vec<Figure> {
+    let mut all = bandit_figures(runs, first);
+    all.extend(td_control_figures(runs, first));
+    all
+}
+
+/// Chapter 2's bandit figures (2.2–2.5), each over the 10-armed testbed.
+fn bandit_figures(runs: u64, first: u64) -> Vec<Figure> {
     let bandit = |arms: &[ArmSpec], env_args: &[(&str, &str)]| {
         plan("Bandit-10", env_args, arms, runs, first, BANDIT_STEPS)
     };
@@ -156,6 +163,12 @@ pub fn figures(runs: u64, first: u64) -> Vec<Figure> {
                 &[("mean", "4")],
             ),
         },
+    ]
+}
+
+/// Chapter 6's control figures: the cliff (6.4) and maximisation bias (6.5).
+fn td_control_figures(runs: u64, first: u64) -> Vec<Figure> {
+    vec![
         Figure {
             id: "6.4",
             caption: "SARSA vs Q-learning (and Expected SARSA) on the cliff, ε = 0.1, α = 0.5",

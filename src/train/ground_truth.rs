@@ -62,13 +62,16 @@ pub fn state_errors(q: &[f64], q_star: &[f64], n_actions: usize) -> Vec<f64> {
         .collect()
 }
 
-/// √(mean (Q − Q*)²) over every action of the states an agent acts in.
-pub fn rms_error(q: &[f64], q_star: &[f64], n_actions: usize, acting: &[bool]) -> f64 {
+/// √(mean (Q − Q*)²) over every legal action of the states an agent acts in (`legal[s]`:
+/// how many actions state `s` allows, the first ones; MaxBias's A allows 2 of B's 10, and
+/// counting A's 8 illegal cells, always 0 off, would shrink the mean).
+pub fn rms_error(q: &[f64], q_star: &[f64], n_actions: usize, acting: &[bool], legal: &[usize]) -> f64 {
     let (mut sum, mut n) = (0.0, 0usize);
     for (s, (q, qs)) in q.chunks(n_actions).zip(q_star.chunks(n_actions)).enumerate() {
         if acting.get(s).copied().unwrap_or(true) {
-            sum += q.iter().zip(qs).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
-            n += q.len();
+            let k = legal.get(s).copied().unwrap_or(q.len()).min(q.len());
+            sum += q[..k].iter().zip(qs).map(|(a, b)| (a - b) * (a - b)).sum::<f64>();
+            n += k;
         }
     }
     if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
@@ -82,6 +85,8 @@ pub struct GroundTruth {
     pub q_star: Result<Vec<f64>, String>,
     pub n_actions: usize,
     pub acting: Vec<bool>,
+    /// How many actions each state allows (all of them but on MaxBias).
+    pub legal: Vec<usize>,
     /// Times each state was acted in.
     pub visits: Vec<u64>,
     /// `(episodes finished, RMS error)`, one point every `stride` episodes.
@@ -96,6 +101,7 @@ impl GroundTruth {
             q_star: q_star(model, gamma),
             n_actions: model.n_actions(),
             acting: acting_states(model),
+            legal: (0..model.n_states()).map(|s| model.legal(s)).collect(),
             visits: vec![0; model.n_states()],
             series: Vec::new(),
             stride: 1,
@@ -117,8 +123,10 @@ impl GroundTruth {
         if q.len() != q_star.len() || !episode.is_multiple_of(self.stride) {
             return;
         }
-        self.series
-            .push((episode, rms_error(q, q_star, self.n_actions, &self.acting)));
+        self.series.push((
+            episode,
+            rms_error(q, q_star, self.n_actions, &self.acting, &self.legal),
+        ));
         if self.series.len() >= SERIES_POINTS {
             // The even points stay (the first, the untrained table, among them): they are
             // the ones a stride twice as long would have taken.
@@ -153,7 +161,7 @@ impl GroundTruth {
         };
         let n_actions = self.n_actions;
         let errors = state_errors(q, q_star, n_actions);
-        view.rms = Some(rms_error(q, q_star, n_actions, &self.acting));
+        view.rms = Some(rms_error(q, q_star, n_actions, &self.acting, &self.legal));
         for state in &layout.states {
             let row = &q[state * n_actions..(state + 1) * n_actions];
             let best_star = q_star[state * n_actions..(state + 1) * n_actions]
@@ -299,5 +307,25 @@ mod tests {
             assert!(!acting[s], "state {s}");
         }
         assert!(acting[0] && acting[14]);
+    }
+    /// MaxBias's A allows 2 of the 10 actions: an error of 1 on every legal cell is an RMS
+    /// of exactly 1, not less for A's 8 cells that cannot be wrong.
+    #[test]
+    fn the_rms_counts_only_legal_actions() {
+        let model = crate::rl::envs::make("MaxBias", &[])
+            .expect("max bias")
+            .tabular()
+            .expect("a table")
+            .clone();
+        let truth = GroundTruth::new(&model, 1.0);
+        let q_star = truth.q_star.clone().expect("Q*");
+        let k = truth.n_actions;
+        let q: Vec<f64> = q_star
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| if i % k < truth.legal[i / k] { v + 1.0 } else { v })
+            .collect();
+        let rms = rms_error(&q, &q_star, k, &truth.acting, &truth.legal);
+        assert!((rms - 1.0).abs() < 1e-12, "{rms}");
     }
 }
