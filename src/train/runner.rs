@@ -580,13 +580,18 @@ impl Runner {
             ) {
                 snap.truth = Some(truth.view(q, frame));
             }
-            if snap.epsilon.is_none() {
-                snap.epsilon = snap
-                    .view
-                    .scalars
-                    .iter()
-                    .find(|(k, _)| *k == "epsilon")
-                    .map(|(_, v)| *v);
+            let live = snap
+                .view
+                .scalars
+                .iter()
+                .find(|(k, _)| *k == "epsilon")
+                .map(|(_, v)| *v);
+            // Before the first episode ends there is no reported ε, and the setting is only
+            // where the schedule starts: a loaded agent is further along (the shipped
+            // Breakout player acts at ε 0 while its setting says 1), so the agent's own
+            // value is the one in force.
+            if snap.episodes == 0 || snap.epsilon.is_none() {
+                snap.epsilon = live.or(snap.epsilon);
             }
         }
         snap

@@ -111,3 +111,19 @@ fn snapshots_of_the_dqn_page() {
         insta::assert_snapshot!(format!("pixels_dqn_{w}x{h}"), screen(&app, w, h));
     }
 }
+
+/// The shipped player's page: before any episode ends, the status line's ε is the one the
+/// loaded player acts with (0, as its panel says), not where the schedule would start (1).
+#[test]
+fn the_players_status_line_says_the_epsilon_it_plays_with() {
+    let mut app = opened("pixels");
+    press(&mut app, &["right", "right", "right", "right"]);
+    let text = screen(&app, 80, 24);
+    assert!(text.contains("Page 5/6"), "{text}");
+    let status = text
+        .lines()
+        .find(|l| l.contains("paused"))
+        .expect("a status line");
+    assert!(status.contains("· ε 0 ·"), "{status}");
+    assert!(text.contains("ε 0 · loss"), "the panel agrees:\n{text}");
+}
