@@ -267,10 +267,14 @@ fn verify(
     quick: bool,
     jobs: Option<usize>,
 ) -> Result<(), Failure> {
-    let sources = lesson_sources(course.dir())?;
-    if let Some(id) = id {
-        let lessons: Vec<Lesson> = sources.iter().map(|(_, _, l)| l.clone()).collect();
-        lesson::find(&lessons, id)?;
+    let mut sources = lesson_sources(course.dir())?;
+    let lessons: Vec<Lesson> = sources.iter().map(|(_, _, l)| l.clone()).collect();
+    for wanted in id.iter().copied().chain(course.only.iter().map(String::as_str)) {
+        lesson::find(&lessons, wanted)?;
+    }
+    // The course's `--only` (or $RLTUTOR_ONLY) holds here as everywhere else.
+    if !course.only.is_empty() {
+        sources.retain(|(_, _, l)| course.only.contains(&l.id));
     }
     let (mut tasks, mut ids) = (Vec::new(), Vec::new());
     // Per lesson: its id, claims run, claims that hold, slow claims skipped.

@@ -84,6 +84,24 @@ fn only_shows_the_course_lessons() {
     refused(&out, &["unknown lesson `taxy` (did you mean `taxi`?)"]);
 }
 
+/// `lessons verify` keeps to the course too: with `--only`, only those lessons' claims run
+/// (it verified every lesson, minutes of neural training, before).
+#[test]
+fn verify_runs_only_the_course_lessons() {
+    let temp = crate::support::temp_dir();
+    let out = rltutor_in(temp.path(), &["--only", "mdp", "lessons", "verify", "--quick"]);
+    let shown = text(&out.stdout);
+    assert!(out.status.success(), "{shown}{}", text(&out.stderr));
+    let verified: Vec<&str> = shown
+        .lines()
+        .filter(|l| l.contains("claims hold") && l.contains('/'))
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert_eq!(verified, ["mdp"], "{shown}");
+    let out = rltutor_in(temp.path(), &["--only", "taxy", "lessons", "verify"]);
+    refused(&out, &["unknown lesson `taxy` (did you mean `taxi`?)"]);
+}
+
 #[test]
 fn a_broken_file_is_skipped_with_a_notice_and_the_rest_runs() {
     let temp = crate::support::temp_dir();
