@@ -16,22 +16,25 @@
 //!
 //! - `same_seeds` (the rule before issue 12): 10, then 100 episodes on the SAME first check
 //!   seeds every time, mean ≥ 475;
-//! - `fresh_once`: the session's check (fresh seeds each time) passes once;
+//! - `fresh_once`: one fresh full check (each check its own seeds) with mean ≥ 475;
 //! - `fresh_margin`: a fresh full check with mean ≥ 490;
 //! - `fresh_twice_same`: a fresh pass, then 100 more fresh episodes of the same network pass;
-//! - `fresh_in_row`: two consecutive checks pass (the session's rule, `PASSES_IN_ROW` = 2).
+//! - `fresh_in_row`: two consecutive fresh checks with mean ≥ 475;
+//! - `fresh_margin_in_row`: two consecutive checks pass the session's test — mean less
+//!   `STANDARD_ERRORS` standard errors ≥ 475 (`train::solved::passes`) — the session's rule.
 //!
 //! It also grades the checkpoint: the best network the checks kept, against the last one.
 
 use rltutor::train::solved::{FULL_EPISODES, QUICK_EPISODES};
 use rltutor::train::{Session, SessionConfig, evaluate_from, evaluate_on};
 
-const RULES: [&str; 5] = [
+const RULES: [&str; 6] = [
     "same_seeds",
     "fresh_once",
     "fresh_margin",
     "fresh_twice_same",
     "fresh_in_row",
+    "fresh_margin_in_row",
 ];
 
 /// Graded as `rltutor run` grades: the greedy evaluation's mean reaches this.
@@ -120,18 +123,21 @@ fn first_stops(session: &mut Session, kind: &str, seed: u64) -> FirstStops {
         rltutor::rl::agents::TrainingBudget::Episodes(_) => panic!("{kind} has an episode budget"),
     };
     let mut first_stop: FirstStops = [None; RULES.len()];
-    let mut passes_in_row = 0;
+    let (mut plain_in_row, mut passes_in_row) = (0, 0);
     let mut extra = 0u64;
     while session.metrics().total_steps < budget {
         let Ok(event) = session.step() else { break };
         let Some(check) = event.check else { continue };
+        // A plain pass: the full check's mean reaches the threshold, no margin.
+        let plain = check.full_mean.is_some_and(|m| m >= THRESHOLD);
+        plain_in_row = if plain { plain_in_row + 1 } else { 0 };
         passes_in_row = if check.passed { passes_in_row + 1 } else { 0 };
         let env = session.env().clone_box();
         let agent = session.agent_mut();
         let old_quick = evaluate_on(env.as_ref(), agent, seed, "check", QUICK_EPISODES).mean_return;
         let old = old_quick >= THRESHOLD
             && evaluate_on(env.as_ref(), agent, seed, "check", FULL_EPISODES).mean_return >= THRESHOLD;
-        let twice = check.passed && {
+        let twice = plain && {
             extra += 1;
             evaluate_from(
                 env.as_ref(),
@@ -146,9 +152,10 @@ fn first_stops(session: &mut Session, kind: &str, seed: u64) -> FirstStops {
         };
         let verdicts = [
             old,
-            check.passed,
+            plain,
             check.full_mean.is_some_and(|m| m >= 490.0),
             twice,
+            plain_in_row >= 2,
             passes_in_row >= 2,
         ];
         for (i, &stop) in verdicts.iter().enumerate() {

@@ -277,7 +277,8 @@ pub struct RunArgs {
     pub save: Option<PathBuf>,
     /// Train the whole budget (the same as --set stop_when_solved=false). By default DQN,
     /// REINFORCE, A2C and PPO are checked every few thousand steps with greedy episodes on
-    /// fresh seeds and stop once two checks in a row reach the environment's threshold;
+    /// fresh seeds and stop once two checks in a row clear the environment's threshold by
+    /// four standard errors of their mean;
     /// either way the best network a check saw is the one evaluated and saved.
     #[arg(long)]
     pub no_early_stop: bool,

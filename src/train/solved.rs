@@ -6,8 +6,17 @@
 //! environment's reward threshold, a full [`FULL_EPISODES`] (Gymnasium's "solved" measure
 //! is a mean over 100 episodes). Each check uses seeds no earlier check used (the stream
 //! advances), so a network cannot pass by being tried again and again on the same lucky
-//! episodes. The stop needs [`PASSES_IN_ROW`] full passes in a row — the measurement
-//! behind that number is in BENCHMARKS.md ("Stopping when solved").
+//! episodes. A full check passes when its mean clears the threshold by
+//! [`STANDARD_ERRORS`] standard errors of that mean, and the stop needs [`PASSES_IN_ROW`]
+//! passes in a row — the measurements behind both numbers are in BENCHMARKS.md ("Stopping
+//! when solved").
+//!
+//! Why a margin: `rltutor run` grades the network it stops on with 100 more greedy
+//! episodes, on seeds of their own. A network whose true mean is just above the threshold
+//! passes a check about half the time and then fails that evaluation about half the time;
+//! with a mean of exactly the threshold a check passes on luck alone. Two standard errors
+//! cover the check's own noise (the true mean is above `mean − 2·SE` with ≈ 98 %
+//! confidence) and two more the evaluation's, whose error is about the same size.
 //!
 //! Neural agents can reach the threshold and lose it again (catastrophic forgetting), so
 //! the check also keeps a copy of the best greedy network it has seen: a run that spends
@@ -25,6 +34,10 @@ pub const FULL_EPISODES: usize = 100;
 /// Full checks in a row (each on fresh episodes, each of the network trained up to then)
 /// that must reach the threshold before training stops.
 pub const PASSES_IN_ROW: u32 = 2;
+/// Standard errors (of a full check's mean, `std/√FULL_EPISODES`) by which that mean must
+/// clear the threshold for the check to pass: two for the check's noise, two for the
+/// final evaluation's.
+pub const STANDARD_ERRORS: f64 = 4.0;
 /// Seeds one check may use: the quick look, then the full check.
 const SEEDS_PER_CHECK: u64 = (QUICK_EPISODES + FULL_EPISODES) as u64;
 
@@ -120,10 +133,10 @@ impl SolvedCheck {
         self.checks += 1;
         self.last_check_step = env_steps;
         let quick = check_episodes(env, agent, seed, first, QUICK_EPISODES);
-        let full_mean = (quick.mean_return >= threshold).then(|| {
-            check_episodes(env, agent, seed, first + QUICK_EPISODES as u64, FULL_EPISODES).mean_return
-        });
-        let passed = full_mean.is_some_and(|m| m >= threshold);
+        let full = (quick.mean_return >= threshold)
+            .then(|| check_episodes(env, agent, seed, first + QUICK_EPISODES as u64, FULL_EPISODES));
+        let full_mean = full.as_ref().map(|f| f.mean_return);
+        let passed = full.as_ref().is_some_and(|f| passes(f, threshold));
         self.passes_in_row = if passed { self.passes_in_row + 1 } else { 0 };
         let result = CheckResult {
             number: self.checks,
@@ -169,6 +182,13 @@ impl SolvedCheck {
     }
 }
 
+/// Whether a full check passes: its mean less [`STANDARD_ERRORS`] standard errors of that
+/// mean still reaches the threshold.
+pub fn passes(check: &EvalResult, threshold: f64) -> bool {
+    let n = check.episodes.max(1) as f64;
+    check.mean_return - STANDARD_ERRORS * check.std_return / n.sqrt() >= threshold
+}
+
 /// `n` greedy episodes on the `check` seed stream, starting at its `first` seed.
 pub fn check_episodes(env: &dyn Env, agent: &mut dyn Agent, seed: u64, first: u64, n: usize) -> EvalResult {
     super::evaluate_from(env, agent, seed, "check", first, n)
@@ -182,7 +202,7 @@ pub const STOP_WHEN_SOLVED: &str = "stop_when_solved";
 pub fn stop_when_solved_spec() -> ParamSpec {
     ParamSpec {
         name: STOP_WHEN_SOLVED,
-        doc: "stop learning once greedy checks on fresh episodes reach the env's threshold twice in a row, and keep the best network (false: train on)",
+        doc: "stop learning once greedy checks on fresh episodes clear the env's threshold by 4 standard errors twice in a row, and keep the best network (false: train on)",
         kind: ParamKind::Bool,
         default: ParamValue::Bool(true),
         live: true,

@@ -74,3 +74,32 @@ fn stopping_pauses_learning_on_the_kept_network() {
     s.run_steps(10).unwrap();
     assert_eq!(s.metrics().total_steps, solved.env_steps + 10);
 }
+
+/// A full check passes only when its mean clears the threshold by four standard errors of
+/// that mean: 486 with a spread of 35 does not (A2C's seed 14053 stopped on checks like that,
+/// 486.7, and then evaluated at 474.7); 494 with a spread of 42 does, and so does a perfect
+/// 500 with none.
+#[test]
+fn a_check_passes_only_when_its_mean_clears_the_threshold_by_four_standard_errors() {
+    use rltutor::train::metrics::EvalResult;
+    use rltutor::train::solved::{STANDARD_ERRORS, passes, stop_when_solved_spec};
+    assert_eq!(STANDARD_ERRORS, 4.0);
+    // 100 episodes: `k` of them `low`, the rest 500.
+    let check = |k: usize, low: f64| {
+        let returns: Vec<f64> = (0..100).map(|i| if i < k { low } else { 500.0 }).collect();
+        let lengths = returns.iter().map(|&r| r as usize).collect();
+        EvalResult::from_episodes(returns, lengths, 100 - k)
+    };
+    let wide = check(14, 400.0); // mean 486, std 34.7: 486 − 4·3.47 = 472.1
+    assert!(wide.mean_return >= 475.0 && !passes(&wide, 475.0), "{wide:?}");
+    let narrow = check(2, 200.0); // mean 494, std 42: 494 − 4·4.2 = 477.2
+    assert!(passes(&narrow, 475.0), "{narrow:?}");
+    assert!(passes(&check(0, 0.0), 475.0));
+    assert!(!passes(&check(0, 0.0), 500.1));
+    // The setting's help says the margin it uses.
+    assert!(
+        stop_when_solved_spec()
+            .doc
+            .contains(&format!("by {STANDARD_ERRORS} standard errors"))
+    );
+}

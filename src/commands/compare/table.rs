@@ -204,7 +204,8 @@ fn legend(plan: &Plan, summary: &Summary, any_checks: bool) -> String {
     }
     if any_checks {
         out.push_str(&format!(
-            "stopped: the solved check ended training (greedy checks on fresh episodes reached the threshold {} times in a row); episodes and steps: median [inter-quartile range] over the runs it stopped.\n",
+            "stopped: the solved check ended training (greedy checks on fresh episodes cleared the threshold by {} standard errors {} times in a row); episodes and steps: median [inter-quartile range] over the runs it stopped.\n",
+            solved::STANDARD_ERRORS,
             solved::PASSES_IN_ROW
         ));
     }

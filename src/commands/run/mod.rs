@@ -397,9 +397,10 @@ fn human_summary(
     let check = session.solved_check();
     match (check.solved(), check.best()) {
         (Some(solved), _) if trained.stopped_solved => text.push_str(&format!(
-            "Stopped solved at episode {} ({}): greedy checks on fresh episodes reached the threshold {} times in a row (--no-early-stop trains the whole budget).\n",
+            "Stopped solved at episode {} ({}): greedy checks on fresh episodes cleared the threshold by {} standard errors {} times in a row (--no-early-stop trains the whole budget).\n",
             solved.episode,
             count(solved.env_steps, "step"),
+            crate::train::solved::STANDARD_ERRORS,
             crate::train::solved::PASSES_IN_ROW
         )),
         (_, Some(best)) => text.push_str(&format!(

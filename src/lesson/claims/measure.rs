@@ -203,6 +203,7 @@ pub(super) fn without_run(built: &Built, claim: &Claim, measure: Measure) -> Opt
             Built::Agent(session) => Ok(session.solved_check().every().map(|n| n as f64)),
             Built::Planner(..) => Err("a planner runs no solved checks".into()),
         },
+        Measure::Fact(Fact::CheckMargin) => Ok(Some(crate::train::solved::STANDARD_ERRORS)),
         Measure::Calc => {
             let expr = calc_expr(&claim.measure).expect("parsed as calc");
             calc::eval(expr, &CalcScope(built)).map(Some)

@@ -93,6 +93,10 @@ pub const MEASURES: &[(&str, &str)] = &[
     ),
     ("check_every", "agent: env steps between the greedy solved checks"),
     (
+        "check_margin",
+        "standard errors by which a solved check's mean must clear the threshold",
+    ),
+    (
         "clip_fraction",
         "PPO: the share of ratios outside [1 − ε, 1 + ε] in the last update",
     ),
@@ -148,6 +152,7 @@ enum Fact {
     TimeLimit,
     RewardThreshold,
     CheckEvery,
+    CheckMargin,
 }
 
 impl Measure {
@@ -175,6 +180,7 @@ impl Measure {
             "time_limit" => Measure::Fact(Fact::TimeLimit),
             "reward_threshold" => Measure::Fact(Fact::RewardThreshold),
             "check_every" => Measure::Fact(Fact::CheckEvery),
+            "check_margin" => Measure::Fact(Fact::CheckMargin),
             "compare" => Measure::Compare,
             _ if calc_expr(name).is_some() => Measure::Calc,
             _ if name.starts_with("mean_return_over(") && name.ends_with(')') => Measure::MeanReturnOver(

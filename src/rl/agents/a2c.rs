@@ -26,12 +26,14 @@ use serde_json::{Value, json};
 actor_critic_hyperparams! {
     /// A2C's hyperparameters. The entropy bonus is on (0.01, the β of Mnih et al. 2016):
     /// without it 96 of 100 fresh seeds solved CartPole within 100k steps; the failures
-    /// reached 340–455 and never held 475 (BENCHMARKS.md, "Defaults over seeds").
+    /// reached 340–455 and never held 475. An update every 5 transitions (Mnih et al.'s
+    /// t_max = 5, SB3's n_steps) solved 299 of 300 tuning seeds where 8 solved 296
+    /// (BENCHMARKS.md, "Defaults over seeds").
     pub struct A2cConfig;
     normalize_advantage: false, "scale each update's advantages to mean 0, standard deviation 1";
     learning_rate: f64 = 1e-3, log_float(1e-6, 1.0), true, "Adam's step size for the actor and the critic";
     gamma: f64 = 0.99, float(0.0, 1.0), true, "discount factor γ in R_t = r_t + γ·R_{t+1}";
-    n_steps: usize = 8, int(1, 4096), true, "transitions per update; 1 is TD(0), more is an n-step return";
+    n_steps: usize = 5, int(1, 4096), true, "transitions per update; 1 is TD(0), more is an n-step return";
     ent_coef: f64 = 0.01, float(0.0, 1.0), true,
         "weight of the entropy bonus (keeps the policy exploring); default 0.01, Mnih et al. 2016's β (SB3's A2C uses 0)";
     vf_coef: f64 = 0.5, float(0.0, 100.0), true, "weight of the critic's loss (R_t − V(s_t))² in the total loss";
