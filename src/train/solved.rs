@@ -32,7 +32,7 @@ pub const QUICK_EPISODES: usize = 10;
 /// Greedy episodes of a full check (Gymnasium's solved measure averages 100).
 pub const FULL_EPISODES: usize = 100;
 /// Full checks in a row (each on fresh episodes, each of the network trained up to then)
-/// that must reach the threshold before training stops.
+/// that must pass (see [`passes`]) before training stops.
 pub const PASSES_IN_ROW: u32 = 2;
 /// Standard errors (of a full check's mean, `std/√FULL_EPISODES`) by which that mean must
 /// clear the threshold for the check to pass: two for the check's noise, two for the
@@ -53,7 +53,7 @@ pub struct CheckResult {
     pub quick_mean: f64,
     /// The full check's mean return, when the quick look reached the threshold.
     pub full_mean: Option<f64>,
-    /// Whether the full check reached the threshold.
+    /// Whether the full check passed: its mean cleared the threshold by the margin.
     pub passed: bool,
 }
 
