@@ -343,6 +343,18 @@ pub(crate) fn terms(rows: &[(&str, &str, f64)]) -> Vec<Term> {
         .collect()
 }
 
+/// A number as an update's substituted rule writes it: at most four decimals, no trailing
+/// zeros, never "-0".
+pub(crate) fn rule_number(x: f64) -> String {
+    let text = format!("{x:.4}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" {
+        "0".to_string()
+    } else {
+        text.to_string()
+    }
+}
+
 /// Restores the fields `$field` of `$into` from the save file's section `$json` (named
 /// `$section` in messages), each saved under its own name (see [`saved_field`]).
 macro_rules! restore_fields {

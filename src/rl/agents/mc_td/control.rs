@@ -16,7 +16,10 @@
 //! `α_t` is `1/N` (the sample average) when `alpha` is 0.
 
 use super::explain::{ValueUpdate, q_explanation, waiting};
-use super::{Visit, first_visits, is_blackjack, n_states, specs_without, state_of, step_size, stick20};
+use super::{
+    EpisodeLearner, Visit, check_estimate, first_visits, is_blackjack, n_states, specs_without, state_of,
+    step_size, stick20,
+};
 use crate::rl::agents::kit::{Configured, load_fresh, save_header, saved_field, set_configured};
 use crate::rl::agents::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, MakeAgentError, ParamEffect,
@@ -122,6 +125,12 @@ impl<const ES: bool> McControl<ES> {
     fn argmax(&self, s: usize, rng: Option<&mut Rng>) -> usize {
         argmax(self.row(s), rng)
     }
+}
+
+impl<const ES: bool> EpisodeLearner for McControl<ES> {
+    fn episode_mut(&mut self) -> &mut Vec<Visit> {
+        &mut self.episode
+    }
 
     /// The backward pass over a finished episode (module documentation).
     fn learn_from_episode(&mut self) -> Result<(), Diverged> {
@@ -140,13 +149,7 @@ impl<const ES: bool> McControl<ES> {
             let alpha = step_size(self.cfg.alpha, self.counts[cell]);
             let old = self.q[cell];
             self.q[cell] = old + alpha * (g - old);
-            if !self.q[cell].is_finite() || self.q[cell].abs() > 1e12 {
-                return Err(Diverged {
-                    step: self.counts.iter().sum(),
-                    what: format!("Q reached {:e}", self.q[cell]),
-                    advice: "alpha".to_string(),
-                });
-            }
+            check_estimate("Q", self.q[cell], &self.counts)?;
             let before = self.policy[s];
             self.policy[s] = self.argmax(s, None);
             updated += 1;
@@ -240,13 +243,7 @@ where
     }
 
     fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
-        self.episode.push(Visit::of(e));
-        if !e.done() {
-            return Ok(Learned::default());
-        }
-        let result = self.learn_from_episode();
-        self.episode.clear();
-        result.map(|()| Learned::default())
+        self.observe_step(e)
     }
 
     fn end_episode(&mut self) {

@@ -1,6 +1,7 @@
 //! The update microscope's numbers for the Monte Carlo and TD agents.
 
 use super::Visits;
+use crate::rl::agents::common::rule_number as fmt;
 use crate::rl::agents::{Explanation, Term};
 
 /// The last value update, kept raw.
@@ -25,31 +26,24 @@ pub(super) struct ValueUpdate {
     pub terminated: bool,
 }
 
-fn term(symbol: &str, meaning: &str, value: f64) -> Term {
-    Term {
-        symbol: symbol.to_string(),
-        meaning: meaning.to_string(),
-        value,
-    }
-}
-
-/// A number as the substituted rule writes it: at most four decimals, no trailing zeros.
-fn fmt(x: f64) -> String {
-    let text = format!("{x:.4}");
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    if text == "-0" {
-        "0".to_string()
-    } else {
-        text.to_string()
-    }
-}
-
 fn step_note(alpha: f64, count: u64) -> String {
     if alpha > 0.0 {
         format!("constant step α = {}", fmt(alpha))
     } else {
         format!("α = 1/N(s) = 1/{count}: V(s) is the average of the {count} returns seen from s")
     }
+}
+
+/// Monte Carlo's rule with its numbers: the estimate moved a step α toward the return G.
+fn toward_the_return(u: &ValueUpdate) -> String {
+    format!(
+        "{} ← {} + {}·[{} − {}]",
+        fmt(u.new),
+        fmt(u.old),
+        fmt(u.alpha),
+        fmt(u.target),
+        fmt(u.old)
+    )
 }
 
 /// Monte Carlo prediction's update of the earliest state of the episode just finished.
@@ -61,21 +55,14 @@ pub(super) fn mc_explanation(u: &ValueUpdate, visits: Visits, alpha: f64) -> Exp
     Explanation {
         formula: "V(s) ← V(s) + α·[G − V(s)],  G = R_{t+1} + γ·G_{t+1} summed back from the end".to_string(),
         terms: vec![
-            term("s", "the state (the episode's first)", u.state as f64),
-            term("V(s)", "the old estimate", u.old),
-            term("G", "the return that followed s, to the episode's end", u.target),
-            term("N(s)", "returns averaged into V(s) so far", u.count as f64),
-            term("α", "the step size", u.alpha),
-            term("V(s)'", "the new estimate", u.new),
+            Term::new("s", "the state (the episode's first)", u.state as f64),
+            Term::new("V(s)", "the old estimate", u.old),
+            Term::new("G", "the return that followed s, to the episode's end", u.target),
+            Term::new("N(s)", "returns averaged into V(s) so far", u.count as f64),
+            Term::new("α", "the step size", u.alpha),
+            Term::new("V(s)'", "the new estimate", u.new),
         ],
-        substituted: format!(
-            "{} ← {} + {}·[{} − {}]",
-            fmt(u.new),
-            fmt(u.old),
-            fmt(u.alpha),
-            fmt(u.target),
-            fmt(u.old)
-        ),
+        substituted: toward_the_return(u),
         cells_read: Vec::new(),
         cell_written: None,
         notes: vec![
@@ -117,16 +104,16 @@ pub(super) fn td_explanation(u: &ValueUpdate) -> Explanation {
     Explanation {
         formula: "V(s) ← V(s) + α·[r + γ·V(s') − V(s)]".to_string(),
         terms: vec![
-            term("s", "the state", u.state as f64),
-            term("V(s)", "the old estimate", u.old),
-            term("α", "the step size", u.alpha),
-            term("r", "the reward", u.reward),
-            term("γ", "the discount", u.gamma),
-            term("s'", "the next state", next as f64),
-            term("V(s')", "its current estimate", next_value),
-            term("r + γ·V(s')", "the TD target", u.target),
-            term("δ", "the TD error: target − V(s)", u.target - u.old),
-            term("V(s)'", "the new estimate", u.new),
+            Term::new("s", "the state", u.state as f64),
+            Term::new("V(s)", "the old estimate", u.old),
+            Term::new("α", "the step size", u.alpha),
+            Term::new("r", "the reward", u.reward),
+            Term::new("γ", "the discount", u.gamma),
+            Term::new("s'", "the next state", next as f64),
+            Term::new("V(s')", "its current estimate", next_value),
+            Term::new("r + γ·V(s')", "the TD target", u.target),
+            Term::new("δ", "the TD error: target − V(s)", u.target - u.old),
+            Term::new("V(s)'", "the new estimate", u.new),
         ],
         substituted: format!(
             "{} ← {} + {}·[{} + {}·{} − {}]",
@@ -160,22 +147,15 @@ pub(super) fn q_explanation(
     Explanation {
         formula: "Q(s,a) ← Q(s,a) + α·[G − Q(s,a)];  π(s) ← argmax_a Q(s,a)".to_string(),
         terms: vec![
-            term("s", "the state (the episode's first)", u.state as f64),
-            term("a", "the action taken", action as f64),
-            term("Q(s,a)", "the old estimate", u.old),
-            term("G", "the return that followed (s, a)", u.target),
-            term("N(s,a)", "returns averaged into Q(s,a) so far", u.count as f64),
-            term("α", "the step size", u.alpha),
-            term("Q(s,a)'", "the new estimate", u.new),
+            Term::new("s", "the state (the episode's first)", u.state as f64),
+            Term::new("a", "the action taken", action as f64),
+            Term::new("Q(s,a)", "the old estimate", u.old),
+            Term::new("G", "the return that followed (s, a)", u.target),
+            Term::new("N(s,a)", "returns averaged into Q(s,a) so far", u.count as f64),
+            Term::new("α", "the step size", u.alpha),
+            Term::new("Q(s,a)'", "the new estimate", u.new),
         ],
-        substituted: format!(
-            "{} ← {} + {}·[{} − {}]",
-            fmt(u.new),
-            fmt(u.old),
-            fmt(u.alpha),
-            fmt(u.target),
-            fmt(u.old)
-        ),
+        substituted: toward_the_return(u),
         cells_read: vec![(u.state, action)],
         cell_written: Some((u.state, action)),
         notes: vec![

@@ -12,7 +12,7 @@ pub mod control;
 mod explain;
 pub mod prediction;
 
-use super::{EnvInfo, MakeAgentError};
+use super::{Diverged, EnvInfo, Experience, Learned, MakeAgentError};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::envs::{blackjack, random_walk};
 use crate::rl::params::ParamSpec;
@@ -199,12 +199,31 @@ pub struct Visit {
 }
 
 impl Visit {
-    pub fn of(e: &super::Experience) -> Self {
+    pub fn of(e: &Experience) -> Self {
         Self {
             state: state_of(&e.obs),
             action: e.action,
             reward: e.reward,
         }
+    }
+}
+
+/// A Monte Carlo agent: it stores an episode's steps and learns from them when it ends,
+/// because the return G_t is known only then.
+trait EpisodeLearner {
+    fn episode_mut(&mut self) -> &mut Vec<Visit>;
+    /// The backward pass over the finished episode.
+    fn learn_from_episode(&mut self) -> Result<(), Diverged>;
+
+    /// `Agent::observe`: store the step; at the episode's end learn from it and start afresh.
+    fn observe_step(&mut self, e: &Experience) -> Result<Learned, Diverged> {
+        self.episode_mut().push(Visit::of(e));
+        if !e.done() {
+            return Ok(Learned::default());
+        }
+        let result = self.learn_from_episode();
+        self.episode_mut().clear();
+        result.map(|()| Learned::default())
     }
 }
 
@@ -226,6 +245,20 @@ fn first_visits(keys: impl Iterator<Item = usize> + Clone, seen: &mut [bool]) ->
 fn specs_without(mut specs: Vec<ParamSpec>, skip: &[&str]) -> Vec<ParamSpec> {
     specs.retain(|s| !skip.contains(&s.name));
     specs
+}
+
+/// An estimate (`V` or `Q`, named by `table`) that is still finite and sane; else training
+/// has diverged after `counts`' updates, and lowering `alpha` helps.
+fn check_estimate(table: &str, value: f64, counts: &[u64]) -> Result<(), Diverged> {
+    if value.is_finite() && value.abs() < 1e12 {
+        Ok(())
+    } else {
+        Err(Diverged {
+            step: counts.iter().sum(),
+            what: format!("{table} reached {value:e}"),
+            advice: "alpha".to_string(),
+        })
+    }
 }
 
 /// The step size of an update: `1/N` (a sample average) when `alpha` is 0, else `alpha`.

@@ -13,7 +13,10 @@
 //! `alpha` is 0, else the constant `alpha` (Example 6.2's constant-α MC).
 
 use super::explain::{ValueUpdate, mc_explanation, td_explanation, waiting};
-use super::{Policy, Visit, Visits, first_visits, is_walk, n_states, state_of, step_size};
+use super::{
+    EpisodeLearner, Policy, Visit, Visits, check_estimate, first_visits, is_walk, n_states, state_of,
+    step_size,
+};
 use crate::rl::agents::kit::{Configured, load_fresh, save_header, saved_field, set_configured};
 use crate::rl::agents::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, MakeAgentError, ParamEffect,
@@ -112,15 +115,7 @@ impl Values {
     }
 
     fn check(&self, value: f64) -> Result<(), Diverged> {
-        if value.is_finite() && value.abs() < 1e12 {
-            Ok(())
-        } else {
-            Err(Diverged {
-                step: self.counts.iter().sum(),
-                what: format!("V reached {value:e}"),
-                advice: "alpha".to_string(),
-            })
-        }
+        check_estimate("V", value, &self.counts)
     }
 
     fn save(&self, agent: &dyn Agent) -> serde_json::Value {
@@ -166,6 +161,64 @@ fn set_checked<A: Configured>(
     set_configured(agent, name, value)
 }
 
+/// What both prediction agents (a `cfg` with `policy` and a `values: Values`) have alike:
+/// `inherent` their constructors and table; `agent` their `Agent` methods but for
+/// learning, inspecting, explaining and saving.
+macro_rules! prediction_agent {
+    (inherent $config:ident) => {
+        pub fn new(env: &EnvInfo, seed: u64) -> Self {
+            Self::with_config(env, $config::for_env(env), seed)
+        }
+
+        /// Made only on environments with discrete states.
+        pub fn make(env: &EnvInfo, seed: u64) -> Result<Self, MakeAgentError> {
+            n_states(Self::KIND, env).map(|_| Self::new(env, seed))
+        }
+
+        fn apply_live_params(&mut self) {}
+
+        pub fn values(&self) -> &[f64] {
+            &self.values.v
+        }
+    };
+    (agent) => {
+        fn kind(&self) -> &'static str {
+            Self::KIND
+        }
+
+        fn act(&mut self, obs: &Obs) -> usize {
+            self.values.act(self.cfg.policy, obs)
+        }
+
+        /// A prediction agent has no greedy policy of its own: it follows the one it evaluates.
+        fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
+            self.cfg
+                .policy
+                .action(state_of(obs), self.values.info.n_actions, rng)
+        }
+
+        fn param_specs(&self) -> Vec<ParamSpec> {
+            self.defaults().specs()
+        }
+
+        fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
+            self.cfg.values()
+        }
+
+        fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
+            params::find(Self::KIND, &self.param_specs(), name)?;
+            let info = self.values.info.clone();
+            set_checked(self, &info, name, value)
+        }
+
+        fn default_budget(&self) -> Option<TrainingBudget> {
+            Some(TrainingBudget::Episodes(default_episodes(
+                &self.values.info,
+            )))
+        }
+    };
+}
+
 /// Monte Carlo prediction, first-visit or every-visit.
 #[derive(Clone, Debug)]
 pub struct McPrediction {
@@ -176,9 +229,7 @@ pub struct McPrediction {
 }
 
 impl McPrediction {
-    pub fn new(env: &EnvInfo, seed: u64) -> Self {
-        Self::with_config(env, McPredictionConfig::for_env(env), seed)
-    }
+    prediction_agent!(inherent McPredictionConfig);
 
     pub fn with_config(env: &EnvInfo, cfg: McPredictionConfig, seed: u64) -> Self {
         let values = Values::new(env, seed, cfg.initial_v);
@@ -191,22 +242,17 @@ impl McPrediction {
         }
     }
 
-    /// Made only on environments with discrete states.
-    pub fn make(env: &EnvInfo, seed: u64) -> Result<Self, MakeAgentError> {
-        n_states(Self::KIND, env).map(|_| Self::new(env, seed))
-    }
-
-    fn apply_live_params(&mut self) {}
-
-    pub fn values(&self) -> &[f64] {
-        &self.values.v
-    }
-
     pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Self, String> {
         let mut agent: Self = load_fresh(json, env)?;
         agent.values.load(json)?;
         agent.episode = saved_field(json, "agent", "episode")?;
         Ok(agent)
+    }
+}
+
+impl EpisodeLearner for McPrediction {
+    fn episode_mut(&mut self) -> &mut Vec<Visit> {
+        &mut self.episode
     }
 
     /// The backward pass over a finished episode (module documentation).
@@ -250,49 +296,15 @@ impl McPrediction {
 crate::configured!(McPrediction, McPredictionConfig, "mc-prediction", via values);
 
 impl Agent for McPrediction {
-    fn kind(&self) -> &'static str {
-        Self::KIND
-    }
-
-    fn act(&mut self, obs: &Obs) -> usize {
-        self.values.act(self.cfg.policy, obs)
-    }
-
-    /// A prediction agent has no greedy policy of its own: it follows the one it evaluates.
-    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
-        self.cfg
-            .policy
-            .action(state_of(obs), self.values.info.n_actions, rng)
-    }
+    prediction_agent!(agent);
 
     fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
-        self.episode.push(Visit::of(e));
-        if !e.done() {
-            // Monte Carlo waits: the return G_t is known only when the episode ends.
-            return Ok(Learned::default());
-        }
-        let result = self.learn_from_episode();
-        self.episode.clear();
-        result.map(|()| Learned::default())
+        self.observe_step(e)
     }
 
     fn end_episode(&mut self) {
         self.values.episodes += 1;
         self.episode.clear();
-    }
-
-    fn param_specs(&self) -> Vec<ParamSpec> {
-        self.defaults().specs()
-    }
-
-    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        self.cfg.values()
-    }
-
-    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        params::find(Self::KIND, &self.param_specs(), name)?;
-        let info = self.values.info.clone();
-        set_checked(self, &info, name, value)
     }
 
     fn inspect(&mut self, obs: &Obs) -> AgentView {
@@ -308,10 +320,6 @@ impl Agent for McPrediction {
             .last
             .as_ref()
             .map(|u| mc_explanation(u, self.cfg.visits, self.cfg.alpha))
-    }
-
-    fn default_budget(&self) -> Option<TrainingBudget> {
-        Some(TrainingBudget::Episodes(default_episodes(&self.values.info)))
     }
 
     fn save(&self) -> serde_json::Value {
@@ -342,24 +350,11 @@ pub struct Td0 {
 }
 
 impl Td0 {
-    pub fn new(env: &EnvInfo, seed: u64) -> Self {
-        Self::with_config(env, Td0Config::for_env(env), seed)
-    }
+    prediction_agent!(inherent Td0Config);
 
     pub fn with_config(env: &EnvInfo, cfg: Td0Config, seed: u64) -> Self {
         let values = Values::new(env, seed, cfg.initial_v);
         Self { cfg, values }
-    }
-
-    /// Made only on environments with discrete states.
-    pub fn make(env: &EnvInfo, seed: u64) -> Result<Self, MakeAgentError> {
-        n_states(Self::KIND, env).map(|_| Self::new(env, seed))
-    }
-
-    fn apply_live_params(&mut self) {}
-
-    pub fn values(&self) -> &[f64] {
-        &self.values.v
     }
 
     pub fn load(json: &serde_json::Value, env: &EnvInfo) -> Result<Self, String> {
@@ -372,19 +367,7 @@ impl Td0 {
 crate::configured!(Td0, Td0Config, "td0", via values);
 
 impl Agent for Td0 {
-    fn kind(&self) -> &'static str {
-        Self::KIND
-    }
-
-    fn act(&mut self, obs: &Obs) -> usize {
-        self.values.act(self.cfg.policy, obs)
-    }
-
-    fn greedy_action(&mut self, obs: &Obs, rng: &mut Rng) -> usize {
-        self.cfg
-            .policy
-            .action(state_of(obs), self.values.info.n_actions, rng)
-    }
+    prediction_agent!(agent);
 
     fn observe(&mut self, e: &Experience) -> Result<Learned, Diverged> {
         let (s, s_next) = (state_of(&e.obs), state_of(&e.next_obs));
@@ -419,20 +402,6 @@ impl Agent for Td0 {
         self.values.episodes += 1;
     }
 
-    fn param_specs(&self) -> Vec<ParamSpec> {
-        self.defaults().specs()
-    }
-
-    fn param_values(&self) -> Vec<(&'static str, ParamValue)> {
-        self.cfg.values()
-    }
-
-    fn set_param(&mut self, name: &str, value: &str) -> Result<ParamEffect, ParamError> {
-        params::find(Self::KIND, &self.param_specs(), name)?;
-        let info = self.values.info.clone();
-        set_checked(self, &info, name, value)
-    }
-
     fn inspect(&mut self, obs: &Obs) -> AgentView {
         self.values.view(
             obs,
@@ -445,10 +414,6 @@ impl Agent for Td0 {
 
     fn explain_last_update(&self) -> Option<Explanation> {
         self.values.last.as_ref().map(td_explanation)
-    }
-
-    fn default_budget(&self) -> Option<TrainingBudget> {
-        Some(TrainingBudget::Episodes(default_episodes(&self.values.info)))
     }
 
     fn save(&self) -> serde_json::Value {

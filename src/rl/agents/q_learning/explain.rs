@@ -1,6 +1,7 @@
 //! The update microscope's numbers for Q-learning and SARSA.
 
 use super::{Rule, TabularQ};
+use crate::rl::agents::common::rule_number;
 use crate::rl::agents::{Explanation, Term};
 
 impl TabularQ {
@@ -52,15 +53,7 @@ impl TabularQ {
                 "truncated by the time limit: s' is not terminal, so the target still bootstraps".to_string(),
             );
         }
-        let fmt = |x: f64| {
-            let text = format!("{x:.4}");
-            let text = text.trim_end_matches('0').trim_end_matches('.');
-            if text == "-0" {
-                "0".to_string()
-            } else {
-                text.to_string()
-            }
-        };
+        let fmt = rule_number;
         let substituted = format!(
             "{} ← {} + {}·[{} + {}·{} − {}]",
             fmt(u.new_q),
