@@ -176,6 +176,17 @@ mod tests {
         assert_found_in("x.toml", text, expected);
     }
 
+    /// Each lesson text reports its problem.
+    fn assert_each_found(cases: &[(String, &str)]) {
+        for (text, expected) in cases {
+            assert_found(text, expected);
+        }
+    }
+
+    fn assert_clean(text: &str) {
+        assert_eq!(problems(text), Vec::<String>::new());
+    }
+
     const AGENT: &str = "id = \"a\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n[setup]\nenv = \"FrozenLake-v1\"\nEDITABLE\n[setup.agent]\nkind = \"q-learning\"\n[[page]]\ntitle = \"p\"\ntext = \"TEXT\"\n";
     const PLANNER: &str = "id = \"p\"\ntitle = \"t\"\nsummary = \"s\"\norder = 1\n[setup]\nenv = \"GridWorld-4x3\"\n[setup.planner]\nmethod = \"METHOD\"\ngamma = 0.9\n[[page]]\ntitle = \"p\"\ntext = \"TEXT\"\n";
 
@@ -203,42 +214,40 @@ mod tests {
 
     #[test]
     fn braces_that_show_as_literal_text_are_reported() {
-        assert_found(
-            &agent("ε is {Epsilon}", ""),
-            "x.toml:12: page[1].text: `{Epsilon}` is not a placeholder and shows as written (did you mean `{epsilon}`?)",
-        );
-        assert_found(
-            &planner("value {v(8)}", "value-iteration"),
-            "`{v(8)}` is not a placeholder and shows as written (did you mean `{V(8)}`?)",
-        );
-        assert_found(
-            &agent("ε is {epsilon and more", ""),
-            "`{epsilon` has no closing `}` and shows as written: write `{epsilon}`",
-        );
+        assert_each_found(&[
+            (
+                agent("ε is {Epsilon}", ""),
+                "x.toml:12: page[1].text: `{Epsilon}` is not a placeholder and shows as written (did you mean `{epsilon}`?)",
+            ),
+            (
+                planner("value {v(8)}", "value-iteration"),
+                "`{v(8)}` is not a placeholder and shows as written (did you mean `{V(8)}`?)",
+            ),
+            (
+                agent("ε is {epsilon and more", ""),
+                "`{epsilon` has no closing `}` and shows as written: write `{epsilon}`",
+            ),
+        ]);
         // Literal braces that are no placeholder's shape stay allowed.
-        assert_eq!(
-            problems(&agent("S = {0, 1}; {{epsilon}} is literal; {a, b}", "")),
-            Vec::<String>::new()
-        );
+        assert_clean(&agent("S = {0, 1}; {{epsilon}} is literal; {a, b}", ""));
     }
 
     #[test]
     fn agent_numbers_on_a_planner_page_are_reported() {
-        assert_found(
-            &planner("α is {alpha}, {episodes} episodes", "value-iteration"),
-            "placeholder `{alpha}` has no value on a page whose setup runs a planner",
-        );
-        assert_found(
-            &planner("{episodes}", "value-iteration"),
-            "placeholder `{episodes}` has no value",
-        );
-        assert_eq!(
-            problems(&planner(
-                "γ {gamma}, sweeps {sweeps}, V {V(0)}",
-                "value-iteration"
-            )),
-            Vec::<String>::new()
-        );
+        assert_each_found(&[
+            (
+                planner("α is {alpha}, {episodes} episodes", "value-iteration"),
+                "placeholder `{alpha}` has no value on a page whose setup runs a planner",
+            ),
+            (
+                planner("{episodes}", "value-iteration"),
+                "placeholder `{episodes}` has no value",
+            ),
+        ]);
+        assert_clean(&planner(
+            "γ {gamma}, sweeps {sweeps}, V {V(0)}",
+            "value-iteration",
+        ));
     }
 
     #[test]
@@ -261,7 +270,7 @@ mod tests {
             "kind = \"q-learning\"",
             "kind = \"q-learning\"\nsettings = { decay_episodes = 5000 }",
         );
-        assert_eq!(problems(&within), Vec::<String>::new());
+        assert_clean(&within);
     }
 
     #[test]
@@ -272,7 +281,7 @@ mod tests {
             "challenge[1].goal.max_train_episodes: an evaluate goal needs a training budget",
         );
         let with_budget = agent("t", "") + goal + "max_train_episodes = 500\n";
-        assert_eq!(problems(&with_budget), Vec::<String>::new());
+        assert_clean(&with_budget);
         // GridWorld-4x3: state 5 is the wall, 3 the +1 exit; 0 can choose.
         let policy = "\n[[challenge]]\ndescription = \"d\"\nsolution = \"s\"\n[challenge.goal]\nkind = \"policy\"\nparts = [{ description = \"a\", state = 5, action = 1 }, { description = \"b\", state = 3, action = 1 }, { description = \"c\", state = 0, action = 1 }]\n";
         let found = problems(&(planner("t", "value-iteration") + policy));

@@ -14,8 +14,8 @@
 //! The gradient bandit's update is stochastic gradient ascent on the expected reward:
 //! `∂ log π(A)/∂H(a) = 1[a = A] − π(a)`, the same ∇log π the policy-gradient agents use.
 
-use super::common::{configured, configured_agent, load_fresh, save_header};
-use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term, TrainingBudget};
+use super::common::{configured, configured_agent, load_fresh, save_header, terms};
+use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, TrainingBudget};
 use crate::rl::env::Obs;
 use crate::rl::params::{ParamKind, float, hyperparams};
 use crate::rl::seeding::{self, Rng, rng_from_json, rng_to_json};
@@ -318,65 +318,47 @@ impl Agent for BanditAgent {
 
     fn explain_last_update(&self) -> Option<Explanation> {
         let u = self.last.as_ref()?;
-        let term = |symbol: &str, meaning: &str, value: f64| Term {
-            symbol: symbol.into(),
-            meaning: meaning.into(),
-            value,
-        };
         let f = |x: f64| {
             format!("{x:.4}")
                 .trim_end_matches('0')
                 .trim_end_matches('.')
                 .to_string()
         };
-        let (formula, terms, substituted, notes) = match self.cfg.method {
+        // Both rules move the pulled arm's number by its step times an error: "new ← old + step·".
+        let moved = format!("{} ← {} + {}·", f(u.new), f(u.old), f(u.step));
+        let (formula, rows, substituted, notes) = match self.cfg.method {
             Method::Gradient => (
                 "H(A) ← H(A) + α·(R − R̄)·(1 − π(A)),  H(a) ← H(a) − α·(R − R̄)·π(a) for a ≠ A",
-                vec![
-                    term("A", "the arm pulled", u.action as f64),
-                    term("H(A)", "its old preference", u.old),
-                    term("α", "the step size", u.step),
-                    term("R", "the reward", u.reward),
-                    term("R̄", "the baseline: the mean reward before", u.baseline),
-                    term("π(A)", "the chance it had of being pulled", u.prob),
-                    term("1 − π(A)", "∂ log π(A) / ∂H(A)", 1.0 - u.prob),
-                    term("H(A)'", "its new preference", u.new),
-                ],
-                format!(
-                    "{} ← {} + {}·({} − {})·(1 − {})",
-                    f(u.new),
-                    f(u.old),
-                    f(u.step),
-                    f(u.reward),
-                    f(u.baseline),
-                    f(u.prob)
-                ),
+                terms(&[
+                    ("A", "the arm pulled", u.action as f64),
+                    ("H(A)", "its old preference", u.old),
+                    ("α", "the step size", u.step),
+                    ("R", "the reward", u.reward),
+                    ("R̄", "the baseline: the mean reward before", u.baseline),
+                    ("π(A)", "the chance it had of being pulled", u.prob),
+                    ("1 − π(A)", "∂ log π(A) / ∂H(A)", 1.0 - u.prob),
+                    ("H(A)'", "its new preference", u.new),
+                ]),
+                format!("{moved}({} − {})·(1 − {})", f(u.reward), f(u.baseline), f(u.prob)),
                 vec!["every other arm's preference moves the other way, by α·(R − R̄)·π(a)".to_string()],
             ),
             _ => (
                 "Q(A) ← Q(A) + step·[R − Q(A)]",
-                vec![
-                    term("A", "the arm pulled", u.action as f64),
-                    term("Q(A)", "the old estimate", u.old),
-                    term("step", "1/N(A) for sample averages, else α", u.step),
-                    term("R", "the reward", u.reward),
-                    term("R − Q(A)", "the error", u.reward - u.old),
-                    term("Q(A)'", "the new estimate", u.new),
-                ],
-                format!(
-                    "{} ← {} + {}·[{} − {}]",
-                    f(u.new),
-                    f(u.old),
-                    f(u.step),
-                    f(u.reward),
-                    f(u.old)
-                ),
+                terms(&[
+                    ("A", "the arm pulled", u.action as f64),
+                    ("Q(A)", "the old estimate", u.old),
+                    ("step", "1/N(A) for sample averages, else α", u.step),
+                    ("R", "the reward", u.reward),
+                    ("R − Q(A)", "the error", u.reward - u.old),
+                    ("Q(A)'", "the new estimate", u.new),
+                ]),
+                format!("{moved}[{} − {}]", f(u.reward), f(u.old)),
                 Vec::new(),
             ),
         };
         Some(Explanation {
             formula: formula.to_string(),
-            terms,
+            terms: rows,
             substituted,
             cells_read: vec![(0, u.action)],
             cell_written: Some((0, u.action)),
