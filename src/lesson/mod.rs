@@ -440,6 +440,20 @@ impl Setup {
         pairs(&self.env_args)
     }
 
+    /// A fresh training session of this setup's agent seeded with `seed` (no save file is
+    /// loaded): what grading and the checks train. `None` when the setup names no agent.
+    pub fn fresh_agent_session(&self, seed: u64) -> Option<SessionConfig> {
+        let agent = self.agent.as_ref()?;
+        Some(SessionConfig {
+            load: None,
+            env_id: self.env.clone(),
+            env_args: self.env_arg_pairs(),
+            agent: agent.kind.clone(),
+            settings: agent.setting_pairs(),
+            seed,
+        })
+    }
+
     /// What this setup runs: its planner, else its agent (`random` when it names none).
     pub fn run_spec(&self) -> RunSpec {
         let env_args = self.env_arg_pairs();

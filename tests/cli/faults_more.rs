@@ -4,7 +4,7 @@
 //! script metrics checked before anything runs (18), save counters that cannot wrap (20),
 //! and the unclear messages (22, 24).
 
-use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, run_script_in, text};
+use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, run_loaded, run_script_in, text};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -154,16 +154,7 @@ fn csv_rows_are_streamed_and_a_signal_leaves_nothing_behind() {
 fn a_loaded_agent_is_never_silently_replaced() {
     let data = crate::support::temp_dir();
     let save = fixture_save("save_cp_dqn.json");
-    let load = [
-        "run",
-        "--load",
-        save.to_str().unwrap(),
-        "--episodes",
-        "0",
-        "--eval-episodes",
-        "1",
-    ];
-    let out = rltutor_in(data.path(), &[&load[..], &["--set", "hidden=32"]].concat());
+    let out = run_loaded(data.path(), &save, &["--set", "hidden=32"]);
     refused(
         &out,
         &[
@@ -173,10 +164,7 @@ fn a_loaded_agent_is_never_silently_replaced() {
             "learning_rate",
         ],
     );
-    let out = rltutor_in(
-        data.path(),
-        &[&load[..], &["--set", "learning_rate=0.001"]].concat(),
-    );
+    let out = run_loaded(data.path(), &save, &["--set", "learning_rate=0.001"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
 }
 

@@ -4,7 +4,7 @@
 //! encoded convolutional weights can hold) is refused with exit 2, naming where it is.
 //! (Only `run --load` loads a saved agent: the tutor and scripts start theirs fresh.)
 
-use crate::support::{rltutor_in, text};
+use crate::support::{run_loaded, text};
 use std::path::{Path, PathBuf};
 
 /// The fixture `name` with `edit` applied, written into `dir`.
@@ -20,21 +20,6 @@ fn edited_save(dir: &Path, name: &str, edit: impl FnOnce(&mut serde_json::Value)
     path
 }
 
-fn load(dir: &Path, save: &Path) -> std::process::Output {
-    rltutor_in(
-        dir,
-        &[
-            "run",
-            "--load",
-            save.to_str().unwrap(),
-            "--episodes",
-            "0",
-            "--eval-episodes",
-            "1",
-        ],
-    )
-}
-
 #[test]
 fn absurd_saved_weights_load_with_a_warning_naming_the_layer_and_value() {
     let data = crate::support::temp_dir();
@@ -42,7 +27,7 @@ fn absurd_saved_weights_load_with_a_warning_naming_the_layer_and_value() {
     let save = edited_save(data.path(), "save_cp_dqn.json", |j| {
         j["q"]["params"][5 * 64 + 7] = serde_json::json!(3.5e9);
     });
-    let out = load(data.path(), &save);
+    let out = run_loaded(data.path(), &save, &[]);
     let err = text(&out.stderr);
     assert!(out.status.success(), "a warning, not a refusal: {err}");
     for part in ["warning:", "network `q`", "layer 2 (64 → 64)", "3.5e9", "1e6"] {
@@ -56,7 +41,7 @@ fn absurd_saved_weights_load_with_a_warning_naming_the_layer_and_value() {
     let save = edited_save(data.path(), "save_cp_a2c.json", |j| {
         j["networks"]["critic"]["params"][0] = serde_json::json!(-2e7);
     });
-    let out = load(data.path(), &save);
+    let out = run_loaded(data.path(), &save, &[]);
     let err = text(&out.stderr);
     assert!(out.status.success(), "{err}");
     assert!(
@@ -65,7 +50,7 @@ fn absurd_saved_weights_load_with_a_warning_naming_the_layer_and_value() {
     );
     // An ordinary save: no warning.
     let plain = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/saves/save_cp_dqn.json");
-    let out = load(data.path(), &plain);
+    let out = run_loaded(data.path(), &plain, &[]);
     assert!(out.status.success() && !text(&out.stderr).contains("warning"));
 }
 
@@ -77,7 +62,7 @@ fn unusable_saved_weights_are_refused_with_exit_2() {
         let n = j["policy"]["params"].as_array().unwrap().len();
         j["policy"]["params"][n - 1] = serde_json::json!(1e39);
     });
-    let out = load(data.path(), &save);
+    let out = run_loaded(data.path(), &save, &[]);
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     for part in [

@@ -7,7 +7,7 @@
 use rltutor::lesson::{self, Goal, Lesson};
 use rltutor::rl::envs;
 use rltutor::rl::planning::{Method, Planner, Policy};
-use rltutor::train::{Session, SessionConfig};
+use rltutor::train::Session;
 
 fn lesson(id: &str) -> Lesson {
     let lessons = lesson::builtin();
@@ -87,17 +87,8 @@ fn every_broken_setup_fails_on_every_grading_seed() {
             continue;
         };
         let setup = l.challenge_setup();
-        let agent = setup.agent.as_ref().unwrap();
         for seed in 1..=g.seeds as u64 {
-            let mut session = Session::new(SessionConfig {
-                load: None,
-                env_id: setup.env.clone(),
-                env_args: setup.env_arg_pairs(),
-                agent: agent.kind.clone(),
-                settings: agent.setting_pairs(),
-                seed,
-            })
-            .unwrap();
+            let mut session = Session::new(setup.fresh_agent_session(seed).unwrap()).unwrap();
             // A run that diverges (or collapses) fails its seed, as the tutor grades it.
             if session.run_episodes(g.budget).is_err() {
                 continue;

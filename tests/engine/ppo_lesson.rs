@@ -2,7 +2,7 @@
 //! within about 100 training episodes, and its greedy policy then holds the pole.
 
 use rltutor::lesson;
-use rltutor::train::{Session, SessionConfig};
+use rltutor::train::Session;
 
 #[test]
 fn the_actor_critic_last_page_stops_learning_in_about_100_episodes() {
@@ -15,15 +15,7 @@ fn the_actor_critic_last_page_stops_learning_in_about_100_episodes() {
     // The page's claim (stop_return 475): a greedy mean return of at least 475 over 100
     // evaluation episodes once learning has stopped.
     let (threshold, eval_episodes, max_train_episodes) = (475.0, Some(100), Some(1000));
-    let mut session = Session::new(SessionConfig {
-        load: None,
-        env_id: setup.env.clone(),
-        env_args: setup.env_arg_pairs(),
-        agent: agent.kind.clone(),
-        settings: agent.setting_pairs(),
-        seed: setup.seed,
-    })
-    .unwrap();
+    let mut session = Session::new(setup.fresh_agent_session(setup.seed).unwrap()).unwrap();
     let episodes = 150;
     assert!(episodes <= max_train_episodes.unwrap());
     session.run_episodes(episodes).unwrap();

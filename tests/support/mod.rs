@@ -75,6 +75,21 @@ pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
+/// Runs `rltutor run --load SAVE --episodes 0 --eval-episodes 1 EXTRA...` (the saved agent
+/// loaded and evaluated once, untrained) with `data` as its data folder.
+pub fn run_loaded(data: &Path, save: &Path, extra: &[&str]) -> Output {
+    let load = [
+        "run",
+        "--load",
+        save.to_str().unwrap(),
+        "--episodes",
+        "0",
+        "--eval-episodes",
+        "1",
+    ];
+    rltutor_in(data, &[&load[..], extra].concat())
+}
+
 /// Writes `body` to the script file `data/NAME` and runs `rltutor [--lessons-dir DIR] script
 /// FILE [EXTRA...]` with `data` as its data folder.
 pub fn run_script_in(

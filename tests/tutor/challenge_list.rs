@@ -7,45 +7,7 @@ use crate::support::screen::{app_with, press, screen};
 use rltutor::app::{App, Key, Overlay};
 
 /// A lesson with two cheap challenges: a choice, then a number.
-const TWO: &str = r#"
-id = "two"
-title = "Two challenges"
-summary = "s"
-order = 1
-
-[setup]
-env = "DiceGame"
-
-[setup.planner]
-method = "value-iteration"
-gamma = 0.9
-
-[[page]]
-title = "The only page"
-text = "t"
-
-[[challenge]]
-description = "Which is a number?"
-hints = ["Count."]
-solution = "Two is."
-
-[challenge.goal]
-kind = "choose"
-options = [
-    { text = "blue", why = "A colour." },
-    { text = "two", correct = true, why = "A number." },
-]
-
-[[challenge]]
-description = "Type 0.5."
-hints = ["Half.", "One over two."]
-solution = "0.5 it is."
-
-[challenge.goal]
-kind = "answer"
-answer = 0.5
-tolerance = 0.001
-"#;
+const TWO: &str = include_str!("../fixtures/tutor/two.toml");
 
 fn two() -> App {
     app_with(vec![

@@ -12,41 +12,7 @@ use rltutor::lesson::progress::{MAX_PROGRESS_BYTES, Progress, ProgressStore};
 use std::path::Path;
 
 /// A lesson of three pages and one number challenge.
-const LESSON: &str = r#"
-id = "saving"
-title = "Saving"
-summary = "s"
-order = 1
-
-[setup]
-env = "DiceGame"
-
-[setup.planner]
-method = "value-iteration"
-gamma = 0.9
-
-[[page]]
-title = "One"
-text = "first"
-
-[[page]]
-title = "Two"
-text = "second"
-
-[[page]]
-title = "Three"
-text = "third"
-
-[[challenge]]
-description = "Type 0.5."
-hints = ["Half."]
-solution = "0.5 it is."
-
-[challenge.goal]
-kind = "answer"
-answer = 0.5
-tolerance = 0.001
-"#;
+const LESSON: &str = include_str!("../fixtures/tutor/saving.toml");
 
 fn app_saving_to(path: &Path) -> App {
     let store = ProgressStore::at(path);

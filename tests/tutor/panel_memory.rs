@@ -4,21 +4,7 @@
 
 use rltutor::app::{App, AppError};
 
-const LESSON: &str = r#"
-id = "test-giant-dqn"
-title = "A DQN with every size open"
-summary = "hidden and batch_size as wide as their ranges"
-order = 95
-[setup]
-env = "CartPole-v1"
-seed = 0
-editable = [{ name = "hidden" }, { name = "batch_size" }]
-[setup.agent]
-kind = "dqn"
-[[page]]
-title = "Sizes"
-text = "Try hidden = 4096,4096,4096,4096,4096,4096,4096,4096."
-"#;
+const LESSON: &str = include_str!("../fixtures/tutor/giant-dqn.toml");
 
 fn app() -> App {
     crate::support::app_with_lesson("giant.toml", LESSON)

@@ -6,22 +6,7 @@ use crate::ui_snapshots::screen;
 use rltutor::app::App;
 
 /// FrozenLake's rewards are 0 and 1, so at γ = 0.99 no return exceeds 1/(1 − 0.99) = 100.
-const LESSON: &str = r#"
-id = "test-q-bound"
-title = "Q bound test"
-summary = "A Q-table started above what the rewards allow."
-order = 95
-[setup]
-env = "FrozenLake-v1"
-env_args = { is_slippery = false }
-editable = [{ name = "initial_q", min = -1000.0, max = 1000.0 }]
-[setup.agent]
-kind = "q-learning"
-settings = { gamma = 0.99, initial_q = 150.0 }
-[[page]]
-title = "Optimism"
-text = "Every Q(s,a) starts at {initial_q}."
-"#;
+const LESSON: &str = include_str!("../fixtures/tutor/q-bound.toml");
 
 fn app() -> App {
     let mut app = crate::support::app_with_lesson("test-q-bound.toml", LESSON);

@@ -320,16 +320,7 @@ fn check_predict(
 /// steps to make one); `None` if it explains none.
 pub fn microscope_terms(lesson: &Lesson) -> Option<Vec<String>> {
     let setup = lesson.challenge_setup();
-    let agent = setup.agent.as_ref()?;
-    let mut session = crate::train::Session::new(crate::train::SessionConfig {
-        load: None,
-        env_id: setup.env.clone(),
-        env_args: setup.env_arg_pairs(),
-        agent: agent.kind.clone(),
-        settings: agent.setting_pairs(),
-        seed: setup.seed,
-    })
-    .ok()?;
+    let mut session = crate::train::Session::new(setup.fresh_agent_session(setup.seed)?).ok()?;
     for _ in 0..5000 {
         if session.step().is_err() {
             return None;
