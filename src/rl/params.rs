@@ -351,9 +351,52 @@ macro_rules! choice_param_type {
 }
 pub(crate) use choice_param_type;
 
+/// An enum of named choices (a hyperparameter of kind `Choice`), each variant with its name
+/// and any older names it also accepts: `NAMES` (the names, in order), `from_name` (any
+/// case), `name`, `Display` and its [`ParamType`].
+macro_rules! named_choices {
+    (
+        $(#[$meta:meta])*
+        $vis:vis enum $name:ident {
+            $( $(#[$vmeta:meta])* $variant:ident = $text:literal $(| $alias:literal)* ),+ $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        $vis enum $name {
+            $( $(#[$vmeta])* $variant ),+
+        }
+
+        impl $name {
+            pub const NAMES: &'static [&'static str] = &[$($text),+];
+
+            pub fn from_name(name: &str) -> Option<Self> {
+                match name.to_ascii_lowercase().as_str() {
+                    $( $text $(| $alias)* => Some(Self::$variant), )+
+                    _ => None,
+                }
+            }
+
+            pub fn name(self) -> &'static str {
+                match self {
+                    $( Self::$variant => $text, )+
+                }
+            }
+        }
+
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        $crate::rl::params::choice_param_type!($name);
+    };
+}
+pub(crate) use named_choices;
+
 choice_param_type!(crate::rl::nn::Activation);
 choice_param_type!(crate::rl::nn::Loss);
-choice_param_type!(crate::rl::schedule::ScheduleKind);
 
 /// A set of hyperparameters, declared once by [`hyperparams!`].
 pub trait Hyperparams {

@@ -9,49 +9,21 @@
 //!   every tenfold of episodes. (Older save and lesson files call it `thesis`, and `k`
 //!   `thesis_k`; both names still load.)
 
-use std::fmt;
-
-/// The shape of a schedule, as `--set epsilon_schedule=...` names it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ScheduleKind {
-    Constant,
-    Linear,
-    Exponential,
-    Log,
+crate::rl::params::named_choices! {
+    /// The shape of a schedule, as `--set epsilon_schedule=...` names it (the names the
+    /// command line accepts, in this order).
+    pub enum ScheduleKind {
+        Constant = "constant",
+        Linear = "linear",
+        Exponential = "exponential",
+        // `thesis`: the name older save and lesson files use.
+        Log = "log" | "thesis",
+    }
 }
 
 impl ScheduleKind {
-    /// The names the command line accepts, in this order.
-    pub const NAMES: &'static [&'static str] = &["constant", "linear", "exponential", "log"];
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::parse(name)
-    }
-
     pub fn parse(name: &str) -> Option<Self> {
-        match name.to_ascii_lowercase().as_str() {
-            "constant" => Some(Self::Constant),
-            "linear" => Some(Self::Linear),
-            "exponential" => Some(Self::Exponential),
-            // `thesis`: the name older save and lesson files use.
-            "log" | "thesis" => Some(Self::Log),
-            _ => None,
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Constant => "constant",
-            Self::Linear => "linear",
-            Self::Exponential => "exponential",
-            Self::Log => "log",
-        }
-    }
-}
-
-impl fmt::Display for ScheduleKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
+        Self::from_name(name)
     }
 }
 

@@ -22,36 +22,14 @@ use crate::rl::seeding::{self, Rng, rng_from_json, rng_to_json};
 use rand::RngExt;
 use serde_json::{Value, json};
 
-/// How the agent chooses and learns.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Method {
-    EpsilonGreedy,
-    Ucb,
-    Gradient,
-}
-
-impl Method {
-    pub const NAMES: &'static [&'static str] = &["epsilon-greedy", "ucb", "gradient"];
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name.to_ascii_lowercase().as_str() {
-            "epsilon-greedy" | "greedy" => Some(Self::EpsilonGreedy),
-            "ucb" => Some(Self::Ucb),
-            "gradient" => Some(Self::Gradient),
-            _ => None,
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::EpsilonGreedy => "epsilon-greedy",
-            Self::Ucb => "ucb",
-            Self::Gradient => "gradient",
-        }
+crate::rl::params::named_choices! {
+    /// How the agent chooses and learns.
+    pub enum Method {
+        EpsilonGreedy = "epsilon-greedy" | "greedy",
+        Ucb = "ucb",
+        Gradient = "gradient",
     }
 }
-
-crate::rl::params::choice_param_type!(Method);
 
 hyperparams! {
     /// The bandit agent's hyperparameters (Sutton & Barto's chapter 2 names them all).

@@ -18,35 +18,18 @@ use crate::rl::envs::{blackjack, random_walk};
 use crate::rl::params::ParamSpec;
 use crate::rl::seeding::Rng;
 use rand::RngExt;
-use std::fmt;
 
-/// The policy a prediction agent follows and evaluates.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Policy {
-    /// Every action equally likely.
-    Random,
-    /// Blackjack: stick on 20 or 21, hit otherwise (Example 5.1).
-    Stick20,
+crate::rl::params::named_choices! {
+    /// The policy a prediction agent follows and evaluates.
+    pub enum Policy {
+        /// Every action equally likely.
+        Random = "random",
+        /// Blackjack: stick on 20 or 21, hit otherwise (Example 5.1).
+        Stick20 = "stick20",
+    }
 }
 
 impl Policy {
-    pub const NAMES: &'static [&'static str] = &["random", "stick20"];
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name.to_ascii_lowercase().as_str() {
-            "random" => Some(Self::Random),
-            "stick20" => Some(Self::Stick20),
-            _ => None,
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Random => "random",
-            Self::Stick20 => "stick20",
-        }
-    }
-
     /// The policy a prediction agent evaluates by default: Example 5.1's on Blackjack.
     pub fn default_for(env: &EnvInfo) -> Self {
         if is_blackjack(env) {
@@ -65,14 +48,6 @@ impl Policy {
     }
 }
 
-impl fmt::Display for Policy {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-crate::rl::params::choice_param_type!(Policy);
-
 /// Blackjack's Example 5.1 policy: stick on a sum of 20 or 21.
 pub fn stick20(state: usize) -> usize {
     if blackjack::decode(state).0 >= 20 {
@@ -82,39 +57,13 @@ pub fn stick20(state: usize) -> usize {
     }
 }
 
-/// Whether `visits` counts every occurrence of a state in an episode or only the first.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Visits {
-    First,
-    Every,
-}
-
-impl Visits {
-    pub const NAMES: &'static [&'static str] = &["first", "every"];
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name.to_ascii_lowercase().as_str() {
-            "first" => Some(Self::First),
-            "every" => Some(Self::Every),
-            _ => None,
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::First => "first",
-            Self::Every => "every",
-        }
+crate::rl::params::named_choices! {
+    /// Whether `visits` counts every occurrence of a state in an episode or only the first.
+    pub enum Visits {
+        First = "first",
+        Every = "every",
     }
 }
-
-impl fmt::Display for Visits {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-crate::rl::params::choice_param_type!(Visits);
 
 pub fn is_blackjack(env: &EnvInfo) -> bool {
     env.id.eq_ignore_ascii_case("Blackjack-v1")
