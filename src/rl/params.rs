@@ -395,9 +395,6 @@ macro_rules! named_choices {
 }
 pub(crate) use named_choices;
 
-choice_param_type!(crate::rl::nn::Activation);
-choice_param_type!(crate::rl::nn::Loss);
-
 /// A set of hyperparameters, declared once by [`hyperparams!`].
 pub trait Hyperparams {
     /// Every hyperparameter's spec, in the declared order, with `self`'s values as defaults.

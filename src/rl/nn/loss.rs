@@ -2,34 +2,18 @@
 
 use super::Real;
 
-/// The loss between a prediction and its target.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Loss {
-    /// `(q − y)²`.
-    Mse,
-    /// Huber with δ = 1 (PyTorch's `smooth_l1_loss`): `½d²` for `|d| < 1`, `|d| − ½` beyond,
-    /// so large TD errors pull linearly instead of quadratically.
-    Huber,
+crate::rl::params::named_choices! {
+    /// The loss between a prediction and its target.
+    pub enum Loss {
+        /// Huber with δ = 1 (PyTorch's `smooth_l1_loss`): `½d²` for `|d| < 1`, `|d| − ½` beyond,
+        /// so large TD errors pull linearly instead of quadratically.
+        Huber = "huber",
+        /// `(q − y)²`.
+        Mse = "mse",
+    }
 }
 
 impl Loss {
-    pub const NAMES: &'static [&'static str] = &["huber", "mse"];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Loss::Mse => "mse",
-            Loss::Huber => "huber",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name.to_ascii_lowercase().as_str() {
-            "mse" => Some(Loss::Mse),
-            "huber" => Some(Loss::Huber),
-            _ => None,
-        }
-    }
-
     /// The loss of one sample with error `d = prediction − target`.
     pub fn value<T: Real>(self, d: T) -> T {
         let half = T::of_f64(0.5);

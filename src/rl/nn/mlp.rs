@@ -6,31 +6,15 @@ use super::{Linear, Real};
 use crate::rl::seeding::Rng;
 use nalgebra::DMatrix;
 
-/// The non-linearity after every hidden layer (the output layer is linear).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Activation {
-    Relu,
-    Tanh,
+crate::rl::params::named_choices! {
+    /// The non-linearity after every hidden layer (the output layer is linear).
+    pub enum Activation {
+        Relu = "relu",
+        Tanh = "tanh",
+    }
 }
 
 impl Activation {
-    pub const NAMES: &'static [&'static str] = &["relu", "tanh"];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Activation::Relu => "relu",
-            Activation::Tanh => "tanh",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name.to_ascii_lowercase().as_str() {
-            "relu" => Some(Activation::Relu),
-            "tanh" => Some(Activation::Tanh),
-            _ => None,
-        }
-    }
-
     #[inline(always)]
     fn apply<T: Real>(self, z: T) -> T {
         match self {
