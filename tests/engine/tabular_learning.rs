@@ -14,12 +14,17 @@ fn train(env: &str, agent: &str, seed: u64, eval_episodes: usize) -> (TrainingBu
     (budget, session.evaluate(eval_episodes))
 }
 
-#[test]
-fn q_learning_solves_taxi_for_every_seed() {
+/// Taxi solved (a greedy mean of at least 7.7 over 1,000 episodes) on seeds 0–4.
+fn assert_solves_taxi_for_every_seed(agent: &str) {
     for seed in 0..5 {
-        let mean = train("Taxi-v3", "q-learning", seed, 1000).1.mean_return;
+        let mean = train("Taxi-v3", agent, seed, 1000).1.mean_return;
         assert!(mean >= 7.7, "seed {seed}: greedy mean {mean}");
     }
+}
+
+#[test]
+fn q_learning_solves_taxi_for_every_seed() {
+    assert_solves_taxi_for_every_seed("q-learning");
 }
 
 #[test]
@@ -49,10 +54,7 @@ fn bucketed_q_learning_balances_cartpole_v0_within_300_episodes() {
 /// of the fresh seeds 14000–14099; BENCHMARKS.md, "Defaults over seeds").
 #[test]
 fn sarsa_solves_taxi_for_every_seed() {
-    for seed in 0..5 {
-        let mean = train("Taxi-v3", "sarsa", seed, 1000).1.mean_return;
-        assert!(mean >= 7.7, "seed {seed}: greedy mean {mean}");
-    }
+    assert_solves_taxi_for_every_seed("sarsa");
 }
 
 /// SARSA on the slippery lake: the on-policy rule gets the long schedule (60,000 episodes,

@@ -34,3 +34,16 @@ pub fn press(app: &mut App, keys: &[&str]) {
         app.handle_key(Key::parse(k).unwrap());
     }
 }
+
+/// Asserts that the screen at 80x24 shows every one of `present` and none of `absent`,
+/// printing it whole if not.
+#[track_caller]
+pub fn assert_at_80x24(app: &App, present: &[&str], absent: &[&str]) {
+    let shown = screen(app, 80, 24);
+    for text in present {
+        assert!(shown.contains(text), "`{text}` is not on the screen:\n{shown}");
+    }
+    for text in absent {
+        assert!(!shown.contains(text), "`{text}` is on the screen:\n{shown}");
+    }
+}

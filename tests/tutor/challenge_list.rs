@@ -3,7 +3,7 @@
 //! starts at the first one not passed. Also: `H` while typing an answer asks for a hint
 //! (issue 17, bug 1), and the challenge window never cuts its last line at 80x24.
 
-use crate::support::screen::{app_with, press, screen};
+use crate::support::screen::{app_with, assert_at_80x24, press, screen};
 use rltutor::app::{App, Key, Overlay};
 
 /// A lesson with two cheap challenges: a choice, then a number.
@@ -141,25 +141,17 @@ fn the_challenge_window_scrolls_instead_of_cutting() {
     let mut app = app_with(vec![rltutor::lesson::parse("two.toml", &long).unwrap()]);
     app.open_lesson_id("two").unwrap();
     press(&mut app, &["c"]);
-    let shown = screen(&app, 80, 24);
-    assert!(
-        shown.contains("First line.") && shown.contains("more (↓)"),
-        "{shown}"
-    );
-    assert!(
-        !shown.contains("Your choice: _") && shown.contains("Esc close"),
-        "{shown}"
+    assert_at_80x24(
+        &app,
+        &["First line.", "more (↓)", "Esc close"],
+        &["Your choice: _"],
     );
     for _ in 0..40 {
         press(&mut app, &["down"]);
     }
-    let shown = screen(&app, 80, 24);
-    assert!(
-        shown.contains("Your choice: _") && shown.contains("more (↑)"),
-        "{shown}"
-    );
-    assert!(
-        !shown.contains("First line.") && shown.contains("Esc close"),
-        "{shown}"
+    assert_at_80x24(
+        &app,
+        &["Your choice: _", "more (↑)", "Esc close"],
+        &["First line."],
     );
 }

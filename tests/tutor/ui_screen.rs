@@ -78,16 +78,24 @@ pub(crate) fn turn_to_page(app: &mut App, wanted: impl Fn(&rltutor::lesson::Page
     }
 }
 
-fn lesson_ids() -> Vec<String> {
-    rltutor::lesson::builtin().into_iter().map(|l| l.id).collect()
+/// A fresh tutor with the built-in lesson `id` open.
+pub(crate) fn opened(id: &str) -> App {
+    let mut app = app();
+    app.open_lesson_id(id).unwrap();
+    app
+}
+
+/// Every built-in lesson opened in a fresh tutor: its id, the tutor, its number of pages.
+fn every_lesson_opened() -> impl Iterator<Item = (String, App, usize)> {
+    rltutor::lesson::builtin().into_iter().map(|l| {
+        let app = opened(&l.id);
+        (l.id, app, l.pages.len())
+    })
 }
 
 #[test]
 fn at_80x24_every_last_page_scrolls_to_its_last_words() {
-    for id in lesson_ids() {
-        let mut app = app();
-        app.open_lesson_id(&id).unwrap();
-        let n = app.lesson.as_ref().unwrap().lesson.pages.len();
+    for (id, mut app, n) in every_lesson_opened() {
         for _ in 1..n {
             press(&mut app, &["right"]);
         }
@@ -104,9 +112,7 @@ fn at_80x24_every_last_page_scrolls_to_its_last_words() {
 
 #[test]
 fn at_80x24_every_solution_and_every_hint_can_be_read_to_the_end() {
-    for id in lesson_ids() {
-        let mut app = app();
-        app.open_lesson_id(&id).unwrap();
+    for (id, mut app, _) in every_lesson_opened() {
         let Some(challenge) = app.lesson.as_ref().unwrap().current_challenge().cloned() else {
             continue;
         };
@@ -136,10 +142,7 @@ fn at_80x24_every_solution_and_every_hint_can_be_read_to_the_end() {
 
 #[test]
 fn at_80x24_every_microscope_shows_its_last_line() {
-    for id in lesson_ids() {
-        let mut app = app();
-        app.open_lesson_id(&id).unwrap();
-        let n = app.lesson.as_ref().unwrap().lesson.pages.len();
+    for (id, mut app, n) in every_lesson_opened() {
         for page in 0..n {
             press(&mut app, &["home"]);
             for _ in 0..page {
@@ -202,8 +205,7 @@ fn at_200x60_the_environment_is_drawn_larger_than_at_80x24() {
 
 #[test]
 fn the_too_small_screen_takes_only_quit_and_help() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
+    let mut app = opened("taxi");
     let text = screen(&app, 30, 8);
     assert!(text.contains("enlarge"), "{text}");
     press(&mut app, &["space", "n", "right", "tab"]);
@@ -217,8 +219,7 @@ fn the_too_small_screen_takes_only_quit_and_help() {
     press(&mut app, &["?", "q"]);
     assert!(app.quit, "q quits on the enlarge screen");
     // Large again: keys act again.
-    let mut app2 = self::app();
-    app2.open_lesson_id("taxi").unwrap();
+    let mut app2 = opened("taxi");
     let _ = screen(&app2, 30, 8);
     let _ = screen(&app2, 80, 24);
     press(&mut app2, &["right"]);
@@ -227,8 +228,7 @@ fn the_too_small_screen_takes_only_quit_and_help() {
 
 #[test]
 fn a_reopened_lesson_resumes_at_the_furthest_page_and_home_goes_back() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
+    let mut app = opened("taxi");
     press(&mut app, &["right", "right", "right"]);
     press(&mut app, &["q"]);
     app.open_lesson_id("taxi").unwrap();
@@ -245,8 +245,7 @@ fn a_reopened_lesson_resumes_at_the_furthest_page_and_home_goes_back() {
 
 #[test]
 fn r_says_what_it_resets_and_keeps_the_edits() {
-    let mut app = app();
-    app.open_lesson_id("frozen-lake").unwrap();
+    let mut app = opened("frozen-lake");
     app.command(Command::Train(Budget::Episodes(30)));
     // alpha nudged up one step, then reset.
     press(&mut app, &["tab", "right", "tab", "r"]);
@@ -263,8 +262,7 @@ fn r_says_what_it_resets_and_keeps_the_edits() {
 
 #[test]
 fn a_page_turn_drops_old_messages_and_says_when_it_leaves_a_run() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
+    let mut app = opened("taxi");
     app.command(Command::Train(Budget::Episodes(3)));
     app.lesson.as_mut().unwrap().message = Some("an old message".into());
     // Page 5 runs Q-learning instead of the random driver.
@@ -286,8 +284,7 @@ fn a_page_turn_drops_old_messages_and_says_when_it_leaves_a_run() {
 
 #[test]
 fn hyperparameter_rows_below_the_panel_are_marked_and_follow_the_selection() {
-    let mut app = app();
-    app.open_lesson_id("cartpole-dqn").unwrap();
+    let mut app = opened("cartpole-dqn");
     // The page that says "Try loss = mse", whose `loss` row is below the panel's fold.
     turn_to_page(&mut app, |p| p.text.contains("loss = mse"));
     let n = app.lesson.as_ref().unwrap().panel_rows().len();
@@ -310,8 +307,7 @@ fn hyperparameter_rows_below_the_panel_are_marked_and_follow_the_selection() {
 
 #[test]
 fn a_refused_value_is_shown_whole_in_the_panel() {
-    let mut app = app();
-    app.open_lesson_id("frozen-lake").unwrap();
+    let mut app = opened("frozen-lake");
     press(&mut app, &["tab", "enter"]);
     for _ in 0..8 {
         press(&mut app, &["backspace"]);
@@ -351,8 +347,7 @@ fn wide_characters_in_lesson_text_keep_the_borders_in_place() {
 
 #[test]
 fn the_chart_labels_episodes_with_every_digit() {
-    let mut app = app();
-    app.open_lesson_id("taxi").unwrap();
+    let mut app = opened("taxi");
     app.command(Command::Train(Budget::Episodes(120)));
     let text = screen(&app, 160, 48);
     // The chart's x axis from its first to its last episode, in full.
@@ -383,14 +378,12 @@ fn main_screens_at_160x48_and_200x60() {
     press(&mut app, &["n"]);
     snap("taxi_microscope", &app);
 
-    let mut app = self::app();
-    app.open_lesson_id("frozen-lake").unwrap();
+    let mut app = opened("frozen-lake");
     app.command(Command::Train(Budget::Episodes(300)));
     press(&mut app, &["tab"]);
     snap("frozen_lake", &app);
 
-    let mut app = self::app();
-    app.open_lesson_id("cartpole-dqn").unwrap();
+    let mut app = opened("cartpole-dqn");
     turn_to_page(&mut app, |p| p.text.contains("loss = mse"));
     app.command(Command::Train(Budget::Steps(600)));
     snap("cartpole_dqn", &app);
@@ -400,8 +393,7 @@ fn main_screens_at_160x48_and_200x60() {
 /// constant, and a decaying α or ε shows the value in force beside its start value.
 #[test]
 fn the_panel_shows_the_schedule_in_force() {
-    let mut app = app();
-    app.open_lesson_id("frozen-lake").unwrap();
+    let mut app = opened("frozen-lake");
     let n = app.lesson.as_ref().unwrap().lesson.pages.len();
     let mut checked = 0;
     for page in 0..n {
