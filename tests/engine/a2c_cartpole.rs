@@ -1,7 +1,7 @@
 //! A2C learns CartPole-v1 with its defaults; with n_steps = 1 its advantage is the
 //! critic's TD error, shown term by term; a saved agent continues exactly.
 
-use crate::support::{last_report_names, learning_stopped};
+use crate::support::{assert_reloads_exactly, last_report_names, learning_stopped};
 
 use rltutor::rl::agents::{self, EnvInfo, Experience};
 use rltutor::rl::envs;
@@ -82,17 +82,7 @@ fn a_terminal_step_does_not_bootstrap() {
 fn a_saved_a2c_agent_continues_exactly() {
     let mut s = session(3, &[("shared", "true"), ("ent_coef", "0.01")]);
     s.run_steps(503).unwrap(); // mid-segment
-    let text = serde_json::to_string(&s.agent().save()).unwrap();
-    let env = envs::make("CartPole-v1", &[]).unwrap();
-    let mut loaded = agents::load(&serde_json::from_str(&text).unwrap(), &EnvInfo::of(env.as_ref())).unwrap();
-    let a = rltutor::train::evaluate(env.as_ref(), s.agent_mut(), 4, 3);
-    let b = rltutor::train::evaluate(env.as_ref(), loaded.as_mut(), 4, 3);
-    assert_eq!(a.returns, b.returns);
-    for _ in 0..100 {
-        let e = s.step().unwrap().experience;
-        assert_eq!(loaded.act(&e.obs), e.action);
-        loaded.observe(&e).unwrap();
-    }
+    let loaded = assert_reloads_exactly(&mut s, "CartPole-v1", (4, 3), 100);
     assert_eq!(s.agent().save(), loaded.save());
 }
 

@@ -2,7 +2,7 @@
 //! learning test on CartPole-v1.
 
 use crate::driver;
-use crate::support::{assert_specs_agree, line_info, set_all};
+use crate::support::{assert_mentions, assert_specs_agree, line_info, set_all};
 
 use rltutor::rl::agents::dqn::DqnAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
@@ -121,20 +121,14 @@ fn hyperparameters_are_validated_with_clear_messages() {
         agent.set_param("learning_rte", "1"),
         Err(ParamError::Unknown { .. })
     ));
-    assert!(
-        agent
-            .set_param("learning_rte", "1")
-            .unwrap_err()
-            .to_string()
-            .contains("did you mean `learning_rate`")
+    assert_mentions(
+        agent.set_param("learning_rte", "1").unwrap_err(),
+        &["did you mean `learning_rate`"],
     );
     assert!(agent.set_param("hidden", "64,0").is_err());
-    assert!(
-        agent
-            .set_param("loss", "l1")
-            .unwrap_err()
-            .to_string()
-            .contains("one of: huber, mse")
+    assert_mentions(
+        agent.set_param("loss", "l1").unwrap_err(),
+        &["one of: huber, mse"],
     );
     assert_eq!(agent.set_param("hidden", "32,16"), Ok(ParamEffect::Restart));
     assert_eq!(agent.network().sizes(), vec![1, 32, 16, 2]);

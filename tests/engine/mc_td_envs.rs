@@ -11,7 +11,7 @@
 //! the tolerance is 4 of those (a false alarm about once in 16,000 runs; a rule wrong by one
 //! card's worth moves the mean by far more, e.g. natural's 1.5 moves it by +0.02).
 
-use crate::support::fixtures;
+use crate::support::{assert_mentions, fixtures};
 use rand::RngExt;
 use rltutor::rl::env::{Env, Obs};
 use rltutor::rl::envs::{self, blackjack, random_walk};
@@ -198,13 +198,11 @@ fn the_walks_are_the_books() {
         (-1.0, true),
         "−1 on the left of Example 7.1"
     );
-    let err = envs::make("RandomWalk-5", &args(&[("states", "7")]))
-        .err()
-        .unwrap()
-        .to_string();
-    assert!(
-        err.contains("`7`") && err.contains("5") && err.contains("19"),
-        "{err}"
+    assert_mentions(
+        envs::make("RandomWalk-5", &args(&[("states", "7")]))
+            .err()
+            .unwrap(),
+        &["`7`", "5", "19"],
     );
     assert!(strip(&five.ansi()).contains("0 A B C D E +1"), "{}", five.ansi());
 }

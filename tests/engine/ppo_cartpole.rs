@@ -1,7 +1,7 @@
 //! PPO learns CartPole-v1 with its defaults, explains its clipped update, and a saved
 //! agent evaluates and continues exactly like the one it was saved from.
 
-use crate::support::{last_report_names, learning_stopped};
+use crate::support::{assert_mentions, assert_reloads_exactly, last_report_names, learning_stopped};
 
 use rltutor::rl::agents::{self, EnvInfo, TrainingBudget};
 use rltutor::rl::envs;
@@ -46,23 +46,12 @@ fn ppo_solves_cartpole_with_its_defaults() {
 fn a_saved_ppo_agent_evaluates_and_continues_like_the_original() {
     let mut s = session(5, &[("n_steps", "128"), ("shared", "true")]);
     s.run_steps(1_000).unwrap();
-    let saved = s.agent().save();
-    let text = serde_json::to_string(&saved).unwrap();
-    let env = envs::make("CartPole-v1", &[]).unwrap();
-    let info = EnvInfo::of(env.as_ref());
-    let mut loaded = agents::load(&serde_json::from_str(&text).unwrap(), &info).unwrap();
-    assert_eq!(loaded.kind(), "ppo");
-    assert_eq!(loaded.param_values(), s.agent().param_values());
-    let a = rltutor::train::evaluate(env.as_ref(), s.agent_mut(), 9, 5);
-    let b = rltutor::train::evaluate(env.as_ref(), loaded.as_mut(), 9, 5);
-    assert_eq!(a.returns, b.returns);
+    let params = s.agent().param_values();
     // Continue through a rollout boundary: the loaded agent, fed the same experience,
     // acts the same and ends with the same weights.
-    for _ in 0..300 {
-        let e = s.step().unwrap().experience;
-        assert_eq!(loaded.act(&e.obs), e.action);
-        loaded.observe(&e).unwrap();
-    }
+    let loaded = assert_reloads_exactly(&mut s, "CartPole-v1", (9, 5), 300);
+    assert_eq!(loaded.kind(), "ppo");
+    assert_eq!(loaded.param_values(), params);
     assert_eq!(s.agent().save()["networks"], loaded.save()["networks"]);
 }
 
@@ -70,19 +59,18 @@ fn a_saved_ppo_agent_evaluates_and_continues_like_the_original() {
 fn bad_ppo_settings_are_refused_with_the_accepted_range() {
     let env = envs::make("CartPole-v1", &[]).unwrap();
     let info = EnvInfo::of(env.as_ref());
-    let err = agents::make("ppo", &info, &[("clip_range".into(), "-0.1".into())], 0)
-        .err()
-        .unwrap()
-        .to_string();
-    assert!(
-        err.contains("clip_range") && err.contains("-0.1") && err.contains("[0"),
-        "{err}"
+    assert_mentions(
+        agents::make("ppo", &info, &[("clip_range".into(), "-0.1".into())], 0)
+            .err()
+            .unwrap(),
+        &["clip_range", "-0.1", "[0"],
     );
-    let err = agents::make("ppo", &info, &[("gae_lamda".into(), "0.9".into())], 0)
-        .err()
-        .unwrap()
-        .to_string();
-    assert!(err.contains("gae_lambda"), "{err}");
+    assert_mentions(
+        agents::make("ppo", &info, &[("gae_lamda".into(), "0.9".into())], 0)
+            .err()
+            .unwrap(),
+        &["gae_lambda"],
+    );
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! save/load, and learning tests on CartPole-v1.
 
 use crate::driver;
-use crate::support::{assert_specs_agree, line_info, set_all};
+use crate::support::{assert_mentions, assert_specs_agree, line_info, set_all};
 
 use rltutor::rl::agents::reinforce::ReinforceAgent;
 use rltutor::rl::agents::{self, Agent, EnvInfo, Experience, ParamEffect};
@@ -73,6 +73,13 @@ fn truncated(obs: f64, action: usize, reward: f64, last: bool) -> Experience {
     }
 }
 
+/// Raw returns (neither normalised nor less a baseline) at γ = 0.5.
+const RAW_RETURNS_HORIZON_2: &[(&str, &str)] = &[
+    ("normalize_returns", "false"),
+    ("baseline", "false"),
+    ("gamma", "0.5"),
+];
+
 /// A time limit is not a failure: without a bootstrap, the steps within ⌈1/(1−γ)⌉ of a
 /// truncated end get no weight; with a baseline on raw returns, V(s_T) stands in for the
 /// cut-off rewards.
@@ -80,14 +87,7 @@ fn truncated(obs: f64, action: usize, reward: f64, last: bool) -> Experience {
 fn a_time_limit_is_not_scored_as_a_failure() {
     // γ = 0.5: horizon 2, so of 3 steps only the first is weighted, by its raw return.
     let mut agent = ReinforceAgent::new(&line_info(), 0);
-    set_all(
-        &mut agent,
-        &[
-            ("normalize_returns", "false"),
-            ("baseline", "false"),
-            ("gamma", "0.5"),
-        ],
-    );
+    set_all(&mut agent, RAW_RETURNS_HORIZON_2);
     for t in 0..3 {
         agent.observe(&truncated(0.1 * t as f64, 0, 1.0, t == 2)).unwrap();
     }
@@ -96,14 +96,7 @@ fn a_time_limit_is_not_scored_as_a_failure() {
     assert!(e.notes.iter().any(|n| n.contains("time limit")), "{:?}", e.notes);
     // The same episode ended by failure: every step counts, G_0 the same 1.75.
     let mut failed = ReinforceAgent::new(&line_info(), 0);
-    set_all(
-        &mut failed,
-        &[
-            ("normalize_returns", "false"),
-            ("baseline", "false"),
-            ("gamma", "0.5"),
-        ],
-    );
+    set_all(&mut failed, RAW_RETURNS_HORIZON_2);
     for t in 0..3 {
         failed.observe(&step(0.1 * t as f64, 0, 1.0, t == 2)).unwrap();
     }
@@ -148,19 +141,10 @@ fn normalised_returns_and_the_baseline_show_in_the_explanation() {
 fn hyperparameters_are_validated() {
     let mut agent = ReinforceAgent::new(&line_info(), 0);
     assert_specs_agree(&agent);
-    assert!(
-        agent
-            .set_param("gamma", "1.5")
-            .unwrap_err()
-            .to_string()
-            .contains("[0, 1]")
-    );
-    assert!(
-        agent
-            .set_param("hiden", "4")
-            .unwrap_err()
-            .to_string()
-            .contains("did you mean `hidden`")
+    assert_mentions(agent.set_param("gamma", "1.5").unwrap_err(), &["[0, 1]"]);
+    assert_mentions(
+        agent.set_param("hiden", "4").unwrap_err(),
+        &["did you mean `hidden`"],
     );
     assert_eq!(agent.set_param("hidden", "16,16"), Ok(ParamEffect::Restart));
     assert_eq!(agent.policy().sizes(), vec![1, 16, 16, 2]);

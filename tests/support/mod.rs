@@ -150,6 +150,40 @@ pub fn assert_shows(shown: &[u8], needles: &[&str]) {
     }
 }
 
+/// Asserts that `error`'s message names every one of `needles`.
+#[track_caller]
+pub fn assert_mentions(error: impl ToString, needles: &[&str]) {
+    let text = error.to_string();
+    for needle in needles {
+        assert!(text.contains(needle), "`{needle}` is not named in: {text}");
+    }
+}
+
+/// The session's agent saved (as JSON text) and loaded again on a fresh `env`; checked to
+/// evaluate like the original (`episodes` greedy episodes seeded `eval_seed`) and then, fed
+/// the session's next `steps` experiences, to act like it. Returns the loaded agent, for
+/// the caller to compare what it kept.
+pub fn assert_reloads_exactly(
+    s: &mut Session,
+    env: &str,
+    (eval_seed, episodes): (u64, usize),
+    steps: usize,
+) -> Box<dyn rltutor::rl::agents::Agent> {
+    let text = serde_json::to_string(&s.agent().save()).unwrap();
+    let env = rltutor::rl::envs::make(env, &[]).unwrap();
+    let info = rltutor::rl::agents::EnvInfo::of(env.as_ref());
+    let mut loaded = rltutor::rl::agents::load(&serde_json::from_str(&text).unwrap(), &info).unwrap();
+    let a = rltutor::train::evaluate(env.as_ref(), s.agent_mut(), eval_seed, episodes);
+    let b = rltutor::train::evaluate(env.as_ref(), loaded.as_mut(), eval_seed, episodes);
+    assert_eq!(a.returns, b.returns);
+    for _ in 0..steps {
+        let e = s.step().unwrap().experience;
+        assert_eq!(loaded.act(&e.obs), e.action);
+        loaded.observe(&e).unwrap();
+    }
+    loaded
+}
+
 /// `(name, value)` pairs as the owned strings a `SessionConfig` takes.
 pub fn pairs(items: &[(&str, &str)]) -> Vec<(String, String)> {
     items
