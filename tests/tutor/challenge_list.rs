@@ -77,8 +77,7 @@ fn h_while_typing_an_answer_asks_for_a_hint() {
     press(&mut app, &["c", "right"]);
     typed(&mut app, "0.4");
     press(&mut app, &["enter"]);
-    let shown = screen(&app, 80, 24);
-    assert!(shown.contains("Press H for a hint"), "{shown}");
+    assert_at_80x24(&app, &["Press H for a hint"], &[]);
     press(&mut app, &["backspace", "backspace", "backspace"]);
     typed(&mut app, "0.");
     press(&mut app, &["H"]);

@@ -6,6 +6,7 @@
 //!   when another writer changed it) and write only when a mark changed; a file over the
 //!   size limit is moved aside whole at startup, with its size and the limit named.
 
+use crate::support::screen::assert_at_80x24;
 use crate::ui_screen::screen;
 use rltutor::app::{App, Driver, Key, Overlay, ProgressLink};
 use rltutor::lesson::progress::{MAX_PROGRESS_BYTES, Progress, ProgressStore};
@@ -74,8 +75,7 @@ fn a_failed_save_is_said_on_the_page_and_nothing_is_lost() {
         "the pass made while saving failed is on disk"
     );
     assert_eq!(saved.furthest_page, Some(1));
-    let page = screen(&app, 80, 24);
-    assert!(page.contains("saved again"), "{page}");
+    assert_at_80x24(&app, &["saved again"], &[]);
     // The menu has the latest word as well.
     press(&mut app, &["esc"]);
     assert!(app.notice.as_deref().unwrap_or("").contains("saved again"));
@@ -196,6 +196,5 @@ fn a_file_that_is_not_progress_found_at_a_save_is_moved_aside_not_written_over()
         "my notes, not progress"
     );
     assert_eq!(on_disk(&path).get("saving").furthest_page, Some(1));
-    let page = screen(&app, 80, 24);
-    assert!(page.contains("moved to"), "{page}");
+    assert_at_80x24(&app, &["moved to"], &[]);
 }

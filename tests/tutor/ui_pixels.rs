@@ -2,6 +2,7 @@
 //! (live from the snapshot, `m`/`M` step through the 16 filters), and Breakout's legend
 //! whole at 80x24.
 
+use crate::support::screen::assert_at_80x24;
 use crate::ui_snapshots::{opened, press, screen};
 use rltutor::app::App;
 use rltutor::train::runner::{Budget, Command};
@@ -90,18 +91,14 @@ fn the_map_follows_training() {
 fn pages_without_a_convolution_have_no_map_and_say_so() {
     let mut app = opened("pixels");
     press(&mut app, &["right", "right", "m"]);
-    let text = screen(&app, 80, 24);
-    assert!(!text.contains("f1/16"), "{text}");
-    assert!(text.contains("no filter map on this page"), "{text}");
+    assert_at_80x24(&app, &["no filter map on this page"], &["f1/16"]);
 }
 
 #[test]
 fn breakouts_legend_is_whole_at_80x24() {
     let mut app = opened("pixels");
     press(&mut app, &["right"]);
-    let text = screen(&app, 80, 24);
-    assert!(text.contains("o ball  . trail"), "{text}");
-    assert!(text.contains("== paddle [] brick"), "{text}");
+    assert_at_80x24(&app, &["o ball  . trail", "== paddle [] brick"], &[]);
 }
 
 #[test]

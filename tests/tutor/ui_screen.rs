@@ -7,6 +7,7 @@ use ratatui::backend::TestBackend;
 use rltutor::app::{App, Driver, Key, ProgressLink};
 use rltutor::train::runner::{Budget, Command};
 
+use crate::support::screen::assert_at_80x24;
 use crate::support::screen::rows;
 pub(crate) use crate::support::screen::{press, screen};
 
@@ -289,8 +290,7 @@ fn hyperparameter_rows_below_the_panel_are_marked_and_follow_the_selection() {
     turn_to_page(&mut app, |p| p.text.contains("loss = mse"));
     let n = app.lesson.as_ref().unwrap().panel_rows().len();
     assert!(n > 2, "{n} rows");
-    let first = screen(&app, 80, 24);
-    assert!(first.contains("more (Tab)"), "{first}");
+    assert_at_80x24(&app, &["more (Tab)"], &[]);
     press(&mut app, &["tab"]);
     for _ in 1..n {
         press(&mut app, &["down"]);

@@ -1,6 +1,7 @@
 //! The ground-truth view (`v`): a tabular agent's greedy actions and its error against
 //! value iteration's Q*, beside the environment on large screens and in its place at 80x24.
 
+use crate::support::screen::assert_at_80x24;
 use crate::ui_snapshots::{opened, press, screen};
 use rltutor::train::runner::{Budget, Command};
 
@@ -9,8 +10,7 @@ fn ui_truth_frozen_lake_replaces_the_map_at_80x24_and_sits_beside_it_at_160x48()
     let mut app = opened("frozen-lake");
     app.command(Command::Train(Budget::Episodes(300)));
     // 80x24: hidden until asked for; `v` puts it in the map's place.
-    let before = screen(&app, 80, 24);
-    assert!(!before.contains("Learned Q vs exact Q*"), "{before}");
+    assert_at_80x24(&app, &[], &["Learned Q vs exact Q*"]);
     press(&mut app, &["v"]);
     let small = screen(&app, 80, 24);
     assert!(
@@ -44,8 +44,7 @@ fn ui_truth_taxi_shows_the_squares_of_the_passenger_and_destination_now() {
 fn ui_truth_is_refused_in_words_where_there_is_no_table() {
     let mut app = opened("cartpole-dqn");
     press(&mut app, &["v"]);
-    let text = screen(&app, 80, 24);
-    assert!(text.contains("no ground-truth view on this page"), "{text}");
+    assert_at_80x24(&app, &["no ground-truth view on this page"], &[]);
 }
 
 /// Issue 17: at 160x48 the text column's empty half explains the symbols the page uses
