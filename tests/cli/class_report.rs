@@ -2,7 +2,7 @@
 //! (see the README there for how they were made): the table, the totals and the CSV, and
 //! with `--verify` which passes reproduce.
 
-use crate::support::{fixtures, refused, rltutor_in, text};
+use crate::support::{assert_ok, fixtures, refused, rltutor_in, text};
 
 fn report(data: &std::path::Path, extra: &[&str]) -> std::process::Output {
     let course = fixtures::path("teachers/course");
@@ -23,7 +23,7 @@ fn the_report_has_a_row_per_student_and_totals() {
     let temp = crate::support::temp_dir();
     let out = report(temp.path(), &[]);
     let shown = text(&out.stdout);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let lines: Vec<&str> = shown.lines().collect();
     assert!(
         lines[0].starts_with("student")
@@ -61,7 +61,7 @@ fn verify_marks_forged_passes_and_the_csv_has_every_field() {
         &["--verify", "--threads", "2", "--csv", csv.to_str().unwrap()],
     );
     let shown = text(&out.stdout);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let row = |name: &str| {
         shown
             .lines()

@@ -2,7 +2,9 @@
 //! and `RLTUTOR_ONLY`, a broken lesson file skipped with a notice while the rest runs, and
 //! lesson versions (a pass of another version is asked again; unversioned progress stays).
 
-use crate::support::{assert_shows, command_in, fixtures, listed, refused, rltutor_in, run_script_in, text};
+use crate::support::{
+    assert_ok, assert_shows, command_in, fixtures, listed, refused, rltutor_in, run_script_in, text,
+};
 use std::path::Path;
 
 fn course() -> std::path::PathBuf {
@@ -10,7 +12,7 @@ fn course() -> std::path::PathBuf {
 }
 
 fn ids(out: &std::process::Output) -> Vec<String> {
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let list: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     list.as_array()
         .unwrap()
@@ -27,28 +29,26 @@ fn with_env(data: &Path, vars: &[(&str, &str)], args: &[&str]) -> std::process::
     command.args(args).output().unwrap()
 }
 
+/// The ids `rltutor FLAGS... lessons --json` lists with the environment variables `vars`.
+fn listed_lessons(data: &Path, vars: &[(&str, &str)], flags: &[&str]) -> Vec<String> {
+    ids(&with_env(data, vars, &[flags, &["lessons", "--json"]].concat()))
+}
+
 #[test]
 fn the_lessons_folder_comes_from_the_flag_or_the_environment() {
     let temp = crate::support::temp_dir();
     let dir = course().display().to_string();
-    let by_flag = ids(&rltutor_in(
-        temp.path(),
-        &["--lessons-dir", &dir, "lessons", "--json"],
-    ));
-    let by_env = ids(&with_env(
-        temp.path(),
-        &[("RLTUTOR_LESSONS_DIR", &dir)],
-        &["lessons", "--json"],
-    ));
+    let by_flag = listed_lessons(temp.path(), &[], &["--lessons-dir", &dir]);
+    let by_env = listed_lessons(temp.path(), &[("RLTUTOR_LESSONS_DIR", &dir)], &[]);
     assert!(by_flag.contains(&"lake-course".to_string()), "{by_flag:?}");
     assert_eq!(by_flag, by_env);
     // The flag wins over the variable.
     let other = fixtures::path("lessons/good").display().to_string();
-    let both = ids(&with_env(
+    let both = listed_lessons(
         temp.path(),
         &[("RLTUTOR_LESSONS_DIR", &other)],
-        &["--lessons-dir", &dir, "lessons", "--json"],
-    ));
+        &["--lessons-dir", &dir],
+    );
     assert_eq!(both, by_flag);
 }
 
@@ -56,23 +56,17 @@ fn the_lessons_folder_comes_from_the_flag_or_the_environment() {
 fn only_shows_the_course_lessons() {
     let temp = crate::support::temp_dir();
     let dir = course().display().to_string();
-    let only = ids(&rltutor_in(
+    let only = listed_lessons(
         temp.path(),
-        &[
-            "--lessons-dir",
-            &dir,
-            "--only",
-            "lake-course,taxi",
-            "lessons",
-            "--json",
-        ],
-    ));
+        &[],
+        &["--lessons-dir", &dir, "--only", "lake-course,taxi"],
+    );
     assert_eq!(only, ["taxi", "lake-course"]);
-    let by_env = ids(&with_env(
+    let by_env = listed_lessons(
         temp.path(),
         &[("RLTUTOR_LESSONS_DIR", &dir), ("RLTUTOR_ONLY", "lake-course")],
-        &["lessons", "--json"],
-    ));
+        &[],
+    );
     assert_eq!(by_env, ["lake-course"]);
     // A lesson outside the course cannot be opened, and a mistyped id is named.
     let out = rltutor_in(
@@ -105,8 +99,7 @@ fn verify_runs_only_the_course_lessons() {
 #[test]
 fn a_broken_file_is_skipped_with_a_notice_and_the_rest_runs() {
     let temp = crate::support::temp_dir();
-    let dir = temp.path().join("course");
-    std::fs::create_dir(&dir).unwrap();
+    let dir = crate::support::new_folder(temp.path(), "course");
     std::fs::copy(course().join("lake-course.toml"), dir.join("lake-course.toml")).unwrap();
     std::fs::write(dir.join("broken.toml"), "id = \"broken\"\ntitle = \"unclosed\n").unwrap();
     let dir = dir.display().to_string();
@@ -121,7 +114,7 @@ fn a_broken_file_is_skipped_with_a_notice_and_the_rest_runs() {
     // A script over the course still runs.
     let body = "lesson lake-course\nexpect screen \"Train it\"\n";
     let out = run_script_in(temp.path(), Some(&dir), "s.script", body, &[]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     // `lessons check` reports the problem (exit 2) and says the tutor skips the file.
     let out = rltutor_in(temp.path(), &["lessons", "check", &dir]);
     assert_eq!(out.status.code(), Some(2));
@@ -138,10 +131,10 @@ fn a_new_lesson_version_asks_again_and_unversioned_progress_stays() {
         .display()
         .to_string();
     let out = rltutor_in(data, &["progress", "import", "--yes", &alice]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let passed = |dir: &str| -> bool {
         let out = rltutor_in(data, &["--lessons-dir", dir, "lessons", "--json"]);
-        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_ok(&out);
         let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         listed(&list, "lake-course")["progress"]["challenges"][0]["passed"]
             .as_bool()
@@ -170,7 +163,7 @@ fn a_new_lesson_version_asks_again_and_unversioned_progress_stays() {
     let old_file = data.join("old.json");
     std::fs::write(&old_file, old).unwrap();
     let out = rltutor_in(data, &["progress", "import", "--yes", old_file.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     assert!(passed(&unversioned.display().to_string()));
     assert!(
         !passed(&course().display().to_string()),
@@ -183,7 +176,7 @@ fn lessons_check_notes_a_lesson_that_replaces_a_builtin_one() {
     let temp = crate::support::temp_dir();
     let over = fixtures::path("lessons/override").display().to_string();
     let out = rltutor_in(temp.path(), &["lessons", "check", &over]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     assert_shows(
         &out.stdout,
         &["note: lesson `taxi` replaces the built-in lesson with that id"],

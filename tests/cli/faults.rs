@@ -6,7 +6,7 @@
 //! with a message naming the value and what is accepted, never a panic (101).
 
 use crate::support::words;
-use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, run_script_in, text};
+use crate::support::{assert_ok, assert_shows, edited_lesson_dir, refused, rltutor_in, run_script_in, text};
 use std::path::Path;
 use std::process::Stdio;
 
@@ -89,7 +89,7 @@ fn a_script_may_start_with_a_byte_order_mark() {
     let data = crate::support::temp_dir();
     let body = "\u{feff}lesson mdp\nexpect screen \"Page 1/\"\n";
     let out = run_script_in(data.path(), None, "bom.script", body, &[]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
 }
 
 /// `--save` to a folder, to a missing folder: refused at once (no training spent), and
@@ -97,8 +97,7 @@ fn a_script_may_start_with_a_byte_order_mark() {
 #[test]
 fn output_paths_are_checked_before_training() {
     let data = crate::support::temp_dir();
-    let dir = data.path().join("out");
-    std::fs::create_dir(&dir).unwrap();
+    let dir = crate::support::new_folder(data.path(), "out");
     // A budget that would take minutes: the refusal must come first.
     let run = [
         "run",
@@ -131,7 +130,7 @@ fn output_paths_are_checked_before_training() {
 fn devices_are_written_to_and_their_errors_are_the_real_ones() {
     let data = crate::support::temp_dir();
     let out = rltutor_in(data.path(), &["progress", "export", "/dev/null"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
     if Path::new("/dev/full").exists() {
         let out = rltutor_in(data.path(), &["progress", "export", "/dev/full"]);
@@ -157,7 +156,7 @@ fn a_symlinked_progress_file_is_written_through() {
     .unwrap();
     std::os::unix::fs::symlink(&real, folder.join("progress.json")).unwrap();
     let out = rltutor_in(data.path(), &["progress", "reset", "taxi", "--yes"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let link = std::fs::symlink_metadata(folder.join("progress.json")).unwrap();
     assert!(link.file_type().is_symlink(), "the link is kept");
     assert!(
@@ -187,7 +186,7 @@ fn import_confirms_and_keeps_what_it_replaces() {
         data.path(),
         &["progress", "import", empty.to_str().unwrap(), "--yes"],
     );
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let kept: Vec<_> = std::fs::read_dir(&folder)
         .unwrap()
         .map(|e| e.unwrap().path())

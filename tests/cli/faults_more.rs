@@ -4,7 +4,9 @@
 //! script metrics checked before anything runs (18), save counters that cannot wrap (20),
 //! and the unclear messages (22, 24).
 
-use crate::support::{assert_shows, edited_lesson_dir, refused, rltutor_in, run_loaded, run_script_in, text};
+use crate::support::{
+    assert_ok, assert_shows, edited_lesson_dir, refused, rltutor_in, run_loaded, run_script_in, text,
+};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
@@ -40,7 +42,7 @@ fn render_without_a_terminal_has_no_colour_and_says_what_colour_marked() {
     let data = crate::support::temp_dir();
     let render = |extra: &[&str]| {
         let out = rltutor_in(data.path(), &[&["env", "render"][..], extra].concat());
-        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_ok(&out);
         text(&out.stdout)
     };
     let taxi = render(&["Taxi-v3", "--state", "328"]);
@@ -80,7 +82,7 @@ fn on_a_terminal_no_color_turns_colour_off() {
             script.env("NO_COLOR", value);
         }
         let out = script.output().expect("script runs");
-        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_ok(&out);
         text(&out.stdout)
     };
     assert!(on_a_tty(None).contains("\u{1b}[43m"), "colour on a terminal");
@@ -100,8 +102,7 @@ fn on_a_terminal_no_color_turns_colour_off() {
 #[test]
 fn csv_rows_are_streamed_and_a_signal_leaves_nothing_behind() {
     let data = crate::support::temp_dir();
-    let dir = data.path().join("out");
-    std::fs::create_dir(&dir).unwrap();
+    let dir = crate::support::new_folder(data.path(), "out");
     let csv = dir.join("rows.csv");
     let child = Command::new(env!("CARGO_BIN_EXE_rltutor"))
         .args([
@@ -165,7 +166,7 @@ fn a_loaded_agent_is_never_silently_replaced() {
         ],
     );
     let out = run_loaded(data.path(), &save, &["--set", "learning_rate=0.001"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
 }
 
 /// `--save dir/agent.json` uses a fresh temporary name: a file called like the old fixed
@@ -173,14 +174,13 @@ fn a_loaded_agent_is_never_silently_replaced() {
 #[test]
 fn a_save_never_touches_a_file_named_like_a_temporary_one() {
     let data = crate::support::temp_dir();
-    let dir = data.path().join("out");
-    std::fs::create_dir(&dir).unwrap();
+    let dir = crate::support::new_folder(data.path(), "out");
     let bystander = dir.join("agent.tmp-rltutor");
     std::fs::write(&bystander, "mine").unwrap();
     let target = dir.join("agent.json");
     let save = ["--episodes", "1", "--save", target.to_str().unwrap()];
     let out = rltutor_in(data.path(), &[&RANDOM_TAXI[..], &save].concat());
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     assert_eq!(std::fs::read_to_string(&bystander).unwrap(), "mine");
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 2);
 }
@@ -268,7 +268,7 @@ fn settings_that_need_gigabytes_are_refused_with_the_figure() {
     refused(&out, &["about 7.0 GB", "hidden", "batch_size"]);
     assert!(start.elapsed().as_secs() < 30, "refused before allocating");
     let out = cartpole("imitation", &["--set", "games=10000000", "--eval-episodes", "1"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     assert_shows(&out.stderr, &["up to 120.0 GB"]);
 }
 
@@ -311,7 +311,7 @@ fn one_episode_is_singular() {
         data.path(),
         &[&RANDOM_TAXI[..], &["--episodes", "1", "--eval-episodes", "1"]].concat(),
     );
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let summary = text(&out.stdout);
     assert!(summary.contains("for 1 episode ("), "{summary}");
     assert!(summary.contains("over 1 episode:"), "{summary}");
@@ -353,7 +353,7 @@ fn columns_line_up_for_long_names() {
             .replacen("order = 2", "order = 99", 1)
     });
     let out = rltutor_in(data.path(), &["--lessons-dir", dir.to_str().unwrap(), "lessons"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let list = text(&out.stdout);
     // The first line of each lesson: its id at column 0; the mark after the padded title.
     let firsts: Vec<&str> = list
@@ -417,7 +417,7 @@ fn a_long_solve_shows_its_progress_on_a_terminal() {
         .env("RLTUTOR_PROGRESS_AFTER_MS", "0")
         .output()
         .expect("script runs");
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let shown = text(&out.stdout);
     assert!(
         shown.contains("solving: sweep"),
@@ -428,7 +428,7 @@ fn a_long_solve_shows_its_progress_on_a_terminal() {
 
     let data = crate::support::temp_dir();
     let out = rltutor_in(data.path(), &args);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     assert_eq!(text(&out.stderr), "", "no progress without a terminal");
 }
 
@@ -455,7 +455,7 @@ fn an_explicit_seed_zero_is_kept_with_a_lesson() {
     ];
     let run = |extra: &[&str]| {
         let out = rltutor_in(data.path(), &[&base[..], &["--json"], extra].concat());
-        assert!(out.status.success(), "{}", text(&out.stderr));
+        assert_ok(&out);
         crate::support::lines(&out).last().unwrap()["seed"]
             .as_u64()
             .unwrap()

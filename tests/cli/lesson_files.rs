@@ -1,7 +1,7 @@
 //! Lesson files: the built-in ones are valid and fit the screen; `rltutor lessons check`
 //! reports every mistake as FILE:LINE: field; `--lessons-dir` adds and overrides lessons.
 
-use crate::support::{assert_shows, listed, refused, rltutor_in as rltutor, text};
+use crate::support::{assert_ok, assert_shows, listed, refused, rltutor_in as rltutor, text};
 use rltutor::lesson;
 use std::path::PathBuf;
 
@@ -20,7 +20,7 @@ fn every_builtin_lesson_parses_and_validates() {
     let data_dir = crate::support::temp_dir();
     let data = data_dir.path();
     let out = rltutor(data, &["lessons", "check"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let n = lesson::builtin_files().len();
     assert_eq!(text(&out.stdout).trim(), format!("{n} lessons OK"));
 }
@@ -97,14 +97,14 @@ fn a_teachers_lesson_appears_in_the_list_and_can_override_a_builtin() {
     let data = data_dir.path();
     let good = fixtures("good");
     let out = rltutor(data, &["lessons", "check", good.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     assert_eq!(text(&out.stdout).trim(), "1 lesson OK");
 
     let out = rltutor(
         data,
         &["--lessons-dir", good.to_str().unwrap(), "lessons", "--json"],
     );
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let list: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let ids: Vec<&str> = list
         .as_array()

@@ -2,7 +2,7 @@
 //! lesson) loads as challenge 1's record, `rltutor progress` shows each challenge of a
 //! lesson with several, and `progress export` writes version 2.
 
-use crate::support::{command, temp_dir, text};
+use crate::support::{assert_ok, command, temp_dir, text};
 use std::path::Path;
 
 fn rltutor(data: &Path, args: &[&str]) -> std::process::Output {
@@ -27,7 +27,7 @@ fn an_old_progress_file_migrates_to_challenge_one() {
     )
     .unwrap();
     let out = rltutor(data, &["progress"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let shown = text(&out.stdout);
     let taxi: Vec<&str> = shown
         .lines()
@@ -46,7 +46,7 @@ fn an_old_progress_file_migrates_to_challenge_one() {
 
     let export = data.join("out.json");
     let out = rltutor(data, &["progress", "export", export.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let written: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&export).unwrap()).unwrap();
     assert_eq!(written["version"], rltutor::lesson::progress::PROGRESS_VERSION);

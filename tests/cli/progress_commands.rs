@@ -2,7 +2,7 @@
 //! and import round-trip, a damaged import is refused without touching the saved file,
 //! reset asks (or refuses without a terminal). Each test has its own XDG_DATA_HOME.
 
-use crate::support::{assert_shows, listed, refused, rltutor_in as rltutor, text};
+use crate::support::{assert_ok, assert_shows, listed, refused, rltutor_in as rltutor, text};
 use rltutor::lesson::progress::{Progress, ProgressStore};
 use std::path::{Path, PathBuf};
 
@@ -47,7 +47,7 @@ fn a_damaged_file_is_moved_aside_reported_and_the_commands_start_fresh() {
     std::fs::write(&file, damaged).unwrap();
 
     let out = rltutor(data, &["progress"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let err = text(&out.stderr);
     assert!(
         err.contains("could not be read") && err.contains("progress.json.damaged-"),
@@ -82,7 +82,7 @@ fn progress_survives_save_and_reopen_and_is_shown() {
     assert_eq!(notice, None);
 
     let out = rltutor(data, &["progress"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let shown = text(&out.stdout);
     assert!(shown.contains("frozen-lake      done, 1 of 2 passed"), "{shown}");
     assert!(
@@ -107,14 +107,14 @@ fn export_then_import_round_trips_and_leaves_no_temp_files() {
     let exported = data.join("exported.json");
 
     let out = rltutor(data, &["progress", "export", exported.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let out = rltutor(data, &["progress", "reset", "--yes"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let (after_reset, _) = ProgressStore::at(progress_file(data)).load().unwrap();
     assert_eq!(after_reset, Progress::default());
 
     let out = rltutor(data, &["progress", "import", exported.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     assert_eq!(std::fs::read_to_string(progress_file(data)).unwrap(), saved);
     assert_eq!(files_in(&data.join("rltutor")), vec!["progress.json".to_string()]);
 }
@@ -160,7 +160,7 @@ fn reset_without_a_terminal_needs_yes_and_checks_the_id() {
     refused(&out, &["did you mean `taxi`?"]);
 
     let out = rltutor(data, &["progress", "reset", "taxi", "--yes"]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let (left, _) = ProgressStore::at(progress_file(data)).load().unwrap();
     assert_eq!(left.get("taxi").furthest_page, None);
     assert!(left.get("frozen-lake").challenge(0).passed);

@@ -1,7 +1,7 @@
 //! Scripts for teachers (issue 19): `expect refused set`, `expect metric` on the agent's
 //! own numbers (`Q(s,a)`, `episode_length`), `--seeds` with its k/n, and `script DIR`.
 
-use crate::support::{fixtures, refused, rltutor_in, run_script_in, text};
+use crate::support::{assert_exit, assert_ok, fixtures, refused, rltutor_in, run_script_in, text};
 use std::path::Path;
 
 fn run_script(dir: &Path, body: &str, extra: &[&str]) -> std::process::Output {
@@ -14,18 +14,16 @@ fn refusals_can_be_expected() {
     let temp = crate::support::temp_dir();
     let ok = "lesson lake-course\nexpect refused set alpha 2\nexpect refused set gamma 0.5\nexpect refused set epsilon_decay 0.5\nexpect metric alpha == 0.1\n";
     let out = run_script(temp.path(), ok, &[]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let out = run_script(
         temp.path(),
         "lesson lake-course\nexpect refused set alpha 0.5\n",
         &[],
     );
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        text(&out.stderr)
-            .contains("t.script:2: expected the panel to refuse `alpha 0.5`, and it accepted it"),
-        "{}",
-        text(&out.stderr)
+    assert_exit(
+        &out,
+        1,
+        &["t.script:2: expected the panel to refuse `alpha 0.5`, and it accepted it"],
     );
     let out = run_script(temp.path(), "expect refused set alpha 2\n", &[]);
     assert_eq!(out.status.code(), Some(2), "no lesson open: not a refusal");
@@ -40,13 +38,13 @@ fn the_agents_own_numbers_can_be_expected() {
     // right (2) leads to the goal.
     let body = "size 40x20\nlesson lake-course\nset alpha 0.9\nset epsilon_decay 0.95\ntrain 300 episodes\nexpect metric Q(14,2) > 0.5\n";
     let out = run_script(temp.path(), body, &[]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     // A metric name that is not one is refused before anything runs.
     let out = run_script(temp.path(), "lesson lake-course\nexpect metric Q(x,1) > 0\n", &[]);
     assert_eq!(out.status.code(), Some(2));
     let body = "lesson lake-course\nset alpha 0.9\nset epsilon_decay 0.95\ntrain 300 episodes\nexpect metric episode_length == 6\n";
     let out = run_script(temp.path(), body, &[]);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
 }
 
 #[test]
@@ -77,8 +75,7 @@ fn seeds_run_the_script_on_each_and_count_the_passes() {
 #[test]
 fn a_folder_of_scripts_runs_with_a_summary() {
     let temp = crate::support::temp_dir();
-    let dir = temp.path().join("scripts");
-    std::fs::create_dir(&dir).unwrap();
+    let dir = crate::support::new_folder(temp.path(), "scripts");
     std::fs::write(
         dir.join("a.script"),
         "lesson lake-course\nexpect screen \"Train it\"\n",

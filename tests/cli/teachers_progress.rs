@@ -3,7 +3,7 @@
 //! seed the page does not use do not verify, and the message names the lesson; an export
 //! from before pass records is "unverifiable (old format)". Also `progress import --merge`.
 
-use crate::support::{assert_shows, fixtures, refused, rltutor_in, text};
+use crate::support::{assert_ok, assert_shows, fixtures, refused, rltutor_in, text};
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 
@@ -30,7 +30,7 @@ fn genuine_export(dir: &Path) -> PathBuf {
             script_file.to_str().unwrap(),
         ],
     );
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     out_file
 }
 
@@ -148,22 +148,26 @@ fn a_genuine_pass_verifies_and_forged_ones_do_not() {
 fn impossible_and_old_exports_are_never_passes() {
     let temp = crate::support::temp_dir();
     let exports = fixtures::path("teachers/exports");
-    let out = verify(temp.path(), &exports.join("mallory.json"));
-    let shown = text(&out.stdout);
-    assert_eq!(out.status.code(), Some(1), "{shown}");
-    assert!(
-        shown.contains("lake-course: does not reproduce: page 99 of 2"),
-        "{shown}"
-    );
-    assert!(shown.contains("recorded 1.5, but the re-run gives 1"), "{shown}");
-    let out = verify(temp.path(), &exports.join("carol.json"));
-    let shown = text(&out.stdout);
-    assert_eq!(out.status.code(), Some(1), "{shown}");
-    assert!(
-        shown.contains("lake-course challenge 1: unverifiable (old format)"),
-        "{shown}"
-    );
-    assert!(shown.contains("0 pass(es) verified, 2 not."), "{shown}");
+    for (export, says) in [
+        (
+            "mallory.json",
+            [
+                "lake-course: does not reproduce: page 99 of 2",
+                "recorded 1.5, but the re-run gives 1",
+            ],
+        ),
+        (
+            "carol.json",
+            [
+                "lake-course challenge 1: unverifiable (old format)",
+                "0 pass(es) verified, 2 not.",
+            ],
+        ),
+    ] {
+        let out = verify(temp.path(), &exports.join(export));
+        assert_eq!(out.status.code(), Some(1), "{export}: {}", text(&out.stdout));
+        assert_shows(&out.stdout, &says);
+    }
     // A pass of a lesson that is not loaded cannot be checked either.
     let out = rltutor_in(
         temp.path(),
@@ -193,10 +197,10 @@ fn import_merge_keeps_both_sides_and_the_file_before() {
         rltutor_in(data, &args)
     };
     let out = import("bob.json", false);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     let out = import("alice.json", true);
     let shown = text(&out.stdout);
-    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert_ok(&out);
     assert!(shown.contains("Merged the progress of 1 lesson"), "{shown}");
     assert!(
         shown.contains("kept in"),

@@ -75,6 +75,13 @@ pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
+/// A new empty folder `name` in `parent`.
+pub fn new_folder(parent: &Path, name: &str) -> PathBuf {
+    let dir = parent.join(name);
+    std::fs::create_dir(&dir).unwrap();
+    dir
+}
+
 /// Runs `rltutor run --load SAVE --episodes 0 --eval-episodes 1 EXTRA...` (the saved agent
 /// loaded and evaluated once, untrained) with `data` as its data folder.
 pub fn run_loaded(data: &Path, save: &Path, extra: &[&str]) -> Output {
@@ -122,10 +129,26 @@ pub fn edited_lesson_dir(
         .join("lessons")
         .join(builtin);
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let dir = data.join("lessons");
-    std::fs::create_dir(&dir).unwrap();
+    let dir = new_folder(data, "lessons");
     std::fs::write(dir.join(name), edit(&text)).unwrap();
     dir
+}
+
+/// Asserts that a command succeeded, printing its stderr if not.
+#[track_caller]
+pub fn assert_ok(out: &Output) {
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
+
+/// Asserts that a command ended with exit `code` and a message on stderr that contains
+/// every one of `names`.
+#[track_caller]
+pub fn assert_exit(out: &Output, code: i32, names: &[&str]) {
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "exit {code} expected: {err}");
+    for name in names {
+        assert!(err.contains(name), "`{name}` is named: {err}");
+    }
 }
 
 /// Asserts that a command refused its input: exit 2, no panic, and a message on stderr that
