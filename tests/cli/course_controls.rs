@@ -12,7 +12,7 @@ fn course() -> std::path::PathBuf {
 }
 
 fn ids(out: &std::process::Output) -> Vec<String> {
-    assert_ok(&out);
+    assert_ok(out);
     let list: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
     list.as_array()
         .unwrap()
