@@ -222,6 +222,11 @@ fn without_temp_name(e: io::Error) -> io::Error {
 mod tests {
     use super::*;
 
+    /// How many files and folders `dir` holds.
+    fn entries(dir: &Path) -> usize {
+        std::fs::read_dir(dir).unwrap().count()
+    }
+
     #[cfg(unix)]
     #[test]
     fn a_symlink_is_written_through_and_kept() {
@@ -266,11 +271,7 @@ mod tests {
         let e = check_writable(&dir.path().join("no/out.json")).unwrap_err();
         assert!(e.to_string().contains("does not exist"), "{e}");
         check_writable(&dir.path().join("out.json")).unwrap();
-        assert_eq!(
-            std::fs::read_dir(dir.path()).unwrap().count(),
-            0,
-            "nothing left behind"
-        );
+        assert_eq!(entries(dir.path()), 0, "nothing left behind");
     }
 
     #[test]
@@ -300,7 +301,7 @@ mod tests {
         let dropped = AtomicFile::create(&path).unwrap();
         drop(dropped);
         assert_eq!(
-            std::fs::read_dir(dir.path()).unwrap().count(),
+            entries(dir.path()),
             1,
             "a dropped writer leaves no temporary file"
         );

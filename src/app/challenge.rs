@@ -82,6 +82,16 @@ impl LessonState {
         }
     }
 
+    /// The end of a pass message: the challenge's solution, then how to go on to the next
+    /// challenge, if there is one.
+    pub(super) fn solution_and_next(&self) -> String {
+        let solution = self
+            .current_challenge()
+            .map(|c| c.solution.clone())
+            .unwrap_or_default();
+        format!("{solution}{}", self.next_after_pass())
+    }
+
     /// What a pass message adds: how to go on to the next challenge, if there is one.
     pub(super) fn next_after_pass(&self) -> String {
         let n = self.lesson.challenges.len();

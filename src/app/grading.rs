@@ -230,12 +230,8 @@ impl App {
         );
         lesson.challenge.seed_lines = scores;
         if passed >= required {
-            let solution = lesson
-                .current_challenge()
-                .map(|c| c.solution.clone())
-                .unwrap_or_default();
-            let next = lesson.next_after_pass();
-            lesson.challenge.message = Some(format!("passed! {summary}. {solution}{next}"));
+            let end = lesson.solution_and_next();
+            lesson.challenge.message = Some(format!("passed! {summary}. {end}"));
             lesson.message = Some(format!("challenge passed! {summary} (c shows the solution)"));
             if !lesson.challenge.passed {
                 lesson.challenge.passed = true;

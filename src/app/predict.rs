@@ -226,12 +226,8 @@ impl App {
         let index = lesson.challenge.index;
         lesson.challenge.answer.clear();
         if right && streak >= count {
-            let solution = lesson
-                .current_challenge()
-                .map(|c| c.solution.clone())
-                .unwrap_or_default();
-            let next = lesson.next_after_pass();
-            lesson.challenge.message = Some(format!("passed! {count} right in a row. {solution}{next}"));
+            let end = lesson.solution_and_next();
+            lesson.challenge.message = Some(format!("passed! {count} right in a row. {end}"));
             lesson.message = Some(format!(
                 "challenge passed! {count} predictions right (c shows them)"
             ));
@@ -273,12 +269,8 @@ impl App {
         let option = &options[i - 1];
         lesson.challenge.chosen = Some(i - 1);
         if option.correct {
-            let solution = lesson
-                .current_challenge()
-                .map(|c| c.solution.clone())
-                .unwrap_or_default();
-            let next = lesson.next_after_pass();
-            lesson.challenge.message = Some(format!("passed! {} {solution}{next}", option.why));
+            let end = lesson.solution_and_next();
+            lesson.challenge.message = Some(format!("passed! {} {end}", option.why));
             let index = lesson.challenge.index;
             if !lesson.challenge.passed {
                 lesson.challenge.passed = true;

@@ -297,13 +297,10 @@ fn colour_in_words(frame: &Frame) -> String {
 
 fn table(id: &str, env_args: &EnvArgs) -> Result<(), Failure> {
     let env = make(id, env_args)?;
-    let model = env.tabular().ok_or_else(|| {
-        Failure::bad(format!(
-            "`{}` has no transition table (its state is continuous); `env table` works for the tabular environments: {}",
-            env.id(),
-            envs::tabular_ids().join(", ")
-        ))
-    })?;
+    let model = super::transition_table(
+        env.as_ref(),
+        " (its state is continuous); `env table` works for the tabular environments",
+    )?;
     let mut text = model.to_json().to_string();
     text.push('\n');
     emit(&text)

@@ -41,13 +41,10 @@ pub fn solve(
     theta: f64,
     policy: Policy,
 ) -> Result<SweepReport, Failure> {
-    let model = env.tabular().ok_or_else(|| {
-        Failure::bad(format!(
-            "`{}` has no transition table, so it cannot be solved by dynamic programming; solve works on: {}",
-            env.id(),
-            envs::tabular_ids().join(", ")
-        ))
-    })?;
+    let model = super::transition_table(
+        env,
+        ", so it cannot be solved by dynamic programming; solve works on",
+    )?;
     policy.check(model).map_err(Failure::bad)?;
     let mut planner = Planner::new(method, gamma, theta, policy);
     let progress = Progress::new(std::io::stderr().is_terminal());
