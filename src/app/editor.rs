@@ -63,9 +63,7 @@ impl App {
                 RunSpec::Agent(c) => c.env_args = args,
                 RunSpec::Planner(p) => p.env_args = args,
             }
-            let spec = lesson.spec.clone();
-            lesson.send(Command::Rebuild(spec));
-            lesson.send(Command::SetSpeed(lesson.speed));
+            lesson.rebuild(lesson.spec.clone());
             lesson.message = Some(format!("{} = {value}: the environment was rebuilt", row.name));
         } else {
             // Settings that would need gigabytes are refused with the figure, as `rltutor

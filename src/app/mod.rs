@@ -252,6 +252,12 @@ impl LessonState {
         self.trainer.send(command);
         self.poll();
     }
+
+    /// Starts the run afresh from `spec`, at the speed the student set.
+    fn rebuild(&mut self, spec: RunSpec) {
+        self.send(Command::Rebuild(spec));
+        self.send(Command::SetSpeed(self.speed));
+    }
 }
 
 impl App {
@@ -509,8 +515,7 @@ impl App {
             lesson.spec = spec.clone();
             lesson.selected_param = 0;
             lesson.editing = None;
-            lesson.send(Command::Rebuild(spec));
-            lesson.send(Command::SetSpeed(lesson.speed));
+            lesson.rebuild(spec);
         }
         lesson.message = left;
         let id = lesson.lesson.id.clone();
@@ -591,9 +596,7 @@ impl App {
                 RunSpec::Agent(c) => c.seed = seed,
                 RunSpec::Planner(p) => p.seed = seed,
             }
-            let spec = lesson.spec.clone();
-            lesson.send(Command::Rebuild(spec));
-            lesson.send(Command::SetSpeed(lesson.speed));
+            lesson.rebuild(lesson.spec.clone());
         }
         self.after_snapshot();
     }

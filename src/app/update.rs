@@ -217,8 +217,7 @@ impl App {
                 // The spec holds the student's edits (the panel keeps it in step).
                 let spec = l.spec.clone();
                 let running = l.snapshot.is_running();
-                l.send(Command::Rebuild(spec));
-                l.send(Command::SetSpeed(l.speed));
+                l.rebuild(spec);
                 if running {
                     l.send(Command::Run);
                 }

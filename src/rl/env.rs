@@ -278,6 +278,17 @@ pub enum EnvError {
     NotTabular { env: String, why: String },
 }
 
+impl EnvError {
+    /// A state `env` cannot be put in (`state` as given), with what it accepts.
+    pub fn bad_state(env: &str, state: impl ToString, expected: impl Into<String>) -> Self {
+        Self::BadState {
+            env: env.to_string(),
+            state: state.to_string(),
+            expected: expected.into(),
+        }
+    }
+}
+
 /// A reinforcement-learning environment with Gymnasium's API.
 ///
 /// Environments made by [`crate::rl::envs::make`] are wrapped in [`TimeLimit`], which also

@@ -191,12 +191,7 @@ mod tests {
         EnvInfo::of(crate::rl::envs::make(id, &[]).unwrap().as_ref())
     }
 
-    fn set(pairs: &[(&str, &str)]) -> Vec<(String, String)> {
-        pairs
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect()
-    }
+    use crate::rl::envs::registry::tests::pairs as set;
 
     #[test]
     fn a_batch_larger_than_the_buffer_gets_a_note() {

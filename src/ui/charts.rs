@@ -270,13 +270,16 @@ fn datasets<'a>(s: &'a Series, th: &Theme) -> Vec<Dataset<'a>> {
             None => d,
         }
     };
-    let mut out = vec![
+    let points = |name: &'static str, marker: Marker, data: &'a [(f64, f64)], c: Color| {
         Dataset::default()
-            .name("return")
-            .marker(Marker::Braille)
+            .name(name)
+            .marker(marker)
             .graph_type(GraphType::Scatter)
-            .style(style(Color::Blue))
-            .data(&s.returns),
+            .style(style(c))
+            .data(data)
+    };
+    let mut out = vec![
+        points("return", Marker::Braille, &s.returns, Color::Blue),
         line(Some(format!("avg{WINDOW}")), &s.avg, Color::Green),
     ];
     if !s.goal.is_empty() {
@@ -286,14 +289,7 @@ fn datasets<'a>(s: &'a Series, th: &Theme) -> Vec<Dataset<'a>> {
         out.push(line((i == 0).then(|| "edit".to_string()), m, Color::Red));
     }
     if !s.solved.is_empty() {
-        out.push(
-            Dataset::default()
-                .name("solved at")
-                .marker(Marker::Dot)
-                .graph_type(GraphType::Scatter)
-                .style(style(Color::Yellow))
-                .data(&s.solved),
-        );
+        out.push(points("solved at", Marker::Dot, &s.solved, Color::Yellow));
     }
     out
 }

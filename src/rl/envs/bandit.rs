@@ -187,11 +187,11 @@ impl Env for Bandit {
                 self.last_optimal = None;
                 Ok(())
             }
-            other => Err(EnvError::BadState {
-                env: self.id().to_string(),
-                state: format!("{other:?}"),
-                expected: "0, the bandit's one state".into(),
-            }),
+            other => Err(EnvError::bad_state(
+                self.id(),
+                format!("{other:?}"),
+                "0, the bandit's one state",
+            )),
         }
     }
 
@@ -210,11 +210,7 @@ impl Env for Bandit {
     fn parse_state(&self, text: &str) -> Result<Obs, EnvError> {
         match text.trim() {
             "0" => Ok(Obs::Discrete(0)),
-            _ => Err(EnvError::BadState {
-                env: self.id().to_string(),
-                state: text.to_string(),
-                expected: "0, the bandit's one state".into(),
-            }),
+            _ => Err(EnvError::bad_state(self.id(), text, "0, the bandit's one state")),
         }
     }
 

@@ -73,22 +73,18 @@ impl TabularWorld for GridMap {
     fn parse_state(&self, text: &str, n_states: usize) -> Result<usize, EnvError> {
         let state = parse_state_index(self.id, text, n_states)?;
         if self.cells[state] == Cell::Wall {
-            return Err(EnvError::BadState {
-                env: self.id.to_string(),
-                state: text.to_string(),
-                expected: format!("a state index in 0..{n_states} other than the wall"),
-            });
+            return Err(EnvError::bad_state(
+                self.id,
+                text,
+                format!("a state index in 0..{n_states} other than the wall"),
+            ));
         }
         Ok(state)
     }
 
     fn check_state(&self, state: usize) -> Result<(), EnvError> {
         if self.cells[state] == Cell::Wall {
-            return Err(EnvError::BadState {
-                env: self.id.to_string(),
-                state: state.to_string(),
-                expected: "a cell that is not the wall".into(),
-            });
+            return Err(EnvError::bad_state(self.id, state, "a cell that is not the wall"));
         }
         Ok(())
     }

@@ -212,11 +212,7 @@ impl Env for MaxBias {
                 self.went_left = None;
                 Ok(())
             }
-            other => Err(EnvError::BadState {
-                env: self.id().to_string(),
-                state: format!("{other:?}"),
-                expected: STATES.into(),
-            }),
+            other => Err(EnvError::bad_state(self.id(), format!("{other:?}"), STATES)),
         }
     }
 
@@ -238,11 +234,7 @@ impl Env for MaxBias {
             "B" => Ok(Obs::Discrete(B)),
             t => match t.parse::<usize>() {
                 Ok(s) if s <= RIGHT_END => Ok(Obs::Discrete(s)),
-                _ => Err(EnvError::BadState {
-                    env: self.id().to_string(),
-                    state: text.to_string(),
-                    expected: STATES.into(),
-                }),
+                _ => Err(EnvError::bad_state(self.id(), text, STATES)),
             },
         }
     }

@@ -480,10 +480,12 @@ impl<'a> Args<'a> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn pairs(items: &[(&str, &str)]) -> Vec<(String, String)> {
+    /// `(name, value)` pairs as the owned strings `make` and the agents take (the other
+    /// modules' tests use it too).
+    pub(crate) fn pairs(items: &[(&str, &str)]) -> Vec<(String, String)> {
         items
             .iter()
             .map(|(k, v)| (k.to_string(), v.to_string()))

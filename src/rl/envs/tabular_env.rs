@@ -205,11 +205,11 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
 pub fn parse_state_index(env: &str, text: &str, n_states: usize) -> Result<usize, EnvError> {
     match text.trim().parse::<usize>() {
         Ok(s) if s < n_states => Ok(s),
-        _ => Err(EnvError::BadState {
-            env: env.to_string(),
-            state: text.to_string(),
-            expected: format!("a state index, a whole number in 0..{n_states}"),
-        }),
+        _ => Err(EnvError::bad_state(
+            env,
+            text,
+            format!("a state index, a whole number in 0..{n_states}"),
+        )),
     }
 }
 
