@@ -29,6 +29,15 @@ fn stage(app: &App) -> Option<Stage> {
 }
 
 /// Ticks until the comparison ends (or `max` ticks pass).
+/// The taxi page's comparison of alpha values started with `seeds` seeds.
+fn started_with_seeds(seeds: &str) -> App {
+    let mut app = taxi_alpha();
+    press(&mut app, &["x"]);
+    type_row(&mut app, 2, seeds);
+    press(&mut app, &["s"]);
+    app
+}
+
 fn run_to_end(app: &mut App, max: usize) {
     for _ in 0..max {
         if stage(app) == Some(Stage::Ended) {
@@ -124,10 +133,7 @@ fn the_form_changes_what_varies_and_refuses_a_bad_value_in_words() {
 
 #[test]
 fn runs_stream_in_pause_and_cancel_keep_what_was_done() {
-    let mut app = taxi_alpha();
-    press(&mut app, &["x"]);
-    type_row(&mut app, 2, "3");
-    press(&mut app, &["s"]);
+    let mut app = started_with_seeds("3");
     assert_eq!(stage(&app), Some(Stage::Running));
     app.tick();
     app.tick();
@@ -168,10 +174,7 @@ fn runs_stream_in_pause_and_cancel_keep_what_was_done() {
 
 #[test]
 fn an_ended_comparison_is_the_engines_summary_and_esc_returns() {
-    let mut app = taxi_alpha();
-    press(&mut app, &["x"]);
-    type_row(&mut app, 2, "2");
-    press(&mut app, &["s"]);
+    let mut app = started_with_seeds("2");
     run_to_end(&mut app, 20);
     let view = app.compare_view().unwrap();
     let summary = view.progress.as_ref().unwrap().summary.clone().unwrap();
