@@ -564,7 +564,9 @@ pub(super) fn bars(
     th: &Theme,
     width: u16,
 ) -> Vec<Line<'static>> {
-    let name_w = names.iter().map(|n| n.chars().count()).max().unwrap_or(1).min(10);
+    let name_w = super::widest(names.iter().map(String::as_str))
+        .unwrap_or(1)
+        .min(10);
     // Probabilities beside the values only where there is room for them and a bar.
     let probs = probs.filter(|_| width as usize >= name_w + 2 + 9 + 8 + 6);
     let prob_w = if probs.is_some() { 8 } else { 0 };

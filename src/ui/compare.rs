@@ -374,11 +374,7 @@ fn render_table(
                 .map_or_else(|| vec!["0/0".to_string()], |a| row_cells(a, wide))
         })
         .collect();
-    let label_w = plan
-        .arms
-        .iter()
-        .map(|a| a.label.chars().count())
-        .max()
+    let label_w = super::widest(plan.arms.iter().map(|a| a.label.as_str()))
         .unwrap_or(4)
         .clamp(4, 24);
     let widths: Vec<usize> = heads

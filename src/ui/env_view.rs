@@ -30,7 +30,7 @@ pub(super) fn preferred_size(env: &EnvFrame, large: bool) -> (u16, u16) {
         // Each name and a space between; two lines.
         EnvFrame::Walk(w) => (w.names.iter().map(|n| n.len() as u16 + 1).sum::<u16>() + 1, 4),
         EnvFrame::Text(t) => {
-            let widest = t.lines.iter().map(|l| l.chars().count()).max().unwrap_or(0);
+            let widest = super::widest(t.lines.iter().map(String::as_str)).unwrap_or(0);
             (widest as u16 + 2, t.lines.len() as u16 + 2)
         }
     }

@@ -226,6 +226,11 @@ fn paragraphs(text: &str, th: &Theme) -> Vec<Line<'static>> {
         .collect()
 }
 
+/// The width of the widest of `texts` in characters (`None` when there are none).
+fn widest<'a>(texts: impl IntoIterator<Item = &'a str>) -> Option<usize> {
+    texts.into_iter().map(|t| t.chars().count()).max()
+}
+
 /// A number in a fixed width, right-aligned, with no float noise.
 fn num(x: f64, width: usize) -> String {
     let s = crate::app::format_number(x);

@@ -81,11 +81,7 @@ fn explanation_lines(e: &Explanation, th: &Theme) -> Vec<Line<'static>> {
         Line::styled(th.text(&e.substituted), th.accent()),
         Line::raw(""),
     ];
-    let sym_w = e
-        .terms
-        .iter()
-        .map(|t| t.symbol.chars().count())
-        .max()
+    let sym_w = super::widest(e.terms.iter().map(|t| t.symbol.as_str()))
         .unwrap_or(1)
         .min(16);
     for t in &e.terms {
