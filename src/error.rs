@@ -19,6 +19,20 @@ impl Failure {
         Failure::BadInput(message.into())
     }
 
+    /// Ok when nothing failed; else a failure (exit 1) saying how many did (`counted` says
+    /// it of the count), then which: "2 of 5 failed: a, b".
+    pub fn unless_none_failed(failed: &[String], counted: impl FnOnce(usize) -> String) -> Result<(), Self> {
+        if failed.is_empty() {
+            Ok(())
+        } else {
+            Err(Failure::Failed(format!(
+                "{}: {}",
+                counted(failed.len()),
+                failed.join(", ")
+            )))
+        }
+    }
+
     pub fn exit_code(&self) -> ExitCode {
         match self {
             Failure::BadInput(_) => ExitCode::from(2),

@@ -544,13 +544,5 @@ pub fn verify_files(
         }
     }
     println!("{verified} pass(es) verified, {} not.", bad.len());
-    if bad.is_empty() {
-        Ok(())
-    } else {
-        Err(Failure::Failed(format!(
-            "{} pass(es) do not verify: {}",
-            bad.len(),
-            bad.join(", ")
-        )))
-    }
+    Failure::unless_none_failed(&bad, |n| format!("{n} pass(es) do not verify"))
 }

@@ -209,13 +209,5 @@ pub(super) fn run_many(args: &ScriptArgs, ascii: bool, course: &Course) -> Resul
             String::new()
         }
     );
-    if failed.is_empty() {
-        Ok(())
-    } else {
-        Err(Failure::Failed(format!(
-            "{} of {total} failed: {}",
-            failed.len(),
-            failed.join(", ")
-        )))
-    }
+    Failure::unless_none_failed(&failed, |n| format!("{n} of {total} failed"))
 }
