@@ -75,6 +75,28 @@ pub fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
+/// A new empty folder `name` in `parent`.
+pub fn new_folder(parent: &Path, name: &str) -> PathBuf {
+    let dir = parent.join(name);
+    std::fs::create_dir(&dir).unwrap();
+    dir
+}
+
+/// Runs `rltutor run --load SAVE --episodes 0 --eval-episodes 1 EXTRA...` (the saved agent
+/// loaded and evaluated once, untrained) with `data` as its data folder.
+pub fn run_loaded(data: &Path, save: &Path, extra: &[&str]) -> Output {
+    let load = [
+        "run",
+        "--load",
+        save.to_str().unwrap(),
+        "--episodes",
+        "0",
+        "--eval-episodes",
+        "1",
+    ];
+    rltutor_in(data, &[&load[..], extra].concat())
+}
+
 /// Writes `body` to the script file `data/NAME` and runs `rltutor [--lessons-dir DIR] script
 /// FILE [EXTRA...]` with `data` as its data folder.
 pub fn run_script_in(
@@ -107,10 +129,26 @@ pub fn edited_lesson_dir(
         .join("lessons")
         .join(builtin);
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let dir = data.join("lessons");
-    std::fs::create_dir(&dir).unwrap();
+    let dir = new_folder(data, "lessons");
     std::fs::write(dir.join(name), edit(&text)).unwrap();
     dir
+}
+
+/// Asserts that a command succeeded, printing its stderr if not.
+#[track_caller]
+pub fn assert_ok(out: &Output) {
+    assert!(out.status.success(), "{}", text(&out.stderr));
+}
+
+/// Asserts that a command ended with exit `code` and a message on stderr that contains
+/// every one of `names`.
+#[track_caller]
+pub fn assert_exit(out: &Output, code: i32, names: &[&str]) {
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "exit {code} expected: {err}");
+    for name in names {
+        assert!(err.contains(name), "`{name}` is named: {err}");
+    }
 }
 
 /// Asserts that a command refused its input: exit 2, no panic, and a message on stderr that
@@ -133,6 +171,40 @@ pub fn assert_shows(shown: &[u8], needles: &[&str]) {
     for needle in needles {
         assert!(shown.contains(needle), "`{needle}` is not shown in:\n{shown}");
     }
+}
+
+/// Asserts that `error`'s message names every one of `needles`.
+#[track_caller]
+pub fn assert_mentions(error: impl ToString, needles: &[&str]) {
+    let text = error.to_string();
+    for needle in needles {
+        assert!(text.contains(needle), "`{needle}` is not named in: {text}");
+    }
+}
+
+/// The session's agent saved (as JSON text) and loaded again on a fresh `env`; checked to
+/// evaluate like the original (`episodes` greedy episodes seeded `eval_seed`) and then, fed
+/// the session's next `steps` experiences, to act like it. Returns the loaded agent, for
+/// the caller to compare what it kept.
+pub fn assert_reloads_exactly(
+    s: &mut Session,
+    env: &str,
+    (eval_seed, episodes): (u64, usize),
+    steps: usize,
+) -> Box<dyn rltutor::rl::agents::Agent> {
+    let text = serde_json::to_string(&s.agent().save()).unwrap();
+    let env = rltutor::rl::envs::make(env, &[]).unwrap();
+    let info = rltutor::rl::agents::EnvInfo::of(env.as_ref());
+    let mut loaded = rltutor::rl::agents::load(&serde_json::from_str(&text).unwrap(), &info).unwrap();
+    let a = rltutor::train::evaluate(env.as_ref(), s.agent_mut(), eval_seed, episodes);
+    let b = rltutor::train::evaluate(env.as_ref(), loaded.as_mut(), eval_seed, episodes);
+    assert_eq!(a.returns, b.returns);
+    for _ in 0..steps {
+        let e = s.step().unwrap().experience;
+        assert_eq!(loaded.act(&e.obs), e.action);
+        loaded.observe(&e).unwrap();
+    }
+    loaded
 }
 
 /// `(name, value)` pairs as the owned strings a `SessionConfig` takes.

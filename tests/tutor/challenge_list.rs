@@ -3,49 +3,11 @@
 //! starts at the first one not passed. Also: `H` while typing an answer asks for a hint
 //! (issue 17, bug 1), and the challenge window never cuts its last line at 80x24.
 
-use crate::support::screen::{app_with, press, screen};
+use crate::support::screen::{app_with, assert_at_80x24, press, screen};
 use rltutor::app::{App, Key, Overlay};
 
 /// A lesson with two cheap challenges: a choice, then a number.
-const TWO: &str = r#"
-id = "two"
-title = "Two challenges"
-summary = "s"
-order = 1
-
-[setup]
-env = "DiceGame"
-
-[setup.planner]
-method = "value-iteration"
-gamma = 0.9
-
-[[page]]
-title = "The only page"
-text = "t"
-
-[[challenge]]
-description = "Which is a number?"
-hints = ["Count."]
-solution = "Two is."
-
-[challenge.goal]
-kind = "choose"
-options = [
-    { text = "blue", why = "A colour." },
-    { text = "two", correct = true, why = "A number." },
-]
-
-[[challenge]]
-description = "Type 0.5."
-hints = ["Half.", "One over two."]
-solution = "0.5 it is."
-
-[challenge.goal]
-kind = "answer"
-answer = 0.5
-tolerance = 0.001
-"#;
+const TWO: &str = include_str!("../fixtures/tutor/two.toml");
 
 fn two() -> App {
     app_with(vec![
@@ -115,8 +77,7 @@ fn h_while_typing_an_answer_asks_for_a_hint() {
     press(&mut app, &["c", "right"]);
     typed(&mut app, "0.4");
     press(&mut app, &["enter"]);
-    let shown = screen(&app, 80, 24);
-    assert!(shown.contains("Press H for a hint"), "{shown}");
+    assert_at_80x24(&app, &["Press H for a hint"], &[]);
     press(&mut app, &["backspace", "backspace", "backspace"]);
     typed(&mut app, "0.");
     press(&mut app, &["H"]);
@@ -179,25 +140,17 @@ fn the_challenge_window_scrolls_instead_of_cutting() {
     let mut app = app_with(vec![rltutor::lesson::parse("two.toml", &long).unwrap()]);
     app.open_lesson_id("two").unwrap();
     press(&mut app, &["c"]);
-    let shown = screen(&app, 80, 24);
-    assert!(
-        shown.contains("First line.") && shown.contains("more (↓)"),
-        "{shown}"
-    );
-    assert!(
-        !shown.contains("Your choice: _") && shown.contains("Esc close"),
-        "{shown}"
+    assert_at_80x24(
+        &app,
+        &["First line.", "more (↓)", "Esc close"],
+        &["Your choice: _"],
     );
     for _ in 0..40 {
         press(&mut app, &["down"]);
     }
-    let shown = screen(&app, 80, 24);
-    assert!(
-        shown.contains("Your choice: _") && shown.contains("more (↑)"),
-        "{shown}"
-    );
-    assert!(
-        !shown.contains("First line.") && shown.contains("Esc close"),
-        "{shown}"
+    assert_at_80x24(
+        &app,
+        &["Your choice: _", "more (↑)", "Esc close"],
+        &["First line."],
     );
 }

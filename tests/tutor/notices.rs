@@ -6,47 +6,14 @@
 //!   when another writer changed it) and write only when a mark changed; a file over the
 //!   size limit is moved aside whole at startup, with its size and the limit named.
 
+use crate::support::screen::assert_at_80x24;
 use crate::ui_screen::screen;
 use rltutor::app::{App, Driver, Key, Overlay, ProgressLink};
 use rltutor::lesson::progress::{MAX_PROGRESS_BYTES, Progress, ProgressStore};
 use std::path::Path;
 
 /// A lesson of three pages and one number challenge.
-const LESSON: &str = r#"
-id = "saving"
-title = "Saving"
-summary = "s"
-order = 1
-
-[setup]
-env = "DiceGame"
-
-[setup.planner]
-method = "value-iteration"
-gamma = 0.9
-
-[[page]]
-title = "One"
-text = "first"
-
-[[page]]
-title = "Two"
-text = "second"
-
-[[page]]
-title = "Three"
-text = "third"
-
-[[challenge]]
-description = "Type 0.5."
-hints = ["Half."]
-solution = "0.5 it is."
-
-[challenge.goal]
-kind = "answer"
-answer = 0.5
-tolerance = 0.001
-"#;
+const LESSON: &str = include_str!("../fixtures/tutor/saving.toml");
 
 fn app_saving_to(path: &Path) -> App {
     let store = ProgressStore::at(path);
@@ -108,8 +75,7 @@ fn a_failed_save_is_said_on_the_page_and_nothing_is_lost() {
         "the pass made while saving failed is on disk"
     );
     assert_eq!(saved.furthest_page, Some(1));
-    let page = screen(&app, 80, 24);
-    assert!(page.contains("saved again"), "{page}");
+    assert_at_80x24(&app, &["saved again"], &[]);
     // The menu has the latest word as well.
     press(&mut app, &["esc"]);
     assert!(app.notice.as_deref().unwrap_or("").contains("saved again"));
@@ -230,6 +196,5 @@ fn a_file_that_is_not_progress_found_at_a_save_is_moved_aside_not_written_over()
         "my notes, not progress"
     );
     assert_eq!(on_disk(&path).get("saving").furthest_page, Some(1));
-    let page = screen(&app, 80, 24);
-    assert!(page.contains("moved to"), "{page}");
+    assert_at_80x24(&app, &["moved to"], &[]);
 }
