@@ -177,12 +177,16 @@ fn evaluate_lines(lesson: &LessonState, goal: &Goal, th: &Theme) -> Vec<Line<'st
     let budget = goal.budget();
     let on = match goal.seed_grading() {
         Some(g) => format!(
-            " on {} of {} fresh seeds, each trained {} episodes with your settings",
-            g.required, g.seeds, g.budget
+            " on {} of {} fresh seeds, each trained {} with your settings",
+            g.required,
+            g.seeds,
+            crate::app::count(g.budget as u64, "episode")
         ),
         None => format!(
             " (fixed seeds){}",
-            budget.map_or(String::new(), |m| format!(", within {m} training episodes"))
+            budget.map_or(String::new(), |m| {
+                format!(", within {}", crate::app::count(m as u64, "training episode"))
+            })
         ),
     };
     let mut lines = vec![
@@ -191,6 +195,10 @@ fn evaluate_lines(lesson: &LessonState, goal: &Goal, th: &Theme) -> Vec<Line<'st
             eval_episodes.unwrap_or(100),
         ))),
         Line::raw(match budget {
+            Some(b) if lesson.snapshot.episodes > b => format!(
+                "Trained so far: episode {} / {b}, over the budget: r resets the agent.",
+                lesson.snapshot.episodes
+            ),
             Some(b) => format!("Trained so far: episode {} / {b}.", lesson.snapshot.episodes),
             None => format!(
                 "Trained so far: {}.",

@@ -442,7 +442,11 @@ fn status_parts(lesson: &LessonState, th: &Theme) -> (String, Option<String>) {
     } else {
         let mut v = vec![
             match lesson.challenge_budget() {
-                // Under the challenge's budget: how much of it is used.
+                // Under the challenge's budget: how much of it is used (more than all of
+                // it when the run had trained before this challenge was chosen).
+                Some(budget) if snap.episodes > budget => {
+                    format!("episode {} / {budget} over budget", snap.episodes)
+                }
                 Some(budget) => format!("episode {} / {budget}", snap.episodes),
                 None => format!("ep {}", compact(snap.episodes as u64 + 1)),
             },

@@ -517,3 +517,18 @@ fn ascii_applies_to_the_scripted_screen() {
         "non-ASCII characters with --ascii: {odd:?}\n{text}"
     );
 }
+
+/// A run that trained before a challenge with a smaller budget was chosen (the pixels
+/// lesson's third challenge allows 1 episode) says it is over that budget, on the status
+/// line and in the challenge window, and `r` brings it back within it.
+#[test]
+fn a_run_past_its_challenges_budget_says_so_and_r_resets_it() {
+    let text = "size 100x30\nlesson pixels\nkey pagedown pagedown pagedown pagedown pagedown\n\
+        train 3 episodes\nkey c\nkey right right\n\
+        expect screen \"each trained 1 episode with your settings\"\n\
+        expect screen \"Trained so far: episode 3 / 1, over the budget: r resets the agent.\"\n\
+        key esc\nexpect screen \"episode 3 / 1 over budget\"\n\
+        key r\nexpect no screen \"over budget\"\nexpect screen \"episode 0 / 1\"\n";
+    let (_, out) = run_script_text("over-budget", text, &[]);
+    assert!(out.status.success(), "{}\n{}", stderr(&out), stdout(&out));
+}
