@@ -8,7 +8,7 @@
 //! `RLTUTOR_BENCH_CPU_TIME=1` measures the comparison's cases in this thread's on-CPU time
 //! (the frame's own cost, whatever else holds the cores) instead of wall time.
 
-#[path = "support/cpu_time.rs"]
+#[path = "../engine/benches/support/cpu_time.rs"]
 mod cpu_time;
 
 use criterion::Criterion;

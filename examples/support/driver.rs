@@ -4,8 +4,8 @@
 //! (Shared by the timing example and the learning tests, which read different fields.)
 #![allow(dead_code)]
 
-use rltutor::rl::agents::Diverged;
-use rltutor::train::{Session, SessionConfig};
+use rltutor_engine::rl::agents::Diverged;
+use rltutor_engine::train::{Session, SessionConfig};
 use std::time::{Duration, Instant};
 
 #[derive(Clone, Debug)]
