@@ -169,21 +169,23 @@ impl Tree {
             rest = tail;
         }
         let file = self.files.get(&base)?;
-        if let Some((name, tail)) = rest.split_first() {
-            if !file.defines.contains(name) {
-                if let Some(target) = file.reexports.get(name) {
-                    let through: Vec<String> = target.iter().chain(tail).cloned().collect();
-                    if let Some(found) = self.resolve(&base, &through, depth + 1) {
-                        return Some(found);
-                    }
+        // A name the file only re-exports is taken from where it points.
+        if let Some((name, tail)) = rest.split_first()
+            && !file.defines.contains(name)
+        {
+            if let Some(target) = file.reexports.get(name) {
+                let through: Vec<String> = target.iter().chain(tail).cloned().collect();
+                if let Some(found) = self.resolve(&base, &through, depth + 1) {
+                    return Some(found);
                 }
-                for glob in &file.globs {
-                    let through: Vec<String> = glob.iter().chain(rest).cloned().collect();
-                    if let Some(found) = self.resolve(&base, &through, depth + 1) {
-                        if found != base && self.files[&found].defines.contains(name) {
-                            return Some(found);
-                        }
-                    }
+            }
+            for glob in &file.globs {
+                let through: Vec<String> = glob.iter().chain(rest).cloned().collect();
+                if let Some(found) = self.resolve(&base, &through, depth + 1)
+                    && found != base
+                    && self.files[&found].defines.contains(name)
+                {
+                    return Some(found);
                 }
             }
         }
@@ -346,12 +348,12 @@ impl File {
                 || (before.ends_with(')')
                     && before.rfind("pub(").is_some_and(|p| !before[p..].contains('\n')));
             for (path, alias) in expand(&tree) {
-                let segments: Vec<String> = path
+                // `self` inside a tree was expanded away; a leading one names this module.
+                let mut segments: Vec<String> = path
                     .split("::")
+                    .filter(|s| !(s.is_empty() || *s == "self"))
                     .map(str::to_string)
-                    .filter(|s| !s.is_empty() && s != "self" || false)
                     .collect();
-                let mut segments = segments;
                 if path.starts_with("self::") || path == "self" {
                     segments.insert(0, "self".to_string());
                 }
