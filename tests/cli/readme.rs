@@ -60,3 +60,49 @@ fn the_readme_lists_every_environment_and_agent() {
         );
     }
 }
+
+/// The README's lessons table has a row for every built-in lesson, and its sentence on the
+/// challenges names, for each kind (predict, fix, choose), exactly the lessons that have one.
+#[test]
+fn the_readme_lists_every_lesson_and_its_challenge_kinds() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let readme = std::fs::read_to_string(format!("{root}/README.md")).expect("README.md");
+    let prose = readme.split_whitespace().collect::<Vec<_>>().join(" ");
+    let listed = |opening: &str, closing: char| -> Vec<String> {
+        let start = prose.find(opening).unwrap_or_else(|| panic!("README.md has no `{opening}`"));
+        let rest = &prose[start + opening.len()..];
+        rest[..rest.find(closing).unwrap()]
+            .split(", ")
+            .map(|id| id.trim_matches('`').to_string())
+            .collect()
+    };
+    let kinds = [
+        ("predict", listed("predict the numbers of the next update (", ')')),
+        ("fix", listed("within a training budget (", ')')),
+        ("choose", listed("a question that has no number (", ':')),
+    ];
+    let mut files: Vec<_> = std::fs::read_dir(format!("{root}/lessons"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    for file in files {
+        let lesson: toml::Value = toml::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
+        let id = lesson["id"].as_str().unwrap();
+        assert!(readme.contains(&format!("| `{id}` |")), "README.md's lessons table has no `{id}`");
+        let has: Vec<&str> = lesson
+            .get("challenge")
+            .and_then(|c| c.as_array())
+            .into_iter()
+            .flatten()
+            .filter_map(|c| c["goal"]["kind"].as_str())
+            .collect();
+        for (kind, ids) in &kinds {
+            assert_eq!(
+                ids.iter().any(|listed| listed == id),
+                has.contains(kind),
+                "README.md's `{kind}` list and lesson `{id}`'s challenges ({has:?}) disagree"
+            );
+        }
+    }
+}
