@@ -55,7 +55,7 @@ fn the_readme_lists_every_environment_and_agent() {
     for file in ["README.md", "docs/lessons.md"] {
         let text = read(file).replace("\n# ", " ");
         assert!(
-            text.contains(&format!("# Any agent: {ids}.")),
+            text.contains(&format!("Any agent: {ids}.")),
             "{file}: the `kind` comment must list: {ids}"
         );
     }
@@ -69,7 +69,9 @@ fn the_readme_lists_every_lesson_and_its_challenge_kinds() {
     let readme = std::fs::read_to_string(format!("{root}/README.md")).expect("README.md");
     let prose = readme.split_whitespace().collect::<Vec<_>>().join(" ");
     let listed = |opening: &str, closing: char| -> Vec<String> {
-        let start = prose.find(opening).unwrap_or_else(|| panic!("README.md has no `{opening}`"));
+        let start = prose
+            .find(opening)
+            .unwrap_or_else(|| panic!("README.md has no `{opening}`"));
         let rest = &prose[start + opening.len()..];
         rest[..rest.find(closing).unwrap()]
             .split(", ")
@@ -89,12 +91,18 @@ fn the_readme_lists_every_lesson_and_its_challenge_kinds() {
     for file in files {
         let lesson: toml::Value = toml::from_str(&std::fs::read_to_string(&file).unwrap()).unwrap();
         let id = lesson["id"].as_str().unwrap();
-        assert!(readme.contains(&format!("| `{id}` |")), "README.md's lessons table has no `{id}`");
-        let has: Vec<&str> = lesson
-            .get("challenge")
-            .and_then(|c| c.as_array())
-            .into_iter()
-            .flatten()
+        assert!(
+            readme.contains(&format!("| `{id}` |")),
+            "README.md's lessons table has no `{id}`"
+        );
+        // `[challenge]` (one) or `[[challenge]]` (several).
+        let challenges = match lesson.get("challenge") {
+            Some(toml::Value::Array(list)) => list.iter().collect(),
+            Some(one) => vec![one],
+            None => vec![],
+        };
+        let has: Vec<&str> = challenges
+            .iter()
             .filter_map(|c| c["goal"]["kind"].as_str())
             .collect();
         for (kind, ids) in &kinds {
