@@ -297,7 +297,7 @@ fn colour_in_words(frame: &Frame) -> String {
 
 fn table(id: &str, env_args: &EnvArgs) -> Result<(), Failure> {
     let env = make(id, env_args)?;
-    let model = super::transition_table(
+    let model = super::tabular::transition_table(
         env.as_ref(),
         " (its state is continuous); `env table` works for the tabular environments",
     )?;

@@ -8,6 +8,7 @@ pub mod lessons;
 pub mod progress;
 pub mod run;
 pub mod solve;
+mod tabular;
 pub mod verify;
 
 use crate::cli::{Cli, CliCommand};
@@ -70,19 +71,4 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Some(CliCommand::Sweep(args)) => compare::sweep(args),
         Some(CliCommand::Class(crate::cli::ClassCommand::Report(args))) => class::run(&args, &course),
     }
-}
-
-/// The environment's transition table, or a refusal: `env` has none (`why` it would be
-/// needed), and the environments that have one.
-fn transition_table<'a>(
-    env: &'a dyn crate::rl::env::Env,
-    why: &str,
-) -> Result<&'a crate::rl::tabular::TabularModel, Failure> {
-    env.tabular().ok_or_else(|| {
-        Failure::bad(format!(
-            "`{}` has no transition table{why}: {}",
-            env.id(),
-            crate::rl::envs::tabular_ids().join(", ")
-        ))
-    })
 }

@@ -41,7 +41,7 @@ pub fn solve(
     theta: f64,
     policy: Policy,
 ) -> Result<SweepReport, Failure> {
-    let model = super::transition_table(
+    let model = super::tabular::transition_table(
         env,
         ", so it cannot be solved by dynamic programming; solve works on",
     )?;

@@ -3,7 +3,10 @@
 //! A broken file in the folder is skipped with a notice naming it and its first problem;
 //! the rest of the course still runs (`rltutor lessons check` lists every problem).
 
-use super::{Lesson, LessonError, Problem, builtin, check_path, find, sort};
+use super::builtin::builtin;
+use super::load::{check_path, find, sort};
+use super::model::Lesson;
+use super::problem::{LessonError, Problem};
 use std::path::{Path, PathBuf};
 
 /// The environment variable naming the teacher's lessons folder.
@@ -81,6 +84,16 @@ impl Course {
         }
         Ok(loaded.lessons)
     }
+}
+
+/// The built-in lessons plus those of `extra_dir`, broken files skipped with a notice on
+/// stderr (see [`Course`], which also narrows to a course's ids).
+pub fn load_all(extra_dir: Option<&Path>) -> Result<Vec<Lesson>, LessonError> {
+    Course {
+        dir: extra_dir.map(Path::to_path_buf),
+        only: Vec::new(),
+    }
+    .lessons()
 }
 
 /// One line per file with problems: "skipped FILE (2 problems; the first: ...)".

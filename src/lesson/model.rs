@@ -5,6 +5,9 @@
 //! environment, and either an agent that trains or a planner that sweeps. A page without
 //! a setup keeps the one before it; the lesson's `setup` is the first page's default.
 
+use crate::train::SessionConfig;
+use crate::train::planner_run::PlannerConfig;
+use crate::train::runner::RunSpec;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -364,4 +367,110 @@ pub struct PolicyPart {
     pub state: usize,
     /// The action the greedy policy must choose there.
     pub action: usize,
+}
+
+/// A toml value as the command line would write it (`0.1`, `true`, `64,64`), for
+/// `envs::make` and `agents::make`. `None` for tables and dates.
+pub fn value_text(value: &toml::Value) -> Option<String> {
+    match value {
+        toml::Value::String(s) => Some(s.clone()),
+        toml::Value::Integer(i) => Some(i.to_string()),
+        toml::Value::Float(x) => Some(x.to_string()),
+        toml::Value::Boolean(b) => Some(b.to_string()),
+        toml::Value::Array(items) => items
+            .iter()
+            .map(|v| match v {
+                toml::Value::Array(_) | toml::Value::Table(_) => None,
+                other => value_text(other),
+            })
+            .collect::<Option<Vec<_>>>()
+            .map(|v| v.join(",")),
+        toml::Value::Table(_) | toml::Value::Datetime(_) => None,
+    }
+}
+
+fn pairs(map: &std::collections::BTreeMap<String, toml::Value>) -> Vec<(String, String)> {
+    map.iter()
+        .filter_map(|(k, v)| value_text(v).map(|t| (k.clone(), t)))
+        .collect()
+}
+
+impl Setup {
+    /// The environment arguments as `K=V` pairs for [`crate::rl::envs::make`].
+    pub fn env_arg_pairs(&self) -> Vec<(String, String)> {
+        pairs(&self.env_args)
+    }
+
+    /// A fresh training session of this setup's agent seeded with `seed` (no save file is
+    /// loaded): what grading and the checks train. `None` when the setup names no agent.
+    pub fn fresh_agent_session(&self, seed: u64) -> Option<SessionConfig> {
+        let agent = self.agent.as_ref()?;
+        Some(SessionConfig {
+            load: None,
+            env_id: self.env.clone(),
+            env_args: self.env_arg_pairs(),
+            agent: agent.kind.clone(),
+            settings: agent.setting_pairs(),
+            seed,
+        })
+    }
+
+    /// What this setup runs: its planner, else its agent (`random` when it names none).
+    pub fn run_spec(&self) -> RunSpec {
+        let env_args = self.env_arg_pairs();
+        match (&self.planner, &self.agent) {
+            (Some(planner), _) => RunSpec::Planner(PlannerConfig {
+                env_id: self.env.clone(),
+                env_args,
+                method: planner.method.clone(),
+                gamma: planner.gamma,
+                theta: planner.theta.unwrap_or(1e-10),
+                policy: planner.policy.clone(),
+                seed: self.seed,
+            }),
+            (None, agent) => RunSpec::Agent(SessionConfig {
+                load: agent.as_ref().and_then(|a| a.load.clone()),
+                env_id: self.env.clone(),
+                env_args,
+                agent: agent.as_ref().map_or("random".to_string(), |a| a.kind.clone()),
+                settings: agent.as_ref().map(|a| a.setting_pairs()).unwrap_or_default(),
+                seed: self.seed,
+            }),
+        }
+    }
+}
+
+impl AgentSetup {
+    /// The settings as `name=value` pairs for [`crate::rl::agents::make`].
+    pub fn setting_pairs(&self) -> Vec<(String, String)> {
+        pairs(&self.settings)
+    }
+}
+
+impl Lesson {
+    /// The setup in force on page `index` (0-based): the nearest page at or before it that
+    /// has one, else the lesson's own.
+    pub fn setup_at(&self, index: usize) -> &Setup {
+        self.pages
+            .iter()
+            .take(index + 1)
+            .rev()
+            .find_map(|p| p.setup.as_ref())
+            .unwrap_or(&self.setup)
+    }
+
+    /// The challenge at `index` (0-based), if the lesson has that many.
+    pub fn challenge(&self, index: usize) -> Option<&Challenge> {
+        self.challenges.get(index)
+    }
+
+    /// The first training budget of its challenges (what `run --lesson` trains for).
+    pub fn challenge_budget(&self) -> Option<usize> {
+        self.challenges.iter().find_map(|c| c.goal.budget())
+    }
+
+    /// The setup a challenge is graded in: that of the last page.
+    pub fn challenge_setup(&self) -> &Setup {
+        self.setup_at(self.pages.len().saturating_sub(1))
+    }
 }

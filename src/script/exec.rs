@@ -3,6 +3,7 @@
 //! the screen is `crate::ui::draw` rendered into a test backend.
 
 use super::command::{Amount, Line, Op, ScriptCommand};
+use super::metrics;
 use super::screen;
 use crate::app::{App, Driver, Focus, Key, ProgressLink, Screen};
 use crate::lesson::Lesson;
@@ -10,22 +11,7 @@ use crate::train::runner::{Budget, Command as TrainerCommand, RunSpec};
 use std::io::Write;
 use std::path::PathBuf;
 
-/// The metrics `print metrics` prints, in this order (`null` when there is none yet).
-pub const METRICS: &[&str] = &[
-    "episodes",
-    "steps",
-    "mean_return_100",
-    "success_rate_100",
-    "epsilon",
-    "eval_mean_return",
-    "eval_success_rate",
-    "sweeps",
-    "delta",
-    "challenge_passed",
-    "solved_at",
-    "best_check_episode",
-    "best_check_mean",
-];
+pub use super::metrics::METRICS;
 
 /// A number as JSON: whole numbers without a fraction (`500`, not `500.0`), `null` when
 /// not finite.
@@ -334,7 +320,7 @@ impl<'a> Executor<'a> {
             _ => lesson
                 .snapshot
                 .metric(name)
-                .or_else(|| super::teach::metric(&lesson.snapshot, name)),
+                .or_else(|| metrics::metric(&lesson.snapshot, name)),
         }
     }
 

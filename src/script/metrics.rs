@@ -1,11 +1,55 @@
-//! The names `expect metric NAME` accepts, known before a script runs: a misspelt metric is
-//! a mistake in the script (exit 2 at once), not a failed expectation after minutes of
-//! training.
+//! The metrics a script names: those `print metrics` prints, the agent's numbers
+//! `expect metric` reads whatever the screen's width, and the names `expect metric NAME`
+//! accepts, known before a script runs: a misspelt metric is a mistake in the script (exit 2
+//! at once), not a failed expectation after minutes of training.
 
-use super::exec::METRICS;
 use crate::rl::agents::{self, EnvInfo};
 use crate::rl::envs;
+use crate::train::snapshot::Snapshot;
 use std::collections::BTreeSet;
+
+/// The metrics `print metrics` prints, in this order (`null` when there is none yet).
+pub const METRICS: &[&str] = &[
+    "episodes",
+    "steps",
+    "mean_return_100",
+    "success_rate_100",
+    "epsilon",
+    "eval_mean_return",
+    "eval_success_rate",
+    "sweeps",
+    "delta",
+    "challenge_passed",
+    "solved_at",
+    "best_check_episode",
+    "best_check_mean",
+];
+
+/// `Q(s,a)` as two numbers.
+fn q_cell(name: &str) -> Option<(usize, usize)> {
+    let inner = name.strip_prefix("Q(")?.strip_suffix(')')?;
+    let (s, a) = inner.split_once(',')?;
+    Some((s.trim().parse().ok()?, a.trim().parse().ok()?))
+}
+
+/// Whether `name` is one of the agent's numbers [`metric`] reads.
+pub(super) fn is_metric(name: &str) -> bool {
+    name == "episode_length" || q_cell(name).is_some()
+}
+
+/// The agent's numbers on the snapshot: `Q(s,a)` from a tabular agent's Q-table,
+/// `episode_length` (the last finished episode's).
+pub(super) fn metric(snapshot: &Snapshot, name: &str) -> Option<f64> {
+    if name == "episode_length" {
+        return snapshot.lengths.last().copied();
+    }
+    let (s, a) = q_cell(name)?;
+    let n_actions = snapshot.action_names.len();
+    if a >= n_actions {
+        return None;
+    }
+    snapshot.view.q_table.as_ref()?.get(s * n_actions + a).copied()
+}
 
 /// What the training snapshot answers besides [`METRICS`] (`Snapshot::metric`), and the
 /// script's own `page`.
@@ -56,11 +100,7 @@ fn is_state_value(name: &str) -> bool {
 /// `None` when `expect metric NAME` can ever have a value, else the message naming what is
 /// accepted.
 pub fn unknown(name: &str) -> Option<String> {
-    if METRICS.contains(&name)
-        || MORE.contains(&name)
-        || is_state_value(name)
-        || super::teach::is_metric(name)
-    {
+    if METRICS.contains(&name) || MORE.contains(&name) || is_state_value(name) || is_metric(name) {
         return None;
     }
     let from_agents = agent_names();

@@ -295,7 +295,7 @@ fn parse_line(line: &str) -> Result<ScriptCommand, LineError> {
                 Err(LineError::BadSnapshotName(name.to_string()))
             }
         }
-        "save" => super::teach::parse_save(rest),
+        "save" => parse_save(rest),
         "print" => match rest {
             "metrics" => Ok(ScriptCommand::PrintMetrics),
             _ => Err(LineError::Usage {
@@ -376,7 +376,7 @@ fn parse_expect(rest: &str) -> Result<ScriptCommand, LineError> {
             })
         }
         "metric" => parse_expect_metric(args),
-        "refused" => super::teach::parse_refused(args),
+        "refused" => parse_refused(args),
         _ => Err(LineError::BadExpect),
     }
 }
@@ -404,6 +404,34 @@ fn parse_expect_metric(args: &str) -> Result<ScriptCommand, LineError> {
         op,
         value,
     })
+}
+
+/// `expect refused set PARAM VALUE`.
+fn parse_refused(args: &str) -> Result<ScriptCommand, LineError> {
+    let usage = LineError::Usage {
+        usage: "expect refused set PARAM VALUE",
+        hint: ", e.g. `expect refused set alpha 2`",
+    };
+    let Some(rest) = args.strip_prefix("set ") else {
+        return Err(usage);
+    };
+    match parse_set(rest.trim()) {
+        Ok(ScriptCommand::Set { name, value }) => Ok(ScriptCommand::ExpectRefused { name, value }),
+        Ok(_) | Err(LineError::Usage { .. }) => Err(usage),
+        Err(other) => Err(other),
+    }
+}
+
+/// `save progress FILE`.
+fn parse_save(rest: &str) -> Result<ScriptCommand, LineError> {
+    let usage = LineError::Usage {
+        usage: "save progress FILE",
+        hint: ", e.g. `save progress pass.json`",
+    };
+    match rest.strip_prefix("progress ").map(str::trim) {
+        Some(file) if !file.is_empty() => Ok(ScriptCommand::SaveProgress(file.into())),
+        _ => Err(usage),
+    }
 }
 
 #[cfg(test)]
