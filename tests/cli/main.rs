@@ -17,6 +17,7 @@ mod imitation_cli;
 mod lesson_compare;
 mod lesson_docs;
 mod lesson_files;
+mod lesson_list;
 mod lesson_players;
 mod lesson_verify;
 mod max_bias_cli;
