@@ -327,6 +327,7 @@ impl File {
                 file.defines.insert(pair[1].trim_end_matches('!').to_string());
             }
         }
+        let depth = inline_module_depth(code);
         // `use` statements, blanked out of `rest` once read.
         let bytes = code.as_bytes();
         let mut rest = code.to_string();
@@ -368,12 +369,15 @@ impl File {
                         file.reexports.insert(name, segments.clone());
                     }
                 }
-                file.uses.push((segments, is_pub));
+                if let Some(segments) = out_of_inline_modules(segments, depth[start]) {
+                    file.uses.push((segments, is_pub));
+                }
             }
             at += end;
         }
         // Paths written out in the code (`crate::rl::envs::make(...)`, `dqn::DqnAgent`).
         let chars: Vec<char> = rest.chars().collect();
+        let byte_of: Vec<usize> = rest.char_indices().map(|(b, _)| b).collect();
         let mut i = 0;
         while i < chars.len() {
             if is_ident(chars[i]) && !ident_before(&chars, i) && !(i >= 1 && chars[i - 1] == ':') {
@@ -394,7 +398,9 @@ impl File {
                         break;
                     }
                 }
-                if segments.len() > 1 {
+                if segments.len() > 1
+                    && let Some(segments) = out_of_inline_modules(segments, depth[byte_of[i]])
+                {
                     file.uses.push((segments, false));
                 }
                 i = j.max(i + 1);
@@ -403,6 +409,59 @@ impl File {
             }
         }
         file
+    }
+}
+
+/// For every byte of `code`, how many inline modules (`mod tests { … }`) it is inside.
+fn inline_module_depth(code: &str) -> Vec<usize> {
+    let bytes = code.as_bytes();
+    let mut depth = vec![0; bytes.len() + 1];
+    let mut at = 0;
+    while let Some(found) = code[at..].find("mod ") {
+        let start = at + found;
+        at = start + 4;
+        if start > 0 && is_ident(bytes[start - 1] as char) {
+            continue;
+        }
+        let after = code[at..].trim_start();
+        let name_len = after.find(|c: char| !is_ident(c)).unwrap_or(after.len());
+        let Some(open) = after[name_len..].trim_start().strip_prefix('{') else {
+            continue;
+        };
+        let body = code.len() - open.len();
+        let mut level = 1;
+        let mut end = body;
+        for (i, b) in bytes[body..].iter().enumerate() {
+            match b {
+                b'{' => level += 1,
+                b'}' => level -= 1,
+                _ => {}
+            }
+            if level == 0 {
+                end = body + i;
+                break;
+            }
+        }
+        for d in &mut depth[body..end] {
+            *d += 1;
+        }
+    }
+    depth
+}
+
+/// A path written `depth` inline modules deep, as seen from the file: `None` when it names
+/// the file itself (`super::*` in a file's `mod tests`), else with the inner `super`s gone.
+fn out_of_inline_modules(segments: Vec<String>, depth: usize) -> Option<Vec<String>> {
+    if depth == 0 {
+        return Some(segments);
+    }
+    match segments.first().map(String::as_str) {
+        Some("self") => None,
+        Some("super") => {
+            let supers = segments.iter().take_while(|s| *s == "super").count();
+            (supers > depth).then(|| segments[depth..].to_vec())
+        }
+        _ => Some(segments),
     }
 }
 
