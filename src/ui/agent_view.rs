@@ -3,7 +3,8 @@
 //! Q-values or action probabilities of the current state as bars, the decoded Taxi state.
 //! Cells an update read are underlined, the one it wrote is bold and named below.
 
-use super::{Theme, block, num};
+use super::Theme;
+use super::widgets::{block, num};
 use crate::train::snapshot::{Cell, Frame as EnvFrame, GridFrame, PlannerView, Snapshot};
 use ratatui::Frame;
 use ratatui::layout::Rect;
@@ -564,7 +565,7 @@ pub(super) fn bars(
     th: &Theme,
     width: u16,
 ) -> Vec<Line<'static>> {
-    let name_w = super::widest(names.iter().map(String::as_str))
+    let name_w = super::widgets::widest(names.iter().map(String::as_str))
         .unwrap_or(1)
         .min(10);
     // Probabilities beside the values only where there is room for them and a bar.

@@ -2,7 +2,10 @@
 //! the one scrolled text ([`super::scroll`]), so what does not fit scrolls (↑↓, PgUp PgDn)
 //! with "↓ N more" on the border, and their keys stay on the bottom border.
 
-use super::{Theme, block, centered, paragraphs, popup, scroll};
+use super::layout::centered;
+use super::reflow::paragraphs;
+use super::widgets::{block, popup};
+use super::{Theme, scroll};
 use crate::app::format_number;
 use crate::app::{App, Goal, LessonState};
 use crate::lesson::Challenge;

@@ -2,7 +2,8 @@
 //! a marker where a hyperparameter changed; episode lengths and loss when there is room.
 //! Small panels get sparklines and the numbers in words.
 
-use super::{Theme, block};
+use super::Theme;
+use super::widgets::block;
 use crate::app::format_number;
 use crate::train::snapshot::Snapshot;
 use ratatui::Frame;

@@ -3,7 +3,8 @@
 //! told apart by letters (A, B, C, D) on the curves, in the legend and in the table; colour
 //! is a second cue only.
 
-use super::{Theme, block, keys_line};
+use super::Theme;
+use super::widgets::{block, keys_line};
 use crate::app::compare::{BandKind, CompareView, FORM_ROWS, FormRow, Stage, VaryOption};
 use crate::app::keymap::{self, KeyBar};
 use crate::app::{App, count, format_number};
@@ -374,7 +375,7 @@ fn render_table(
                 .map_or_else(|| vec!["0/0".to_string()], |a| row_cells(a, wide))
         })
         .collect();
-    let label_w = super::widest(plan.arms.iter().map(|a| a.label.as_str()))
+    let label_w = super::widgets::widest(plan.arms.iter().map(|a| a.label.as_str()))
         .unwrap_or(4)
         .clamp(4, 24);
     let widths: Vec<usize> = heads

@@ -2,7 +2,8 @@
 //! CartPole as a track with the cart and the pole at its true angle, the dice game as a
 //! small state diagram with the last roll.
 
-use super::{Theme, block};
+use super::Theme;
+use super::widgets::block;
 use crate::train::snapshot::{
     CartPoleFrame, Cell, DiceFrame, Frame as EnvFrame, GridFrame, MinAtarFrame, TaxiFrame, TextFrame,
 };
@@ -30,7 +31,7 @@ pub(super) fn preferred_size(env: &EnvFrame, large: bool) -> (u16, u16) {
         // Each name and a space between; two lines.
         EnvFrame::Walk(w) => (w.names.iter().map(|n| n.len() as u16 + 1).sum::<u16>() + 1, 4),
         EnvFrame::Text(t) => {
-            let widest = super::widest(t.lines.iter().map(String::as_str)).unwrap_or(0);
+            let widest = super::widgets::widest(t.lines.iter().map(String::as_str)).unwrap_or(0);
             (widest as u16 + 2, t.lines.len() as u16 + 2)
         }
     }

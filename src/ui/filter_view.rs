@@ -3,8 +3,9 @@
 //! line is its scale, so map row `r` sits level with board row `r + 1`, the centre of the
 //! 3×3 cells position `(r, c)` reads; on wide screens the columns line up too.
 
+use super::Theme;
 use super::agent_view::short;
-use super::{Theme, block};
+use super::widgets::block;
 use crate::train::snapshot::FilterMaps;
 use ratatui::Frame;
 use ratatui::layout::Rect;

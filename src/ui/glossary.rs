@@ -2,7 +2,8 @@
 //! Barto's notation (2nd ed.), each with the section that introduces it. Only the symbols
 //! the page's text contains are listed.
 
-use super::{Theme, block};
+use super::Theme;
+use super::widgets::block;
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};

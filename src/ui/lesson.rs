@@ -1,9 +1,9 @@
 //! The lesson screen: the page's text (live numbers filled in), the environment, the
 //! agent's view, the charts, the hyperparameter panel and a status line.
 
-use super::{
-    Theme, agent_view, block, charts, env_view, filter_view, glossary, keys_line, scroll, truth_view,
-};
+use super::reflow::reflow;
+use super::widgets::{block, keys_line};
+use super::{Theme, agent_view, charts, env_view, filter_view, glossary, scroll, truth_view};
 use crate::app::keymap::{self, KeyBar};
 use crate::app::params::PanelRow;
 use crate::app::{App, Focus, LessonState};
@@ -41,12 +41,12 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
     render_header(frame, header, lesson, th);
     let text_w = (body.width * 38 / 100).clamp(30, 64);
     let [text, right] = Layout::horizontal([Constraint::Length(text_w), Constraint::Min(40)]).areas(body);
-    if app.overlay == Some(crate::app::Overlay::Microscope) && super::microscope_docked(area) {
+    if app.overlay == Some(crate::app::Overlay::Microscope) && super::layout::microscope_docked(area) {
         let [page, microscope] =
             Layout::vertical([Constraint::Percentage(45), Constraint::Percentage(55)]).areas(text);
         render_text(frame, page, app, lesson, th);
         super::overlays::render_microscope_docked(frame, microscope, app, th);
-    } else if super::large(area) {
+    } else if super::layout::large(area) {
         // Room below the page: the symbols it uses, explained.
         let page_text = app.page_text();
         let wanted = glossary::height(&page_text, text.width).min(text.height / 2);
@@ -62,7 +62,7 @@ pub(super) fn render(frame: &mut Frame, area: Rect, app: &App, th: &Theme) {
         .truth_shown()
         .then_some(lesson.snapshot.truth.as_ref())
         .flatten();
-    let truth = truth.map(|t| (truth_view::preferred_size(t), super::large(area)));
+    let truth = truth.map(|t| (truth_view::preferred_size(t), super::layout::large(area)));
     render_right(frame, right, lesson, truth, th);
     render_status(frame, status, message_area, lesson, th);
     render_keys(frame, keys, lesson, th);
@@ -504,64 +504,11 @@ fn render_keys(frame: &mut Frame, area: Rect, lesson: &LessonState, th: &Theme) 
     frame.render_widget(Paragraph::new(keys_line(&refs, th, area.width)), area);
 }
 
-fn is_bullet(line: &str) -> bool {
-    let t = line.trim_start();
-    t.starts_with("• ") || t.starts_with("- ") || t.starts_with("* ")
-}
-
-/// Joins a page's hard-wrapped lines into paragraphs (blank lines separate them) so the
-/// pane wraps them to its own width; indented lines (formulas, tables) stay as written.
-pub(super) fn reflow(text: &str) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut paragraph: Vec<&str> = Vec::new();
-    let flush = |paragraph: &mut Vec<&str>, out: &mut Vec<String>| {
-        if !paragraph.is_empty() {
-            out.push(paragraph.join(" "));
-            paragraph.clear();
-        }
-    };
-    for line in text.lines() {
-        if line.trim().is_empty() {
-            flush(&mut paragraph, &mut out);
-            out.push(String::new());
-        } else if (line.starts_with(' ') || line.starts_with('\t'))
-            && paragraph.first().is_some_and(|first| is_bullet(first))
-        {
-            // An indented continuation of a bulleted item joins it.
-            paragraph.push(line.trim());
-        } else if line.starts_with(' ') || line.starts_with('\t') {
-            flush(&mut paragraph, &mut out);
-            out.push(line.to_string());
-        } else if is_bullet(line) {
-            flush(&mut paragraph, &mut out);
-            paragraph.push(line.trim_end());
-        } else {
-            paragraph.push(line.trim_end());
-        }
-    }
-    flush(&mut paragraph, &mut out);
-    out
-}
-
 /// A count in at most 6 characters: 9999, 12.3k, 4.56M.
 fn compact(n: u64) -> String {
     match n {
         0..=9_999 => n.to_string(),
         10_000..=999_999 => format!("{:.1}k", n as f64 / 1e3),
         _ => format!("{:.2}M", n as f64 / 1e6),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::reflow;
-
-    #[test]
-    fn reflows_paragraphs_and_keeps_indented_lines() {
-        let text = "one\ntwo\n\n  Q(s,a) ← r\nthree\n• a\n  b\n• c";
-        assert_eq!(
-            reflow(text),
-            vec!["one two", "", "  Q(s,a) ← r", "three", "• a b", "• c"]
-        );
     }
 }

@@ -1,6 +1,8 @@
 //! The lesson menu: the lessons in order with progress marks, a description pane, keys.
 
-use super::{Theme, block, keys_line, paragraphs};
+use super::Theme;
+use super::reflow::paragraphs;
+use super::widgets::{block, keys_line};
 use crate::app::App;
 use crate::app::Goal;
 use crate::app::keymap::{self, KeyBar};

@@ -1,7 +1,9 @@
 //! Popups over the screen: help and the update microscope (the challenge and hints
 //! windows are in `challenge.rs`).
 
-use super::{Theme, block, centered, num, popup, scroll};
+use super::layout::centered;
+use super::widgets::{block, num, popup};
+use super::{Theme, scroll};
 use crate::app::App;
 use crate::app::format_number;
 use crate::app::keymap;
@@ -81,7 +83,7 @@ fn explanation_lines(e: &Explanation, th: &Theme) -> Vec<Line<'static>> {
         Line::styled(th.text(&e.substituted), th.accent()),
         Line::raw(""),
     ];
-    let sym_w = super::widest(e.terms.iter().map(|t| t.symbol.as_str()))
+    let sym_w = super::widgets::widest(e.terms.iter().map(|t| t.symbol.as_str()))
         .unwrap_or(1)
         .min(16);
     for t in &e.terms {

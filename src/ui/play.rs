@@ -1,7 +1,8 @@
 //! Play mode: the environment large, the keys for each action, the reward and the state,
 //! and the comparison with a random agent from the same start.
 
-use super::{Theme, block, env_view, keys_line};
+use super::widgets::{block, keys_line};
+use super::{Theme, env_view};
 use crate::app::App;
 use crate::app::format_number;
 use crate::app::keymap::{self, KeyBar};

@@ -4,8 +4,9 @@
 //! error now and over training as a small chart. The numbers come from the snapshot
 //! (`train::ground_truth`); this module only lays them out.
 
+use super::Theme;
 use super::agent_view::{fit, short};
-use super::{Theme, block};
+use super::widgets::block;
 use crate::app::format_number;
 use crate::train::snapshot::{Cell, Frame as EnvFrame, Snapshot, TruthCell, TruthView};
 use ratatui::Frame;
