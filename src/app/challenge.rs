@@ -1,72 +1,19 @@
-//! The lesson's challenges: the current one's state, moving between them, grading an
-//! evaluation or a policy as snapshots arrive, checking a typed answer, and the hints.
+//! The lesson's challenges: moving between them (the current one's state is a
+//! [`ChallengeState`]), grading an evaluation or a policy as snapshots arrive, checking a
+//! typed answer, and the hints.
 //!
 //! A lesson's challenges are graded one after another: the tutor opens at the first one
 //! not yet passed, Enter after a pass moves on to the next, and ←/→ in the challenge
 //! window go back to an earlier one (or skip ahead).
 
-use super::grading::{SeedGrader, score};
-use super::predict::Question;
-use super::{App, Goal, LessonState, Overlay, format_number};
+use super::challenge_state::ChallengeState;
+use super::grading::score;
+use super::screen::Overlay;
+use super::state::{App, LessonState};
+use super::{Goal, format_number};
 use crate::lesson::Challenge;
-use crate::lesson::passes::{Evidence, PlannerState, Prediction};
-use crate::lesson::progress::{ChallengeProgress, LessonProgress};
-use crate::rl::agents::Explanation;
+use crate::lesson::passes::Evidence;
 use crate::train::runner::Command;
-
-/// The current challenge's state on the lesson screen.
-#[derive(Debug, Default)]
-pub struct ChallengeState {
-    /// Which of the lesson's challenges this is (0-based).
-    pub index: usize,
-    pub hints_shown: usize,
-    pub answer: String,
-    pub typing: bool,
-    /// The evaluation number whose result grades the challenge.
-    pub pending: Option<u64>,
-    pub passed: bool,
-    pub message: Option<String>,
-    /// For policy goals: which parts have held at some point, and the planner then.
-    pub parts_held: Vec<bool>,
-    pub parts_states: Vec<Option<PlannerState>>,
-    /// For predict goals: the question on screen, and the explanation before the update
-    /// asked for (to tell the new one when it arrives).
-    pub question: Option<Question>,
-    pub awaiting: Option<Option<Explanation>>,
-    /// Right predictions in a row, and what each was about (a pass records them).
-    pub streak: usize,
-    pub predictions: Vec<Prediction>,
-    /// For choose goals: the option chosen last.
-    pub chosen: Option<usize>,
-    /// A many-seed grading under way, and the last one's lines per seed.
-    pub grading: Option<SeedGrader>,
-    pub seed_lines: Vec<String>,
-}
-
-impl ChallengeState {
-    /// A fresh state for challenge `index`, with what was saved for it.
-    pub fn new(index: usize, challenge: Option<&Challenge>, saved: ChallengeProgress) -> Self {
-        let parts = match challenge.map(|c| &c.goal) {
-            Some(Goal::Policy { parts }) => parts.len(),
-            _ => 0,
-        };
-        Self {
-            index,
-            parts_held: vec![false; parts],
-            parts_states: vec![None; parts],
-            passed: saved.passed,
-            hints_shown: saved.hints_revealed,
-            ..Self::default()
-        }
-    }
-
-    /// The challenge to start a lesson at: the first one not yet passed (the first if all are).
-    pub fn first_open(challenges: &[Challenge], saved: &LessonProgress) -> usize {
-        (0..challenges.len())
-            .find(|&i| !saved.challenge(i).passed)
-            .unwrap_or(0)
-    }
-}
 
 impl LessonState {
     /// The challenge on screen, if the lesson has any.

@@ -3,11 +3,9 @@
 //! thread driver it runs on a thread of its own (the tutor shows a progress line); on the
 //! inline driver (scripts, tests) it runs at once, in virtual time.
 
-use super::{App, Driver, format_number};
+use super::driver::Driver;
 use crate::lesson::SeedGrading;
-use crate::lesson::passes::Evidence;
 use crate::train::metrics::EvalResult;
-use crate::train::runner::{Command, RunSpec};
 use crate::train::{Session, SessionConfig};
 use std::sync::mpsc::{self, Receiver, TryRecvError};
 
@@ -60,6 +58,57 @@ impl SeedGrader {
             self.budget,
             self.passed_count()
         )
+    }
+
+    /// Starts grading `config` on the goal's seeds: at once on the inline driver, on a
+    /// thread of its own on the thread driver (see [`SeedGrader::receive`]).
+    pub(super) fn start(config: SessionConfig, g: &SeedGrading<'_>, driver: Driver) -> Self {
+        let spec = GradingSpec::of(g);
+        let seeds: Vec<u64> = (1..=g.seeds as u64).collect();
+        let mut grader = SeedGrader {
+            metric: spec.metric.clone(),
+            threshold: g.threshold,
+            seeds: g.seeds,
+            required: g.required,
+            budget: g.budget,
+            results: Vec::new(),
+            env_args: config.env_args.clone(),
+            settings: config.settings.clone(),
+            rx: None,
+        };
+        match driver {
+            Driver::Inline => {
+                grader.results = seeds.iter().map(|&s| grade_seed(&config, s, &spec)).collect();
+            }
+            Driver::Thread => {
+                let (tx, rx) = mpsc::channel();
+                std::thread::spawn(move || {
+                    for s in seeds {
+                        if tx.send(grade_seed(&config, s, &spec)).is_err() {
+                            return; // the student left the lesson: stop
+                        }
+                    }
+                });
+                grader.rx = Some(rx);
+            }
+        }
+        grader
+    }
+
+    /// Takes the seeds graded on the thread since the last call.
+    pub(super) fn receive(&mut self) {
+        if let Some(rx) = self.rx.as_ref() {
+            loop {
+                match rx.try_recv() {
+                    Ok(r) => self.results.push(r),
+                    Err(TryRecvError::Empty) => break,
+                    Err(TryRecvError::Disconnected) => {
+                        self.rx = None;
+                        break;
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -115,137 +164,6 @@ impl GradingSpec {
             threshold: g.threshold,
             eval_episodes: g.eval_episodes,
             budget: g.budget,
-        }
-    }
-}
-
-impl App {
-    /// Starts grading the challenge on its seeds with the student's current settings.
-    pub(super) fn grade_on_seeds(&mut self, g: SeedGrading<'_>) {
-        let driver = self.driver;
-        let Some(lesson) = self.lesson.as_mut() else {
-            return;
-        };
-        let RunSpec::Agent(config) = lesson.spec.clone() else {
-            return;
-        };
-        lesson.send(Command::Pause);
-        let spec = GradingSpec::of(&g);
-        let seeds: Vec<u64> = (1..=g.seeds as u64).collect();
-        let mut grader = SeedGrader {
-            metric: spec.metric.clone(),
-            threshold: g.threshold,
-            seeds: g.seeds,
-            required: g.required,
-            budget: g.budget,
-            results: Vec::new(),
-            env_args: config.env_args.clone(),
-            settings: config.settings.clone(),
-            rx: None,
-        };
-        match driver {
-            Driver::Inline => {
-                grader.results = seeds.iter().map(|&s| grade_seed(&config, s, &spec)).collect();
-            }
-            Driver::Thread => {
-                let (tx, rx) = mpsc::channel();
-                std::thread::spawn(move || {
-                    for s in seeds {
-                        if tx.send(grade_seed(&config, s, &spec)).is_err() {
-                            return; // the student left the lesson: stop
-                        }
-                    }
-                });
-                grader.rx = Some(rx);
-            }
-        }
-        lesson.challenge.message = Some(grader.progress_line());
-        lesson.challenge.grading = Some(grader);
-        self.poll_grading();
-    }
-
-    /// Takes the seeds graded since the last frame; when all are in, the verdict.
-    pub fn poll_grading(&mut self) {
-        let Some(lesson) = self.lesson.as_mut() else {
-            return;
-        };
-        let Some(grader) = lesson.challenge.grading.as_mut() else {
-            return;
-        };
-        if let Some(rx) = grader.rx.as_ref() {
-            loop {
-                match rx.try_recv() {
-                    Ok(r) => grader.results.push(r),
-                    Err(TryRecvError::Empty) => break,
-                    Err(TryRecvError::Disconnected) => {
-                        grader.rx = None;
-                        break;
-                    }
-                }
-            }
-        }
-        if !grader.done() {
-            lesson.challenge.message = Some(grader.progress_line());
-            lesson.message = lesson.challenge.message.clone();
-            return;
-        }
-        let Some(grader) = lesson.challenge.grading.take() else {
-            return;
-        };
-        let passed = grader.passed_count();
-        let scores: Vec<String> = grader
-            .results
-            .iter()
-            .map(|r| match &r.score {
-                Ok(s) => format!(
-                    "seed {}: {}{}",
-                    r.seed,
-                    format_number(*s),
-                    if r.passed { " ✓" } else { "" }
-                ),
-                Err(why) => format!("seed {}: {why}", r.seed),
-            })
-            .collect();
-        let best = grader
-            .results
-            .iter()
-            .filter_map(|r| r.score.as_ref().ok().copied())
-            .fold(f64::NEG_INFINITY, f64::max);
-        let (metric, threshold, required, seeds) = (
-            grader.metric.clone(),
-            grader.threshold,
-            grader.required,
-            grader.seeds,
-        );
-        let (id, index) = (lesson.lesson.id.clone(), lesson.challenge.index);
-        if best.is_finite() {
-            self.progress.score(&id, index, best);
-        }
-        let Some(lesson) = self.lesson.as_mut() else {
-            return;
-        };
-        let summary = format!(
-            "{passed} of {seeds} seeds reached {metric} ≥ {} (needed {required})",
-            format_number(threshold)
-        );
-        lesson.challenge.seed_lines = scores;
-        if passed >= required {
-            let end = lesson.solution_and_next();
-            lesson.challenge.message = Some(format!("passed! {summary}. {end}"));
-            lesson.message = Some(format!("challenge passed! {summary} (c shows the solution)"));
-            if !lesson.challenge.passed {
-                lesson.challenge.passed = true;
-                let evidence = Evidence::Seeds {
-                    env_args: grader.env_args.clone(),
-                    settings: grader.settings.clone(),
-                };
-                self.record_pass(index, passed as f64, Some(evidence));
-            }
-        } else {
-            lesson.challenge.message = Some(format!(
-                "not yet: {summary}. Change a setting (H for a hint) and grade again."
-            ));
-            lesson.message = lesson.challenge.message.clone();
         }
     }
 }

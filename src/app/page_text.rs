@@ -1,6 +1,7 @@
 //! A lesson page's text with its `{placeholders}` filled, once per change.
 
-use super::{App, format_number};
+use super::state::{App, PageKey};
+use crate::plain::format_number;
 use crate::train::snapshot::Snapshot;
 
 impl App {
@@ -30,15 +31,6 @@ impl App {
         *cache = Some((key, filled.clone()));
         filled
     }
-}
-
-/// What a filled page depends on.
-#[derive(Clone, Debug, PartialEq)]
-pub(super) struct PageKey {
-    lesson: String,
-    page: usize,
-    version: u64,
-    env_args: Vec<(String, String)>,
 }
 
 /// Fills `{placeholders}` with live numbers: metrics, settings, `env.NAME` arguments.

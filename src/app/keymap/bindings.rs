@@ -1,8 +1,9 @@
 //! The table itself: every key binding of the tutor, with its help line and key-bar
 //! entries. See the parent module for how it is read.
 
-use super::{BarEntry, Binding, Context, KeyBar};
-use crate::app::{Action, Key};
+use super::binding::{BarEntry, Binding, Context, KeyBar};
+use crate::app::action::Action;
+use crate::app::key::Key;
 
 const fn bind(
     context: Context,
