@@ -71,7 +71,7 @@ pub struct App {
     /// The terminal was smaller than the tutor draws on at the last frame: keys other than
     /// quit and help wait (a key must not act on a screen nobody can see).
     pub too_small: std::cell::Cell<bool>,
-    /// The last frame was large enough for views side by side (`ui::large`).
+    /// The last frame was large enough for views side by side (`ui::layout::large`).
     pub large_screen: std::cell::Cell<bool>,
     /// The ground-truth view: shown or hidden by `v`; until then, shown on large screens
     /// only (on small ones it takes the environment's place).
