@@ -5,7 +5,8 @@ use crate::app::action::Action;
 use crate::app::key::Key;
 
 /// Where a binding acts. A key is looked up in the contexts active at the moment, in the
-/// order [`active_contexts`] gives; the first context that binds it wins.
+/// order [`active_contexts`](super::active_contexts) gives; the first context that binds
+/// it wins.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Context {
     /// Even while typing (Ctrl-C).
@@ -32,7 +33,8 @@ pub enum Context {
     Scrolling,
     /// The terminal is too small to draw on: only quit and help act.
     TooSmall,
-    /// Play mode (the environment's own action keys come first, see [`play_keys`]).
+    /// Play mode (the environment's own action keys come first, see
+    /// [`play_keys`](super::play_keys)).
     Play,
     /// The comparison view, choosing what to compare.
     CompareForm,
