@@ -7,6 +7,8 @@
 mod builtin;
 pub mod calc;
 mod check;
+#[cfg(test)]
+mod check_tests;
 pub mod claims;
 pub mod compare;
 pub mod course;
