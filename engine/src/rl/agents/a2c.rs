@@ -16,7 +16,8 @@
 //! solved check (`train::solved`) stops learning then and keeps the best policy.
 
 use super::actor_critic::{AcCore, actor_critic_config, actor_critic_hyperparams, actor_critic_methods};
-use super::common::{load_fresh, normalize, save_header, saved_field, terms};
+use super::common::{normalize, saved_field, terms};
+use super::kit::{load_fresh, save_header};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
 use crate::rl::env::Obs;
 use crate::rl::nn::actor_critic::{add_entropy_grad, add_log_prob_grad, entropy, policy_of};

@@ -237,7 +237,7 @@ pub(crate) use actor_critic_hyperparams;
 /// What an actor-critic agent (a struct with `cfg: $config` and `core: AcCore`, and a
 /// `with_config` constructor) derives from its config: the network settings, the
 /// constructor `new` with the defaults, the accessors `config` and `updates_done`, and its
-/// [`Configured`](super::common::Configured) impl. A live change reaches the optimisers.
+/// [`Configured`](super::kit::Configured) impl. A live change reaches the optimisers.
 macro_rules! actor_critic_config {
     ($agent:ty, $config:ident, $kind:literal) => {
         impl $config {

@@ -14,7 +14,8 @@
 //! The gradient bandit's update is stochastic gradient ascent on the expected reward:
 //! `∂ log π(A)/∂H(a) = 1[a = A] − π(a)`, the same ∇log π the policy-gradient agents use.
 
-use super::common::{configured, configured_agent, load_fresh, save_header, terms};
+use super::common::terms;
+use super::kit::{configured, configured_agent, load_fresh, save_header};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, TrainingBudget};
 use crate::rl::env::Obs;
 use crate::rl::params::{ParamKind, float, hyperparams};

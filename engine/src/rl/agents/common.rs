@@ -1,15 +1,15 @@
-//! Pieces every neural agent uses: turning observations into network inputs, greedy
-//! choices, the checks and parameter replay of a save file, and the environment's solved
-//! line.
+//! Pieces the agents share: turning observations into network inputs, greedy choices,
+//! the numbers of an explanation, and reading a save file back (its header, its
+//! hyperparameters, its fields). What an agent's file declares itself with is the kit
+//! (`kit.rs`).
 
-use super::{Agent, Diverged, EnvInfo, ParamEffect, Term};
+use super::{Agent, Diverged, SAVE_VERSION, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::Mlp;
 use crate::rl::nn::persist::mlp_from_json;
-use crate::rl::params::{self, Hyperparams, ParamError};
 use crate::rl::seeding::Rng;
 use rand::RngExt;
-use serde_json::{Value, json};
+use serde_json::Value;
 
 /// Turns observations into network inputs: vectors as they are (optionally scaled), state
 /// indices one-hot.
@@ -133,11 +133,11 @@ pub(crate) fn check_header(json: &Value, kind: &str) -> Result<(), String> {
     if json["format"] != "rltutor-agent" {
         return Err("not a saved rltutor agent (`format` is not \"rltutor-agent\")".to_string());
     }
-    if json["version"] != super::SAVE_VERSION {
+    if json["version"] != SAVE_VERSION {
         return Err(format!(
             "saved agent version {} is not supported (expected {})",
             json["version"],
-            super::SAVE_VERSION
+            SAVE_VERSION
         ));
     }
     if json["kind"] != kind {
@@ -184,142 +184,6 @@ pub(crate) fn apply_saved_params(agent: &mut dyn Agent, params: &Value) -> Resul
         }
     }
     Ok(())
-}
-
-/// An agent whose hyperparameters are one [`hyperparams!`](crate::rl::params::hyperparams)
-/// struct. Its `kind`, `param_specs`, `param_values` and `set_param` follow from this
-/// ([`configured_agent!`] writes them into its `impl Agent`), and so does the start of its
-/// `load` ([`load_fresh`]).
-pub trait Configured: Sized {
-    type Config: Hyperparams;
-    /// The agent's id (`dqn`): its `kind`, and the name messages use.
-    const KIND: &'static str;
-    fn config(&self) -> &Self::Config;
-    fn config_mut(&mut self) -> &mut Self::Config;
-    /// The defaults for the environment the agent was made for (`--set help` lists them).
-    fn defaults(&self) -> Self::Config;
-    /// Puts a live change into effect where other parts hold a copy of a value (an
-    /// optimiser's learning rate, the current ε).
-    fn apply_live(&mut self) {}
-    /// Builds the agent afresh after a change that needs it (a network's shape).
-    fn rebuild(&mut self);
-    /// A new agent with its defaults for `env`, seeded.
-    fn fresh(env: &EnvInfo, seed: u64) -> Self;
-    /// Restores an agent from its save file (header and version already checked).
-    fn load_saved(json: &Value, env: &EnvInfo) -> Result<Self, String>;
-}
-
-/// The [`Configured`] impl of an agent that keeps its hyperparameters in a field `cfg` of
-/// type `$config` (made by `hyperparams!` with the constructor `for_env`), has the
-/// constructors `new(env, seed)` and `with_config(env, cfg, seed)` and an inherent
-/// `apply_live_params`, and finds `env_info()` and `seed` on itself or on the field named
-/// after `via`. A restarting change rebuilds it with the same seed.
-#[macro_export]
-macro_rules! configured {
-    ($agent:ty, $config:ident, $kind:literal $(, via $field:ident)?) => {
-        impl $crate::rl::agents::kit::Configured for $agent {
-            type Config = $config;
-            const KIND: &'static str = $kind;
-
-            fn config(&self) -> &$config {
-                &self.cfg
-            }
-
-            fn config_mut(&mut self) -> &mut $config {
-                &mut self.cfg
-            }
-
-            fn defaults(&self) -> $config {
-                $config::for_env(&self$(.$field)?.env_info())
-            }
-
-            fn apply_live(&mut self) {
-                self.apply_live_params();
-            }
-
-            fn rebuild(&mut self) {
-                *self = Self::with_config(&self$(.$field)?.env_info(), self.cfg.clone(), self$(.$field)?.seed);
-            }
-
-            fn fresh(env: &$crate::rl::agents::EnvInfo, seed: u64) -> Self {
-                Self::new(env, seed)
-            }
-
-            fn load_saved(
-                json: &$crate::rl::agents::kit::serde_json::Value,
-                env: &$crate::rl::agents::EnvInfo,
-            ) -> Result<Self, String> {
-                Self::load(json, env)
-            }
-        }
-    };
-}
-pub use crate::configured;
-
-/// `set_param` of a [`Configured`] agent: parse and check against the spec, store, then
-/// put it into effect live or rebuild.
-pub fn set_configured<A: Configured>(
-    agent: &mut A,
-    name: &str,
-    value: &str,
-) -> Result<ParamEffect, ParamError> {
-    let specs = agent.defaults().specs();
-    if params::set_in(A::KIND, agent.config_mut(), &specs, name, value)? {
-        agent.apply_live();
-        Ok(ParamEffect::Live)
-    } else {
-        agent.rebuild();
-        Ok(ParamEffect::Restart)
-    }
-}
-
-/// The `Agent` methods that follow from [`Configured`]: `kind`, `param_specs`,
-/// `param_values`, `set_param`. Used inside `impl Agent for X`.
-#[macro_export]
-macro_rules! configured_agent {
-    () => {
-        fn kind(&self) -> &'static str {
-            <Self as $crate::rl::agents::kit::Configured>::KIND
-        }
-
-        fn param_specs(&self) -> Vec<$crate::rl::params::ParamSpec> {
-            $crate::rl::params::Hyperparams::specs(&$crate::rl::agents::kit::Configured::defaults(self))
-        }
-
-        fn param_values(&self) -> Vec<(&'static str, $crate::rl::params::ParamValue)> {
-            $crate::rl::params::Hyperparams::values($crate::rl::agents::kit::Configured::config(self))
-        }
-
-        fn set_param(
-            &mut self,
-            name: &str,
-            value: &str,
-        ) -> Result<$crate::rl::agents::ParamEffect, $crate::rl::params::ParamError> {
-            $crate::rl::agents::kit::set_configured(self, name, value)
-        }
-    };
-}
-pub use crate::configured_agent;
-
-/// The start of every neural agent's `load`: the header checked, a fresh agent of the
-/// saved seed with the saved hyperparameters applied. The caller then restores weights,
-/// optimiser state, streams and counters.
-pub fn load_fresh<A: Agent + Configured>(json: &Value, env: &EnvInfo) -> Result<A, String> {
-    check_header(json, A::KIND)?;
-    let seed = json["seed"].as_u64().ok_or("`seed` must be a whole number")?;
-    let mut agent = A::fresh(env, seed);
-    apply_saved_params(&mut agent, &json["params"])?;
-    Ok(agent)
-}
-
-/// The fields every save file starts with: format, version, kind and hyperparameters.
-pub fn save_header(agent: &dyn Agent) -> Value {
-    json!({
-        "format": "rltutor-agent",
-        "version": super::SAVE_VERSION,
-        "kind": agent.kind(),
-        "params": super::params_json(agent),
-    })
 }
 
 /// A saved network that must have the shape of `like` (the one the saved hyperparameters

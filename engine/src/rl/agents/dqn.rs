@@ -13,89 +13,22 @@
 //! about 2.7×; a learning rate of 1e-3 solved only 92. BENCHMARKS.md,
 //! "Defaults over seeds", has these and the fresh-seed figures.
 //!
-//! On images (MinAtar's boards) the Q-network is convolutional and the defaults are MinAtar's
-//! DQN baseline instead: both are chosen in one place, [`super::dqn_net`].
+//! On images (MinAtar's boards) the Q-network is convolutional ([`super::dqn_net`]) and the
+//! defaults are MinAtar's DQN baseline instead ([`MINATAR_BASELINE`], in `dqn_config.rs`).
 
-use super::common::{
-    ObsEncoder, argmax, clip_norm, configured, configured_agent, load_fresh, save_header, saved_count,
-};
+use super::common::{ObsEncoder, argmax, clip_norm, saved_count};
+pub use super::dqn_config::{DqnConfig, EpsilonSchedule, MINATAR_BASELINE, TUNED};
 use super::dqn_net::{QNet, QWorkspace};
+use super::kit::{configured, configured_agent, load_fresh, save_header};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, FilterMaps, Learned, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::persist::{adam_from_json, adam_to_json};
-use crate::rl::nn::{Activation, Adam, Loss, Optimizer};
-use crate::rl::params::{ParamKind, choice_param_type, float, hidden_sizes, hyperparams, int, log_float};
+use crate::rl::nn::{Adam, Loss, Optimizer};
 use crate::rl::replay::ReplayBuffer;
 use crate::rl::seeding::{self, Rng};
 use crate::rl::seeding::{rng_from_json, rng_to_json};
 use rand::RngExt;
 use serde_json::{Value, json};
-
-/// How ε falls from `epsilon` to `epsilon_min`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum EpsilonSchedule {
-    /// Linearly over the first `exploration_steps` env steps (SB3's `exploration_fraction`
-    /// times the run's length), then flat.
-    Linear,
-    /// `ε ← max(epsilon_min, ε·epsilon_decay)` after every env step.
-    Exponential,
-}
-
-impl EpsilonSchedule {
-    pub const NAMES: &'static [&'static str] = &["linear", "exponential"];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Linear => "linear",
-            Self::Exponential => "exponential",
-        }
-    }
-
-    pub fn from_name(name: &str) -> Option<Self> {
-        match name {
-            "linear" => Some(Self::Linear),
-            "exponential" => Some(Self::Exponential),
-            _ => None,
-        }
-    }
-}
-
-choice_param_type!(EpsilonSchedule);
-
-hyperparams! {
-    /// DQN's hyperparameters.
-    pub struct DqnConfig;
-    defaults: fn vector_defaults(env);
-    specs: d;
-    learning_rate: f64 = 2.3e-3, log_float(1e-6, 10.0), true,
-        "Adam's step size; large values (≥ 0.1) make the Q-values diverge";
-    gamma: f64 = 0.99, float(0.0, 0.9999), true, "discount factor γ of future rewards";
-    batch_size: usize = 64, int(1, 4096), true, "transitions per gradient step, sampled from the replay buffer";
-    buffer_size: usize = 100_000, int(1, 10_000_000), false, "how many recent transitions the replay buffer keeps";
-    learning_starts: u64 = 1000, int(0, 10_000_000), true, "env steps of pure collection before the first gradient step";
-    train_freq: u64 = 256, int(1, 100_000), true, "train every this many env steps";
-    gradient_steps: usize = 128, int(1, 100_000), true, "gradient steps each time it trains";
-    target_update: u64 = 10, int(1, 1_000_000), true, "env steps between target-network updates";
-    tau: f64 = 1.0, float(0.0, 1.0), true,
-        "target update weight: 1 copies the online network, < 1 blends it in (soft update)";
-    loss: Loss = Loss::Huber, ParamKind::Choice(Loss::NAMES), true, "huber (gentle on large TD errors) or mse";
-    epsilon: f64 = 1.0, float(0.0, 1.0), true, "exploration rate ε at the start";
-    epsilon_min: f64 = 0.04, float(0.0, 1.0), true, "exploration rate ε once the schedule has run";
-    epsilon_schedule: EpsilonSchedule = EpsilonSchedule::Linear, ParamKind::Choice(EpsilonSchedule::NAMES), true,
-        "linear over exploration_steps, or exponential by epsilon_decay per step";
-    exploration_steps: u64 = 5000, int(1, 100_000_000), true,
-        "env steps over which ε falls linearly (SB3's exploration_fraction × total steps)";
-    epsilon_decay: f64 = 0.9995, float(0.0, 1.0), true, "ε's factor per env step with the exponential schedule";
-    hidden: Vec<usize> = vec![80, 80], hidden_sizes(), false,
-        "hidden layer sizes of the Q-network, e.g. 64,64 (changing it restarts)";
-    activation: Activation = Activation::Relu, ParamKind::Choice(Activation::NAMES), false,
-        "non-linearity of the hidden layers (changing it restarts)";
-    double_dqn: bool = true, ParamKind::Bool, true,
-        "Double DQN: the online network picks a′, the target network values it";
-    max_grad_norm: f64 = 10.0, float(0.0, 1e6), true, "clip the gradient's global norm to this (0: no clipping)";
-    scale_obs: bool = false, ParamKind::Bool, false,
-        "divide each observation component by its finite bound (changing it restarts)";
-}
 
 /// The numbers of one sampled transition in the last gradient step, for the explanation.
 #[derive(Clone, Debug, PartialEq)]

@@ -11,8 +11,7 @@
 //! in a [`player_file`], which halves it again.
 
 use crate::rl::agents::common::{layer_sizes, saved_mlp};
-use crate::rl::agents::dqn::DqnConfig;
-use crate::rl::agents::{EnvInfo, FilterMaps};
+use crate::rl::agents::FilterMaps;
 use crate::rl::nn::conv::{ConvNet, ConvWorkspace};
 use crate::rl::nn::persist::{base64_decode, base64_encode, mlp_to_json};
 use crate::rl::nn::{Activation, Mlp, Params, Workspace};
@@ -24,51 +23,6 @@ use serde_json::{Value, json};
 pub const CONV_FILTERS: usize = 16;
 /// ... of 3×3 cells (valid padding, stride 1: a 10×10 board gives 8×8 positions).
 pub const CONV_KERNEL: usize = 3;
-
-impl DqnConfig {
-    /// The defaults for an environment: on vectors [`DqnConfig::vector_defaults`] (tuned
-    /// on CartPole), on images MinAtar's DQN baseline ([`DqnConfig::minatar_baseline`]).
-    pub fn for_env(env: &EnvInfo) -> Self {
-        let mut cfg = Self::vector_defaults(env);
-        if env.image.is_some() {
-            cfg.minatar_baseline();
-        }
-        cfg
-    }
-
-    /// The settings of MinAtar's `examples/dqn.py` (Young & Tian, 2019): replay of 100k,
-    /// batch 32, learning after 5000 frames, one gradient step per frame, target network
-    /// copied every 1000 frames, ε from 1 to 0.1 over 100k frames, γ 0.99, Huber
-    /// (`smooth_l1_loss`), one hidden layer of 128, no gradient clipping, step size 0.00025.
-    /// (dqn.py's ε falls over the 100k frames after the first 5000 random ones; here over
-    /// the first 100k, as every DQN schedule in this crate.)
-    ///
-    /// One difference: MinAtar steps with centred RMSProp (α 0.95, momentum 0.95, ε 0.01); this library's
-    /// optimizer is Adam (PyTorch's defaults), at the same step size. Adam is RMSProp's
-    /// second-moment scaling plus momentum and bias correction; it is what the later MinAtar
-    /// studies use (e.g. Obando-Ceron & Castro, 2021, "Revisiting Rainbow"), and one optimizer
-    /// keeps every agent's save file and live settings alike.
-    fn minatar_baseline(&mut self) {
-        self.learning_rate = 0.00025;
-        self.batch_size = 32;
-        self.buffer_size = 100_000;
-        self.learning_starts = 5000;
-        self.train_freq = 1;
-        self.gradient_steps = 1;
-        self.target_update = 1000;
-        self.tau = 1.0;
-        self.loss = crate::rl::nn::Loss::Huber;
-        self.epsilon = 1.0;
-        self.epsilon_min = 0.1;
-        self.exploration_steps = 100_000;
-        self.gamma = 0.99;
-        self.hidden = vec![128];
-        self.activation = Activation::Relu;
-        self.max_grad_norm = 0.0;
-        // MinAtar's baseline is plain DQN (the CartPole defaults use Double DQN).
-        self.double_dqn = false;
-    }
-}
 
 /// A Q-network: observation in, one Q-value per action out.
 #[derive(Clone, Debug, PartialEq)]

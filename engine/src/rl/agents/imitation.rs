@@ -10,10 +10,8 @@
 //! learns. It imitates players that were only lucky, so it stops well short of the
 //! solved line: there is no reward signal past the threshold to climb.
 
-use super::common::{
-    ObsEncoder, argmax, configured, configured_agent, layer_sizes, load_fresh, restore_fields, save_header,
-    saved_field, saved_mlp,
-};
+use super::common::{ObsEncoder, argmax, layer_sizes, restore_fields, saved_field, saved_mlp};
+use super::kit::{configured, configured_agent, load_fresh, save_header};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term, TrainingBudget};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::actor_critic::{add_log_prob_grad, policy_of};

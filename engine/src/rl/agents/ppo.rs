@@ -18,7 +18,8 @@
 //! (`train::solved`), as for every agent.
 
 use super::actor_critic::{AcCore, actor_critic_config, actor_critic_hyperparams, actor_critic_methods};
-use super::common::{load_fresh, normalize, restore_fields, save_header, terms};
+use super::common::{normalize, restore_fields, terms};
+use super::kit::{load_fresh, save_header};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned};
 use crate::rl::env::Obs;
 use crate::rl::nn::actor_critic::{add_entropy_grad, add_log_prob_grad, entropy, policy_of};

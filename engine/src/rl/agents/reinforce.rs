@@ -4,10 +4,8 @@
 //! and standard deviation 1, the episode's losses summed, one Adam step. An optional
 //! learned baseline (a value network) subtracts `V(s_t)` from the return.
 
-use super::common::{
-    ObsEncoder, argmax, clip_norm, configured, configured_agent, diverged, layer_sizes, load_fresh,
-    save_header, saved_count, saved_mlp,
-};
+use super::common::{ObsEncoder, argmax, clip_norm, diverged, layer_sizes, saved_count, saved_mlp};
+use super::kit::{configured, configured_agent, load_fresh, save_header};
 use super::{Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, Term};
 use crate::rl::env::{Obs, ObservationSpace};
 use crate::rl::nn::persist::{adam_from_json, adam_to_json, mlp_to_json};

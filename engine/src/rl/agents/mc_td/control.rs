@@ -17,13 +17,13 @@
 
 use super::explain::{ValueUpdate, q_explanation, waiting};
 use super::{
-    EpisodeLearner, Visit, check_estimate, first_visits, is_blackjack, n_states, specs_without, state_of,
-    step_size, stick20,
+    EpisodeLearner, Visit, check_estimate, first_visits, is_blackjack, specs_without, state_of, step_size,
+    stick20,
 };
 use crate::rl::agents::kit::{Configured, load_fresh, save_header, saved_field, set_configured};
 use crate::rl::agents::{
-    Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, MakeAgentError, ParamEffect,
-    TrainingBudget,
+    Agent, AgentView, Diverged, EnvInfo, EnvMatch, Experience, Explanation, Learned, ParamEffect, TrainingBudget,
+    Tuned, tuned_config, tuned_episodes,
 };
 use crate::rl::env::Obs;
 use crate::rl::params::{self, Hyperparams, ParamError, ParamSpec, ParamValue, float};
@@ -33,7 +33,7 @@ use rand::RngExt;
 crate::hyperparams! {
     /// Monte Carlo control's settings.
     pub struct ControlConfig;
-    defaults: fn for_env(env);
+    defaults: fn generic(env);
     specs: d;
     alpha: f64 = 0.0, float(0.0, 1.0), true,
         "step size α: 0 averages the returns (1/N(s,a), the book's algorithms); a constant α weights recent episodes more";
@@ -41,6 +41,21 @@ crate::hyperparams! {
     epsilon: f64 = 0.1, float(0.0, 1.0), true,
         "mc-control: the chance of a uniformly random action (the policy is ε-soft, §5.4)";
     initial_q: f64 = 0.0, float(-1e6, 1e6), false, "the value every Q(s,a) starts at";
+}
+
+/// The control agents' defaults per environment: 100,000 episodes on Blackjack, 1,000
+/// elsewhere; the generic settings everywhere.
+pub const CONTROL_TUNED: &[Tuned] = &[Tuned {
+    env: EnvMatch::Id("Blackjack-v1"),
+    settings: &[],
+    episodes: Some(100_000),
+}];
+
+impl ControlConfig {
+    /// The defaults for an environment: the generic ones with [`CONTROL_TUNED`]'s row.
+    pub fn for_env(env: &EnvInfo) -> Self {
+        tuned_config(Self::generic(env), CONTROL_TUNED, env)
+    }
 }
 
 /// Monte Carlo control; `EXPLORING_STARTS` picks Monte Carlo ES (`mc-es`) or ε-soft
@@ -90,15 +105,6 @@ impl<const ES: bool> McControl<ES> {
             seed,
             cfg,
         }
-    }
-
-    fn kind_name() -> &'static str {
-        if ES { "mc-es" } else { "mc-control" }
-    }
-
-    /// Made only on environments with discrete states.
-    pub fn make(env: &EnvInfo, seed: u64) -> Result<Self, MakeAgentError> {
-        n_states(Self::kind_name(), env).map(|_| Self::new(env, seed))
     }
 
     fn env_info(&self) -> EnvInfo {
@@ -307,11 +313,7 @@ where
     }
 
     fn default_budget(&self) -> Option<TrainingBudget> {
-        Some(TrainingBudget::Episodes(if is_blackjack(&self.info) {
-            100_000
-        } else {
-            1_000
-        }))
+        Some(TrainingBudget::Episodes(tuned_episodes(CONTROL_TUNED, &self.info, 1_000)))
     }
 
     fn save(&self) -> serde_json::Value {

@@ -6,14 +6,22 @@
 //! They work on environments with discrete states. The prediction agents estimate `V` of a
 //! fixed policy ([`Policy`]): Blackjack's "stick on 20 or 21" (Example 5.1) or the uniformly
 //! random one (the random walk of Example 6.2); the control agents estimate `Q` and improve
-//! their policy from it.
+//! their policy from it. Their rows refuse environments without discrete states
+//! ([`Fits::DiscreteStates`](crate::rl::agents::Fits::DiscreteStates)).
+//!
+//! The files: this one what all four share, `prediction.rs` and `control.rs` the agents
+//! (algorithm, config and defaults per environment, save), `explain.rs` their updates with
+//! their numbers.
 
 pub mod control;
 mod explain;
 pub mod prediction;
 
-use super::{Diverged, EnvInfo, Experience, Learned, MakeAgentError};
-use crate::rl::env::{Obs, ObservationSpace};
+pub use control::CONTROL_TUNED;
+pub use prediction::PREDICTION_TUNED;
+
+use super::{Diverged, EnvInfo, Experience, Learned};
+use crate::rl::env::Obs;
 use crate::rl::envs::{blackjack, random_walk};
 use crate::rl::params::ParamSpec;
 use crate::rl::seeding::Rng;
@@ -30,15 +38,6 @@ crate::rl::params::named_choices! {
 }
 
 impl Policy {
-    /// The policy a prediction agent evaluates by default: Example 5.1's on Blackjack.
-    pub fn default_for(env: &EnvInfo) -> Self {
-        if is_blackjack(env) {
-            Self::Stick20
-        } else {
-            Self::Random
-        }
-    }
-
     /// The action in `state`.
     pub fn action(self, state: usize, n_actions: usize, rng: &mut Rng) -> usize {
         match self {
@@ -71,18 +70,6 @@ pub fn is_blackjack(env: &EnvInfo) -> bool {
 
 fn is_walk(env: &EnvInfo) -> bool {
     env.id.eq_ignore_ascii_case("RandomWalk-5")
-}
-
-/// The number of states, or the refusal of an environment whose states are continuous.
-fn n_states(kind: &str, env: &EnvInfo) -> Result<usize, MakeAgentError> {
-    match env.observation_space {
-        ObservationSpace::Discrete(n) if env.n_actions > 0 => Ok(n),
-        _ => Err(MakeAgentError::Unsupported {
-            kind: kind.to_string(),
-            env: env.id.clone(),
-            why: "it learns a table of values and needs discrete states and actions (e.g. Blackjack-v1, RandomWalk-5, FrozenLake-v1)".to_string(),
-        }),
-    }
 }
 
 /// A state's table row (0 for an observation of the wrong kind: the agents refuse

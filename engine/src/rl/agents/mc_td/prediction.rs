@@ -13,51 +13,75 @@
 //! `alpha` is 0, else the constant `alpha` (Example 6.2's constant-α MC).
 
 use super::explain::{ValueUpdate, mc_explanation, td_explanation, waiting};
-use super::{
-    EpisodeLearner, Policy, Visit, Visits, check_estimate, first_visits, is_walk, n_states, state_of,
-    step_size,
-};
+use super::{EpisodeLearner, Policy, Visit, Visits, check_estimate, first_visits, is_walk, state_of, step_size};
 use crate::rl::agents::kit::{Configured, load_fresh, save_header, saved_field, set_configured};
 use crate::rl::agents::{
-    Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, MakeAgentError, ParamEffect,
-    TrainingBudget,
+    Agent, AgentView, Diverged, EnvInfo, EnvMatch, Experience, Explanation, Learned, ParamEffect, TrainingBudget,
+    Tuned, tuned_config, tuned_episodes,
 };
 use crate::rl::env::Obs;
 use crate::rl::params::{self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float};
 use crate::rl::seeding::{self, Rng, rng_from_json, rng_to_json};
 
-fn default_initial_v(env: &EnvInfo) -> f64 {
-    // Example 6.2 starts every estimate at 0.5, halfway between the walk's two ends.
-    if is_walk(env) { 0.5 } else { 0.0 }
-}
+/// The prediction agents' defaults per environment. Blackjack: Example 5.1's policy
+/// (stick on 20 or 21) and 10,000 episodes (Figure 5.1's 500,000 would be minutes in the
+/// tutor; 10,000 is its left column). The random walk: every estimate starting at 0.5,
+/// halfway between the walk's two ends, and Example 6.2's 100 episodes. Elsewhere the
+/// random policy from 0, for 1,000 episodes.
+pub const PREDICTION_TUNED: &[Tuned] = &[
+    Tuned {
+        env: EnvMatch::Id("Blackjack-v1"),
+        settings: &[("policy", "stick20")],
+        episodes: Some(10_000),
+    },
+    Tuned {
+        env: EnvMatch::Id("RandomWalk-5"),
+        settings: &[("initial_v", "0.5")],
+        episodes: Some(100),
+    },
+];
 
 crate::hyperparams! {
     /// Monte Carlo prediction's settings.
     pub struct McPredictionConfig;
-    defaults: fn for_env(env);
+    defaults: fn generic(env);
     specs: d;
     visits: Visits = Visits::First, ParamKind::Choice(Visits::NAMES), true,
         "first: average the return after the first visit of a state in each episode (§5.1); every: after every visit";
     alpha: f64 = 0.0, float(0.0, 1.0), true,
         "step size α: 0 averages the returns (1/N(s)); a constant α weights recent episodes more (Example 6.2's constant-α MC)";
     gamma: f64 = 1.0, float(0.0, 1.0), true, "discount factor γ (the book's episodic tasks use 1)";
-    initial_v: f64 = default_initial_v(env), float(-1e6, 1e6), false,
+    initial_v: f64 = 0.0, float(-1e6, 1e6), false,
         "the value every V(s) starts at (RandomWalk 0.5 as in Example 6.2, otherwise 0)";
-    policy: Policy = Policy::default_for(env), ParamKind::Choice(Policy::NAMES), false,
+    policy: Policy = Policy::Random, ParamKind::Choice(Policy::NAMES), false,
         "the policy followed and evaluated: random (uniform) or stick20 (Blackjack: stick on 20 or 21, Example 5.1)";
 }
 
 crate::hyperparams! {
     /// TD(0) prediction's settings.
     pub struct Td0Config;
-    defaults: fn for_env(env);
+    defaults: fn generic(env);
     specs: d;
     alpha: f64 = 0.1, float(0.0, 1.0), true, "step size α of every update (Example 6.2 shows 0.05, 0.1, 0.15)";
     gamma: f64 = 1.0, float(0.0, 1.0), true, "discount factor γ (the book's episodic tasks use 1)";
-    initial_v: f64 = default_initial_v(env), float(-1e6, 1e6), false,
+    initial_v: f64 = 0.0, float(-1e6, 1e6), false,
         "the value every V(s) starts at (RandomWalk 0.5 as in Example 6.2, otherwise 0)";
-    policy: Policy = Policy::default_for(env), ParamKind::Choice(Policy::NAMES), false,
+    policy: Policy = Policy::Random, ParamKind::Choice(Policy::NAMES), false,
         "the policy followed and evaluated: random (uniform) or stick20 (Blackjack: stick on 20 or 21, Example 5.1)";
+}
+
+impl McPredictionConfig {
+    /// The defaults for an environment: the generic ones with [`PREDICTION_TUNED`]'s row.
+    pub fn for_env(env: &EnvInfo) -> Self {
+        tuned_config(Self::generic(env), PREDICTION_TUNED, env)
+    }
+}
+
+impl Td0Config {
+    /// The defaults for an environment: the generic ones with [`PREDICTION_TUNED`]'s row.
+    pub fn for_env(env: &EnvInfo) -> Self {
+        tuned_config(Self::generic(env), PREDICTION_TUNED, env)
+    }
 }
 
 /// What both prediction agents keep: the table of values, visit counts and the policy's
@@ -170,11 +194,6 @@ macro_rules! prediction_agent {
             Self::with_config(env, $config::for_env(env), seed)
         }
 
-        /// Made only on environments with discrete states.
-        pub fn make(env: &EnvInfo, seed: u64) -> Result<Self, MakeAgentError> {
-            n_states(Self::KIND, env).map(|_| Self::new(env, seed))
-        }
-
         fn apply_live_params(&mut self) {}
 
         pub fn values(&self) -> &[f64] {
@@ -212,8 +231,10 @@ macro_rules! prediction_agent {
         }
 
         fn default_budget(&self) -> Option<TrainingBudget> {
-            Some(TrainingBudget::Episodes(default_episodes(
+            Some(TrainingBudget::Episodes(tuned_episodes(
+                PREDICTION_TUNED,
                 &self.values.info,
+                1_000,
             )))
         }
     };
@@ -326,19 +347,6 @@ impl Agent for McPrediction {
         let mut json = self.values.save(self);
         json["episode"] = serde_json::json!(self.episode);
         json
-    }
-}
-
-/// Episodes `run` trains a prediction agent for by default: Figure 5.1's 500,000 on
-/// Blackjack would be minutes in the tutor, so 10,000 (its left column); Example 6.2's 100
-/// on the walk; 1,000 elsewhere.
-fn default_episodes(env: &EnvInfo) -> usize {
-    if super::is_blackjack(env) {
-        10_000
-    } else if is_walk(env) {
-        100
-    } else {
-        1_000
     }
 }
 

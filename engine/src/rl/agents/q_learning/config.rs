@@ -1,7 +1,8 @@
-//! The tabular agents' hyperparameters and their defaults per environment.
+//! The tabular agents' hyperparameters and their defaults per environment: the tables
+//! [`OFF_POLICY_TUNED`] and [`ON_POLICY_TUNED`], which the agents' rows name too.
 
-use super::Rule;
-use crate::rl::agents::EnvInfo;
+use super::rule::Rule;
+use crate::rl::agents::{EnvInfo, EnvMatch, Tuned, tuned_config, tuned_episodes};
 use crate::rl::discretize;
 use crate::rl::env::ObservationSpace;
 use crate::rl::params::{ParamKind, float, hyperparams, int, log_float};
@@ -46,161 +47,178 @@ hyperparams! {
 /// discrete states have none.
 pub(super) const SHAPE_PARAMS: [&str; 2] = ["buckets", "bounds"];
 
-/// Whether a FrozenLake map is the 8x8 one (or larger), which needs longer schedules.
-fn is_big_lake(env: &EnvInfo) -> bool {
-    env.id.to_ascii_lowercase().contains("8x8") || env.observation_space.n_states().is_some_and(|n| n > 16)
-}
+/// The defaults on each of the course's environments, chosen so that `run` with no `--set`
+/// learns it on at least 99 of 100 seeds (BENCHMARKS.md, "Defaults over seeds", has the
+/// measurements behind each number). ε decays exponentially per episode
+/// (`ε ← max(ε_min, ε·epsilon_decay)`) except on CartPole. Q-learning's and Double
+/// Q-learning's are [`OFF_POLICY_TUNED`], SARSA's and Expected SARSA's [`ON_POLICY_TUNED`];
+/// anything else (grid worlds, the dice game) keeps the generic α 0.1 constant, γ 0.99,
+/// ε 1 → 0.05 by ×0.995 for 1,000 episodes.
+///
+/// Taxi-v3, Q-learning: α 1 constant (Taxi is deterministic, so one update with α = 1 puts
+/// Q(s,a) at its target, r + γ·max Q(s′,·)), γ 0.99, ε 1 → 0.01 by ×0.9995 (0.01 after
+/// ~9,200 episodes); 10,000 episodes. On the evaluation seeds tried this greedy policy
+/// scores what 40,000 episodes reach: the 1,000-episode target of 7.7 sits within the
+/// sampling noise of the optimum on some seeds (BENCHMARKS.md).
+const TAXI_OFF_POLICY: Tuned = Tuned {
+    env: EnvMatch::IdStart("Taxi"),
+    settings: &[("alpha", "1"), ("epsilon_min", "0.01"), ("epsilon_decay", "0.9995")],
+    episodes: Some(10_000),
+};
 
-/// Whether the rule learns the values of the ε-greedy policy it follows (SARSA, Expected
-/// SARSA), so that its greedy policy is the optimal one only once ε has fallen to (near) 0.
-fn is_on_policy(rule: Rule) -> bool {
-    matches!(rule, Rule::Sarsa | Rule::ExpectedSarsa)
-}
+/// Taxi-v3, SARSA and Expected SARSA: α linear 0.3 → 0.01 and ε linear 1 → 0, both over
+/// their 15,000 episodes. SARSA learns the values of the ε-greedy policy it follows and
+/// converges to the optimal policy only as ε → 0 (GLIE; Sutton & Barto 2nd ed., §6.4): with
+/// ε stopping at 0.01 its greedy policy stayed ~0.03 per episode below the optimum. The
+/// slow, linear cooling keeps exploring long enough for the values of the early, random
+/// policy to be replaced everywhere, and the small final α averages its sampled next
+/// actions (§6.5).
+const TAXI_ON_POLICY: Tuned = Tuned {
+    env: EnvMatch::IdStart("Taxi"),
+    settings: &[
+        ("alpha", "0.3"),
+        ("alpha_schedule", "linear"),
+        ("alpha_min", "0.01"),
+        // All of the budget.
+        ("decay_episodes", "15000"),
+        ("epsilon_schedule", "linear"),
+        ("epsilon_min", "0"),
+    ],
+    episodes: Some(15_000),
+};
 
-/// Whether FrozenLake needs the long, slowly cooling schedule: on the big maps, and for the
-/// on-policy rules on every map.
-fn slow_lake(rule: Rule, env: &EnvInfo) -> bool {
-    is_big_lake(env) || is_on_policy(rule)
-}
+/// FrozenLake-v1: γ 0.99, α linear 0.1 → 0.005 over 4/5 of the budget, ε 1 → 0.01 by
+/// ×0.9998; 30,000 episodes. The slippery lake's returns are noisy: α must end small for
+/// the greedy policy to settle.
+const LAKE: Tuned = Tuned {
+    env: EnvMatch::IdStart("FrozenLake"),
+    settings: &[
+        ("alpha", "0.1"),
+        ("alpha_schedule", "linear"),
+        ("alpha_min", "0.005"),
+        ("epsilon_min", "0.01"),
+        ("epsilon_decay", "0.9998"),
+        // 4/5 of the budget.
+        ("decay_episodes", "24000"),
+    ],
+    episodes: Some(30_000),
+};
 
-/// CliffWalking's budget: Figure 6.4's 500 episodes.
-pub const CLIFF_EPISODES: usize = 500;
+/// The long, slowly cooling lake: ε ×0.9999, α over 48,000 episodes (4/5 of the budget),
+/// 60,000 episodes. For the 8x8 map (and larger), and for SARSA and Expected SARSA on every
+/// map: an on-policy learner needs the longer cooling to find the optimal policy's values
+/// (with 30,000 its greedy policy was ~0.01 below the optimum).
+const SLOW_LAKE: &[(&str, &str)] = &[
+    ("alpha", "0.1"),
+    ("alpha_schedule", "linear"),
+    ("alpha_min", "0.005"),
+    ("epsilon_min", "0.01"),
+    ("epsilon_decay", "0.9999"),
+    ("decay_episodes", "48000"),
+];
 
-/// MaxBias's budget: Figure 6.5's 300 episodes.
-pub const MAX_BIAS_EPISODES: usize = 300;
+/// FrozenLake's 8x8 map, or any map of more than 4x4's 16 states.
+const BIG_LAKE: Tuned = Tuned {
+    env: EnvMatch::Larger {
+        id_start: "FrozenLake",
+        states: 16,
+    },
+    settings: SLOW_LAKE,
+    episodes: Some(60_000),
+};
 
-/// Episodes `run` trains for when given no `--episodes`/`--steps` (see
-/// [`TabularParams::for_env`]).
-pub fn default_episodes(rule: Rule, env: &EnvInfo) -> usize {
-    let id = env.id.to_ascii_lowercase();
-    if id.starts_with("taxi") {
-        match rule {
-            Rule::QLearning | Rule::DoubleQ => 10_000,
-            Rule::Sarsa | Rule::ExpectedSarsa => 15_000,
-        }
-    } else if id.starts_with("frozenlake") {
-        if slow_lake(rule, env) { 60_000 } else { 30_000 }
-    } else if id.starts_with("cliffwalking") {
-        CLIFF_EPISODES
-    } else if id == "maxbias" {
-        MAX_BIAS_EPISODES
-    } else if matches!(env.observation_space, ObservationSpace::Box { .. }) {
-        300
-    } else {
-        1_000
+/// Every FrozenLake map, the long cooling (the on-policy rules).
+const EVERY_LAKE_SLOWLY: Tuned = Tuned {
+    env: EnvMatch::IdStart("FrozenLake"),
+    settings: SLOW_LAKE,
+    episodes: Some(60_000),
+};
+
+/// CliffWalking: Figure 6.4's setting (Sutton & Barto 2nd ed., Example 6.6): ε 0.1
+/// constant, α 0.5, γ 1 (undiscounted, as the book's episodic task); 500 episodes.
+const CLIFF: Tuned = Tuned {
+    env: EnvMatch::IdStart("CliffWalking"),
+    settings: &[("alpha", "0.5"), ("gamma", "1"), ("epsilon", "0.1"), ("epsilon_schedule", "constant")],
+    episodes: Some(500),
+};
+
+/// MaxBias: Figure 6.5's setting (Example 6.7): ε 0.1 constant, α 0.1, γ 1; 300 episodes.
+const MAX_BIAS: Tuned = Tuned {
+    env: EnvMatch::Id("MaxBias"),
+    settings: &[("alpha", "0.1"), ("gamma", "1"), ("epsilon", "0.1"), ("epsilon_schedule", "constant")],
+    episodes: Some(300),
+};
+
+/// CartPole (bucketed, [`continuous_shape`]), and any other continuous observations: the
+/// classic bucketed Q-learner's settings — α and ε on the log schedule (k 25), α down to
+/// 0.1; 300 episodes — with γ 0.999 instead of its 1, so Q(s,a) is a discounted return
+/// bounded by 1/(1−γ) = 1000 even though the time limit's last step bootstraps (γ 0.99
+/// solved fewer seeds within 300 episodes), and ε down to 0 (by episode 250) instead of its
+/// 0.1: the buckets alias states, so the table's values depend on which states the
+/// behaviour policy visits, and the last episodes train on the greedy policy's own (0.1
+/// left 2–4 seeds in 100 short of 195).
+const CONTINUOUS: Tuned = Tuned {
+    env: EnvMatch::Continuous,
+    settings: &[
+        ("alpha", "1"),
+        ("alpha_schedule", "log"),
+        ("alpha_min", "0.1"),
+        ("gamma", "0.999"),
+        ("epsilon_schedule", "log"),
+        ("epsilon_min", "0"),
+    ],
+    episodes: Some(300),
+};
+
+/// Q-learning's and Double Q-learning's defaults per environment (see [`TAXI_OFF_POLICY`]).
+pub const OFF_POLICY_TUNED: &[Tuned] = &[TAXI_OFF_POLICY, BIG_LAKE, LAKE, CLIFF, MAX_BIAS, CONTINUOUS];
+
+/// SARSA's and Expected SARSA's: they learn the values of the ε-greedy policy they follow,
+/// so that their greedy policy is the optimal one only once ε has fallen to (near) 0, and
+/// they need the slower schedules on Taxi and FrozenLake.
+pub const ON_POLICY_TUNED: &[Tuned] = &[TAXI_ON_POLICY, EVERY_LAKE_SLOWLY, CLIFF, MAX_BIAS, CONTINUOUS];
+
+/// The defaults table of `rule`.
+fn tuned(rule: Rule) -> &'static [Tuned] {
+    match rule {
+        Rule::QLearning | Rule::DoubleQ => OFF_POLICY_TUNED,
+        Rule::Sarsa | Rule::ExpectedSarsa => ON_POLICY_TUNED,
     }
 }
 
+/// Episodes `run` trains for when given no `--episodes`/`--steps`: its row's, else 1,000.
+pub fn default_episodes(rule: Rule, env: &EnvInfo) -> usize {
+    tuned_episodes(tuned(rule), env, 1_000)
+}
+
+/// The table's shape on continuous observations, which is the observation's and not a
+/// setting to tune: `discretize`'s classic CartPole buckets and bounds on CartPole's four
+/// dimensions, 6 buckets of ±1 on each dimension of anything else; `None` on discrete
+/// states.
+fn continuous_shape(env: &EnvInfo) -> Option<(Vec<i64>, Vec<f64>)> {
+    let ObservationSpace::Box { low, .. } = &env.observation_space else {
+        return None;
+    };
+    let dims = low.len();
+    Some(if env.id.to_ascii_lowercase().starts_with("cartpole") && dims == 4 {
+        (
+            discretize::CARTPOLE_BUCKETS.iter().map(|&b| b as i64).collect(),
+            discretize::cartpole_bounds().iter().map(|&(_, hi)| hi).collect(),
+        )
+    } else {
+        (vec![6; dims], vec![1.0; dims])
+    })
+}
+
 impl TabularParams {
-    /// The defaults for an environment, chosen so that `run` with no `--set` learns each of
-    /// the course's environments on at least 99 of 100 seeds (BENCHMARKS.md, "Defaults
-    /// over seeds", has the measurements behind each number). ε decays exponentially per
-    /// episode (`ε ← max(ε_min, ε·epsilon_decay)`) except on CartPole:
-    /// - Taxi-v3, Q-learning: α 1 constant (Taxi is deterministic, so one update with α = 1
-    ///   puts Q(s,a) at its target, r + γ·max Q(s′,·)), γ 0.99, ε 1 → 0.01 by ×0.9995 (0.01
-    ///   after ~9,200 episodes); 10,000 episodes. On the evaluation seeds tried this greedy
-    ///   policy scores what 40,000 episodes reach: the 1,000-episode target of 7.7 sits
-    ///   within the sampling noise of the optimum on some seeds (BENCHMARKS.md).
-    /// - Taxi-v3, SARSA and Expected SARSA: α linear 0.3 → 0.01 and ε linear 1 → 0, both
-    ///   over their 15,000 episodes. SARSA learns the values of the ε-greedy policy it
-    ///   follows and converges to the optimal policy only as ε → 0 (GLIE; Sutton & Barto
-    ///   2nd ed., §6.4): with ε stopping at 0.01 its greedy policy stayed ~0.03 per episode
-    ///   below the optimum. The slow, linear cooling keeps exploring long enough for the
-    ///   values of the early, random policy to be replaced everywhere, and the small final
-    ///   α averages its sampled next actions (§6.5).
-    /// - FrozenLake-v1: γ 0.99, α linear 0.1 → 0.005 over 24,000 episodes, ε 1 → 0.01 by
-    ///   ×0.9998; 30,000 episodes. 8x8 maps, and SARSA and Expected SARSA on every map:
-    ///   ε ×0.9999, α over 48,000, 60,000 episodes. The slippery lake's returns are noisy: α
-    ///   must end small for the greedy policy to settle, and an on-policy learner needs the
-    ///   longer cooling to find the optimal policy's values (with 30,000 its greedy policy
-    ///   was ~0.01 below the optimum).
-    /// - CartPole (bucketed): the classic bucketed Q-learner's settings — buckets 1,1,6,12,
-    ///   α and ε on the log schedule (k 25), α down to 0.1; 300 episodes — with γ 0.999
-    ///   instead of its 1, so Q(s,a) is a discounted return bounded by 1/(1−γ) = 1000 even
-    ///   though the time limit's last step bootstraps (γ 0.99 solved fewer seeds within 300
-    ///   episodes), and ε down to 0 (by episode 250) instead of its 0.1: the buckets alias
-    ///   states, so the table's values depend on which states the behaviour policy visits,
-    ///   and the last episodes train on the greedy policy's own (0.1 left 2–4 seeds in 100
-    ///   short of 195).
-    /// - CliffWalking: Figure 6.4's setting (Sutton & Barto 2nd ed., Example 6.6): ε 0.1
-    ///   constant, α 0.5, γ 1 (undiscounted, as the book's episodic task); 500 episodes.
-    /// - MaxBias: Figure 6.5's setting (Example 6.7): ε 0.1 constant, α 0.1, γ 1; 300
-    ///   episodes.
-    /// - Anything else (grid worlds, the dice game): α 0.1 constant, γ 0.99, ε 1 → 0.05
-    ///   by ×0.995; 1,000 episodes.
+    /// The defaults for an environment: the generic ones, shaped for continuous
+    /// observations ([`continuous_shape`]), with the rule's row for it applied
+    /// ([`OFF_POLICY_TUNED`], [`ON_POLICY_TUNED`]).
     pub fn for_env(rule: Rule, env: &EnvInfo) -> Self {
-        let id = env.id.to_ascii_lowercase();
-        let generic = Self::generic(env);
-        if id.starts_with("taxi") {
-            let taxi = Self {
-                epsilon_min: 0.01,
-                ..generic
-            };
-            match rule {
-                Rule::QLearning | Rule::DoubleQ => Self {
-                    alpha: 1.0,
-                    epsilon_decay: 0.9995,
-                    ..taxi
-                },
-                Rule::Sarsa | Rule::ExpectedSarsa => Self {
-                    alpha: 0.3,
-                    alpha_schedule: ScheduleKind::Linear,
-                    alpha_min: 0.01,
-                    decay_episodes: default_episodes(rule, env) as i64,
-                    epsilon_schedule: ScheduleKind::Linear,
-                    epsilon_min: 0.0,
-                    ..taxi
-                },
-            }
-        } else if id.starts_with("frozenlake") {
-            Self {
-                alpha: 0.1,
-                alpha_schedule: ScheduleKind::Linear,
-                alpha_min: 0.005,
-                epsilon_min: 0.01,
-                epsilon_decay: if slow_lake(rule, env) { 0.9999 } else { 0.9998 },
-                decay_episodes: (default_episodes(rule, env) * 4 / 5) as i64,
-                ..generic
-            }
-        } else if id.starts_with("cliffwalking") {
-            Self {
-                alpha: 0.5,
-                gamma: 1.0,
-                epsilon: 0.1,
-                epsilon_schedule: ScheduleKind::Constant,
-                ..generic
-            }
-        } else if id == "maxbias" {
-            Self {
-                alpha: 0.1,
-                gamma: 1.0,
-                epsilon: 0.1,
-                epsilon_schedule: ScheduleKind::Constant,
-                ..generic
-            }
-        } else if let ObservationSpace::Box { low, .. } = &env.observation_space {
-            let dims = low.len();
-            let (buckets, bounds) = if id.starts_with("cartpole") && dims == 4 {
-                (
-                    discretize::CARTPOLE_BUCKETS.iter().map(|&b| b as i64).collect(),
-                    discretize::cartpole_bounds().iter().map(|&(_, hi)| hi).collect(),
-                )
-            } else {
-                (vec![6; dims], vec![1.0; dims])
-            };
-            Self {
-                alpha: 1.0,
-                alpha_schedule: ScheduleKind::Log,
-                alpha_min: 0.1,
-                gamma: 0.999,
-                epsilon_schedule: ScheduleKind::Log,
-                epsilon_min: 0.0,
-                buckets,
-                bounds,
-                ..generic
-            }
-        } else {
-            generic
+        let mut generic = Self::generic(env);
+        if let Some((buckets, bounds)) = continuous_shape(env) {
+            (generic.buckets, generic.bounds) = (buckets, bounds);
         }
+        tuned_config(generic, tuned(rule), env)
     }
 }

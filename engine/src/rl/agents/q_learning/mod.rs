@@ -18,8 +18,12 @@
 //! still bootstraps. Continuous observations (CartPole) are bucketed by a
 //! [`Discretizer`] first. ε and α follow a [`Schedule`] over finished episodes.
 //!
-//! The defaults depend on the environment (see [`TabularParams::for_env`]) so that
-//! `--agent q-learning` with no `--set` learns each of the course's environments.
+//! The defaults depend on the environment (see [`TabularParams::for_env`] and the tables
+//! in `config.rs`) so that `--agent q-learning` with no `--set` learns each of the course's
+//! environments.
+//!
+//! The files: the algorithm here, `rule.rs` (which target), `config.rs` (hyperparameters and
+//! defaults per environment), `explain.rs` (the last update with its numbers), `save.rs`.
 
 use super::{
     Agent, AgentView, Diverged, EnvInfo, Experience, Explanation, Learned, MakeAgentError, ParamEffect,
@@ -32,40 +36,16 @@ use crate::rl::schedule::{Schedule, ScheduleKind};
 use crate::rl::seeding::{self, Rng};
 use rand::RngExt;
 
-/// Which target the update uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Rule {
-    /// Off-policy: the best next action's value.
-    QLearning,
-    /// On-policy: the value of the next action actually taken.
-    Sarsa,
-    /// The next state's value under the ε-greedy policy: SARSA's target without the
-    /// variance of sampling a'.
-    ExpectedSarsa,
-    /// Two tables, each updated toward the other's value of its own best next action, so
-    /// that one noisy maximum does not bias both the choice and its value.
-    DoubleQ,
-}
-
-impl Rule {
-    pub fn kind(self) -> &'static str {
-        match self {
-            Rule::QLearning => "q-learning",
-            Rule::Sarsa => "sarsa",
-            Rule::ExpectedSarsa => "expected-sarsa",
-            Rule::DoubleQ => "double-q-learning",
-        }
-    }
-}
-
 mod config;
 mod explain;
+mod rule;
 mod save;
 #[cfg(test)]
 mod tests;
 
 use config::SHAPE_PARAMS;
-pub use config::{TabularParams, default_episodes};
+pub use config::{OFF_POLICY_TUNED, ON_POLICY_TUNED, TabularParams, default_episodes};
+pub use rule::Rule;
 
 /// The numbers of the last update, kept raw (building text every step would be slow).
 #[derive(Clone, Copy, Debug, PartialEq)]
