@@ -458,15 +458,7 @@ fn suggested_values(row: &PanelRow) -> Vec<String> {
 /// each checked to run on the page's environment: at most [`MAX_ARMS`], at most three
 /// offered.
 fn suggested_agents(base: &SessionConfig) -> Vec<String> {
-    const FAMILIES: &[&[&str]] = &[
-        &["q-learning", "sarsa", "random"],
-        &["reinforce", "a2c", "ppo", "dqn", "random"],
-    ];
-    let family = FAMILIES
-        .iter()
-        .find(|f| f.contains(&base.agent.as_str()))
-        .copied()
-        .unwrap_or(&[]);
+    let family = crate::rl::agents::family_of(&base.agent);
     let mut agents = vec![base.agent.clone()];
     for other in family.iter().filter(|a| **a != base.agent) {
         let config = SessionConfig {

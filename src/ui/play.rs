@@ -71,12 +71,7 @@ fn obs_text(obs: &crate::train::snapshot::Obs) -> String {
 
 /// An agent's name short enough for the comparison's first column.
 fn short_kind(kind: &str) -> &str {
-    match kind {
-        "q-learning" => "Q",
-        "reinforce" => "PG",
-        "random" => "rand",
-        other => other,
-    }
+    crate::rl::agents::short_name(kind)
 }
 
 /// The student's keys and how the episode goes.

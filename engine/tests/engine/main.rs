@@ -9,6 +9,7 @@ mod support;
 mod driver;
 
 mod a2c_cartpole;
+mod agent_contract;
 mod agent_faults;
 mod cliff_and_bandit;
 mod compare_runs;

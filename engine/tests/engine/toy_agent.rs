@@ -6,9 +6,9 @@
 
 use crate::support::play_episodes;
 use rand::RngExt;
-use rltutor_engine::rl::agents::kit::{load_fresh, save_header};
+use rltutor_engine::rl::agents::kit::{load_configured, load_fresh, make_configured, save_header};
 use rltutor_engine::rl::agents::{
-    self, AGENTS, Agent, AgentKind, AgentView, Diverged, EnvInfo, Experience, Learned, ParamEffect,
+    self, AGENTS, Agent, AgentKind, AgentView, Diverged, EnvInfo, Experience, Fits, Learned, ParamEffect,
 };
 use rltutor_engine::rl::env::{Env, Obs};
 use rltutor_engine::rl::envs;
@@ -101,7 +101,17 @@ impl Agent for ToyAgent {
 /// The built-in table and the toy's one row.
 fn table() -> Vec<AgentKind> {
     let mut table = AGENTS.to_vec();
-    table.push(AgentKind::configured::<ToyAgent>("a toy that leans one way"));
+    table.push(AgentKind {
+        id: "toy",
+        summary: "a toy that leans one way",
+        short: None,
+        families: &[],
+        legal_actions: false,
+        fits: Fits::Any,
+        tuned: &[],
+        make: make_configured::<ToyAgent>,
+        load: load_configured::<ToyAgent>,
+    });
     table
 }
 
