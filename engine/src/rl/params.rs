@@ -413,7 +413,8 @@ pub trait Hyperparams {
 /// tutor's panel and lesson files read, the values a save file keeps, and the setter.
 /// Kind expressions may read the defaults through the name given after `specs`.
 /// Exported (as `rltutor::hyperparams!`) so that an agent written outside the crate — a
-/// test's toy agent — declares its hyperparameters the same way.
+/// test's toy agent — declares its hyperparameters the same way. A macro because it
+/// declares a struct's fields, which no generic can.
 #[macro_export]
 macro_rules! hyperparams {
     (

@@ -46,8 +46,19 @@ fn every_agent_in_the_table_keeps_the_contract() {
         assert_eq!(loaded.kind(), kind.id);
         assert_eq!(loaded.param_values(), agent.param_values(), "{}", kind.id);
         let what = format!("{} on {}", kind.id, info.id);
-        drive(agent.as_mut(), Some(loaded.as_mut()), env.as_mut(), &mut obs, &mut episode, MORE_STEPS);
-        assert_eq!(agent.save(), loaded.save(), "{what}: the saves part after the same experience");
+        drive(
+            agent.as_mut(),
+            Some(loaded.as_mut()),
+            env.as_mut(),
+            &mut obs,
+            &mut episode,
+            MORE_STEPS,
+        );
+        assert_eq!(
+            agent.save(),
+            loaded.save(),
+            "{what}: the saves part after the same experience"
+        );
 
         refuses_bad_settings(kind, &info, agent.as_mut());
         starts_from_its_tuned_defaults(kind, &registered);
@@ -81,7 +92,12 @@ fn drive(
     for step in 0..steps {
         let action = agent.act(obs);
         if let Some(twin) = twin.as_deref_mut() {
-            assert_eq!(twin.act(obs), action, "{}: the loaded agent acts otherwise at step {step}", agent.kind());
+            assert_eq!(
+                twin.act(obs),
+                action,
+                "{}: the loaded agent acts otherwise at step {step}",
+                agent.kind()
+            );
         }
         let next = env.step(action).unwrap();
         let experience = Experience {
@@ -131,11 +147,20 @@ fn refuses_bad_settings(kind: &AgentKind, info: &EnvInfo, agent: &mut dyn Agent)
         .err()
         .unwrap_or_else(|| panic!("{} takes {}={bad}", kind.id, spec.name))
         .to_string();
-    assert!(err.contains(spec.name) && err.contains(&bad), "{}: {err}", kind.id);
+    assert!(
+        err.contains(spec.name) && err.contains(&bad),
+        "{}: {err}",
+        kind.id
+    );
     let before = agent.param_values();
     let err = agent.set_param(spec.name, &bad).unwrap_err().to_string();
     assert!(err.contains(&bad), "{}: {err}", kind.id);
-    assert_eq!(agent.param_values(), before, "{}: a refused value changed it", kind.id);
+    assert_eq!(
+        agent.param_values(),
+        before,
+        "{}: a refused value changed it",
+        kind.id
+    );
 }
 
 /// A numeric hyperparameter and a value above its range.
@@ -166,7 +191,13 @@ fn starts_from_its_tuned_defaults(kind: &AgentKind, registered: &[EnvInfo]) {
         for (name, text) in tuned.settings {
             let spec = specs.iter().find(|s| s.name == *name).unwrap();
             let value = values.iter().find(|(n, _)| n == name).map(|(_, v)| v);
-            assert_eq!(value, Some(&spec.parse(text).unwrap()), "{} on {}: {name}", kind.id, info.id);
+            assert_eq!(
+                value,
+                Some(&spec.parse(text).unwrap()),
+                "{} on {}: {name}",
+                kind.id,
+                info.id
+            );
         }
         if let Some(episodes) = tuned.episodes {
             assert_eq!(

@@ -136,8 +136,7 @@ pub(crate) fn check_header(json: &Value, kind: &str) -> Result<(), String> {
     if json["version"] != SAVE_VERSION {
         return Err(format!(
             "saved agent version {} is not supported (expected {})",
-            json["version"],
-            SAVE_VERSION
+            json["version"], SAVE_VERSION
         ));
     }
     if json["kind"] != kind {

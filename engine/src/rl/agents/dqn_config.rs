@@ -2,8 +2,8 @@
 //! [`DqnConfig::vector_defaults`] (tuned on CartPole, see `dqn.rs`), on images MinAtar's DQN
 //! baseline ([`MINATAR_BASELINE`]). Both `dqn.rs` and `dqn_net.rs` read them.
 
-use super::kind::{EnvMatch, Tuned, tuned_config};
 use super::EnvInfo;
+use super::kind::{EnvMatch, Tuned, tuned_config};
 use crate::rl::nn::{Activation, Loss};
 use crate::rl::params::{ParamKind, choice_param_type, float, hidden_sizes, hyperparams, int, log_float};
 
@@ -72,7 +72,6 @@ hyperparams! {
     scale_obs: bool = false, ParamKind::Bool, false,
         "divide each observation component by its finite bound (changing it restarts)";
 }
-
 
 /// The settings of MinAtar's `examples/dqn.py` (Young & Tian, 2019): replay of 100k,
 /// batch 32, learning after 5000 frames, one gradient step per frame, target network

@@ -10,8 +10,8 @@
 //! little-endian f32 in an ordinary save, or bfloat16 (the top 16 bits of each f32, rounded)
 //! in a [`player_file`], which halves it again.
 
-use crate::rl::agents::common::{layer_sizes, saved_mlp};
 use crate::rl::agents::FilterMaps;
+use crate::rl::agents::common::{layer_sizes, saved_mlp};
 use crate::rl::nn::conv::{ConvNet, ConvWorkspace};
 use crate::rl::nn::persist::{base64_decode, base64_encode, mlp_to_json};
 use crate::rl::nn::{Activation, Mlp, Params, Workspace};

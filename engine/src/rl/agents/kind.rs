@@ -66,7 +66,9 @@ impl Fits {
     pub fn check(self, kind: &str, env: &EnvInfo) -> Result<(), MakeAgentError> {
         let fits = match self {
             Fits::Any => true,
-            Fits::DiscreteStates => matches!(env.observation_space, ObservationSpace::Discrete(_)) && env.n_actions > 0,
+            Fits::DiscreteStates => {
+                matches!(env.observation_space, ObservationSpace::Discrete(_)) && env.n_actions > 0
+            }
         };
         if fits {
             return Ok(());
@@ -146,5 +148,7 @@ pub fn tuned_config<C: Hyperparams>(generic: C, table: &[Tuned], env: &EnvInfo) 
 
 /// The episodes of `table`'s row for `env`, else `generic`.
 pub fn tuned_episodes(table: &[Tuned], env: &EnvInfo, generic: usize) -> usize {
-    tuned_for(table, env).and_then(|row| row.episodes).unwrap_or(generic)
+    tuned_for(table, env)
+        .and_then(|row| row.episodes)
+        .unwrap_or(generic)
 }

@@ -37,10 +37,15 @@ pub trait Configured: Sized {
 }
 
 /// The [`Configured`] impl of an agent that keeps its hyperparameters in a field `cfg` of
-/// type `$config` (made by `hyperparams!` with the constructor `for_env`), has the
-/// constructors `new(env, seed)` and `with_config(env, cfg, seed)` and an inherent
-/// `apply_live_params`, and finds `env_info()` and `seed` on itself or on the field named
-/// after `via`. A restarting change rebuilds it with the same seed.
+/// type `$config` (a `hyperparams!` struct with a constructor `for_env`: the macro's own,
+/// or one applying the agent's [`Tuned`](super::Tuned) table), has the constructors
+/// `new(env, seed)` and `with_config(env, cfg, seed)` and an inherent `apply_live_params`,
+/// and finds `env_info()` and `seed` on itself or on the field named after `via`. A
+/// restarting change rebuilds it with the same seed.
+///
+/// A macro, not a generic impl: it reads the agent's own field `cfg` (or `via` another)
+/// and calls its inherent constructors, which no trait bound can name without making every
+/// agent write the same seven one-line methods by hand.
 #[macro_export]
 macro_rules! configured {
     ($agent:ty, $config:ident, $kind:literal $(, via $field:ident)?) => {
@@ -102,6 +107,10 @@ pub fn set_configured<A: Configured>(
 
 /// The `Agent` methods that follow from [`Configured`]: `kind`, `param_specs`,
 /// `param_values`, `set_param`. Used inside `impl Agent for X`.
+///
+/// A macro, not default methods: `Agent` cannot default them from `Configured` (not every
+/// agent is one: the random and tabular agents write their own), and a blanket
+/// `impl<A: Configured> Agent for A` would leave nothing for the agent's own methods.
 #[macro_export]
 macro_rules! configured_agent {
     () => {

@@ -36,7 +36,9 @@ pub use agent::{
     ParamEffect, SAVE_VERSION, Term, TrainingBudget,
 };
 pub use env_info::EnvInfo;
-pub use kind::{AgentKind, EnvMatch, Family, Fits, LoadFn, MakeFn, Tuned, tuned_config, tuned_episodes, tuned_for};
+pub use kind::{
+    AgentKind, EnvMatch, Family, Fits, LoadFn, MakeFn, Tuned, tuned_config, tuned_episodes, tuned_for,
+};
 
 mod common;
 pub mod kit;

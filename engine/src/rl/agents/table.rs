@@ -211,7 +211,11 @@ pub fn short_name(id: &str) -> &str {
 /// The agents the tutor's comparison view offers with agent `id`, `id` among them: the
 /// members of its first family in their places there; none when it has no family.
 pub fn family_of(id: &str) -> Vec<&'static str> {
-    let Some(&(family, _)) = AGENTS.iter().find(|k| k.id == id).and_then(|k| k.families.first()) else {
+    let Some(&(family, _)) = AGENTS
+        .iter()
+        .find(|k| k.id == id)
+        .and_then(|k| k.families.first())
+    else {
         return Vec::new();
     };
     let mut members: Vec<(u8, &'static str)> = AGENTS

@@ -22,8 +22,8 @@ use super::{
 };
 use crate::rl::agents::kit::{Configured, load_fresh, save_header, saved_field, set_configured};
 use crate::rl::agents::{
-    Agent, AgentView, Diverged, EnvInfo, EnvMatch, Experience, Explanation, Learned, ParamEffect, TrainingBudget,
-    Tuned, tuned_config, tuned_episodes,
+    Agent, AgentView, Diverged, EnvInfo, EnvMatch, Experience, Explanation, Learned, ParamEffect,
+    TrainingBudget, Tuned, tuned_config, tuned_episodes,
 };
 use crate::rl::env::Obs;
 use crate::rl::params::{self, Hyperparams, ParamError, ParamSpec, ParamValue, float};
@@ -313,7 +313,11 @@ where
     }
 
     fn default_budget(&self) -> Option<TrainingBudget> {
-        Some(TrainingBudget::Episodes(tuned_episodes(CONTROL_TUNED, &self.info, 1_000)))
+        Some(TrainingBudget::Episodes(tuned_episodes(
+            CONTROL_TUNED,
+            &self.info,
+            1_000,
+        )))
     }
 
     fn save(&self) -> serde_json::Value {

@@ -64,10 +64,14 @@ crate::rl::params::named_choices! {
     }
 }
 
+/// Blackjack, whose own policy, states and exact values the agents know (their defaults
+/// per environment are the `Tuned` tables, not these tests).
 pub fn is_blackjack(env: &EnvInfo) -> bool {
     env.id.eq_ignore_ascii_case("Blackjack-v1")
 }
 
+/// The random walk of Example 6.2, whose end states are terminal and whose true values
+/// are known.
 fn is_walk(env: &EnvInfo) -> bool {
     env.id.eq_ignore_ascii_case("RandomWalk-5")
 }

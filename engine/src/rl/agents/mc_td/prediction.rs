@@ -13,11 +13,13 @@
 //! `alpha` is 0, else the constant `alpha` (Example 6.2's constant-α MC).
 
 use super::explain::{ValueUpdate, mc_explanation, td_explanation, waiting};
-use super::{EpisodeLearner, Policy, Visit, Visits, check_estimate, first_visits, is_walk, state_of, step_size};
+use super::{
+    EpisodeLearner, Policy, Visit, Visits, check_estimate, first_visits, is_walk, state_of, step_size,
+};
 use crate::rl::agents::kit::{Configured, load_fresh, save_header, saved_field, set_configured};
 use crate::rl::agents::{
-    Agent, AgentView, Diverged, EnvInfo, EnvMatch, Experience, Explanation, Learned, ParamEffect, TrainingBudget,
-    Tuned, tuned_config, tuned_episodes,
+    Agent, AgentView, Diverged, EnvInfo, EnvMatch, Experience, Explanation, Learned, ParamEffect,
+    TrainingBudget, Tuned, tuned_config, tuned_episodes,
 };
 use crate::rl::env::Obs;
 use crate::rl::params::{self, Hyperparams, ParamError, ParamKind, ParamSpec, ParamValue, float};

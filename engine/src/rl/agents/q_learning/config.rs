@@ -62,7 +62,11 @@ pub(super) const SHAPE_PARAMS: [&str; 2] = ["buckets", "bounds"];
 /// sampling noise of the optimum on some seeds (BENCHMARKS.md).
 const TAXI_OFF_POLICY: Tuned = Tuned {
     env: EnvMatch::IdStart("Taxi"),
-    settings: &[("alpha", "1"), ("epsilon_min", "0.01"), ("epsilon_decay", "0.9995")],
+    settings: &[
+        ("alpha", "1"),
+        ("epsilon_min", "0.01"),
+        ("epsilon_decay", "0.9995"),
+    ],
     episodes: Some(10_000),
 };
 
@@ -138,14 +142,24 @@ const EVERY_LAKE_SLOWLY: Tuned = Tuned {
 /// constant, α 0.5, γ 1 (undiscounted, as the book's episodic task); 500 episodes.
 const CLIFF: Tuned = Tuned {
     env: EnvMatch::IdStart("CliffWalking"),
-    settings: &[("alpha", "0.5"), ("gamma", "1"), ("epsilon", "0.1"), ("epsilon_schedule", "constant")],
+    settings: &[
+        ("alpha", "0.5"),
+        ("gamma", "1"),
+        ("epsilon", "0.1"),
+        ("epsilon_schedule", "constant"),
+    ],
     episodes: Some(500),
 };
 
 /// MaxBias: Figure 6.5's setting (Example 6.7): ε 0.1 constant, α 0.1, γ 1; 300 episodes.
 const MAX_BIAS: Tuned = Tuned {
     env: EnvMatch::Id("MaxBias"),
-    settings: &[("alpha", "0.1"), ("gamma", "1"), ("epsilon", "0.1"), ("epsilon_schedule", "constant")],
+    settings: &[
+        ("alpha", "0.1"),
+        ("gamma", "1"),
+        ("epsilon", "0.1"),
+        ("epsilon_schedule", "constant"),
+    ],
     episodes: Some(300),
 };
 
@@ -200,14 +214,16 @@ fn continuous_shape(env: &EnvInfo) -> Option<(Vec<i64>, Vec<f64>)> {
         return None;
     };
     let dims = low.len();
-    Some(if env.id.to_ascii_lowercase().starts_with("cartpole") && dims == 4 {
-        (
-            discretize::CARTPOLE_BUCKETS.iter().map(|&b| b as i64).collect(),
-            discretize::cartpole_bounds().iter().map(|&(_, hi)| hi).collect(),
-        )
-    } else {
-        (vec![6; dims], vec![1.0; dims])
-    })
+    Some(
+        if env.id.to_ascii_lowercase().starts_with("cartpole") && dims == 4 {
+            (
+                discretize::CARTPOLE_BUCKETS.iter().map(|&b| b as i64).collect(),
+                discretize::cartpole_bounds().iter().map(|&(_, hi)| hi).collect(),
+            )
+        } else {
+            (vec![6; dims], vec![1.0; dims])
+        },
+    )
 }
 
 impl TabularParams {
