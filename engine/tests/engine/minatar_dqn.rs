@@ -84,7 +84,8 @@ fn a_conv_dqn_saves_and_loads_exactly_without_its_replay() {
 /// above a random agent on the same 40 episodes with MinAtar's sticky actions.
 #[test]
 fn the_shipped_breakout_player_loads_and_scores_well_above_random() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/breakout-dqn.json");
+    // The workspace's assets folder, beside the engine's manifest.
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/breakout-dqn.json");
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     assert!(
         std::fs::metadata(path).unwrap().len() < 400_000,

@@ -21,9 +21,7 @@ const FIXTURES: &[(&str, &str)] = &[
 ];
 
 fn fixture(name: &str) -> serde_json::Value {
-    let path = format!("{}/tests/fixtures/saves/{name}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    serde_json::from_str(&text).unwrap()
+    crate::support::fixtures::json(&format!("saves/{name}"))
 }
 
 /// `json` without the fields named.
