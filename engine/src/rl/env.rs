@@ -393,14 +393,20 @@ pub trait Env: Send + CloneEnv {
 
     /// The environment's per-episode measure for figures, read when an episode ends
     /// (before the reset): Bandit-10's `optimal` (1 when the pull was of a best arm),
-    /// MaxBias's `left` (1 when the first action from A went left). `agent` is the
-    /// learner, for measures of what it has learned (an RMS error of its values against
-    /// the true ones). Recorded with the episode and summarised by `compare` like the
-    /// return; `None` (most environments): no measure.
-    fn episode_metric(&self, _agent: &mut dyn crate::rl::agents::Agent) -> Option<EpisodeMetric> {
+    /// MaxBias's `left` (1 when the first action from A went left), the random walk's
+    /// `rms_error` of what the learner has learned against the true values. For that last
+    /// kind the caller passes [`LearnedValues`]; the environment knows nothing of
+    /// learners. Recorded with the episode and summarised by `compare` like the return;
+    /// `None` (most environments): no measure.
+    fn episode_metric(&self, _learned: &mut LearnedValues<'_>) -> Option<EpisodeMetric> {
         None
     }
 }
+
+/// The learner's state values as it shows them when it stands in a given state (`None`:
+/// it keeps no state values), the one thing an environment may ask of the learner to
+/// measure an episode ([`Env::episode_metric`]). Training passes the agent's.
+pub type LearnedValues<'a> = dyn FnMut(&Obs) -> Option<Vec<f64>> + 'a;
 
 /// A named number an environment measures per episode ([`Env::episode_metric`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -591,8 +597,8 @@ impl<E: Env + Clone + 'static> Env for TimeLimit<E> {
         self.inner.took_a_best_action()
     }
 
-    fn episode_metric(&self, agent: &mut dyn crate::rl::agents::Agent) -> Option<EpisodeMetric> {
-        self.inner.episode_metric(agent)
+    fn episode_metric(&self, learned: &mut LearnedValues<'_>) -> Option<EpisodeMetric> {
+        self.inner.episode_metric(learned)
     }
 }
 

@@ -1,6 +1,13 @@
 //! Per-episode records, moving averages and evaluation results.
 
-use crate::rl::env::EpisodeMetric;
+use crate::rl::agents::Agent;
+use crate::rl::env::{Env, EpisodeMetric};
+
+/// The environment's measure of the episode just ended ([`Env::episode_metric`]); the
+/// measures of what has been learned read the agent's state values as it shows them.
+pub fn episode_metric(env: &dyn Env, agent: &mut dyn Agent) -> Option<EpisodeMetric> {
+    env.episode_metric(&mut |obs| agent.inspect(obs).state_values)
+}
 
 /// One finished training episode.
 #[derive(Clone, Debug, PartialEq)]

@@ -2,7 +2,7 @@
 //! environment's random stream and the observation the next episode starts from. (The
 //! agent keeps its own networks, optimiser, replay buffer, streams and counters.)
 
-use super::Session;
+use super::session::Session;
 use crate::rl::env::Obs;
 use crate::rl::seeding::{rng_from_json, rng_to_json};
 use serde_json::{Value, json};

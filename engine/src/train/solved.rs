@@ -22,6 +22,7 @@
 //! the check also keeps a copy of the best greedy network it has seen: a run that spends
 //! its whole budget is graded on that copy, not on whatever the last update left.
 
+use super::evaluate::evaluate_from;
 use super::metrics::EvalResult;
 use crate::rl::agents::Agent;
 use crate::rl::env::Env;
@@ -191,7 +192,7 @@ pub fn passes(check: &EvalResult, threshold: f64) -> bool {
 
 /// `n` greedy episodes on the `check` seed stream, starting at its `first` seed.
 pub fn check_episodes(env: &dyn Env, agent: &mut dyn Agent, seed: u64, first: u64, n: usize) -> EvalResult {
-    super::evaluate_from(env, agent, seed, "check", first, n)
+    evaluate_from(env, agent, seed, "check", first, n)
 }
 
 /// The session's one setting of its own, beside the agent's hyperparameters: whether

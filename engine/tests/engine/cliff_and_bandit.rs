@@ -6,6 +6,7 @@ use crate::support::fixtures::gymnasium as fixture;
 use rltutor_engine::rl::agents::{self, EnvInfo, Experience};
 use rltutor_engine::rl::env::{Env, Obs};
 use rltutor_engine::rl::envs::{self, bandit::Bandit, cliff_walking::CliffWalking};
+use rltutor_engine::train::metrics::episode_metric;
 
 fn pairs(items: &[(&str, &str)]) -> Vec<(String, String)> {
     crate::support::pairs(items)
@@ -123,7 +124,7 @@ fn the_drifting_testbed_starts_level_and_walks() {
     let mut agent = agents::make("random", &EnvInfo::of(env.as_ref()), &[], 1).unwrap();
     let step = env.step(0).unwrap();
     assert!(step.terminated, "one pull is one episode");
-    let metric = env.episode_metric(agent.as_mut()).unwrap();
+    let metric = episode_metric(env.as_ref(), agent.as_mut()).unwrap();
     // All arms start equal, so every arm is a best one.
     assert_eq!((metric.name, metric.value), ("optimal", 1.0));
     for bad in [

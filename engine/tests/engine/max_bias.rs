@@ -6,6 +6,7 @@ use rltutor_engine::rl::agents::{self, EnvInfo};
 use rltutor_engine::rl::env::{Env, EnvError, Obs};
 use rltutor_engine::rl::envs::{self, max_bias};
 use rltutor_engine::train::ground_truth::q_star;
+use rltutor_engine::train::metrics::episode_metric;
 
 fn make(actions: &str) -> Box<dyn Env> {
     envs::make("MaxBias", &crate::support::pairs(&[("actions", actions)])).unwrap()
@@ -93,14 +94,18 @@ fn the_measure_is_whether_the_first_action_from_a_went_left() {
     let mut env = make("10");
     let mut agent = agents::make("random", &EnvInfo::of(env.as_ref()), &[], 0).unwrap();
     env.reset(Some(1));
-    assert_eq!(env.episode_metric(agent.as_mut()), None, "no action yet");
+    assert_eq!(
+        episode_metric(env.as_ref(), agent.as_mut()),
+        None,
+        "no action yet"
+    );
     env.step(max_bias::LEFT).unwrap();
     env.step(3).unwrap();
-    let left = env.episode_metric(agent.as_mut()).unwrap();
+    let left = episode_metric(env.as_ref(), agent.as_mut()).unwrap();
     assert_eq!((left.name, left.value), ("left", 1.0));
     env.reset(None);
     env.step(max_bias::RIGHT).unwrap();
-    assert_eq!(env.episode_metric(agent.as_mut()).unwrap().value, 0.0);
+    assert_eq!(episode_metric(env.as_ref(), agent.as_mut()).unwrap().value, 0.0);
 }
 
 /// Each tabular agent trains 300 episodes without one illegal action (a refused step

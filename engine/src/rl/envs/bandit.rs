@@ -29,8 +29,10 @@
 //! `arms` (2 to 20, default 10), `stationary` (default true), `mean` (the mean of the
 //! `q*`, default 0; Figure 2.5 uses 4).
 
-use super::registry::Args;
-use crate::rl::env::{Env, EnvError, EpisodeMetric, Frame, Obs, ObservationSpace, Step, TextFrame};
+use super::args::Args;
+use crate::rl::env::{
+    Env, EnvError, EpisodeMetric, Frame, LearnedValues, Obs, ObservationSpace, Step, TextFrame,
+};
 use crate::rl::seeding::Rng;
 use rand::{RngExt, SeedableRng};
 
@@ -135,7 +137,7 @@ impl Env for Bandit {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        super::reseed(&mut self.rng, seed);
+        super::common::reseed(&mut self.rng, seed);
         if seed.is_some() && !self.drawn {
             self.draw_problem();
             self.drawn = true;
@@ -148,7 +150,7 @@ impl Env for Bandit {
 
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         if action >= self.arms {
-            return Err(super::refuse_action(self, action));
+            return Err(super::common::refuse_action(self, action));
         }
         self.last_optimal = Some(self.q_star[action] == self.best_value());
         let reward = self.q_star[action] + standard_normal(&mut self.rng);
@@ -244,7 +246,7 @@ impl Env for Bandit {
         self.last_optimal
     }
 
-    fn episode_metric(&self, _agent: &mut dyn crate::rl::agents::Agent) -> Option<EpisodeMetric> {
+    fn episode_metric(&self, _learned: &mut LearnedValues<'_>) -> Option<EpisodeMetric> {
         self.last_optimal.map(|optimal| EpisodeMetric {
             name: "optimal",
             value: f64::from(u8::from(optimal)),

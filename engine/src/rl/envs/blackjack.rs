@@ -46,7 +46,7 @@
 //! values of a policy, the optimal policy). `natural` and `sab` make the reward depend on
 //! the first two cards, which the observation does not show: those variants have no table.
 
-use super::registry::Args;
+use super::args::Args;
 use crate::rl::env::{BlackjackFrame, Env, EnvError, Frame, Obs, ObservationSpace, Step};
 use crate::rl::seeding::Rng;
 use crate::rl::tabular::{TabularModel, Transition};
@@ -240,7 +240,7 @@ impl Env for Blackjack {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        super::reseed(&mut self.rng, seed);
+        super::common::reseed(&mut self.rng, seed);
         self.dealer = vec![self.draw_card(), self.draw_card()];
         if self.rules.exploring_starts {
             let sum = self.rng.random_range(12..=21);
@@ -258,7 +258,7 @@ impl Env for Blackjack {
 
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         if action >= ACTION_NAMES.len() {
-            return Err(super::refuse_action(self, action));
+            return Err(super::common::refuse_action(self, action));
         }
         let (reward, terminated) = if action == HIT {
             let card = self.draw_card();
@@ -370,7 +370,7 @@ pub fn card_name(c: u8) -> String {
 /// The text rendering (Gymnasium draws Blackjack only as pixels): the last action, the
 /// dealer's cards (one hidden until the player sticks), the player's cards and sum.
 pub fn ansi(f: &BlackjackFrame) -> String {
-    let mut out = super::last_action_line(ACTION_NAMES, f.last_action);
+    let mut out = super::common::last_action_line(ACTION_NAMES, f.last_action);
     let cards = |hand: &[u8]| hand.iter().map(|&c| card_name(c)).collect::<Vec<_>>().join(" ");
     match f.dealer_sum {
         Some(sum) => out.push_str(&format!("dealer: {} = {sum}{}\n", cards(&f.dealer), bust(sum))),

@@ -34,7 +34,7 @@
 //! Explicit Euler with time step 0.02, in Gymnasium's order of operations, with libm's
 //! `sin`/`cos` (Rust's `f64::sin`/`cos`): every recorded Gymnasium step is reproduced exactly.
 
-use super::last_action_line;
+use super::common::last_action_line;
 use crate::rl::env::{CartPoleFrame, Env, EnvError, Frame, Obs, ObsVec, ObservationSpace, Step};
 use crate::rl::seeding::Rng;
 use rand::{RngExt, SeedableRng};
@@ -134,7 +134,7 @@ impl Env for CartPole {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        super::reseed(&mut self.rng, seed);
+        super::common::reseed(&mut self.rng, seed);
         for v in &mut self.state {
             // Uniform on [-0.05, 0.05), as numpy's `uniform(low, high)`: low + (high - low) * u.
             *v = -0.05 + 0.1 * self.rng.random::<f64>();
@@ -147,7 +147,7 @@ impl Env for CartPole {
     #[inline]
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         if action >= 2 {
-            return Err(super::refuse_action(self, action));
+            return Err(super::common::refuse_action(self, action));
         }
         self.state = Self::dynamics(self.state, action);
         self.last_action = Some(action);

@@ -31,8 +31,8 @@
 //! probability `1/3` when slippery; one entry with probability 1 otherwise. A move off the
 //! grid stays in place; a move into the cliff is `(p, 36, −100, false)`.
 
+use super::args::Args;
 use super::grid::GridMap;
-use super::registry::Args;
 use super::tabular_env::{TabularEnv, TabularWorld};
 use crate::rl::env::{Cell, EnvError, Frame, GridFrame};
 use crate::rl::tabular::{TabularModel, Transition};

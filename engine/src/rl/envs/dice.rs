@@ -28,7 +28,7 @@
 //! `P[0][stay]` lists one entry per die face 1..6, each with probability 1/6 (faces 1 and 2
 //! end the game), so the face rolled is the entry drawn and the game can show it.
 
-use super::last_action_line;
+use super::common::last_action_line;
 use super::tabular_env::{TabularEnv, TabularWorld, parse_state_index};
 use crate::rl::env::{DiceFrame, EnvError, Frame};
 use crate::rl::tabular::{TabularModel, Transition};

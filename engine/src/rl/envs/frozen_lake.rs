@@ -32,8 +32,8 @@
 //! 1/3, and the three sum to exactly 1). Entries that land on the same cell are kept apart,
 //! as Gymnasium lists them. Not slippery: one entry with probability 1.
 
+use super::args::Args;
 use super::grid::{self, GridMap};
-use super::registry::Args;
 use super::tabular_env::TabularEnv;
 use crate::rl::env::{Cell, EnvError};
 use crate::rl::tabular::{TabularModel, Transition};

@@ -2,8 +2,8 @@
 //! [`TabularWorld`] of every grid world (its frame, its text, which states it accepts). A
 //! new grid world brings its cells, its glyphs and its table.
 
+use super::common::{colorize, last_action_line};
 use super::tabular_env::{TabularWorld, parse_state_index};
-use super::{colorize, last_action_line};
 use crate::rl::env::{Cell, EnvError, Frame, GridFrame};
 
 /// FrozenLake's order, kept by every grid world.

@@ -44,8 +44,8 @@
 //! With noise, the entries of action `a` are the directions `[(a−1) mod 4, a, (a+1) mod 4]`
 //! in that order (as FrozenLake), duplicates kept; without noise one entry with probability 1.
 
+use super::args::Args;
 use super::grid::{self, GridMap};
-use super::registry::Args;
 use super::tabular_env::TabularEnv;
 use crate::rl::env::{Cell, EnvError};
 use crate::rl::tabular::{TabularModel, Transition};

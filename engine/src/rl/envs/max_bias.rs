@@ -29,9 +29,11 @@
 //! ## Arguments
 //! `actions` (B's action count K, 1 to 20, default 10 as in the book).
 
-use super::registry::Args;
-use super::{colorize, last_action_line};
-use crate::rl::env::{Env, EnvError, EpisodeMetric, Frame, Obs, ObservationSpace, Step, TextFrame};
+use super::args::Args;
+use super::common::{colorize, last_action_line};
+use crate::rl::env::{
+    Env, EnvError, EpisodeMetric, Frame, LearnedValues, Obs, ObservationSpace, Step, TextFrame,
+};
 use crate::rl::seeding::Rng;
 use crate::rl::tabular::{TabularModel, Transition};
 use rand::SeedableRng;
@@ -149,7 +151,7 @@ impl Env for MaxBias {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        super::reseed(&mut self.rng, seed);
+        super::common::reseed(&mut self.rng, seed);
         self.state = A;
         self.last_action = None;
         self.last_reward = None;
@@ -159,7 +161,7 @@ impl Env for MaxBias {
 
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         if action >= self.n_actions() {
-            return Err(super::refuse_action(self, action));
+            return Err(super::common::refuse_action(self, action));
         }
         let legal = self.model.legal(self.state);
         if action >= legal {
@@ -268,7 +270,7 @@ impl Env for MaxBias {
         self.went_left.map(|left| !left)
     }
 
-    fn episode_metric(&self, _agent: &mut dyn crate::rl::agents::Agent) -> Option<EpisodeMetric> {
+    fn episode_metric(&self, _learned: &mut LearnedValues<'_>) -> Option<EpisodeMetric> {
         self.went_left.map(|left| EpisodeMetric {
             name: "left",
             value: f64::from(u8::from(left)),

@@ -48,9 +48,9 @@
 //! MinAtar's): the trail channel stays empty, so a board shows where the ball is but not
 //! where it goes (the pixels lesson's broken setup). `max_episode_steps`.
 
-use super::last_action_line;
+use super::args::Args;
+use super::common::last_action_line;
 use crate::rl::env::{BinaryObs, Env, EnvError, Frame, MinAtarFrame, Obs, ObservationSpace, Step};
-use crate::rl::envs::Args;
 use crate::rl::seeding::Rng;
 use rand::{RngExt, SeedableRng};
 
@@ -312,7 +312,7 @@ impl Env for Breakout {
     }
 
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        super::reseed(&mut self.rng, seed);
+        super::common::reseed(&mut self.rng, seed);
         // Drawn even when the side is fixed, so that fixing it leaves the sticky draws of
         // the episode unchanged.
         let drawn = self.rng.random_range(0..2usize);
@@ -332,7 +332,7 @@ impl Env for Breakout {
 
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         if action >= self.n_actions() {
-            return Err(super::refuse_action(self, action));
+            return Err(super::common::refuse_action(self, action));
         }
         let chosen = if self.full_action_set {
             action

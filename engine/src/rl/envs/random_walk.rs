@@ -30,11 +30,10 @@
 //! ## Arguments
 //! `states` (5 or 19), `max_episode_steps`.
 
-use super::registry::Args;
+use super::args::Args;
+use super::common::{colorize, last_action_line};
 use super::tabular_env::{TabularEnv, TabularWorld, parse_state_index};
-use super::{colorize, last_action_line};
-use crate::rl::agents::Agent;
-use crate::rl::env::{EnvError, EpisodeMetric, Frame, Obs, WalkFrame};
+use crate::rl::env::{EnvError, EpisodeMetric, Frame, LearnedValues, Obs, WalkFrame};
 use crate::rl::tabular::{TabularModel, Transition};
 
 pub const ACTION_NAMES: &[&str] = &["Left", "Right"];
@@ -173,9 +172,9 @@ impl TabularWorld for Walk {
     }
 
     /// `rms_error`: the root-mean-square error over A–E (or A–S) of the learner's V against
-    /// [`true_values`], the measure of Figure 6.2 (for agents that show a value table).
-    fn episode_metric(&self, agent: &mut dyn Agent) -> Option<EpisodeMetric> {
-        let estimates = agent.inspect(&Obs::Discrete(self.right_end() / 2)).state_values?;
+    /// [`true_values`], the measure of Figure 6.2 (for learners that keep state values).
+    fn episode_metric(&self, learned: &mut LearnedValues<'_>) -> Option<EpisodeMetric> {
+        let estimates = learned(&Obs::Discrete(self.right_end() / 2))?;
         let truth = true_values(self);
         if estimates.len() != truth.len() {
             return None;

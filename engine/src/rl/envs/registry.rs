@@ -4,14 +4,13 @@
 //!
 //! Adding an environment is its file and one row of [`ENTRIES`].
 
+use super::args::{Args, EnvArg, Registration, accepted};
 use super::{
     bandit, blackjack, cartpole, cliff_walking, dice, frozen_lake, gridworld, max_bias, minatar_breakout,
     random_walk, taxi,
 };
-use crate::rl::env::{Env, EnvError, SuccessRule, TimeLimit};
+use crate::rl::env::{Env, EnvError, SuccessRule};
 use crate::rl::params::did_you_mean;
-use std::borrow::Cow;
-use std::ops::RangeBounds;
 
 /// One registered environment.
 #[derive(Clone, Copy, Debug)]
@@ -32,46 +31,26 @@ pub struct EnvEntry {
     pub make: fn(&Args) -> Result<Box<dyn Env>, EnvError>,
 }
 
-/// An argument an environment accepts as `K=V`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct EnvArg {
-    pub name: &'static str,
-    /// The accepted values and what they do, as `env list` shows it.
-    pub meaning: &'static str,
-    /// The value when the argument is not given, as it would be written.
-    pub default: Cow<'static, str>,
-}
-
-impl EnvArg {
-    pub const fn new(name: &'static str, meaning: &'static str, default: &'static str) -> Self {
-        Self {
-            name,
-            meaning,
-            default: Cow::Borrowed(default),
-        }
-    }
-}
-
-const MAX_STEPS_ARG: &str = "max_episode_steps";
-
 impl EnvEntry {
     /// Every accepted argument in `env list` order: the environment's own, then
     /// `max_episode_steps` with the registered limit as its default.
     pub fn args(&self) -> Vec<EnvArg> {
-        let limit = EnvArg {
-            name: MAX_STEPS_ARG,
-            meaning: "a whole number >= 1, or `none`: cut episodes off after this many steps",
-            default: match self.max_episode_steps {
-                Some(n) => Cow::Owned(n.to_string()),
-                None => Cow::Borrowed("none"),
-            },
-        };
-        self.own_args.iter().cloned().chain([limit]).collect()
+        accepted(self.own_args, self.max_episode_steps)
     }
 
     /// Makes the environment from `K=V` arguments, wrapped in its time limit.
     pub fn make(&self, args: &[(String, String)]) -> Result<Box<dyn Env>, EnvError> {
-        (self.make)(&Args::new(self, args)?)
+        (self.make)(&Args::new(self.registration(), self.own_args, args)?)
+    }
+
+    /// What [`Args`] needs of this row to hand the environment out.
+    fn registration(&self) -> Registration {
+        Registration {
+            id: self.id,
+            max_episode_steps: self.max_episode_steps,
+            reward_threshold: self.reward_threshold,
+            success: self.success,
+        }
     }
 }
 
@@ -373,110 +352,6 @@ pub fn find(id: &str) -> Result<&'static EnvEntry, EnvError> {
 /// Makes an environment from its id and `K=V` arguments, wrapped in its time limit.
 pub fn make(id: &str, args: &[(String, String)]) -> Result<Box<dyn Env>, EnvError> {
     find(id)?.make(args)
-}
-
-/// The `K=V` arguments of one `make` call, checked against the entry's accepted names;
-/// an argument not given reads as its registered default.
-pub struct Args<'a> {
-    entry: &'a EnvEntry,
-    accepted: Vec<EnvArg>,
-    pairs: &'a [(String, String)],
-}
-
-impl<'a> Args<'a> {
-    fn new(entry: &'a EnvEntry, pairs: &'a [(String, String)]) -> Result<Self, EnvError> {
-        let accepted = entry.args();
-        let names: Vec<&str> = accepted.iter().map(|a| a.name).collect();
-        for (i, (key, value)) in pairs.iter().enumerate() {
-            if !names.contains(&key.as_str()) {
-                return Err(EnvError::UnknownArg {
-                    env: entry.id.to_string(),
-                    key: key.clone(),
-                    suggestion: did_you_mean(key, &names),
-                    accepted: names.join(", "),
-                });
-            }
-            if pairs[..i].iter().any(|(k, _)| k == key) {
-                return Err(EnvError::BadArg {
-                    key: key.clone(),
-                    value: value.clone(),
-                    expected: "each argument given once".into(),
-                });
-            }
-        }
-        Ok(Self {
-            entry,
-            accepted,
-            pairs,
-        })
-    }
-
-    /// The id of the entry being made.
-    pub fn id(&self) -> &'static str {
-        self.entry.id
-    }
-
-    /// The value given on the command line, if any.
-    pub fn given(&self, key: &str) -> Option<&'a str> {
-        self.pairs.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
-    }
-
-    /// The value given, or else the registered default. Panics on a name the entry does
-    /// not register: that is a bug in its constructor.
-    pub fn text(&self, key: &str) -> &str {
-        self.given(key).unwrap_or_else(|| {
-            let arg = self.accepted.iter().find(|a| a.name == key);
-            arg.unwrap_or_else(|| panic!("{} registers no argument {key}", self.entry.id))
-                .default
-                .as_ref()
-        })
-    }
-
-    fn bad(key: &str, value: &str, expected: &str) -> EnvError {
-        EnvError::BadArg {
-            key: key.to_string(),
-            value: value.to_string(),
-            expected: expected.to_string(),
-        }
-    }
-
-    /// `true` or `false`, in any case.
-    pub fn bool(&self, key: &str) -> Result<bool, EnvError> {
-        match self.text(key) {
-            v if v.eq_ignore_ascii_case("true") => Ok(true),
-            v if v.eq_ignore_ascii_case("false") => Ok(false),
-            v => Err(Self::bad(key, v, "true or false")),
-        }
-    }
-
-    /// A finite number in `range`; `expected` says which in the error.
-    pub fn float(&self, key: &str, range: impl RangeBounds<f64>, expected: &str) -> Result<f64, EnvError> {
-        let v = self.text(key);
-        match v.parse::<f64>() {
-            Ok(x) if x.is_finite() && range.contains(&x) => Ok(x),
-            _ => Err(Self::bad(key, v, expected)),
-        }
-    }
-
-    /// The time limit: the registered one, or the `max_episode_steps` given.
-    pub fn max_episode_steps(&self) -> Result<Option<usize>, EnvError> {
-        match self.given(MAX_STEPS_ARG) {
-            None => Ok(self.entry.max_episode_steps),
-            Some(v) if v.eq_ignore_ascii_case("none") => Ok(None),
-            Some(v) => match v.parse::<usize>() {
-                Ok(n) if n >= 1 => Ok(Some(n)),
-                _ => Err(Self::bad(MAX_STEPS_ARG, v, "a whole number >= 1, or `none`")),
-            },
-        }
-    }
-
-    /// The environment as the registry hands it out: in its time limit, with the
-    /// registration's reward threshold and success rule.
-    pub fn limited<E: Env + Clone + 'static>(&self, env: E) -> Result<Box<dyn Env>, EnvError> {
-        let limited = TimeLimit::new(env, self.max_episode_steps()?)
-            .registered(self.entry.reward_threshold, self.entry.success);
-        Ok(Box::new(limited))
-    }
 }
 
 #[cfg(test)]

@@ -3,7 +3,7 @@
 //! work the same way). An environment supplies its table and a [`TabularWorld`]: its
 //! action names, its [`Frame`], its text, and how it reads a state.
 
-use crate::rl::env::{Env, EnvError, Frame, Obs, ObservationSpace, Step};
+use crate::rl::env::{Env, EnvError, EpisodeMetric, Frame, LearnedValues, Obs, ObservationSpace, Step};
 use crate::rl::seeding::Rng;
 use crate::rl::tabular::{TabularModel, Transition};
 use rand::{RngExt, SeedableRng};
@@ -49,10 +49,7 @@ pub trait TabularWorld: Clone + Send + 'static {
     fn on_new_episode(&mut self) {}
 
     /// The world's per-episode measure ([`Env::episode_metric`]); none by default.
-    fn episode_metric(
-        &self,
-        _agent: &mut dyn crate::rl::agents::Agent,
-    ) -> Option<crate::rl::env::EpisodeMetric> {
+    fn episode_metric(&self, _learned: &mut LearnedValues<'_>) -> Option<EpisodeMetric> {
         None
     }
 }
@@ -95,7 +92,7 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
 
     /// Reseeds (with a seed) and draws a start state from the table's initial distribution.
     fn reset(&mut self, seed: Option<u64>) -> Obs {
-        super::reseed(&mut self.rng, seed);
+        super::common::reseed(&mut self.rng, seed);
         self.world.on_new_episode();
         self.state = self.model.sample_initial(self.rng.random::<f64>());
         self.last_action = None;
@@ -114,7 +111,7 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
     #[inline]
     fn step(&mut self, action: usize) -> Result<Step, EnvError> {
         if action >= W::ACTION_NAMES.len() {
-            return Err(super::refuse_action(self, action));
+            return Err(super::common::refuse_action(self, action));
         }
         let from = self.state;
         let outcomes = self.model.outcomes(from, action);
@@ -193,11 +190,8 @@ impl<W: TabularWorld> Env for TabularEnv<W> {
         Some(&self.model)
     }
 
-    fn episode_metric(
-        &self,
-        agent: &mut dyn crate::rl::agents::Agent,
-    ) -> Option<crate::rl::env::EpisodeMetric> {
-        self.world.episode_metric(agent)
+    fn episode_metric(&self, learned: &mut LearnedValues<'_>) -> Option<EpisodeMetric> {
+        self.world.episode_metric(learned)
     }
 }
 

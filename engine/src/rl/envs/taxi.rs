@@ -39,8 +39,8 @@
 //! ## Arguments
 //! `max_episode_steps`.
 
+use super::common::{colorize, last_action_line};
 use super::tabular_env::{TabularEnv, TabularWorld};
-use super::{colorize, last_action_line};
 use crate::rl::env::{Frame, TaxiFrame};
 use crate::rl::tabular::{TabularModel, Transition};
 

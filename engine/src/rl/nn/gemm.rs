@@ -7,22 +7,9 @@
 //! action) sums columns in registers, and on x86-64 with AVX-512 the f32 products run in
 //! [`super::gemm_fma`], which does matrixmultiply's arithmetic without its packing.
 
-use super::Real;
+use super::kernel::Product;
+use super::real::Real;
 use nalgebra::DMatrix;
-
-/// The operands of `C ← A·B`: `A` is `m × k` with element `(i, k)` at `a[i·rsa + k·csa]`,
-/// `B` is `k × n` with element `(k, j)` at `b[k·rsb + j·csb]`.
-pub struct Product<'a, T> {
-    pub m: usize,
-    pub k: usize,
-    pub n: usize,
-    pub a: &'a [T],
-    pub rsa: usize,
-    pub csa: usize,
-    pub b: &'a [T],
-    pub rsb: usize,
-    pub csb: usize,
-}
 
 /// `c ← a'·b' + β·c` where `a'` is `a` or `aᵀ` (`transpose_a`), `b'` likewise. Panics when
 /// the shapes do not fit (a bug in the caller, never a user's mistake).

@@ -11,7 +11,7 @@
 //! The vectors run down the columns of `C` (and of `A`), so `A` needs contiguous columns; a
 //! transposed `A` (`Wᵀ·dY` in a backward pass) is copied into a scratch buffer first.
 
-use super::gemm::Product;
+use super::kernel::Product;
 use std::arch::x86_64::*;
 use std::cell::RefCell;
 
