@@ -14,6 +14,7 @@ mod cliff_and_bandit;
 mod compare_runs;
 mod conv;
 mod dqn_agent;
+mod env_contract;
 mod env_props;
 mod env_registration;
 mod episode_metric;
