@@ -44,6 +44,9 @@ pub struct StepEvent {
     pub check: Option<CheckResult>,
 }
 
+/// A session in progress. The `pub(super)` fields are read by the files that extend it
+/// from beside it: a save file's run state (`resume.rs`) and replaying a history
+/// (`replay.rs`).
 pub struct Session {
     config: SessionConfig,
     pub(super) env: Box<dyn Env>,

@@ -31,8 +31,11 @@ macro_rules! ensure {
 
 type Outcome = Result<(), String>;
 
+/// One promise, checked on one entry.
+type Check = fn(&EnvEntry) -> Outcome;
+
 /// The checks, each run on every entry.
-const CHECKS: &[(&str, fn(&EnvEntry) -> Outcome)] = &[
+const CHECKS: &[(&str, Check)] = &[
     ("spaces", runs_stay_in_their_spaces),
     ("determinism", the_same_seed_gives_the_same_run),
     ("seeds", the_seed_reaches_what_is_random),
