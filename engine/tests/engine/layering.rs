@@ -24,7 +24,6 @@ fn the_engine_manifest_has_no_terminal_or_command_line_dependency() {
 }
 
 #[test]
-#[ignore = "issue 26: the circles are being broken folder by folder; un-ignored when none is left"]
 fn no_source_file_imports_in_a_circle() {
     let engine = Path::new(env!("CARGO_MANIFEST_DIR"));
     let tree = Tree::read(&[
