@@ -240,7 +240,7 @@ pub static ENTRIES: &[EnvEntry] = &[
         summary: "S&B Example 6.7: from A, right ends (0), left goes to B whose actions pay N(-0.1, 1); no step limit",
         own_args: &[EnvArg::new(
             "actions",
-            "a whole number from 1 to 20: how many actions B has (10 in the book)",
+            "a whole number from 1 to 20: how many actions B has (the book says only 'many'; 10 is the usual choice)",
             "10",
         )],
         max_episode_steps: None,
