@@ -1,5 +1,5 @@
-//! The example lesson in docs/lessons.md is a valid lesson file, and the doc lists the
-//! six built-in lessons.
+//! The example lesson in docs/lessons.md is a valid lesson file, and the doc points at the
+//! README's table of the built-in lessons.
 
 use crate::support::text;
 
@@ -29,15 +29,14 @@ fn the_example_lesson_parses_and_validates() {
     }
 }
 
+/// The lessons are listed once, in the README (`readme::the_readme_lists_every_lesson_and_its_challenge_kinds`
+/// checks that table); the doc points there.
 #[test]
-fn the_doc_lists_every_builtin_lesson() {
-    for lesson in rltutor::lesson::builtin() {
-        assert!(
-            DOC.contains(&format!("`{}`", lesson.id)),
-            "docs/lessons.md misses `{}`",
-            lesson.id
-        );
-    }
+fn the_doc_points_at_the_readme_for_the_lessons() {
+    assert!(
+        DOC.contains("[README](../README.md#the-lessons)"),
+        "docs/lessons.md must link the README's lessons table"
+    );
 }
 
 /// A goal's `kind` as a lesson file writes it (serde's tag, so that no list is copied).
