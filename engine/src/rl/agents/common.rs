@@ -118,7 +118,9 @@ pub(crate) fn diverged(step: u64, what: &str) -> Diverged {
     }
 }
 
-/// Scales to mean 0, standard deviation 1 (population std, + 1e-8 as SB3).
+/// Scales to mean 0, standard deviation 1: the population std (divided by n), + 1e-8.
+/// SB3 and PyTorch's REINFORCE example divide by torch's `std()`, the corrected one
+/// (n − 1): the two differ by the factor √(n/(n − 1)), under 1 % once n > 50.
 pub(crate) fn normalize(x: &mut [f64]) {
     let n = x.len() as f64;
     let mean = x.iter().sum::<f64>() / n;

@@ -80,7 +80,8 @@ hyperparams! {
 /// (dqn.py's ε falls over the 100k frames after the first 5000 random ones; here over
 /// the first 100k, as every DQN schedule in this crate.)
 ///
-/// One difference: MinAtar steps with centred RMSProp (α 0.95, momentum 0.95, ε 0.01); this library's
+/// One difference: MinAtar steps with centred RMSProp (α 0.95, ε 0.01, no momentum: its
+/// `GRAD_MOMENTUM` is defined but never passed to the optimiser); this library's
 /// optimizer is Adam (PyTorch's defaults), at the same step size. Adam is RMSProp's
 /// second-moment scaling plus momentum and bias correction; it is what the later MinAtar
 /// studies use (e.g. Obando-Ceron & Castro, 2021, "Revisiting Rainbow"), and one optimizer

@@ -1,5 +1,8 @@
-//! Proximal policy optimisation (PPO-clip; Schulman et al. 2017), as Stable-Baselines3
-//! computes it, with one environment.
+//! Proximal policy optimisation (PPO-clip; Schulman et al. 2017), with one environment,
+//! following Stable-Baselines3's algorithm (GAE, minibatch epochs, the KL early stop) but
+//! not all of its choices: Adam's ε is 1e-8 (SB3: 1e-5), the layers start with PyTorch's
+//! default initialisation (SB3: orthogonal, gains √2, 0.01 and 1), and advantages are
+//! normalised with the population standard deviation (SB3: torch's corrected `std()`).
 //!
 //! 1. Collect a rollout of `n_steps` transitions with the current policy, keeping
 //!    `log π_old(a|s)` and `V_old(s)`.
